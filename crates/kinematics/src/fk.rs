@@ -1,0 +1,171 @@
+//! Forward kinematics `T_flange(q) = T_1 T_2 T_3 T_4 T_5 T_5b F Rz(q6)` (SPEC section 3) and the
+//! geometric Jacobian, in which the coupled joint 5 contributes both axis 5 and axis 5b (with
+//! gear -1).
+
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+use crate::model::{CHAIN_ROWS, Joints, Link, Model};
+use crate::pose::Pose;
+
+/// Reusable scratch space for FK and Jacobian evaluation: hot loops allocate nothing.
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// Frame of every chain row after its joint rotation, in F1.
+    pub frames: [Pose; CHAIN_ROWS],
+    /// Geometric Jacobian of the flange in F1: rows 0-2 linear (mm/rad), rows 3-5 angular.
+    pub jacobian: Matrix6<f64>,
+}
+
+impl Default for Data {
+    fn default() -> Self {
+        Data { frames: [Pose::identity(); CHAIN_ROWS], jacobian: Matrix6::zeros() }
+    }
+}
+
+/// `prev * link.fixed * RotZ(angle)`, with the rotation about z applied column-wise.
+#[inline(always)]
+pub(crate) fn compose_link(prev_r: &Matrix3<f64>, prev_t: &Vector3<f64>, link: &Link, angle: f64) -> (Matrix3<f64>, Vector3<f64>) {
+    let (s, c) = angle.sin_cos();
+    let a = prev_r * link.fixed.rotation.matrix();
+    let t = prev_r * link.fixed.translation.vector + prev_t;
+    let c0 = a.column(0);
+    let c1 = a.column(1);
+    let r = Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, a.column(2).into_owned()]);
+    (r, t)
+}
+
+impl Model {
+    /// Flange pose in F1 for joint values `q` (radians).
+    pub fn flange(&self, q: &Joints) -> Pose {
+        let mut r = Matrix3::identity();
+        let mut t = Vector3::zeros();
+        for link in &self.links {
+            (r, t) = compose_link(&r, &t, link, link.angle(q));
+        }
+        pose_of(r, t)
+    }
+
+    /// TCP pose in F1 for joint values `q`.
+    pub fn tcp(&self, q: &Joints) -> Pose {
+        self.flange(q) * self.tool
+    }
+
+    /// Flange pose for `q`, storing every row frame in `data`.
+    pub fn fk_frames(&self, q: &Joints, data: &mut Data) -> Pose {
+        let mut r = Matrix3::identity();
+        let mut t = Vector3::zeros();
+        for (i, link) in self.links.iter().enumerate() {
+            (r, t) = compose_link(&r, &t, link, link.angle(q));
+            data.frames[i] = pose_of(r, t);
+        }
+        data.frames[CHAIN_ROWS - 1]
+    }
+
+    /// Flange pose for `q` and its geometric Jacobian in `data.jacobian` (F1, mm and rad).
+    pub fn fk_jacobian(&self, q: &Joints, data: &mut Data) -> Pose {
+        let flange = self.fk_frames(q, data);
+        self.fill_jacobian(data);
+        flange
+    }
+
+    /// The geometric Jacobian from the frames that [`Model::fk_frames`] left in `data`.
+    pub fn fill_jacobian(&self, data: &mut Data) {
+        let pe = data.frames[CHAIN_ROWS - 1].translation.vector;
+        data.jacobian.fill(0.0);
+        for (frame, link) in data.frames.iter().zip(&self.links) {
+            let z = frame.rotation.matrix().column(2).into_owned() * link.coefficient;
+            let lin = z.cross(&(pe - frame.translation.vector));
+            let mut col = data.jacobian.column_mut(link.joint);
+            col[0] += lin.x;
+            col[1] += lin.y;
+            col[2] += lin.z;
+            col[3] += z.x;
+            col[4] += z.y;
+            col[5] += z.z;
+        }
+    }
+}
+
+#[inline(always)]
+fn pose_of(r: Matrix3<f64>, t: Vector3<f64>) -> Pose {
+    Pose::from_parts(t.into(), nalgebra::Rotation3::from_matrix_unchecked(r))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::matrix_from_rows;
+
+    fn reference_rows() -> Vec<(Joints, Pose)> {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/reference/irb5500_fk.csv");
+        let text = std::fs::read_to_string(path).expect("shared/reference/irb5500_fk.csv beside the repository");
+        let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).from_reader(text.as_bytes());
+        reader
+            .records()
+            .map(|rec| {
+                let v: Vec<f64> = rec.unwrap().iter().map(|s| s.parse().unwrap()).collect();
+                let q = Joints::from_iterator(v[0..6].iter().map(|d| d.to_radians()));
+                let r = matrix_from_rows([[v[9], v[10], v[11]], [v[12], v[13], v[14]], [v[15], v[16], v[17]]]);
+                let pose = Pose::from_parts(
+                    Vector3::new(v[6], v[7], v[8]).into(),
+                    nalgebra::Rotation3::from_matrix_unchecked(r),
+                );
+                (q, pose)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn reproduces_every_reference_row() {
+        let model = Model::irb5500();
+        let rows = reference_rows();
+        assert_eq!(rows.len(), 50);
+        for (q, expected) in rows {
+            let got = model.flange(&q);
+            let dp = (got.translation.vector - expected.translation.vector).amax();
+            let dr = (got.rotation.matrix() - expected.rotation.matrix()).amax();
+            assert!(dp <= 1e-6, "position off by {dp} mm at {q:?}");
+            assert!(dr <= 1e-9, "rotation off by {dr} at {q:?}");
+        }
+    }
+
+    #[test]
+    fn zero_pose_matches_spec() {
+        let model = Model::irb5500();
+        let f = model.flange(&Joints::zeros());
+        assert!((f.translation.vector - Vector3::new(1722.101, 5.0, 1736.0)).amax() < 1e-3);
+        assert!((f.rotation.matrix().column(2) - Vector3::x()).amax() < 1e-12);
+        let tcp = model.tcp(&Joints::zeros());
+        assert!((tcp.translation.vector - Vector3::new(1972.101, 5.0, 1736.0)).amax() < 1e-3);
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let model = Model::irb5500();
+        let mut data = Data::default();
+        for q in [
+            Joints::new(0.1, 0.2, -0.3, 0.4, 0.9, -0.2),
+            Joints::new(-1.2, 1.1, 0.7, -2.5, -2.0, 3.0),
+            Joints::new(0.5, -0.9, -1.0, 6.0, 0.3, -7.0),
+        ] {
+            let f0 = model.fk_jacobian(&q, &mut data);
+            let h = 1e-6;
+            for j in 0..6 {
+                let mut qp = q;
+                qp[j] += h;
+                let mut qm = q;
+                qm[j] -= h;
+                let fp = model.flange(&qp);
+                let fm = model.flange(&qm);
+                let lin = (fp.translation.vector - fm.translation.vector) / (2.0 * h);
+                let ang = crate::pose::rotation_error(fp.rotation.matrix(), fm.rotation.matrix()) / (2.0 * h);
+                let col = data.jacobian.column(j);
+                for k in 0..3 {
+                    assert!((col[k] - lin[k]).abs() < 1e-4 * (1.0 + lin[k].abs()), "J[{k},{j}]");
+                    assert!((col[k + 3] - ang[k]).abs() < 1e-6, "J[{},{j}]", k + 3);
+                }
+            }
+            assert!(f0.translation.vector.norm() > 0.0);
+        }
+    }
+}

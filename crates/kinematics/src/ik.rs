@@ -1,0 +1,542 @@
+//! Numerical inverse kinematics of the coupled-wrist chain (SPEC section 3: no closed form).
+//!
+//! * [`Model::ik_track`]: Newton iteration on the 6x6 geometric Jacobian from a seed (the previous
+//!   path pose's joints), converging to the nearest solution.
+//! * [`Model::ik_all`]: every branch. The arm (q1, q2, q3) is solved in closed form for a guessed
+//!   point p4 on axis 4, the wrist (q4, q5, q6) in closed form for the resulting arm rotation,
+//!   and the guess is refined by a fixed-point iteration (the wrist offset seen from the flange
+//!   depends only on q5 and q6); each branch is then polished by [`Model::ik_track`].
+//!
+//! Both return only converged solutions: positions within 1e-5 mm and orientations within
+//! 1e-8 rad, a hundred times inside the tolerances of SPEC section 1.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use nalgebra::{Matrix3, Vector3, Vector6};
+
+use crate::fk::{Data, compose_link};
+use crate::model::{DhRow, Joints, Link, Model};
+use crate::pose::{Pose, rot_z, rotation_error};
+
+/// Newton stops when the position error is below this (mm).
+pub const CONVERGED_POSITION_MM: f64 = 1e-5;
+/// Newton stops when the orientation error is below this (rad).
+pub const CONVERGED_ORIENTATION_RAD: f64 = 1e-8;
+const MAX_NEWTON_ITERATIONS: usize = 24;
+const MAX_NEWTON_STEP_RAD: f64 = 0.35;
+const MAX_FIXED_POINT_ITERATIONS: usize = 40;
+const Q5_TABLE: usize = 128;
+/// Most solutions one pose can have here: eight branches, some doubled near axis 1.
+const MAX_SOLUTIONS: usize = 16;
+/// Within this distance of axis 1 (mm) a branch may hold more than one solution.
+const NEAR_AXIS1_MM: f64 = 800.0;
+/// Within this distance of axis 1 (mm) theta1 is scanned.
+const ON_AXIS1_MM: f64 = 400.0;
+/// Steps of the theta1 scan on axis 1.
+const ON_AXIS1_THETA1_STEPS: usize = 12;
+/// Extra wrist guesses (|q5|, q6) in radians tried near axis 1.
+const NEAR_AXIS1_STARTS: [(f64, f64); 8] = [
+    (0.785, 0.0),
+    (0.785, 1.571),
+    (0.785, 3.142),
+    (0.785, -1.571),
+    (2.356, 0.0),
+    (2.356, 1.571),
+    (2.356, 3.142),
+    (2.356, -1.571),
+];
+/// How far out of reach (in the cosine of the elbow angle) a fixed-point guess may stray.
+const ARM_PROJECTION_LIMIT: f64 = 1.3;
+
+/// Which configuration a solution of [`Model::ik_all`] belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Branch {
+    /// Shoulder: point p4 in front of axis 1 (true) or behind it.
+    pub shoulder_front: bool,
+    /// Elbow: `q3 + offset + beta = +acos(..)` (true; the IRB 5500's in-limit elbow) or `-acos`.
+    pub elbow_up: bool,
+    /// Wrist: q5 > 0 (true) or q5 < 0.
+    pub q5_positive: bool,
+}
+
+impl Branch {
+    /// The eight branches in the fixed order of [`Model::ik_all`].
+    pub const ALL: [Branch; 8] = {
+        let mut all = [Branch { shoulder_front: true, elbow_up: true, q5_positive: true }; 8];
+        let mut i = 0;
+        while i < 8 {
+            all[i] = Branch { shoulder_front: i & 4 == 0, elbow_up: i & 2 == 0, q5_positive: i & 1 == 0 };
+            i += 1;
+        }
+        all
+    };
+}
+
+/// One inverse-kinematics solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution {
+    /// Joint values, radians; q4, q5 and q6 in their canonical turn (closest to zero in limits).
+    pub joints: Joints,
+    /// The configuration it belongs to.
+    pub branch: Branch,
+}
+
+/// The solutions of one pose, without allocation.
+#[derive(Debug, Clone, Copy)]
+pub struct Solutions {
+    items: [Solution; MAX_SOLUTIONS],
+    len: usize,
+}
+
+impl Solutions {
+    /// The solutions in branch order.
+    pub fn as_slice(&self) -> &[Solution] {
+        &self.items[..self.len]
+    }
+
+    fn push(&mut self, s: Solution) {
+        self.items[self.len] = s;
+        self.len += 1;
+    }
+}
+
+/// Constants of the closed-form sub-problems, derived from the robot file once.
+#[derive(Debug, Clone)]
+pub(crate) struct IkGeometry {
+    a0: f64,
+    d1: f64,
+    a1: f64,
+    lateral: f64,
+    a2: f64,
+    a3: f64,
+    d4: f64,
+    rho3: f64,
+    beta: f64,
+    /// Fourier coefficients of the wrist bend g33(q5) = z4 . z_flange: [c0, c1, s1, c2, s2].
+    g33: [f64; 5],
+    /// g33 sampled on [0, pi] (index 0) and on [-pi, 0] (index 1), both monotone.
+    q5_tables: [[f64; Q5_TABLE + 1]; 2],
+}
+
+fn wrist_rotation(links: &[Link; 7], q5: f64) -> Matrix3<f64> {
+    let q = Joints::new(0.0, 0.0, 0.0, 0.0, q5, 0.0);
+    links[4].fixed.rotation.matrix()
+        * rot_z(links[4].angle(&q))
+        * links[5].fixed.rotation.matrix()
+        * rot_z(links[5].angle(&q))
+        * links[6].fixed.rotation.matrix()
+}
+
+impl IkGeometry {
+    pub(crate) fn new(dh: &[DhRow; 6], links: &[Link; 7]) -> Result<IkGeometry, String> {
+        let alphas = [0.0, -FRAC_PI_2, 0.0, -FRAC_PI_2];
+        for (i, a) in alphas.iter().enumerate() {
+            if (dh[i].alpha - a).abs() > 1e-9 {
+                return Err(format!(
+                    "row {} alpha_deg must be {} for the IRB 5500 arm that the IK solves",
+                    i + 1,
+                    a.to_degrees()
+                ));
+            }
+        }
+        if dh[2].a_mm.abs() < 1.0 || dh[3].d_mm.abs() < 1.0 {
+            return Err("rows 3 (a_mm) and 4 (d_mm) must give the arm links a length of at least 1 mm".into());
+        }
+        let g = |q5: f64| wrist_rotation(links, q5)[(2, 2)];
+        let mut coeffs = [0.0; 5];
+        let n = 16;
+        for k in 0..n {
+            let q = 2.0 * PI * k as f64 / n as f64;
+            let v = g(q) / n as f64;
+            coeffs[0] += v;
+            coeffs[1] += 2.0 * v * q.cos();
+            coeffs[2] += 2.0 * v * q.sin();
+            coeffs[3] += 2.0 * v * (2.0 * q).cos();
+            coeffs[4] += 2.0 * v * (2.0 * q).sin();
+        }
+        let mut q5_tables = [[0.0; Q5_TABLE + 1]; 2];
+        for (side, sign) in [1.0, -1.0].iter().enumerate() {
+            for i in 0..=Q5_TABLE {
+                let q = sign * PI * i as f64 / Q5_TABLE as f64;
+                q5_tables[side][i] = g(q);
+                if (fourier(&coeffs, q).0 - g(q)).abs() > 1e-9 {
+                    return Err("the wrist rows 5, 5b and the flange do not form the coupled wrist the IK solves".into());
+                }
+            }
+            let t = &q5_tables[side];
+            if !t.windows(2).all(|w| w[1] < w[0]) {
+                return Err("the wrist bend must grow steadily with |q5| for the IK to solve it".into());
+            }
+        }
+        Ok(IkGeometry {
+            a0: dh[0].a_mm,
+            d1: dh[0].d_mm,
+            a1: dh[1].a_mm,
+            lateral: dh[1].d_mm + dh[2].d_mm,
+            a2: dh[2].a_mm,
+            a3: dh[3].a_mm,
+            d4: dh[3].d_mm,
+            rho3: dh[3].a_mm.hypot(dh[3].d_mm),
+            beta: dh[3].d_mm.atan2(dh[3].a_mm),
+            g33: coeffs,
+            q5_tables,
+        })
+    }
+
+    /// Row angles (theta1, theta2, theta3) that put axis-4 point `p4` where asked. A point a
+    /// little out of reach is projected onto the reach boundary, since the fixed-point guess of
+    /// p4 may stray there; far out of reach gives `None`.
+    fn arm(&self, p4: &Vector3<f64>, front: bool, elbow_up: bool) -> Option<[f64; 3]> {
+        let qx = p4.x - self.a0;
+        let qy = p4.y;
+        let xx2 = (qx * qx + qy * qy - self.lateral * self.lateral).max(0.0);
+        let big_x = if front { xx2.sqrt() } else { -xx2.sqrt() };
+        let t1 = qy.atan2(qx) - self.lateral.atan2(big_x);
+        self.arm_in_plane(p4, t1, big_x, elbow_up)
+    }
+
+    /// Row angles for a given theta1, where p4 lies at `big_x` along the arm plane's x axis.
+    fn arm_in_plane(&self, p4: &Vector3<f64>, t1: f64, big_x: f64, elbow_up: bool) -> Option<[f64; 3]> {
+        let u = big_x - self.a1;
+        let v = self.d1 - p4.z;
+        let k = (u * u + v * v - self.a2 * self.a2 - self.rho3 * self.rho3) / (2.0 * self.a2 * self.rho3);
+        if k.abs() > ARM_PROJECTION_LIMIT {
+            return None;
+        }
+        let phi = k.clamp(-1.0, 1.0).acos();
+        let t3 = if elbow_up { phi } else { -phi } - self.beta;
+        let (s3, c3) = t3.sin_cos();
+        let x = self.a2 + self.a3 * c3 - self.d4 * s3;
+        let y = self.a3 * s3 + self.d4 * c3;
+        let t2 = v.atan2(u) - y.atan2(x);
+        Some([t1, t2, t3])
+    }
+
+    /// q5 on the asked side with g33(q5) = `bend_cos`, by table bracket and safeguarded Newton.
+    fn q5(&self, bend_cos: f64, positive: bool) -> Option<f64> {
+        let t = &self.q5_tables[usize::from(!positive)];
+        let (hi_v, lo_v) = (t[0], t[Q5_TABLE]);
+        let c = bend_cos.clamp(lo_v, hi_v);
+        // First index whose value is below c.
+        let i = t.partition_point(|&v| v >= c).clamp(1, Q5_TABLE);
+        let sign = if positive { 1.0 } else { -1.0 };
+        let step = PI / Q5_TABLE as f64;
+        let (mut lo, mut hi) = ((i - 1) as f64 * step, i as f64 * step);
+        let f = |q: f64| {
+            let (v, d) = fourier(&self.g33, sign * q);
+            (v - c, sign * d)
+        };
+        let (fl, fh) = (t[i - 1] - c, t[i] - c);
+        let mut q = if fl == fh { lo } else { lo + (hi - lo) * fl / (fl - fh) };
+        for _ in 0..8 {
+            let (fq, dq) = f(q);
+            if fq.abs() < 1e-14 {
+                break;
+            }
+            // g33 decreases in |q5|: fq > 0 means q is too small.
+            if fq > 0.0 { lo = q } else { hi = q }
+            let newton = q - fq / dq;
+            q = if dq.abs() > 1e-300 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        }
+        Some(sign * q)
+    }
+}
+
+/// Value and derivative of a degree-2 Fourier series [c0, c1, s1, c2, s2] at `q`.
+#[inline]
+fn fourier(c: &[f64; 5], q: f64) -> (f64, f64) {
+    let (s, co) = q.sin_cos();
+    let (s2, c2) = (2.0 * s * co, co * co - s * s);
+    let v = c[0] + c[1] * co + c[2] * s + c[3] * c2 + c[4] * s2;
+    let d = -c[1] * s + c[2] * co - 2.0 * c[3] * s2 + 2.0 * c[4] * c2;
+    (v, d)
+}
+
+impl Model {
+    /// Flange target for a TCP target: `tcp * tool^-1`.
+    pub fn flange_target(&self, tcp: &Pose) -> Pose {
+        tcp * self.tool.inverse()
+    }
+
+    /// Tracking IK: Newton from `seed` to the nearest joint vector whose flange pose is
+    /// `target` (F1). `None` when it does not converge. Joint limits are not applied.
+    pub fn ik_track(&self, target: &Pose, seed: &Joints, data: &mut Data) -> Option<Joints> {
+        let mut q = *seed;
+        let rt = target.rotation.matrix();
+        let pt = target.translation.vector;
+        for _ in 0..MAX_NEWTON_ITERATIONS {
+            let f = self.fk_frames(&q, data);
+            let ep = pt - f.translation.vector;
+            let er = rotation_error(rt, f.rotation.matrix());
+            if ep.norm_squared() < CONVERGED_POSITION_MM * CONVERGED_POSITION_MM
+                && er.norm_squared() < CONVERGED_ORIENTATION_RAD * CONVERGED_ORIENTATION_RAD
+            {
+                return Some(q);
+            }
+            self.fill_jacobian(data);
+            let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+            let mut dq = match data.jacobian.lu().solve(&e) {
+                Some(dq) if dq.iter().all(|v| v.is_finite()) => dq,
+                _ => {
+                    // Singular: damped least squares.
+                    let j = &data.jacobian;
+                    let jjt = j * j.transpose() + nalgebra::Matrix6::identity() * 1e-3;
+                    j.transpose() * jjt.cholesky()?.solve(&e)
+                }
+            };
+            let largest = dq.amax();
+            if largest > MAX_NEWTON_STEP_RAD {
+                dq *= MAX_NEWTON_STEP_RAD / largest;
+            }
+            q += dq;
+        }
+        None
+    }
+
+    /// Every distinct solution for a flange `target` (F1) within the joint limits, in the branch
+    /// order of [`Branch::ALL`], q4/q5/q6 in their canonical turn. The wrist margin is not
+    /// applied (see [`Model::admissible`]).
+    pub fn ik_all(&self, target: &Pose, data: &mut Data) -> Solutions {
+        let mut out = Solutions { items: [Solution { joints: Joints::zeros(), branch: Branch::ALL[0] }; MAX_SOLUTIONS], len: 0 };
+        for branch in Branch::ALL {
+            let side = if branch.q5_positive { 1.0 } else { -1.0 };
+            let Some((seed, p4_radius)) = self.branch_seed(target, branch, (side * FRAC_PI_2, 0.0), 1.0, None) else {
+                continue;
+            };
+            self.polish_into(&mut out, target, &seed, branch, data);
+            if p4_radius < NEAR_AXIS1_MM {
+                // Near axis 1 the fixed point is neither unique nor always stable: start from
+                // more wrist guesses, with a damped iteration.
+                for (q5, q6) in NEAR_AXIS1_STARTS {
+                    if let Some((seed, _)) = self.branch_seed(target, branch, (side * q5, q6), 0.5, None) {
+                        self.polish_into(&mut out, target, &seed, branch, data);
+                    }
+                }
+            }
+            if p4_radius < ON_AXIS1_MM && branch.shoulder_front {
+                // On axis 1, theta1 follows from the wrist alone: scan it.
+                for k in 0..ON_AXIS1_THETA1_STEPS {
+                    let t1 = 2.0 * PI * k as f64 / ON_AXIS1_THETA1_STEPS as f64;
+                    if let Some((seed, _)) = self.branch_seed(target, branch, (side * FRAC_PI_2, 0.0), 0.5, Some(t1)) {
+                        self.polish_into(&mut out, target, &seed, branch, data);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn polish_into(&self, out: &mut Solutions, target: &Pose, seed: &Joints, branch: Branch, data: &mut Data) {
+        if out.len == MAX_SOLUTIONS || !self.arm_roughly_within_limits(seed) {
+            return;
+        }
+        let Some(q) = self.ik_track(target, seed, data) else { return };
+        let Some(q) = self.canonical_turns(&q) else { return };
+        if !out.as_slice().iter().any(|s| (s.joints - q).amax() < 1e-6) {
+            out.push(Solution { joints: q, branch });
+        }
+    }
+
+    /// `q` with every joint moved by whole turns into its limits, closest to zero; `None` when
+    /// some joint fits no turn.
+    pub fn canonical_turns(&self, q: &Joints) -> Option<Joints> {
+        let mut out = *q;
+        for j in 0..6 {
+            out[j] = self.limits[j].fit_turn(q[j])?;
+        }
+        Some(out)
+    }
+
+    fn arm_roughly_within_limits(&self, q: &Joints) -> bool {
+        let slack = 0.05;
+        (0..3).all(|j| {
+            let r = &self.limits[j];
+            let v = r.min + (q[j] - r.min + slack).rem_euclid(2.0 * PI) - slack;
+            (v >= r.min - slack && v <= r.max + slack) || r.span() >= 2.0 * PI - 2.0 * slack
+        })
+    }
+
+    /// Vector from the flange to p4 (on axis 4), in flange coordinates, for wrist angles q5, q6.
+    fn wrist_offset(&self, q5: f64, q6: f64) -> Vector3<f64> {
+        let q = Joints::new(0.0, 0.0, 0.0, 0.0, q5, q6);
+        let (mut r, mut t) = (Matrix3::identity(), Vector3::zeros());
+        for link in &self.links[4..] {
+            (r, t) = compose_link(&r, &t, link, link.angle(&q));
+        }
+        r.transpose() * t
+    }
+
+    /// Closed-form seed of one branch, refined by fixed-point iteration on the wrist offset from
+    /// the wrist guess (q5, q6); also returns the distance of p4 from axis 1 (mm).
+    /// `relax` < 1 damps the iteration, which oscillates where p4 is close to axis 1.
+    /// With `theta1` given, the arm is solved in that plane only (for poses where p4 lies so
+    /// close to axis 1 that theta1 cannot be found from p4).
+    fn branch_seed(
+        &self,
+        target: &Pose,
+        branch: Branch,
+        start: (f64, f64),
+        relax: f64,
+        theta1: Option<f64>,
+    ) -> Option<(Joints, f64)> {
+        let g = &self.ik;
+        let l = &self.links;
+        let rt = target.rotation.matrix();
+        let pt = target.translation.vector;
+        let mut v = self.wrist_offset(start.0, start.1);
+        let mut q = Joints::zeros();
+        let mut p4 = pt;
+        for _ in 0..MAX_FIXED_POINT_ITERATIONS {
+            p4 = pt - rt * v;
+            let [t1, t2, t3] = match theta1 {
+                None => g.arm(&p4, branch.shoulder_front, branch.elbow_up)?,
+                Some(t1) => {
+                    let big_x = (p4.x - g.a0) * t1.cos() + p4.y * t1.sin();
+                    g.arm_in_plane(&p4, t1, big_x, branch.elbow_up)?
+                }
+            };
+            let r03 = l[0].fixed.rotation.matrix()
+                * rot_z(t1)
+                * l[1].fixed.rotation.matrix()
+                * rot_z(t2)
+                * l[2].fixed.rotation.matrix()
+                * rot_z(t3);
+            let w = l[3].fixed.rotation.matrix().transpose() * r03.transpose() * rt;
+            let q5 = g.q5(w[(2, 2)], branch.q5_positive)?;
+            let gm = wrist_rotation(l, q5);
+            let t4 = w[(1, 2)].atan2(w[(0, 2)]) - gm[(1, 2)].atan2(gm[(0, 2)]);
+            let t6 = gm[(2, 1)].atan2(gm[(2, 0)]) - w[(2, 1)].atan2(w[(2, 0)]);
+            q = Joints::new(
+                t1 - l[0].offset,
+                t2 - l[1].offset,
+                t3 - l[2].offset,
+                t4 - l[3].offset,
+                q5,
+                t6 - l[6].offset,
+            );
+            let v_new = self.wrist_offset(q5, q[5]);
+            let moved = (v_new - v).norm_squared();
+            v += (v_new - v) * relax;
+            if moved < 1e-14 {
+                break;
+            }
+        }
+        Some((q, (p4.x - g.a0).hypot(p4.y)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::wrap_angle;
+    use crate::pose::poses_match;
+    use proptest::prelude::*;
+
+    /// A deterministic generator (SplitMix64) so the statistics test is reproducible.
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn next_f64(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn random_admissible(model: &Model, rng: &mut SplitMix) -> Joints {
+        loop {
+            let q = Joints::from_fn(|j, _| {
+                let r = model.limits()[j];
+                r.min + (r.max - r.min) * rng.next_f64()
+            });
+            if model.wrist().ok(q[4]) {
+                return q;
+            }
+        }
+    }
+
+    fn same_up_to_turns(a: &Joints, b: &Joints) -> bool {
+        (0..6).all(|j| wrap_angle(a[j] - b[j]).abs() < 1e-6)
+    }
+
+    #[test]
+    fn all_branches_recover_the_generating_configuration() {
+        let model = Model::irb5500();
+        let mut data = Data::default();
+        let mut rng = SplitMix(7);
+        let n = 10_000;
+        let mut found = 0;
+        for _ in 0..n {
+            let q = random_admissible(&model, &mut rng);
+            let target = model.flange(&q);
+            let sols = model.ik_all(&target, &mut data);
+            for s in sols.as_slice() {
+                assert!(poses_match(&model.flange(&s.joints), &target));
+                assert!(model.within_limits(&s.joints));
+            }
+            if sols.as_slice().iter().any(|s| same_up_to_turns(&s.joints, &q)) {
+                found += 1;
+            }
+        }
+        let share = found as f64 / n as f64;
+        eprintln!("all-branches IK recovered {found} of {n} generating configurations");
+        assert!(share >= 0.999, "recovered {found} of {n}");
+    }
+
+    #[test]
+    fn tracking_converges_from_nearby_seed() {
+        let model = Model::irb5500();
+        let mut data = Data::default();
+        let mut rng = SplitMix(11);
+        for _ in 0..2000 {
+            let q = random_admissible(&model, &mut rng);
+            let seed = q + Joints::from_fn(|_, _| (rng.next_f64() * 2.0 - 1.0) * 2f64.to_radians());
+            let target = model.flange(&q);
+            let got = model.ik_track(&target, &seed, &mut data).expect("converges");
+            assert!(poses_match(&model.flange(&got), &target));
+        }
+    }
+
+    #[test]
+    fn unreachable_pose_has_no_solution() {
+        let model = Model::irb5500();
+        let mut data = Data::default();
+        let far = crate::pose::pose_from_xyz_ypr([9000.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        assert!(model.ik_all(&far, &mut data).as_slice().is_empty());
+        assert!(model.ik_track(&far, &Joints::zeros(), &mut data).is_none());
+    }
+
+    #[test]
+    fn zero_configuration_is_among_the_branches() {
+        let model = Model::irb5500();
+        let mut data = Data::default();
+        let q = Joints::new(0.0, 0.0, 0.0, 0.0, 1.2, 0.0);
+        let sols = model.ik_all(&model.flange(&q), &mut data);
+        assert!(sols.as_slice().iter().any(|s| same_up_to_turns(&s.joints, &q)));
+        // Deterministic branch order.
+        let branches: Vec<_> = sols.as_slice().iter().map(|s| s.branch).collect();
+        let mut sorted = branches.clone();
+        sorted.sort_by_key(|b| Branch::ALL.iter().position(|a| a == b));
+        assert_eq!(branches, sorted);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+        #[test]
+        fn fk_ik_round_trip(
+            q1 in -1.8f64..1.8, q2 in -1.1f64..2.6, q3 in -1.2f64..1.2,
+            q4 in -12.0f64..12.0, q5 in 0.18f64..2.96, neg in any::<bool>(), q6 in -12.0f64..12.0,
+        ) {
+            let model = Model::irb5500();
+            let mut data = Data::default();
+            let q = Joints::new(q1, q2, q3, q4, if neg { -q5 } else { q5 }, q6);
+            let target = model.flange(&q);
+            let sols = model.ik_all(&target, &mut data);
+            prop_assert!(!sols.as_slice().is_empty());
+            for s in sols.as_slice() {
+                prop_assert!(poses_match(&model.flange(&s.joints), &target));
+            }
+        }
+    }
+}

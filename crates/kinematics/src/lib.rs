@@ -1,0 +1,18 @@
+//! Kinematics of the ABB IRB 5500 with its coupled wrist (SPEC section 3).
+//!
+//! An immutable [`Model`] (read from a robot file) and a reusable scratch [`Data`]: forward
+//! kinematics of flange and TCP, the geometric Jacobian, and numerical inverse kinematics, both
+//! path tracking ([`Model::ik_track`]) and all branches ([`Model::ik_all`]).
+//! Inside the crate lengths are millimetres and angles radians.
+
+mod fk;
+mod ik;
+mod model;
+pub mod pose;
+mod robot_file;
+
+pub use fk::Data;
+pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution, Solutions};
+pub use model::{CHAIN_ROWS, DhRow, JointRange, Joints, Link, Model, WristRule, matrix_from_rows, wrap_angle};
+pub use pose::Pose;
+pub use robot_file::{IRB5500_TOML, RobotFileError};

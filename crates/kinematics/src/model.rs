@@ -1,0 +1,304 @@
+//! The immutable robot model: the coupled-wrist chain of SPEC section 3, joint limits,
+//! wrist-singularity rule, tool and mount.
+//!
+//! Every row of the chain is written `Fixed * RotZ(offset + coefficient * q_joint)`: a modified
+//! DH row `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)` has `Fixed = RotX(alpha) Trans(a, 0, d)`
+//! because `RotZ` and `TransZ` commute. Row 5b is driven by joint 5 with coefficient -1, and the
+//! flange row (`F * Rz(q6)`) closes the chain. Angles are radians, lengths millimetres.
+
+use nalgebra::{Matrix3, Rotation3, Translation3, Vector6};
+
+use crate::ik::IkGeometry;
+use crate::pose::{Pose, rot_x};
+
+/// Joint values q1..q6 in radians, in this model's convention (see docs/robot-file.md).
+pub type Joints = Vector6<f64>;
+
+/// Number of rows in the chain: DH rows 1, 2, 3, 4, 5, 5b and the flange row.
+pub const CHAIN_ROWS: usize = 7;
+
+/// One modified-DH row as read from the robot file (millimetres, radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DhRow {
+    /// Twist `alpha_{i-1}` about the previous x axis, radians.
+    pub alpha: f64,
+    /// Length `a_{i-1}` along the previous x axis, millimetres.
+    pub a_mm: f64,
+    /// Offset `d_i` along the new z axis, millimetres.
+    pub d_mm: f64,
+    /// Constant added to the joint angle, radians.
+    pub offset: f64,
+}
+
+/// A chain row: a fixed transform, then a rotation about z by `offset + coefficient * q[joint]`.
+#[derive(Debug, Clone, Copy)]
+pub struct Link {
+    /// Transform from the previous frame to this row's joint frame at zero angle.
+    pub fixed: Pose,
+    /// Index (0-based) of the joint that drives this row.
+    pub joint: usize,
+    /// Gear ratio from the joint value to the row angle (1 or -1 here).
+    pub coefficient: f64,
+    /// Constant angle offset, radians.
+    pub offset: f64,
+}
+
+impl Link {
+    /// A link from a modified-DH row driven by `joint` with gear `coefficient`.
+    pub fn from_dh(row: &DhRow, joint: usize, coefficient: f64) -> Link {
+        let r = Rotation3::from_matrix_unchecked(rot_x(row.alpha));
+        let t = r * nalgebra::Vector3::new(row.a_mm, 0.0, row.d_mm);
+        Link { fixed: Pose::from_parts(Translation3::from(t), r), joint, coefficient, offset: row.offset }
+    }
+
+    /// The row angle for joint values `q`, radians.
+    #[inline]
+    pub fn angle(&self, q: &Joints) -> f64 {
+        self.offset + self.coefficient * q[self.joint]
+    }
+}
+
+/// Closed joint range `[min, max]` in radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointRange {
+    /// Lowest allowed value, radians.
+    pub min: f64,
+    /// Highest allowed value, radians.
+    pub max: f64,
+}
+
+impl JointRange {
+    /// Whether `value` lies in the range (with a 1e-9 rad allowance for rounding).
+    #[inline]
+    pub fn contains(&self, value: f64) -> bool {
+        value >= self.min - 1e-9 && value <= self.max + 1e-9
+    }
+
+    /// Width of the range, radians.
+    pub fn span(&self) -> f64 {
+        self.max - self.min
+    }
+
+    /// `value + k * 2 pi` inside the range with the smallest magnitude, if any `k` fits.
+    pub fn fit_turn(&self, value: f64) -> Option<f64> {
+        let tau = std::f64::consts::TAU;
+        let lowest = value + ((self.min - 1e-9 - value) / tau).ceil() * tau;
+        let mut best: Option<f64> = None;
+        let mut v = lowest;
+        while v <= self.max + 1e-9 {
+            if best.is_none_or(|b| v.abs() < b.abs()) {
+                best = Some(v);
+            }
+            v += tau;
+        }
+        best
+    }
+}
+
+/// The wrist-singularity rule: q5 stays `margin` away from every singular value (periodic).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WristRule {
+    /// Singular values of q5, radians.
+    pub singular_q5: Vec<f64>,
+    /// Smallest allowed distance from a singular value, radians.
+    pub margin: f64,
+}
+
+impl WristRule {
+    /// Angular distance (radians, in [0, pi]) from q5 to the nearest singular value.
+    pub fn distance(&self, q5: f64) -> f64 {
+        self.singular_q5
+            .iter()
+            .map(|s| wrap_angle(q5 - s).abs())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether q5 keeps the margin from every singular value.
+    #[inline]
+    pub fn ok(&self, q5: f64) -> bool {
+        self.distance(q5) >= self.margin - 1e-12
+    }
+}
+
+/// The angle wrapped into (-pi, pi].
+#[inline]
+pub fn wrap_angle(angle: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let mut a = angle % tau;
+    if a <= -std::f64::consts::PI {
+        a += tau;
+    } else if a > std::f64::consts::PI {
+        a -= tau;
+    }
+    a
+}
+
+/// The robot: chain, limits, wrist rule, tool and mount. Immutable once built; see [`crate::Data`]
+/// for the scratch space that hot loops reuse.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub(crate) name: String,
+    pub(crate) dh: [DhRow; 6],
+    pub(crate) links: [Link; CHAIN_ROWS],
+    pub(crate) limits: [JointRange; 6],
+    pub(crate) wrist: WristRule,
+    pub(crate) tool: Pose,
+    pub(crate) mount: Rotation3<f64>,
+    pub(crate) ik: IkGeometry,
+}
+
+impl Model {
+    /// Builds a model from its parts; `None` for the IK geometry is computed here.
+    pub(crate) fn assemble(
+        name: String,
+        dh: [DhRow; 6],
+        flange: Pose,
+        limits: [JointRange; 6],
+        wrist: WristRule,
+        tool: Pose,
+        mount: Rotation3<f64>,
+    ) -> Result<Model, String> {
+        let joints = [0, 1, 2, 3, 4, 4];
+        let coefficients = [1.0, 1.0, 1.0, 1.0, 1.0, -1.0];
+        let mut links = [Link { fixed: Pose::identity(), joint: 5, coefficient: 1.0, offset: 0.0 }; CHAIN_ROWS];
+        for i in 0..6 {
+            links[i] = Link::from_dh(&dh[i], joints[i], coefficients[i]);
+        }
+        links[6] = Link { fixed: flange, joint: 5, coefficient: 1.0, offset: 0.0 };
+        let ik = IkGeometry::new(&dh, &links)?;
+        Ok(Model { name, dh, links, limits, wrist, tool, mount, ik })
+    }
+
+    /// The robot's name from its file.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The chain rows, base to flange.
+    pub fn links(&self) -> &[Link; CHAIN_ROWS] {
+        &self.links
+    }
+
+    /// The modified-DH rows 1, 2, 3, 4, 5, 5b.
+    pub fn dh_rows(&self) -> &[DhRow; 6] {
+        &self.dh
+    }
+
+    /// Joint limits, radians.
+    pub fn limits(&self) -> &[JointRange; 6] {
+        &self.limits
+    }
+
+    /// The wrist-singularity rule.
+    pub fn wrist(&self) -> &WristRule {
+        &self.wrist
+    }
+
+    /// TCP in the flange frame.
+    pub fn tool(&self) -> &Pose {
+        &self.tool
+    }
+
+    /// Rotation M of F1 relative to F0.
+    pub fn mount(&self) -> &Rotation3<f64> {
+        &self.mount
+    }
+
+    /// A copy of this model with another tool.
+    pub fn with_tool(&self, tool: Pose) -> Model {
+        Model { tool, ..self.clone() }
+    }
+
+    /// A copy of this model with another mount rotation.
+    pub fn with_mount(&self, mount: Rotation3<f64>) -> Model {
+        Model { mount, ..self.clone() }
+    }
+
+    /// Whether every joint lies within its limits.
+    pub fn within_limits(&self, q: &Joints) -> bool {
+        (0..6).all(|j| self.limits[j].contains(q[j]))
+    }
+
+    /// Whether `q` is admissible: within limits and keeping the wrist margin.
+    pub fn admissible(&self, q: &Joints) -> bool {
+        self.within_limits(q) && self.wrist.ok(q[4])
+    }
+
+    /// A 64-bit hash of what reachability depends on: chain, flange, limits and wrist rule
+    /// (not the tool or the mount). Stable across runs and platforms.
+    pub fn kinematic_hash(&self) -> u64 {
+        let mut h = Fnv64::new();
+        for row in &self.dh {
+            for v in [row.alpha, row.a_mm, row.d_mm, row.offset] {
+                h.write_f64(v);
+            }
+        }
+        let f = &self.links[6].fixed;
+        for v in f.rotation.matrix().iter().chain(f.translation.vector.iter()) {
+            h.write_f64(*v);
+        }
+        for r in &self.limits {
+            h.write_f64(r.min);
+            h.write_f64(r.max);
+        }
+        for s in &self.wrist.singular_q5 {
+            h.write_f64(*s);
+        }
+        h.write_f64(self.wrist.margin);
+        h.finish()
+    }
+}
+
+/// FNV-1a, 64 bit: a small stable hash for model identity.
+struct Fnv64(u64);
+
+impl Fnv64 {
+    fn new() -> Fnv64 {
+        Fnv64(0xcbf2_9ce4_8422_2325)
+    }
+
+    fn write_f64(&mut self, v: f64) {
+        // Normalise -0.0 so that equal models hash equally.
+        let v = if v == 0.0 { 0.0 } else { v };
+        for b in v.to_le_bytes() {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// A rotation matrix from its rows, for tests and tools.
+pub fn matrix_from_rows(rows: [[f64; 3]; 3]) -> Matrix3<f64> {
+    Matrix3::from_row_slice(&[
+        rows[0][0], rows[0][1], rows[0][2], rows[1][0], rows[1][1], rows[1][2], rows[2][0], rows[2][1], rows[2][2],
+    ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn fit_turn_picks_smallest_turn_in_range() {
+        let r = JointRange { min: -4.0 * PI, max: 4.0 * PI };
+        assert!((r.fit_turn(3.0 * PI + 0.1).unwrap() - (-PI + 0.1)).abs() < 1e-12);
+        let narrow = JointRange { min: 1.0, max: 2.0 };
+        assert!((narrow.fit_turn(1.5 - 2.0 * PI).unwrap() - 1.5).abs() < 1e-12);
+        assert!(narrow.fit_turn(0.5).is_none());
+    }
+
+    #[test]
+    fn wrist_rule_is_periodic() {
+        let w = WristRule { singular_q5: vec![0.0, PI], margin: 10f64.to_radians() };
+        assert!(w.ok(90f64.to_radians()));
+        assert!(!w.ok(5f64.to_radians()));
+        assert!(!w.ok(-175f64.to_radians()));
+        assert!(w.ok(-170f64.to_radians()));
+        assert!(!w.ok(365f64.to_radians()));
+    }
+}

@@ -1,0 +1,199 @@
+//! The robot file (TOML): schema, validation and conversion to a [`Model`].
+//!
+//! The format is documented in `docs/robot-file.md`. Every problem is reported with the key it
+//! concerns; parse errors carry the line and column from the TOML reader.
+
+use nalgebra::{Translation3, Vector3};
+use serde::Deserialize;
+use thiserror::Error;
+
+use crate::model::{DhRow, JointRange, Model, WristRule};
+use crate::pose::{Pose, rotation_from_ypr};
+
+/// The bundled IRB 5500 robot file, the default when no `--robot` is given.
+pub const IRB5500_TOML: &str = include_str!("../../../data/robots/irb5500.toml");
+
+/// What is wrong with a robot file.
+#[derive(Debug, Error)]
+pub enum RobotFileError {
+    /// The text is not valid TOML or does not match the schema (message has line and column).
+    #[error("{0}")]
+    Syntax(String),
+    /// A value is present but unusable.
+    #[error("key `{key}`: {problem}")]
+    Invalid {
+        /// The offending key, dotted.
+        key: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+}
+
+fn invalid(key: impl Into<String>, problem: impl Into<String>) -> RobotFileError {
+    RobotFileError::Invalid { key: key.into(), problem: problem.into() }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    name: String,
+    dh: Vec<DhEntry>,
+    flange: Transform,
+    tool: Option<Transform>,
+    limits: Limits,
+    wrist: Wrist,
+    mount: Option<Mount>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DhEntry {
+    row: String,
+    alpha_deg: f64,
+    a_mm: f64,
+    d_mm: f64,
+    offset_deg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Transform {
+    translation_mm: [f64; 3],
+    ypr_deg: [f64; 3],
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Limits {
+    q1: [f64; 2],
+    q2: [f64; 2],
+    q3: [f64; 2],
+    q4: [f64; 2],
+    q5: [f64; 2],
+    q6: [f64; 2],
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Wrist {
+    singular_q5_deg: Vec<f64>,
+    margin_deg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Mount {
+    ypr_deg: [f64; 3],
+}
+
+const ROW_NAMES: [&str; 6] = ["1", "2", "3", "4", "5", "5b"];
+
+fn finite(key: &str, values: &[f64]) -> Result<(), RobotFileError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(invalid(key, format!("{v} is not a finite number"))),
+        None => Ok(()),
+    }
+}
+
+fn transform(key: &str, t: &Transform) -> Result<Pose, RobotFileError> {
+    finite(&format!("{key}.translation_mm"), &t.translation_mm)?;
+    finite(&format!("{key}.ypr_deg"), &t.ypr_deg)?;
+    let [x, y, z] = t.translation_mm;
+    let [yaw, pitch, roll] = t.ypr_deg.map(f64::to_radians);
+    Ok(Pose::from_parts(Translation3::new(x, y, z), rotation_from_ypr(yaw, pitch, roll)))
+}
+
+impl Model {
+    /// The bundled ABB IRB 5500.
+    pub fn irb5500() -> Model {
+        Model::from_toml(IRB5500_TOML).expect("the bundled robot file is valid")
+    }
+
+    /// Reads and validates a robot file's text.
+    pub fn from_toml(text: &str) -> Result<Model, RobotFileError> {
+        let file: RobotFile = toml::from_str(text).map_err(|e| RobotFileError::Syntax(e.to_string().trim().to_string()))?;
+        if file.dh.len() != 6 {
+            return Err(invalid("dh", format!("needs the 6 rows 1, 2, 3, 4, 5, 5b in order; found {}", file.dh.len())));
+        }
+        let mut dh = [DhRow { alpha: 0.0, a_mm: 0.0, d_mm: 0.0, offset: 0.0 }; 6];
+        for (i, (entry, name)) in file.dh.iter().zip(ROW_NAMES).enumerate() {
+            let key = format!("dh[{i}]");
+            if entry.row != name {
+                return Err(invalid(format!("{key}.row"), format!("expected row \"{name}\", found \"{}\"", entry.row)));
+            }
+            finite(&key, &[entry.alpha_deg, entry.a_mm, entry.d_mm, entry.offset_deg])?;
+            dh[i] = DhRow {
+                alpha: entry.alpha_deg.to_radians(),
+                a_mm: entry.a_mm,
+                d_mm: entry.d_mm,
+                offset: entry.offset_deg.to_radians(),
+            };
+        }
+        let flange = transform("flange", &file.flange)?;
+        let tool = match &file.tool {
+            Some(t) => transform("tool", t)?,
+            None => Pose::from_parts(Translation3::from(Vector3::new(0.0, 0.0, 250.0)), Default::default()),
+        };
+        let l = &file.limits;
+        let mut limits = [JointRange { min: 0.0, max: 0.0 }; 6];
+        for (j, pair) in [l.q1, l.q2, l.q3, l.q4, l.q5, l.q6].iter().enumerate() {
+            let key = format!("limits.q{}", j + 1);
+            finite(&key, pair)?;
+            if pair[0] > pair[1] {
+                return Err(invalid(key, format!("min {} is greater than max {}", pair[0], pair[1])));
+            }
+            limits[j] = JointRange { min: pair[0].to_radians(), max: pair[1].to_radians() };
+        }
+        finite("wrist.singular_q5_deg", &file.wrist.singular_q5_deg)?;
+        finite("wrist.margin_deg", &[file.wrist.margin_deg])?;
+        if file.wrist.singular_q5_deg.is_empty() {
+            return Err(invalid("wrist.singular_q5_deg", "lists no singular value"));
+        }
+        if !(0.0..90.0).contains(&file.wrist.margin_deg) {
+            return Err(invalid("wrist.margin_deg", format!("{} is outside [0, 90)", file.wrist.margin_deg)));
+        }
+        let wrist = WristRule {
+            singular_q5: file.wrist.singular_q5_deg.iter().map(|v| v.to_radians()).collect(),
+            margin: file.wrist.margin_deg.to_radians(),
+        };
+        let mount = match &file.mount {
+            Some(m) => {
+                finite("mount.ypr_deg", &m.ypr_deg)?;
+                let [y, p, r] = m.ypr_deg.map(f64::to_radians);
+                rotation_from_ypr(y, p, r)
+            }
+            None => Default::default(),
+        };
+        Model::assemble(file.name, dh, flange, limits, wrist, tool, mount).map_err(|p| invalid("dh", p))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn broken(from: &str, to: &str) -> String {
+        assert!(IRB5500_TOML.contains(from), "{from}");
+        let text = IRB5500_TOML.replacen(from, to, 1);
+        Model::from_toml(&text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bundled_file_loads() {
+        let m = Model::irb5500();
+        assert_eq!(m.name(), "ABB IRB 5500 (coupled wrist)");
+        assert!((m.limits()[1].max.to_degrees() - 150.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        assert!(broken("q2 = [-65.0, 150.0]", "q2 = [150.0, -65.0]").contains("limits.q2"));
+        assert!(broken("d_mm = 436.0", "d_mm = nan").contains("dh[0]"));
+        assert!(broken("margin_deg = 10.0", "margin_deg = 10.0\nbogus = 1").contains("bogus"));
+        assert!(broken("row = \"5b\"", "row = \"6\"").contains("dh[5].row"));
+        assert!(broken("d_mm = 436.0\n", "").contains("d_mm"));
+        assert!(broken("q6 = [-720.0, 720.0]", "q6 = [-720.0]").contains("q6"));
+        let wrong_type = broken("a_mm = 1300.0", "a_mm = \"long\"");
+        assert!(wrong_type.contains("a_mm") && wrong_type.contains("line"), "{wrong_type}");
+    }
+}
