@@ -228,9 +228,10 @@ impl IkGeometry {
         };
         let (fl, fh) = (t[i - 1] - c, t[i] - c);
         let mut q = if fl == fh { lo } else { lo + (hi - lo) * fl / (fl - fh) };
-        for _ in 0..8 {
+        // Newton converges only linearly at the double root q5 = 0: allow for it.
+        for _ in 0..64 {
             let (fq, dq) = f(q);
-            if fq.abs() < 1e-14 {
+            if fq.abs() < 1e-15 || hi - lo < 1e-13 {
                 break;
             }
             // g33 decreases in |q5|: fq > 0 means q is too small.
@@ -240,6 +241,15 @@ impl IkGeometry {
         }
         Some(sign * q)
     }
+}
+
+/// Damped least-squares step `J^T (J J^T + l^2 I)^-1 e`, linear rows scaled mm -> m.
+fn damped_step(j: &nalgebra::Matrix6<f64>, e: &Vector6<f64>) -> Option<Joints> {
+    let scale = Vector6::new(1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0);
+    let js = nalgebra::Matrix6::from_fn(|r, c| j[(r, c)] * scale[r]);
+    let es = e.component_mul(&scale);
+    let jjt = js * js.transpose() + nalgebra::Matrix6::identity() * 1e-4;
+    Some(js.transpose() * jjt.cholesky()?.solve(&es))
 }
 
 /// Value and derivative of a degree-2 Fourier series [c0, c1, s1, c2, s2] at `q`.
@@ -276,13 +286,10 @@ impl Model {
             self.fill_jacobian(data);
             let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
             let mut dq = match data.jacobian.lu().solve(&e) {
-                Some(dq) if dq.iter().all(|v| v.is_finite()) => dq,
-                _ => {
-                    // Singular: damped least squares.
-                    let j = &data.jacobian;
-                    let jjt = j * j.transpose() + nalgebra::Matrix6::identity() * 1e-3;
-                    j.transpose() * jjt.cholesky()?.solve(&e)
-                }
+                Some(dq) if dq.iter().all(|v| v.is_finite()) && dq.amax() <= MAX_NEWTON_STEP_RAD => dq,
+                // Near a singularity the Newton step blows up: damped least squares instead,
+                // with the linear rows in metres so that both halves weigh alike.
+                _ => damped_step(&data.jacobian, &e)?,
             };
             let largest = dq.amax();
             if largest > MAX_NEWTON_STEP_RAD {
@@ -404,8 +411,11 @@ impl Model {
             let w = l[3].fixed.rotation.matrix().transpose() * r03.transpose() * rt;
             let q5 = g.q5(w[(2, 2)], branch.q5_positive)?;
             let gm = wrist_rotation(l, q5);
-            let t4 = w[(1, 2)].atan2(w[(0, 2)]) - gm[(1, 2)].atan2(gm[(0, 2)]);
-            let t6 = gm[(2, 1)].atan2(gm[(2, 0)]) - w[(2, 1)].atan2(w[(2, 0)]);
+            // At the singular bend (axes 4 and 6 collinear) only theta4 + theta6 matters.
+            let bent = gm[(0, 2)].hypot(gm[(1, 2)]) > 1e-9 && w[(0, 2)].hypot(w[(1, 2)]) > 1e-9;
+            let t4 = if bent { w[(1, 2)].atan2(w[(0, 2)]) - gm[(1, 2)].atan2(gm[(0, 2)]) } else { 0.0 };
+            let m6 = (rot_z(t4) * gm).transpose() * w;
+            let t6 = m6[(1, 0)].atan2(m6[(0, 0)]);
             q = Joints::new(
                 t1 - l[0].offset,
                 t2 - l[1].offset,

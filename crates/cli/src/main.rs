@@ -1,0 +1,69 @@
+//! `basepos`: the command line over the planning libraries. Parses arguments, reads files,
+//! prints results and maps errors to exit statuses (docs/exit-status.md); nothing else.
+
+mod robot_cmd;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+/// Exit status of a successful run.
+pub const EXIT_OK: u8 = 0;
+/// Exit status when the answer is "infeasible" (`basepos check`).
+pub const EXIT_INFEASIBLE: u8 = 1;
+/// Exit status for bad input or usage (clap also uses 2).
+pub const EXIT_INPUT: u8 = 2;
+
+/// Where a mobile IRB 5500 painting robot should stand to paint a path segment.
+#[derive(Parser)]
+#[command(name = "basepos", version, about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Forward and inverse kinematics of the robot.
+    Robot {
+        #[command(subcommand)]
+        command: robot_cmd::RobotCommand,
+    },
+}
+
+/// Output format shared by all commands.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    /// A short, readable summary.
+    Text,
+    /// One JSON object.
+    Json,
+}
+
+/// What a command reports back to `main`.
+pub enum Outcome {
+    /// The command did its job.
+    Done,
+    /// The command answered "infeasible".
+    Infeasible,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Robot { command } => robot_cmd::run(command),
+    };
+    match result {
+        Ok(Outcome::Done) => ExitCode::from(EXIT_OK),
+        Ok(Outcome::Infeasible) => ExitCode::from(EXIT_INFEASIBLE),
+        Err(e) => {
+            eprintln!("error: {}", error_chain(&e));
+            ExitCode::from(EXIT_INPUT)
+        }
+    }
+}
+
+/// `outer: inner: innermost`, the context chain of an error on one line.
+fn error_chain(e: &anyhow::Error) -> String {
+    e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ").replace('\n', " ")
+}

@@ -1,0 +1,134 @@
+//! `basepos robot fk|ik`: the kinematics of SPEC section 3 from the command line.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use basepos_kinematics::pose::{pose_from_xyz_ypr, quaternion_wxyz, ypr_of};
+use basepos_kinematics::{Data, Joints, Model, Pose};
+use clap::{Args, Subcommand};
+use serde_json::{Value, json};
+
+use crate::{Format, Outcome};
+
+/// Robot subcommands.
+#[derive(Subcommand)]
+pub enum RobotCommand {
+    /// Flange and TCP pose for joint values q1..q6 (degrees).
+    Fk {
+        /// Six joint values in degrees.
+        #[arg(num_args = 6, value_name = "Q", allow_negative_numbers = true, required = true)]
+        joints: Vec<f64>,
+        #[command(flatten)]
+        common: RobotArgs,
+    },
+    /// Every IK branch for a TCP pose (or a flange pose with --flange): X Y Z (mm) YAW PITCH ROLL (deg).
+    Ik {
+        /// X Y Z YAW PITCH ROLL.
+        #[arg(num_args = 6, value_name = "V", allow_negative_numbers = true, required = true)]
+        pose: Vec<f64>,
+        /// The pose is the flange's, not the TCP's.
+        #[arg(long)]
+        flange: bool,
+        #[command(flatten)]
+        common: RobotArgs,
+    },
+}
+
+/// Options every robot subcommand takes.
+#[derive(Args)]
+pub struct RobotArgs {
+    /// Robot file (TOML); the bundled IRB 5500 when omitted.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: Format,
+}
+
+/// Loads the robot file, or the bundled IRB 5500.
+pub fn load_robot(path: Option<&Path>) -> Result<Model> {
+    match path {
+        None => Ok(Model::irb5500()),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
+            Model::from_toml(&text).with_context(|| format!("{}", p.display()))
+        }
+    }
+}
+
+fn finite_values(values: &[f64], what: &str) -> Result<()> {
+    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+        bail!("{what}: {v} is not a finite number");
+    }
+    Ok(())
+}
+
+/// A pose as JSON: position, yaw/pitch/roll, quaternion and matrix rows.
+pub fn pose_json(p: &Pose) -> Value {
+    let t = p.translation.vector;
+    let ypr = ypr_of(&p.rotation).map(f64::to_degrees);
+    let m = p.rotation.matrix();
+    json!({
+        "position_mm": [t.x, t.y, t.z],
+        "ypr_deg": ypr,
+        "quaternion_wxyz": quaternion_wxyz(&p.rotation),
+        "matrix": (0..3).map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]).collect::<Vec<_>>(),
+    })
+}
+
+fn pose_text(name: &str, p: &Pose) -> String {
+    let t = p.translation.vector;
+    let [y, pi, r] = ypr_of(&p.rotation).map(f64::to_degrees);
+    let [qw, qx, qy, qz] = quaternion_wxyz(&p.rotation);
+    format!(
+        "{name:<7} position_mm {:.3} {:.3} {:.3}  ypr_deg {:.4} {:.4} {:.4}  quaternion_wxyz {:.6} {:.6} {:.6} {:.6}",
+        t.x, t.y, t.z, y, pi, r, qw, qx, qy, qz
+    )
+}
+
+/// Runs a robot subcommand.
+pub fn run(cmd: RobotCommand) -> Result<Outcome> {
+    match cmd {
+        RobotCommand::Fk { joints, common } => {
+            finite_values(&joints, "joint values")?;
+            let model = load_robot(common.robot.as_deref())?;
+            let q = Joints::from_iterator(joints.iter().map(|d| d.to_radians()));
+            let flange = model.flange(&q);
+            let tcp = model.tcp(&q);
+            match common.format {
+                Format::Json => println!("{}", json!({"flange": pose_json(&flange), "tcp": pose_json(&tcp)})),
+                Format::Text => {
+                    println!("{}", pose_text("flange", &flange));
+                    println!("{}", pose_text("tcp", &tcp));
+                }
+            }
+        }
+        RobotCommand::Ik { pose, flange, common } => {
+            finite_values(&pose, "pose values")?;
+            let model = load_robot(common.robot.as_deref())?;
+            let target = pose_from_xyz_ypr([pose[0], pose[1], pose[2]], [pose[3], pose[4], pose[5]].map(f64::to_radians));
+            let target = if flange { target } else { model.flange_target(&target) };
+            let mut data = Data::default();
+            let sols = model.ik_all(&target, &mut data);
+            let rows: Vec<(Vec<f64>, bool)> = sols
+                .as_slice()
+                .iter()
+                .map(|s| (s.joints.iter().map(|v| v.to_degrees()).collect(), model.wrist().ok(s.joints[4])))
+                .collect();
+            match common.format {
+                Format::Json => {
+                    let list: Vec<Value> = rows.iter().map(|(q, ok)| json!({"joints_deg": q, "wrist_ok": ok})).collect();
+                    println!("{}", json!({ "solutions": list }));
+                }
+                Format::Text => {
+                    println!("{} solution(s) within the joint limits", rows.len());
+                    for (q, ok) in &rows {
+                        let q: Vec<String> = q.iter().map(|v| format!("{v:9.4}")).collect();
+                        println!("  q_deg {}  wrist {}", q.join(" "), if *ok { "ok" } else { "too close to singular" });
+                    }
+                }
+            }
+        }
+    }
+    Ok(Outcome::Done)
+}
