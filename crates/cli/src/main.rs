@@ -65,5 +65,9 @@ fn main() -> ExitCode {
 
 /// `outer: inner: innermost`, the context chain of an error on one line.
 fn error_chain(e: &anyhow::Error) -> String {
-    e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ").replace('\n', " ")
+    e.chain()
+        .map(|c| c.to_string())
+        .collect::<Vec<_>>()
+        .join(": ")
+        .replace('\n', " ")
 }

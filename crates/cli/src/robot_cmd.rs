@@ -16,7 +16,12 @@ pub enum RobotCommand {
     /// Flange and TCP pose for joint values q1..q6 (degrees).
     Fk {
         /// Six joint values in degrees.
-        #[arg(num_args = 6, value_name = "Q", allow_negative_numbers = true, required = true)]
+        #[arg(
+            num_args = 6,
+            value_name = "Q",
+            allow_negative_numbers = true,
+            required = true
+        )]
         joints: Vec<f64>,
         #[command(flatten)]
         common: RobotArgs,
@@ -24,7 +29,12 @@ pub enum RobotCommand {
     /// Every IK branch for a TCP pose (or a flange pose with --flange): X Y Z (mm) YAW PITCH ROLL (deg).
     Ik {
         /// X Y Z YAW PITCH ROLL.
-        #[arg(num_args = 6, value_name = "V", allow_negative_numbers = true, required = true)]
+        #[arg(
+            num_args = 6,
+            value_name = "V",
+            allow_negative_numbers = true,
+            required = true
+        )]
         pose: Vec<f64>,
         /// The pose is the flange's, not the TCP's.
         #[arg(long)]
@@ -96,35 +106,61 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
             let flange = model.flange(&q);
             let tcp = model.tcp(&q);
             match common.format {
-                Format::Json => println!("{}", json!({"flange": pose_json(&flange), "tcp": pose_json(&tcp)})),
+                Format::Json => println!(
+                    "{}",
+                    json!({"flange": pose_json(&flange), "tcp": pose_json(&tcp)})
+                ),
                 Format::Text => {
                     println!("{}", pose_text("flange", &flange));
                     println!("{}", pose_text("tcp", &tcp));
                 }
             }
         }
-        RobotCommand::Ik { pose, flange, common } => {
+        RobotCommand::Ik {
+            pose,
+            flange,
+            common,
+        } => {
             finite_values(&pose, "pose values")?;
             let model = load_robot(common.robot.as_deref())?;
-            let target = pose_from_xyz_ypr([pose[0], pose[1], pose[2]], [pose[3], pose[4], pose[5]].map(f64::to_radians));
-            let target = if flange { target } else { model.flange_target(&target) };
+            let target = pose_from_xyz_ypr(
+                [pose[0], pose[1], pose[2]],
+                [pose[3], pose[4], pose[5]].map(f64::to_radians),
+            );
+            let target = if flange {
+                target
+            } else {
+                model.flange_target(&target)
+            };
             let mut data = Data::default();
             let sols = model.ik_all(&target, &mut data);
             let rows: Vec<(Vec<f64>, bool)> = sols
                 .as_slice()
                 .iter()
-                .map(|s| (s.joints.iter().map(|v| v.to_degrees()).collect(), model.wrist().ok(s.joints[4])))
+                .map(|s| {
+                    (
+                        s.joints.iter().map(|v| v.to_degrees()).collect(),
+                        model.wrist().ok(s.joints[4]),
+                    )
+                })
                 .collect();
             match common.format {
                 Format::Json => {
-                    let list: Vec<Value> = rows.iter().map(|(q, ok)| json!({"joints_deg": q, "wrist_ok": ok})).collect();
+                    let list: Vec<Value> = rows
+                        .iter()
+                        .map(|(q, ok)| json!({"joints_deg": q, "wrist_ok": ok}))
+                        .collect();
                     println!("{}", json!({ "solutions": list }));
                 }
                 Format::Text => {
                     println!("{} solution(s) within the joint limits", rows.len());
                     for (q, ok) in &rows {
                         let q: Vec<String> = q.iter().map(|v| format!("{v:9.4}")).collect();
-                        println!("  q_deg {}  wrist {}", q.join(" "), if *ok { "ok" } else { "too close to singular" });
+                        println!(
+                            "  q_deg {}  wrist {}",
+                            q.join(" "),
+                            if *ok { "ok" } else { "too close to singular" }
+                        );
                     }
                 }
             }

@@ -18,29 +18,76 @@ pub struct Data {
 
 impl Default for Data {
     fn default() -> Self {
-        Data { frames: [Pose::identity(); CHAIN_ROWS], jacobian: Matrix6::zeros() }
+        Data {
+            frames: [Pose::identity(); CHAIN_ROWS],
+            jacobian: Matrix6::zeros(),
+        }
     }
 }
 
-/// `prev * link.fixed * RotZ(angle)`, with the rotation about z applied column-wise.
+/// `(sin, cos)` of every joint value: each is computed once and shared by the rows it drives.
 #[inline(always)]
-pub(crate) fn compose_link(prev_r: &Matrix3<f64>, prev_t: &Vector3<f64>, link: &Link, angle: f64) -> (Matrix3<f64>, Vector3<f64>) {
-    let (s, c) = angle.sin_cos();
-    let a = prev_r * link.fixed.rotation.matrix();
+pub(crate) fn joint_sincos(q: &Joints) -> [(f64, f64); 6] {
+    [
+        q[0].sin_cos(),
+        q[1].sin_cos(),
+        q[2].sin_cos(),
+        q[3].sin_cos(),
+        q[4].sin_cos(),
+        q[5].sin_cos(),
+    ]
+}
+
+/// `(sin, cos)` of a row angle `offset + coefficient * q` from the joint's sine and cosine.
+#[inline(always)]
+fn row_sincos(link: &Link, joint: (f64, f64)) -> (f64, f64) {
+    let (so, co) = link.offset_sc;
+    let (sj, cj) = (joint.0 * link.coefficient.signum(), joint.1);
+    (so * cj + co * sj, co * cj - so * sj)
+}
+
+/// `prev * link.fixed * RotZ(theta)` for `(sin, cos)` of theta, using the cheap product with
+/// `RotX(alpha)` on DH rows.
+#[inline(always)]
+pub(crate) fn compose_link(
+    prev_r: &Matrix3<f64>,
+    prev_t: &Vector3<f64>,
+    link: &Link,
+    (s, c): (f64, f64),
+) -> (Matrix3<f64>, Vector3<f64>) {
     let t = prev_r * link.fixed.translation.vector + prev_t;
-    let c0 = a.column(0);
-    let c1 = a.column(1);
-    let r = Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, a.column(2).into_owned()]);
-    (r, t)
+    let (a0, a1, a2) = match link.alpha_sc {
+        Some((sa, ca)) => {
+            let (r1, r2) = (prev_r.column(1), prev_r.column(2));
+            (
+                prev_r.column(0).into_owned(),
+                r1 * ca + r2 * sa,
+                r2 * ca - r1 * sa,
+            )
+        }
+        None => {
+            let a = prev_r * link.fixed.rotation.matrix();
+            (
+                a.column(0).into_owned(),
+                a.column(1).into_owned(),
+                a.column(2).into_owned(),
+            )
+        }
+    };
+    (
+        Matrix3::from_columns(&[a0 * c + a1 * s, a1 * c - a0 * s, a2]),
+        t,
+    )
 }
 
 impl Model {
     /// Flange pose in F1 for joint values `q` (radians).
     pub fn flange(&self, q: &Joints) -> Pose {
+        let js = joint_sincos(q);
         let mut r = Matrix3::identity();
         let mut t = Vector3::zeros();
         for link in &self.links {
-            (r, t) = compose_link(&r, &t, link, link.angle(q));
+            (r, t) = compose_link(&r, &t, link, row_sincos(link, js[link.joint]));
         }
         pose_of(r, t)
     }
@@ -52,10 +99,11 @@ impl Model {
 
     /// Flange pose for `q`, storing every row frame in `data`.
     pub fn fk_frames(&self, q: &Joints, data: &mut Data) -> Pose {
+        let js = joint_sincos(q);
         let mut r = Matrix3::identity();
         let mut t = Vector3::zeros();
         for (i, link) in self.links.iter().enumerate() {
-            (r, t) = compose_link(&r, &t, link, link.angle(q));
+            (r, t) = compose_link(&r, &t, link, row_sincos(link, js[link.joint]));
             data.frames[i] = pose_of(r, t);
         }
         data.frames[CHAIN_ROWS - 1]
@@ -97,15 +145,25 @@ mod tests {
     use crate::model::matrix_from_rows;
 
     fn reference_rows() -> Vec<(Joints, Pose)> {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/reference/irb5500_fk.csv");
-        let text = std::fs::read_to_string(path).expect("shared/reference/irb5500_fk.csv beside the repository");
-        let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).from_reader(text.as_bytes());
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/reference/irb5500_fk.csv"
+        );
+        let text = std::fs::read_to_string(path)
+            .expect("shared/reference/irb5500_fk.csv beside the repository");
+        let mut reader = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
         reader
             .records()
             .map(|rec| {
                 let v: Vec<f64> = rec.unwrap().iter().map(|s| s.parse().unwrap()).collect();
                 let q = Joints::from_iterator(v[0..6].iter().map(|d| d.to_radians()));
-                let r = matrix_from_rows([[v[9], v[10], v[11]], [v[12], v[13], v[14]], [v[15], v[16], v[17]]]);
+                let r = matrix_from_rows([
+                    [v[9], v[10], v[11]],
+                    [v[12], v[13], v[14]],
+                    [v[15], v[16], v[17]],
+                ]);
                 let pose = Pose::from_parts(
                     Vector3::new(v[6], v[7], v[8]).into(),
                     nalgebra::Rotation3::from_matrix_unchecked(r),
@@ -158,10 +216,14 @@ mod tests {
                 let fp = model.flange(&qp);
                 let fm = model.flange(&qm);
                 let lin = (fp.translation.vector - fm.translation.vector) / (2.0 * h);
-                let ang = crate::pose::rotation_error(fp.rotation.matrix(), fm.rotation.matrix()) / (2.0 * h);
+                let ang = crate::pose::rotation_error(fp.rotation.matrix(), fm.rotation.matrix())
+                    / (2.0 * h);
                 let col = data.jacobian.column(j);
                 for k in 0..3 {
-                    assert!((col[k] - lin[k]).abs() < 1e-4 * (1.0 + lin[k].abs()), "J[{k},{j}]");
+                    assert!(
+                        (col[k] - lin[k]).abs() < 1e-4 * (1.0 + lin[k].abs()),
+                        "J[{k},{j}]"
+                    );
                     assert!((col[k + 3] - ang[k]).abs() < 1e-6, "J[{},{j}]", k + 3);
                 }
             }

@@ -29,9 +29,9 @@ const Q5_TABLE: usize = 128;
 /// Most solutions one pose can have here: eight branches, some doubled near axis 1.
 const MAX_SOLUTIONS: usize = 16;
 /// Within this distance of axis 1 (mm) a branch may hold more than one solution.
-const NEAR_AXIS1_MM: f64 = 800.0;
+const NEAR_AXIS1_MM: f64 = 400.0;
 /// Within this distance of axis 1 (mm) theta1 is scanned.
-const ON_AXIS1_MM: f64 = 400.0;
+const ON_AXIS1_MM: f64 = 200.0;
 /// Steps of the theta1 scan on axis 1.
 const ON_AXIS1_THETA1_STEPS: usize = 12;
 /// Extra wrist guesses (|q5|, q6) in radians tried near axis 1.
@@ -62,10 +62,18 @@ pub struct Branch {
 impl Branch {
     /// The eight branches in the fixed order of [`Model::ik_all`].
     pub const ALL: [Branch; 8] = {
-        let mut all = [Branch { shoulder_front: true, elbow_up: true, q5_positive: true }; 8];
+        let mut all = [Branch {
+            shoulder_front: true,
+            elbow_up: true,
+            q5_positive: true,
+        }; 8];
         let mut i = 0;
         while i < 8 {
-            all[i] = Branch { shoulder_front: i & 4 == 0, elbow_up: i & 2 == 0, q5_positive: i & 1 == 0 };
+            all[i] = Branch {
+                shoulder_front: i & 4 == 0,
+                elbow_up: i & 2 == 0,
+                q5_positive: i & 1 == 0,
+            };
             i += 1;
         }
         all
@@ -140,7 +148,10 @@ impl IkGeometry {
             }
         }
         if dh[2].a_mm.abs() < 1.0 || dh[3].d_mm.abs() < 1.0 {
-            return Err("rows 3 (a_mm) and 4 (d_mm) must give the arm links a length of at least 1 mm".into());
+            return Err(
+                "rows 3 (a_mm) and 4 (d_mm) must give the arm links a length of at least 1 mm"
+                    .into(),
+            );
         }
         let g = |q5: f64| wrist_rotation(links, q5)[(2, 2)];
         let mut coeffs = [0.0; 5];
@@ -165,7 +176,9 @@ impl IkGeometry {
             }
             let t = &q5_tables[side];
             if !t.windows(2).all(|w| w[1] < w[0]) {
-                return Err("the wrist bend must grow steadily with |q5| for the IK to solve it".into());
+                return Err(
+                    "the wrist bend must grow steadily with |q5| for the IK to solve it".into(),
+                );
             }
         }
         Ok(IkGeometry {
@@ -196,10 +209,17 @@ impl IkGeometry {
     }
 
     /// Row angles for a given theta1, where p4 lies at `big_x` along the arm plane's x axis.
-    fn arm_in_plane(&self, p4: &Vector3<f64>, t1: f64, big_x: f64, elbow_up: bool) -> Option<[f64; 3]> {
+    fn arm_in_plane(
+        &self,
+        p4: &Vector3<f64>,
+        t1: f64,
+        big_x: f64,
+        elbow_up: bool,
+    ) -> Option<[f64; 3]> {
         let u = big_x - self.a1;
         let v = self.d1 - p4.z;
-        let k = (u * u + v * v - self.a2 * self.a2 - self.rho3 * self.rho3) / (2.0 * self.a2 * self.rho3);
+        let k = (u * u + v * v - self.a2 * self.a2 - self.rho3 * self.rho3)
+            / (2.0 * self.a2 * self.rho3);
         if k.abs() > ARM_PROJECTION_LIMIT {
             return None;
         }
@@ -227,7 +247,11 @@ impl IkGeometry {
             (v - c, sign * d)
         };
         let (fl, fh) = (t[i - 1] - c, t[i] - c);
-        let mut q = if fl == fh { lo } else { lo + (hi - lo) * fl / (fl - fh) };
+        let mut q = if fl == fh {
+            lo
+        } else {
+            lo + (hi - lo) * fl / (fl - fh)
+        };
         // Newton converges only linearly at the double root q5 = 0: allow for it.
         for _ in 0..64 {
             let (fq, dq) = f(q);
@@ -235,9 +259,17 @@ impl IkGeometry {
                 break;
             }
             // g33 decreases in |q5|: fq > 0 means q is too small.
-            if fq > 0.0 { lo = q } else { hi = q }
+            if fq > 0.0 {
+                lo = q
+            } else {
+                hi = q
+            }
             let newton = q - fq / dq;
-            q = if dq.abs() > 1e-300 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            q = if dq.abs() > 1e-300 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
         }
         Some(sign * q)
     }
@@ -286,7 +318,11 @@ impl Model {
             self.fill_jacobian(data);
             let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
             let mut dq = match data.jacobian.lu().solve(&e) {
-                Some(dq) if dq.iter().all(|v| v.is_finite()) && dq.amax() <= MAX_NEWTON_STEP_RAD => dq,
+                Some(dq)
+                    if dq.iter().all(|v| v.is_finite()) && dq.amax() <= MAX_NEWTON_STEP_RAD =>
+                {
+                    dq
+                }
                 // Near a singularity the Newton step blows up: damped least squares instead,
                 // with the linear rows in metres so that both halves weigh alike.
                 _ => damped_step(&data.jacobian, &e)?,
@@ -304,10 +340,18 @@ impl Model {
     /// order of [`Branch::ALL`], q4/q5/q6 in their canonical turn. The wrist margin is not
     /// applied (see [`Model::admissible`]).
     pub fn ik_all(&self, target: &Pose, data: &mut Data) -> Solutions {
-        let mut out = Solutions { items: [Solution { joints: Joints::zeros(), branch: Branch::ALL[0] }; MAX_SOLUTIONS], len: 0 };
+        let mut out = Solutions {
+            items: [Solution {
+                joints: Joints::zeros(),
+                branch: Branch::ALL[0],
+            }; MAX_SOLUTIONS],
+            len: 0,
+        };
         for branch in Branch::ALL {
             let side = if branch.q5_positive { 1.0 } else { -1.0 };
-            let Some((seed, p4_radius)) = self.branch_seed(target, branch, (side * FRAC_PI_2, 0.0), 1.0, None) else {
+            let Some((seed, p4_radius)) =
+                self.branch_seed(target, branch, (side * FRAC_PI_2, 0.0), 1.0, None)
+            else {
                 continue;
             };
             self.polish_into(&mut out, target, &seed, branch, data);
@@ -315,7 +359,9 @@ impl Model {
                 // Near axis 1 the fixed point is neither unique nor always stable: start from
                 // more wrist guesses, with a damped iteration.
                 for (q5, q6) in NEAR_AXIS1_STARTS {
-                    if let Some((seed, _)) = self.branch_seed(target, branch, (side * q5, q6), 0.5, None) {
+                    if let Some((seed, _)) =
+                        self.branch_seed(target, branch, (side * q5, q6), 0.5, None)
+                    {
                         self.polish_into(&mut out, target, &seed, branch, data);
                     }
                 }
@@ -324,7 +370,9 @@ impl Model {
                 // On axis 1, theta1 follows from the wrist alone: scan it.
                 for k in 0..ON_AXIS1_THETA1_STEPS {
                     let t1 = 2.0 * PI * k as f64 / ON_AXIS1_THETA1_STEPS as f64;
-                    if let Some((seed, _)) = self.branch_seed(target, branch, (side * FRAC_PI_2, 0.0), 0.5, Some(t1)) {
+                    if let Some((seed, _)) =
+                        self.branch_seed(target, branch, (side * FRAC_PI_2, 0.0), 0.5, Some(t1))
+                    {
                         self.polish_into(&mut out, target, &seed, branch, data);
                     }
                 }
@@ -333,12 +381,23 @@ impl Model {
         out
     }
 
-    fn polish_into(&self, out: &mut Solutions, target: &Pose, seed: &Joints, branch: Branch, data: &mut Data) {
-        if out.len == MAX_SOLUTIONS || !self.arm_roughly_within_limits(seed) {
+    fn polish_into(
+        &self,
+        out: &mut Solutions,
+        target: &Pose,
+        seed: &Joints,
+        branch: Branch,
+        data: &mut Data,
+    ) {
+        if out.len == MAX_SOLUTIONS || !self.arm_roughly_within_limits(seed, 0.05) {
             return;
         }
-        let Some(q) = self.ik_track(target, seed, data) else { return };
-        let Some(q) = self.canonical_turns(&q) else { return };
+        let Some(q) = self.ik_track(target, seed, data) else {
+            return;
+        };
+        let Some(q) = self.canonical_turns(&q) else {
+            return;
+        };
         if !out.as_slice().iter().any(|s| (s.joints - q).amax() < 1e-6) {
             out.push(Solution { joints: q, branch });
         }
@@ -354,8 +413,8 @@ impl Model {
         Some(out)
     }
 
-    fn arm_roughly_within_limits(&self, q: &Joints) -> bool {
-        let slack = 0.05;
+    /// Whether q1..q3, moved by whole turns, come within `slack` radians of their limits.
+    fn arm_roughly_within_limits(&self, q: &Joints, slack: f64) -> bool {
         (0..3).all(|j| {
             let r = &self.limits[j];
             let v = r.min + (q[j] - r.min + slack).rem_euclid(2.0 * PI) - slack;
@@ -368,7 +427,7 @@ impl Model {
         let q = Joints::new(0.0, 0.0, 0.0, 0.0, q5, q6);
         let (mut r, mut t) = (Matrix3::identity(), Vector3::zeros());
         for link in &self.links[4..] {
-            (r, t) = compose_link(&r, &t, link, link.angle(&q));
+            (r, t) = compose_link(&r, &t, link, link.angle(&q).sin_cos());
         }
         r.transpose() * t
     }
@@ -393,7 +452,7 @@ impl Model {
         let mut v = self.wrist_offset(start.0, start.1);
         let mut q = Joints::zeros();
         let mut p4 = pt;
-        for _ in 0..MAX_FIXED_POINT_ITERATIONS {
+        for iteration in 0..MAX_FIXED_POINT_ITERATIONS {
             p4 = pt - rt * v;
             let [t1, t2, t3] = match theta1 {
                 None => g.arm(&p4, branch.shoulder_front, branch.elbow_up)?,
@@ -413,7 +472,11 @@ impl Model {
             let gm = wrist_rotation(l, q5);
             // At the singular bend (axes 4 and 6 collinear) only theta4 + theta6 matters.
             let bent = gm[(0, 2)].hypot(gm[(1, 2)]) > 1e-9 && w[(0, 2)].hypot(w[(1, 2)]) > 1e-9;
-            let t4 = if bent { w[(1, 2)].atan2(w[(0, 2)]) - gm[(1, 2)].atan2(gm[(0, 2)]) } else { 0.0 };
+            let t4 = if bent {
+                w[(1, 2)].atan2(w[(0, 2)]) - gm[(1, 2)].atan2(gm[(0, 2)])
+            } else {
+                0.0
+            };
             let m6 = (rot_z(t4) * gm).transpose() * w;
             let t6 = m6[(1, 0)].atan2(m6[(0, 0)]);
             q = Joints::new(
@@ -424,10 +487,18 @@ impl Model {
                 q5,
                 t6 - l[6].offset,
             );
+            // Far from axis 1 the iteration contracts fast: a branch that is still far out of
+            // the arm's limits after three steps stays there.
+            if iteration == 2
+                && (p4.x - g.a0).hypot(p4.y) > 2.0 * NEAR_AXIS1_MM
+                && !self.arm_roughly_within_limits(&q, 0.5)
+            {
+                return None;
+            }
             let v_new = self.wrist_offset(q5, q[5]);
             let moved = (v_new - v).norm_squared();
             v += (v_new - v) * relax;
-            if moved < 1e-14 {
+            if moved < 1e-10 {
                 break;
             }
         }
@@ -485,7 +556,11 @@ mod tests {
                 assert!(poses_match(&model.flange(&s.joints), &target));
                 assert!(model.within_limits(&s.joints));
             }
-            if sols.as_slice().iter().any(|s| same_up_to_turns(&s.joints, &q)) {
+            if sols
+                .as_slice()
+                .iter()
+                .any(|s| same_up_to_turns(&s.joints, &q))
+            {
                 found += 1;
             }
         }
@@ -503,7 +578,9 @@ mod tests {
             let q = random_admissible(&model, &mut rng);
             let seed = q + Joints::from_fn(|_, _| (rng.next_f64() * 2.0 - 1.0) * 2f64.to_radians());
             let target = model.flange(&q);
-            let got = model.ik_track(&target, &seed, &mut data).expect("converges");
+            let got = model
+                .ik_track(&target, &seed, &mut data)
+                .expect("converges");
             assert!(poses_match(&model.flange(&got), &target));
         }
     }
@@ -523,7 +600,11 @@ mod tests {
         let mut data = Data::default();
         let q = Joints::new(0.0, 0.0, 0.0, 0.0, 1.2, 0.0);
         let sols = model.ik_all(&model.flange(&q), &mut data);
-        assert!(sols.as_slice().iter().any(|s| same_up_to_turns(&s.joints, &q)));
+        assert!(
+            sols.as_slice()
+                .iter()
+                .any(|s| same_up_to_turns(&s.joints, &q))
+        );
         // Deterministic branch order.
         let branches: Vec<_> = sols.as_slice().iter().map(|s| s.branch).collect();
         let mut sorted = branches.clone();

@@ -41,6 +41,10 @@ pub struct Link {
     pub coefficient: f64,
     /// Constant angle offset, radians.
     pub offset: f64,
+    /// `(sin, cos)` of the offset.
+    pub(crate) offset_sc: (f64, f64),
+    /// `(sin, cos)` of alpha when `fixed` is a DH row's `RotX(alpha)`, for the fast product.
+    pub(crate) alpha_sc: Option<(f64, f64)>,
 }
 
 impl Link {
@@ -48,7 +52,26 @@ impl Link {
     pub fn from_dh(row: &DhRow, joint: usize, coefficient: f64) -> Link {
         let r = Rotation3::from_matrix_unchecked(rot_x(row.alpha));
         let t = r * nalgebra::Vector3::new(row.a_mm, 0.0, row.d_mm);
-        Link { fixed: Pose::from_parts(Translation3::from(t), r), joint, coefficient, offset: row.offset }
+        Link {
+            fixed: Pose::from_parts(Translation3::from(t), r),
+            joint,
+            coefficient,
+            offset: row.offset,
+            offset_sc: row.offset.sin_cos(),
+            alpha_sc: Some(row.alpha.sin_cos()),
+        }
+    }
+
+    /// A link with a general fixed transform (the flange row).
+    pub fn general(fixed: Pose, joint: usize, coefficient: f64, offset: f64) -> Link {
+        Link {
+            fixed,
+            joint,
+            coefficient,
+            offset,
+            offset_sc: offset.sin_cos(),
+            alpha_sc: None,
+        }
     }
 
     /// The row angle for joint values `q`, radians.
@@ -160,13 +183,22 @@ impl Model {
     ) -> Result<Model, String> {
         let joints = [0, 1, 2, 3, 4, 4];
         let coefficients = [1.0, 1.0, 1.0, 1.0, 1.0, -1.0];
-        let mut links = [Link { fixed: Pose::identity(), joint: 5, coefficient: 1.0, offset: 0.0 }; CHAIN_ROWS];
+        let mut links = [Link::general(Pose::identity(), 5, 1.0, 0.0); CHAIN_ROWS];
         for i in 0..6 {
             links[i] = Link::from_dh(&dh[i], joints[i], coefficients[i]);
         }
-        links[6] = Link { fixed: flange, joint: 5, coefficient: 1.0, offset: 0.0 };
+        links[6] = Link::general(flange, 5, 1.0, 0.0);
         let ik = IkGeometry::new(&dh, &links)?;
-        Ok(Model { name, dh, links, limits, wrist, tool, mount, ik })
+        Ok(Model {
+            name,
+            dh,
+            links,
+            limits,
+            wrist,
+            tool,
+            mount,
+            ik,
+        })
     }
 
     /// The robot's name from its file.
@@ -206,12 +238,18 @@ impl Model {
 
     /// A copy of this model with another tool.
     pub fn with_tool(&self, tool: Pose) -> Model {
-        Model { tool, ..self.clone() }
+        Model {
+            tool,
+            ..self.clone()
+        }
     }
 
     /// A copy of this model with another mount rotation.
     pub fn with_mount(&self, mount: Rotation3<f64>) -> Model {
-        Model { mount, ..self.clone() }
+        Model {
+            mount,
+            ..self.clone()
+        }
     }
 
     /// Whether every joint lies within its limits.
@@ -234,7 +272,12 @@ impl Model {
             }
         }
         let f = &self.links[6].fixed;
-        for v in f.rotation.matrix().iter().chain(f.translation.vector.iter()) {
+        for v in f
+            .rotation
+            .matrix()
+            .iter()
+            .chain(f.translation.vector.iter())
+        {
             h.write_f64(*v);
         }
         for r in &self.limits {
@@ -274,7 +317,8 @@ impl Fnv64 {
 /// A rotation matrix from its rows, for tests and tools.
 pub fn matrix_from_rows(rows: [[f64; 3]; 3]) -> Matrix3<f64> {
     Matrix3::from_row_slice(&[
-        rows[0][0], rows[0][1], rows[0][2], rows[1][0], rows[1][1], rows[1][2], rows[2][0], rows[2][1], rows[2][2],
+        rows[0][0], rows[0][1], rows[0][2], rows[1][0], rows[1][1], rows[1][2], rows[2][0],
+        rows[2][1], rows[2][2],
     ])
 }
 
@@ -285,7 +329,10 @@ mod tests {
 
     #[test]
     fn fit_turn_picks_smallest_turn_in_range() {
-        let r = JointRange { min: -4.0 * PI, max: 4.0 * PI };
+        let r = JointRange {
+            min: -4.0 * PI,
+            max: 4.0 * PI,
+        };
         assert!((r.fit_turn(3.0 * PI + 0.1).unwrap() - (-PI + 0.1)).abs() < 1e-12);
         let narrow = JointRange { min: 1.0, max: 2.0 };
         assert!((narrow.fit_turn(1.5 - 2.0 * PI).unwrap() - 1.5).abs() < 1e-12);
@@ -294,7 +341,10 @@ mod tests {
 
     #[test]
     fn wrist_rule_is_periodic() {
-        let w = WristRule { singular_q5: vec![0.0, PI], margin: 10f64.to_radians() };
+        let w = WristRule {
+            singular_q5: vec![0.0, PI],
+            margin: 10f64.to_radians(),
+        };
         assert!(w.ok(90f64.to_radians()));
         assert!(!w.ok(5f64.to_radians()));
         assert!(!w.ok(-175f64.to_radians()));

@@ -34,7 +34,11 @@ pub fn pose_from_xyz_ypr(position_mm: [f64; 3], ypr_rad: [f64; 3]) -> Pose {
 /// Unit quaternion (w, x, y, z) of a rotation.
 pub fn quaternion_wxyz(rotation: &Rotation3<f64>) -> [f64; 4] {
     let q = UnitQuaternion::from_rotation_matrix(rotation);
-    let q = if q.w < 0.0 { -q.into_inner() } else { q.into_inner() };
+    let q = if q.w < 0.0 {
+        -q.into_inner()
+    } else {
+        q.into_inner()
+    };
     [q.w, q.i, q.j, q.k]
 }
 
@@ -53,7 +57,11 @@ pub fn rot_z(angle: f64) -> Matrix3<f64> {
 /// Rotation vector `w` (axis times angle, radians) with `exp([w]x) * from = to`.
 pub fn rotation_error(to: &Matrix3<f64>, from: &Matrix3<f64>) -> Vector3<f64> {
     let e = to * from.transpose();
-    let skew = Vector3::new(e[(2, 1)] - e[(1, 2)], e[(0, 2)] - e[(2, 0)], e[(1, 0)] - e[(0, 1)]);
+    let skew = Vector3::new(
+        e[(2, 1)] - e[(1, 2)],
+        e[(0, 2)] - e[(2, 0)],
+        e[(1, 0)] - e[(0, 1)],
+    );
     let cos = ((e.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
     if cos > 0.999_999 {
         // Small angle: sin(t)/t ~ 1 - t^2/6, with t^2 ~ 2 (1 - cos).
@@ -91,13 +99,21 @@ mod tests {
             * Rotation3::from_axis_angle(&Vector3::x_axis(), r);
         assert!((rotation_from_ypr(y, p, r).matrix() - expected.matrix()).norm() < 1e-14);
         let back = ypr_of(&expected);
-        assert!((back[0] - y).abs() < 1e-12 && (back[1] - p).abs() < 1e-12 && (back[2] - r).abs() < 1e-12);
+        assert!(
+            (back[0] - y).abs() < 1e-12
+                && (back[1] - p).abs() < 1e-12
+                && (back[2] - r).abs() < 1e-12
+        );
     }
 
     #[test]
     fn rotation_error_recovers_axis_angle() {
         let from = rotation_from_ypr(0.2, 0.1, -0.4);
-        for w in [Vector3::new(1e-9, -2e-9, 3e-9), Vector3::new(0.3, -0.2, 0.5), Vector3::new(0.0, 3.0, 0.0)] {
+        for w in [
+            Vector3::new(1e-9, -2e-9, 3e-9),
+            Vector3::new(0.3, -0.2, 0.5),
+            Vector3::new(0.0, 3.0, 0.0),
+        ] {
             let to = Rotation3::new(w) * from;
             let got = rotation_error(to.matrix(), from.matrix());
             assert!((got - w).norm() < 1e-9 * (1.0 + w.norm()), "{got} vs {w}");

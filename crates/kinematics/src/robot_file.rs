@@ -30,7 +30,10 @@ pub enum RobotFileError {
 }
 
 fn invalid(key: impl Into<String>, problem: impl Into<String>) -> RobotFileError {
-    RobotFileError::Invalid { key: key.into(), problem: problem.into() }
+    RobotFileError::Invalid {
+        key: key.into(),
+        problem: problem.into(),
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -100,7 +103,10 @@ fn transform(key: &str, t: &Transform) -> Result<Pose, RobotFileError> {
     finite(&format!("{key}.ypr_deg"), &t.ypr_deg)?;
     let [x, y, z] = t.translation_mm;
     let [yaw, pitch, roll] = t.ypr_deg.map(f64::to_radians);
-    Ok(Pose::from_parts(Translation3::new(x, y, z), rotation_from_ypr(yaw, pitch, roll)))
+    Ok(Pose::from_parts(
+        Translation3::new(x, y, z),
+        rotation_from_ypr(yaw, pitch, roll),
+    ))
 }
 
 impl Model {
@@ -111,17 +117,35 @@ impl Model {
 
     /// Reads and validates a robot file's text.
     pub fn from_toml(text: &str) -> Result<Model, RobotFileError> {
-        let file: RobotFile = toml::from_str(text).map_err(|e| RobotFileError::Syntax(e.to_string().trim().to_string()))?;
+        let file: RobotFile = toml::from_str(text)
+            .map_err(|e| RobotFileError::Syntax(e.to_string().trim().to_string()))?;
         if file.dh.len() != 6 {
-            return Err(invalid("dh", format!("needs the 6 rows 1, 2, 3, 4, 5, 5b in order; found {}", file.dh.len())));
+            return Err(invalid(
+                "dh",
+                format!(
+                    "needs the 6 rows 1, 2, 3, 4, 5, 5b in order; found {}",
+                    file.dh.len()
+                ),
+            ));
         }
-        let mut dh = [DhRow { alpha: 0.0, a_mm: 0.0, d_mm: 0.0, offset: 0.0 }; 6];
+        let mut dh = [DhRow {
+            alpha: 0.0,
+            a_mm: 0.0,
+            d_mm: 0.0,
+            offset: 0.0,
+        }; 6];
         for (i, (entry, name)) in file.dh.iter().zip(ROW_NAMES).enumerate() {
             let key = format!("dh[{i}]");
             if entry.row != name {
-                return Err(invalid(format!("{key}.row"), format!("expected row \"{name}\", found \"{}\"", entry.row)));
+                return Err(invalid(
+                    format!("{key}.row"),
+                    format!("expected row \"{name}\", found \"{}\"", entry.row),
+                ));
             }
-            finite(&key, &[entry.alpha_deg, entry.a_mm, entry.d_mm, entry.offset_deg])?;
+            finite(
+                &key,
+                &[entry.alpha_deg, entry.a_mm, entry.d_mm, entry.offset_deg],
+            )?;
             dh[i] = DhRow {
                 alpha: entry.alpha_deg.to_radians(),
                 a_mm: entry.a_mm,
@@ -132,7 +156,10 @@ impl Model {
         let flange = transform("flange", &file.flange)?;
         let tool = match &file.tool {
             Some(t) => transform("tool", t)?,
-            None => Pose::from_parts(Translation3::from(Vector3::new(0.0, 0.0, 250.0)), Default::default()),
+            None => Pose::from_parts(
+                Translation3::from(Vector3::new(0.0, 0.0, 250.0)),
+                Default::default(),
+            ),
         };
         let l = &file.limits;
         let mut limits = [JointRange { min: 0.0, max: 0.0 }; 6];
@@ -140,9 +167,15 @@ impl Model {
             let key = format!("limits.q{}", j + 1);
             finite(&key, pair)?;
             if pair[0] > pair[1] {
-                return Err(invalid(key, format!("min {} is greater than max {}", pair[0], pair[1])));
+                return Err(invalid(
+                    key,
+                    format!("min {} is greater than max {}", pair[0], pair[1]),
+                ));
             }
-            limits[j] = JointRange { min: pair[0].to_radians(), max: pair[1].to_radians() };
+            limits[j] = JointRange {
+                min: pair[0].to_radians(),
+                max: pair[1].to_radians(),
+            };
         }
         finite("wrist.singular_q5_deg", &file.wrist.singular_q5_deg)?;
         finite("wrist.margin_deg", &[file.wrist.margin_deg])?;
@@ -150,10 +183,18 @@ impl Model {
             return Err(invalid("wrist.singular_q5_deg", "lists no singular value"));
         }
         if !(0.0..90.0).contains(&file.wrist.margin_deg) {
-            return Err(invalid("wrist.margin_deg", format!("{} is outside [0, 90)", file.wrist.margin_deg)));
+            return Err(invalid(
+                "wrist.margin_deg",
+                format!("{} is outside [0, 90)", file.wrist.margin_deg),
+            ));
         }
         let wrist = WristRule {
-            singular_q5: file.wrist.singular_q5_deg.iter().map(|v| v.to_radians()).collect(),
+            singular_q5: file
+                .wrist
+                .singular_q5_deg
+                .iter()
+                .map(|v| v.to_radians())
+                .collect(),
             margin: file.wrist.margin_deg.to_radians(),
         };
         let mount = match &file.mount {
@@ -164,7 +205,8 @@ impl Model {
             }
             None => Default::default(),
         };
-        Model::assemble(file.name, dh, flange, limits, wrist, tool, mount).map_err(|p| invalid("dh", p))
+        Model::assemble(file.name, dh, flange, limits, wrist, tool, mount)
+            .map_err(|p| invalid("dh", p))
     }
 }
 
@@ -194,6 +236,9 @@ mod tests {
         assert!(broken("d_mm = 436.0\n", "").contains("d_mm"));
         assert!(broken("q6 = [-720.0, 720.0]", "q6 = [-720.0]").contains("q6"));
         let wrong_type = broken("a_mm = 1300.0", "a_mm = \"long\"");
-        assert!(wrong_type.contains("a_mm") && wrong_type.contains("line"), "{wrong_type}");
+        assert!(
+            wrong_type.contains("a_mm") && wrong_type.contains("line"),
+            "{wrong_type}"
+        );
     }
 }
