@@ -1,6 +1,7 @@
 //! `basepos`: the command line over the planning libraries. Parses arguments, reads files,
 //! prints results and maps errors to exit statuses (docs/exit-status.md); nothing else.
 
+mod plan_cmd;
 mod robot_cmd;
 
 use std::process::ExitCode;
@@ -24,6 +25,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The best base position for a path segment.
+    Plan(plan_cmd::PlanArgs),
     /// Forward and inverse kinematics of the robot.
     Robot {
         #[command(subcommand)]
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Robot { command } => robot_cmd::run(command),
+        Command::Plan(args) => plan_cmd::run(args),
     };
     match result {
         Ok(Outcome::Done) => ExitCode::from(EXIT_OK),

@@ -1,0 +1,19 @@
+//! Base-position planning for a mobile painting manipulator (SPEC sections 2 and 4-7): the data
+//! flow reads like the method,
+//! [`path`] -> [`gun`] poses -> [`cone`] grid candidates -> prefilter -> IK [`track`]s ->
+//! criteria -> [`critic`] weights -> ranking ([`plan`]), and [`check`] answers whether a
+//! segment fits one base position and how to cut it.
+
+pub mod check;
+pub mod cone;
+pub mod critic;
+pub mod gun;
+pub mod path;
+pub mod plan;
+pub mod track;
+
+pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
+pub use gun::{FlangeTargets, GunPose, gun_poses};
+pub use path::{PathError, SurfacePoint, parse_path};
+pub use plan::{Plan, PlanSettings, Prefilter, Status, plan};
+pub use track::{Track, TrackSettings};

@@ -1,0 +1,309 @@
+//! The planner (the paper's Algorithm 1 with an optional reachability prefilter):
+//! path -> gun poses -> cone-grid candidates -> prefilter -> IK tracks -> criteria -> CRITIC
+//! weights -> ranking.
+
+use std::time::Instant;
+
+use basepos_kinematics::{Data, Model, Pose};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+use crate::cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
+use crate::critic::{critic_weights, maxima, normalise, weighted};
+use crate::gun::{FlangeTargets, gun_poses};
+use crate::path::SurfacePoint;
+use crate::track::{Track, TrackSettings, best_track};
+
+/// A cheap test that rejects flange poses (F1) the robot cannot reach; it must never reject a
+/// reachable one. The reachability map implements it.
+pub trait Prefilter: Sync {
+    /// `false` only when the flange pose is certainly unreachable.
+    fn allows(&self, flange_in_f1: &Pose) -> bool;
+}
+
+/// What the planner is asked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanSettings {
+    /// Gun standoff d_gun, mm.
+    pub standoff_mm: f64,
+    /// Cone grid size.
+    pub grid: ConeGridSpec,
+    /// Platform motion range; `None` for unlimited.
+    pub platform: Option<PlatformBox>,
+    /// Track feasibility settings.
+    pub track: TrackSettings,
+}
+
+impl Default for PlanSettings {
+    fn default() -> Self {
+        PlanSettings {
+            standoff_mm: 250.0,
+            grid: ConeGridSpec::default(),
+            platform: None,
+            track: TrackSettings::default(),
+        }
+    }
+}
+
+/// What became of one candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Outside the platform box.
+    OutsidePlatform,
+    /// Rejected by the prefilter before any IK.
+    Pruned,
+    /// IK found no feasible track.
+    Infeasible,
+    /// A feasible track exists.
+    Feasible,
+}
+
+impl Status {
+    /// The name used in JSON output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::OutsidePlatform => "outside_platform",
+            Status::Pruned => "pruned",
+            Status::Infeasible => "infeasible",
+            Status::Feasible => "feasible",
+        }
+    }
+}
+
+/// One candidate's outcome.
+#[derive(Debug, Clone)]
+pub struct CandidateResult {
+    /// The candidate.
+    pub candidate: Candidate,
+    /// What became of it.
+    pub status: Status,
+    /// Its best track when feasible.
+    pub track: Option<Track>,
+    /// Its weighted criterion xi* when feasible.
+    pub xi_star: Option<f64>,
+}
+
+/// Candidate counts (SPEC section 10).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Counts {
+    /// The paper's count (K+1) L (Q+1).
+    pub candidates: usize,
+    /// Distinct candidates evaluated.
+    pub distinct: usize,
+    /// Outside the platform box.
+    pub outside_platform: usize,
+    /// Removed by the prefilter.
+    pub pruned_by_map: usize,
+    /// Checked with IK tracks.
+    pub ik_checked: usize,
+    /// Feasible.
+    pub feasible: usize,
+}
+
+/// Wall time per stage, milliseconds.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Timing {
+    /// Gun poses, flange targets and the cone grid.
+    pub setup: f64,
+    /// Platform box and prefilter.
+    pub prune: f64,
+    /// IK tracks.
+    pub ik: f64,
+    /// Weights and ranking.
+    pub rank: f64,
+    /// Everything.
+    pub total: f64,
+}
+
+/// The paper's naive base: P'_c moved 2500 mm along the normal, for comparison.
+#[derive(Debug, Clone)]
+pub struct Naive {
+    /// Base position, mm.
+    pub position_mm: Vector3<f64>,
+    /// Its best track, if feasible.
+    pub track: Option<Track>,
+    /// Its xi* against the feasible set's maxima and weights.
+    pub xi_star: Option<f64>,
+    /// How many feasible candidates have a smaller xi*.
+    pub better_candidates: Option<usize>,
+}
+
+/// Distance of the naive base from P'_c along n, mm.
+pub const NAIVE_DISTANCE_MM: f64 = 2500.0;
+
+/// The planner's answer.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The grid that was searched.
+    pub grid: ConeGrid,
+    /// Every distinct candidate in index order.
+    pub results: Vec<CandidateResult>,
+    /// CRITIC weights w1..w3.
+    pub weights: [f64; 3],
+    /// Indices into `results` of the feasible candidates, best first.
+    pub ranking: Vec<usize>,
+    /// Counts.
+    pub counts: Counts,
+    /// Stage timings.
+    pub timing: Timing,
+    /// The paper's naive base.
+    pub naive: Naive,
+}
+
+impl Plan {
+    /// The best candidate, if any is feasible.
+    pub fn best(&self) -> Option<&CandidateResult> {
+        self.ranking.first().map(|&i| &self.results[i])
+    }
+}
+
+/// Whether `prefilter` allows every pose of `poses` at base `base_mm`.
+pub fn prefilter_allows(
+    prefilter: &dyn Prefilter,
+    targets: &FlangeTargets,
+    base_mm: &Vector3<f64>,
+    poses: std::ops::Range<usize>,
+) -> bool {
+    poses
+        .into_iter()
+        .all(|i| prefilter.allows(&targets.at(i, base_mm)))
+}
+
+/// Plans the base position for one path segment.
+pub fn plan(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+) -> Plan {
+    let t0 = Instant::now();
+    let guns = gun_poses(points, settings.standoff_mm);
+    let targets = FlangeTargets::new(model, &guns);
+    let grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
+    let n = targets.len();
+    let t_setup = Instant::now();
+
+    let pre: Vec<Option<Status>> = grid
+        .candidates
+        .par_iter()
+        .map(|c| {
+            if settings
+                .platform
+                .is_some_and(|b| !b.contains(&c.position_mm))
+            {
+                Some(Status::OutsidePlatform)
+            } else if prefilter
+                .is_some_and(|f| !prefilter_allows(f, &targets, &c.position_mm, 0..n))
+            {
+                Some(Status::Pruned)
+            } else {
+                None
+            }
+        })
+        .collect();
+    let t_prune = Instant::now();
+
+    let tracks: Vec<Option<Track>> = grid
+        .candidates
+        .par_iter()
+        .zip(&pre)
+        .map_init(Data::default, |data, (c, status)| match status {
+            Some(_) => None,
+            None => best_track(model, &targets, &c.position_mm, 0..n, &settings.track, data),
+        })
+        .collect();
+    let t_ik = Instant::now();
+
+    let mut results: Vec<CandidateResult> = grid
+        .candidates
+        .iter()
+        .zip(pre)
+        .zip(tracks)
+        .map(|((c, status), track)| CandidateResult {
+            candidate: *c,
+            status: status.unwrap_or(if track.is_some() {
+                Status::Feasible
+            } else {
+                Status::Infeasible
+            }),
+            track,
+            xi_star: None,
+        })
+        .collect();
+    let feasible: Vec<usize> = (0..results.len())
+        .filter(|&i| results[i].track.is_some())
+        .collect();
+    let xis: Vec<[f64; 3]> = feasible
+        .iter()
+        .map(|&i| results[i].track.as_ref().expect("feasible").xi)
+        .collect();
+    let max = maxima(&xis);
+    let normalised: Vec<[f64; 3]> = xis.iter().map(|x| normalise(x, &max)).collect();
+    let weights = critic_weights(&normalised);
+    for (&i, x) in feasible.iter().zip(&normalised) {
+        results[i].xi_star = Some(weighted(x, &weights));
+    }
+    let mut ranking = feasible.clone();
+    ranking.sort_by(|&a, &b| {
+        let (xa, xb) = (
+            results[a].xi_star.expect("ranked"),
+            results[b].xi_star.expect("ranked"),
+        );
+        xa.total_cmp(&xb)
+            .then(results[a].candidate.index.cmp(&results[b].candidate.index))
+    });
+    let t_rank = Instant::now();
+
+    let naive_position =
+        points[grid.center_point].frame.translation.vector + grid.normal * NAIVE_DISTANCE_MM;
+    let naive_track = best_track(
+        model,
+        &targets,
+        &naive_position,
+        0..n,
+        &settings.track,
+        &mut Data::default(),
+    );
+    let naive_xi_star = naive_track
+        .as_ref()
+        .filter(|_| !feasible.is_empty())
+        .map(|t| weighted(&normalise(&t.xi, &max), &weights));
+    let naive = Naive {
+        position_mm: naive_position,
+        better_candidates: naive_xi_star.map(|x| {
+            ranking
+                .iter()
+                .filter(|&&i| results[i].xi_star.expect("ranked") < x)
+                .count()
+        }),
+        track: naive_track,
+        xi_star: naive_xi_star,
+    };
+
+    let count = |s: Status| results.iter().filter(|r| r.status == s).count();
+    let counts = Counts {
+        candidates: grid.paper_count(),
+        distinct: results.len(),
+        outside_platform: count(Status::OutsidePlatform),
+        pruned_by_map: count(Status::Pruned),
+        ik_checked: results.len() - count(Status::OutsidePlatform) - count(Status::Pruned),
+        feasible: feasible.len(),
+    };
+    let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+    let timing = Timing {
+        setup: ms(t0, t_setup),
+        prune: ms(t_setup, t_prune),
+        ik: ms(t_prune, t_ik),
+        rank: ms(t_ik, t_rank),
+        total: ms(t0, Instant::now()),
+    };
+    Plan {
+        grid,
+        results,
+        weights,
+        ranking,
+        counts,
+        timing,
+        naive,
+    }
+}
