@@ -1,0 +1,84 @@
+//! The planner on the bundled example segments (docs/examples.md).
+
+use basepos_kinematics::pose::poses_match;
+use basepos_kinematics::{Model, Pose};
+use basepos_planner::{PlanSettings, SurfacePoint, gun_poses, parse_path, plan};
+use nalgebra::{Translation3, Vector3};
+
+fn scenario(name: &str) -> Vec<SurfacePoint> {
+    let path = format!("{}/../../data/paths/{name}", env!("CARGO_MANIFEST_DIR"));
+    parse_path(&std::fs::read_to_string(&path).unwrap()).unwrap()
+}
+
+const FEASIBLE: [&str; 3] = ["scenario1_flat_1800.csv", "scenario2_right_1800.csv", "scenario3_left_1800.csv"];
+
+#[test]
+fn best_tracks_reproduce_every_gun_pose() {
+    let model = Model::irb5500();
+    for name in FEASIBLE {
+        let points = scenario(name);
+        let settings = PlanSettings::default();
+        let p = plan(&model, &points, &settings, None);
+        let best = p.best().unwrap_or_else(|| panic!("{name}: no feasible base"));
+        let track = best.track.as_ref().unwrap();
+        let guns = gun_poses(&points, settings.standoff_mm);
+        assert_eq!(track.joints.len(), guns.len());
+        let base = Pose::from_parts(Translation3::from(best.candidate.position_mm), *model.mount());
+        for (i, (q, g)) in track.joints.iter().zip(&guns).enumerate() {
+            let tcp = base * model.tcp(q);
+            assert!(poses_match(&tcp, &g.0), "{name}: pose {i}");
+            assert!(model.admissible(q), "{name}: pose {i} out of limits or wrist margin: {q:?}");
+        }
+        for w in track.joints.windows(2) {
+            assert!((w[1] - w[0]).amax() <= settings.track.max_joint_step_rad + 1e-12);
+        }
+        // The ranking is ascending in xi* and the weights sum to 1.
+        let xs: Vec<f64> = p.ranking.iter().map(|&i| p.results[i].xi_star.unwrap()).collect();
+        assert!(xs.windows(2).all(|w| w[0] <= w[1]));
+        assert!((p.weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert_eq!(p.counts.candidates, 4620);
+        assert_eq!(p.counts.distinct, 4221);
+    }
+}
+
+#[test]
+fn large_patch_has_no_feasible_base() {
+    let p = plan(&Model::irb5500(), &scenario("scenario4_flat_3500.csv"), &PlanSettings::default(), None);
+    assert!(p.best().is_none());
+    assert_eq!(p.counts.feasible, 0);
+    assert_eq!(p.weights, [1.0 / 3.0; 3]);
+}
+
+#[test]
+fn ranking_is_the_same_with_one_and_two_threads() {
+    let model = Model::irb5500();
+    let points = scenario("scenario2_right_1800.csv");
+    let settings = PlanSettings::default();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| plan(&model, &points, &settings, None))
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.ranking, b.ranking);
+    assert_eq!(a.weights, b.weights);
+    for (x, y) in a.results.iter().zip(&b.results) {
+        assert_eq!(x.status, y.status);
+        assert_eq!(x.xi_star, y.xi_star);
+    }
+}
+
+#[test]
+fn platform_box_excludes_candidates() {
+    let model = Model::irb5500();
+    let points = scenario("scenario1_flat_1800.csv");
+    let mut settings = PlanSettings::default();
+    settings.grid = basepos_planner::ConeGridSpec { k: 4, l: 8, q: 4, r_min_mm: 600.0, r_max_mm: 3000.0 };
+    settings.platform = Some(basepos_planner::PlatformBox {
+        min_mm: Vector3::new(-1e5, -1e5, -1e5),
+        max_mm: Vector3::new(1e5, 1e5, 1500.0),
+    });
+    let p = plan(&model, &points, &settings, None);
+    let above = p.results.iter().filter(|r| r.candidate.position_mm.z > 1500.0).count();
+    assert!(above > 0);
+    assert_eq!(p.counts.outside_platform, above);
+}
