@@ -4,15 +4,26 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn repo(rel: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel).to_string_lossy().into_owned()
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+        .to_string_lossy()
+        .into_owned()
 }
 
 fn basepos(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_basepos")).args(args).output().expect("runs")
+    Command::new(env!("CARGO_BIN_EXE_basepos"))
+        .args(args)
+        .output()
+        .expect("runs")
 }
 
 fn json(out: &Output) -> serde_json::Value {
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("JSON")
 }
 
@@ -26,7 +37,9 @@ fn tmp(name: &str, text: &str) -> String {
 
 #[test]
 fn robot_fk_matches_the_spec_at_zero_and_takes_negative_numbers() {
-    let v = json(&basepos(&["robot", "fk", "0", "0", "0", "0", "0", "0", "--format", "json"]));
+    let v = json(&basepos(&[
+        "robot", "fk", "0", "0", "0", "0", "0", "0", "--format", "json",
+    ]));
     let p = &v["flange"]["position_mm"];
     assert!((p[0].as_f64().unwrap() - 1722.101).abs() < 1e-3);
     assert!((v["tcp"]["position_mm"][0].as_f64().unwrap() - 1972.101).abs() < 1e-3);
@@ -43,7 +56,10 @@ fn robot_ik_round_trips_fk() {
     let fk = json(&basepos(&args));
     let p = &fk["tcp"]["position_mm"];
     let ypr = &fk["tcp"]["ypr_deg"];
-    let vals: Vec<String> = [&p[0], &p[1], &p[2], &ypr[0], &ypr[1], &ypr[2]].iter().map(|v| v.to_string()).collect();
+    let vals: Vec<String> = [&p[0], &p[1], &p[2], &ypr[0], &ypr[1], &ypr[2]]
+        .iter()
+        .map(|v| v.to_string())
+        .collect();
     let mut ik_args = vec!["robot", "ik"];
     ik_args.extend(vals.iter().map(String::as_str));
     ik_args.extend(["--format", "json"]);
@@ -51,8 +67,16 @@ fn robot_ik_round_trips_fk() {
     let sols = ik["solutions"].as_array().unwrap();
     let want: Vec<f64> = q.iter().map(|s| s.parse().unwrap()).collect();
     assert!(sols.iter().any(|s| {
-        let j: Vec<f64> = s["joints_deg"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
-        j.iter().zip(&want).all(|(a, b)| ((a - b + 180.0).rem_euclid(360.0) - 180.0).abs() < 1e-4) && s["wrist_ok"] == true
+        let j: Vec<f64> = s["joints_deg"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        j.iter()
+            .zip(&want)
+            .all(|(a, b)| ((a - b + 180.0).rem_euclid(360.0) - 180.0).abs() < 1e-4)
+            && s["wrist_ok"] == true
     }));
 }
 
@@ -66,33 +90,58 @@ fn robot_bad_input_is_one_line_and_non_zero() {
     ] {
         let out = basepos(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(String::from_utf8_lossy(&out.stderr).starts_with("error:"), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).starts_with("error:"),
+            "{args:?}"
+        );
     }
     let bad = tmp("bad_robot.toml", "name = \"x\"\n");
     let out = basepos(&["robot", "fk", "0", "0", "0", "0", "0", "0", "--robot", &bad]);
     assert_eq!(out.status.code(), Some(2));
     let msg = String::from_utf8_lossy(&out.stderr);
-    assert!(msg.contains("bad_robot.toml") && msg.contains("missing field"), "{msg}");
+    assert!(
+        msg.contains("bad_robot.toml") && msg.contains("missing field"),
+        "{msg}"
+    );
     assert_eq!(msg.lines().count(), 1, "{msg}");
 }
 
 #[test]
 fn plan_scenario_one_json() {
-    let out = basepos(&["plan", &repo("data/paths/scenario1_flat_1800.csv"), "--format", "json", "--top", "3"]);
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--format",
+        "json",
+        "--top",
+        "3",
+    ]);
     let v = json(&out);
     assert_eq!(v["counts"]["candidates"], 4620);
     assert!(v["counts"]["feasible"].as_u64().unwrap() > 0);
     assert_eq!(v["best"]["joints_deg"].as_array().unwrap().len(), 66);
     assert_eq!(v["ranking"].as_array().unwrap().len(), 3);
     assert_eq!(v["ranking"][0]["index"], v["best"]["index"]);
-    let w: f64 = v["weights"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).sum();
+    let w: f64 = v["weights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .sum();
     assert!((w - 1.0).abs() < 1e-9);
     assert!(v["timing_ms"]["ik"].as_f64().is_some());
 }
 
 #[test]
 fn plan_scenario_four_has_no_best_and_exits_zero() {
-    let out = basepos(&["plan", &repo("data/paths/scenario4_flat_3500.csv"), "--format", "json", "--grid", "5,8,8"]);
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario4_flat_3500.csv"),
+        "--format",
+        "json",
+        "--grid",
+        "5,8,8",
+    ]);
     let v = json(&out);
     assert!(v["best"].is_null());
     assert_eq!(v["counts"]["feasible"], 0);
@@ -116,7 +165,10 @@ fn plan_all_and_joints_out() {
     let v = json(&out);
     let all = v["candidates"].as_array().unwrap();
     assert_eq!(all.len(), 10 * 10 * 11 + 11);
-    assert!(all.iter().all(|c| ["outside_platform", "pruned", "infeasible", "feasible"].contains(&c["status"].as_str().unwrap())));
+    assert!(all.iter().all(|c| {
+        ["outside_platform", "pruned", "infeasible", "feasible"]
+            .contains(&c["status"].as_str().unwrap())
+    }));
     let csv = std::fs::read_to_string(&joints).unwrap();
     if v["best"].is_null() {
         assert_eq!(csv.lines().count(), 1);
@@ -129,20 +181,68 @@ fn plan_all_and_joints_out() {
 fn plan_bad_input_names_file_and_line() {
     let cases = [
         ("x,y,z,yaw,pitch\n0,0,0,0,0\n", ":1: missing column `roll`"),
-        ("x,y,z,yaw,pitch,roll\n0,0,0,0,0,0\n0,abc,0,0,0,0\n", ":3: `abc` is not a number"),
+        (
+            "x,y,z,yaw,pitch,roll\n0,0,0,0,0,0\n0,abc,0,0,0,0\n",
+            ":3: `abc` is not a number",
+        ),
         ("x,y,z,yaw,pitch,roll\n", "no path points"),
-        ("x,y,z,qw,qx,qy,qz\n0,0,0,0.5,0,0,0\n", ":2: quaternion norm"),
+        (
+            "x,y,z,qw,qx,qy,qz\n0,0,0,0.5,0,0,0\n",
+            ":2: quaternion norm",
+        ),
     ];
     for (i, (text, msg)) in cases.iter().enumerate() {
         let f = tmp(&format!("bad{i}.csv"), text);
         let out = basepos(&["plan", &f]);
         assert_eq!(out.status.code(), Some(2));
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.starts_with("error: ") && err.contains(&f) && err.contains(msg), "{err}");
+        assert!(
+            err.starts_with("error: ") && err.contains(&f) && err.contains(msg),
+            "{err}"
+        );
     }
     let out = basepos(&["plan", "/nonexistent/path.csv"]);
     assert_eq!(out.status.code(), Some(2));
-    let out = basepos(&["plan", &repo("data/paths/scenario1_flat_1800.csv"), "--grid", "1,2"]);
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--grid",
+        "1,2",
+    ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--grid"));
+}
+
+#[test]
+fn check_exit_status_tells_feasible_from_infeasible() {
+    let v = json(&basepos(&[
+        "check",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["feasible"], true);
+    let out = basepos(&[
+        "check",
+        &repo("data/paths/scenario4_flat_3500.csv"),
+        "--format",
+        "json",
+        "--grid",
+        "3,6,6",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["feasible"], false);
+    let runs = v["runs"].as_array().unwrap();
+    if !runs.is_empty() {
+        assert_eq!(runs[0]["first"], 0);
+        assert_eq!(runs.last().unwrap()["last"], 65);
+    }
+    let bad = tmp("check_bad.csv", "x,y,z\n");
+    assert_eq!(basepos(&["check", &bad]).status.code(), Some(2));
 }

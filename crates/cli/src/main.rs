@@ -1,6 +1,7 @@
 //! `basepos`: the command line over the planning libraries. Parses arguments, reads files,
 //! prints results and maps errors to exit statuses (docs/exit-status.md); nothing else.
 
+mod check_cmd;
 mod plan_cmd;
 mod robot_cmd;
 
@@ -27,6 +28,8 @@ struct Cli {
 enum Command {
     /// The best base position for a path segment.
     Plan(plan_cmd::PlanArgs),
+    /// Whether a segment fits one base position, and how to cut it (exit 0 feasible, 1 not).
+    Check(plan_cmd::SegmentArgs),
     /// Forward and inverse kinematics of the robot.
     Robot {
         #[command(subcommand)]
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Robot { command } => robot_cmd::run(command),
         Command::Plan(args) => plan_cmd::run(args),
+        Command::Check(args) => check_cmd::run(args),
     };
     match result {
         Ok(Outcome::Done) => ExitCode::from(EXIT_OK),

@@ -10,7 +10,11 @@ fn scenario(name: &str) -> Vec<SurfacePoint> {
     parse_path(&std::fs::read_to_string(&path).unwrap()).unwrap()
 }
 
-const FEASIBLE: [&str; 3] = ["scenario1_flat_1800.csv", "scenario2_right_1800.csv", "scenario3_left_1800.csv"];
+const FEASIBLE: [&str; 3] = [
+    "scenario1_flat_1800.csv",
+    "scenario2_right_1800.csv",
+    "scenario3_left_1800.csv",
+];
 
 #[test]
 fn best_tracks_reproduce_every_gun_pose() {
@@ -19,21 +23,33 @@ fn best_tracks_reproduce_every_gun_pose() {
         let points = scenario(name);
         let settings = PlanSettings::default();
         let p = plan(&model, &points, &settings, None);
-        let best = p.best().unwrap_or_else(|| panic!("{name}: no feasible base"));
+        let best = p
+            .best()
+            .unwrap_or_else(|| panic!("{name}: no feasible base"));
         let track = best.track.as_ref().unwrap();
         let guns = gun_poses(&points, settings.standoff_mm);
         assert_eq!(track.joints.len(), guns.len());
-        let base = Pose::from_parts(Translation3::from(best.candidate.position_mm), *model.mount());
+        let base = Pose::from_parts(
+            Translation3::from(best.candidate.position_mm),
+            *model.mount(),
+        );
         for (i, (q, g)) in track.joints.iter().zip(&guns).enumerate() {
             let tcp = base * model.tcp(q);
             assert!(poses_match(&tcp, &g.0), "{name}: pose {i}");
-            assert!(model.admissible(q), "{name}: pose {i} out of limits or wrist margin: {q:?}");
+            assert!(
+                model.admissible(q),
+                "{name}: pose {i} out of limits or wrist margin: {q:?}"
+            );
         }
         for w in track.joints.windows(2) {
             assert!((w[1] - w[0]).amax() <= settings.track.max_joint_step_rad + 1e-12);
         }
         // The ranking is ascending in xi* and the weights sum to 1.
-        let xs: Vec<f64> = p.ranking.iter().map(|&i| p.results[i].xi_star.unwrap()).collect();
+        let xs: Vec<f64> = p
+            .ranking
+            .iter()
+            .map(|&i| p.results[i].xi_star.unwrap())
+            .collect();
         assert!(xs.windows(2).all(|w| w[0] <= w[1]));
         assert!((p.weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert_eq!(p.counts.candidates, 4620);
@@ -43,7 +59,12 @@ fn best_tracks_reproduce_every_gun_pose() {
 
 #[test]
 fn large_patch_has_no_feasible_base() {
-    let p = plan(&Model::irb5500(), &scenario("scenario4_flat_3500.csv"), &PlanSettings::default(), None);
+    let p = plan(
+        &Model::irb5500(),
+        &scenario("scenario4_flat_3500.csv"),
+        &PlanSettings::default(),
+        None,
+    );
     assert!(p.best().is_none());
     assert_eq!(p.counts.feasible, 0);
     assert_eq!(p.weights, [1.0 / 3.0; 3]);
@@ -55,7 +76,10 @@ fn ranking_is_the_same_with_one_and_two_threads() {
     let points = scenario("scenario2_right_1800.csv");
     let settings = PlanSettings::default();
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| plan(&model, &points, &settings, None))
     };
     let (a, b) = (run(1), run(2));
@@ -72,13 +96,52 @@ fn platform_box_excludes_candidates() {
     let model = Model::irb5500();
     let points = scenario("scenario1_flat_1800.csv");
     let mut settings = PlanSettings::default();
-    settings.grid = basepos_planner::ConeGridSpec { k: 4, l: 8, q: 4, r_min_mm: 600.0, r_max_mm: 3000.0 };
+    settings.grid = basepos_planner::ConeGridSpec {
+        k: 4,
+        l: 8,
+        q: 4,
+        r_min_mm: 600.0,
+        r_max_mm: 3000.0,
+    };
     settings.platform = Some(basepos_planner::PlatformBox {
         min_mm: Vector3::new(-1e5, -1e5, -1e5),
         max_mm: Vector3::new(1e5, 1e5, 1500.0),
     });
     let p = plan(&model, &points, &settings, None);
-    let above = p.results.iter().filter(|r| r.candidate.position_mm.z > 1500.0).count();
+    let above = p
+        .results
+        .iter()
+        .filter(|r| r.candidate.position_mm.z > 1500.0)
+        .count();
     assert!(above > 0);
     assert_eq!(p.counts.outside_platform, above);
+}
+
+#[test]
+fn check_cuts_the_large_patch_into_feasible_runs() {
+    use basepos_planner::check::{check, first_feasible};
+    let model = Model::irb5500();
+    let settings = PlanSettings::default();
+    for name in FEASIBLE {
+        assert!(check(&model, &scenario(name), &settings).feasible, "{name}");
+    }
+    let points = scenario("scenario4_flat_3500.csv");
+    let c = check(&model, &points, &settings);
+    assert!(!c.feasible);
+    assert!(c.runs.len() >= 2, "{:?}", c.runs);
+    assert_eq!(c.runs[0].first, 0);
+    assert_eq!(c.runs.last().unwrap().last, points.len() - 1);
+    for (i, r) in c.runs.iter().enumerate() {
+        if i > 0 {
+            assert_eq!(r.first, c.runs[i - 1].last + 1);
+        }
+        let p = plan(&model, &points[r.first..=r.last], &settings, None);
+        assert_eq!(p.best().unwrap().candidate, r.best, "run {i}");
+        if r.last + 1 < points.len() {
+            assert!(
+                first_feasible(&model, &points[r.first..=r.last + 1], &settings).is_none(),
+                "run {i} could grow"
+            );
+        }
+    }
 }

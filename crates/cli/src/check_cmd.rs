@@ -1,0 +1,70 @@
+//! `basepos check`: does the segment fit one base position, and if not, how to cut it
+//! (SPEC section 9). Exit status 0 when feasible, 1 when infeasible.
+
+use anyhow::Result;
+use basepos_planner::check::check;
+use serde_json::json;
+
+use crate::plan_cmd::{SegmentArgs, load_segment};
+use crate::{Format, Outcome};
+
+/// Runs `basepos check`.
+pub fn run(a: SegmentArgs) -> Result<Outcome> {
+    let seg = load_segment(&a)?;
+    let c = check(&seg.model, &seg.points, &seg.settings);
+    let runs: Vec<_> = c
+        .runs
+        .iter()
+        .map(|r| {
+            let p = r.best.position_mm;
+            json!({"first": r.first, "last": r.last, "position_mm": [p.x, p.y, p.z], "index": r.best.index, "xi_star": r.xi_star})
+        })
+        .collect();
+    match a.format {
+        Format::Json => println!(
+            "{}",
+            json!({
+                "feasible": c.feasible,
+                "certain_by_map": false,
+                "witness": c.witness.map(|w| json!({"position_mm": [w.position_mm.x, w.position_mm.y, w.position_mm.z], "index": w.index})),
+                "coverage": c.coverage,
+                "runs": runs,
+                "timing_ms": {"verdict": c.timing_ms.0, "cut": c.timing_ms.1},
+            })
+        ),
+        Format::Text => {
+            if c.feasible {
+                let w = c.witness.expect("feasible");
+                println!(
+                    "feasible: base {:.1} {:.1} {:.1} mm (index {:?}) paints the whole segment ({:.1} ms)",
+                    w.position_mm.x, w.position_mm.y, w.position_mm.z, w.index, c.timing_ms.0
+                );
+            } else if c.runs.is_empty() {
+                println!(
+                    "infeasible: some pose cannot be reached from any candidate; no cut helps ({:.1} ms)",
+                    c.timing_ms.0
+                );
+            } else {
+                println!(
+                    "infeasible: cut into {} run(s); the longest covers {:.0}% of the poses ({:.1} ms + {:.1} ms)",
+                    c.runs.len(),
+                    100.0 * c.coverage.unwrap_or(0.0),
+                    c.timing_ms.0,
+                    c.timing_ms.1
+                );
+                for r in &c.runs {
+                    let p = r.best.position_mm;
+                    println!(
+                        "  poses {:>3}..={:<3} base {:.1} {:.1} {:.1} mm  xi* {:.4}",
+                        r.first, r.last, p.x, p.y, p.z, r.xi_star
+                    );
+                }
+            }
+        }
+    }
+    Ok(if c.feasible {
+        Outcome::Done
+    } else {
+        Outcome::Infeasible
+    })
+}
