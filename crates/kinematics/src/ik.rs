@@ -10,7 +10,7 @@
 //! Both return only converged solutions: positions within 1e-5 mm and orientations within
 //! 1e-8 rad, a hundred times inside the tolerances of SPEC section 1.
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
@@ -36,14 +36,14 @@ const ON_AXIS1_MM: f64 = 200.0;
 const ON_AXIS1_THETA1_STEPS: usize = 12;
 /// Extra wrist guesses (|q5|, q6) in radians tried near axis 1.
 const NEAR_AXIS1_STARTS: [(f64, f64); 8] = [
-    (0.785, 0.0),
-    (0.785, 1.571),
-    (0.785, 3.142),
-    (0.785, -1.571),
-    (2.356, 0.0),
-    (2.356, 1.571),
-    (2.356, 3.142),
-    (2.356, -1.571),
+    (FRAC_PI_4, 0.0),
+    (FRAC_PI_4, FRAC_PI_2),
+    (FRAC_PI_4, PI),
+    (FRAC_PI_4, -FRAC_PI_2),
+    (3.0 * FRAC_PI_4, 0.0),
+    (3.0 * FRAC_PI_4, FRAC_PI_2),
+    (3.0 * FRAC_PI_4, PI),
+    (3.0 * FRAC_PI_4, -FRAC_PI_2),
 ];
 /// How far out of reach (in the cosine of the elbow angle) a fixed-point guess may stray.
 const ARM_PROJECTION_LIMIT: f64 = 1.3;
@@ -513,29 +513,7 @@ mod tests {
     use crate::pose::poses_match;
     use proptest::prelude::*;
 
-    /// A deterministic generator (SplitMix64) so the statistics test is reproducible.
-    struct SplitMix(u64);
-    impl SplitMix {
-        fn next_f64(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
-    fn random_admissible(model: &Model, rng: &mut SplitMix) -> Joints {
-        loop {
-            let q = Joints::from_fn(|j, _| {
-                let r = model.limits()[j];
-                r.min + (r.max - r.min) * rng.next_f64()
-            });
-            if model.wrist().ok(q[4]) {
-                return q;
-            }
-        }
-    }
+    use crate::sample::SplitMix64;
 
     fn same_up_to_turns(a: &Joints, b: &Joints) -> bool {
         (0..6).all(|j| wrap_angle(a[j] - b[j]).abs() < 1e-6)
@@ -545,11 +523,11 @@ mod tests {
     fn all_branches_recover_the_generating_configuration() {
         let model = Model::irb5500();
         let mut data = Data::default();
-        let mut rng = SplitMix(7);
+        let mut rng = SplitMix64(7);
         let n = 10_000;
         let mut found = 0;
         for _ in 0..n {
-            let q = random_admissible(&model, &mut rng);
+            let q = model.random_admissible(&mut rng);
             let target = model.flange(&q);
             let sols = model.ik_all(&target, &mut data);
             for s in sols.as_slice() {
@@ -573,9 +551,9 @@ mod tests {
     fn tracking_converges_from_nearby_seed() {
         let model = Model::irb5500();
         let mut data = Data::default();
-        let mut rng = SplitMix(11);
+        let mut rng = SplitMix64(11);
         for _ in 0..2000 {
-            let q = random_admissible(&model, &mut rng);
+            let q = model.random_admissible(&mut rng);
             let seed = q + Joints::from_fn(|_, _| (rng.next_f64() * 2.0 - 1.0) * 2f64.to_radians());
             let target = model.flange(&q);
             let got = model

@@ -10,6 +10,7 @@ mod ik;
 mod model;
 pub mod pose;
 mod robot_file;
+pub mod sample;
 
 pub use fk::Data;
 pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution, Solutions};

@@ -6,18 +6,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use basepos_kinematics::sample::SplitMix64;
 use basepos_kinematics::{Data, Joints, Model};
-
-struct SplitMix(u64);
-impl SplitMix {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn median_ns(batches: usize, per_batch: usize, mut f: impl FnMut(usize)) -> f64 {
     let mut times: Vec<f64> = (0..batches)
@@ -35,21 +25,9 @@ fn median_ns(batches: usize, per_batch: usize, mut f: impl FnMut(usize)) -> f64 
 
 fn main() {
     let model = Model::irb5500();
-    let mut rng = SplitMix(42);
+    let mut rng = SplitMix64(42);
     let n = 4096;
-    let configs: Vec<Joints> = (0..n)
-        .map(|_| {
-            loop {
-                let q = Joints::from_fn(|j, _| {
-                    let r = model.limits()[j];
-                    r.min + (r.max - r.min) * rng.next_f64()
-                });
-                if model.wrist().ok(q[4]) {
-                    break q;
-                }
-            }
-        })
-        .collect();
+    let configs: Vec<Joints> = (0..n).map(|_| model.random_admissible(&mut rng)).collect();
     let targets: Vec<_> = configs.iter().map(|q| model.flange(q)).collect();
     let seeds: Vec<Joints> = configs
         .iter()
