@@ -22,7 +22,7 @@ use crate::pose::{Pose, rot_z, rotation_error};
 pub const CONVERGED_POSITION_MM: f64 = 1e-5;
 /// Newton stops when the orientation error is below this (rad).
 pub const CONVERGED_ORIENTATION_RAD: f64 = 1e-8;
-const MAX_NEWTON_ITERATIONS: usize = 24;
+const MAX_NEWTON_ITERATIONS: usize = 60;
 const MAX_NEWTON_STEP_RAD: f64 = 0.35;
 const MAX_FIXED_POINT_ITERATIONS: usize = 40;
 const Q5_TABLE: usize = 128;
