@@ -14,6 +14,6 @@ pub mod track;
 
 pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
 pub use gun::{FlangeTargets, GunPose, gun_poses};
-pub use path::{PathError, SurfacePoint, parse_path};
+pub use path::{PathError, SurfacePoint, parse_path, parse_poses};
 pub use plan::{Plan, PlanSettings, Prefilter, Status, plan};
 pub use track::{Track, TrackSettings};

@@ -92,8 +92,9 @@ fn layout(header: &[&str], line: usize) -> Result<Layout, PathError> {
     }
 }
 
-/// Reads a path from CSV text. Nothing half-read is returned: any error rejects the whole file.
-pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
+/// Reads pose rows (either column form) from CSV text, with no path-level checks; used for
+/// path files and for `basepos map query`. Any error rejects the whole text.
+pub fn parse_poses(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut layout_found: Option<(Layout, usize)> = None;
     let mut points = Vec::new();
@@ -155,15 +156,6 @@ pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
             ));
         }
         let frame = Pose::from_parts(Translation3::new(pos[0], pos[1], pos[2]), rotation);
-        if let Some(prev) = points.last() {
-            let prev: &SurfacePoint = prev;
-            if basepos_kinematics::pose::poses_match(&prev.frame, &frame) {
-                return Err(err(
-                    line,
-                    format!("repeats the point of line {}", prev.line),
-                ));
-            }
-        }
         points.push(SurfacePoint { frame, line });
     }
     if layout_found.is_none() {
@@ -171,6 +163,21 @@ pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
     }
     if points.is_empty() {
         return Err(err(0, "no path points after the header"));
+    }
+    Ok(points)
+}
+
+/// Reads a path from CSV text (SPEC section 2), rejecting repeated consecutive points and unit
+/// mistakes. Nothing half-read is returned: any error rejects the whole file.
+pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
+    let points = parse_poses(text)?;
+    for w in points.windows(2) {
+        if basepos_kinematics::pose::poses_match(&w[0].frame, &w[1].frame) {
+            return Err(err(
+                w[1].line,
+                format!("repeats the point of line {}", w[0].line),
+            ));
+        }
     }
     if points.len() > 1 {
         let (mut lo, mut hi) = (

@@ -1,0 +1,525 @@
+//! Building the map with a guarantee of no false negatives.
+//!
+//! Joint 1 is left at zero (axis-1 turns are handled by the canonical form, see [`crate::grid`]).
+//! Joints 2 and 3 are sampled as Phi = q2 + q3 and q2 (with Phi fixed only the upper arm turns,
+//! so the flange moves by a fixed vector: `flange = K(Phi, q4, q5) + U(q2)`), q4 over a full turn
+//! and q5 over its admissible intervals (limits and wrist margin); q6 does not move the flange
+//! origin or its z axis. Steps are at most the asked ones, endpoints included.
+//!
+//! Every admissible configuration lies within half a step of a sample in each coordinate (q2
+//! within `(dq2 + dPhi) / 2`, the Phi slices being parallelograms), so its flange is within
+//! `eps_p = sum_j L_j step_j / 2` of the sample's, with `L_j` the distance bound from axis j to
+//! the flange; its flange z axis within `eps_a0 + eps_p / (r - eps_p)` (the second term from the
+//! azimuth in the canonical form). Each sampled cell is therefore dilated by
+//! `ceil(eps / cell)` cells in every coordinate, and its azimuth-offset interval widened by the
+//! matching angle: a reachable pose always finds its cell set.
+
+use std::f64::consts::{PI, TAU};
+use std::time::Instant;
+
+use basepos_kinematics::{Joints, Model, Pose};
+use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
+
+use crate::grid::{Grid, MAX_DIRECTION_CELLS, canonical};
+
+/// Resolution of a map build.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BuildSettings {
+    /// Position cell side, mm.
+    pub cell_mm: f64,
+    /// Direction cells per axis of the [-1, 1]^3 grid (at most 32).
+    pub direction_cells: usize,
+    /// Largest step of Phi = q2 + q3 and of q2, degrees.
+    pub arm_step_deg: f64,
+    /// Largest step of q4 and q5, degrees.
+    pub wrist_step_deg: f64,
+}
+
+impl Default for BuildSettings {
+    fn default() -> Self {
+        BuildSettings {
+            cell_mm: 50.0,
+            direction_cells: 20,
+            arm_step_deg: 1.0,
+            wrist_step_deg: 2.5,
+        }
+    }
+}
+
+/// Figures of a finished build.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BuildStats {
+    /// Sampled configurations.
+    pub samples: u64,
+    /// Wall time, seconds.
+    pub seconds: f64,
+    /// Set direction bits after dilation.
+    pub set_bits: u64,
+    /// Position error bound eps_p, mm.
+    pub eps_position_mm: f64,
+    /// Direction error bound without the azimuth term.
+    pub eps_direction: f64,
+}
+
+/// A map in memory: grid, direction bits per block, azimuth-offset interval per block.
+#[derive(Debug, Clone)]
+pub struct MapData {
+    /// Cell layout.
+    pub grid: Grid,
+    /// `blocks * rows` rows of 32 direction bits.
+    pub bits: Vec<u32>,
+    /// Per block `[lo, hi]` (rad) of `psi0 - side * pi`; `lo > hi` when empty.
+    pub azimuth: Vec<[f32; 2]>,
+    /// Joint 1 limits, rad.
+    pub q1_limits: [f64; 2],
+    /// Model hash the map belongs to.
+    pub robot_hash: u64,
+    /// Build settings.
+    pub settings: BuildSettings,
+    /// Build figures.
+    pub stats: BuildStats,
+}
+
+/// Why a build cannot start.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum BuildError {
+    /// A setting is out of range.
+    #[error("{0}")]
+    Settings(String),
+}
+
+/// Grid values covering `[lo, hi]` with steps of at most `step`, endpoints included.
+fn closed_grid(lo: f64, hi: f64, step: f64) -> (usize, f64) {
+    if hi <= lo {
+        return (1, 0.0);
+    }
+    let n = ((hi - lo) / step).ceil().max(1.0) as usize;
+    (n + 1, (hi - lo) / n as f64)
+}
+
+/// Admissible intervals of q5: its limits minus the wrist margin around every singular value.
+pub fn q5_intervals(model: &Model) -> Vec<[f64; 2]> {
+    let r = model.limits()[4];
+    let w = model.wrist();
+    let mut cuts = vec![r.min, r.max];
+    for s in &w.singular_q5 {
+        let mut k = ((r.min - s - w.margin) / TAU).floor() - 1.0;
+        while s + k * TAU - w.margin <= r.max + TAU {
+            for c in [s + k * TAU - w.margin, s + k * TAU + w.margin] {
+                if c > r.min && c < r.max {
+                    cuts.push(c);
+                }
+            }
+            k += 1.0;
+        }
+    }
+    cuts.sort_by(f64::total_cmp);
+    cuts.windows(2)
+        .filter(|c| c[1] > c[0] && w.ok(0.5 * (c[0] + c[1])))
+        .map(|c| [c[0], c[1]])
+        .collect()
+}
+
+struct Acc {
+    bits: Vec<u32>,
+    umin: Vec<f64>,
+    umax: Vec<f64>,
+    samples: u64,
+}
+
+impl Acc {
+    fn new(grid: &Grid) -> Acc {
+        Acc {
+            bits: vec![0; grid.blocks() * grid.rows()],
+            umin: vec![f64::INFINITY; grid.blocks()],
+            umax: vec![f64::NEG_INFINITY; grid.blocks()],
+            samples: 0,
+        }
+    }
+
+    fn merge(mut self, other: Acc) -> Acc {
+        self.bits
+            .iter_mut()
+            .zip(&other.bits)
+            .for_each(|(a, b)| *a |= b);
+        self.umin
+            .iter_mut()
+            .zip(&other.umin)
+            .for_each(|(a, b)| *a = a.min(*b));
+        self.umax
+            .iter_mut()
+            .zip(&other.umax)
+            .for_each(|(a, b)| *a = a.max(*b));
+        self.samples += other.samples;
+        self
+    }
+}
+
+fn rot_z(angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Links 3.. composed: frame 4 relative to the elbow's RotZ, times the wrist, for q4 and q5.
+fn wrist_transform(model: &Model, q4: f64, q5: f64) -> Pose {
+    let q = Joints::new(0.0, 0.0, 0.0, q4, q5, 0.0);
+    let l = model.links();
+    let mut t = Pose::identity();
+    for link in &l[3..] {
+        t = t
+            * link.fixed
+            * Pose::from_parts(
+                Default::default(),
+                nalgebra::Rotation3::from_matrix_unchecked(rot_z(link.angle(&q))),
+            );
+    }
+    t
+}
+
+/// Builds the map of `model`. `progress(done, total)` is called as slices of Phi finish.
+pub fn build(
+    model: &Model,
+    settings: &BuildSettings,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<MapData, BuildError> {
+    let s = settings;
+    if !(s.cell_mm >= 1.0 && s.cell_mm <= 1000.0) {
+        return Err(BuildError::Settings(format!(
+            "cell size {} mm is outside [1, 1000]",
+            s.cell_mm
+        )));
+    }
+    if !(2..=MAX_DIRECTION_CELLS).contains(&s.direction_cells) {
+        return Err(BuildError::Settings(format!(
+            "direction cells {} is outside [2, {MAX_DIRECTION_CELLS}]",
+            s.direction_cells
+        )));
+    }
+    if !(s.arm_step_deg >= 0.01
+        && s.arm_step_deg <= 10.0
+        && s.wrist_step_deg >= 0.01
+        && s.wrist_step_deg <= 20.0)
+    {
+        return Err(BuildError::Settings(
+            "steps must be in [0.01, 10] (arm) and [0.01, 20] (wrist) degrees".into(),
+        ));
+    }
+    let t0 = Instant::now();
+    let l = model.links();
+    let lim = model.limits();
+    let tn: Vec<f64> = l
+        .iter()
+        .map(|k| k.fixed.translation.vector.norm())
+        .collect();
+    let after = |i: usize| tn[i + 1..].iter().sum::<f64>();
+    let (l_q2, l_phi, l_q4, l_q5) = (tn[2], after(2), after(3), after(4) + after(5));
+
+    // Phi (row angle theta2 + theta3) grid, q2 grid inside each slice, q4 and q5 grids.
+    let (off2, off3) = (l[1].offset, l[2].offset);
+    let (phi_lo, phi_hi) = (lim[1].min + lim[2].min, lim[1].max + lim[2].max);
+    let arm = s.arm_step_deg.to_radians();
+    let wrist = s.wrist_step_deg.to_radians();
+    let (n_phi, d_phi) = closed_grid(phi_lo, phi_hi, arm);
+    let q4_values: Vec<f64> = if lim[3].span() >= TAU {
+        let n = (TAU / wrist).ceil() as usize;
+        (0..n).map(|i| -PI + TAU * i as f64 / n as f64).collect()
+    } else {
+        let (n, d) = closed_grid(lim[3].min, lim[3].max, wrist);
+        (0..n).map(|i| lim[3].min + d * i as f64).collect()
+    };
+    let d_q4 = if q4_values.len() > 1 {
+        q4_values[1] - q4_values[0]
+    } else {
+        0.0
+    };
+    let mut q5_values = Vec::new();
+    let mut d_q5: f64 = 0.0;
+    for [lo, hi] in q5_intervals(model) {
+        let (n, d) = closed_grid(lo, hi, wrist);
+        d_q5 = d_q5.max(d);
+        q5_values.extend((0..n).map(|i| lo + d * i as f64));
+    }
+    let eps_p = 0.5 * (l_phi * d_phi + l_q2 * (arm + d_phi) + l_q4 * d_q4 + l_q5 * d_q5);
+    let eps_a0 = 0.5 * (d_phi + d_q4 + 2.0 * d_q5);
+
+    let reach = tn[1..].iter().sum::<f64>() + eps_p;
+    let cell = s.cell_mm;
+    let z0 = l[0].fixed.translation.vector.z;
+    let n_r = (reach / cell).ceil() as usize + 2;
+    let z_min = z0 - reach - 2.0 * cell;
+    let n_z = ((2.0 * reach + 4.0 * cell) / cell).ceil() as usize;
+    let grid = Grid {
+        cell_mm: cell,
+        n_r,
+        n_z,
+        z_min_mm: z_min,
+        n_d: s.direction_cells,
+    };
+    let rows = grid.rows();
+
+    let base = l[0].fixed
+        * Pose::from_parts(
+            Default::default(),
+            nalgebra::Rotation3::from_matrix_unchecked(rot_z(l[0].offset)),
+        )
+        * l[1].fixed;
+    let br = *base.rotation.matrix();
+    let bt = base.translation.vector;
+    let t2 = l[2].fixed.translation.vector;
+    let wrists: Vec<Pose> = q4_values
+        .iter()
+        .flat_map(|&q4| q5_values.iter().map(move |&q5| (q4, q5)))
+        .map(|(q4, q5)| wrist_transform(model, q4, q5))
+        .collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+
+    let acc = (0..n_phi)
+        .into_par_iter()
+        .with_min_len(4)
+        .fold(
+            || Acc::new(&grid),
+            |mut acc, ip| {
+                let phi_joint = phi_lo + d_phi * ip as f64; // q2 + q3
+                let phi_row = phi_joint + off2 + off3;
+                let q2_lo = lim[1].min.max(phi_joint - lim[2].max);
+                let q2_hi = lim[1].max.min(phi_joint - lim[2].min);
+                let (n_q2, d_q2) = closed_grid(q2_lo, q2_hi.max(q2_lo), arm);
+                let rp = br * rot_z(phi_row);
+                let (sd, cd) = d_q2.sin_cos();
+                let (s0, c0) = (q2_lo + off2).sin_cos();
+                for w in &wrists {
+                    let k = rp * w.translation.vector + bt;
+                    let a = rp * w.rotation.matrix().column(2);
+                    let (mut c, mut s) = (c0, s0);
+                    for _ in 0..n_q2 {
+                        let u = br * Vector3::new(c * t2.x - s * t2.y, s * t2.x + c * t2.y, t2.z);
+                        let p = k + u;
+                        mark(&grid, &mut acc, &p, &a, eps_p, rows);
+                        (c, s) = (c * cd - s * sd, s * cd + c * sd);
+                    }
+                    acc.samples += n_q2 as u64;
+                }
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(d, n_phi);
+                acc
+            },
+        )
+        .reduce(|| Acc::new(&grid), Acc::merge);
+
+    let (bits, azimuth) = dilate(&grid, &acc, eps_p, eps_a0);
+    let set_bits = bits.iter().map(|r| u64::from(r.count_ones())).sum();
+    Ok(MapData {
+        grid,
+        bits,
+        azimuth,
+        q1_limits: [lim[0].min, lim[0].max],
+        robot_hash: model.kinematic_hash(),
+        settings: *settings,
+        stats: BuildStats {
+            samples: acc.samples,
+            seconds: t0.elapsed().as_secs_f64(),
+            set_bits,
+            eps_position_mm: eps_p,
+            eps_direction: eps_a0,
+        },
+    })
+}
+
+#[inline]
+fn mark(grid: &Grid, acc: &mut Acc, p: &Vector3<f64>, a: &Vector3<f64>, eps_p: f64, rows: usize) {
+    let c = canonical(p, a);
+    let Some((ir, iz)) = grid.position_cell(c.r_mm, c.z_mm) else {
+        return;
+    };
+    let (row, bit) = grid.direction_cell(&c.a_rel);
+    let sin_psi0 = if c.r_mm > 1e-12 { p.y / c.r_mm } else { 0.0 };
+    for side in 0..2 {
+        let on_side = if side == 0 {
+            p.x >= -eps_p
+        } else {
+            p.x <= eps_p
+        };
+        if !on_side {
+            continue;
+        }
+        let b = grid.block(side, ir, iz);
+        acc.bits[b * rows + row] |= bit;
+        let u = if side == 0 { sin_psi0 } else { -sin_psi0 };
+        acc.umin[b] = acc.umin[b].min(u);
+        acc.umax[b] = acc.umax[b].max(u);
+    }
+}
+
+/// Dilates direction sets (by the ring's direction bound), azimuth intervals (by the ring's
+/// angle bound) and then positions (by eps_p).
+fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u32>, Vec<[f32; 2]>) {
+    let rows = grid.rows();
+    let n_d = grid.n_d;
+    let cd = grid.direction_cell_size();
+    let masks: Vec<u32> = (0..rows).map(|r| grid.sphere_row_mask(r)).collect();
+    let full_mask = (
+        if n_d == 32 {
+            u32::MAX
+        } else {
+            (1u32 << n_d) - 1
+        },
+        masks.clone(),
+    );
+    let mut dir = vec![0u32; acc.bits.len()];
+    let mut az = vec![[f64::INFINITY, f64::NEG_INFINITY]; grid.blocks()];
+    for side in 0..2 {
+        for ir in 0..grid.n_r {
+            let r_lo = ir as f64 * grid.cell_mm;
+            let (k, margin) = if r_lo > 2.0 * eps_p {
+                let ea = eps_a0 + eps_p / (r_lo - eps_p);
+                ((ea / cd).ceil() as usize, 3.0 * eps_p / (r_lo - eps_p))
+            } else {
+                (usize::MAX, PI)
+            };
+            for iz in 0..grid.n_z {
+                let b = grid.block(side, ir, iz);
+                let src = &acc.bits[b * rows..(b + 1) * rows];
+                if src.iter().all(|&r| r == 0) {
+                    continue;
+                }
+                let out = &mut dir[b * rows..(b + 1) * rows];
+                if k >= n_d {
+                    out.copy_from_slice(&full_mask.1);
+                } else {
+                    box_dilate(src, out, n_d, k, full_mask.0);
+                    out.iter_mut().zip(&masks).for_each(|(o, m)| *o &= m);
+                }
+                let (lo, hi) = (
+                    acc.umin[b].clamp(-1.0, 1.0).asin() - margin,
+                    acc.umax[b].clamp(-1.0, 1.0).asin() + margin,
+                );
+                az[b] = if hi - lo >= TAU { [-PI, PI] } else { [lo, hi] };
+            }
+        }
+    }
+    let kp = (eps_p / grid.cell_mm).ceil() as i64;
+    let mut bits = vec![0u32; dir.len()];
+    let mut azimuth = vec![[f32::INFINITY, f32::NEG_INFINITY]; grid.blocks()];
+    for side in 0..2 {
+        for ir in 0..grid.n_r as i64 {
+            for iz in 0..grid.n_z as i64 {
+                let b = grid.block(side, ir as usize, iz as usize);
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                for jr in (ir - kp).max(0)..=(ir + kp).min(grid.n_r as i64 - 1) {
+                    for jz in (iz - kp).max(0)..=(iz + kp).min(grid.n_z as i64 - 1) {
+                        let nb = grid.block(side, jr as usize, jz as usize);
+                        if az[nb][0] > az[nb][1] {
+                            continue;
+                        }
+                        lo = lo.min(az[nb][0]);
+                        hi = hi.max(az[nb][1]);
+                        for r in 0..rows {
+                            bits[b * rows + r] |= dir[nb * rows + r];
+                        }
+                    }
+                }
+                if lo <= hi {
+                    // Round outwards to f32.
+                    azimuth[b] = [(lo as f32).next_down(), (hi as f32).next_up()];
+                }
+            }
+        }
+    }
+    (bits, azimuth)
+}
+
+/// Box dilation by `k` cells along all three axes of a dense direction block.
+fn box_dilate(src: &[u32], out: &mut [u32], n_d: usize, k: usize, full: u32) {
+    // Along z (bits within a row).
+    let mut a: Vec<u32> = src
+        .iter()
+        .map(|&r| {
+            let mut v = r;
+            for s in 1..=k {
+                v |= (r << s) | (r >> s);
+            }
+            v & full
+        })
+        .collect();
+    // Along y, then x (neighbouring rows).
+    for stride in [1usize, n_d] {
+        let b = a.clone();
+        for ix in 0..n_d {
+            for iy in 0..n_d {
+                let (i, j) = if stride == 1 { (ix, iy) } else { (iy, ix) };
+                // (i, j): i the fixed coordinate, j the one dilated.
+                let idx = |jj: usize| {
+                    if stride == 1 {
+                        i * n_d + jj
+                    } else {
+                        jj * n_d + i
+                    }
+                };
+                let mut v = 0;
+                for jj in j.saturating_sub(k)..=(j + k).min(n_d - 1) {
+                    v |= b[idx(jj)];
+                }
+                a[idx(j)] = v;
+            }
+        }
+    }
+    out.copy_from_slice(&a);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn q5_intervals_keep_the_wrist_margin() {
+        let m = Model::irb5500();
+        let iv = q5_intervals(&m);
+        assert_eq!(iv.len(), 2);
+        let deg = |v: f64| (v.to_degrees() * 1e6).round() / 1e6;
+        assert_eq!([deg(iv[0][0]), deg(iv[0][1])], [-170.0, -10.0]);
+        assert_eq!([deg(iv[1][0]), deg(iv[1][1])], [10.0, 170.0]);
+    }
+
+    #[test]
+    fn decomposition_matches_forward_kinematics() {
+        let model = Model::irb5500();
+        let l = model.links();
+        let base = l[0].fixed
+            * Pose::from_parts(
+                Default::default(),
+                nalgebra::Rotation3::from_matrix_unchecked(rot_z(l[0].offset)),
+            )
+            * l[1].fixed;
+        for (q2, q3, q4, q5) in [
+            (0.3, -0.2, 1.0, 0.7),
+            (-0.9, 1.1, -2.5, -1.9),
+            (2.0, 0.4, 3.0, 2.8),
+        ] {
+            let q = Joints::new(0.0, q2, q3, q4, q5, 0.0);
+            let f = model.flange(&q);
+            let phi_row = q2 + q3 + l[1].offset + l[2].offset;
+            let rp = base.rotation.matrix() * rot_z(phi_row);
+            let w = wrist_transform(&model, q4, q5);
+            let t2 = l[2].fixed.translation.vector;
+            let u = base.rotation.matrix() * rot_z(q2 + l[1].offset) * t2;
+            let p = rp * w.translation.vector + base.translation.vector + u;
+            assert!((p - f.translation.vector).norm() < 1e-9);
+            let a = rp * w.rotation.matrix().column(2);
+            assert!((a - f.rotation.matrix().column(2)).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn box_dilation_reaches_k_cells() {
+        let n = 8;
+        let mut src = vec![0u32; n * n];
+        src[3 * n + 4] = 1 << 5;
+        let mut out = vec![0u32; n * n];
+        box_dilate(&src, &mut out, n, 1, (1 << n) - 1);
+        let count: u32 = out.iter().map(|r| r.count_ones()).sum();
+        assert_eq!(count, 27);
+        assert_eq!(out[2 * n + 3] & (1 << 4), 1 << 4);
+        assert_eq!(out[1 * n + 4], 0);
+    }
+}

@@ -1,0 +1,230 @@
+//! Reachability map of the robot (SPEC section 8): built once per robot model, stored in a
+//! file, memory-mapped, and queried "may this flange pose (F1) be reached within the limits and
+//! the wrist margin?". It never rejects a reachable pose ([`build`] says why), so pruning the
+//! cone grid with it leaves the planner's feasible set and ranking unchanged.
+
+pub mod build;
+pub mod file;
+pub mod grid;
+
+use std::f64::consts::{PI, TAU};
+use std::path::Path;
+
+use basepos_kinematics::sample::SplitMix64;
+use basepos_kinematics::{Model, Pose};
+
+pub use build::{BuildSettings, BuildStats, MapData, build};
+pub use file::{MapFile, MapFileError, write_map};
+use grid::{Grid, canonical};
+
+#[derive(Debug)]
+enum Storage {
+    Owned(MapData),
+    Mapped(MapFile),
+}
+
+/// A reachability map ready for queries, in memory or memory-mapped from a file.
+#[derive(Debug)]
+pub struct ReachMap {
+    storage: Storage,
+    grid: Grid,
+    q1: [f64; 2],
+}
+
+impl ReachMap {
+    /// A map from a fresh build.
+    pub fn from_data(data: MapData) -> ReachMap {
+        let (grid, q1) = (data.grid, data.q1_limits);
+        ReachMap {
+            storage: Storage::Owned(data),
+            grid,
+            q1,
+        }
+    }
+
+    /// Opens a map file for `model` (refused when built for another robot model).
+    pub fn open(path: &Path, model: &Model) -> Result<ReachMap, MapFileError> {
+        let f = MapFile::open(path, Some(model.kinematic_hash()))?;
+        let (grid, q1) = (f.grid, f.q1_limits());
+        Ok(ReachMap {
+            storage: Storage::Mapped(f),
+            grid,
+            q1,
+        })
+    }
+
+    /// The cell layout.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    fn bits(&self) -> &[u32] {
+        match &self.storage {
+            Storage::Owned(d) => &d.bits,
+            Storage::Mapped(f) => f.bits(),
+        }
+    }
+
+    fn azimuth(&self) -> &[[f32; 2]] {
+        match &self.storage {
+            Storage::Owned(d) => &d.azimuth,
+            Storage::Mapped(f) => f.azimuth(),
+        }
+    }
+
+    /// `false` only when no admissible configuration reaches the flange pose (F1).
+    pub fn allows(&self, flange: &Pose) -> bool {
+        let p = flange.translation.vector;
+        let a = flange.rotation.matrix().column(2).into_owned();
+        let c = canonical(&p, &a);
+        let Some((ir, iz)) = self.grid.position_cell(c.r_mm, c.z_mm) else {
+            return false;
+        };
+        let (row, bit) = self.grid.direction_cell(&c.a_rel);
+        let rows = self.grid.rows();
+        let (bits, az) = (self.bits(), self.azimuth());
+        (0..2).any(|side| {
+            let b = self.grid.block(side, ir, iz);
+            bits[b * rows + row] & bit != 0 && self.azimuth_ok(az[b], side, c.psi)
+        })
+    }
+
+    /// Whether some q1 within limits and some stored offset psi0 give azimuth `psi`.
+    #[inline]
+    fn azimuth_ok(&self, iv: [f32; 2], side: usize, psi: f64) -> bool {
+        let (lo, hi) = (f64::from(iv[0]), f64::from(iv[1]));
+        if lo > hi {
+            return false;
+        }
+        // psi = q1 + psi0: the sum of the two intervals, on the circle.
+        let width = (self.q1[1] - self.q1[0]) + (hi - lo);
+        if width >= TAU {
+            return true;
+        }
+        let centre = 0.5 * (self.q1[0] + self.q1[1] + lo + hi) + if side == 1 { PI } else { 0.0 };
+        let d = (psi - centre + PI).rem_euclid(TAU) - PI;
+        d.abs() <= 0.5 * width + 1e-9
+    }
+
+    /// Build settings of this map.
+    pub fn settings(&self) -> BuildSettings {
+        match &self.storage {
+            Storage::Owned(d) => d.settings,
+            Storage::Mapped(f) => f.settings(),
+        }
+    }
+
+    /// Build statistics of this map.
+    pub fn stats(&self) -> BuildStats {
+        match &self.storage {
+            Storage::Owned(d) => d.stats,
+            Storage::Mapped(f) => f.stats(),
+        }
+    }
+}
+
+impl basepos_planner::Prefilter for ReachMap {
+    fn allows(&self, flange_in_f1: &Pose) -> bool {
+        ReachMap::allows(self, flange_in_f1)
+    }
+}
+
+/// Counts the flange poses of `samples` random admissible configurations (seeded `seed`) that
+/// the map rejects: the measurement of "no false negatives".
+pub fn count_misses(map: &ReachMap, model: &Model, samples: usize, seed: u64) -> usize {
+    use rayon::prelude::*;
+    let chunks = 64usize;
+    (0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            let mut rng = SplitMix64(seed ^ (c as u64).wrapping_mul(0xa076_1d64_78bd_642f));
+            let n = samples / chunks + usize::from(c < samples % chunks);
+            (0..n)
+                .filter(|_| !map.allows(&model.flange(&model.random_admissible(&mut rng))))
+                .count()
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use basepos_kinematics::pose::pose_from_xyz_ypr;
+
+    fn coarse() -> BuildSettings {
+        BuildSettings {
+            cell_mm: 100.0,
+            direction_cells: 12,
+            arm_step_deg: 3.0,
+            wrist_step_deg: 6.0,
+        }
+    }
+
+    #[test]
+    fn coarse_map_never_rejects_a_reachable_pose_and_rejects_far_ones() {
+        let model = Model::irb5500();
+        let map = ReachMap::from_data(build(&model, &coarse(), &|_, _| {}).unwrap());
+        assert_eq!(count_misses(&map, &model, 20_000, 99), 0);
+        assert!(!map.allows(&pose_from_xyz_ypr([5000.0, 0.0, 0.0], [0.0, 0.0, 0.0])));
+        // Behind the robot, beyond the q1 limits, reached only by leaning back or not at all.
+        let behind = pose_from_xyz_ypr([-2500.0, 0.0, 400.0], [0.0, 1.57, 0.0]);
+        let front = pose_from_xyz_ypr([2500.0, 0.0, 400.0], [0.0, 1.57, 0.0]);
+        assert!(map.allows(&front));
+        assert!(!map.allows(&behind));
+    }
+
+    #[test]
+    fn file_round_trip_and_damage_is_refused() {
+        let model = Model::irb5500();
+        let data = build(&model, &coarse(), &|_, _| {}).unwrap();
+        let dir = std::env::temp_dir().join(format!("basepos-map-test-{}", std::process::id()));
+        let path = dir.join("m.bpmap");
+        write_map(&data, &path).unwrap();
+        let map = ReachMap::open(&path, &model).unwrap();
+        let mut rng = SplitMix64(5);
+        let owned = ReachMap::from_data(data);
+        for _ in 0..2000 {
+            let q = model.random_admissible(&mut rng);
+            let mut f = model.flange(&q);
+            f.translation.vector.x += 300.0 * (rng.next_f64() - 0.5);
+            assert_eq!(map.allows(&f), owned.allows(&f));
+        }
+        let bytes = std::fs::read(&path).unwrap();
+        for at in [0, 9, 40, 200, bytes.len() / 2, bytes.len() - 1] {
+            let mut b = bytes.clone();
+            b[at] ^= 0x10;
+            let p = dir.join(format!("flip{at}.bpmap"));
+            std::fs::write(&p, &b).unwrap();
+            assert!(ReachMap::open(&p, &model).is_err(), "flip at {at}");
+        }
+        let p = dir.join("short.bpmap");
+        std::fs::write(&p, &bytes[..bytes.len() - 8]).unwrap();
+        assert!(
+            ReachMap::open(&p, &model)
+                .unwrap_err()
+                .to_string()
+                .contains("truncated")
+        );
+        let other = model.with_tool(Pose::identity());
+        assert!(
+            ReachMap::open(&path, &other).is_ok(),
+            "the tool does not change the map"
+        );
+        let text = basepos_kinematics::IRB5500_TOML
+            .replace("q1 = [-104.0, 104.0]", "q1 = [-100.0, 100.0]");
+        let narrower = Model::from_toml(&text).unwrap();
+        assert!(
+            ReachMap::open(&path, &narrower)
+                .unwrap_err()
+                .to_string()
+                .contains("another robot")
+        );
+        assert!(
+            ReachMap::open(&dir, &model)
+                .unwrap_err()
+                .to_string()
+                .contains("directory")
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
