@@ -11,11 +11,47 @@ fn repo(rel: &str) -> String {
         .into_owned()
 }
 
+fn test_dir() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("basepos-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs the binary with its default map folder inside the test's temporary folder.
 fn basepos(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_basepos"))
         .args(args)
+        .env("BASEPOS_MAP_DIR", test_dir().join("cache"))
         .output()
         .expect("runs")
+}
+
+/// A small map (coarse resolution, same guarantee), built once per test run.
+fn small_map() -> String {
+    static MAP: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    MAP.get_or_init(|| {
+        let out = test_dir()
+            .join("small.bpmap")
+            .to_string_lossy()
+            .into_owned();
+        let o = basepos(&[
+            "map",
+            "build",
+            "--out",
+            &out,
+            "--cell-mm",
+            "80",
+            "--direction-cells",
+            "16",
+            "--arm-step-deg",
+            "2",
+            "--wrist-step-deg",
+            "4",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    })
+    .clone()
 }
 
 fn json(out: &Output) -> serde_json::Value {
@@ -28,9 +64,7 @@ fn json(out: &Output) -> serde_json::Value {
 }
 
 fn tmp(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("basepos-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
+    let p = test_dir().join(name);
     std::fs::write(&p, text).unwrap();
     p.to_string_lossy().into_owned()
 }
@@ -161,6 +195,7 @@ fn plan_all_and_joints_out() {
         "--platform=-5000,5000,-5000,5000,-5000,5000",
         "--joints-out",
         &joints,
+        "--no-map",
     ]);
     let v = json(&out);
     let all = v["candidates"].as_array().unwrap();
@@ -245,4 +280,97 @@ fn check_exit_status_tells_feasible_from_infeasible() {
     }
     let bad = tmp("check_bad.csv", "x,y,z\n");
     assert_eq!(basepos(&["check", &bad]).status.code(), Some(2));
+}
+
+#[test]
+fn plan_with_the_map_agrees_with_the_plain_search() {
+    let map = small_map();
+    let f = repo("data/paths/scenario2_right_1800.csv");
+    let with = json(&basepos(&["plan", &f, "--format", "json", "--map", &map]));
+    let without = json(&basepos(&["plan", &f, "--format", "json", "--no-map"]));
+    assert_eq!(with["ranking"], without["ranking"]);
+    assert_eq!(with["weights"], without["weights"]);
+    assert!(with["counts"]["pruned_by_map"].as_u64().unwrap() > 0);
+    assert_eq!(without["counts"]["pruned_by_map"], 0);
+}
+
+#[test]
+fn map_info_validate_and_query() {
+    let map = small_map();
+    let info = json(&basepos(&["map", "info", &map, "--format", "json"]));
+    assert_eq!(info["matches_robot"], true);
+    assert_eq!(info["grid"]["cell_mm"], 80.0);
+    let v = json(&basepos(&[
+        "map",
+        "validate",
+        &map,
+        "--samples",
+        "50000",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["misses"], 0);
+    assert_eq!(v["samples"], 50000);
+    // A reachable flange pose (from FK) and one far out of reach.
+    let fk = json(&basepos(&[
+        "robot", "fk", "20", "30", "-10", "40", "60", "0", "--format", "json",
+    ]));
+    let (p, y) = (&fk["flange"]["position_mm"], &fk["flange"]["ypr_deg"]);
+    let poses = tmp(
+        "poses.csv",
+        &format!(
+            "x,y,z,yaw,pitch,roll\n{},{},{},{},{},{}\n9000,0,0,0,0,0\n",
+            p[0], p[1], p[2], y[0], y[1], y[2]
+        ),
+    );
+    let out = basepos(&["map", "query", &map, "--poses", &poses]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "1\n0\n");
+}
+
+#[test]
+fn damaged_or_foreign_maps_are_refused() {
+    let map = small_map();
+    let bytes = std::fs::read(&map).unwrap();
+    let mut flipped = bytes.clone();
+    flipped[bytes.len() / 3] ^= 1;
+    let cases = [
+        (tmp("flipped.bpmap", ""), flipped, "checksum"),
+        (
+            tmp("short.bpmap", ""),
+            bytes[..bytes.len() / 2].to_vec(),
+            "truncated",
+        ),
+        (tmp("empty.bpmap", ""), Vec::new(), "too short"),
+    ];
+    for (path, content, msg) in cases {
+        std::fs::write(&path, content).unwrap();
+        let out = basepos(&[
+            "plan",
+            &repo("data/paths/scenario1_flat_1800.csv"),
+            "--map",
+            &path,
+        ]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with("error: ") && err.contains(&path) && err.contains(msg),
+            "{err}"
+        );
+    }
+    let robot = tmp(
+        "narrow.toml",
+        &std::fs::read_to_string(repo("data/robots/irb5500.toml"))
+            .unwrap()
+            .replace("q1 = [-104.0, 104.0]", "q1 = [-90.0, 90.0]"),
+    );
+    let out = basepos(&["map", "validate", &map, "--robot", &robot]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("another robot"));
+    let out = basepos(&["map", "info", &test_dir().to_string_lossy()]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("directory"));
 }

@@ -2,16 +2,24 @@
 //! (SPEC section 9). Exit status 0 when feasible, 1 when infeasible.
 
 use anyhow::Result;
+use basepos_planner::Prefilter;
 use basepos_planner::check::check;
 use serde_json::json;
 
+use crate::map_cmd::map_for;
 use crate::plan_cmd::{SegmentArgs, load_segment};
 use crate::{Format, Outcome};
 
 /// Runs `basepos check`.
 pub fn run(a: SegmentArgs) -> Result<Outcome> {
     let seg = load_segment(&a)?;
-    let c = check(&seg.model, &seg.points, &seg.settings);
+    let map = map_for(&seg.model, a.map.as_deref())?;
+    let c = check(
+        &seg.model,
+        &seg.points,
+        &seg.settings,
+        Some(&map as &dyn Prefilter),
+    );
     let runs: Vec<_> = c
         .runs
         .iter()
@@ -25,9 +33,14 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
             "{}",
             json!({
                 "feasible": c.feasible,
-                "certain_by_map": false,
+                "certain_by_map": c.certain_by_map,
                 "witness": c.witness.map(|w| json!({"position_mm": [w.position_mm.x, w.position_mm.y, w.position_mm.z], "index": w.index})),
-                "coverage": c.coverage,
+                "coverage": c.coverage.map(|v| json!({
+                    "map_bound": v.map_bound,
+                    "exact": v.exact,
+                    "position_mm": [v.candidate.position_mm.x, v.candidate.position_mm.y, v.candidate.position_mm.z],
+                    "index": v.candidate.index,
+                })),
                 "runs": runs,
                 "timing_ms": {"verdict": c.timing_ms.0, "cut": c.timing_ms.1},
             })
@@ -39,19 +52,30 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
                     "feasible: base {:.1} {:.1} {:.1} mm (index {:?}) paints the whole segment ({:.1} ms)",
                     w.position_mm.x, w.position_mm.y, w.position_mm.z, w.index, c.timing_ms.0
                 );
-            } else if c.runs.is_empty() {
+            } else {
+                let cov = c.coverage.expect("infeasible");
                 println!(
-                    "infeasible: some pose cannot be reached from any candidate; no cut helps ({:.1} ms)",
+                    "infeasible{}: one base reaches at most {:.0}% of the poses (map bound), exactly {:.0}% ({:.1} ms)",
+                    if c.certain_by_map {
+                        ", certain by the map alone"
+                    } else {
+                        ""
+                    },
+                    100.0 * cov.map_bound,
+                    100.0 * cov.exact,
                     c.timing_ms.0
                 );
-            } else {
-                println!(
-                    "infeasible: cut into {} run(s); the longest covers {:.0}% of the poses ({:.1} ms + {:.1} ms)",
-                    c.runs.len(),
-                    100.0 * c.coverage.unwrap_or(0.0),
-                    c.timing_ms.0,
-                    c.timing_ms.1
-                );
+                if c.runs.is_empty() {
+                    println!(
+                        "some pose cannot be reached from any candidate of its own grid; no cut helps"
+                    );
+                } else {
+                    println!(
+                        "cut into {} run(s) ({:.1} ms):",
+                        c.runs.len(),
+                        c.timing_ms.1
+                    );
+                }
                 for r in &c.runs {
                     let p = r.best.position_mm;
                     println!(

@@ -2,6 +2,7 @@
 //! prints results and maps errors to exit statuses (docs/exit-status.md); nothing else.
 
 mod check_cmd;
+mod map_cmd;
 mod plan_cmd;
 mod robot_cmd;
 
@@ -30,6 +31,11 @@ enum Command {
     Plan(plan_cmd::PlanArgs),
     /// Whether a segment fits one base position, and how to cut it (exit 0 feasible, 1 not).
     Check(plan_cmd::SegmentArgs),
+    /// The reachability map: build, info, validate, query.
+    Map {
+        #[command(subcommand)]
+        command: map_cmd::MapCommand,
+    },
     /// Forward and inverse kinematics of the robot.
     Robot {
         #[command(subcommand)]
@@ -60,6 +66,7 @@ fn main() -> ExitCode {
         Command::Robot { command } => robot_cmd::run(command),
         Command::Plan(args) => plan_cmd::run(args),
         Command::Check(args) => check_cmd::run(args),
+        Command::Map { command } => map_cmd::run(command),
     };
     match result {
         Ok(Outcome::Done) => ExitCode::from(EXIT_OK),

@@ -8,12 +8,14 @@ use basepos_kinematics::Model;
 use basepos_kinematics::pose::rotation_from_ypr;
 use basepos_planner::plan::{CandidateResult, Plan};
 use basepos_planner::{
-    ConeGridSpec, PlanSettings, PlatformBox, SurfacePoint, TrackSettings, parse_path, plan,
+    ConeGridSpec, PlanSettings, PlatformBox, Prefilter, SurfacePoint, TrackSettings, parse_path,
+    plan,
 };
 use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
 use serde_json::{Value, json};
 
+use crate::map_cmd::map_for;
 use crate::robot_cmd::load_robot;
 use crate::{Format, Outcome};
 
@@ -66,6 +68,9 @@ pub struct SegmentArgs {
     /// Robot file (TOML); the bundled IRB 5500 when omitted.
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
+    /// Reachability map file (default: the cached map of the robot, built on first use).
+    #[arg(long, value_name = "FILE")]
+    pub map: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
@@ -76,8 +81,8 @@ pub struct SegmentArgs {
 pub struct PlanArgs {
     #[command(flatten)]
     pub segment: SegmentArgs,
-    /// Plain search without the reachability map (the map is not built yet: always plain).
-    #[arg(long)]
+    /// Plain search without the reachability map.
+    #[arg(long, conflicts_with = "map")]
     pub no_map: bool,
     /// How many ranked entries to print.
     #[arg(long, default_value_t = 10)]
@@ -341,7 +346,17 @@ pub fn write_atomically(path: &Path, text: &str) -> Result<()> {
 /// Runs `basepos plan`.
 pub fn run(a: PlanArgs) -> Result<Outcome> {
     let seg = load_segment(&a.segment)?;
-    let p = plan(&seg.model, &seg.points, &seg.settings, None);
+    let map = if a.no_map {
+        None
+    } else {
+        Some(map_for(&seg.model, a.segment.map.as_deref())?)
+    };
+    let p = plan(
+        &seg.model,
+        &seg.points,
+        &seg.settings,
+        map.as_ref().map(|m| m as &dyn Prefilter),
+    );
     if let Some(out) = &a.joints_out {
         let mut csv = String::from("pose,q1,q2,q3,q4,q5,q6\n");
         if let Some(b) = p.best() {

@@ -255,7 +255,7 @@ impl IkGeometry {
         // Newton converges only linearly at the double root q5 = 0: allow for it.
         for _ in 0..64 {
             let (fq, dq) = f(q);
-            if fq.abs() < 1e-15 || hi - lo < 1e-13 {
+            if fq.abs() < 1e-15 || hi - lo < 1e-11 {
                 break;
             }
             // g33 decreases in |q5|: fq > 0 means q is too small.
@@ -265,11 +265,17 @@ impl IkGeometry {
                 hi = q
             }
             let newton = q - fq / dq;
-            q = if dq.abs() > 1e-300 && newton > lo && newton < hi {
+            let next = if dq.abs() > 1e-300 && newton > lo && newton < hi {
                 newton
             } else {
                 0.5 * (lo + hi)
             };
+            let step = (next - q).abs();
+            q = next;
+            // The seed only needs to land in Newton's basin: 1e-11 rad is ample.
+            if step < 1e-11 {
+                break;
+            }
         }
         Some(sign * q)
     }
@@ -498,7 +504,8 @@ impl Model {
             let v_new = self.wrist_offset(q5, q[5]);
             let moved = (v_new - v).norm_squared();
             v += (v_new - v) * relax;
-            if moved < 1e-10 {
+            // Newton polishes the rest: a micrometre is close enough for its basin.
+            if moved < 1e-6 {
                 break;
             }
         }

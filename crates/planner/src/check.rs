@@ -1,9 +1,12 @@
 //! Segment check (SPEC section 9): can one base position paint the whole segment, and if not,
 //! the fewest contiguous runs of the path that each can be painted from one base.
 //!
-//! Greedy longest feasible prefix gives the fewest runs, since any part of a feasible run is
-//! feasible; each run's end is found by bisection that keeps "feasible" below and "infeasible"
-//! above, so no run can take the next pose without becoming infeasible.
+//! With a prefilter (the reachability map, which never rejects a reachable pose) the verdict
+//! "infeasible" is certain when every candidate is rejected, before any IK; otherwise the map's
+//! survivors are confirmed with IK tracks, stopping at the first feasible one. Greedy longest
+//! feasible prefix gives the fewest runs, since any part of a feasible run is feasible; each run's
+//! end is found by bisection that keeps "feasible" below and "infeasible" above, so no run can
+//! take the next pose without becoming infeasible.
 
 use std::time::Instant;
 
@@ -13,7 +16,7 @@ use rayon::prelude::*;
 use crate::cone::{Candidate, ConeGrid};
 use crate::gun::{FlangeTargets, gun_poses};
 use crate::path::SurfacePoint;
-use crate::plan::{PlanSettings, plan};
+use crate::plan::{PlanSettings, Prefilter, plan};
 use crate::track::best_track;
 
 /// One contiguous run of the path that one base position can paint.
@@ -29,39 +32,66 @@ pub struct Run {
     pub xi_star: f64,
 }
 
+/// How much of the segment one candidate can reach, when the whole cannot be painted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coverage {
+    /// Largest share of poses the prefilter allows from one candidate (an upper bound);
+    /// 1 without a prefilter.
+    pub map_bound: f64,
+    /// Share of poses that the candidate with that bound reaches exactly (each pose on its own,
+    /// admissible IK solution).
+    pub exact: f64,
+    /// That candidate.
+    pub candidate: Candidate,
+}
+
 /// The answer of a segment check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SegmentCheck {
     /// Whether one base position paints the whole segment.
     pub feasible: bool,
+    /// Whether the prefilter alone decided "infeasible" (certain: it never rejects a reachable
+    /// pose).
+    pub certain_by_map: bool,
     /// A feasible base when there is one (the first in index order).
     pub witness: Option<Candidate>,
     /// When infeasible: the fewest runs, in path order; empty when some pose is unreachable
     /// from every candidate of its own grid (then no cut helps).
     pub runs: Vec<Run>,
-    /// When infeasible: the longest run's share of the poses.
-    pub coverage: Option<f64>,
+    /// When infeasible: coverage figures.
+    pub coverage: Option<Coverage>,
     /// Wall time of the verdict and of the cut, milliseconds.
     pub timing_ms: (f64, f64),
 }
 
-/// The first candidate (index order) of the grid of `points` with a feasible track.
-pub fn first_feasible(
+/// Outcome of the search for one feasible base.
+struct Search {
+    witness: Option<Candidate>,
+    survivors: usize,
+}
+
+fn search(
     model: &Model,
     points: &[SurfacePoint],
     settings: &PlanSettings,
-) -> Option<Candidate> {
+    prefilter: Option<&dyn Prefilter>,
+) -> Search {
     let guns = gun_poses(points, settings.standoff_mm);
     let targets = FlangeTargets::new(model, &guns);
     let grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
     let n = targets.len();
-    grid.candidates.par_iter().find_map_first(|c| {
-        if settings
-            .platform
-            .is_some_and(|b| !b.contains(&c.position_mm))
-        {
-            return None;
-        }
+    let survivors: Vec<&Candidate> = grid
+        .candidates
+        .par_iter()
+        .filter(|c| {
+            !settings
+                .platform
+                .is_some_and(|b| !b.contains(&c.position_mm))
+                && prefilter
+                    .is_none_or(|f| (0..n).all(|i| f.allows(&targets.at(i, &c.position_mm))))
+        })
+        .collect();
+    let witness = survivors.par_iter().find_map_first(|c| {
         let mut data = Data::default();
         best_track(
             model,
@@ -71,27 +101,97 @@ pub fn first_feasible(
             &settings.track,
             &mut data,
         )
-        .map(|_| *c)
+        .map(|_| **c)
+    });
+    Search {
+        witness,
+        survivors: survivors.len(),
+    }
+}
+
+/// The first candidate (index order) of the grid of `points` with a feasible track.
+pub fn first_feasible(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+) -> Option<Candidate> {
+    search(model, points, settings, prefilter).witness
+}
+
+fn coverage(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+) -> Option<Coverage> {
+    let guns = gun_poses(points, settings.standoff_mm);
+    let targets = FlangeTargets::new(model, &guns);
+    let grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
+    let n = targets.len();
+    let allowed = |c: &Candidate| {
+        prefilter.map_or(n, |f| {
+            (0..n)
+                .filter(|&i| f.allows(&targets.at(i, &c.position_mm)))
+                .count()
+        })
+    };
+    let inside: Vec<&Candidate> = grid
+        .candidates
+        .iter()
+        .filter(|c| {
+            !settings
+                .platform
+                .is_some_and(|b| !b.contains(&c.position_mm))
+        })
+        .collect();
+    let counts: Vec<usize> = inside.par_iter().map(|c| allowed(c)).collect();
+    let (best_i, best_count) = counts
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(&a.0)))?;
+    let candidate = *inside[best_i];
+    let mut data = Data::default();
+    let reached = (0..n)
+        .filter(|&i| {
+            model
+                .ik_all(&targets.at(i, &candidate.position_mm), &mut data)
+                .as_slice()
+                .iter()
+                .any(|s| model.admissible(&s.joints))
+        })
+        .count();
+    Some(Coverage {
+        map_bound: *best_count as f64 / n as f64,
+        exact: reached as f64 / n as f64,
+        candidate,
     })
 }
 
 /// Checks a segment and, when it is infeasible, cuts it into the fewest feasible runs.
-pub fn check(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) -> SegmentCheck {
+pub fn check(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+) -> SegmentCheck {
     let t0 = Instant::now();
-    let witness = first_feasible(model, points, settings);
+    let s = search(model, points, settings, prefilter);
     let t_verdict = t0.elapsed().as_secs_f64() * 1e3;
-    if witness.is_some() {
+    if s.witness.is_some() {
         return SegmentCheck {
             feasible: true,
-            witness,
+            certain_by_map: false,
+            witness: s.witness,
             runs: Vec::new(),
             coverage: None,
             timing_ms: (t_verdict, 0.0),
         };
     }
+    let certain_by_map = prefilter.is_some() && s.survivors == 0;
     let t1 = Instant::now();
     let feasible = |first: usize, last: usize| {
-        first_feasible(model, &points[first..=last], settings).is_some()
+        first_feasible(model, &points[first..=last], settings, prefilter).is_some()
     };
     let n = points.len();
     let mut runs = Vec::new();
@@ -116,7 +216,7 @@ pub fn check(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) ->
                 }
             }
         }
-        let p = plan(model, &points[start..=lo], settings, None);
+        let p = plan(model, &points[start..=lo], settings, prefilter);
         let best = p.best().expect("the run was found feasible");
         runs.push(Run {
             first: start,
@@ -126,12 +226,10 @@ pub fn check(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) ->
         });
         start = lo + 1;
     }
-    let coverage = runs
-        .iter()
-        .map(|r| (r.last - r.first + 1) as f64 / n as f64)
-        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
+    let coverage = coverage(model, points, settings, prefilter);
     SegmentCheck {
         feasible: false,
+        certain_by_map,
         witness: None,
         runs,
         coverage,

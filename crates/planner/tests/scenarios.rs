@@ -123,10 +123,13 @@ fn check_cuts_the_large_patch_into_feasible_runs() {
     let model = Model::irb5500();
     let settings = PlanSettings::default();
     for name in FEASIBLE {
-        assert!(check(&model, &scenario(name), &settings).feasible, "{name}");
+        assert!(
+            check(&model, &scenario(name), &settings, None).feasible,
+            "{name}"
+        );
     }
     let points = scenario("scenario4_flat_3500.csv");
-    let c = check(&model, &points, &settings);
+    let c = check(&model, &points, &settings, None);
     assert!(!c.feasible);
     assert!(c.runs.len() >= 2, "{:?}", c.runs);
     assert_eq!(c.runs[0].first, 0);

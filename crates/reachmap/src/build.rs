@@ -6,8 +6,8 @@
 //! and q5 over its admissible intervals (limits and wrist margin); q6 does not move the flange
 //! origin or its z axis. Steps are at most the asked ones, endpoints included.
 //!
-//! Every admissible configuration lies within half a step of a sample in each coordinate (q2
-//! within `(dq2 + dPhi) / 2`, the Phi slices being parallelograms), so its flange is within
+//! Every admissible configuration lies within half a step of a sample in each coordinate (each
+//! Phi slice's q2 range is widened by half a Phi step for this), so its flange is within
 //! `eps_p = sum_j L_j step_j / 2` of the sample's, with `L_j` the distance bound from axis j to
 //! the flange; its flange z axis within `eps_a0 + eps_p / (r - eps_p)` (the second term from the
 //! azimuth in the canonical form). Each sampled cell is therefore dilated by
@@ -21,7 +21,7 @@ use basepos_kinematics::{Joints, Model, Pose};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use crate::grid::{Grid, MAX_DIRECTION_CELLS, canonical};
+use crate::grid::{Grid, MAX_DIRECTION_CELLS};
 
 /// Resolution of a map build.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -240,8 +240,11 @@ pub fn build(
         d_q5 = d_q5.max(d);
         q5_values.extend((0..n).map(|i| lo + d * i as f64));
     }
-    let eps_p = 0.5 * (l_phi * d_phi + l_q2 * (arm + d_phi) + l_q4 * d_q4 + l_q5 * d_q5);
-    let eps_a0 = 0.5 * (d_phi + d_q4 + 2.0 * d_q5);
+    // Joint 5 turns row 5 by +q5 and row 5b by -q5: its angular velocity is z5 - z5b, whose
+    // length follows from the twist between the two axes.
+    let w5 = (2.0 - 2.0 * model.dh_rows()[5].alpha.cos()).sqrt();
+    let eps_p = 0.5 * (l_phi * d_phi + l_q2 * arm + l_q4 * d_q4 + l_q5 * d_q5);
+    let eps_a0 = 0.5 * (d_phi + d_q4 + w5 * d_q5);
 
     let reach = tn[1..].iter().sum::<f64>() + eps_p;
     let cell = s.cell_mm;
@@ -274,37 +277,45 @@ pub fn build(
         .collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
 
-    let acc = (0..n_phi)
+    // A few large chunks of Phi slices, one accumulator each (an accumulator is the whole map).
+    let chunk = n_phi.div_ceil(2 * rayon::current_num_threads());
+    let acc = (0..n_phi.div_ceil(chunk))
         .into_par_iter()
-        .with_min_len(4)
-        .fold(
-            || Acc::new(&grid),
-            |mut acc, ip| {
+        .map(|ci| {
+            let mut acc = Acc::new(&grid);
+            for ip in ci * chunk..((ci + 1) * chunk).min(n_phi) {
                 let phi_joint = phi_lo + d_phi * ip as f64; // q2 + q3
                 let phi_row = phi_joint + off2 + off3;
-                let q2_lo = lim[1].min.max(phi_joint - lim[2].max);
-                let q2_hi = lim[1].max.min(phi_joint - lim[2].min);
+                // The slice's q2 interval, widened by half a Phi step so that every admissible
+                // (Phi, q2) lies within half a q2 step of a sample of the nearest slice.
+                let q2_lo = lim[1].min.max(phi_joint - lim[2].max) - 0.5 * d_phi;
+                let q2_hi = lim[1].max.min(phi_joint - lim[2].min) + 0.5 * d_phi;
                 let (n_q2, d_q2) = closed_grid(q2_lo, q2_hi.max(q2_lo), arm);
                 let rp = br * rot_z(phi_row);
-                let (sd, cd) = d_q2.sin_cos();
-                let (s0, c0) = (q2_lo + off2).sin_cos();
-                for w in &wrists {
-                    let k = rp * w.translation.vector + bt;
-                    let a = rp * w.rotation.matrix().column(2);
-                    let (mut c, mut s) = (c0, s0);
-                    for _ in 0..n_q2 {
-                        let u = br * Vector3::new(c * t2.x - s * t2.y, s * t2.x + c * t2.y, t2.z);
-                        let p = k + u;
-                        mark(&grid, &mut acc, &p, &a, eps_p, rows);
-                        (c, s) = (c * cd - s * sd, s * cd + c * sd);
+                // Wrist contributions of this slice, then q2 outermost: for one q2 the flange
+                // stays within the wrist's reach, so the cells touched stay in cache.
+                let slice: Vec<(Vector3<f64>, Vector3<f64>)> = wrists
+                    .iter()
+                    .map(|w| {
+                        (
+                            rp * w.translation.vector + bt,
+                            rp * w.rotation.matrix().column(2),
+                        )
+                    })
+                    .collect();
+                for i in 0..n_q2 {
+                    let (s, c) = (q2_lo + off2 + d_q2 * i as f64).sin_cos();
+                    let u = br * Vector3::new(c * t2.x - s * t2.y, s * t2.x + c * t2.y, t2.z);
+                    for (k, a) in &slice {
+                        mark(&grid, &mut acc, &(k + u), a, eps_p, rows);
                     }
-                    acc.samples += n_q2 as u64;
                 }
+                acc.samples += (n_q2 * slice.len()) as u64;
                 let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(d, n_phi);
-                acc
-            },
-        )
+            }
+            acc
+        })
         .reduce(|| Acc::new(&grid), Acc::merge);
 
     let (bits, azimuth) = dilate(&grid, &acc, eps_p, eps_a0);
@@ -326,14 +337,19 @@ pub fn build(
     })
 }
 
-#[inline]
+#[inline(always)]
 fn mark(grid: &Grid, acc: &mut Acc, p: &Vector3<f64>, a: &Vector3<f64>, eps_p: f64, rows: usize) {
-    let c = canonical(p, a);
-    let Some((ir, iz)) = grid.position_cell(c.r_mm, c.z_mm) else {
+    let r = (p.x * p.x + p.y * p.y).sqrt();
+    let Some((ir, iz)) = grid.position_cell(r, p.z) else {
         return;
     };
-    let (row, bit) = grid.direction_cell(&c.a_rel);
-    let sin_psi0 = if c.r_mm > 1e-12 { p.y / c.r_mm } else { 0.0 };
+    let (c, s) = if r > 1e-12 {
+        (p.x / r, p.y / r)
+    } else {
+        (1.0, 0.0)
+    };
+    let a_rel = Vector3::new(a.x * c + a.y * s, -a.x * s + a.y * c, a.z);
+    let (row, bit) = grid.direction_cell(&a_rel);
     for side in 0..2 {
         let on_side = if side == 0 {
             p.x >= -eps_p
@@ -345,7 +361,7 @@ fn mark(grid: &Grid, acc: &mut Acc, p: &Vector3<f64>, a: &Vector3<f64>, eps_p: f
         }
         let b = grid.block(side, ir, iz);
         acc.bits[b * rows + row] |= bit;
-        let u = if side == 0 { sin_psi0 } else { -sin_psi0 };
+        let u = if side == 0 { s } else { -s };
         acc.umin[b] = acc.umin[b].min(u);
         acc.umax[b] = acc.umax[b].max(u);
     }

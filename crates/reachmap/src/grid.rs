@@ -66,7 +66,8 @@ impl Grid {
 
     #[inline]
     fn dense_axis(&self, v: f64) -> usize {
-        (((v + 1.0) * 0.5 * self.n_d as f64).floor().max(0.0) as usize).min(self.n_d - 1)
+        // Truncation is floor for the non-negative values here (and avoids a libm call).
+        (((v + 1.0) * 0.5 * self.n_d as f64).max(0.0) as usize).min(self.n_d - 1)
     }
 
     /// Row and bit of the direction cell of a unit vector.
@@ -88,9 +89,10 @@ impl Grid {
     /// Position cell of (r, z), if inside the grid.
     #[inline]
     pub fn position_cell(&self, r_mm: f64, z_mm: f64) -> Option<(usize, usize)> {
-        let ir = (r_mm / self.cell_mm).floor();
-        let iz = ((z_mm - self.z_min_mm) / self.cell_mm).floor();
-        if ir < 0.0 || iz < 0.0 || ir >= self.n_r as f64 || iz >= self.n_z as f64 {
+        let ir = r_mm / self.cell_mm;
+        let iz = (z_mm - self.z_min_mm) / self.cell_mm;
+        // Written so that NaN fails too; truncation is floor for non-negative values.
+        if !(ir >= 0.0 && iz >= 0.0 && ir < self.n_r as f64 && iz < self.n_z as f64) {
             return None;
         }
         Some((ir as usize, iz as usize))

@@ -1,0 +1,274 @@
+//! `basepos map build|info|validate|query`, and the map that `plan` and `check` use by default.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use basepos_kinematics::Model;
+use basepos_kinematics::pose::{pose_from_xyz_ypr, ypr_of};
+use basepos_planner::parse_poses;
+use basepos_reachmap::{BuildSettings, MapFile, ReachMap, build, count_misses, write_map};
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+
+use crate::robot_cmd::load_robot;
+use crate::{Format, Outcome};
+
+/// Map subcommands.
+#[derive(Subcommand)]
+pub enum MapCommand {
+    /// Build the reachability map of a robot (once per robot model).
+    Build {
+        /// Where to write it (default: the cache location that `plan` uses).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        resolution: Resolution,
+        #[command(flatten)]
+        robot: RobotOption,
+    },
+    /// Print a map file's header: version, robot, resolution, build figures.
+    Info {
+        /// The map file.
+        file: PathBuf,
+        #[command(flatten)]
+        robot: RobotOption,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
+    /// Count reachable flange poses the map rejects (it must be 0).
+    Validate {
+        /// The map file.
+        file: PathBuf,
+        /// Random admissible configurations to try.
+        #[arg(long, default_value_t = 1_000_000)]
+        samples: usize,
+        /// Seed of the sampler (the build samples a grid, not random values).
+        #[arg(long, default_value_t = 20_261_213)]
+        seed: u64,
+        #[command(flatten)]
+        robot: RobotOption,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
+    /// Answer 1 (allowed) or 0 (rejected) for flange poses in F1 (CSV x,y,z,yaw,pitch,roll).
+    Query {
+        /// The map file.
+        file: PathBuf,
+        /// Flange poses, one per line.
+        #[arg(long, value_name = "POSES.csv")]
+        poses: PathBuf,
+        #[command(flatten)]
+        robot: RobotOption,
+    },
+}
+
+/// `--robot FILE`.
+#[derive(Args)]
+pub struct RobotOption {
+    /// Robot file (TOML); the bundled IRB 5500 when omitted.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+}
+
+/// Map resolution options.
+#[derive(Args)]
+pub struct Resolution {
+    /// Position cell side, mm.
+    #[arg(long, default_value_t = BuildSettings::default().cell_mm)]
+    pub cell_mm: f64,
+    /// Direction cells per axis (2-32).
+    #[arg(long, default_value_t = BuildSettings::default().direction_cells)]
+    pub direction_cells: usize,
+    /// Largest step of q2 and q2 + q3, degrees.
+    #[arg(long, default_value_t = BuildSettings::default().arm_step_deg)]
+    pub arm_step_deg: f64,
+    /// Largest step of q4 and q5, degrees.
+    #[arg(long, default_value_t = BuildSettings::default().wrist_step_deg)]
+    pub wrist_step_deg: f64,
+}
+
+/// Where `plan` and `check` keep the map of `model` unless `--map` is given:
+/// `$BASEPOS_MAP_DIR`, else `$XDG_CACHE_HOME/basepos`, else `~/.cache/basepos`.
+pub fn default_map_path(model: &Model) -> PathBuf {
+    let dir = std::env::var_os("BASEPOS_MAP_DIR")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("XDG_CACHE_HOME").map(|d| PathBuf::from(d).join("basepos")))
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache/basepos")))
+        .unwrap_or_else(|| PathBuf::from(".basepos-cache"));
+    dir.join(format!(
+        "reachmap-{:016x}-v{}.bpmap",
+        model.kinematic_hash(),
+        basepos_reachmap::file::FORMAT_VERSION
+    ))
+}
+
+fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> Result<ReachMap> {
+    let bar = ProgressBar::new(1);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "building reachability map {bar:40} {pos}/{len} slices, {elapsed}",
+        )
+        .expect("valid template"),
+    );
+    let data = build(model, settings, &|done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    })?;
+    bar.finish_and_clear();
+    write_map(&data, out)?;
+    Ok(ReachMap::from_data(data))
+}
+
+/// The map for a segment command: `--map FILE` (must be valid), or the default location, built
+/// and cached on first use (rebuilt when the cached file is invalid).
+pub fn map_for(model: &Model, explicit: Option<&Path>) -> Result<ReachMap> {
+    if let Some(p) = explicit {
+        return Ok(ReachMap::open(p, model)?);
+    }
+    let path = default_map_path(model);
+    match ReachMap::open(&path, model) {
+        Ok(m) => Ok(m),
+        Err(e) => {
+            if path.exists() {
+                eprintln!("note: {e}; rebuilding it");
+            } else {
+                eprintln!(
+                    "note: no reachability map for this robot yet; building it once at {}",
+                    path.display()
+                );
+            }
+            build_with_progress(model, &BuildSettings::default(), &path)
+        }
+    }
+}
+
+/// Runs a map subcommand.
+pub fn run(cmd: MapCommand) -> Result<Outcome> {
+    match cmd {
+        MapCommand::Build {
+            out,
+            resolution: r,
+            robot,
+        } => {
+            let model = load_robot(robot.robot.as_deref())?;
+            let settings = BuildSettings {
+                cell_mm: r.cell_mm,
+                direction_cells: r.direction_cells,
+                arm_step_deg: r.arm_step_deg,
+                wrist_step_deg: r.wrist_step_deg,
+            };
+            let out = out.unwrap_or_else(|| default_map_path(&model));
+            let map = build_with_progress(&model, &settings, &out)?;
+            let s = map.stats();
+            let bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
+            println!(
+                "wrote {} ({:.1} MB): {} samples in {:.1} s, eps {:.1} mm / {:.3}",
+                out.display(),
+                bytes as f64 / 1e6,
+                s.samples,
+                s.seconds,
+                s.eps_position_mm,
+                s.eps_direction
+            );
+        }
+        MapCommand::Info {
+            file,
+            robot,
+            format,
+        } => {
+            let model = load_robot(robot.robot.as_deref())?;
+            let f = MapFile::open(&file, None)?;
+            let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
+            let matches = h.robot_hash == model.kinematic_hash();
+            let v = json!({
+                "format_version": basepos_reachmap::file::FORMAT_VERSION,
+                "robot_hash": format!("{:016x}", h.robot_hash),
+                "matches_robot": matches,
+                "file_bytes": f.file_bytes(),
+                "grid": {"cell_mm": g.cell_mm, "n_r": g.n_r, "n_z": g.n_z, "z_min_mm": g.z_min_mm, "direction_cells": g.n_d},
+                "settings": {"arm_step_deg": s.arm_step_deg, "wrist_step_deg": s.wrist_step_deg},
+                "stats": {"samples": st.samples, "build_seconds": st.seconds, "set_bits": st.set_bits,
+                          "eps_position_mm": st.eps_position_mm, "eps_direction": st.eps_direction},
+            });
+            match format {
+                Format::Json => println!("{v}"),
+                Format::Text => {
+                    println!(
+                        "basepos reachability map, format version {}",
+                        basepos_reachmap::file::FORMAT_VERSION
+                    );
+                    println!(
+                        "robot hash {:016x} ({})",
+                        h.robot_hash,
+                        if matches {
+                            "matches this robot"
+                        } else {
+                            "another robot"
+                        }
+                    );
+                    println!("file {:.1} MB", f.file_bytes() as f64 / 1e6);
+                    println!(
+                        "grid {} x {} cells of {} mm from z = {:.0} mm, {}^3 direction cells",
+                        g.n_r, g.n_z, g.cell_mm, g.z_min_mm, g.n_d
+                    );
+                    println!(
+                        "steps: arm {} deg, wrist {} deg",
+                        s.arm_step_deg, s.wrist_step_deg
+                    );
+                    println!(
+                        "built from {} samples in {:.1} s; {} direction bits set; bounds {:.1} mm, {:.3}",
+                        st.samples, st.seconds, st.set_bits, st.eps_position_mm, st.eps_direction
+                    );
+                }
+            }
+        }
+        MapCommand::Validate {
+            file,
+            samples,
+            seed,
+            robot,
+            format,
+        } => {
+            let model = load_robot(robot.robot.as_deref())?;
+            let map = ReachMap::open(&file, &model)?;
+            let t = std::time::Instant::now();
+            let misses = count_misses(&map, &model, samples, seed);
+            let ms = t.elapsed().as_secs_f64() * 1e3;
+            match format {
+                Format::Json => println!(
+                    "{}",
+                    json!({"samples": samples, "misses": misses, "seed": seed, "ms": ms})
+                ),
+                Format::Text => println!(
+                    "{misses} misses in {samples} reachable poses (seed {seed}, {ms:.0} ms)"
+                ),
+            }
+            if misses > 0 {
+                bail!(
+                    "{}: the map rejected {misses} reachable poses",
+                    file.display()
+                );
+            }
+        }
+        MapCommand::Query { file, poses, robot } => {
+            let model = load_robot(robot.robot.as_deref())?;
+            let map = ReachMap::open(&file, &model)?;
+            let text =
+                std::fs::read_to_string(&poses).with_context(|| poses.display().to_string())?;
+            let rows =
+                parse_poses(&text).map_err(|e| anyhow::anyhow!("{}:{e}", poses.display()))?;
+            let mut out = String::with_capacity(rows.len() * 2);
+            for r in rows {
+                // Rebuild from position and angles so both column forms are read the same way.
+                let t = r.frame.translation.vector;
+                let pose = pose_from_xyz_ypr([t.x, t.y, t.z], ypr_of(&r.frame.rotation));
+                out.push_str(if map.allows(&pose) { "1\n" } else { "0\n" });
+            }
+            print!("{out}");
+        }
+    }
+    Ok(Outcome::Done)
+}
