@@ -25,6 +25,8 @@ pub const CONVERGED_ORIENTATION_RAD: f64 = 1e-8;
 const MAX_NEWTON_ITERATIONS: usize = 60;
 const MAX_NEWTON_STEP_RAD: f64 = 0.35;
 const MAX_FIXED_POINT_ITERATIONS: usize = 40;
+/// The fixed-point seed stops when the wrist offset moves less than this (mm).
+const SEED_CONVERGED_MM: f64 = 5.0;
 const Q5_TABLE: usize = 128;
 /// Most solutions one pose can have here: eight branches, some doubled near axis 1.
 const MAX_SOLUTIONS: usize = 16;
@@ -504,8 +506,8 @@ impl Model {
             let v_new = self.wrist_offset(q5, q[5]);
             let moved = (v_new - v).norm_squared();
             v += (v_new - v) * relax;
-            // Newton polishes the rest: a micrometre is close enough for its basin.
-            if moved < 1e-6 {
+            // Newton polishes the rest (quadratically): the seed only has to be in its basin.
+            if moved < SEED_CONVERGED_MM * SEED_CONVERGED_MM {
                 break;
             }
         }
