@@ -16,7 +16,7 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 
 use crate::fk::{Data, compose_link};
 use crate::model::{DhRow, Joints, Link, Model};
-use crate::pose::{Pose, rot_z, rotation_error};
+use crate::pose::{Pose, rotation_error};
 
 /// Newton stops when the position error is below this (mm).
 pub const CONVERGED_POSITION_MM: f64 = 1e-5;
@@ -110,6 +110,74 @@ impl Solutions {
     }
 }
 
+/// An angle held as its cosine and sine, so that the seed iteration needs no trigonometric
+/// calls: sums are products, differences products with the conjugate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rot2 {
+    c: f64,
+    s: f64,
+}
+
+impl Rot2 {
+    const ZERO: Rot2 = Rot2 { c: 1.0, s: 0.0 };
+
+    /// The direction of (x, y); angle zero for the null vector.
+    #[inline]
+    fn of(x: f64, y: f64) -> Rot2 {
+        let n = (x * x + y * y).sqrt();
+        if n > 1e-300 {
+            Rot2 { c: x / n, s: y / n }
+        } else {
+            Rot2::ZERO
+        }
+    }
+
+    /// From a `(sin, cos)` pair.
+    #[inline]
+    fn from_sc((s, c): (f64, f64)) -> Rot2 {
+        Rot2 { c, s }
+    }
+
+    #[inline]
+    fn then(self, o: Rot2) -> Rot2 {
+        Rot2 {
+            c: self.c * o.c - self.s * o.s,
+            s: self.s * o.c + self.c * o.s,
+        }
+    }
+
+    #[inline]
+    fn inv(self) -> Rot2 {
+        Rot2 {
+            c: self.c,
+            s: -self.s,
+        }
+    }
+
+    #[inline]
+    fn angle(self) -> f64 {
+        self.s.atan2(self.c)
+    }
+
+    #[inline]
+    fn sc(self) -> (f64, f64) {
+        (self.s, self.c)
+    }
+
+    /// The rotation about z by this angle.
+    #[inline]
+    fn rot_z(self) -> Matrix3<f64> {
+        Matrix3::new(self.c, -self.s, 0.0, self.s, self.c, 0.0, 0.0, 0.0, 1.0)
+    }
+}
+
+/// Row angle `offset + coefficient * q` of a link for a joint angle `q`.
+#[inline]
+fn row_angle(link: &Link, q: Rot2) -> Rot2 {
+    let q = if link.coefficient < 0.0 { q.inv() } else { q };
+    Rot2::from_sc(link.offset_sc).then(q)
+}
+
 /// Constants of the closed-form sub-problems, derived from the robot file once.
 #[derive(Debug, Clone)]
 pub(crate) struct IkGeometry {
@@ -121,19 +189,24 @@ pub(crate) struct IkGeometry {
     a3: f64,
     d4: f64,
     rho3: f64,
-    beta: f64,
     /// Fourier coefficients of the wrist bend g33(q5) = z4 . z_flange: [c0, c1, s1, c2, s2].
     g33: [f64; 5],
     /// g33 sampled on [0, pi] (index 0) and on [-pi, 0] (index 1), both monotone.
     q5_tables: [[f64; Q5_TABLE + 1]; 2],
+    /// Whether g33 is even in q5 (no sine terms), so that it is a quadratic in cos q5.
+    g33_even: bool,
 }
 
 fn wrist_rotation(links: &[Link; 7], q5: f64) -> Matrix3<f64> {
-    let q = Joints::new(0.0, 0.0, 0.0, 0.0, q5, 0.0);
+    wrist_rotation_of(links, Rot2::from_sc(q5.sin_cos()))
+}
+
+/// G(q5): rotation from frame 4 to the flange before Rz(q6).
+fn wrist_rotation_of(links: &[Link; 7], q5: Rot2) -> Matrix3<f64> {
     links[4].fixed.rotation.matrix()
-        * rot_z(links[4].angle(&q))
+        * row_angle(&links[4], q5).rot_z()
         * links[5].fixed.rotation.matrix()
-        * rot_z(links[5].angle(&q))
+        * row_angle(&links[5], q5).rot_z()
         * links[6].fixed.rotation.matrix()
 }
 
@@ -192,7 +265,7 @@ impl IkGeometry {
             a3: dh[3].a_mm,
             d4: dh[3].d_mm,
             rho3: dh[3].a_mm.hypot(dh[3].d_mm),
-            beta: dh[3].d_mm.atan2(dh[3].a_mm),
+            g33_even: coeffs[2].abs() < 1e-12 && coeffs[4].abs() < 1e-12,
             g33: coeffs,
             q5_tables,
         })
@@ -201,12 +274,13 @@ impl IkGeometry {
     /// Row angles (theta1, theta2, theta3) that put axis-4 point `p4` where asked. A point a
     /// little out of reach is projected onto the reach boundary, since the fixed-point guess of
     /// p4 may stray there; far out of reach gives `None`.
-    fn arm(&self, p4: &Vector3<f64>, front: bool, elbow_up: bool) -> Option<[f64; 3]> {
+    fn arm(&self, p4: &Vector3<f64>, front: bool, elbow_up: bool) -> Option<[Rot2; 3]> {
         let qx = p4.x - self.a0;
         let qy = p4.y;
         let xx2 = (qx * qx + qy * qy - self.lateral * self.lateral).max(0.0);
         let big_x = if front { xx2.sqrt() } else { -xx2.sqrt() };
-        let t1 = qy.atan2(qx) - self.lateral.atan2(big_x);
+        // theta1 = atan2(qy, qx) - atan2(lateral, X).
+        let t1 = Rot2::of(qx, qy).then(Rot2::of(big_x, self.lateral).inv());
         self.arm_in_plane(p4, t1, big_x, elbow_up)
     }
 
@@ -214,10 +288,10 @@ impl IkGeometry {
     fn arm_in_plane(
         &self,
         p4: &Vector3<f64>,
-        t1: f64,
+        t1: Rot2,
         big_x: f64,
         elbow_up: bool,
-    ) -> Option<[f64; 3]> {
+    ) -> Option<[Rot2; 3]> {
         let u = big_x - self.a1;
         let v = self.d1 - p4.z;
         let k = (u * u + v * v - self.a2 * self.a2 - self.rho3 * self.rho3)
@@ -225,13 +299,54 @@ impl IkGeometry {
         if k.abs() > ARM_PROJECTION_LIMIT {
             return None;
         }
-        let phi = k.clamp(-1.0, 1.0).acos();
-        let t3 = if elbow_up { phi } else { -phi } - self.beta;
-        let (s3, c3) = t3.sin_cos();
-        let x = self.a2 + self.a3 * c3 - self.d4 * s3;
-        let y = self.a3 * s3 + self.d4 * c3;
-        let t2 = v.atan2(u) - y.atan2(x);
+        let k = k.clamp(-1.0, 1.0);
+        let sin_phi = (1.0 - k * k).sqrt();
+        // theta3 = +-acos(k) - beta.
+        let phi = Rot2 {
+            c: k,
+            s: if elbow_up { sin_phi } else { -sin_phi },
+        };
+        let t3 = phi.then(Rot2::of(self.a3, self.d4).inv());
+        let x = self.a2 + self.a3 * t3.c - self.d4 * t3.s;
+        let y = self.a3 * t3.s + self.d4 * t3.c;
+        // theta2 = atan2(v, u) - atan2(y, x).
+        let t2 = Rot2::of(u, v).then(Rot2::of(x, y).inv());
         Some([t1, t2, t3])
+    }
+
+    /// q5 on the asked side with g33(q5) = `bend_cos`: in closed form when g33 is a quadratic
+    /// in cos q5, else by [`IkGeometry::q5`].
+    fn q5_rot(&self, bend_cos: f64, positive: bool) -> Option<Rot2> {
+        if !self.g33_even {
+            return self
+                .q5(bend_cos, positive)
+                .map(|q| Rot2::from_sc(q.sin_cos()));
+        }
+        let t = &self.q5_tables[0];
+        let c = bend_cos.clamp(t[Q5_TABLE], t[0]);
+        // g33 = c0 + c1 C + c2 (2 C^2 - 1), C = cos q5, monotone in C on [-1, 1].
+        let (a, b, c0) = (
+            2.0 * self.g33[3],
+            self.g33[1],
+            self.g33[0] - self.g33[3] - c,
+        );
+        let cos = if a.abs() < 1e-12 {
+            -c0 / b
+        } else {
+            let disc = (b * b - 4.0 * a * c0).max(0.0).sqrt();
+            let (r1, r2) = ((-b + disc) / (2.0 * a), (-b - disc) / (2.0 * a));
+            if (r1 - r1.clamp(-1.0, 1.0)).abs() <= (r2 - r2.clamp(-1.0, 1.0)).abs() {
+                r1
+            } else {
+                r2
+            }
+        }
+        .clamp(-1.0, 1.0);
+        let sin = (1.0 - cos * cos).sqrt();
+        Some(Rot2 {
+            c: cos,
+            s: if positive { sin } else { -sin },
+        })
     }
 
     /// q5 on the asked side with g33(q5) = `bend_cos`, by table bracket and safeguarded Newton.
@@ -432,10 +547,14 @@ impl Model {
 
     /// Vector from the flange to p4 (on axis 4), in flange coordinates, for wrist angles q5, q6.
     fn wrist_offset(&self, q5: f64, q6: f64) -> Vector3<f64> {
-        let q = Joints::new(0.0, 0.0, 0.0, 0.0, q5, q6);
+        self.wrist_offset_of(Rot2::from_sc(q5.sin_cos()), Rot2::from_sc(q6.sin_cos()))
+    }
+
+    fn wrist_offset_of(&self, q5: Rot2, q6: Rot2) -> Vector3<f64> {
+        let l = &self.links;
         let (mut r, mut t) = (Matrix3::identity(), Vector3::zeros());
-        for link in &self.links[4..] {
-            (r, t) = compose_link(&r, &t, link, link.angle(&q).sin_cos());
+        for (link, q) in [(&l[4], q5), (&l[5], q5), (&l[6], q6)] {
+            (r, t) = compose_link(&r, &t, link, row_angle(link, q).sc());
         }
         r.transpose() * t
     }
@@ -458,52 +577,54 @@ impl Model {
         let rt = target.rotation.matrix();
         let pt = target.translation.vector;
         let mut v = self.wrist_offset(start.0, start.1);
-        let mut q = Joints::zeros();
         let mut p4 = pt;
+        let theta1 = theta1.map(|t| Rot2::from_sc(t.sin_cos()));
+        let mut angles = [Rot2::ZERO; 5];
+        let joints = |a: &[Rot2; 5]| {
+            Joints::new(
+                a[0].angle() - l[0].offset,
+                a[1].angle() - l[1].offset,
+                a[2].angle() - l[2].offset,
+                a[3].angle() - l[3].offset,
+                a[4].angle(),
+                0.0,
+            )
+        };
+        let mut t6 = Rot2::ZERO;
         for iteration in 0..MAX_FIXED_POINT_ITERATIONS {
             p4 = pt - rt * v;
             let [t1, t2, t3] = match theta1 {
                 None => g.arm(&p4, branch.shoulder_front, branch.elbow_up)?,
                 Some(t1) => {
-                    let big_x = (p4.x - g.a0) * t1.cos() + p4.y * t1.sin();
+                    let big_x = (p4.x - g.a0) * t1.c + p4.y * t1.s;
                     g.arm_in_plane(&p4, t1, big_x, branch.elbow_up)?
                 }
             };
-            let r03 = l[0].fixed.rotation.matrix()
-                * rot_z(t1)
-                * l[1].fixed.rotation.matrix()
-                * rot_z(t2)
-                * l[2].fixed.rotation.matrix()
-                * rot_z(t3);
+            // Rows 1 and 3 have no twist (checked when the model was built).
+            let r03 = t1.rot_z() * l[1].fixed.rotation.matrix() * t2.then(t3).rot_z();
             let w = l[3].fixed.rotation.matrix().transpose() * r03.transpose() * rt;
-            let q5 = g.q5(w[(2, 2)], branch.q5_positive)?;
-            let gm = wrist_rotation(l, q5);
+            let q5 = g.q5_rot(w[(2, 2)], branch.q5_positive)?;
+            let gm = wrist_rotation_of(l, q5);
             // At the singular bend (axes 4 and 6 collinear) only theta4 + theta6 matters.
             let bent = gm[(0, 2)].hypot(gm[(1, 2)]) > 1e-9 && w[(0, 2)].hypot(w[(1, 2)]) > 1e-9;
             let t4 = if bent {
-                w[(1, 2)].atan2(w[(0, 2)]) - gm[(1, 2)].atan2(gm[(0, 2)])
+                Rot2::of(w[(0, 2)], w[(1, 2)]).then(Rot2::of(gm[(0, 2)], gm[(1, 2)]).inv())
             } else {
-                0.0
+                Rot2::ZERO
             };
-            let m6 = (rot_z(t4) * gm).transpose() * w;
-            let t6 = m6[(1, 0)].atan2(m6[(0, 0)]);
-            q = Joints::new(
-                t1 - l[0].offset,
-                t2 - l[1].offset,
-                t3 - l[2].offset,
-                t4 - l[3].offset,
-                q5,
-                t6 - l[6].offset,
-            );
+            let m6 = (t4.rot_z() * gm).transpose() * w;
+            t6 = Rot2::of(m6[(0, 0)], m6[(1, 0)]);
+            angles = [t1, t2, t3, t4, q5];
             // Far from axis 1 the iteration contracts fast: a branch that is still far out of
             // the arm's limits after three steps stays there.
             if iteration == 2
                 && (p4.x - g.a0).hypot(p4.y) > 2.0 * NEAR_AXIS1_MM
-                && !self.arm_roughly_within_limits(&q, 0.5)
+                && !self.arm_roughly_within_limits(&joints(&angles), 0.5)
             {
                 return None;
             }
-            let v_new = self.wrist_offset(q5, q[5]);
+            let q6 = row_angle(&l[6], Rot2::ZERO).inv().then(t6);
+            let v_new = self.wrist_offset_of(q5, q6);
             let moved = (v_new - v).norm_squared();
             v += (v_new - v) * relax;
             // Newton polishes the rest (quadratically): the seed only has to be in its basin.
@@ -511,6 +632,8 @@ impl Model {
                 break;
             }
         }
+        let mut q = joints(&angles);
+        q[5] = t6.angle() - l[6].offset;
         Some((q, (p4.x - g.a0).hypot(p4.y)))
     }
 }
