@@ -4,8 +4,9 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use crate::model::{CHAIN_ROWS, Joints, Link, Model};
+use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model};
 use crate::pose::Pose;
+use crate::trig::sin_cos;
 
 /// Reusable scratch space for FK and Jacobian evaluation: hot loops allocate nothing.
 #[derive(Debug, Clone)]
@@ -28,14 +29,7 @@ impl Default for Data {
 /// `(sin, cos)` of every joint value: each is computed once and shared by the rows it drives.
 #[inline(always)]
 pub(crate) fn joint_sincos(q: &Joints) -> [(f64, f64); 6] {
-    [
-        q[0].sin_cos(),
-        q[1].sin_cos(),
-        q[2].sin_cos(),
-        q[3].sin_cos(),
-        q[4].sin_cos(),
-        q[5].sin_cos(),
-    ]
+    [0, 1, 2, 3, 4, 5].map(|j| sin_cos(q[j]))
 }
 
 /// `(sin, cos)` of a row angle `offset + coefficient * q` from the joint's sine and cosine.
@@ -46,8 +40,9 @@ fn row_sincos(link: &Link, joint: (f64, f64)) -> (f64, f64) {
     (so * cj + co * sj, co * cj - so * sj)
 }
 
-/// `prev * link.fixed * RotZ(theta)` for `(sin, cos)` of theta, using the cheap product with
-/// `RotX(alpha)` on DH rows.
+/// `prev * link.fixed * RotZ(theta)` for `(sin, cos)` of theta. On a DH row the twist acts on
+/// two columns only (a sign swap for +-90 degrees, nothing for 0) and the translation is
+/// `a x_prev + d z_new`.
 #[inline(always)]
 pub(crate) fn compose_link(
     prev_r: &Matrix3<f64>,
@@ -55,29 +50,27 @@ pub(crate) fn compose_link(
     link: &Link,
     (s, c): (f64, f64),
 ) -> (Matrix3<f64>, Vector3<f64>) {
-    let t = prev_r * link.fixed.translation.vector + prev_t;
-    let (a0, a1, a2) = match link.alpha_sc {
-        Some((sa, ca)) => {
-            let (r1, r2) = (prev_r.column(1), prev_r.column(2));
-            (
-                prev_r.column(0).into_owned(),
-                r1 * ca + r2 * sa,
-                r2 * ca - r1 * sa,
-            )
+    let r0 = prev_r.column(0).into_owned();
+    let (a0, a1, a2, t) = match link.kind {
+        LinkKind::Dh { twist: (sa, ca), a, d } => {
+            let (r1, r2) = (prev_r.column(1).into_owned(), prev_r.column(2).into_owned());
+            let (a1, a2) = if sa == 0.0 {
+                (r1 * ca, r2 * ca)
+            } else if ca == 0.0 {
+                (r2 * sa, -r1 * sa)
+            } else {
+                (r1 * ca + r2 * sa, r2 * ca - r1 * sa)
+            };
+            let t = prev_t + r0 * a + a2 * d;
+            (r0, a1, a2, t)
         }
-        None => {
-            let a = prev_r * link.fixed.rotation.matrix();
-            (
-                a.column(0).into_owned(),
-                a.column(1).into_owned(),
-                a.column(2).into_owned(),
-            )
+        LinkKind::General => {
+            let m = prev_r * link.fixed.rotation.matrix();
+            let t = prev_r * link.fixed.translation.vector + prev_t;
+            (m.column(0).into_owned(), m.column(1).into_owned(), m.column(2).into_owned(), t)
         }
     };
-    (
-        Matrix3::from_columns(&[a0 * c + a1 * s, a1 * c - a0 * s, a2]),
-        t,
-    )
+    (Matrix3::from_columns(&[a0 * c + a1 * s, a1 * c - a0 * s, a2]), t)
 }
 
 impl Model {

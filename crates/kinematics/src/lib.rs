@@ -11,6 +11,7 @@ mod model;
 pub mod pose;
 mod robot_file;
 pub mod sample;
+pub mod trig;
 
 pub use fk::Data;
 pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution, Solutions};

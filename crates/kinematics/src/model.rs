@@ -43,8 +43,33 @@ pub struct Link {
     pub offset: f64,
     /// `(sin, cos)` of the offset.
     pub(crate) offset_sc: (f64, f64),
-    /// `(sin, cos)` of alpha when `fixed` is a DH row's `RotX(alpha)`, for the fast product.
-    pub(crate) alpha_sc: Option<(f64, f64)>,
+    /// How `fixed` is applied: the shape of a DH row allows a cheap product.
+    pub(crate) kind: LinkKind,
+}
+
+/// The shape of a link's fixed transform, chosen once so that FK does only the work it needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum LinkKind {
+    /// DH row `RotX(alpha) TransX(a) .. TransZ(d)`; `twist` is (sin, cos) of alpha, with the
+    /// exact values 0 and +-1 for the common twists.
+    Dh { twist: (f64, f64), a: f64, d: f64 },
+    /// Any other fixed transform (the flange).
+    General,
+}
+
+/// `(sin, cos)` of an angle, exact for multiples of 90 degrees.
+fn exact_sin_cos(angle: f64) -> (f64, f64) {
+    let quarter = angle / std::f64::consts::FRAC_PI_2;
+    if (quarter - quarter.round()).abs() < 1e-12 {
+        match (quarter.round() as i64).rem_euclid(4) {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (0.0, -1.0),
+            _ => (-1.0, 0.0),
+        }
+    } else {
+        angle.sin_cos()
+    }
 }
 
 impl Link {
@@ -58,7 +83,7 @@ impl Link {
             coefficient,
             offset: row.offset,
             offset_sc: row.offset.sin_cos(),
-            alpha_sc: Some(row.alpha.sin_cos()),
+            kind: LinkKind::Dh { twist: exact_sin_cos(row.alpha), a: row.a_mm, d: row.d_mm },
         }
     }
 
@@ -70,7 +95,7 @@ impl Link {
             coefficient,
             offset,
             offset_sc: offset.sin_cos(),
-            alpha_sc: None,
+            kind: LinkKind::General,
         }
     }
 
