@@ -398,6 +398,48 @@ impl IkGeometry {
     }
 }
 
+/// Solves `J x = e` by Gaussian elimination with partial pivoting, unrolled for 6x6 and free of
+/// allocation; `None` when a pivot vanishes.
+fn solve6(j: &nalgebra::Matrix6<f64>, e: &Vector6<f64>) -> Option<Joints> {
+    let mut a = [[0.0f64; 7]; 6];
+    for (r, row) in a.iter_mut().enumerate() {
+        for c in 0..6 {
+            row[c] = j[(r, c)];
+        }
+        row[6] = e[r];
+    }
+    for col in 0..6 {
+        let mut p = col;
+        for r in col + 1..6 {
+            if a[r][col].abs() > a[p][col].abs() {
+                p = r;
+            }
+        }
+        if a[p][col].abs() < 1e-14 {
+            return None;
+        }
+        a.swap(col, p);
+        let inv = 1.0 / a[col][col];
+        for r in col + 1..6 {
+            let f = a[r][col] * inv;
+            if f != 0.0 {
+                for c in col..7 {
+                    a[r][c] -= f * a[col][c];
+                }
+            }
+        }
+    }
+    let mut x = Joints::zeros();
+    for r in (0..6).rev() {
+        let mut v = a[r][6];
+        for c in r + 1..6 {
+            v -= a[r][c] * x[c];
+        }
+        x[r] = v / a[r][r];
+    }
+    Some(x)
+}
+
 /// Damped least-squares step `J^T (J J^T + l^2 I)^-1 e`, linear rows scaled mm -> m.
 fn damped_step(j: &nalgebra::Matrix6<f64>, e: &Vector6<f64>) -> Option<Joints> {
     let scale = Vector6::new(1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0);
@@ -440,7 +482,7 @@ impl Model {
             }
             self.fill_jacobian(data);
             let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
-            let mut dq = match data.jacobian.lu().solve(&e) {
+            let mut dq = match solve6(&data.jacobian, &e) {
                 Some(dq)
                     if dq.iter().all(|v| v.is_finite()) && dq.amax() <= MAX_NEWTON_STEP_RAD =>
                 {
