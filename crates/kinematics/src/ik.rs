@@ -37,14 +37,10 @@ const ON_AXIS1_MM: f64 = 200.0;
 /// Steps of the theta1 scan on axis 1.
 const ON_AXIS1_THETA1_STEPS: usize = 12;
 /// Extra wrist guesses (|q5|, q6) in radians tried near axis 1.
-const NEAR_AXIS1_STARTS: [(f64, f64); 8] = [
+const NEAR_AXIS1_STARTS: [(f64, f64); 4] = [
     (FRAC_PI_4, 0.0),
-    (FRAC_PI_4, FRAC_PI_2),
     (FRAC_PI_4, PI),
-    (FRAC_PI_4, -FRAC_PI_2),
-    (3.0 * FRAC_PI_4, 0.0),
     (3.0 * FRAC_PI_4, FRAC_PI_2),
-    (3.0 * FRAC_PI_4, PI),
     (3.0 * FRAC_PI_4, -FRAC_PI_2),
 ];
 /// How far out of reach (in the cosine of the elbow angle) a fixed-point guess may stray.
