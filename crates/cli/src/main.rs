@@ -16,6 +16,8 @@ pub const EXIT_OK: u8 = 0;
 pub const EXIT_INFEASIBLE: u8 = 1;
 /// Exit status for bad input or usage (clap also uses 2).
 pub const EXIT_INPUT: u8 = 2;
+/// Exit status for an internal error (a bug: please report it).
+pub const EXIT_INTERNAL: u8 = 3;
 
 /// Where a mobile IRB 5500 painting robot should stand to paint a path segment.
 #[derive(Parser)]
@@ -60,18 +62,25 @@ pub enum Outcome {
     Infeasible,
 }
 
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let result = match cli.command {
+fn run(cli: Cli) -> anyhow::Result<Outcome> {
+    match cli.command {
         Command::Robot { command } => robot_cmd::run(command),
         Command::Plan(args) => plan_cmd::run(args),
         Command::Check(args) => check_cmd::run(args),
         Command::Map { command } => map_cmd::run(command),
-    };
-    match result {
-        Ok(Outcome::Done) => ExitCode::from(EXIT_OK),
-        Ok(Outcome::Infeasible) => ExitCode::from(EXIT_INFEASIBLE),
-        Err(e) => {
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("error: internal error (please report it): {info}")
+    }));
+    match std::panic::catch_unwind(move || run(cli)) {
+        Err(_) => ExitCode::from(EXIT_INTERNAL),
+        Ok(Ok(Outcome::Done)) => ExitCode::from(EXIT_OK),
+        Ok(Ok(Outcome::Infeasible)) => ExitCode::from(EXIT_INFEASIBLE),
+        Ok(Err(e)) => {
             eprintln!("error: {}", error_chain(&e));
             ExitCode::from(EXIT_INPUT)
         }

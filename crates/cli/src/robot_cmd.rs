@@ -61,7 +61,11 @@ pub fn load_robot(path: Option<&Path>) -> Result<Model> {
         None => Ok(Model::irb5500()),
         Some(p) => {
             let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
-            Model::from_toml(&text).with_context(|| format!("{}", p.display()))
+            // `file:line: problem` when the line is known, `file: problem` otherwise.
+            Model::from_toml(&text).map_err(|e| match e.line() {
+                Some(_) => anyhow::anyhow!("{}:{e}", p.display()),
+                None => anyhow::anyhow!("{}: {e}", p.display()),
+            })
         }
     }
 }

@@ -52,7 +52,11 @@ pub(crate) fn compose_link(
 ) -> (Matrix3<f64>, Vector3<f64>) {
     let r0 = prev_r.column(0).into_owned();
     let (a0, a1, a2, t) = match link.kind {
-        LinkKind::Dh { twist: (sa, ca), a, d } => {
+        LinkKind::Dh {
+            twist: (sa, ca),
+            a,
+            d,
+        } => {
             let (r1, r2) = (prev_r.column(1).into_owned(), prev_r.column(2).into_owned());
             let (a1, a2) = if sa == 0.0 {
                 (r1 * ca, r2 * ca)
@@ -67,10 +71,18 @@ pub(crate) fn compose_link(
         LinkKind::General => {
             let m = prev_r * link.fixed.rotation.matrix();
             let t = prev_r * link.fixed.translation.vector + prev_t;
-            (m.column(0).into_owned(), m.column(1).into_owned(), m.column(2).into_owned(), t)
+            (
+                m.column(0).into_owned(),
+                m.column(1).into_owned(),
+                m.column(2).into_owned(),
+                t,
+            )
         }
     };
-    (Matrix3::from_columns(&[a0 * c + a1 * s, a1 * c - a0 * s, a2]), t)
+    (
+        Matrix3::from_columns(&[a0 * c + a1 * s, a1 * c - a0 * s, a2]),
+        t,
+    )
 }
 
 impl Model {

@@ -83,7 +83,11 @@ impl Link {
             coefficient,
             offset: row.offset,
             offset_sc: row.offset.sin_cos(),
-            kind: LinkKind::Dh { twist: exact_sin_cos(row.alpha), a: row.a_mm, d: row.d_mm },
+            kind: LinkKind::Dh {
+                twist: exact_sin_cos(row.alpha),
+                a: row.a_mm,
+                d: row.d_mm,
+            },
         }
     }
 

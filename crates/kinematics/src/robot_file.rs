@@ -16,9 +16,14 @@ pub const IRB5500_TOML: &str = include_str!("../../../data/robots/irb5500.toml")
 /// What is wrong with a robot file.
 #[derive(Debug, Error)]
 pub enum RobotFileError {
-    /// The text is not valid TOML or does not match the schema (message has line and column).
-    #[error("{0}")]
-    Syntax(String),
+    /// The text is not valid TOML or does not match the schema.
+    #[error("{}{message}", line.map_or(String::new(), |l| format!("{l}: ")))]
+    Syntax {
+        /// 1-based line of the problem, when known.
+        line: Option<usize>,
+        /// What is wrong.
+        message: String,
+    },
     /// A value is present but unusable.
     #[error("key `{key}`: {problem}")]
     Invalid {
@@ -27,6 +32,16 @@ pub enum RobotFileError {
         /// What is wrong with it.
         problem: String,
     },
+}
+
+impl RobotFileError {
+    /// The 1-based line the problem is on, when known.
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            RobotFileError::Syntax { line, .. } => *line,
+            RobotFileError::Invalid { .. } => None,
+        }
+    }
 }
 
 fn invalid(key: impl Into<String>, problem: impl Into<String>) -> RobotFileError {
@@ -117,8 +132,20 @@ impl Model {
 
     /// Reads and validates a robot file's text.
     pub fn from_toml(text: &str) -> Result<Model, RobotFileError> {
-        let file: RobotFile = toml::from_str(text)
-            .map_err(|e| RobotFileError::Syntax(e.to_string().trim().to_string()))?;
+        let file: RobotFile = toml::from_str(text).map_err(|e| {
+            let line = e
+                .span()
+                .map(|sp| text[..sp.start.min(text.len())].matches('\n').count() + 1);
+            let mut message = e.message().trim().replace('\n', " ");
+            if let Some(src) = line
+                .and_then(|l| text.lines().nth(l - 1))
+                .map(str::trim)
+                .filter(|t| !t.is_empty())
+            {
+                message.push_str(&format!(" (in `{src}`)"));
+            }
+            RobotFileError::Syntax { line, message }
+        })?;
         if file.dh.len() != 6 {
             return Err(invalid(
                 "dh",
@@ -237,7 +264,7 @@ mod tests {
         assert!(broken("q6 = [-720.0, 720.0]", "q6 = [-720.0]").contains("q6"));
         let wrong_type = broken("a_mm = 1300.0", "a_mm = \"long\"");
         assert!(
-            wrong_type.contains("a_mm") && wrong_type.contains("line"),
+            wrong_type.starts_with("28: ") && wrong_type.contains("a_mm"),
             "{wrong_type}"
         );
     }

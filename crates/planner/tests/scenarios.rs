@@ -82,7 +82,8 @@ fn ranking_is_the_same_with_one_and_two_threads() {
             .unwrap();
         pool.install(|| plan(&model, &points, &settings, None))
     };
-    let (a, b) = (run(1), run(2));
+    let (a, b, c) = (run(1), run(2), run(2));
+    assert_eq!(b.ranking, c.ranking, "repeated runs differ");
     assert_eq!(a.ranking, b.ranking);
     assert_eq!(a.weights, b.weights);
     for (x, y) in a.results.iter().zip(&b.results) {

@@ -108,6 +108,70 @@ fn payload_layout(grid: &Grid) -> (usize, usize) {
     (bits_padded, grid.blocks() * 8)
 }
 
+/// Checks a whole map file's bytes: magic, version, header checksum, grid, sizes, payload
+/// checksum and, when given, the robot model. Returns the header, the grid and the length of
+/// the direction rows.
+pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Grid, usize), String> {
+    if bytes.len() < HEADER_BYTES {
+        return Err(format!(
+            "{} bytes is too short to be a map (header {HEADER_BYTES} bytes)",
+            bytes.len()
+        ));
+    }
+    let header: Header = bytemuck::pod_read_unaligned(&bytes[..HEADER_BYTES]);
+    if header.magic != MAGIC {
+        return Err("not a basepos map (wrong magic bytes)".into());
+    }
+    if header.version != FORMAT_VERSION {
+        return Err(format!(
+            "map format version {} (this basepos reads version {FORMAT_VERSION}); rebuild it",
+            header.version
+        ));
+    }
+    if checksum(&bytes[..HEADER_BYTES - 8]) != header.header_checksum
+        || header.header_bytes as usize != HEADER_BYTES
+    {
+        return Err("damaged header (checksum mismatch)".into());
+    }
+    let n_d = header.n_d as usize;
+    let cells = (header.n_r as usize)
+        .checked_mul(header.n_z as usize)
+        .filter(|&c| c > 0 && c <= 1 << 24);
+    if !(2..=MAX_DIRECTION_CELLS).contains(&n_d)
+        || cells.is_none()
+        || !(header.cell_mm > 0.0 && header.cell_mm.is_finite() && header.z_min_mm.is_finite())
+    {
+        return Err("header describes an impossible grid".into());
+    }
+    let grid = Grid {
+        cell_mm: header.cell_mm,
+        n_r: header.n_r as usize,
+        n_z: header.n_z as usize,
+        z_min_mm: header.z_min_mm,
+        n_d,
+    };
+    let (bits_len, az_len) = payload_layout(&grid);
+    let expected = HEADER_BYTES + bits_len + az_len;
+    if header.payload_bytes != (bits_len + az_len) as u64 || bytes.len() != expected {
+        return Err(format!(
+            "{} bytes, expected {expected}: truncated or padded",
+            bytes.len()
+        ));
+    }
+    if checksum(&bytes[HEADER_BYTES..]) != header.payload_checksum {
+        return Err("damaged payload (checksum mismatch)".into());
+    }
+    if let Some(h) = robot_hash
+        && h != header.robot_hash
+    {
+        return Err(format!(
+            "built for another robot model (hash {:016x}, this robot {h:016x}); rebuild it",
+            header.robot_hash
+        ));
+    }
+    Ok((header, grid, bits_len))
+}
+
 /// Writes `map` to `path` atomically (temporary file, sync, rename).
 pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
     let (bits_len, az_len) = payload_layout(&map.grid);
@@ -182,76 +246,11 @@ impl MapFile {
             return Err(invalid(path, "is a directory, not a map file"));
         }
         let file = File::open(path).map_err(|e| io(path, e))?;
-        if (meta.len() as usize) < HEADER_BYTES {
-            return Err(invalid(
-                path,
-                format!(
-                    "{} bytes is too short to be a map (header {HEADER_BYTES} bytes)",
-                    meta.len()
-                ),
-            ));
-        }
         // SAFETY: the map is read-only and checked below; files we write are never changed in
         // place (they are replaced by rename).
         let mmap = unsafe { Mmap::map(&file) }.map_err(|e| io(path, e))?;
-        let header: Header = bytemuck::pod_read_unaligned(&mmap[..HEADER_BYTES]);
-        if header.magic != MAGIC {
-            return Err(invalid(path, "not a basepos map (wrong magic bytes)"));
-        }
-        if header.version != FORMAT_VERSION {
-            return Err(invalid(
-                path,
-                format!(
-                    "map format version {} (this basepos reads version {FORMAT_VERSION}); rebuild it",
-                    header.version
-                ),
-            ));
-        }
-        if checksum(&mmap[..HEADER_BYTES - 8]) != header.header_checksum
-            || header.header_bytes as usize != HEADER_BYTES
-        {
-            return Err(invalid(path, "damaged header (checksum mismatch)"));
-        }
-        let n_d = header.n_d as usize;
-        if !(2..=MAX_DIRECTION_CELLS).contains(&n_d)
-            || header.n_r == 0
-            || header.n_z == 0
-            || !(header.cell_mm > 0.0)
-        {
-            return Err(invalid(path, "header describes an impossible grid"));
-        }
-        let grid = Grid {
-            cell_mm: header.cell_mm,
-            n_r: header.n_r as usize,
-            n_z: header.n_z as usize,
-            z_min_mm: header.z_min_mm,
-            n_d,
-        };
-        let (bits_len, az_len) = payload_layout(&grid);
-        let expected = HEADER_BYTES + bits_len + az_len;
-        if header.payload_bytes as usize != bits_len + az_len || mmap.len() != expected {
-            return Err(invalid(
-                path,
-                format!(
-                    "{} bytes, expected {expected}: truncated or padded",
-                    mmap.len()
-                ),
-            ));
-        }
-        if checksum(&mmap[HEADER_BYTES..]) != header.payload_checksum {
-            return Err(invalid(path, "damaged payload (checksum mismatch)"));
-        }
-        if let Some(h) = robot_hash
-            && h != header.robot_hash
-        {
-            return Err(invalid(
-                path,
-                format!(
-                    "built for another robot model (hash {:016x}, this robot {h:016x}); rebuild it",
-                    header.robot_hash
-                ),
-            ));
-        }
+        let (header, grid, bits_len) =
+            check_bytes(&mmap, robot_hash).map_err(|p| invalid(path, p))?;
         Ok(MapFile {
             mmap,
             header,

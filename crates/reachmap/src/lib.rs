@@ -173,6 +173,28 @@ mod tests {
         assert!(!map.allows(&behind));
     }
 
+    fn coarse_map() -> &'static ReachMap {
+        static MAP: std::sync::OnceLock<ReachMap> = std::sync::OnceLock::new();
+        MAP.get_or_init(|| {
+            ReachMap::from_data(build(&Model::irb5500(), &coarse(), &|_, _| {}).unwrap())
+        })
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+        /// The map never rejects a pose that FK of an admissible configuration produced.
+        #[test]
+        fn never_rejects_an_admissible_pose(
+            q1 in -1.815f64..1.815, q2 in -1.134f64..2.618, q3 in -1.221f64..1.221,
+            q4 in -12.56f64..12.56, q5 in 0.1746f64..2.967, neg in proptest::bool::ANY, q6 in -12.56f64..12.56,
+        ) {
+            let model = Model::irb5500();
+            let q = basepos_kinematics::Joints::new(q1, q2, q3, q4, if neg { -q5 } else { q5 }, q6);
+            proptest::prop_assume!(model.admissible(&q));
+            proptest::prop_assert!(coarse_map().allows(&model.flange(&q)));
+        }
+    }
+
     #[test]
     fn file_round_trip_and_damage_is_refused() {
         let model = Model::irb5500();

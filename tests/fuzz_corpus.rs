@@ -1,0 +1,54 @@
+//! The fuzz targets' inputs kept in `fuzz/seeds/` and `fuzz/regressions/` (inputs that once
+//! found a bug) run as ordinary tests: every reader must answer them without panicking.
+
+use std::path::PathBuf;
+
+fn inputs(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
+    let mut out = Vec::new();
+    for dir in ["seeds", "regressions"] {
+        if let Ok(entries) = std::fs::read_dir(root.join(dir).join(target)) {
+            for e in entries.flatten() {
+                out.push((e.path(), std::fs::read(e.path()).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    assert!(!out.is_empty(), "no inputs for {target}");
+    out
+}
+
+#[test]
+fn path_reader_inputs() {
+    for (path, bytes) in inputs("path_reader") {
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            let r = basepos_planner::parse_path(text);
+            if path.components().any(|c| c.as_os_str() == "seeds") {
+                assert!(r.is_ok(), "{}: {r:?}", path.display());
+            }
+        }
+    }
+}
+
+#[test]
+fn robot_file_inputs() {
+    for (_, bytes) in inputs("robot_file") {
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            if let Ok(model) = basepos_kinematics::Model::from_toml(text) {
+                let q = basepos_kinematics::Joints::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
+                let mut data = basepos_kinematics::Data::default();
+                let _ = model.ik_all(&model.flange(&q), &mut data);
+            }
+        }
+    }
+}
+
+#[test]
+fn map_open_inputs() {
+    for (path, bytes) in inputs("map_open") {
+        let r = basepos_reachmap::file::check_bytes(&bytes, None);
+        if path.components().any(|c| c.as_os_str() == "seeds") {
+            assert!(r.is_ok(), "{}: {r:?}", path.display());
+        }
+    }
+}
