@@ -143,7 +143,7 @@ fn check_cuts_the_large_patch_into_feasible_runs() {
         assert_eq!(p.best().unwrap().candidate, r.best, "run {i}");
         if r.last + 1 < points.len() {
             assert!(
-                first_feasible(&model, &points[r.first..=r.last + 1], &settings).is_none(),
+                first_feasible(&model, &points[r.first..=r.last + 1], &settings, None).is_none(),
                 "run {i} could grow"
             );
         }
