@@ -178,7 +178,7 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         model = model.with_mount(rotation_from_ypr(0.0, 0.0, roll));
     }
     let text = std::fs::read_to_string(&a.path).with_context(|| a.path.display().to_string())?;
-    let points = parse_path(&text).map_err(|e| anyhow::anyhow!("{}:{e}", a.path.display()))?;
+    let points = parse_path(&text).map_err(|e| path_error(&a.path, &e))?;
     let settings = PlanSettings {
         standoff_mm: a.standoff,
         grid: ConeGridSpec {
@@ -198,6 +198,15 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         points,
         settings,
     })
+}
+
+/// `file:line: problem`, or `file: problem` for the file as a whole.
+pub fn path_error(file: &Path, e: &basepos_planner::PathError) -> anyhow::Error {
+    if e.line > 0 {
+        anyhow::anyhow!("{}:{e}", file.display())
+    } else {
+        anyhow::anyhow!("{}: {e}", file.display())
+    }
 }
 
 fn v3(v: &Vector3<f64>) -> [f64; 3] {
