@@ -258,8 +258,7 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
             let map = ReachMap::open(&file, &model)?;
             let text =
                 std::fs::read_to_string(&poses).with_context(|| poses.display().to_string())?;
-            let rows =
-                parse_poses(&text).map_err(|e| crate::plan_cmd::path_error(&poses, &e))?;
+            let rows = parse_poses(&text).map_err(|e| crate::plan_cmd::path_error(&poses, &e))?;
             let mut out = String::with_capacity(rows.len() * 2);
             for r in rows {
                 // Rebuild from position and angles so both column forms are read the same way.

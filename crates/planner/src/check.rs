@@ -13,10 +13,9 @@ use std::time::Instant;
 use basepos_kinematics::{Data, Model};
 use rayon::prelude::*;
 
-use crate::cone::{Candidate, ConeGrid};
-use crate::gun::{FlangeTargets, gun_poses};
+use crate::cone::Candidate;
 use crate::path::SurfacePoint;
-use crate::plan::{PlanSettings, Prefilter, plan};
+use crate::plan::{PlanSettings, Prefilter, Segment, plan, prefilter_allows};
 use crate::track::best_track;
 
 /// One contiguous run of the path that one base position can paint.
@@ -76,19 +75,14 @@ fn search(
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Search {
-    let guns = gun_poses(points, settings.standoff_mm);
-    let targets = FlangeTargets::new(model, &guns);
-    let grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
+    let Segment { targets, grid } = Segment::new(model, points, settings);
     let n = targets.len();
     let survivors: Vec<&Candidate> = grid
         .candidates
         .par_iter()
         .filter(|c| {
-            !settings
-                .platform
-                .is_some_and(|b| !b.contains(&c.position_mm))
-                && prefilter
-                    .is_none_or(|f| (0..n).all(|i| f.allows(&targets.at(i, &c.position_mm))))
+            settings.on_platform(&c.position_mm)
+                && prefilter.is_none_or(|f| prefilter_allows(f, &targets, &c.position_mm, 0..n))
         })
         .collect();
     let witness = survivors.par_iter().find_map_first(|c| {
@@ -125,9 +119,7 @@ fn coverage(
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Coverage> {
-    let guns = gun_poses(points, settings.standoff_mm);
-    let targets = FlangeTargets::new(model, &guns);
-    let grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
+    let Segment { targets, grid } = Segment::new(model, points, settings);
     let n = targets.len();
     let allowed = |c: &Candidate| {
         prefilter.map_or(n, |f| {
@@ -139,11 +131,7 @@ fn coverage(
     let inside: Vec<&Candidate> = grid
         .candidates
         .iter()
-        .filter(|c| {
-            !settings
-                .platform
-                .is_some_and(|b| !b.contains(&c.position_mm))
-        })
+        .filter(|c| settings.on_platform(&c.position_mm))
         .collect();
     let counts: Vec<usize> = inside.par_iter().map(|c| allowed(c)).collect();
     let (best_i, best_count) = counts

@@ -34,6 +34,33 @@ pub struct PlanSettings {
     pub track: TrackSettings,
 }
 
+impl PlanSettings {
+    /// Whether a base position lies within the platform's motion range (always, without one).
+    pub fn on_platform(&self, base_mm: &Vector3<f64>) -> bool {
+        self.platform.is_none_or(|b| b.contains(base_mm))
+    }
+}
+
+/// The search space of one segment: the flange targets of its gun poses and its cone grid.
+#[derive(Debug, Clone)]
+pub struct Segment {
+    /// Flange targets in F1, one per path pose.
+    pub targets: FlangeTargets,
+    /// The cone grid of candidate bases.
+    pub grid: ConeGrid,
+}
+
+impl Segment {
+    /// Gun poses, flange targets and cone grid of `points`.
+    pub fn new(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) -> Segment {
+        let guns = gun_poses(points, settings.standoff_mm);
+        Segment {
+            targets: FlangeTargets::new(model, &guns),
+            grid: ConeGrid::new(points, settings.standoff_mm, settings.grid),
+        }
+    }
+}
+
 impl Default for PlanSettings {
     fn default() -> Self {
         PlanSettings {
@@ -177,9 +204,7 @@ pub fn plan(
     prefilter: Option<&dyn Prefilter>,
 ) -> Plan {
     let t0 = Instant::now();
-    let guns = gun_poses(points, settings.standoff_mm);
-    let targets = FlangeTargets::new(model, &guns);
-    let grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
+    let Segment { targets, grid } = Segment::new(model, points, settings);
     let n = targets.len();
     let t_setup = Instant::now();
 
@@ -187,10 +212,7 @@ pub fn plan(
         .candidates
         .par_iter()
         .map(|c| {
-            if settings
-                .platform
-                .is_some_and(|b| !b.contains(&c.position_mm))
-            {
+            if !settings.on_platform(&c.position_mm) {
                 Some(Status::OutsidePlatform)
             } else if prefilter
                 .is_some_and(|f| !prefilter_allows(f, &targets, &c.position_mm, 0..n))
