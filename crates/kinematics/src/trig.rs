@@ -2,6 +2,9 @@
 //! kernels on [-pi/4, pi/4]; within a few units in the last place of the standard library's,
 //! and free of calls into libm (FK calls it six times per evaluation).
 
+// The kernel constants are fdlibm's, digit for digit.
+#![allow(clippy::excessive_precision)]
+
 /// Beyond this magnitude (rad) the standard library's `sin_cos` is used.
 const FAST_RANGE: f64 = 1.0e5;
 
