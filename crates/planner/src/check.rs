@@ -82,7 +82,7 @@ fn search(
         .par_iter()
         .filter(|c| {
             settings.on_platform(&c.position_mm)
-                && prefilter.is_none_or(|f| prefilter_allows(f, &targets, &c.position_mm, 0..n))
+                && prefilter.is_none_or(|f| prefilter_allows(f, &targets, &c.position_mm))
         })
         .collect();
     let witness = survivors.par_iter().find_map_first(|c| {

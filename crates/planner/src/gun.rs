@@ -31,6 +31,7 @@ pub struct FlangeTargets {
     rotations: Vec<Rotation3<f64>>,
     offsets: Vec<Vector3<f64>>,
     mount_t: Rotation3<f64>,
+    rejection_order: Vec<usize>,
 }
 
 impl FlangeTargets {
@@ -49,11 +50,25 @@ impl FlangeTargets {
             rotations.push(flange.rotation);
             offsets.push(flange.translation.vector);
         }
+        // Poses far from the middle of the path are the first to fall out of reach.
+        let mean = offsets.iter().sum::<Vector3<f64>>() / offsets.len().max(1) as f64;
+        let mut rejection_order: Vec<usize> = (0..offsets.len()).collect();
+        rejection_order.sort_by(|&a, &b| {
+            let (da, db) = ((offsets[a] - mean).norm(), (offsets[b] - mean).norm());
+            db.total_cmp(&da).then(a.cmp(&b))
+        });
         FlangeTargets {
             rotations,
             offsets,
             mount_t,
+            rejection_order,
         }
+    }
+
+    /// Pose indices, those farthest from the path's middle first: the order in which a
+    /// prefilter is asked, so that most candidates are rejected after a few queries.
+    pub fn rejection_order(&self) -> &[usize] {
+        &self.rejection_order
     }
 
     /// Number of poses.

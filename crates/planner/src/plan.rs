@@ -184,16 +184,17 @@ impl Plan {
     }
 }
 
-/// Whether `prefilter` allows every pose of `poses` at base `base_mm`.
+/// Whether `prefilter` allows every pose at base `base_mm`, trying first the poses most likely
+/// to be rejected (see [`FlangeTargets::rejection_order`]).
 pub fn prefilter_allows(
     prefilter: &dyn Prefilter,
     targets: &FlangeTargets,
     base_mm: &Vector3<f64>,
-    poses: std::ops::Range<usize>,
 ) -> bool {
-    poses
-        .into_iter()
-        .all(|i| prefilter.allows(&targets.at(i, base_mm)))
+    targets
+        .rejection_order()
+        .iter()
+        .all(|&i| prefilter.allows(&targets.at(i, base_mm)))
 }
 
 /// Plans the base position for one path segment.
@@ -214,9 +215,7 @@ pub fn plan(
         .map(|c| {
             if !settings.on_platform(&c.position_mm) {
                 Some(Status::OutsidePlatform)
-            } else if prefilter
-                .is_some_and(|f| !prefilter_allows(f, &targets, &c.position_mm, 0..n))
-            {
+            } else if prefilter.is_some_and(|f| !prefilter_allows(f, &targets, &c.position_mm)) {
                 Some(Status::Pruned)
             } else {
                 None

@@ -85,21 +85,38 @@ fn io(path: &Path, source: std::io::Error) -> MapFileError {
     }
 }
 
-/// A 64-bit checksum over 8-byte words (the input is padded with zeros): every step is a
-/// bijection of the state, so any single changed word changes the result.
+/// A 64-bit checksum over 8-byte words (the input is padded with zeros), in four interleaved
+/// lanes for speed. Every step is a bijection of its lane's state and the lanes are combined by
+/// XOR, so any single changed word changes the result.
 pub fn checksum(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0x243f_6a88_85a3_08d3 ^ bytes.len() as u64;
-    let mut chunks = bytes.chunks_exact(8);
-    for c in &mut chunks {
-        let w = u64::from_le_bytes(c.try_into().expect("8 bytes"));
-        h = (h ^ w).wrapping_mul(0x9e37_79b9_7f4a_7c15).rotate_left(29);
+    const K: u64 = 0x9e37_79b9_7f4a_7c15;
+    let step = |h: u64, w: u64| (h ^ w).wrapping_mul(K).rotate_left(29);
+    let mut lanes = [
+        0x243f_6a88_85a3_08d3u64,
+        0x1319_8a2e_0370_7344,
+        0xa409_3822_299f_31d0,
+        0x082e_fa98_ec4e_6c89,
+    ];
+    let mut blocks = bytes.chunks_exact(32);
+    for b in &mut blocks {
+        for (i, lane) in lanes.iter_mut().enumerate() {
+            *lane = step(
+                *lane,
+                u64::from_le_bytes(b[8 * i..8 * i + 8].try_into().expect("8 bytes")),
+            );
+        }
     }
-    let mut last = [0u8; 8];
-    last[..chunks.remainder().len()].copy_from_slice(chunks.remainder());
-    h = (h ^ u64::from_le_bytes(last))
-        .wrapping_mul(0x9e37_79b9_7f4a_7c15)
-        .rotate_left(29);
-    h ^ (h >> 31)
+    let rest = blocks.remainder();
+    for (i, chunk) in rest.chunks(8).enumerate() {
+        let mut w = [0u8; 8];
+        w[..chunk.len()].copy_from_slice(chunk);
+        lanes[i] = step(lanes[i], u64::from_le_bytes(w));
+    }
+    let mut h = bytes.len() as u64;
+    for (i, lane) in lanes.iter().enumerate() {
+        h ^= step(*lane, i as u64).rotate_left(16 * i as u32);
+    }
+    h
 }
 
 fn payload_layout(grid: &Grid) -> (usize, usize) {
