@@ -52,7 +52,8 @@ pub struct SegmentCheck {
     /// Whether the prefilter alone decided "infeasible" (certain: it never rejects a reachable
     /// pose).
     pub certain_by_map: bool,
-    /// A feasible base when there is one (the first in index order).
+    /// A feasible base when there is one: the first found, trying bases at a comfortable reach
+    /// first (deterministic).
     pub witness: Option<Candidate>,
     /// When infeasible: the fewest runs, in path order; empty when some pose is unreachable
     /// from every candidate of its own grid (then no cut helps).
@@ -85,7 +86,21 @@ fn search(
                 && prefilter.is_none_or(|f| prefilter_allows(f, &targets, &c.position_mm))
         })
         .collect();
-    let witness = survivors.par_iter().find_map_first(|c| {
+    // Try first the bases from which the path lies at a comfortable reach (about 58 % of the
+    // arm's length from the shoulder, where the examples' feasible bases cluster): the verdict
+    // is the same in any order, only found sooner.
+    let comfortable = 0.58 * (model.dh_rows()[2].a_mm.abs() + model.dh_rows()[3].d_mm.abs());
+    let shoulder = nalgebra::Vector3::new(0.0, 0.0, model.dh_rows()[0].d_mm);
+    let mean_offset = |c: &Candidate| {
+        let sum: nalgebra::Vector3<f64> = (0..n)
+            .map(|i| targets.at(i, &c.position_mm).translation.vector)
+            .sum();
+        ((sum / n as f64 - shoulder).norm() - comfortable).abs()
+    };
+    let mut survivors: Vec<(f64, &Candidate)> =
+        survivors.into_iter().map(|c| (mean_offset(c), c)).collect();
+    survivors.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.index.cmp(&b.1.index)));
+    let witness = survivors.par_iter().map(|(_, c)| c).find_map_first(|c| {
         let mut data = Data::default();
         best_track(
             model,
