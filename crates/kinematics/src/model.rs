@@ -134,16 +134,17 @@ impl JointRange {
     /// `value + k * 2 pi` inside the range with the smallest magnitude, if any `k` fits.
     pub fn fit_turn(&self, value: f64) -> Option<f64> {
         let tau = std::f64::consts::TAU;
-        let lowest = value + ((self.min - 1e-9 - value) / tau).ceil() * tau;
-        let mut best: Option<f64> = None;
-        let mut v = lowest;
-        while v <= self.max + 1e-9 {
-            if best.is_none_or(|b| v.abs() < b.abs()) {
-                best = Some(v);
-            }
-            v += tau;
-        }
-        best
+        let (lo, hi) = (self.min - 1e-9, self.max + 1e-9);
+        // The turn closest to zero, else the in-range turn nearest to it.
+        let nearest = value - (value / tau).round() * tau;
+        let v = if nearest < lo {
+            value + ((lo - value) / tau).ceil() * tau
+        } else if nearest > hi {
+            value + ((hi - value) / tau).floor() * tau
+        } else {
+            nearest
+        };
+        (v >= lo && v <= hi).then_some(v)
     }
 }
 

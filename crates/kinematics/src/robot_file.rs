@@ -106,6 +106,9 @@ struct Mount {
 
 const ROW_NAMES: [&str; 6] = ["1", "2", "3", "4", "5", "5b"];
 
+/// Largest joint-limit magnitude and span accepted, degrees (ten turns).
+pub const MAX_LIMIT_SPAN_DEG: f64 = 3600.0;
+
 fn finite(key: &str, values: &[f64]) -> Result<(), RobotFileError> {
     match values.iter().find(|v| !v.is_finite()) {
         Some(v) => Err(invalid(key, format!("{v} is not a finite number"))),
@@ -199,6 +202,12 @@ impl Model {
                     format!("min {} is greater than max {}", pair[0], pair[1]),
                 ));
             }
+            if pair[0].abs().max(pair[1].abs()) > MAX_LIMIT_SPAN_DEG {
+                return Err(invalid(
+                    key,
+                    format!("limits beyond +-{MAX_LIMIT_SPAN_DEG} degrees are not supported"),
+                ));
+            }
             limits[j] = JointRange {
                 min: pair[0].to_radians(),
                 max: pair[1].to_radians(),
@@ -257,6 +266,7 @@ mod tests {
     #[test]
     fn errors_name_the_key() {
         assert!(broken("q2 = [-65.0, 150.0]", "q2 = [150.0, -65.0]").contains("limits.q2"));
+        assert!(broken("q6 = [-720.0, 720.0]", "q6 = [-1e300, 1e300]").contains("not supported"));
         assert!(broken("d_mm = 436.0", "d_mm = nan").contains("dh[0]"));
         assert!(broken("margin_deg = 10.0", "margin_deg = 10.0\nbogus = 1").contains("bogus"));
         assert!(broken("row = \"5b\"", "row = \"6\"").contains("dh[5].row"));
