@@ -374,14 +374,12 @@ fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u32>, Vec<[f3
     let n_d = grid.n_d;
     let cd = grid.direction_cell_size();
     let masks: Vec<u32> = (0..rows).map(|r| grid.sphere_row_mask(r)).collect();
-    let full_mask = (
-        if n_d == 32 {
-            u32::MAX
-        } else {
-            (1u32 << n_d) - 1
-        },
-        masks.clone(),
-    );
+    // All n_d bits of a row.
+    let row_bits = if n_d == 32 {
+        u32::MAX
+    } else {
+        (1u32 << n_d) - 1
+    };
     let mut dir = vec![0u32; acc.bits.len()];
     let mut az = vec![[f64::INFINITY, f64::NEG_INFINITY]; grid.blocks()];
     for side in 0..2 {
@@ -401,9 +399,9 @@ fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u32>, Vec<[f3
                 }
                 let out = &mut dir[b * rows..(b + 1) * rows];
                 if k >= n_d {
-                    out.copy_from_slice(&full_mask.1);
+                    out.copy_from_slice(&masks);
                 } else {
-                    box_dilate(src, out, n_d, k, full_mask.0);
+                    box_dilate(src, out, n_d, k, row_bits);
                     out.iter_mut().zip(&masks).for_each(|(o, m)| *o &= m);
                 }
                 let (lo, hi) = (
