@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model};
 use crate::pose::Pose;
-use crate::trig::sin_cos;
+use crate::trig::sin_cos6;
 
 /// Reusable scratch space for FK and Jacobian evaluation: hot loops allocate nothing.
 #[derive(Debug, Clone)]
@@ -29,7 +29,7 @@ impl Default for Data {
 /// `(sin, cos)` of every joint value: each is computed once and shared by the rows it drives.
 #[inline(always)]
 pub(crate) fn joint_sincos(q: &Joints) -> [(f64, f64); 6] {
-    [0, 1, 2, 3, 4, 5].map(|j| sin_cos(q[j]))
+    sin_cos6(&[q[0], q[1], q[2], q[3], q[4], q[5]])
 }
 
 /// `(sin, cos)` of a row angle `offset + coefficient * q` from the joint's sine and cosine.
@@ -85,13 +85,33 @@ pub(crate) fn compose_link(
     )
 }
 
+/// The first row from the base frame: `link.fixed * RotZ(theta)` without the products with an
+/// identity.
+#[inline(always)]
+fn first_link(link: &Link, sc: (f64, f64)) -> (Matrix3<f64>, Vector3<f64>) {
+    match link.kind {
+        LinkKind::Dh {
+            twist: (sa, ca),
+            a,
+            d,
+        } => {
+            let (s, c) = sc;
+            let r = Matrix3::new(c, -s, 0.0, ca * s, ca * c, -sa, sa * s, sa * c, ca);
+            (r, Vector3::new(a, -sa * d, ca * d))
+        }
+        LinkKind::General => compose_link(&Matrix3::identity(), &Vector3::zeros(), link, sc),
+    }
+}
+
 impl Model {
     /// Flange pose in F1 for joint values `q` (radians).
     pub fn flange(&self, q: &Joints) -> Pose {
         let js = joint_sincos(q);
-        let mut r = Matrix3::identity();
-        let mut t = Vector3::zeros();
-        for link in &self.links {
+        let (mut r, mut t) = first_link(
+            &self.links[0],
+            row_sincos(&self.links[0], js[self.links[0].joint]),
+        );
+        for link in &self.links[1..] {
             (r, t) = compose_link(&r, &t, link, row_sincos(link, js[link.joint]));
         }
         pose_of(r, t)
@@ -105,9 +125,12 @@ impl Model {
     /// Flange pose for `q`, storing every row frame in `data`.
     pub fn fk_frames(&self, q: &Joints, data: &mut Data) -> Pose {
         let js = joint_sincos(q);
-        let mut r = Matrix3::identity();
-        let mut t = Vector3::zeros();
-        for (i, link) in self.links.iter().enumerate() {
+        let (mut r, mut t) = first_link(
+            &self.links[0],
+            row_sincos(&self.links[0], js[self.links[0].joint]),
+        );
+        data.frames[0] = pose_of(r, t);
+        for (i, link) in self.links.iter().enumerate().skip(1) {
             (r, t) = compose_link(&r, &t, link, row_sincos(link, js[link.joint]));
             data.frames[i] = pose_of(r, t);
         }
@@ -124,17 +147,27 @@ impl Model {
     /// The geometric Jacobian from the frames that [`Model::fk_frames`] left in `data`.
     pub fn fill_jacobian(&self, data: &mut Data) {
         let pe = data.frames[CHAIN_ROWS - 1].translation.vector;
-        data.jacobian.fill(0.0);
+        let mut written = [false; 6];
         for (frame, link) in data.frames.iter().zip(&self.links) {
             let z = frame.rotation.matrix().column(2).into_owned() * link.coefficient;
             let lin = z.cross(&(pe - frame.translation.vector));
+            let column = [lin.x, lin.y, lin.z, z.x, z.y, z.z];
             let mut col = data.jacobian.column_mut(link.joint);
-            col[0] += lin.x;
-            col[1] += lin.y;
-            col[2] += lin.z;
-            col[3] += z.x;
-            col[4] += z.y;
-            col[5] += z.z;
+            // A joint that drives two rows (5 and 5b) adds both; the others are written once.
+            if std::mem::replace(&mut written[link.joint], true) {
+                for k in 0..6 {
+                    col[k] += column[k];
+                }
+            } else {
+                for k in 0..6 {
+                    col[k] = column[k];
+                }
+            }
+        }
+        for (j, w) in written.iter().enumerate() {
+            if !w {
+                data.jacobian.column_mut(j).fill(0.0);
+            }
         }
     }
 }

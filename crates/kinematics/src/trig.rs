@@ -39,9 +39,45 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let w = 1.0 - hz;
     let c =
         w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
-    // Quadrant without branches (angles along a random path make them unpredictable):
-    // swap sin and cos for odd quadrants, flip signs by quadrant.
-    let q = kf as i64;
+    quadrant(kf as i64, s, c)
+}
+
+/// `(sin, cos)` of six angles at once, written lane by lane so that the compiler can evaluate
+/// the polynomials side by side (SIMD); the same values as [`sin_cos`].
+#[inline]
+pub fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6] {
+    if x.iter().any(|v| !(v.abs() < FAST_RANGE)) {
+        return x.map(sin_cos);
+    }
+    let kf = x.map(|v| (v * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER);
+    let mut r = [0.0; 6];
+    let mut z = [0.0; 6];
+    let mut s = [0.0; 6];
+    let mut c = [0.0; 6];
+    for i in 0..6 {
+        r[i] = (x[i] - kf[i] * PIO2_HI) - kf[i] * PIO2_LO;
+        z[i] = r[i] * r[i];
+    }
+    for i in 0..6 {
+        let zi = z[i];
+        s[i] = r[i] + r[i] * zi * (S1 + zi * (S2 + zi * (S3 + zi * (S4 + zi * (S5 + zi * S6)))));
+        let hz = 0.5 * zi;
+        let w = 1.0 - hz;
+        c[i] = w
+            + (((1.0 - w) - hz)
+                + zi * zi * (C1 + zi * (C2 + zi * (C3 + zi * (C4 + zi * (C5 + zi * C6))))));
+    }
+    let mut out = [(0.0, 0.0); 6];
+    for i in 0..6 {
+        out[i] = quadrant(kf[i] as i64, s[i], c[i]);
+    }
+    out
+}
+
+/// `(sin, cos)` of `x = q pi/2 + r` from sin r and cos r, without branches (angles along a
+/// random path make them unpredictable): swap for odd quadrants, flip signs by quadrant.
+#[inline(always)]
+fn quadrant(q: i64, s: f64, c: f64) -> (f64, f64) {
     let swap = (q & 1).wrapping_neg() as u64;
     let (sb, cb) = (s.to_bits(), c.to_bits());
     let sin = (sb & !swap) | (cb & swap);
@@ -74,5 +110,11 @@ mod tests {
             assert!((s - s0).abs() < 1e-15 && (c - c0).abs() < 1e-15, "{x}");
         }
         assert!(sin_cos(f64::NAN).0.is_nan());
+        let six = [0.3, -2.0, 7.5, -11.0, 1.5707963, 3.0];
+        assert_eq!(sin_cos6(&six), six.map(sin_cos));
+        assert_eq!(
+            sin_cos6(&[0.0, 1.0, 2.0, 3.0, 4.0, 1e9]),
+            [0.0, 1.0, 2.0, 3.0, 4.0, 1e9].map(sin_cos)
+        );
     }
 }
