@@ -582,3 +582,37 @@ fn interrupted_map_build_leaves_no_half_map() {
         }
     }
 }
+
+/// A reader that stops early (`| head`) ends the output quietly, not with an internal error.
+#[test]
+fn closed_stdout_is_not_an_error() {
+    use std::io::{BufRead, BufReader};
+    let map = small_map();
+    let rows: String = (0..20_000)
+        .map(|i| format!("{},0,1000,0,90,0\n", 1000 + i % 500))
+        .collect();
+    let poses = tmp("many_poses.csv", &format!("x,y,z,yaw,pitch,roll\n{rows}"));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_basepos"))
+        .args(["map", "query", &map, "--poses", &poses])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first == "0\n" || first == "1\n");
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

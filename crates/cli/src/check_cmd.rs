@@ -29,7 +29,7 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
         })
         .collect();
     match a.format {
-        Format::Json => println!(
+        Format::Json => say!(
             "{}",
             json!({
                 "feasible": c.feasible,
@@ -48,13 +48,17 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
         Format::Text => {
             if c.feasible {
                 let w = c.witness.expect("feasible");
-                println!(
+                say!(
                     "feasible: base {:.1} {:.1} {:.1} mm (index {:?}) paints the whole segment ({:.1} ms)",
-                    w.position_mm.x, w.position_mm.y, w.position_mm.z, w.index, c.timing_ms.0
+                    w.position_mm.x,
+                    w.position_mm.y,
+                    w.position_mm.z,
+                    w.index,
+                    c.timing_ms.0
                 );
             } else {
                 let cov = c.coverage.expect("infeasible");
-                println!(
+                say!(
                     "infeasible{}: one base reaches at most {:.0}% of the poses (map bound), exactly {:.0}% ({:.1} ms)",
                     if c.certain_by_map {
                         ", certain by the map alone"
@@ -66,11 +70,11 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
                     c.timing_ms.0
                 );
                 if c.runs.is_empty() {
-                    println!(
+                    say!(
                         "some pose cannot be reached from any candidate of its own grid; no cut helps"
                     );
                 } else {
-                    println!(
+                    say!(
                         "cut into {} run(s) ({:.1} ms):",
                         c.runs.len(),
                         c.timing_ms.1
@@ -78,9 +82,14 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
                 }
                 for r in &c.runs {
                     let p = r.best.position_mm;
-                    println!(
+                    say!(
                         "  poses {:>3}..={:<3} base {:.1} {:.1} {:.1} mm  xi* {:.4}",
-                        r.first, r.last, p.x, p.y, p.z, r.xi_star
+                        r.first,
+                        r.last,
+                        p.x,
+                        p.y,
+                        p.z,
+                        r.xi_star
                     );
                 }
             }

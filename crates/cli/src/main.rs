@@ -1,6 +1,13 @@
 //! `basepos`: the command line over the planning libraries. Parses arguments, reads files,
 //! prints results and maps errors to exit statuses (docs/exit-status.md); nothing else.
 
+/// `println!` to standard output through [`emit`].
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::emit(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 mod check_cmd;
 mod map_cmd;
 mod plan_cmd;
@@ -84,6 +91,20 @@ fn main() -> ExitCode {
             eprintln!("error: {}", error_chain(&e));
             ExitCode::from(EXIT_INPUT)
         }
+    }
+}
+
+/// Writes to standard output. A closed pipe (as in `basepos map query ... | head`) ends the
+/// program quietly with success, as a reader that stopped reading expects.
+pub fn emit(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(i32::from(EXIT_OK));
+        }
+        eprintln!("error: standard output: {e}");
+        std::process::exit(i32::from(EXIT_INTERNAL));
     }
 }
 

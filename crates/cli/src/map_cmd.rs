@@ -164,7 +164,7 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
             let map = build_with_progress(&model, &settings, &out)?;
             let s = map.stats();
             let bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
-            println!(
+            say!(
                 "wrote {} ({:.1} MB): {} samples in {:.1} s, eps {:.1} mm / {:.3}",
                 out.display(),
                 bytes as f64 / 1e6,
@@ -194,13 +194,13 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
                           "eps_position_mm": st.eps_position_mm, "eps_direction": st.eps_direction},
             });
             match format {
-                Format::Json => println!("{v}"),
+                Format::Json => say!("{v}"),
                 Format::Text => {
-                    println!(
+                    say!(
                         "basepos reachability map, format version {}",
                         basepos_reachmap::file::FORMAT_VERSION
                     );
-                    println!(
+                    say!(
                         "robot hash {:016x} ({})",
                         h.robot_hash,
                         if matches {
@@ -209,18 +209,27 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
                             "another robot"
                         }
                     );
-                    println!("file {:.1} MB", f.file_bytes() as f64 / 1e6);
-                    println!(
+                    say!("file {:.1} MB", f.file_bytes() as f64 / 1e6);
+                    say!(
                         "grid {} x {} cells of {} mm from z = {:.0} mm, {}^3 direction cells",
-                        g.n_r, g.n_z, g.cell_mm, g.z_min_mm, g.n_d
+                        g.n_r,
+                        g.n_z,
+                        g.cell_mm,
+                        g.z_min_mm,
+                        g.n_d
                     );
-                    println!(
+                    say!(
                         "steps: arm {} deg, wrist {} deg",
-                        s.arm_step_deg, s.wrist_step_deg
+                        s.arm_step_deg,
+                        s.wrist_step_deg
                     );
-                    println!(
+                    say!(
                         "built from {} samples in {:.1} s; {} direction bits set; bounds {:.1} mm, {:.3}",
-                        st.samples, st.seconds, st.set_bits, st.eps_position_mm, st.eps_direction
+                        st.samples,
+                        st.seconds,
+                        st.set_bits,
+                        st.eps_position_mm,
+                        st.eps_direction
                     );
                 }
             }
@@ -238,13 +247,13 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
             let misses = count_misses(&map, &model, samples, seed);
             let ms = t.elapsed().as_secs_f64() * 1e3;
             match format {
-                Format::Json => println!(
+                Format::Json => say!(
                     "{}",
                     json!({"samples": samples, "misses": misses, "seed": seed, "ms": ms})
                 ),
-                Format::Text => println!(
-                    "{misses} misses in {samples} reachable poses (seed {seed}, {ms:.0} ms)"
-                ),
+                Format::Text => {
+                    say!("{misses} misses in {samples} reachable poses (seed {seed}, {ms:.0} ms)")
+                }
             }
             if misses > 0 {
                 bail!(
@@ -266,7 +275,7 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
                 let pose = pose_from_xyz_ypr([t.x, t.y, t.z], ypr_of(&r.frame.rotation));
                 out.push_str(if map.allows(&pose) { "1\n" } else { "0\n" });
             }
-            print!("{out}");
+            crate::emit(&out);
         }
     }
     Ok(Outcome::Done)

@@ -377,8 +377,8 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         write_atomically(out, &csv)?;
     }
     match a.segment.format {
-        Format::Json => println!("{}", plan_json(&p, a.top, a.all)),
-        Format::Text => print!("{}", plan_text(&p, a.top)),
+        Format::Json => say!("{}", plan_json(&p, a.top, a.all)),
+        Format::Text => crate::emit(&plan_text(&p, a.top)),
     }
     Ok(Outcome::Done)
 }

@@ -110,13 +110,13 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
             let flange = model.flange(&q);
             let tcp = model.tcp(&q);
             match common.format {
-                Format::Json => println!(
+                Format::Json => say!(
                     "{}",
                     json!({"flange": pose_json(&flange), "tcp": pose_json(&tcp)})
                 ),
                 Format::Text => {
-                    println!("{}", pose_text("flange", &flange));
-                    println!("{}", pose_text("tcp", &tcp));
+                    say!("{}", pose_text("flange", &flange));
+                    say!("{}", pose_text("tcp", &tcp));
                 }
             }
         }
@@ -154,13 +154,13 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
                         .iter()
                         .map(|(q, ok)| json!({"joints_deg": q, "wrist_ok": ok}))
                         .collect();
-                    println!("{}", json!({ "solutions": list }));
+                    say!("{}", json!({ "solutions": list }));
                 }
                 Format::Text => {
-                    println!("{} solution(s) within the joint limits", rows.len());
+                    say!("{} solution(s) within the joint limits", rows.len());
                     for (q, ok) in &rows {
                         let q: Vec<String> = q.iter().map(|v| format!("{v:9.4}")).collect();
-                        println!(
+                        say!(
                             "  q_deg {}  wrist {}",
                             q.join(" "),
                             if *ok { "ok" } else { "too close to singular" }
