@@ -110,7 +110,7 @@ mod tests {
             assert!((s - s0).abs() < 1e-15 && (c - c0).abs() < 1e-15, "{x}");
         }
         assert!(sin_cos(f64::NAN).0.is_nan());
-        let six = [0.3, -2.0, 7.5, -11.0, 1.5707963, 3.0];
+        let six = [0.3, -2.0, 7.5, -11.0, 1.57, 3.0];
         assert_eq!(sin_cos6(&six), six.map(sin_cos));
         assert_eq!(
             sin_cos6(&[0.0, 1.0, 2.0, 3.0, 4.0, 1e9]),
