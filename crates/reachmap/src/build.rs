@@ -21,7 +21,7 @@ use basepos_kinematics::{Joints, Model, Pose};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use crate::grid::{Grid, MAX_DIRECTION_CELLS};
+use crate::grid::{Grid, MAX_DIRECTION_CELLS, canonical};
 
 /// Resolution of a map build.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -339,17 +339,12 @@ pub fn build(
 
 #[inline(always)]
 fn mark(grid: &Grid, acc: &mut Acc, p: &Vector3<f64>, a: &Vector3<f64>, eps_p: f64, rows: usize) {
-    let r = (p.x * p.x + p.y * p.y).sqrt();
-    let Some((ir, iz)) = grid.position_cell(r, p.z) else {
+    let c = canonical(p, a);
+    let Some((ir, iz)) = grid.position_cell(c.r_mm, c.z_mm) else {
         return;
     };
-    let (c, s) = if r > 1e-12 {
-        (p.x / r, p.y / r)
-    } else {
-        (1.0, 0.0)
-    };
-    let a_rel = Vector3::new(a.x * c + a.y * s, -a.x * s + a.y * c, a.z);
-    let (row, bit) = grid.direction_cell(&a_rel);
+    let s = c.psi_sc.0;
+    let (row, bit) = grid.direction_cell(&c.a_rel);
     for side in 0..2 {
         let on_side = if side == 0 {
             p.x >= -eps_p

@@ -16,16 +16,24 @@ pub struct Canonical {
     pub r_mm: f64,
     /// Height in F1, mm.
     pub z_mm: f64,
-    /// Azimuth of the position, rad.
-    pub psi: f64,
+    /// `(sin, cos)` of the azimuth `psi` of the position (`(0, 1)` on axis 1).
+    pub psi_sc: (f64, f64),
     /// Flange z axis turned by `-psi` about axis 1.
     pub a_rel: Vector3<f64>,
 }
 
-/// Canonical coordinates of position `p` (mm) and flange z axis `a`.
-#[inline]
+impl Canonical {
+    /// The azimuth `psi`, rad.
+    pub fn psi(&self) -> f64 {
+        self.psi_sc.0.atan2(self.psi_sc.1)
+    }
+}
+
+/// Canonical coordinates of position `p` (mm) and flange z axis `a`: the one definition that
+/// both the build and the queries use.
+#[inline(always)]
 pub fn canonical(p: &Vector3<f64>, a: &Vector3<f64>) -> Canonical {
-    let r = p.x.hypot(p.y);
+    let r = (p.x * p.x + p.y * p.y).sqrt();
     let (c, s) = if r > 1e-12 {
         (p.x / r, p.y / r)
     } else {
@@ -34,7 +42,7 @@ pub fn canonical(p: &Vector3<f64>, a: &Vector3<f64>) -> Canonical {
     Canonical {
         r_mm: r,
         z_mm: p.z,
-        psi: p.y.atan2(p.x),
+        psi_sc: (s, c),
         a_rel: Vector3::new(a.x * c + a.y * s, -a.x * s + a.y * c, a.z),
     }
 }
@@ -169,6 +177,6 @@ mod tests {
         let rot = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 0.7);
         let c1 = canonical(&(rot * p), &(rot * a));
         assert!((c0.r_mm - c1.r_mm).abs() < 1e-9 && (c0.a_rel - c1.a_rel).norm() < 1e-12);
-        assert!((c1.psi - c0.psi - 0.7).abs() < 1e-12);
+        assert!((c1.psi() - c0.psi() - 0.7).abs() < 1e-12);
     }
 }

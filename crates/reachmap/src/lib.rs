@@ -85,7 +85,7 @@ impl ReachMap {
         let (bits, az) = (self.bits(), self.azimuth());
         (0..2).any(|side| {
             let b = self.grid.block(side, ir, iz);
-            bits[b * rows + row] & bit != 0 && self.azimuth_ok(az[b], side, c.psi)
+            bits[b * rows + row] & bit != 0 && self.azimuth_ok(az[b], side, c.psi())
         })
     }
 
