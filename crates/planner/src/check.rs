@@ -72,18 +72,18 @@ struct Search {
 
 fn search(
     model: &Model,
-    points: &[SurfacePoint],
+    segment: &Segment,
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Search {
-    let Segment { targets, grid } = Segment::new(model, points, settings);
+    let Segment { targets, grid } = segment;
     let n = targets.len();
     let survivors: Vec<&Candidate> = grid
         .candidates
         .par_iter()
         .filter(|c| {
             settings.on_platform(&c.position_mm)
-                && prefilter.is_none_or(|f| prefilter_allows(f, &targets, &c.position_mm))
+                && prefilter.is_none_or(|f| prefilter_allows(f, targets, &c.position_mm))
         })
         .collect();
     // Try first the bases from which the path lies at a comfortable reach (about 58 % of the
@@ -104,7 +104,7 @@ fn search(
         let mut data = Data::default();
         best_track(
             model,
-            &targets,
+            targets,
             &c.position_mm,
             0..n,
             &settings.track,
@@ -118,23 +118,30 @@ fn search(
     }
 }
 
-/// The first candidate (index order) of the grid of `points` with a feasible track.
+/// A candidate of the grid of `points` with a feasible track: the first found, trying bases at a
+/// comfortable reach first (deterministic).
 pub fn first_feasible(
     model: &Model,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Candidate> {
-    search(model, points, settings, prefilter).witness
+    search(
+        model,
+        &Segment::new(model, points, settings),
+        settings,
+        prefilter,
+    )
+    .witness
 }
 
 fn coverage(
     model: &Model,
-    points: &[SurfacePoint],
+    segment: &Segment,
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Coverage> {
-    let Segment { targets, grid } = Segment::new(model, points, settings);
+    let Segment { targets, grid } = segment;
     let n = targets.len();
     let allowed = |c: &Candidate| {
         prefilter.map_or(n, |f| {
@@ -179,7 +186,8 @@ pub fn check(
     prefilter: Option<&dyn Prefilter>,
 ) -> SegmentCheck {
     let t0 = Instant::now();
-    let s = search(model, points, settings, prefilter);
+    let segment = Segment::new(model, points, settings);
+    let s = search(model, &segment, settings, prefilter);
     let t_verdict = t0.elapsed().as_secs_f64() * 1e3;
     if s.witness.is_some() {
         return SegmentCheck {
@@ -206,7 +214,8 @@ pub fn check(
         }
         // Invariant: [start, lo] feasible, [start, hi] infeasible.
         let mut lo = start;
-        if n - 1 > start && feasible(start, n - 1) {
+        // The whole segment (start 0) is already known to be infeasible.
+        if start > 0 && n - 1 > start && feasible(start, n - 1) {
             lo = n - 1;
         } else {
             let mut hi = n - 1;
@@ -229,7 +238,7 @@ pub fn check(
         });
         start = lo + 1;
     }
-    let coverage = coverage(model, points, settings, prefilter);
+    let coverage = coverage(model, &segment, settings, prefilter);
     SegmentCheck {
         feasible: false,
         certain_by_map,
