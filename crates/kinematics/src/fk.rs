@@ -4,7 +4,8 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model};
+use crate::lanes::{F64x2, V3};
+use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model, Turn};
 use crate::pose::Pose;
 use crate::trig::sin_cos6;
 
@@ -26,115 +27,209 @@ impl Default for Data {
     }
 }
 
-/// `(sin, cos)` of every joint value: each is computed once and shared by the rows it drives.
-#[inline(always)]
-pub(crate) fn joint_sincos(q: &Joints) -> [(f64, f64); 6] {
-    sin_cos6(&[q[0], q[1], q[2], q[3], q[4], q[5]])
+/// A chain frame in F1: its axes and origin as padded lane vectors (crate::lanes).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Frame {
+    x: V3,
+    y: V3,
+    z: V3,
+    origin: V3,
 }
 
-/// `(sin, cos)` of a row angle `offset + coefficient * q` from the joint's sine and cosine.
-#[inline(always)]
-fn row_sincos(link: &Link, joint: (f64, f64)) -> (f64, f64) {
-    let (so, co) = link.offset_sc;
-    let (sj, cj) = (joint.0 * link.coefficient.signum(), joint.1);
-    (so * cj + co * sj, co * cj - so * sj)
+impl Frame {
+    /// The base frame.
+    pub(crate) fn identity() -> Frame {
+        Frame {
+            x: V3::new(1.0, 0.0, 0.0),
+            y: V3::new(0.0, 1.0, 0.0),
+            z: V3::new(0.0, 0.0, 1.0),
+            origin: V3::new(0.0, 0.0, 0.0),
+        }
+    }
+
+    /// `self * link.fixed * RotZ(theta)` for `(sin, cos)` of theta.
+    #[inline(always)]
+    pub(crate) fn then(&self, link: &Link, sc: (f64, f64)) -> Frame {
+        match link.kind {
+            LinkKind::Dh { twist, a, d } => self.dh_step(twist, a, d, sc),
+            LinkKind::General => {
+                let f = self.times(&link.fixed);
+                Frame {
+                    origin: f.origin,
+                    ..turned(f.x, f.y, f.z, sc)
+                }
+            }
+        }
+    }
+
+    /// `self * pose` for a constant pose.
+    #[inline(always)]
+    fn times(&self, pose: &Pose) -> Frame {
+        let (m, t) = (pose.rotation.matrix(), &pose.translation.vector);
+        let col = |j: usize| V3::new(m[(0, j)], m[(1, j)], m[(2, j)]);
+        self.compose(&Frame {
+            x: col(0),
+            y: col(1),
+            z: col(2),
+            origin: V3::new(t.x, t.y, t.z),
+        })
+    }
+
+    /// `self * other`, with `other` given in this frame's coordinates.
+    #[inline(always)]
+    fn compose(&self, other: &Frame) -> Frame {
+        let apply = |v: V3| {
+            let [v0, v1, v2] = v.components();
+            self.x * F64x2::splat(v0) + self.y * F64x2::splat(v1) + self.z * F64x2::splat(v2)
+        };
+        Frame {
+            x: apply(other.x),
+            y: apply(other.y),
+            z: apply(other.z),
+            origin: self.origin + apply(other.origin),
+        }
+    }
+
+    /// `self * RotX(twist) Trans(a, 0, d) RotZ(theta)`: the twist acts on two axes only (a swap
+    /// and a sign for quarter turns, which fold away when the twist is a constant) and the
+    /// origin moves by `a x_prev + d z_new`.
+    #[inline(always)]
+    fn dh_step(&self, twist: Turn, a: f64, d: f64, sc: (f64, f64)) -> Frame {
+        let (y, z) = (self.y, self.z);
+        let (y1, z1) = match twist {
+            Turn::Quarters(0) => (y, z),
+            Turn::Quarters(1) => (z, -y),
+            Turn::Quarters(2) => (-y, -z),
+            Turn::Quarters(_) => (-z, y),
+            Turn::Angle(sa, ca) => {
+                let (sa, ca) = (F64x2::splat(sa), F64x2::splat(ca));
+                (y * ca + z * sa, z * ca - y * sa)
+            }
+        };
+        Frame {
+            origin: self.origin + self.x * F64x2::splat(a) + z1 * F64x2::splat(d),
+            ..turned(self.x, y1, z1, sc)
+        }
+    }
+
+    /// Rotation matrix and origin in nalgebra's types.
+    #[inline(always)]
+    pub(crate) fn parts(&self) -> (Matrix3<f64>, Vector3<f64>) {
+        (
+            Matrix3::from_columns(&[self.x.to_vector(), self.y.to_vector(), self.z.to_vector()]),
+            self.origin.to_vector(),
+        )
+    }
+
+    #[inline(always)]
+    fn pose(&self) -> Pose {
+        let (r, t) = self.parts();
+        Pose::from_parts(t.into(), nalgebra::Rotation3::from_matrix_unchecked(r))
+    }
 }
 
-/// `prev * link.fixed * RotZ(theta)` for `(sin, cos)` of theta. On a DH row the twist acts on
-/// two columns only (a sign swap for +-90 degrees, nothing for 0) and the translation is
-/// `a x_prev + d z_new`.
+/// The frame with axes `x, y, z` turned about its z axis by theta (`(sin, cos)`); the origin is
+/// left at zero for the caller to set.
 #[inline(always)]
-pub(crate) fn compose_link(
-    prev_r: &Matrix3<f64>,
-    prev_t: &Vector3<f64>,
-    link: &Link,
-    (s, c): (f64, f64),
-) -> (Matrix3<f64>, Vector3<f64>) {
-    let r0 = prev_r.column(0).into_owned();
-    let (a0, a1, a2, t) = match link.kind {
-        LinkKind::Dh {
-            twist: (sa, ca),
-            a,
-            d,
-        } => {
-            let (r1, r2) = (prev_r.column(1).into_owned(), prev_r.column(2).into_owned());
-            let (a1, a2) = if sa == 0.0 {
-                (r1 * ca, r2 * ca)
-            } else if ca == 0.0 {
-                (r2 * sa, -r1 * sa)
-            } else {
-                (r1 * ca + r2 * sa, r2 * ca - r1 * sa)
-            };
-            let t = prev_t + r0 * a + a2 * d;
-            (r0, a1, a2, t)
-        }
-        LinkKind::General => {
-            let m = prev_r * link.fixed.rotation.matrix();
-            let t = prev_r * link.fixed.translation.vector + prev_t;
-            (
-                m.column(0).into_owned(),
-                m.column(1).into_owned(),
-                m.column(2).into_owned(),
-                t,
-            )
-        }
-    };
-    (
-        Matrix3::from_columns(&[a0 * c + a1 * s, a1 * c - a0 * s, a2]),
-        t,
-    )
-}
-
-/// The first row from the base frame: `link.fixed * RotZ(theta)` without the products with an
-/// identity.
-#[inline(always)]
-fn first_link(link: &Link, sc: (f64, f64)) -> (Matrix3<f64>, Vector3<f64>) {
-    match link.kind {
-        LinkKind::Dh {
-            twist: (sa, ca),
-            a,
-            d,
-        } => {
-            let (s, c) = sc;
-            let r = Matrix3::new(c, -s, 0.0, ca * s, ca * c, -sa, sa * s, sa * c, ca);
-            (r, Vector3::new(a, -sa * d, ca * d))
-        }
-        LinkKind::General => compose_link(&Matrix3::identity(), &Vector3::zeros(), link, sc),
+fn turned(x: V3, y: V3, z: V3, (s, c): (f64, f64)) -> Frame {
+    let (s, c) = (F64x2::splat(s), F64x2::splat(c));
+    Frame {
+        x: x * c + y * s,
+        y: y * c - x * s,
+        z,
+        origin: V3::new(0.0, 0.0, 0.0),
     }
 }
 
 impl Model {
+    /// `(sin, cos)` of every row angle: rows 1 to 5 and the flange row each have their own
+    /// joint (as [`Model::assemble`] builds them); row 5b's angle follows from row 5's.
+    #[inline(always)]
+    fn row_sincos(&self, q: &Joints) -> [(f64, f64); CHAIN_ROWS] {
+        let l = &self.links;
+        let angle = |i: usize, j: usize| l[i].offset + l[i].coefficient * q[j];
+        let [r1, r2, r3, r4, r5, r6] = sin_cos6(&[
+            angle(0, 0),
+            angle(1, 1),
+            angle(2, 2),
+            angle(3, 3),
+            angle(4, 4),
+            angle(6, 5),
+        ]);
+        let m = &self.row5b_map;
+        let r5b = (m[0] * r5.0 + m[1] * r5.1, m[2] * r5.0 + m[3] * r5.1);
+        [r1, r2, r3, r4, r5, r5b, r6]
+    }
+
+    /// Frames 1 to 3 in closed form, for the arm the model requires (twists 0, -90, 0, -90 on
+    /// rows 1 to 4, checked when it was built): with axes 2 and 3 parallel, frame 3 needs only
+    /// theta1 and theta2 + theta3, and every frame's z axis after row 1 is the same.
+    #[inline(always)]
+    fn arm_frames(&self, sc: &[(f64, f64); CHAIN_ROWS]) -> [Frame; 3] {
+        let dh = &self.dh;
+        let [(s1, c1), (s2, c2), (s3, c3), ..] = *sc;
+        let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
+        let cs1 = F64x2::new(c1, s1);
+        let x1 = V3::from_xy(cs1, 0.0);
+        let z2 = V3::new(-s1, c1, 0.0);
+        let arm = |s: f64, c: f64, origin: V3| Frame {
+            x: V3::from_xy(cs1 * F64x2::splat(c), -s),
+            y: V3::from_xy(cs1 * F64x2::splat(-s), -c),
+            z: z2,
+            origin,
+        };
+        let f1 = Frame {
+            x: x1,
+            y: V3::new(-s1, c1, 0.0),
+            z: V3::new(0.0, 0.0, 1.0),
+            origin: V3::new(dh[0].a_mm, 0.0, dh[0].d_mm),
+        };
+        let at = |v: V3, k: f64| v * F64x2::splat(k);
+        let f2 = arm(s2, c2, f1.origin + at(x1, dh[1].a_mm) + at(z2, dh[1].d_mm));
+        let f3 = arm(
+            s23,
+            c23,
+            f2.origin + at(f2.x, dh[2].a_mm) + at(z2, dh[2].d_mm),
+        );
+        [f1, f2, f3]
+    }
+
+    /// Row 4 as a frame in frame 3's coordinates.
+    #[inline(always)]
+    fn row4(&self, base: &Frame, sc: (f64, f64)) -> Frame {
+        base.dh_step(Turn::Quarters(3), self.dh[3].a_mm, self.dh[3].d_mm, sc)
+    }
+
+    /// The chain from base to flange, row by row; `visit` sees every row frame.
+    #[inline(always)]
+    fn chain(&self, q: &Joints, mut visit: impl FnMut(usize, &Frame)) -> Frame {
+        let sc = self.row_sincos(q);
+        let arm = self.arm_frames(&sc);
+        for (i, f) in arm.iter().enumerate() {
+            visit(i, f);
+        }
+        let mut frame = self.row4(&arm[2], sc[3]);
+        visit(3, &frame);
+        for i in 4..CHAIN_ROWS {
+            frame = frame.then(&self.links[i], sc[i]);
+            visit(i, &frame);
+        }
+        frame
+    }
+
     /// Flange pose in F1 for joint values `q` (radians).
     pub fn flange(&self, q: &Joints) -> Pose {
-        let js = joint_sincos(q);
-        let (mut r, mut t) = first_link(
-            &self.links[0],
-            row_sincos(&self.links[0], js[self.links[0].joint]),
-        );
-        for link in &self.links[1..] {
-            (r, t) = compose_link(&r, &t, link, row_sincos(link, js[link.joint]));
-        }
-        pose_of(r, t)
+        self.chain(q, |_, _| {}).pose()
     }
 
     /// TCP pose in F1 for joint values `q`.
     pub fn tcp(&self, q: &Joints) -> Pose {
-        self.flange(q) * self.tool
+        self.chain(q, |_, _| {}).times(&self.tool).pose()
     }
 
     /// Flange pose for `q`, storing every row frame in `data`.
     pub fn fk_frames(&self, q: &Joints, data: &mut Data) -> Pose {
-        let js = joint_sincos(q);
-        let (mut r, mut t) = first_link(
-            &self.links[0],
-            row_sincos(&self.links[0], js[self.links[0].joint]),
-        );
-        data.frames[0] = pose_of(r, t);
-        for (i, link) in self.links.iter().enumerate().skip(1) {
-            (r, t) = compose_link(&r, &t, link, row_sincos(link, js[link.joint]));
-            data.frames[i] = pose_of(r, t);
-        }
-        data.frames[CHAIN_ROWS - 1]
+        self.chain(q, |i, f| data.frames[i] = f.pose()).pose()
     }
 
     /// Flange pose for `q` and its geometric Jacobian in `data.jacobian` (F1, mm and rad).
@@ -170,11 +265,6 @@ impl Model {
             }
         }
     }
-}
-
-#[inline(always)]
-fn pose_of(r: Matrix3<f64>, t: Vector3<f64>) -> Pose {
-    Pose::from_parts(t.into(), nalgebra::Rotation3::from_matrix_unchecked(r))
 }
 
 #[cfg(test)]
@@ -222,6 +312,20 @@ mod tests {
             let dr = (got.rotation.matrix() - expected.rotation.matrix()).amax();
             assert!(dp <= 1e-6, "position off by {dp} mm at {q:?}");
             assert!(dr <= 1e-9, "rotation off by {dr} at {q:?}");
+        }
+    }
+
+    #[test]
+    fn tcp_is_flange_times_tool() {
+        let model = Model::irb5500().with_tool(crate::pose::pose_from_xyz_ypr(
+            [10.0, -20.0, 250.0],
+            [0.3, -0.2, 0.1],
+        ));
+        for (q, _) in reference_rows() {
+            let expected = model.flange(&q) * model.tool;
+            let got = model.tcp(&q);
+            assert!((got.translation.vector - expected.translation.vector).amax() < 1e-9);
+            assert!((got.rotation.matrix() - expected.rotation.matrix()).amax() < 1e-12);
         }
     }
 

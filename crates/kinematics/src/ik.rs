@@ -14,8 +14,8 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use crate::fk::{Data, compose_link};
-use crate::model::{DhRow, Joints, Link, Model};
+use crate::fk::{Data, Frame};
+use crate::model::{DhRow, Joints, Link, Model, Turn};
 use crate::pose::{Pose, rotation_error};
 
 /// Newton stops when the position error is below this (mm).
@@ -208,13 +208,13 @@ fn wrist_rotation_of(links: &[Link; 7], q5: Rot2) -> Matrix3<f64> {
 
 impl IkGeometry {
     pub(crate) fn new(dh: &[DhRow; 6], links: &[Link; 7]) -> Result<IkGeometry, String> {
-        let alphas = [0.0, -FRAC_PI_2, 0.0, -FRAC_PI_2];
-        for (i, a) in alphas.iter().enumerate() {
-            if (dh[i].alpha - a).abs() > 1e-9 {
+        // FK relies on these exact twists too (crate::fk, `Model::chain`).
+        let twists = [(0, 0.0), (3, -90.0), (0, 0.0), (3, -90.0)];
+        for (i, (quarters, degrees)) in twists.into_iter().enumerate() {
+            if Turn::of(dh[i].alpha) != Turn::Quarters(quarters) {
                 return Err(format!(
-                    "row {} alpha_deg must be {} for the IRB 5500 arm that the IK solves",
+                    "row {} alpha_deg must be {degrees} for the IRB 5500 arm that the IK solves",
                     i + 1,
-                    a.to_degrees()
                 ));
             }
         }
@@ -590,10 +590,11 @@ impl Model {
 
     fn wrist_offset_of(&self, q5: Rot2, q6: Rot2) -> Vector3<f64> {
         let l = &self.links;
-        let (mut r, mut t) = (Matrix3::identity(), Vector3::zeros());
+        let mut frame = Frame::identity();
         for (link, q) in [(&l[4], q5), (&l[5], q5), (&l[6], q6)] {
-            (r, t) = compose_link(&r, &t, link, row_angle(link, q).sc());
+            frame = frame.then(link, row_angle(link, q).sc());
         }
+        let (r, t) = frame.parts();
         r.transpose() * t
     }
 

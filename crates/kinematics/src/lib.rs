@@ -7,6 +7,7 @@
 
 mod fk;
 mod ik;
+mod lanes;
 mod model;
 pub mod pose;
 mod robot_file;

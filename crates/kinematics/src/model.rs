@@ -41,7 +41,7 @@ pub struct Link {
     pub coefficient: f64,
     /// Constant angle offset, radians.
     pub offset: f64,
-    /// `(sin, cos)` of the offset.
+    /// `(sin, cos)` of the offset, exact for whole quarter turns.
     pub(crate) offset_sc: (f64, f64),
     /// How `fixed` is applied: the shape of a DH row allows a cheap product.
     pub(crate) kind: LinkKind,
@@ -50,26 +50,57 @@ pub struct Link {
 /// The shape of a link's fixed transform, chosen once so that FK does only the work it needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum LinkKind {
-    /// DH row `RotX(alpha) TransX(a) .. TransZ(d)`; `twist` is (sin, cos) of alpha, with the
-    /// exact values 0 and +-1 for the common twists.
-    Dh { twist: (f64, f64), a: f64, d: f64 },
+    /// DH row `RotX(alpha) TransX(a) .. TransZ(d)` with `twist` = alpha.
+    Dh { twist: Turn, a: f64, d: f64 },
     /// Any other fixed transform (the flange).
     General,
 }
 
-/// `(sin, cos)` of an angle, exact for multiples of 90 degrees.
-fn exact_sin_cos(angle: f64) -> (f64, f64) {
-    let quarter = angle / std::f64::consts::FRAC_PI_2;
-    if (quarter - quarter.round()).abs() < 1e-12 {
-        match (quarter.round() as i64).rem_euclid(4) {
-            0 => (0.0, 1.0),
-            1 => (1.0, 0.0),
-            2 => (0.0, -1.0),
-            _ => (-1.0, 0.0),
+/// A constant angle as it acts on `(sin, cos)` pairs and on frame columns: whole quarter turns
+/// (the common DH twists and offsets) are exact swaps and sign flips, other angles a product.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Turn {
+    /// `k` quarter turns, `k` in 0..4.
+    Quarters(u8),
+    /// Any other angle, as `(sin, cos)`.
+    Angle(f64, f64),
+}
+
+impl Turn {
+    /// The turn of `angle` (radians); within 1e-12 of a quarter multiple counts as one.
+    pub(crate) fn of(angle: f64) -> Turn {
+        let quarter = angle / std::f64::consts::FRAC_PI_2;
+        if (quarter - quarter.round()).abs() < 1e-12 {
+            Turn::Quarters((quarter.round() as i64).rem_euclid(4) as u8)
+        } else {
+            let (s, c) = angle.sin_cos();
+            Turn::Angle(s, c)
         }
-    } else {
-        angle.sin_cos()
     }
+
+    /// `(sin, cos)` of the angle.
+    pub(crate) fn sc(self) -> (f64, f64) {
+        self.then((0.0, 1.0))
+    }
+
+    /// `(sin, cos)` of this angle plus the angle of `(s, c)`.
+    #[inline(always)]
+    pub(crate) fn then(self, (s, c): (f64, f64)) -> (f64, f64) {
+        match self {
+            Turn::Quarters(0) => (s, c),
+            Turn::Quarters(1) => (c, -s),
+            Turn::Quarters(2) => (-s, -c),
+            Turn::Quarters(_) => (-c, s),
+            Turn::Angle(so, co) => (so * c + co * s, co * c - so * s),
+        }
+    }
+}
+
+/// The map from the `(sin, cos)` of an angle `x` to those of `offset + k x` (k is 1 or -1):
+/// `sin = m[0] sx + m[1] cx`, `cos = m[2] sx + m[3] cx`; exact for quarter-turn offsets.
+fn angle_map(offset: f64, k: f64) -> [f64; 4] {
+    let (so, co) = Turn::of(offset).sc();
+    [co * k, so, -so * k, co]
 }
 
 impl Link {
@@ -82,9 +113,9 @@ impl Link {
             joint,
             coefficient,
             offset: row.offset,
-            offset_sc: row.offset.sin_cos(),
+            offset_sc: Turn::of(row.offset).sc(),
             kind: LinkKind::Dh {
-                twist: exact_sin_cos(row.alpha),
+                twist: Turn::of(row.alpha),
                 a: row.a_mm,
                 d: row.d_mm,
             },
@@ -98,7 +129,7 @@ impl Link {
             joint,
             coefficient,
             offset,
-            offset_sc: offset.sin_cos(),
+            offset_sc: Turn::of(offset).sc(),
             kind: LinkKind::General,
         }
     }
@@ -198,6 +229,8 @@ pub struct Model {
     pub(crate) tool: Pose,
     pub(crate) mount: Rotation3<f64>,
     pub(crate) ik: IkGeometry,
+    /// Row 5b's angle from row 5's (both driven by joint 5), as an [`angle_map`].
+    pub(crate) row5b_map: [f64; 4],
 }
 
 impl Model {
@@ -219,7 +252,11 @@ impl Model {
         }
         links[6] = Link::general(flange, 5, 1.0, 0.0);
         let ik = IkGeometry::new(&dh, &links)?;
+        // theta5b = o5b + k5b q5 with q5 = (theta5 - o5) / k5.
+        let ratio = links[5].coefficient / links[4].coefficient;
+        let row5b_map = angle_map(links[5].offset - ratio * links[4].offset, ratio);
         Ok(Model {
+            row5b_map,
             name,
             dh,
             links,

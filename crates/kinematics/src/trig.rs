@@ -5,6 +5,8 @@
 // The kernel constants are fdlibm's, digit for digit.
 #![allow(clippy::excessive_precision)]
 
+use crate::lanes::F64x2;
+
 /// Beyond this magnitude (rad) the standard library's `sin_cos` is used.
 const FAST_RANGE: f64 = 1.0e5;
 
@@ -31,63 +33,125 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < FAST_RANGE) {
         return x.sin_cos();
     }
-    let kf = (x * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
-    let r = (x - kf * PIO2_HI) - kf * PIO2_LO;
-    let z = r * r;
-    let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-    let hz = 0.5 * z;
-    let w = 1.0 - hz;
-    let c =
-        w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
-    quadrant(kf as i64, s, c)
+    kernel(x)
 }
 
-/// `(sin, cos)` of six angles at once, written lane by lane so that the compiler can evaluate
-/// the polynomials side by side (SIMD); the same values as [`sin_cos`].
+/// `(sin, cos)` of six angles at once; the same values, bit for bit, as [`sin_cos`]. The kernel
+/// runs on pairs of lanes (SSE2 registers on x86-64).
 #[inline]
 pub fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6] {
-    if x.iter().any(|v| !(v.abs() < FAST_RANGE)) {
+    let mut in_range = true;
+    for v in x {
+        in_range &= v.abs() < FAST_RANGE;
+    }
+    if !in_range {
         return x.map(sin_cos);
     }
-    let kf = x.map(|v| (v * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER);
-    let mut r = [0.0; 6];
-    let mut z = [0.0; 6];
-    let mut s = [0.0; 6];
-    let mut c = [0.0; 6];
-    for i in 0..6 {
-        r[i] = (x[i] - kf[i] * PIO2_HI) - kf[i] * PIO2_LO;
-        z[i] = r[i] * r[i];
-    }
-    for i in 0..6 {
-        let zi = z[i];
-        s[i] = r[i] + r[i] * zi * (S1 + zi * (S2 + zi * (S3 + zi * (S4 + zi * (S5 + zi * S6)))));
-        let hz = 0.5 * zi;
-        let w = 1.0 - hz;
-        c[i] = w
-            + (((1.0 - w) - hz)
-                + zi * zi * (C1 + zi * (C2 + zi * (C3 + zi * (C4 + zi * (C5 + zi * C6))))));
-    }
     let mut out = [(0.0, 0.0); 6];
-    for i in 0..6 {
-        out[i] = quadrant(kf[i] as i64, s[i], c[i]);
+    for pair in 0..3 {
+        let (s, c) = kernel(F64x2::new(x[2 * pair], x[2 * pair + 1]));
+        let ([s0, s1], [c0, c1]) = (s.get(), c.get());
+        out[2 * pair] = (s0, c0);
+        out[2 * pair + 1] = (s1, c1);
     }
     out
 }
 
-/// `(sin, cos)` of `x = q pi/2 + r` from sin r and cos r, without branches (angles along a
-/// random path make them unpredictable): swap for odd quadrants, flip signs by quadrant.
+/// What the kernel needs of its number type: one `f64`, or several side by side.
+trait Lanes:
+    Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self>
+{
+    /// Every lane set to `v`.
+    fn splat(v: f64) -> Self;
+    /// `(sin, cos)` of `x = k pi/2 + r` from sin r, cos r and `shifted`, whose two lowest bits
+    /// hold `k mod 4`: swap for odd quadrants, flip signs by quadrant, without branches (angles
+    /// along a random path make them unpredictable).
+    fn quadrant(shifted: Self, s: Self, c: Self) -> (Self, Self);
+}
+
+impl Lanes for f64 {
+    #[inline(always)]
+    fn splat(v: f64) -> f64 {
+        v
+    }
+
+    #[inline(always)]
+    fn quadrant(shifted: f64, s: f64, c: f64) -> (f64, f64) {
+        let k = shifted.to_bits();
+        let swap = (k & 1).wrapping_neg();
+        let (sb, cb) = (s.to_bits(), c.to_bits());
+        let sin = (sb & !swap) | (cb & swap);
+        let cos = (cb & !swap) | (sb & swap);
+        let sin_flip = (k & 2) << 62;
+        let cos_flip = (k.wrapping_add(1) & 2) << 62;
+        (
+            f64::from_bits(sin ^ sin_flip),
+            f64::from_bits(cos ^ cos_flip),
+        )
+    }
+}
+
+/// Reduction `x = k pi/2 + r` and the fdlibm kernels, for `|x| < FAST_RANGE` in every lane.
+/// Adding `1.5 * 2^52` rounds `x 2/pi` to the integer `k` and leaves `k mod 4` in the two
+/// lowest bits.
 #[inline(always)]
-fn quadrant(q: i64, s: f64, c: f64) -> (f64, f64) {
-    let swap = (q & 1).wrapping_neg() as u64;
-    let (sb, cb) = (s.to_bits(), c.to_bits());
-    let sin = (sb & !swap) | (cb & swap);
-    let cos = (cb & !swap) | (sb & swap);
-    let sin_flip = ((q & 2) as u64) << 62;
-    let cos_flip = (((q + 1) & 2) as u64) << 62;
-    (
-        f64::from_bits(sin ^ sin_flip),
-        f64::from_bits(cos ^ cos_flip),
-    )
+fn kernel<L: Lanes>(x: L) -> (L, L) {
+    let k = L::splat;
+    let shifted = x * k(std::f64::consts::FRAC_2_PI) + k(ROUNDER);
+    let kf = shifted - k(ROUNDER);
+    let r = (x - kf * k(PIO2_HI)) - kf * k(PIO2_LO);
+    let z = r * r;
+    let s = r + r * z * (k(S1) + z * (k(S2) + z * (k(S3) + z * (k(S4) + z * (k(S5) + z * k(S6))))));
+    let hz = k(0.5) * z;
+    let w = k(1.0) - hz;
+    let c = w
+        + (((k(1.0) - w) - hz)
+            + z * z * (k(C1) + z * (k(C2) + z * (k(C3) + z * (k(C4) + z * (k(C5) + z * k(C6)))))));
+    L::quadrant(shifted, s, c)
+}
+
+impl Lanes for F64x2 {
+    #[inline(always)]
+    fn splat(v: f64) -> F64x2 {
+        F64x2::splat(v)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn quadrant(shifted: F64x2, s: F64x2, c: F64x2) -> (F64x2, F64x2) {
+        use std::arch::x86_64::{
+            _mm_add_epi64, _mm_and_si128, _mm_andnot_si128, _mm_castpd_si128, _mm_castsi128_pd,
+            _mm_or_si128, _mm_set1_epi64x, _mm_setzero_si128, _mm_slli_epi64, _mm_sub_epi64,
+            _mm_xor_si128,
+        };
+        // SAFETY: SSE2 is part of the x86-64 baseline (see crate::lanes).
+        unsafe {
+            let k = _mm_castpd_si128(shifted.0);
+            let one = _mm_set1_epi64x(1);
+            let two = _mm_set1_epi64x(2);
+            let swap = _mm_sub_epi64(_mm_setzero_si128(), _mm_and_si128(k, one));
+            let (sb, cb) = (_mm_castpd_si128(s.0), _mm_castpd_si128(c.0));
+            let sin = _mm_or_si128(_mm_andnot_si128(swap, sb), _mm_and_si128(swap, cb));
+            let cos = _mm_or_si128(_mm_andnot_si128(swap, cb), _mm_and_si128(swap, sb));
+            let sin_flip = _mm_slli_epi64::<62>(_mm_and_si128(k, two));
+            let cos_flip = _mm_slli_epi64::<62>(_mm_and_si128(_mm_add_epi64(k, one), two));
+            (
+                F64x2(_mm_castsi128_pd(_mm_xor_si128(sin, sin_flip))),
+                F64x2(_mm_castsi128_pd(_mm_xor_si128(cos, cos_flip))),
+            )
+        }
+    }
+
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn quadrant(shifted: F64x2, s: F64x2, c: F64x2) -> (F64x2, F64x2) {
+        let (k, s, c) = (shifted.get(), s.get(), c.get());
+        let lanes = [0, 1].map(|i| f64::quadrant(k[i], s[i], c[i]));
+        (
+            F64x2::new(lanes[0].0, lanes[1].0),
+            F64x2::new(lanes[0].1, lanes[1].1),
+        )
+    }
 }
 
 #[cfg(test)]
