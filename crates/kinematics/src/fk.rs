@@ -78,16 +78,28 @@ impl Frame {
     /// `self * other`, with `other` given in this frame's coordinates.
     #[inline(always)]
     fn compose(&self, other: &Frame) -> Frame {
-        let apply = |v: V3| {
-            let [v0, v1, v2] = v.components();
-            self.x * F64x2::splat(v0) + self.y * F64x2::splat(v1) + self.z * F64x2::splat(v2)
-        };
         Frame {
-            x: apply(other.x),
-            y: apply(other.y),
-            z: apply(other.z),
-            origin: self.origin + apply(other.origin),
+            x: self.rotate(other.x),
+            y: self.rotate(other.y),
+            z: self.rotate(other.z),
+            origin: self.origin + self.rotate(other.origin),
         }
+    }
+
+    /// This frame moved by `v`, given in its own coordinates.
+    #[inline(always)]
+    fn translated(&self, v: &Vector3<f64>) -> Frame {
+        Frame {
+            origin: self.origin + self.rotate(V3::new(v.x, v.y, v.z)),
+            ..*self
+        }
+    }
+
+    /// A vector given in this frame's coordinates, in F1.
+    #[inline(always)]
+    fn rotate(&self, v: V3) -> V3 {
+        let [v0, v1, v2] = v.components();
+        self.x * F64x2::splat(v0) + self.y * F64x2::splat(v1) + self.z * F64x2::splat(v2)
     }
 
     /// `self * RotX(twist) Trans(a, 0, d) RotZ(theta)`: the twist acts on two axes only (a swap
@@ -224,7 +236,12 @@ impl Model {
 
     /// TCP pose in F1 for joint values `q`.
     pub fn tcp(&self, q: &Joints) -> Pose {
-        self.chain(q, |_, _| {}).times(&self.tool).pose()
+        let flange = self.chain(q, |_, _| {});
+        if self.tool_translates_only {
+            flange.translated(&self.tool.translation.vector).pose()
+        } else {
+            flange.times(&self.tool).pose()
+        }
     }
 
     /// Flange pose for `q`, storing every row frame in `data`.

@@ -227,6 +227,9 @@ pub struct Model {
     pub(crate) limits: [JointRange; 6],
     pub(crate) wrist: WristRule,
     pub(crate) tool: Pose,
+    /// Whether the tool only translates (its rotation is the identity): TCP is then one cheap
+    /// offset from the flange.
+    pub(crate) tool_translates_only: bool,
     pub(crate) mount: Rotation3<f64>,
     pub(crate) ik: IkGeometry,
     /// Row 5b's angle from row 5's (both driven by joint 5), as an [`angle_map`].
@@ -262,6 +265,7 @@ impl Model {
             links,
             limits,
             wrist,
+            tool_translates_only: translates_only(&tool),
             tool,
             mount,
             ik,
@@ -306,6 +310,7 @@ impl Model {
     /// A copy of this model with another tool.
     pub fn with_tool(&self, tool: Pose) -> Model {
         Model {
+            tool_translates_only: translates_only(&tool),
             tool,
             ..self.clone()
         }
@@ -379,6 +384,10 @@ impl Fnv64 {
     fn finish(&self) -> u64 {
         self.0
     }
+}
+
+fn translates_only(pose: &Pose) -> bool {
+    *pose.rotation.matrix() == nalgebra::Matrix3::identity()
 }
 
 /// A rotation matrix from its rows, for tests and tools.
