@@ -140,6 +140,7 @@ fn robot_bad_input_is_one_line_and_non_zero() {
     assert_eq!(msg.lines().count(), 1, "{msg}");
 }
 
+/// The README's first command: it builds the default map into the (test's) cache on first use.
 #[test]
 fn plan_scenario_one_json() {
     let out = basepos(&[
@@ -168,6 +169,7 @@ fn plan_scenario_one_json() {
 
 #[test]
 fn plan_scenario_four_has_no_best_and_exits_zero() {
+    let map = small_map();
     let out = basepos(&[
         "plan",
         &repo("data/paths/scenario4_flat_3500.csv"),
@@ -175,6 +177,8 @@ fn plan_scenario_four_has_no_best_and_exits_zero() {
         "json",
         "--grid",
         "5,8,8",
+        "--map",
+        &map,
     ]);
     let v = json(&out);
     assert!(v["best"].is_null());
@@ -250,11 +254,15 @@ fn plan_bad_input_names_file_and_line() {
 
 #[test]
 fn check_exit_status_tells_feasible_from_infeasible() {
+    // The default map is built by `plan_scenario_one_json`; a small one keeps this test fast.
+    let map = small_map();
     let v = json(&basepos(&[
         "check",
         &repo("data/paths/scenario1_flat_1800.csv"),
         "--format",
         "json",
+        "--map",
+        &map,
     ]));
     assert_eq!(v["feasible"], true);
     let out = basepos(&[
@@ -264,6 +272,8 @@ fn check_exit_status_tells_feasible_from_infeasible() {
         "json",
         "--grid",
         "3,6,6",
+        "--map",
+        &map,
     ]);
     assert_eq!(
         out.status.code(),

@@ -21,7 +21,7 @@ use basepos_kinematics::{Joints, Model, Pose};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use crate::grid::{Grid, MAX_DIRECTION_CELLS, canonical};
+use crate::grid::{Grid, MAX_DIRECTION_CELLS, SphereLayout, box_dilated, canonical};
 
 /// Resolution of a map build.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,10 +39,10 @@ pub struct BuildSettings {
 impl Default for BuildSettings {
     fn default() -> Self {
         BuildSettings {
-            cell_mm: 50.0,
-            direction_cells: 20,
-            arm_step_deg: 1.0,
-            wrist_step_deg: 2.5,
+            cell_mm: 25.0,
+            direction_cells: 32,
+            arm_step_deg: 0.7,
+            wrist_step_deg: 1.5,
         }
     }
 }
@@ -67,8 +67,8 @@ pub struct BuildStats {
 pub struct MapData {
     /// Cell layout.
     pub grid: Grid,
-    /// `blocks * rows` rows of 32 direction bits.
-    pub bits: Vec<u32>,
+    /// The direction set of every block, packed by [`SphereLayout`]: `blocks * words` words.
+    pub bits: Vec<u64>,
     /// Per block `[lo, hi]` (rad) of `psi0 - side * pi`; `lo > hi` when empty.
     pub azimuth: Vec<[f32; 2]>,
     /// Joint 1 limits, rad.
@@ -121,6 +121,8 @@ pub fn q5_intervals(model: &Model) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// What the sampling collects: dense direction rows and the range of `sin psi0` of the samples,
+/// per block.
 struct Acc {
     bits: Vec<u32>,
     umin: Vec<f64>,
@@ -319,7 +321,7 @@ pub fn build(
         .reduce(|| Acc::new(&grid), Acc::merge);
 
     let (bits, azimuth) = dilate(&grid, &acc, eps_p, eps_a0);
-    let set_bits = bits.iter().map(|r| u64::from(r.count_ones())).sum();
+    let set_bits = bits.iter().map(|w| u64::from(w.count_ones())).sum();
     Ok(MapData {
         grid,
         bits,
@@ -363,18 +365,11 @@ fn mark(grid: &Grid, acc: &mut Acc, p: &Vector3<f64>, a: &Vector3<f64>, eps_p: f
 }
 
 /// Dilates direction sets (by the ring's direction bound), azimuth intervals (by the ring's
-/// angle bound) and then positions (by eps_p).
-fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u32>, Vec<[f32; 2]>) {
-    let rows = grid.rows();
-    let n_d = grid.n_d;
+/// angle bound) and then positions (by eps_p), and packs the result ([`SphereLayout`]).
+fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u64>, Vec<[f32; 2]>) {
+    let (rows, n_d) = (grid.rows(), grid.n_d);
     let cd = grid.direction_cell_size();
-    let masks: Vec<u32> = (0..rows).map(|r| grid.sphere_row_mask(r)).collect();
-    // All n_d bits of a row.
-    let row_bits = if n_d == 32 {
-        u32::MAX
-    } else {
-        (1u32 << n_d) - 1
-    };
+    let layout = SphereLayout::new(grid);
     let mut dir = vec![0u32; acc.bits.len()];
     let mut az = vec![[f64::INFINITY, f64::NEG_INFINITY]; grid.blocks()];
     for side in 0..2 {
@@ -394,10 +389,9 @@ fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u32>, Vec<[f3
                 }
                 let out = &mut dir[b * rows..(b + 1) * rows];
                 if k >= n_d {
-                    out.copy_from_slice(&masks);
+                    out.copy_from_slice(layout.masks());
                 } else {
-                    box_dilate(src, out, n_d, k, row_bits);
-                    out.iter_mut().zip(&masks).for_each(|(o, m)| *o &= m);
+                    out.copy_from_slice(&box_dilated(src, n_d, k));
                 }
                 let (lo, hi) = (
                     acc.umin[b].clamp(-1.0, 1.0).asin() - margin,
@@ -407,13 +401,20 @@ fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u32>, Vec<[f3
             }
         }
     }
+    // Positions, block by block in parallel; packing drops the bits off the sphere.
     let kp = (eps_p / grid.cell_mm).ceil() as i64;
-    let mut bits = vec![0u32; dir.len()];
+    let words = layout.words();
+    let mut bits = vec![0u64; grid.blocks() * words];
     let mut azimuth = vec![[f32::INFINITY, f32::NEG_INFINITY]; grid.blocks()];
-    for side in 0..2 {
-        for ir in 0..grid.n_r as i64 {
-            for iz in 0..grid.n_z as i64 {
-                let b = grid.block(side, ir as usize, iz as usize);
+    bits.par_chunks_mut(words)
+        .zip(azimuth.par_iter_mut())
+        .enumerate()
+        .for_each_init(
+            || vec![0u32; rows],
+            |dense, (b, (packed, interval))| {
+                let (side, rest) = (b / (grid.n_r * grid.n_z), b % (grid.n_r * grid.n_z));
+                let (ir, iz) = ((rest / grid.n_z) as i64, (rest % grid.n_z) as i64);
+                dense.fill(0);
                 let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
                 for jr in (ir - kp).max(0)..=(ir + kp).min(grid.n_r as i64 - 1) {
                     for jz in (iz - kp).max(0)..=(iz + kp).min(grid.n_z as i64 - 1) {
@@ -423,57 +424,19 @@ fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u32>, Vec<[f3
                         }
                         lo = lo.min(az[nb][0]);
                         hi = hi.max(az[nb][1]);
-                        for r in 0..rows {
-                            bits[b * rows + r] |= dir[nb * rows + r];
+                        for (d, s) in dense.iter_mut().zip(&dir[nb * rows..(nb + 1) * rows]) {
+                            *d |= s;
                         }
                     }
                 }
                 if lo <= hi {
                     // Round outwards to f32.
-                    azimuth[b] = [(lo as f32).next_down(), (hi as f32).next_up()];
+                    *interval = [(lo as f32).next_down(), (hi as f32).next_up()];
+                    layout.pack(dense, packed);
                 }
-            }
-        }
-    }
+            },
+        );
     (bits, azimuth)
-}
-
-/// Box dilation by `k` cells along all three axes of a dense direction block.
-fn box_dilate(src: &[u32], out: &mut [u32], n_d: usize, k: usize, full: u32) {
-    // Along z (bits within a row).
-    let mut a: Vec<u32> = src
-        .iter()
-        .map(|&r| {
-            let mut v = r;
-            for s in 1..=k {
-                v |= (r << s) | (r >> s);
-            }
-            v & full
-        })
-        .collect();
-    // Along y, then x (neighbouring rows).
-    for stride in [1usize, n_d] {
-        let b = a.clone();
-        for ix in 0..n_d {
-            for iy in 0..n_d {
-                let (i, j) = if stride == 1 { (ix, iy) } else { (iy, ix) };
-                // (i, j): i the fixed coordinate, j the one dilated.
-                let idx = |jj: usize| {
-                    if stride == 1 {
-                        i * n_d + jj
-                    } else {
-                        jj * n_d + i
-                    }
-                };
-                let mut v = 0;
-                for jj in j.saturating_sub(k)..=(j + k).min(n_d - 1) {
-                    v |= b[idx(jj)];
-                }
-                a[idx(j)] = v;
-            }
-        }
-    }
-    out.copy_from_slice(&a);
 }
 
 #[cfg(test)]
@@ -517,18 +480,5 @@ mod tests {
             let a = rp * w.rotation.matrix().column(2);
             assert!((a - f.rotation.matrix().column(2)).norm() < 1e-12);
         }
-    }
-
-    #[test]
-    fn box_dilation_reaches_k_cells() {
-        let n = 8;
-        let mut src = vec![0u32; n * n];
-        src[3 * n + 4] = 1 << 5;
-        let mut out = vec![0u32; n * n];
-        box_dilate(&src, &mut out, n, 1, (1 << n) - 1);
-        let count: u32 = out.iter().map(|r| r.count_ones()).sum();
-        assert_eq!(count, 27);
-        assert_eq!(out[2 * n + 3] & (1 << 4), 1 << 4);
-        assert_eq!(out[1 * n + 4], 0);
     }
 }

@@ -1,6 +1,7 @@
 //! The map file: a fixed little-endian header (format version, robot-model hash, grid, build
 //! settings and statistics, payload length and checksum, header checksum), then the payload:
-//! the direction rows (`u32`) and the azimuth intervals (`[f32; 2]` per block), 8-byte aligned.
+//! the direction sets (`u64` words, packed by [`SphereLayout`]) and the azimuth intervals
+//! (`[f32; 2]` per block), 8-byte aligned.
 //! Written to a temporary file in the same folder and renamed; opened memory-mapped and checked
 //! whole before use.
 
@@ -12,12 +13,12 @@ use bytemuck::{Pod, Zeroable};
 use memmap2::Mmap;
 
 use crate::build::{BuildSettings, BuildStats, MapData};
-use crate::grid::{Grid, MAX_DIRECTION_CELLS};
+use crate::grid::{Grid, MAX_DIRECTION_CELLS, SphereLayout};
 
 /// First bytes of every map file.
 pub const MAGIC: [u8; 8] = *b"BPOSMAP\0";
 /// Version of the layout written here.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The header, exactly as stored.
 #[repr(C)]
@@ -120,9 +121,10 @@ pub fn checksum(bytes: &[u8]) -> u64 {
 }
 
 fn payload_layout(grid: &Grid) -> (usize, usize) {
-    let bits = grid.blocks() * grid.rows() * 4;
-    let bits_padded = bits.div_ceil(8) * 8;
-    (bits_padded, grid.blocks() * 8)
+    (
+        grid.blocks() * SphereLayout::new(grid).words() * 8,
+        grid.blocks() * 8,
+    )
 }
 
 /// Checks a whole map file's bytes: magic, version, header checksum, grid, sizes, payload
@@ -193,7 +195,7 @@ pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Gri
 pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
     let (bits_len, az_len) = payload_layout(&map.grid);
     let mut payload = vec![0u8; bits_len + az_len];
-    payload[..map.bits.len() * 4].copy_from_slice(bytemuck::cast_slice(&map.bits));
+    payload[..bits_len].copy_from_slice(bytemuck::cast_slice(&map.bits));
     payload[bits_len..].copy_from_slice(bytemuck::cast_slice(&map.azimuth));
     let g = &map.grid;
     let mut h = Header {
@@ -276,11 +278,9 @@ impl MapFile {
         })
     }
 
-    /// Direction rows of all blocks.
-    pub fn bits(&self) -> &[u32] {
-        bytemuck::cast_slice(
-            &self.mmap[HEADER_BYTES..HEADER_BYTES + self.grid.blocks() * self.grid.rows() * 4],
-        )
+    /// Packed direction sets of all blocks.
+    pub fn bits(&self) -> &[u64] {
+        bytemuck::cast_slice(&self.mmap[HEADER_BYTES..HEADER_BYTES + self.bits_len])
     }
 
     /// Azimuth intervals of all blocks.

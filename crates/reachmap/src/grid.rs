@@ -5,7 +5,8 @@
 //! The roll about the flange z axis is left out: q6 turns a full revolution.
 //!
 //! Position cells are squares of `cell_mm` in (r, z). Direction cells are the cubes of an
-//! `n_d`^3 grid over [-1, 1]^3 (only those meeting the unit sphere are ever set).
+//! `n_d`^3 grid over [-1, 1]^3; only those meeting the unit sphere can hold a direction, and a
+//! stored block keeps only those ([`SphereLayout`]: about a seventh of the cube at `n_d` = 32).
 
 use nalgebra::Vector3;
 
@@ -145,6 +146,116 @@ impl Grid {
     }
 }
 
+/// Where each direction cell that meets the unit sphere sits in a packed block: the sphere
+/// cells of row 0, then those of row 1, ..., one bit each in `u64` words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SphereLayout {
+    masks: Vec<u32>,
+    offsets: Vec<u32>,
+    cells: usize,
+}
+
+impl SphereLayout {
+    /// The layout of `grid`'s direction cells.
+    pub fn new(grid: &Grid) -> SphereLayout {
+        let masks: Vec<u32> = (0..grid.rows()).map(|r| grid.sphere_row_mask(r)).collect();
+        let mut offsets = Vec::with_capacity(masks.len());
+        let mut cells = 0usize;
+        for m in &masks {
+            offsets.push(cells as u32);
+            cells += m.count_ones() as usize;
+        }
+        SphereLayout {
+            masks,
+            offsets,
+            cells,
+        }
+    }
+
+    /// Sphere cells per block.
+    pub fn cells(&self) -> usize {
+        self.cells
+    }
+
+    /// `u64` words per packed block.
+    pub fn words(&self) -> usize {
+        self.cells.div_ceil(64)
+    }
+
+    /// Mask of the sphere cells of each dense row.
+    pub fn masks(&self) -> &[u32] {
+        &self.masks
+    }
+
+    /// Packed index of the dense cell (`row`, `bit`), if it meets the sphere.
+    #[inline]
+    pub fn index(&self, row: usize, bit: u32) -> Option<usize> {
+        let m = self.masks[row];
+        (m & bit != 0).then(|| self.offsets[row] as usize + (m & (bit - 1)).count_ones() as usize)
+    }
+
+    /// Packs one block's dense rows into `out` (`words()` long); bits off the sphere are dropped.
+    pub fn pack(&self, rows: &[u32], out: &mut [u64]) {
+        out.fill(0);
+        let mut index = 0usize;
+        for (&row, &mask) in rows.iter().zip(&self.masks) {
+            let mut m = mask;
+            while m != 0 {
+                let bit = m & m.wrapping_neg();
+                if row & bit != 0 {
+                    out[index / 64] |= 1 << (index % 64);
+                }
+                index += 1;
+                m ^= bit;
+            }
+        }
+    }
+}
+
+/// Box dilation by `k` cells along all three axes of a dense direction block (`n_d * n_d`
+/// rows of `n_d` bits).
+pub fn box_dilated(src: &[u32], n_d: usize, k: usize) -> Vec<u32> {
+    let full = if n_d == 32 {
+        u32::MAX
+    } else {
+        (1u32 << n_d) - 1
+    };
+    // Along z (bits within a row).
+    let mut a: Vec<u32> = src
+        .iter()
+        .map(|&r| {
+            let mut v = r;
+            for s in 1..=k {
+                v |= (r << s) | (r >> s);
+            }
+            v & full
+        })
+        .collect();
+    // Along y, then x (neighbouring rows).
+    for stride in [1usize, n_d] {
+        let b = a.clone();
+        for ix in 0..n_d {
+            for iy in 0..n_d {
+                let (i, j) = if stride == 1 { (ix, iy) } else { (iy, ix) };
+                // (i, j): i the fixed coordinate, j the one dilated.
+                let idx = |jj: usize| {
+                    if stride == 1 {
+                        i * n_d + jj
+                    } else {
+                        jj * n_d + i
+                    }
+                };
+                let mut v = 0;
+                for jj in j.saturating_sub(k)..=(j + k).min(n_d - 1) {
+                    v |= b[idx(jj)];
+                }
+                a[idx(j)] = v;
+            }
+        }
+    }
+    a
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,6 +281,44 @@ mod tests {
     }
 
     #[test]
+    fn packing_keeps_every_sphere_cell_and_its_index() {
+        let g = Grid {
+            cell_mm: 50.0,
+            n_r: 1,
+            n_z: 1,
+            z_min_mm: 0.0,
+            n_d: 32,
+        };
+        let layout = SphereLayout::new(&g);
+        assert!(
+            layout.cells() * 6 < 32 * 32 * 32,
+            "{} cells",
+            layout.cells()
+        );
+        let mut rows = vec![0u32; g.rows()];
+        let mut marked = Vec::new();
+        for i in 0..3000 {
+            let z = -1.0 + 2.0 * (i as f64 + 0.5) / 3000.0;
+            let t = i as f64 * 2.399_963;
+            let s = (1.0 - z * z).sqrt();
+            let (row, bit) = g.direction_cell(&Vector3::new(s * t.cos(), s * t.sin(), z));
+            if i % 3 == 0 {
+                rows[row] |= bit;
+                marked.push((row, bit));
+            }
+        }
+        let mut packed = vec![0u64; layout.words()];
+        layout.pack(&rows, &mut packed);
+        let get = |i: usize| packed[i / 64] >> (i % 64) & 1 == 1;
+        for (row, bit) in marked {
+            assert!(get(layout.index(row, bit).expect("a sphere cell")));
+        }
+        let set: u32 = packed.iter().map(|w| w.count_ones()).sum();
+        let dense: u32 = rows.iter().map(|r| r.count_ones()).sum();
+        assert_eq!(set, dense);
+    }
+
+    #[test]
     fn canonical_form_is_invariant_under_axis1_turns() {
         let p = Vector3::new(1200.0, 300.0, 500.0);
         let a = Vector3::new(0.3, -0.5, 0.81).normalize();
@@ -178,5 +327,17 @@ mod tests {
         let c1 = canonical(&(rot * p), &(rot * a));
         assert!((c0.r_mm - c1.r_mm).abs() < 1e-9 && (c0.a_rel - c1.a_rel).norm() < 1e-12);
         assert!((c1.psi() - c0.psi() - 0.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn box_dilation_reaches_k_cells() {
+        let n = 8;
+        let mut src = vec![0u32; n * n];
+        src[3 * n + 4] = 1 << 5;
+        let out = box_dilated(&src, n, 1);
+        let count: u32 = out.iter().map(|r| r.count_ones()).sum();
+        assert_eq!(count, 27);
+        assert_eq!(out[2 * n + 3] & (1 << 4), 1 << 4);
+        assert_eq!(out[1 * n + 4], 0);
     }
 }

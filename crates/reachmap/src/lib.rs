@@ -15,7 +15,7 @@ use basepos_kinematics::{Model, Pose};
 
 pub use build::{BuildSettings, BuildStats, MapData, build};
 pub use file::{MapFile, MapFileError, write_map};
-use grid::{Grid, canonical};
+use grid::{Grid, SphereLayout, canonical};
 
 #[derive(Debug)]
 enum Storage {
@@ -28,6 +28,7 @@ enum Storage {
 pub struct ReachMap {
     storage: Storage,
     grid: Grid,
+    layout: SphereLayout,
     q1: [f64; 2],
 }
 
@@ -37,6 +38,7 @@ impl ReachMap {
         let (grid, q1) = (data.grid, data.q1_limits);
         ReachMap {
             storage: Storage::Owned(data),
+            layout: SphereLayout::new(&grid),
             grid,
             q1,
         }
@@ -48,6 +50,7 @@ impl ReachMap {
         let (grid, q1) = (f.grid, f.q1_limits());
         Ok(ReachMap {
             storage: Storage::Mapped(f),
+            layout: SphereLayout::new(&grid),
             grid,
             q1,
         })
@@ -58,7 +61,7 @@ impl ReachMap {
         &self.grid
     }
 
-    fn bits(&self) -> &[u32] {
+    fn bits(&self) -> &[u64] {
         match &self.storage {
             Storage::Owned(d) => &d.bits,
             Storage::Mapped(f) => f.bits(),
@@ -81,11 +84,16 @@ impl ReachMap {
             return false;
         };
         let (row, bit) = self.grid.direction_cell(&c.a_rel);
-        let rows = self.grid.rows();
+        // A unit vector always lands in a cell that meets the sphere (tested in `grid`).
+        let Some(index) = self.layout.index(row, bit) else {
+            return false;
+        };
+        let (word, shift) = (index / 64, index % 64);
+        let words = self.layout.words();
         let (bits, az) = (self.bits(), self.azimuth());
         (0..2).any(|side| {
             let b = self.grid.block(side, ir, iz);
-            bits[b * rows + row] & bit != 0 && self.azimuth_ok(az[b], side, c.psi())
+            bits[b * words + word] >> shift & 1 != 0 && self.azimuth_ok(az[b], side, c.psi())
         })
     }
 
