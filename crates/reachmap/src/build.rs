@@ -21,7 +21,10 @@ use basepos_kinematics::{Joints, Model, Pose};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use crate::grid::{Grid, MAX_DIRECTION_CELLS, SphereLayout, box_dilated, canonical};
+use crate::grid::{
+    AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout, box_dilated, canonical,
+    direction_bound, encode_offsets,
+};
 
 /// Resolution of a map build.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,6 +74,9 @@ pub struct MapData {
     pub bits: Vec<u64>,
     /// Per block `[lo, hi]` (rad) of `psi0 - side * pi`; `lo > hi` when empty.
     pub azimuth: Vec<[f32; 2]>,
+    /// Per block and azimuth cell (`grid::AZIMUTH_CELLS`), the part of the block's interval that
+    /// configurations pointing the flange there use (`grid::encode_offsets`).
+    pub azimuth_cells: Vec<[u8; 2]>,
     /// Joint 1 limits, rad.
     pub q1_limits: [f64; 2],
     /// Model hash the map belongs to.
@@ -121,21 +127,23 @@ pub fn q5_intervals(model: &Model) -> Vec<[f64; 2]> {
         .collect()
 }
 
-/// What the sampling collects: dense direction rows and the range of `sin psi0` of the samples,
-/// per block.
+/// What the sampling collects: the packed direction bits ([`SphereLayout`]) per block and the
+/// range of `sin psi0` of the samples per block and azimuth cell (of each sample's own
+/// direction; queries look at the cells within the direction bound), in f32.
+/// Small, so that the blocks one sweep of q2 touches stay in cache.
 struct Acc {
-    bits: Vec<u32>,
-    umin: Vec<f64>,
-    umax: Vec<f64>,
+    bits: Vec<u64>,
+    umin: Vec<f32>,
+    umax: Vec<f32>,
     samples: u64,
 }
 
 impl Acc {
-    fn new(grid: &Grid) -> Acc {
+    fn new(grid: &Grid, layout: &SphereLayout) -> Acc {
         Acc {
-            bits: vec![0; grid.blocks() * grid.rows()],
-            umin: vec![f64::INFINITY; grid.blocks()],
-            umax: vec![f64::NEG_INFINITY; grid.blocks()],
+            bits: vec![0; grid.blocks() * layout.words()],
+            umin: vec![f32::INFINITY; grid.blocks() * AZIMUTH_CELLS],
+            umax: vec![f32::NEG_INFINITY; grid.blocks() * AZIMUTH_CELLS],
             samples: 0,
         }
     }
@@ -261,7 +269,6 @@ pub fn build(
         z_min_mm: z_min,
         n_d: s.direction_cells,
     };
-    let rows = grid.rows();
 
     let base = l[0].fixed
         * Pose::from_parts(
@@ -277,6 +284,7 @@ pub fn build(
         .flat_map(|&q4| q5_values.iter().map(move |&q5| (q4, q5)))
         .map(|(q4, q5)| wrist_transform(model, q4, q5))
         .collect();
+    let layout = SphereLayout::new(&grid);
     let done = std::sync::atomic::AtomicUsize::new(0);
 
     // A few large chunks of Phi slices, one accumulator each (an accumulator is the whole map).
@@ -284,7 +292,7 @@ pub fn build(
     let acc = (0..n_phi.div_ceil(chunk))
         .into_par_iter()
         .map(|ci| {
-            let mut acc = Acc::new(&grid);
+            let mut acc = Acc::new(&grid, &layout);
             for ip in ci * chunk..((ci + 1) * chunk).min(n_phi) {
                 let phi_joint = phi_lo + d_phi * ip as f64; // q2 + q3
                 let phi_row = phi_joint + off2 + off3;
@@ -309,7 +317,7 @@ pub fn build(
                     let (s, c) = (q2_lo + off2 + d_q2 * i as f64).sin_cos();
                     let u = br * Vector3::new(c * t2.x - s * t2.y, s * t2.x + c * t2.y, t2.z);
                     for (k, a) in &slice {
-                        mark(&grid, &mut acc, &(k + u), a, eps_p, rows);
+                        mark(&grid, &layout, &mut acc, &(k + u), a, eps_p);
                     }
                 }
                 acc.samples += (n_q2 * slice.len()) as u64;
@@ -318,14 +326,15 @@ pub fn build(
             }
             acc
         })
-        .reduce(|| Acc::new(&grid), Acc::merge);
+        .reduce(|| Acc::new(&grid, &layout), Acc::merge);
 
-    let (bits, azimuth) = dilate(&grid, &acc, eps_p, eps_a0);
+    let (bits, azimuth, azimuth_cells) = dilate(&grid, &acc, eps_p, eps_a0);
     let set_bits = bits.iter().map(|w| u64::from(w.count_ones())).sum();
     Ok(MapData {
         grid,
         bits,
         azimuth,
+        azimuth_cells,
         q1_limits: [lim[0].min, lim[0].max],
         robot_hash: model.kinematic_hash(),
         settings: *settings,
@@ -340,13 +349,28 @@ pub fn build(
 }
 
 #[inline(always)]
-fn mark(grid: &Grid, acc: &mut Acc, p: &Vector3<f64>, a: &Vector3<f64>, eps_p: f64, rows: usize) {
+fn mark(
+    grid: &Grid,
+    layout: &SphereLayout,
+    acc: &mut Acc,
+    p: &Vector3<f64>,
+    a: &Vector3<f64>,
+    eps_p: f64,
+) {
     let c = canonical(p, a);
     let Some((ir, iz)) = grid.position_cell(c.r_mm, c.z_mm) else {
         return;
     };
-    let s = c.psi_sc.0;
     let (row, bit) = grid.direction_cell(&c.a_rel);
+    // A unit vector's cell always meets the sphere (tested in `grid`); queries agree.
+    let Some(index) = layout.index(row, bit) else {
+        return;
+    };
+    let (word, mask) = (index / 64, 1u64 << (index % 64));
+    let cell = Grid::azimuth_cell(&c.a_rel);
+    let words = layout.words();
+    // sin psi0 in f32, to the nearest; the dilation widens by more than the rounding.
+    let s = c.psi_sc.0 as f32;
     for side in 0..2 {
         let on_side = if side == 0 {
             p.x >= -eps_p
@@ -357,86 +381,113 @@ fn mark(grid: &Grid, acc: &mut Acc, p: &Vector3<f64>, a: &Vector3<f64>, eps_p: f
             continue;
         }
         let b = grid.block(side, ir, iz);
-        acc.bits[b * rows + row] |= bit;
+        acc.bits[b * words + word] |= mask;
         let u = if side == 0 { s } else { -s };
-        acc.umin[b] = acc.umin[b].min(u);
-        acc.umax[b] = acc.umax[b].max(u);
+        let i = b * AZIMUTH_CELLS + cell;
+        acc.umin[i] = acc.umin[i].min(u);
+        acc.umax[i] = acc.umax[i].max(u);
     }
 }
 
-/// Dilates direction sets (by the ring's direction bound), azimuth intervals (by the ring's
-/// angle bound) and then positions (by eps_p), and packs the result ([`SphereLayout`]).
-fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> (Vec<u64>, Vec<[f32; 2]>) {
+/// Packed direction bits, block azimuth intervals and azimuth-cell intervals.
+type Dilated = (Vec<u64>, Vec<[f32; 2]>, Vec<[u8; 2]>);
+
+/// Dilates direction sets (by the ring's direction bound) and widens azimuth intervals (by the
+/// ring's angle bound), then dilates both over positions (by eps_p), and packs the result
+/// ([`SphereLayout`], [`encode_offsets`]).
+fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> Dilated {
     let (rows, n_d) = (grid.rows(), grid.n_d);
     let cd = grid.direction_cell_size();
     let layout = SphereLayout::new(grid);
-    let mut dir = vec![0u32; acc.bits.len()];
-    let mut az = vec![[f64::INFINITY, f64::NEG_INFINITY]; grid.blocks()];
+    let words = layout.words();
+    let mut dir = vec![0u64; acc.bits.len()];
+    let mut filled = vec![false; grid.blocks()];
+    let mut dense = vec![0u32; rows];
+    let mut az = vec![[f64::INFINITY, f64::NEG_INFINITY]; grid.blocks() * AZIMUTH_CELLS];
     for side in 0..2 {
         for ir in 0..grid.n_r {
             let r_lo = ir as f64 * grid.cell_mm;
-            let (k, margin) = if r_lo > 2.0 * eps_p {
-                let ea = eps_a0 + eps_p / (r_lo - eps_p);
-                ((ea / cd).ceil() as usize, 3.0 * eps_p / (r_lo - eps_p))
-            } else {
-                (usize::MAX, PI)
+            let (k, margin) = match direction_bound(r_lo, eps_p, eps_a0) {
+                Some(ea) => ((ea / cd).ceil() as usize, 3.0 * eps_p / (r_lo - eps_p)),
+                None => (usize::MAX, PI),
             };
             for iz in 0..grid.n_z {
                 let b = grid.block(side, ir, iz);
-                let src = &acc.bits[b * rows..(b + 1) * rows];
-                if src.iter().all(|&r| r == 0) {
+                let src = &acc.bits[b * words..(b + 1) * words];
+                if src.iter().all(|&w| w == 0) {
                     continue;
                 }
-                let out = &mut dir[b * rows..(b + 1) * rows];
+                filled[b] = true;
                 if k >= n_d {
-                    out.copy_from_slice(layout.masks());
+                    dense.copy_from_slice(layout.masks());
                 } else {
-                    out.copy_from_slice(&box_dilated(src, n_d, k));
+                    layout.unpack(src, &mut dense);
+                    dense = box_dilated(&dense, n_d, k);
                 }
-                let (lo, hi) = (
-                    acc.umin[b].clamp(-1.0, 1.0).asin() - margin,
-                    acc.umax[b].clamp(-1.0, 1.0).asin() + margin,
-                );
-                az[b] = if hi - lo >= TAU { [-PI, PI] } else { [lo, hi] };
+                layout.pack(&dense, &mut dir[b * words..(b + 1) * words]);
+                for cell in 0..AZIMUTH_CELLS {
+                    let i = b * AZIMUTH_CELLS + cell;
+                    if acc.umin[i] > acc.umax[i] {
+                        continue;
+                    }
+                    // 1e-7 covers the rounding of sin psi0 to f32 (half an ulp at 1 is 6e-8).
+                    let (lo, hi) = (
+                        (f64::from(acc.umin[i]) - 1e-7).clamp(-1.0, 1.0).asin() - margin,
+                        (f64::from(acc.umax[i]) + 1e-7).clamp(-1.0, 1.0).asin() + margin,
+                    );
+                    az[i] = if hi - lo >= TAU { [-PI, PI] } else { [lo, hi] };
+                }
             }
         }
     }
-    // Positions, block by block in parallel; packing drops the bits off the sphere.
+    // Positions, block by block in parallel.
     let kp = (eps_p / grid.cell_mm).ceil() as i64;
-    let words = layout.words();
     let mut bits = vec![0u64; grid.blocks() * words];
     let mut azimuth = vec![[f32::INFINITY, f32::NEG_INFINITY]; grid.blocks()];
+    let mut azimuth_cells = vec![[255u8, 0]; grid.blocks() * AZIMUTH_CELLS];
     bits.par_chunks_mut(words)
         .zip(azimuth.par_iter_mut())
+        .zip(azimuth_cells.par_chunks_mut(AZIMUTH_CELLS))
         .enumerate()
-        .for_each_init(
-            || vec![0u32; rows],
-            |dense, (b, (packed, interval))| {
-                let (side, rest) = (b / (grid.n_r * grid.n_z), b % (grid.n_r * grid.n_z));
-                let (ir, iz) = ((rest / grid.n_z) as i64, (rest % grid.n_z) as i64);
-                dense.fill(0);
-                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-                for jr in (ir - kp).max(0)..=(ir + kp).min(grid.n_r as i64 - 1) {
-                    for jz in (iz - kp).max(0)..=(iz + kp).min(grid.n_z as i64 - 1) {
-                        let nb = grid.block(side, jr as usize, jz as usize);
-                        if az[nb][0] > az[nb][1] {
-                            continue;
-                        }
-                        lo = lo.min(az[nb][0]);
-                        hi = hi.max(az[nb][1]);
-                        for (d, s) in dense.iter_mut().zip(&dir[nb * rows..(nb + 1) * rows]) {
-                            *d |= s;
-                        }
+        .for_each(|(b, ((packed, interval), cells))| {
+            let (side, rest) = (b / (grid.n_r * grid.n_z), b % (grid.n_r * grid.n_z));
+            let (ir, iz) = ((rest / grid.n_z) as i64, (rest % grid.n_z) as i64);
+            let mut cell_iv = [[f64::INFINITY, f64::NEG_INFINITY]; AZIMUTH_CELLS];
+            let mut any = false;
+            for jr in (ir - kp).max(0)..=(ir + kp).min(grid.n_r as i64 - 1) {
+                for jz in (iz - kp).max(0)..=(iz + kp).min(grid.n_z as i64 - 1) {
+                    let nb = grid.block(side, jr as usize, jz as usize);
+                    if !filled[nb] {
+                        continue;
+                    }
+                    any = true;
+                    for (d, s) in packed.iter_mut().zip(&dir[nb * words..(nb + 1) * words]) {
+                        *d |= s;
+                    }
+                    let from = &az[nb * AZIMUTH_CELLS..(nb + 1) * AZIMUTH_CELLS];
+                    for (iv, [lo, hi]) in cell_iv.iter_mut().zip(from) {
+                        iv[0] = iv[0].min(*lo);
+                        iv[1] = iv[1].max(*hi);
                     }
                 }
-                if lo <= hi {
-                    // Round outwards to f32.
-                    *interval = [(lo as f32).next_down(), (hi as f32).next_up()];
-                    layout.pack(dense, packed);
+            }
+            if !any {
+                return;
+            }
+            let (lo, hi) = cell_iv
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), iv| {
+                    (l.min(iv[0]), h.max(iv[1]))
+                });
+            if lo <= hi {
+                // Round outwards to f32; the cells' intervals lie within it.
+                *interval = [(lo as f32).next_down(), (hi as f32).next_up()];
+                for (q, iv) in cells.iter_mut().zip(&cell_iv) {
+                    *q = encode_offsets(*interval, iv[0], iv[1]);
                 }
-            },
-        );
-    (bits, azimuth)
+            }
+        });
+    (bits, azimuth, azimuth_cells)
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
 //! The map file: a fixed little-endian header (format version, robot-model hash, grid, build
 //! settings and statistics, payload length and checksum, header checksum), then the payload:
 //! the direction sets (`u64` words, packed by [`SphereLayout`]) and the azimuth intervals
-//! (`[f32; 2]` per block), 8-byte aligned.
+//! (`[f32; 2]` per block) and the azimuth-cell intervals (`[u8; 2]` per block and azimuth cell),
+//! each 8-byte aligned.
 //! Written to a temporary file in the same folder and renamed; opened memory-mapped and checked
 //! whole before use.
 
@@ -13,12 +14,12 @@ use bytemuck::{Pod, Zeroable};
 use memmap2::Mmap;
 
 use crate::build::{BuildSettings, BuildStats, MapData};
-use crate::grid::{Grid, MAX_DIRECTION_CELLS, SphereLayout};
+use crate::grid::{AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout};
 
 /// First bytes of every map file.
 pub const MAGIC: [u8; 8] = *b"BPOSMAP\0";
 /// Version of the layout written here.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// The header, exactly as stored.
 #[repr(C)]
@@ -120,17 +121,22 @@ pub fn checksum(bytes: &[u8]) -> u64 {
     h
 }
 
-fn payload_layout(grid: &Grid) -> (usize, usize) {
-    (
+/// Bytes of the three payload parts: direction words, block intervals, azimuth cells.
+fn payload_layout(grid: &Grid) -> [usize; 3] {
+    [
         grid.blocks() * SphereLayout::new(grid).words() * 8,
         grid.blocks() * 8,
-    )
+        grid.blocks() * AZIMUTH_CELLS * 2,
+    ]
 }
 
 /// Checks a whole map file's bytes: magic, version, header checksum, grid, sizes, payload
-/// checksum and, when given, the robot model. Returns the header, the grid and the length of
-/// the direction rows.
-pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Grid, usize), String> {
+/// checksum and, when given, the robot model. Returns the header, the grid and the lengths of
+/// the payload's parts (direction words, block intervals, azimuth cells).
+pub fn check_bytes(
+    bytes: &[u8],
+    robot_hash: Option<u64>,
+) -> Result<(Header, Grid, [usize; 3]), String> {
     if bytes.len() < HEADER_BYTES {
         return Err(format!(
             "{} bytes is too short to be a map (header {HEADER_BYTES} bytes)",
@@ -169,9 +175,10 @@ pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Gri
         z_min_mm: header.z_min_mm,
         n_d,
     };
-    let (bits_len, az_len) = payload_layout(&grid);
-    let expected = HEADER_BYTES + bits_len + az_len;
-    if header.payload_bytes != (bits_len + az_len) as u64 || bytes.len() != expected {
+    let parts = payload_layout(&grid);
+    let payload: usize = parts.iter().sum();
+    let expected = HEADER_BYTES + payload;
+    if header.payload_bytes != payload as u64 || bytes.len() != expected {
         return Err(format!(
             "{} bytes, expected {expected}: truncated or padded",
             bytes.len()
@@ -188,15 +195,16 @@ pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Gri
             header.robot_hash
         ));
     }
-    Ok((header, grid, bits_len))
+    Ok((header, grid, parts))
 }
 
 /// Writes `map` to `path` atomically (temporary file, sync, rename).
 pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
-    let (bits_len, az_len) = payload_layout(&map.grid);
-    let mut payload = vec![0u8; bits_len + az_len];
+    let [bits_len, az_len, cells_len] = payload_layout(&map.grid);
+    let mut payload = vec![0u8; bits_len + az_len + cells_len];
     payload[..bits_len].copy_from_slice(bytemuck::cast_slice(&map.bits));
-    payload[bits_len..].copy_from_slice(bytemuck::cast_slice(&map.azimuth));
+    payload[bits_len..bits_len + az_len].copy_from_slice(bytemuck::cast_slice(&map.azimuth));
+    payload[bits_len + az_len..].copy_from_slice(bytemuck::cast_slice(&map.azimuth_cells));
     let g = &map.grid;
     let mut h = Header {
         magic: MAGIC,
@@ -253,7 +261,7 @@ pub struct MapFile {
     pub header: Header,
     /// The grid it describes.
     pub grid: Grid,
-    bits_len: usize,
+    parts: [usize; 3],
 }
 
 impl MapFile {
@@ -268,24 +276,29 @@ impl MapFile {
         // SAFETY: the map is read-only and checked below; files we write are never changed in
         // place (they are replaced by rename).
         let mmap = unsafe { Mmap::map(&file) }.map_err(|e| io(path, e))?;
-        let (header, grid, bits_len) =
-            check_bytes(&mmap, robot_hash).map_err(|p| invalid(path, p))?;
+        let (header, grid, parts) = check_bytes(&mmap, robot_hash).map_err(|p| invalid(path, p))?;
         Ok(MapFile {
             mmap,
             header,
             grid,
-            bits_len,
+            parts,
         })
     }
 
     /// Packed direction sets of all blocks.
     pub fn bits(&self) -> &[u64] {
-        bytemuck::cast_slice(&self.mmap[HEADER_BYTES..HEADER_BYTES + self.bits_len])
+        bytemuck::cast_slice(&self.mmap[HEADER_BYTES..HEADER_BYTES + self.parts[0]])
     }
 
     /// Azimuth intervals of all blocks.
     pub fn azimuth(&self) -> &[[f32; 2]] {
-        bytemuck::cast_slice(&self.mmap[HEADER_BYTES + self.bits_len..])
+        let at = HEADER_BYTES + self.parts[0];
+        bytemuck::cast_slice(&self.mmap[at..at + self.parts[1]])
+    }
+
+    /// Azimuth-cell intervals of all blocks (`grid::AZIMUTH_CELLS` per block).
+    pub fn azimuth_cells(&self) -> &[[u8; 2]] {
+        bytemuck::cast_slice(&self.mmap[HEADER_BYTES + self.parts[0] + self.parts[1]..])
     }
 
     /// Joint 1 limits the map was built with, rad.

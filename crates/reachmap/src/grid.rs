@@ -36,7 +36,8 @@ impl Canonical {
 pub fn canonical(p: &Vector3<f64>, a: &Vector3<f64>) -> Canonical {
     let r = (p.x * p.x + p.y * p.y).sqrt();
     let (c, s) = if r > 1e-12 {
-        (p.x / r, p.y / r)
+        let inv = 1.0 / r;
+        (p.x * inv, p.y * inv)
     } else {
         (1.0, 0.0)
     };
@@ -64,6 +65,13 @@ pub struct Grid {
     pub n_d: usize,
 }
 
+/// Azimuth cells per axis: each block keeps one azimuth-offset interval per cube of a coarse
+/// `4^3` grid over [-1, 1]^3 of flange directions, because the flange's offset from the arm
+/// plane (hence `psi0`) depends on where the flange points.
+pub const AZIMUTH_AXIS_CELLS: usize = 4;
+/// Azimuth cells per block.
+pub const AZIMUTH_CELLS: usize = AZIMUTH_AXIS_CELLS * AZIMUTH_AXIS_CELLS * AZIMUTH_AXIS_CELLS;
+
 /// Largest direction grid per axis (a row is a `u32`).
 pub const MAX_DIRECTION_CELLS: usize = 32;
 
@@ -75,8 +83,8 @@ impl Grid {
 
     #[inline]
     fn dense_axis(&self, v: f64) -> usize {
-        // Truncation is floor for the non-negative values here (and avoids a libm call).
-        (((v + 1.0) * 0.5 * self.n_d as f64).max(0.0) as usize).min(self.n_d - 1)
+        // Clamped first: truncation is then floor (no libm call) and needs no saturation.
+        ((v + 1.0) * 0.5 * self.n_d as f64).clamp(0.0, (self.n_d - 1) as f64) as i32 as usize
     }
 
     /// Row and bit of the direction cell of a unit vector.
@@ -88,6 +96,27 @@ impl Grid {
             self.dense_axis(a.z),
         );
         (ix * self.n_d + iy, 1u32 << iz)
+    }
+
+    /// The azimuth cell of a unit vector.
+    #[inline]
+    pub fn azimuth_cell(a: &Vector3<f64>) -> usize {
+        let axis = |v: f64| azimuth_axis(v);
+        (axis(a.x) * AZIMUTH_AXIS_CELLS + axis(a.y)) * AZIMUTH_AXIS_CELLS + axis(a.z)
+    }
+
+    /// Calls `f` for every azimuth cell that meets the cube of half side `eps` around `a`.
+    #[inline]
+    pub fn azimuth_cells_near(a: &Vector3<f64>, eps: f64, mut f: impl FnMut(usize)) {
+        let range = |v: f64| (azimuth_axis(v - eps), azimuth_axis(v + eps));
+        let ((x0, x1), (y0, y1), (z0, z1)) = (range(a.x), range(a.y), range(a.z));
+        for x in x0..=x1 {
+            for y in y0..=y1 {
+                for z in z0..=z1 {
+                    f((x * AZIMUTH_AXIS_CELLS + y) * AZIMUTH_AXIS_CELLS + z);
+                }
+            }
+        }
     }
 
     /// Rows per block.
@@ -104,7 +133,8 @@ impl Grid {
         if !(ir >= 0.0 && iz >= 0.0 && ir < self.n_r as f64 && iz < self.n_z as f64) {
             return None;
         }
-        Some((ir as usize, iz as usize))
+        // In range (grids are far smaller than i32), so the casts need no saturation.
+        Some((ir as i32 as usize, iz as i32 as usize))
     }
 
     /// Index of the block (one side, one position cell).
@@ -146,12 +176,65 @@ impl Grid {
     }
 }
 
+/// The bound on how far (rad, and in each coordinate of a unit vector) the canonical flange
+/// direction of a reachable pose at distance `r_lo_mm` or more from axis 1 lies from that of its
+/// nearest sample: `eps_a0 + eps_p / (r - eps_p)` (see `build`); `None` near axis 1, where
+/// every direction counts as reached.
+pub fn direction_bound(r_lo_mm: f64, eps_p_mm: f64, eps_a0: f64) -> Option<f64> {
+    (r_lo_mm > 2.0 * eps_p_mm).then(|| eps_a0 + eps_p_mm / (r_lo_mm - eps_p_mm))
+}
+
+/// An azimuth cell's interval `[lo, hi]` (rad) stored as two bytes within its block's interval
+/// `block` (f32): rounded outwards, `[255, 0]` when empty.
+pub fn encode_offsets(block: [f32; 2], lo: f64, hi: f64) -> [u8; 2] {
+    if lo > hi {
+        return [255, 0];
+    }
+    let (b0, w) = (
+        f64::from(block[0]),
+        f64::from(block[1]) - f64::from(block[0]),
+    );
+    if !(w > 0.0) {
+        return [0, 255];
+    }
+    let q = |v: f64| (v - b0) / w * 255.0;
+    [
+        q(lo).floor().clamp(0.0, 255.0) as u8,
+        q(hi).ceil().clamp(0.0, 255.0) as u8,
+    ]
+}
+
+/// The interval (rad) that [`encode_offsets`] stored, widened by 1e-9 rad for rounding; `None`
+/// when empty.
+#[inline]
+pub fn decode_offsets(block: [f32; 2], q: [u8; 2]) -> Option<(f64, f64)> {
+    if q[0] > q[1] {
+        return None;
+    }
+    let (b0, w) = (
+        f64::from(block[0]),
+        f64::from(block[1]) - f64::from(block[0]),
+    );
+    let v = |k: u8| b0 + w * f64::from(k) / 255.0;
+    Some((v(q[0]) - 1e-9, v(q[1]) + 1e-9))
+}
+
+/// Azimuth-cell coordinate of `v` in [-1, 1] (clamped).
+#[inline(always)]
+fn azimuth_axis(v: f64) -> usize {
+    // Truncation is floor for the non-negative values here.
+    ((v + 1.0) * 0.5 * AZIMUTH_AXIS_CELLS as f64).clamp(0.0, (AZIMUTH_AXIS_CELLS - 1) as f64) as i32
+        as usize
+}
+
 /// Where each direction cell that meets the unit sphere sits in a packed block: the sphere
 /// cells of row 0, then those of row 1, ..., one bit each in `u64` words.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SphereLayout {
     masks: Vec<u32>,
-    offsets: Vec<u32>,
+    /// Packed index of every dense cell (row-major, `n_d` per row); `u16::MAX` off the sphere.
+    indices: Vec<u16>,
+    n_d: usize,
     cells: usize,
 }
 
@@ -159,15 +242,20 @@ impl SphereLayout {
     /// The layout of `grid`'s direction cells.
     pub fn new(grid: &Grid) -> SphereLayout {
         let masks: Vec<u32> = (0..grid.rows()).map(|r| grid.sphere_row_mask(r)).collect();
-        let mut offsets = Vec::with_capacity(masks.len());
+        let mut indices = vec![u16::MAX; masks.len() * grid.n_d];
         let mut cells = 0usize;
-        for m in &masks {
-            offsets.push(cells as u32);
-            cells += m.count_ones() as usize;
+        for (row, m) in masks.iter().enumerate() {
+            for bit in 0..grid.n_d {
+                if m >> bit & 1 != 0 {
+                    indices[row * grid.n_d + bit] = cells as u16;
+                    cells += 1;
+                }
+            }
         }
         SphereLayout {
             masks,
-            offsets,
+            indices,
+            n_d: grid.n_d,
             cells,
         }
     }
@@ -182,6 +270,23 @@ impl SphereLayout {
         self.cells.div_ceil(64)
     }
 
+    /// The dense rows of a packed block.
+    pub fn unpack(&self, packed: &[u64], rows: &mut [u32]) {
+        let mut index = 0usize;
+        for (row, &mask) in rows.iter_mut().zip(&self.masks) {
+            *row = 0;
+            let mut m = mask;
+            while m != 0 {
+                let bit = m & m.wrapping_neg();
+                if packed[index / 64] >> (index % 64) & 1 != 0 {
+                    *row |= bit;
+                }
+                index += 1;
+                m ^= bit;
+            }
+        }
+    }
+
     /// Mask of the sphere cells of each dense row.
     pub fn masks(&self) -> &[u32] {
         &self.masks
@@ -190,8 +295,8 @@ impl SphereLayout {
     /// Packed index of the dense cell (`row`, `bit`), if it meets the sphere.
     #[inline]
     pub fn index(&self, row: usize, bit: u32) -> Option<usize> {
-        let m = self.masks[row];
-        (m & bit != 0).then(|| self.offsets[row] as usize + (m & (bit - 1)).count_ones() as usize)
+        let i = self.indices[row * self.n_d + bit.trailing_zeros() as usize];
+        (i != u16::MAX).then_some(usize::from(i))
     }
 
     /// Packs one block's dense rows into `out` (`words()` long); bits off the sphere are dropped.
@@ -309,6 +414,9 @@ mod tests {
         }
         let mut packed = vec![0u64; layout.words()];
         layout.pack(&rows, &mut packed);
+        let mut back = vec![0u32; g.rows()];
+        layout.unpack(&packed, &mut back);
+        assert_eq!(back, rows);
         let get = |i: usize| packed[i / 64] >> (i % 64) & 1 == 1;
         for (row, bit) in marked {
             assert!(get(layout.index(row, bit).expect("a sphere cell")));
@@ -316,6 +424,34 @@ mod tests {
         let set: u32 = packed.iter().map(|w| w.count_ones()).sum();
         let dense: u32 = rows.iter().map(|r| r.count_ones()).sum();
         assert_eq!(set, dense);
+    }
+
+    #[test]
+    fn stored_offsets_contain_the_interval() {
+        // Intervals lie within their block's (which is rounded outwards to f32).
+        let block = [-0.3f32, 0.46];
+        let step = 0.76 / 255.0;
+        for (lo, hi) in [(-0.29, 0.45), (-0.1234, 0.2), (0.44, 0.45), (0.0, 0.0)] {
+            let (dlo, dhi) = decode_offsets(block, encode_offsets(block, lo, hi)).unwrap();
+            assert!(
+                dlo <= lo && dhi >= hi && dhi - dlo <= hi - lo + 2.0 * step,
+                "{lo} {hi}"
+            );
+        }
+        assert_eq!(decode_offsets(block, encode_offsets(block, 1.0, 0.0)), None);
+        let point = [0.2f32, 0.2];
+        let (dlo, dhi) = decode_offsets(point, encode_offsets(point, 0.2, 0.2)).unwrap();
+        assert!(dlo <= 0.2f32 as f64 && dhi >= 0.2f32 as f64);
+    }
+
+    #[test]
+    fn azimuth_cells_near_cover_the_cube_around_a_direction() {
+        let a = Vector3::new(0.49, -0.01, 0.87);
+        let mut cells = Vec::new();
+        Grid::azimuth_cells_near(&a, 0.05, |c| cells.push(c));
+        assert!(cells.contains(&Grid::azimuth_cell(&a)));
+        assert!(cells.contains(&Grid::azimuth_cell(&Vector3::new(0.53, 0.03, 0.87))));
+        assert_eq!(cells.len(), 4);
     }
 
     #[test]

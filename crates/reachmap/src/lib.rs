@@ -15,7 +15,7 @@ use basepos_kinematics::{Model, Pose};
 
 pub use build::{BuildSettings, BuildStats, MapData, build};
 pub use file::{MapFile, MapFileError, write_map};
-use grid::{Grid, SphereLayout, canonical};
+use grid::{AZIMUTH_CELLS, Grid, SphereLayout, canonical, decode_offsets, direction_bound};
 
 #[derive(Debug)]
 enum Storage {
@@ -30,17 +30,21 @@ pub struct ReachMap {
     grid: Grid,
     layout: SphereLayout,
     q1: [f64; 2],
+    /// The build's error bounds (position mm, direction), for the azimuth cells a query reads.
+    eps: (f64, f64),
 }
 
 impl ReachMap {
     /// A map from a fresh build.
     pub fn from_data(data: MapData) -> ReachMap {
         let (grid, q1) = (data.grid, data.q1_limits);
+        let eps = (data.stats.eps_position_mm, data.stats.eps_direction);
         ReachMap {
             storage: Storage::Owned(data),
             layout: SphereLayout::new(&grid),
             grid,
             q1,
+            eps,
         }
     }
 
@@ -48,11 +52,13 @@ impl ReachMap {
     pub fn open(path: &Path, model: &Model) -> Result<ReachMap, MapFileError> {
         let f = MapFile::open(path, Some(model.kinematic_hash()))?;
         let (grid, q1) = (f.grid, f.q1_limits());
+        let stats = f.stats();
         Ok(ReachMap {
             storage: Storage::Mapped(f),
             layout: SphereLayout::new(&grid),
             grid,
             q1,
+            eps: (stats.eps_position_mm, stats.eps_direction),
         })
     }
 
@@ -75,6 +81,13 @@ impl ReachMap {
         }
     }
 
+    fn azimuth_cells(&self) -> &[[u8; 2]] {
+        match &self.storage {
+            Storage::Owned(d) => &d.azimuth_cells,
+            Storage::Mapped(f) => f.azimuth_cells(),
+        }
+    }
+
     /// `false` only when no admissible configuration reaches the flange pose (F1).
     pub fn allows(&self, flange: &Pose) -> bool {
         let p = flange.translation.vector;
@@ -90,20 +103,33 @@ impl ReachMap {
         };
         let (word, shift) = (index / 64, index % 64);
         let words = self.layout.words();
-        let (bits, az) = (self.bits(), self.azimuth());
+        let (bits, az, cells) = (self.bits(), self.azimuth(), self.azimuth_cells());
+        // The nearest sample of a reachable pose may lie in a neighbouring block (within eps_p)
+        // and points within the direction bound of that block's ring: read every azimuth cell
+        // in that bound (all of them near axis 1).
+        let (eps_p, eps_a0) = self.eps;
+        let kp = (eps_p / self.grid.cell_mm).ceil() as usize;
+        let r_lo = ir.saturating_sub(kp) as f64 * self.grid.cell_mm;
+        let eps = direction_bound(r_lo, eps_p, eps_a0).map_or(4.0, |e| e.min(4.0));
         (0..2).any(|side| {
             let b = self.grid.block(side, ir, iz);
-            bits[b * words + word] >> shift & 1 != 0 && self.azimuth_ok(az[b], side, c.psi())
+            if bits[b * words + word] >> shift & 1 == 0 {
+                return false;
+            }
+            let mut hull = (f64::INFINITY, f64::NEG_INFINITY);
+            Grid::azimuth_cells_near(&c.a_rel, eps, |cell| {
+                if let Some((lo, hi)) = decode_offsets(az[b], cells[b * AZIMUTH_CELLS + cell]) {
+                    hull = (hull.0.min(lo), hull.1.max(hi));
+                }
+            });
+            hull.0 <= hull.1 && self.azimuth_ok(hull, side, c.psi())
         })
     }
 
-    /// Whether some q1 within limits and some stored offset psi0 give azimuth `psi`.
+    /// Whether some q1 within limits and some stored offset psi0 in `[lo, hi]` give azimuth
+    /// `psi`.
     #[inline]
-    fn azimuth_ok(&self, iv: [f32; 2], side: usize, psi: f64) -> bool {
-        let (lo, hi) = (f64::from(iv[0]), f64::from(iv[1]));
-        if lo > hi {
-            return false;
-        }
+    fn azimuth_ok(&self, (lo, hi): (f64, f64), side: usize, psi: f64) -> bool {
         // psi = q1 + psi0: the sum of the two intervals, on the circle.
         let width = (self.q1[1] - self.q1[0]) + (hi - lo);
         if width >= TAU {
