@@ -1,8 +1,8 @@
 //! The map file: a fixed little-endian header (format version, robot-model hash, grid, build
-//! settings and statistics, payload length and checksum, header checksum), then the payload:
-//! the direction sets (`u64` words, packed by [`SphereLayout`]) and the azimuth intervals
-//! (`[f32; 2]` per block) and the azimuth-cell intervals (`[u8; 2]` per block and azimuth cell),
-//! each 8-byte aligned.
+//! settings and statistics, stored blocks, payload length and checksum, header checksum), then
+//! the payload (see `Parts`): a slot per block, the packed direction words ([`SphereLayout`])
+//! and azimuth cells of the non-empty blocks, and the azimuth interval of every block, each part
+//! 8-byte aligned.
 //! Written to a temporary file in the same folder and renamed; opened memory-mapped and checked
 //! whole before use.
 
@@ -19,7 +19,7 @@ use crate::grid::{AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout};
 /// First bytes of every map file.
 pub const MAGIC: [u8; 8] = *b"BPOSMAP\0";
 /// Version of the layout written here.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 /// The header, exactly as stored.
 #[repr(C)]
@@ -35,7 +35,8 @@ pub struct Header {
     n_r: u32,
     n_z: u32,
     n_d: u32,
-    reserved: u32,
+    /// Stored (non-empty) blocks.
+    slots: u32,
     q1_min: f64,
     q1_max: f64,
     arm_step_deg: f64,
@@ -121,22 +122,39 @@ pub fn checksum(bytes: &[u8]) -> u64 {
     h
 }
 
-/// Bytes of the three payload parts: direction words, block intervals, azimuth cells.
-fn payload_layout(grid: &Grid) -> [usize; 3] {
-    [
-        grid.blocks() * SphereLayout::new(grid).words() * 8,
-        grid.blocks() * 8,
-        grid.blocks() * AZIMUTH_CELLS * 2,
-    ]
+/// The payload's parts, in order: the slot of every block (`u32`, `EMPTY` for an empty block,
+/// padded to 8 bytes); the packed direction words of every slot; the azimuth cells of every
+/// slot; the azimuth interval of every block. Only non-empty blocks take a slot: about half of
+/// the grid lies out of reach.
+#[derive(Debug, Clone, Copy)]
+struct Parts {
+    index: usize,
+    words: usize,
+    cells: usize,
+    intervals: usize,
+}
+
+/// Slot of an empty block.
+const EMPTY: u32 = u32::MAX;
+
+impl Parts {
+    fn new(grid: &Grid, slots: usize) -> Parts {
+        Parts {
+            index: (grid.blocks() * 4).div_ceil(8) * 8,
+            words: slots * SphereLayout::new(grid).words() * 8,
+            cells: slots * AZIMUTH_CELLS * 2,
+            intervals: grid.blocks() * 8,
+        }
+    }
+
+    fn total(&self) -> usize {
+        self.index + self.words + self.cells + self.intervals
+    }
 }
 
 /// Checks a whole map file's bytes: magic, version, header checksum, grid, sizes, payload
-/// checksum and, when given, the robot model. Returns the header, the grid and the lengths of
-/// the payload's parts (direction words, block intervals, azimuth cells).
-pub fn check_bytes(
-    bytes: &[u8],
-    robot_hash: Option<u64>,
-) -> Result<(Header, Grid, [usize; 3]), String> {
+/// checksum, block slots and, when given, the robot model. Returns the header and the grid.
+pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Grid), String> {
     if bytes.len() < HEADER_BYTES {
         return Err(format!(
             "{} bytes is too short to be a map (header {HEADER_BYTES} bytes)",
@@ -175,8 +193,12 @@ pub fn check_bytes(
         z_min_mm: header.z_min_mm,
         n_d,
     };
-    let parts = payload_layout(&grid);
-    let payload: usize = parts.iter().sum();
+    let slots = header.slots as usize;
+    if slots > grid.blocks() {
+        return Err("header describes an impossible grid".into());
+    }
+    let parts = Parts::new(&grid, slots);
+    let payload = parts.total();
     let expected = HEADER_BYTES + payload;
     if header.payload_bytes != payload as u64 || bytes.len() != expected {
         return Err(format!(
@@ -187,6 +209,13 @@ pub fn check_bytes(
     if checksum(&bytes[HEADER_BYTES..]) != header.payload_checksum {
         return Err("damaged payload (checksum mismatch)".into());
     }
+    let index = &bytes[HEADER_BYTES..HEADER_BYTES + grid.blocks() * 4];
+    if index.chunks_exact(4).any(|c| {
+        let slot = u32::from_le_bytes(c.try_into().expect("4 bytes"));
+        slot != EMPTY && slot as usize >= slots
+    }) {
+        return Err("damaged payload (a block slot out of range)".into());
+    }
     if let Some(h) = robot_hash
         && h != header.robot_hash
     {
@@ -195,16 +224,34 @@ pub fn check_bytes(
             header.robot_hash
         ));
     }
-    Ok((header, grid, parts))
+    Ok((header, grid))
 }
 
 /// Writes `map` to `path` atomically (temporary file, sync, rename).
 pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
-    let [bits_len, az_len, cells_len] = payload_layout(&map.grid);
-    let mut payload = vec![0u8; bits_len + az_len + cells_len];
-    payload[..bits_len].copy_from_slice(bytemuck::cast_slice(&map.bits));
-    payload[bits_len..bits_len + az_len].copy_from_slice(bytemuck::cast_slice(&map.azimuth));
-    payload[bits_len + az_len..].copy_from_slice(bytemuck::cast_slice(&map.azimuth_cells));
+    let g = &map.grid;
+    let words = SphereLayout::new(g).words();
+    let mut index = vec![EMPTY; g.blocks()];
+    let mut slot_words = Vec::new();
+    let mut slot_cells = Vec::new();
+    for (b, slot) in index.iter_mut().enumerate() {
+        let bits = &map.bits[b * words..(b + 1) * words];
+        if bits.iter().any(|&w| w != 0) {
+            *slot = (slot_words.len() / words) as u32;
+            slot_words.extend_from_slice(bits);
+            slot_cells
+                .extend_from_slice(&map.azimuth_cells[b * AZIMUTH_CELLS..(b + 1) * AZIMUTH_CELLS]);
+        }
+    }
+    let slots = slot_words.len() / words;
+    let parts = Parts::new(g, slots);
+    let mut payload = Vec::with_capacity(parts.total());
+    payload.extend_from_slice(bytemuck::cast_slice(&index));
+    payload.resize(parts.index, 0);
+    payload.extend_from_slice(bytemuck::cast_slice(&slot_words));
+    payload.extend_from_slice(bytemuck::cast_slice(&slot_cells));
+    payload.extend_from_slice(bytemuck::cast_slice(&map.azimuth));
+    debug_assert_eq!(payload.len(), parts.total());
     let g = &map.grid;
     let mut h = Header {
         magic: MAGIC,
@@ -216,7 +263,7 @@ pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
         n_r: g.n_r as u32,
         n_z: g.n_z as u32,
         n_d: g.n_d as u32,
-        reserved: 0,
+        slots: slots as u32,
         q1_min: map.q1_limits[0],
         q1_max: map.q1_limits[1],
         arm_step_deg: map.settings.arm_step_deg,
@@ -261,7 +308,8 @@ pub struct MapFile {
     pub header: Header,
     /// The grid it describes.
     pub grid: Grid,
-    parts: [usize; 3],
+    parts: Parts,
+    words: usize,
 }
 
 impl MapFile {
@@ -276,29 +324,38 @@ impl MapFile {
         // SAFETY: the map is read-only and checked below; files we write are never changed in
         // place (they are replaced by rename).
         let mmap = unsafe { Mmap::map(&file) }.map_err(|e| io(path, e))?;
-        let (header, grid, parts) = check_bytes(&mmap, robot_hash).map_err(|p| invalid(path, p))?;
+        let (header, grid) = check_bytes(&mmap, robot_hash).map_err(|p| invalid(path, p))?;
         Ok(MapFile {
             mmap,
             header,
+            parts: Parts::new(&grid, header.slots as usize),
+            words: SphereLayout::new(&grid).words(),
             grid,
-            parts,
         })
     }
 
-    /// Packed direction sets of all blocks.
-    pub fn bits(&self) -> &[u64] {
-        bytemuck::cast_slice(&self.mmap[HEADER_BYTES..HEADER_BYTES + self.parts[0]])
+    /// Packed direction words and azimuth cells of block `b`; `None` when it is empty.
+    #[inline]
+    pub fn block(&self, b: usize) -> Option<(&[u64], &[[u8; 2]])> {
+        let at = HEADER_BYTES + 4 * b;
+        let slot = u32::from_le_bytes(self.mmap[at..at + 4].try_into().expect("4 bytes"));
+        if slot == EMPTY {
+            return None;
+        }
+        let slot = slot as usize;
+        let words_at = HEADER_BYTES + self.parts.index + slot * self.words * 8;
+        let cells_at =
+            HEADER_BYTES + self.parts.index + self.parts.words + slot * AZIMUTH_CELLS * 2;
+        Some((
+            bytemuck::cast_slice(&self.mmap[words_at..words_at + self.words * 8]),
+            bytemuck::cast_slice(&self.mmap[cells_at..cells_at + AZIMUTH_CELLS * 2]),
+        ))
     }
 
     /// Azimuth intervals of all blocks.
     pub fn azimuth(&self) -> &[[f32; 2]] {
-        let at = HEADER_BYTES + self.parts[0];
-        bytemuck::cast_slice(&self.mmap[at..at + self.parts[1]])
-    }
-
-    /// Azimuth-cell intervals of all blocks (`grid::AZIMUTH_CELLS` per block).
-    pub fn azimuth_cells(&self) -> &[[u8; 2]] {
-        bytemuck::cast_slice(&self.mmap[HEADER_BYTES + self.parts[0] + self.parts[1]..])
+        let at = HEADER_BYTES + self.parts.index + self.parts.words + self.parts.cells;
+        bytemuck::cast_slice(&self.mmap[at..at + self.parts.intervals])
     }
 
     /// Joint 1 limits the map was built with, rad.

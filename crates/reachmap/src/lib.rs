@@ -67,10 +67,18 @@ impl ReachMap {
         &self.grid
     }
 
-    fn bits(&self) -> &[u64] {
+    /// Packed direction words and azimuth cells of block `b` (`None`: empty in the file).
+    #[inline]
+    fn block(&self, b: usize) -> Option<(&[u64], &[[u8; 2]])> {
         match &self.storage {
-            Storage::Owned(d) => &d.bits,
-            Storage::Mapped(f) => f.bits(),
+            Storage::Owned(d) => {
+                let w = self.layout.words();
+                Some((
+                    &d.bits[b * w..(b + 1) * w],
+                    &d.azimuth_cells[b * AZIMUTH_CELLS..(b + 1) * AZIMUTH_CELLS],
+                ))
+            }
+            Storage::Mapped(f) => f.block(b),
         }
     }
 
@@ -78,13 +86,6 @@ impl ReachMap {
         match &self.storage {
             Storage::Owned(d) => &d.azimuth,
             Storage::Mapped(f) => f.azimuth(),
-        }
-    }
-
-    fn azimuth_cells(&self) -> &[[u8; 2]] {
-        match &self.storage {
-            Storage::Owned(d) => &d.azimuth_cells,
-            Storage::Mapped(f) => f.azimuth_cells(),
         }
     }
 
@@ -102,8 +103,7 @@ impl ReachMap {
             return false;
         };
         let (word, shift) = (index / 64, index % 64);
-        let words = self.layout.words();
-        let (bits, az, cells) = (self.bits(), self.azimuth(), self.azimuth_cells());
+        let az = self.azimuth();
         // The nearest sample of a reachable pose may lie in a neighbouring block (within eps_p)
         // and points within the direction bound of that block's ring: read every azimuth cell
         // in that bound (all of them near axis 1).
@@ -113,12 +113,15 @@ impl ReachMap {
         let eps = direction_bound(r_lo, eps_p, eps_a0).map_or(4.0, |e| e.min(4.0));
         (0..2).any(|side| {
             let b = self.grid.block(side, ir, iz);
-            if bits[b * words + word] >> shift & 1 == 0 {
+            let Some((bits, cells)) = self.block(b) else {
+                return false;
+            };
+            if bits[word] >> shift & 1 == 0 {
                 return false;
             }
             let mut hull = (f64::INFINITY, f64::NEG_INFINITY);
             Grid::azimuth_cells_near(&c.a_rel, eps, |cell| {
-                if let Some((lo, hi)) = decode_offsets(az[b], cells[b * AZIMUTH_CELLS + cell]) {
+                if let Some((lo, hi)) = decode_offsets(az[b], cells[cell]) {
                     hull = (hull.0.min(lo), hull.1.max(hi));
                 }
             });
