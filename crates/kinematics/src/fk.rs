@@ -222,10 +222,14 @@ impl Model {
         }
         let mut frame = self.row4(&arm[2], sc[3]);
         visit(3, &frame);
-        for i in 4..CHAIN_ROWS {
-            frame = frame.then(&self.links[i], sc[i]);
-            visit(i, &frame);
-        }
+        // Rows 5, 5b and the flange, written out (a loop here is slower).
+        let l = &self.links;
+        frame = frame.then(&l[4], sc[4]);
+        visit(4, &frame);
+        frame = frame.then(&l[5], sc[5]);
+        visit(5, &frame);
+        frame = frame.then(&l[6], sc[6]);
+        visit(6, &frame);
         frame
     }
 

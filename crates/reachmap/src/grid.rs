@@ -194,6 +194,7 @@ pub fn encode_offsets(block: [f32; 2], lo: f64, hi: f64) -> [u8; 2] {
         f64::from(block[0]),
         f64::from(block[1]) - f64::from(block[0]),
     );
+    // A single value (or a NaN width): the whole block interval.
     if !(w > 0.0) {
         return [0, 255];
     }
@@ -474,6 +475,6 @@ mod tests {
         let count: u32 = out.iter().map(|r| r.count_ones()).sum();
         assert_eq!(count, 27);
         assert_eq!(out[2 * n + 3] & (1 << 4), 1 << 4);
-        assert_eq!(out[1 * n + 4], 0);
+        assert_eq!(out[n + 4], 0);
     }
 }
