@@ -78,20 +78,14 @@ impl Turn {
         }
     }
 
-    /// `(sin, cos)` of the angle.
+    /// `(sin, cos)` of the angle, exact for quarter turns.
     pub(crate) fn sc(self) -> (f64, f64) {
-        self.then((0.0, 1.0))
-    }
-
-    /// `(sin, cos)` of this angle plus the angle of `(s, c)`.
-    #[inline(always)]
-    pub(crate) fn then(self, (s, c): (f64, f64)) -> (f64, f64) {
         match self {
-            Turn::Quarters(0) => (s, c),
-            Turn::Quarters(1) => (c, -s),
-            Turn::Quarters(2) => (-s, -c),
-            Turn::Quarters(_) => (-c, s),
-            Turn::Angle(so, co) => (so * c + co * s, co * c - so * s),
+            Turn::Quarters(0) => (0.0, 1.0),
+            Turn::Quarters(1) => (1.0, 0.0),
+            Turn::Quarters(2) => (0.0, -1.0),
+            Turn::Quarters(_) => (-1.0, 0.0),
+            Turn::Angle(s, c) => (s, c),
         }
     }
 }
