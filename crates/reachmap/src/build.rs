@@ -328,7 +328,7 @@ pub fn build(
         })
         .reduce(|| Acc::new(&grid, &layout), Acc::merge);
 
-    let (bits, azimuth, azimuth_cells) = dilate(&grid, &acc, eps_p, eps_a0);
+    let (bits, azimuth, azimuth_cells) = dilate(&grid, &layout, &acc, eps_p, eps_a0);
     let set_bits = bits.iter().map(|w| u64::from(w.count_ones())).sum();
     Ok(MapData {
         grid,
@@ -395,10 +395,9 @@ type Dilated = (Vec<u64>, Vec<[f32; 2]>, Vec<[u8; 2]>);
 /// Dilates direction sets (by the ring's direction bound) and widens azimuth intervals (by the
 /// ring's angle bound), then dilates both over positions (by eps_p), and packs the result
 /// ([`SphereLayout`], [`encode_offsets`]).
-fn dilate(grid: &Grid, acc: &Acc, eps_p: f64, eps_a0: f64) -> Dilated {
+fn dilate(grid: &Grid, layout: &SphereLayout, acc: &Acc, eps_p: f64, eps_a0: f64) -> Dilated {
     let (rows, n_d) = (grid.rows(), grid.n_d);
     let cd = grid.direction_cell_size();
-    let layout = SphereLayout::new(grid);
     let words = layout.words();
     let mut dir = vec![0u64; acc.bits.len()];
     let mut filled = vec![false; grid.blocks()];

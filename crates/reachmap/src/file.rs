@@ -128,6 +128,8 @@ pub fn checksum(bytes: &[u8]) -> u64 {
 /// the grid lies out of reach.
 #[derive(Debug, Clone, Copy)]
 struct Parts {
+    /// `u64` words of one slot's direction set.
+    slot_words: usize,
     index: usize,
     words: usize,
     cells: usize,
@@ -138,10 +140,11 @@ struct Parts {
 const EMPTY: u32 = u32::MAX;
 
 impl Parts {
-    fn new(grid: &Grid, slots: usize) -> Parts {
+    fn new(grid: &Grid, layout: &SphereLayout, slots: usize) -> Parts {
         Parts {
+            slot_words: layout.words(),
             index: (grid.blocks() * 4).div_ceil(8) * 8,
-            words: slots * SphereLayout::new(grid).words() * 8,
+            words: slots * layout.words() * 8,
             cells: slots * AZIMUTH_CELLS * 2,
             intervals: grid.blocks() * 8,
         }
@@ -155,6 +158,14 @@ impl Parts {
 /// Checks a whole map file's bytes: magic, version, header checksum, grid, sizes, payload
 /// checksum, block slots and, when given, the robot model. Returns the header and the grid.
 pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Grid), String> {
+    check(bytes, robot_hash).map(|(header, grid, _, _)| (header, grid))
+}
+
+/// [`check_bytes`], also returning the direction layout and the payload's parts.
+fn check(
+    bytes: &[u8],
+    robot_hash: Option<u64>,
+) -> Result<(Header, Grid, SphereLayout, Parts), String> {
     if bytes.len() < HEADER_BYTES {
         return Err(format!(
             "{} bytes is too short to be a map (header {HEADER_BYTES} bytes)",
@@ -197,7 +208,8 @@ pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Gri
     if slots > grid.blocks() {
         return Err("header describes an impossible grid".into());
     }
-    let parts = Parts::new(&grid, slots);
+    let layout = SphereLayout::new(&grid);
+    let parts = Parts::new(&grid, &layout, slots);
     let payload = parts.total();
     let expected = HEADER_BYTES + payload;
     if header.payload_bytes != payload as u64 || bytes.len() != expected {
@@ -224,13 +236,14 @@ pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Gri
             header.robot_hash
         ));
     }
-    Ok((header, grid))
+    Ok((header, grid, layout, parts))
 }
 
 /// Writes `map` to `path` atomically (temporary file, sync, rename).
 pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
     let g = &map.grid;
-    let words = SphereLayout::new(g).words();
+    let layout = SphereLayout::new(g);
+    let words = layout.words();
     let mut index = vec![EMPTY; g.blocks()];
     let mut slot_words = Vec::new();
     let mut slot_cells = Vec::new();
@@ -244,7 +257,7 @@ pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
         }
     }
     let slots = slot_words.len() / words;
-    let parts = Parts::new(g, slots);
+    let parts = Parts::new(g, &layout, slots);
     let mut payload = Vec::with_capacity(parts.total());
     payload.extend_from_slice(bytemuck::cast_slice(&index));
     payload.resize(parts.index, 0);
@@ -308,8 +321,8 @@ pub struct MapFile {
     pub header: Header,
     /// The grid it describes.
     pub grid: Grid,
+    layout: SphereLayout,
     parts: Parts,
-    words: usize,
 }
 
 impl MapFile {
@@ -324,13 +337,14 @@ impl MapFile {
         // SAFETY: the map is read-only and checked below; files we write are never changed in
         // place (they are replaced by rename).
         let mmap = unsafe { Mmap::map(&file) }.map_err(|e| io(path, e))?;
-        let (header, grid) = check_bytes(&mmap, robot_hash).map_err(|p| invalid(path, p))?;
+        let (header, grid, layout, parts) =
+            check(&mmap, robot_hash).map_err(|p| invalid(path, p))?;
         Ok(MapFile {
             mmap,
             header,
-            parts: Parts::new(&grid, header.slots as usize),
-            words: SphereLayout::new(&grid).words(),
             grid,
+            layout,
+            parts,
         })
     }
 
@@ -343,13 +357,19 @@ impl MapFile {
             return None;
         }
         let slot = slot as usize;
-        let words_at = HEADER_BYTES + self.parts.index + slot * self.words * 8;
+        let words = self.parts.slot_words;
+        let words_at = HEADER_BYTES + self.parts.index + slot * words * 8;
         let cells_at =
             HEADER_BYTES + self.parts.index + self.parts.words + slot * AZIMUTH_CELLS * 2;
         Some((
-            bytemuck::cast_slice(&self.mmap[words_at..words_at + self.words * 8]),
+            bytemuck::cast_slice(&self.mmap[words_at..words_at + words * 8]),
             bytemuck::cast_slice(&self.mmap[cells_at..cells_at + AZIMUTH_CELLS * 2]),
         ))
+    }
+
+    /// Where each direction cell sits in a stored block.
+    pub fn layout(&self) -> &SphereLayout {
+        &self.layout
     }
 
     /// Azimuth intervals of all blocks.

@@ -30,36 +30,55 @@ pub struct ReachMap {
     grid: Grid,
     layout: SphereLayout,
     q1: [f64; 2],
-    /// The build's error bounds (position mm, direction), for the azimuth cells a query reads.
-    eps: (f64, f64),
+    /// Per ring of r, how far (cube coordinates) from a query's direction the azimuth cells it
+    /// reads reach: the nearest sample of a reachable pose may lie in a neighbouring block
+    /// (within eps_p) and points within the direction bound of that block's ring (all cells
+    /// near axis 1).
+    ring_reach: Vec<f64>,
 }
 
 impl ReachMap {
+    fn new(
+        storage: Storage,
+        grid: Grid,
+        layout: SphereLayout,
+        q1: [f64; 2],
+        stats: BuildStats,
+    ) -> ReachMap {
+        let (eps_p, eps_a0) = (stats.eps_position_mm, stats.eps_direction);
+        let kp = (eps_p / grid.cell_mm).ceil() as usize;
+        let ring_reach = (0..grid.n_r)
+            .map(|ir| {
+                let r_lo = ir.saturating_sub(kp) as f64 * grid.cell_mm;
+                direction_bound(r_lo, eps_p, eps_a0).map_or(4.0, |e| e.min(4.0))
+            })
+            .collect();
+        ReachMap {
+            storage,
+            grid,
+            layout,
+            q1,
+            ring_reach,
+        }
+    }
+
     /// A map from a fresh build.
     pub fn from_data(data: MapData) -> ReachMap {
-        let (grid, q1) = (data.grid, data.q1_limits);
-        let eps = (data.stats.eps_position_mm, data.stats.eps_direction);
-        ReachMap {
-            storage: Storage::Owned(data),
-            layout: SphereLayout::new(&grid),
+        let (grid, q1, stats) = (data.grid, data.q1_limits, data.stats);
+        ReachMap::new(
+            Storage::Owned(data),
             grid,
+            SphereLayout::new(&grid),
             q1,
-            eps,
-        }
+            stats,
+        )
     }
 
     /// Opens a map file for `model` (refused when built for another robot model).
     pub fn open(path: &Path, model: &Model) -> Result<ReachMap, MapFileError> {
         let f = MapFile::open(path, Some(model.kinematic_hash()))?;
-        let (grid, q1) = (f.grid, f.q1_limits());
-        let stats = f.stats();
-        Ok(ReachMap {
-            storage: Storage::Mapped(f),
-            layout: SphereLayout::new(&grid),
-            grid,
-            q1,
-            eps: (stats.eps_position_mm, stats.eps_direction),
-        })
+        let (grid, q1, stats, layout) = (f.grid, f.q1_limits(), f.stats(), f.layout().clone());
+        Ok(ReachMap::new(Storage::Mapped(f), grid, layout, q1, stats))
     }
 
     /// The cell layout.
@@ -104,13 +123,7 @@ impl ReachMap {
         };
         let (word, shift) = (index / 64, index % 64);
         let az = self.azimuth();
-        // The nearest sample of a reachable pose may lie in a neighbouring block (within eps_p)
-        // and points within the direction bound of that block's ring: read every azimuth cell
-        // in that bound (all of them near axis 1).
-        let (eps_p, eps_a0) = self.eps;
-        let kp = (eps_p / self.grid.cell_mm).ceil() as usize;
-        let r_lo = ir.saturating_sub(kp) as f64 * self.grid.cell_mm;
-        let eps = direction_bound(r_lo, eps_p, eps_a0).map_or(4.0, |e| e.min(4.0));
+        let eps = self.ring_reach[ir];
         (0..2).any(|side| {
             let b = self.grid.block(side, ir, iz);
             let Some((bits, cells)) = self.block(b) else {
