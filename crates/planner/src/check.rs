@@ -15,7 +15,7 @@ use rayon::prelude::*;
 
 use crate::cone::Candidate;
 use crate::path::SurfacePoint;
-use crate::plan::{PlanSettings, Prefilter, Segment, plan, prefilter_allows};
+use crate::plan::{PlanSettings, Prefilter, RejectionHint, Segment, plan, prefilter_allows};
 use crate::track::best_track;
 
 /// One contiguous run of the path that one base position can paint.
@@ -81,10 +81,12 @@ fn search(
     let survivors: Vec<&Candidate> = grid
         .candidates
         .par_iter()
-        .filter(|c| {
-            settings.on_platform(&c.position_mm)
-                && prefilter.is_none_or(|f| prefilter_allows(f, targets, &c.position_mm))
+        .map_init(RejectionHint::default, |hint, c| {
+            (settings.on_platform(&c.position_mm)
+                && prefilter.is_none_or(|f| prefilter_allows(f, targets, &c.position_mm, hint)))
+            .then_some(c)
         })
+        .flatten()
         .collect();
     // Try first the bases from which the path lies at a comfortable reach (about 58 % of the
     // arm's length from the shoulder, where the examples' feasible bases cluster): the verdict

@@ -184,17 +184,35 @@ impl Plan {
     }
 }
 
-/// Whether `prefilter` allows every pose at base `base_mm`, trying first the poses most likely
-/// to be rejected (see [`FlangeTargets::rejection_order`]).
+/// The pose that rejected the latest candidate, which [`prefilter_allows`] asks first:
+/// neighbouring candidates tend to fall out of reach at the same pose.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RejectionHint(Option<usize>);
+
+/// Whether `prefilter` allows every pose at base `base_mm`. It asks first the pose in `hint`,
+/// then the others in [`FlangeTargets::rejection_order`], and records the pose that rejects.
+/// The answer does not depend on the order.
 pub fn prefilter_allows(
     prefilter: &dyn Prefilter,
     targets: &FlangeTargets,
     base_mm: &Vector3<f64>,
+    hint: &mut RejectionHint,
 ) -> bool {
-    targets
-        .rejection_order()
-        .iter()
-        .all(|&i| prefilter.allows(&targets.at(i, base_mm)))
+    let first = hint.0.filter(|&i| i < targets.len());
+    let rejected = first
+        .into_iter()
+        .chain(
+            targets
+                .rejection_order()
+                .iter()
+                .copied()
+                .filter(|&i| Some(i) != first),
+        )
+        .find(|&i| !prefilter.allows(&targets.at(i, base_mm)));
+    if rejected.is_some() {
+        hint.0 = rejected;
+    }
+    rejected.is_none()
 }
 
 /// Plans the base position for one path segment.
@@ -212,10 +230,12 @@ pub fn plan(
     let pre: Vec<Option<Status>> = grid
         .candidates
         .par_iter()
-        .map(|c| {
+        .map_init(RejectionHint::default, |hint, c| {
             if !settings.on_platform(&c.position_mm) {
                 Some(Status::OutsidePlatform)
-            } else if prefilter.is_some_and(|f| !prefilter_allows(f, &targets, &c.position_mm)) {
+            } else if prefilter
+                .is_some_and(|f| !prefilter_allows(f, &targets, &c.position_mm, hint))
+            {
                 Some(Status::Pruned)
             } else {
                 None

@@ -216,7 +216,7 @@ pub fn decode_offsets(block: [f32; 2], q: [u8; 2]) -> Option<(f64, f64)> {
         f64::from(block[0]),
         f64::from(block[1]) - f64::from(block[0]),
     );
-    let v = |k: u8| b0 + w * f64::from(k) / 255.0;
+    let v = |k: u8| b0 + w * (f64::from(k) * (1.0 / 255.0));
     Some((v(q[0]) - 1e-9, v(q[1]) + 1e-9))
 }
 

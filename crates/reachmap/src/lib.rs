@@ -124,6 +124,7 @@ impl ReachMap {
         let (word, shift) = (index / 64, index % 64);
         let az = self.azimuth();
         let eps = self.ring_reach[ir];
+        let mut psi = None;
         (0..2).any(|side| {
             let b = self.grid.block(side, ir, iz);
             let Some((bits, cells)) = self.block(b) else {
@@ -132,18 +133,23 @@ impl ReachMap {
             if bits[word] >> shift & 1 == 0 {
                 return false;
             }
-            let mut hull = (f64::INFINITY, f64::NEG_INFINITY);
+            // The hull of the cells' stored byte pairs (decoding is monotonic), decoded once.
+            let mut hull = [u8::MAX, 0];
             Grid::azimuth_cells_near(&c.a_rel, eps, |cell| {
-                if let Some((lo, hi)) = decode_offsets(az[b], cells[cell]) {
-                    hull = (hull.0.min(lo), hull.1.max(hi));
+                let [lo, hi] = cells[cell];
+                if lo <= hi {
+                    hull = [hull[0].min(lo), hull[1].max(hi)];
                 }
             });
-            hull.0 <= hull.1 && self.azimuth_ok(hull, side, c.psi())
+            decode_offsets(az[b], hull).is_some_and(|hull| {
+                let psi = *psi.get_or_insert_with(|| c.psi());
+                self.azimuth_ok(hull, side, psi)
+            })
         })
     }
 
     /// Whether some q1 within limits and some stored offset psi0 in `[lo, hi]` give azimuth
-    /// `psi`.
+    /// `psi` (rad, in [-pi, pi]).
     #[inline]
     fn azimuth_ok(&self, (lo, hi): (f64, f64), side: usize, psi: f64) -> bool {
         // psi = q1 + psi0: the sum of the two intervals, on the circle.
@@ -152,7 +158,14 @@ impl ReachMap {
             return true;
         }
         let centre = 0.5 * (self.q1[0] + self.q1[1] + lo + hi) + if side == 1 { PI } else { 0.0 };
-        let d = (psi - centre + PI).rem_euclid(TAU) - PI;
+        // psi - centre lies within a few turns: wrapped to [-pi, pi] without a call into libm.
+        let mut d = psi - centre;
+        while d > PI {
+            d -= TAU;
+        }
+        while d < -PI {
+            d += TAU;
+        }
         d.abs() <= 0.5 * width + 1e-9
     }
 
