@@ -4,10 +4,11 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use crate::lanes::{F64x2, V3};
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::avx::V3x4;
+use crate::lanes::{Lanes3, V3};
 use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model, Turn};
 use crate::pose::Pose;
-use crate::trig::sin_cos6;
 
 /// Reusable scratch space for FK and Jacobian evaluation: hot loops allocate nothing.
 #[derive(Debug, Clone)]
@@ -27,29 +28,31 @@ impl Default for Data {
     }
 }
 
-/// A chain frame in F1: its axes and origin as padded lane vectors (crate::lanes).
+/// A chain frame in F1: its axes and origin as lane vectors ([`Lanes3`]: SSE2 pairs, or one AVX2
+/// register on processors that have it).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Frame {
-    x: V3,
-    y: V3,
-    z: V3,
-    origin: V3,
+pub(crate) struct Frame<V = V3> {
+    x: V,
+    y: V,
+    z: V,
+    origin: V,
 }
 
-impl Frame {
+impl<V: Lanes3> Frame<V> {
     /// The base frame.
-    pub(crate) fn identity() -> Frame {
+    #[inline(always)]
+    pub(crate) fn identity() -> Frame<V> {
         Frame {
-            x: V3::new(1.0, 0.0, 0.0),
-            y: V3::new(0.0, 1.0, 0.0),
-            z: V3::new(0.0, 0.0, 1.0),
-            origin: V3::new(0.0, 0.0, 0.0),
+            x: V::new(1.0, 0.0, 0.0),
+            y: V::new(0.0, 1.0, 0.0),
+            z: V::new(0.0, 0.0, 1.0),
+            origin: V::new(0.0, 0.0, 0.0),
         }
     }
 
     /// `self * link.fixed * RotZ(theta)` for `(sin, cos)` of theta.
     #[inline(always)]
-    pub(crate) fn then(&self, link: &Link, sc: (f64, f64)) -> Frame {
+    pub(crate) fn then(&self, link: &Link, sc: (f64, f64)) -> Frame<V> {
         match link.kind {
             LinkKind::Dh { twist, a, d } => self.dh_step(twist, a, d, sc),
             LinkKind::General => {
@@ -64,62 +67,47 @@ impl Frame {
 
     /// `self * pose` for a constant pose.
     #[inline(always)]
-    fn times(&self, pose: &Pose) -> Frame {
+    fn times(&self, pose: &Pose) -> Frame<V> {
         let (m, t) = (pose.rotation.matrix(), &pose.translation.vector);
-        let col = |j: usize| V3::new(m[(0, j)], m[(1, j)], m[(2, j)]);
-        self.compose(&Frame {
+        let col = |j: usize| self.rotate([m[(0, j)], m[(1, j)], m[(2, j)]]);
+        Frame {
             x: col(0),
             y: col(1),
             z: col(2),
-            origin: V3::new(t.x, t.y, t.z),
-        })
-    }
-
-    /// `self * other`, with `other` given in this frame's coordinates.
-    #[inline(always)]
-    fn compose(&self, other: &Frame) -> Frame {
-        Frame {
-            x: self.rotate(other.x),
-            y: self.rotate(other.y),
-            z: self.rotate(other.z),
-            origin: self.origin + self.rotate(other.origin),
+            origin: self.origin + self.rotate([t.x, t.y, t.z]),
         }
     }
 
     /// This frame moved by `v`, given in its own coordinates.
     #[inline(always)]
-    fn translated(&self, v: &Vector3<f64>) -> Frame {
+    fn translated(&self, v: &Vector3<f64>) -> Frame<V> {
         Frame {
-            origin: self.origin + self.rotate(V3::new(v.x, v.y, v.z)),
+            origin: self.origin + self.rotate([v.x, v.y, v.z]),
             ..*self
         }
     }
 
     /// A vector given in this frame's coordinates, in F1.
     #[inline(always)]
-    fn rotate(&self, v: V3) -> V3 {
-        let [v0, v1, v2] = v.components();
-        self.x * F64x2::splat(v0) + self.y * F64x2::splat(v1) + self.z * F64x2::splat(v2)
+    fn rotate(&self, [v0, v1, v2]: [f64; 3]) -> V {
+        self.x.scale(v0) + self.y.scale(v1) + self.z.scale(v2)
     }
 
     /// `self * RotX(twist) Trans(a, 0, d) RotZ(theta)`: the twist acts on two axes only (a swap
     /// and a sign for quarter turns, which fold away when the twist is a constant) and the
     /// origin moves by `a x_prev + d z_new`.
     #[inline(always)]
-    fn dh_step(&self, twist: Turn, a: f64, d: f64, sc: (f64, f64)) -> Frame {
+    fn dh_step(&self, twist: Turn, a: f64, d: f64, sc: (f64, f64)) -> Frame<V> {
         let (y, z) = (self.y, self.z);
         let (y1, z1) = match twist {
             Turn::Quarters(0) => (y, z),
             Turn::Quarters(1) => (z, -y),
             Turn::Quarters(2) => (-y, -z),
             Turn::Quarters(_) => (-z, y),
-            Turn::Angle(sa, ca) => {
-                let (sa, ca) = (F64x2::splat(sa), F64x2::splat(ca));
-                (y * ca + z * sa, z * ca - y * sa)
-            }
+            Turn::Angle(sa, ca) => (y.scale(ca) + z.scale(sa), z.scale(ca) - y.scale(sa)),
         };
         Frame {
-            origin: self.origin + self.x * F64x2::splat(a) + z1 * F64x2::splat(d),
+            origin: self.origin + self.x.scale(a) + z1.scale(d),
             ..turned(self.x, y1, z1, sc)
         }
     }
@@ -127,9 +115,10 @@ impl Frame {
     /// Rotation matrix and origin in nalgebra's types.
     #[inline(always)]
     pub(crate) fn parts(&self) -> (Matrix3<f64>, Vector3<f64>) {
+        let v = |v: V| Vector3::from(v.components());
         (
-            Matrix3::from_columns(&[self.x.to_vector(), self.y.to_vector(), self.z.to_vector()]),
-            self.origin.to_vector(),
+            Matrix3::from_columns(&[v(self.x), v(self.y), v(self.z)]),
+            v(self.origin),
         )
     }
 
@@ -143,24 +132,30 @@ impl Frame {
 /// The frame with axes `x, y, z` turned about its z axis by theta (`(sin, cos)`); the origin is
 /// left at zero for the caller to set.
 #[inline(always)]
-fn turned(x: V3, y: V3, z: V3, (s, c): (f64, f64)) -> Frame {
-    let (s, c) = (F64x2::splat(s), F64x2::splat(c));
+fn turned<V: Lanes3>(x: V, y: V, z: V, (s, c): (f64, f64)) -> Frame<V> {
     Frame {
-        x: x * c + y * s,
-        y: y * c - x * s,
+        x: x.scale(c) + y.scale(s),
+        y: y.scale(c) - x.scale(s),
         z,
-        origin: V3::new(0.0, 0.0, 0.0),
+        origin: V::new(0.0, 0.0, 0.0),
     }
+}
+
+/// Whether this processor runs the AVX2 build of FK (std caches the answer).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn has_avx2() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
 }
 
 impl Model {
     /// `(sin, cos)` of every row angle: rows 1 to 5 and the flange row each have their own
     /// joint (as [`Model::assemble`] builds them); row 5b's angle follows from row 5's.
     #[inline(always)]
-    fn row_sincos(&self, q: &Joints) -> [(f64, f64); CHAIN_ROWS] {
+    fn row_sincos<V: Lanes3>(&self, q: &Joints) -> [(f64, f64); CHAIN_ROWS] {
         let l = &self.links;
         let angle = |i: usize, j: usize| l[i].offset + l[i].coefficient * q[j];
-        let [r1, r2, r3, r4, r5, r6] = sin_cos6(&[
+        let [r1, r2, r3, r4, r5, r6] = V::sin_cos6(&[
             angle(0, 0),
             angle(1, 1),
             angle(2, 2),
@@ -177,50 +172,47 @@ impl Model {
     /// rows 1 to 4, checked when it was built): with axes 2 and 3 parallel, frame 3 needs only
     /// theta1 and theta2 + theta3, and every frame's z axis after row 1 is the same.
     #[inline(always)]
-    fn arm_frames(&self, sc: &[(f64, f64); CHAIN_ROWS]) -> [Frame; 3] {
+    fn arm_frames<V: Lanes3>(&self, sc: &[(f64, f64); CHAIN_ROWS]) -> [Frame<V>; 3] {
         let dh = &self.dh;
         let [(s1, c1), (s2, c2), (s3, c3), ..] = *sc;
         let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
-        let cs1 = F64x2::new(c1, s1);
-        let x1 = V3::from_xy(cs1, 0.0);
-        let z2 = V3::new(-s1, c1, 0.0);
-        let arm = |s: f64, c: f64, origin: V3| Frame {
-            x: V3::from_xy(cs1 * F64x2::splat(c), -s),
-            y: V3::from_xy(cs1 * F64x2::splat(-s), -c),
+        let x1 = V::new(c1, s1, 0.0);
+        let z2 = V::new(-s1, c1, 0.0);
+        let arm = |s: f64, c: f64, origin: V| Frame {
+            x: V::new(c1 * c, s1 * c, -s),
+            y: V::new(c1 * -s, s1 * -s, -c),
             z: z2,
             origin,
         };
         let f1 = Frame {
             x: x1,
-            y: V3::new(-s1, c1, 0.0),
-            z: V3::new(0.0, 0.0, 1.0),
-            origin: V3::new(dh[0].a_mm, 0.0, dh[0].d_mm),
+            y: V::new(-s1, c1, 0.0),
+            z: V::new(0.0, 0.0, 1.0),
+            origin: V::new(dh[0].a_mm, 0.0, dh[0].d_mm),
         };
-        let at = |v: V3, k: f64| v * F64x2::splat(k);
-        let f2 = arm(s2, c2, f1.origin + at(x1, dh[1].a_mm) + at(z2, dh[1].d_mm));
+        let f2 = arm(
+            s2,
+            c2,
+            f1.origin + x1.scale(dh[1].a_mm) + z2.scale(dh[1].d_mm),
+        );
         let f3 = arm(
             s23,
             c23,
-            f2.origin + at(f2.x, dh[2].a_mm) + at(z2, dh[2].d_mm),
+            f2.origin + f2.x.scale(dh[2].a_mm) + z2.scale(dh[2].d_mm),
         );
         [f1, f2, f3]
     }
 
-    /// Row 4 as a frame in frame 3's coordinates.
-    #[inline(always)]
-    fn row4(&self, base: &Frame, sc: (f64, f64)) -> Frame {
-        base.dh_step(Turn::Quarters(3), self.dh[3].a_mm, self.dh[3].d_mm, sc)
-    }
-
     /// The chain from base to flange, row by row; `visit` sees every row frame.
     #[inline(always)]
-    fn chain(&self, q: &Joints, mut visit: impl FnMut(usize, &Frame)) -> Frame {
-        let sc = self.row_sincos(q);
+    fn chain<V: Lanes3>(&self, q: &Joints, mut visit: impl FnMut(usize, &Frame<V>)) -> Frame<V> {
+        let sc = self.row_sincos::<V>(q);
         let arm = self.arm_frames(&sc);
         for (i, f) in arm.iter().enumerate() {
             visit(i, f);
         }
-        let mut frame = self.row4(&arm[2], sc[3]);
+        // Row 4 (twist -90, checked with the arm).
+        let mut frame = arm[2].dh_step(Turn::Quarters(3), self.dh[3].a_mm, self.dh[3].d_mm, sc[3]);
         visit(3, &frame);
         // Rows 5, 5b and the flange, written out (a loop here is slower).
         let l = &self.links;
@@ -235,12 +227,38 @@ impl Model {
 
     /// Flange pose in F1 for joint values `q` (radians).
     pub fn flange(&self, q: &Joints) -> Pose {
-        self.chain(q, |_, _| {}).pose()
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the processor has AVX2.
+            return unsafe { self.flange_avx2(q) };
+        }
+        self.flange_in::<V3>(q)
+    }
+
+    #[inline(always)]
+    fn flange_in<V: Lanes3>(&self, q: &Joints) -> Pose {
+        self.chain::<V>(q, |_, _| {}).pose()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn flange_avx2(&self, q: &Joints) -> Pose {
+        self.flange_in::<V3x4>(q)
     }
 
     /// TCP pose in F1 for joint values `q`.
     pub fn tcp(&self, q: &Joints) -> Pose {
-        let flange = self.chain(q, |_, _| {});
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the processor has AVX2.
+            return unsafe { self.tcp_avx2(q) };
+        }
+        self.tcp_in::<V3>(q)
+    }
+
+    #[inline(always)]
+    fn tcp_in<V: Lanes3>(&self, q: &Joints) -> Pose {
+        let flange = self.chain::<V>(q, |_, _| {});
         if self.tool_translates_only {
             flange.translated(&self.tool.translation.vector).pose()
         } else {
@@ -248,9 +266,31 @@ impl Model {
         }
     }
 
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn tcp_avx2(&self, q: &Joints) -> Pose {
+        self.tcp_in::<V3x4>(q)
+    }
+
     /// Flange pose for `q`, storing every row frame in `data`.
     pub fn fk_frames(&self, q: &Joints, data: &mut Data) -> Pose {
-        self.chain(q, |i, f| data.frames[i] = f.pose()).pose()
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the processor has AVX2.
+            return unsafe { self.fk_frames_avx2(q, data) };
+        }
+        self.fk_frames_in::<V3>(q, data)
+    }
+
+    #[inline(always)]
+    pub(crate) fn fk_frames_in<V: Lanes3>(&self, q: &Joints, data: &mut Data) -> Pose {
+        self.chain::<V>(q, |i, f| data.frames[i] = f.pose()).pose()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fk_frames_avx2(&self, q: &Joints, data: &mut Data) -> Pose {
+        self.fk_frames_in::<V3x4>(q, data)
     }
 
     /// Flange pose for `q` and its geometric Jacobian in `data.jacobian` (F1, mm and rad).
@@ -261,6 +301,7 @@ impl Model {
     }
 
     /// The geometric Jacobian from the frames that [`Model::fk_frames`] left in `data`.
+    #[inline(always)]
     pub fn fill_jacobian(&self, data: &mut Data) {
         let pe = data.frames[CHAIN_ROWS - 1].translation.vector;
         let mut written = [false; 6];
@@ -347,6 +388,32 @@ mod tests {
             let got = model.tcp(&q);
             assert!((got.translation.vector - expected.translation.vector).amax() < 1e-9);
             assert!((got.rotation.matrix() - expected.rotation.matrix()).amax() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn both_lane_builds_give_the_same_bits() {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            let model = Model::irb5500().with_tool(crate::pose::pose_from_xyz_ypr(
+                [10.0, -20.0, 250.0],
+                [0.3, -0.2, 0.1],
+            ));
+            let mut rng = crate::sample::SplitMix64(3);
+            let (mut a, mut b) = (Data::default(), Data::default());
+            for _ in 0..2000 {
+                let q = Joints::from_fn(|_, _| 20.0 * (rng.next_f64() - 0.5));
+                // SAFETY: the processor has AVX2.
+                unsafe {
+                    assert_eq!(model.flange_in::<V3>(&q), model.flange_avx2(&q));
+                    assert_eq!(model.tcp_in::<V3>(&q), model.tcp_avx2(&q));
+                    assert_eq!(
+                        model.fk_frames_in::<V3>(&q, &mut a),
+                        model.fk_frames_avx2(&q, &mut b)
+                    );
+                }
+                assert_eq!(a.frames, b.frames);
+            }
         }
     }
 

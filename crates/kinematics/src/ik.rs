@@ -396,6 +396,7 @@ impl IkGeometry {
 
 /// Solves `J x = e` by Gaussian elimination with partial pivoting, unrolled for 6x6 and free of
 /// allocation; `None` when a pivot vanishes.
+#[inline(always)]
 fn solve6(j: &nalgebra::Matrix6<f64>, e: &Vector6<f64>) -> Option<Joints> {
     let mut a = [[0.0f64; 7]; 6];
     for (r, row) in a.iter_mut().enumerate() {
@@ -464,11 +465,34 @@ impl Model {
     /// Tracking IK: Newton from `seed` to the nearest joint vector whose flange pose is
     /// `target` (F1). `None` when it does not converge. Joint limits are not applied.
     pub fn ik_track(&self, target: &Pose, seed: &Joints, data: &mut Data) -> Option<Joints> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::fk::has_avx2() {
+            // SAFETY: the processor has AVX2.
+            return unsafe { self.ik_track_avx2(target, seed, data) };
+        }
+        self.ik_track_in::<crate::lanes::V3>(target, seed, data)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn ik_track_avx2(&self, target: &Pose, seed: &Joints, data: &mut Data) -> Option<Joints> {
+        self.ik_track_in::<crate::lanes::avx::V3x4>(target, seed, data)
+    }
+
+    /// [`Model::ik_track`] with FK on lanes `V` (and the rest compiled alike, when inlined into
+    /// the AVX2 build).
+    #[inline(always)]
+    fn ik_track_in<V: crate::lanes::Lanes3>(
+        &self,
+        target: &Pose,
+        seed: &Joints,
+        data: &mut Data,
+    ) -> Option<Joints> {
         let mut q = *seed;
         let rt = target.rotation.matrix();
         let pt = target.translation.vector;
         for _ in 0..MAX_NEWTON_ITERATIONS {
-            let f = self.fk_frames(&q, data);
+            let f = self.fk_frames_in::<V>(&q, data);
             let ep = pt - f.translation.vector;
             let er = rotation_error(rt, f.rotation.matrix());
             if ep.norm_squared() < CONVERGED_POSITION_MM * CONVERGED_POSITION_MM
@@ -590,7 +614,7 @@ impl Model {
 
     fn wrist_offset_of(&self, q5: Rot2, q6: Rot2) -> Vector3<f64> {
         let l = &self.links;
-        let mut frame = Frame::identity();
+        let mut frame: Frame = Frame::identity();
         for (link, q) in [(&l[4], q5), (&l[5], q5), (&l[6], q6)] {
             frame = frame.then(link, row_angle(link, q).sc());
         }

@@ -4,8 +4,6 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-use nalgebra::Vector3;
-
 #[cfg(target_arch = "x86_64")]
 mod imp {
     // SSE2 is part of the x86-64 baseline, so every intrinsic below is sound on every processor
@@ -136,23 +134,11 @@ impl V3 {
         V3(F64x2::new(x, y), F64x2::new(z, 0.0))
     }
 
-    /// The vector `(x, y, z)` from the pair `(x, y)`.
-    #[inline(always)]
-    pub(crate) fn from_xy(xy: F64x2, z: f64) -> V3 {
-        V3(xy, F64x2::new(z, 0.0))
-    }
-
     /// The components `[x, y, z]`.
     #[inline(always)]
     pub(crate) fn components(self) -> [f64; 3] {
         let ([x, y], [z, _]) = (self.0.get(), self.1.get());
         [x, y, z]
-    }
-
-    /// The same vector in nalgebra's type.
-    #[inline(always)]
-    pub(crate) fn to_vector(self) -> Vector3<f64> {
-        Vector3::from(self.components())
     }
 }
 
@@ -190,21 +176,235 @@ impl Mul<F64x2> for V3 {
     }
 }
 
+/// What FK needs of a 3-vector type: [`V3`] (two SSE2 pairs, every x86-64 processor) or, on
+/// processors with AVX2, `avx::V3x4` (one 256-bit register). Both do the same IEEE operations
+/// lane by lane, so FK gives the same bits with either.
+pub(crate) trait Lanes3:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Neg<Output = Self>
+{
+    /// The vector `(x, y, z)`.
+    fn new(x: f64, y: f64, z: f64) -> Self;
+    /// `self * k`.
+    fn scale(self, k: f64) -> Self;
+    /// The components `[x, y, z]`.
+    fn components(self) -> [f64; 3];
+    /// `(sin, cos)` of six angles, as [`crate::trig::sin_cos6`] gives them.
+    fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6];
+}
+
+impl Lanes3 for V3 {
+    #[inline(always)]
+    fn new(x: f64, y: f64, z: f64) -> V3 {
+        V3::new(x, y, z)
+    }
+
+    #[inline(always)]
+    fn scale(self, k: f64) -> V3 {
+        self * F64x2::splat(k)
+    }
+
+    #[inline(always)]
+    fn components(self) -> [f64; 3] {
+        V3::components(self)
+    }
+
+    #[inline(always)]
+    fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6] {
+        crate::trig::sin_cos6(x)
+    }
+}
+
+/// Four `f64` lanes in a 256-bit register, for processors with AVX2.
+///
+/// Every method here is `#[inline(always)]` and executes AVX2 instructions: these types may only
+/// be used inside functions compiled with `#[target_feature(enable = "avx2")]`, which are only
+/// called after `is_x86_feature_detected!("avx2")` (see `crate::fk`). That is the soundness
+/// argument of the `unsafe` blocks below.
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx {
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_si256, _mm256_andnot_si256,
+        _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_mul_pd, _mm256_or_si256, _mm256_set_pd,
+        _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setzero_pd, _mm256_setzero_si256,
+        _mm256_slli_epi64, _mm256_storeu_pd, _mm256_sub_epi64, _mm256_sub_pd, _mm256_xor_si256,
+    };
+    use std::ops::{Add, Mul, Neg, Sub};
+
+    use super::Lanes3;
+    use crate::trig::{self, Lanes};
+
+    /// Four `f64` lanes.
+    #[derive(Clone, Copy, Debug)]
+    pub(crate) struct F64x4(__m256d);
+
+    impl F64x4 {
+        /// The lanes as an array.
+        #[inline(always)]
+        pub(crate) fn get(self) -> [f64; 4] {
+            let mut out = [0.0; 4];
+            // SAFETY: see the module; `out` holds four f64, the unaligned store writes those.
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+            out
+        }
+
+        /// The lanes `(a, b, c, d)`.
+        #[inline(always)]
+        pub(crate) fn new(a: f64, b: f64, c: f64, d: f64) -> F64x4 {
+            // SAFETY: see the module.
+            F64x4(unsafe { _mm256_set_pd(d, c, b, a) })
+        }
+    }
+
+    impl Add for F64x4 {
+        type Output = F64x4;
+        #[inline(always)]
+        fn add(self, o: F64x4) -> F64x4 {
+            // SAFETY: see the module.
+            F64x4(unsafe { _mm256_add_pd(self.0, o.0) })
+        }
+    }
+
+    impl Sub for F64x4 {
+        type Output = F64x4;
+        #[inline(always)]
+        fn sub(self, o: F64x4) -> F64x4 {
+            // SAFETY: see the module.
+            F64x4(unsafe { _mm256_sub_pd(self.0, o.0) })
+        }
+    }
+
+    impl Mul for F64x4 {
+        type Output = F64x4;
+        #[inline(always)]
+        fn mul(self, o: F64x4) -> F64x4 {
+            // SAFETY: see the module.
+            F64x4(unsafe { _mm256_mul_pd(self.0, o.0) })
+        }
+    }
+
+    impl Lanes for F64x4 {
+        #[inline(always)]
+        fn splat(v: f64) -> F64x4 {
+            // SAFETY: see the module.
+            F64x4(unsafe { _mm256_set1_pd(v) })
+        }
+
+        /// As the SSE2 version in `trig`, four lanes wide.
+        #[inline(always)]
+        fn quadrant(shifted: F64x4, s: F64x4, c: F64x4) -> (F64x4, F64x4) {
+            // SAFETY: see the module.
+            unsafe {
+                let k = _mm256_castpd_si256(shifted.0);
+                let one = _mm256_set1_epi64x(1);
+                let two = _mm256_set1_epi64x(2);
+                let swap = _mm256_sub_epi64(_mm256_setzero_si256(), _mm256_and_si256(k, one));
+                let (sb, cb) = (_mm256_castpd_si256(s.0), _mm256_castpd_si256(c.0));
+                let sin =
+                    _mm256_or_si256(_mm256_andnot_si256(swap, sb), _mm256_and_si256(swap, cb));
+                let cos =
+                    _mm256_or_si256(_mm256_andnot_si256(swap, cb), _mm256_and_si256(swap, sb));
+                let sin_flip = _mm256_slli_epi64::<62>(_mm256_and_si256(k, two));
+                let cos_flip =
+                    _mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(k, one), two));
+                (
+                    F64x4(_mm256_castsi256_pd(_mm256_xor_si256(sin, sin_flip))),
+                    F64x4(_mm256_castsi256_pd(_mm256_xor_si256(cos, cos_flip))),
+                )
+            }
+        }
+    }
+
+    /// A 3-vector as the lanes `(x, y, z, 0)`.
+    #[derive(Clone, Copy, Debug)]
+    pub(crate) struct V3x4(F64x4);
+
+    impl Add for V3x4 {
+        type Output = V3x4;
+        #[inline(always)]
+        fn add(self, o: V3x4) -> V3x4 {
+            V3x4(self.0 + o.0)
+        }
+    }
+
+    impl Sub for V3x4 {
+        type Output = V3x4;
+        #[inline(always)]
+        fn sub(self, o: V3x4) -> V3x4 {
+            V3x4(self.0 - o.0)
+        }
+    }
+
+    impl Neg for V3x4 {
+        type Output = V3x4;
+        #[inline(always)]
+        fn neg(self) -> V3x4 {
+            // SAFETY: see the module.
+            V3x4(F64x4(unsafe { _mm256_setzero_pd() }) - self.0)
+        }
+    }
+
+    impl Lanes3 for V3x4 {
+        #[inline(always)]
+        fn new(x: f64, y: f64, z: f64) -> V3x4 {
+            V3x4(F64x4::new(x, y, z, 0.0))
+        }
+
+        #[inline(always)]
+        fn scale(self, k: f64) -> V3x4 {
+            V3x4(self.0 * F64x4::splat(k))
+        }
+
+        #[inline(always)]
+        fn components(self) -> [f64; 3] {
+            let [x, y, z, _] = self.0.get();
+            [x, y, z]
+        }
+
+        #[inline(always)]
+        fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6] {
+            if !trig::in_fast_range(x) {
+                return x.map(trig::sin_cos);
+            }
+            let (s0, c0) = trig::kernel(F64x4::new(x[0], x[1], x[2], x[3]));
+            let (s1, c1) = trig::kernel(F64x4::new(x[4], x[5], 0.0, 0.0));
+            let (s0, c0, s1, c1) = (s0.get(), c0.get(), s1.get(), c1.get());
+            [
+                (s0[0], c0[0]),
+                (s0[1], c0[1]),
+                (s0[2], c0[2]),
+                (s0[3], c0[3]),
+                (s1[0], c1[0]),
+                (s1[1], c1[1]),
+            ]
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
+
+    fn arithmetic_matches_nalgebra<V: Lanes3>() {
+        let (a, b) = (Vector3::new(1.5, -2.0, 3.25), Vector3::new(-0.5, 4.0, 8.0));
+        let (va, vb) = (V::new(1.5, -2.0, 3.25), V::new(-0.5, 4.0, 8.0));
+        let v = |v: V| Vector3::from(v.components());
+        assert_eq!(v(va + vb), a + b);
+        assert_eq!(v(va - vb), a - b);
+        assert_eq!(v(-va), -a);
+        assert_eq!(v(va.scale(0.3)), a * 0.3);
+        let x = [0.3, -2.0, 7.5, -11.0, 1.57, 3.0];
+        assert_eq!(V::sin_cos6(&x), x.map(crate::trig::sin_cos));
+        let far = [0.0, 1.0, 2.0, 3.0, 4.0, 1e9];
+        assert_eq!(V::sin_cos6(&far), far.map(crate::trig::sin_cos));
+    }
 
     #[test]
     fn vector_arithmetic_matches_nalgebra() {
-        let (a, b) = (Vector3::new(1.5, -2.0, 3.25), Vector3::new(-0.5, 4.0, 8.0));
-        let (va, vb) = (V3::new(1.5, -2.0, 3.25), V3::new(-0.5, 4.0, 8.0));
-        assert_eq!((va + vb).to_vector(), a + b);
-        assert_eq!((va - vb).to_vector(), a - b);
-        assert_eq!((-va).to_vector(), -a);
-        assert_eq!((va * F64x2::splat(0.3)).to_vector(), a * 0.3);
-        assert_eq!(
-            V3::from_xy(F64x2::new(1.0, 2.0), 3.0).to_vector(),
-            Vector3::new(1.0, 2.0, 3.0)
-        );
+        arithmetic_matches_nalgebra::<V3>();
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            arithmetic_matches_nalgebra::<avx::V3x4>();
+        }
     }
 }

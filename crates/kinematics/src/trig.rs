@@ -40,11 +40,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// runs on pairs of lanes (SSE2 registers on x86-64).
 #[inline]
 pub fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6] {
-    let mut in_range = true;
-    for v in x {
-        in_range &= v.abs() < FAST_RANGE;
-    }
-    if !in_range {
+    if !in_fast_range(x) {
         return x.map(sin_cos);
     }
     let mut out = [(0.0, 0.0); 6];
@@ -57,8 +53,18 @@ pub fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6] {
     out
 }
 
+/// Whether every angle is within the range of [`kernel`].
+#[inline(always)]
+pub(crate) fn in_fast_range(x: &[f64; 6]) -> bool {
+    let mut in_range = true;
+    for v in x {
+        in_range &= v.abs() < FAST_RANGE;
+    }
+    in_range
+}
+
 /// What the kernel needs of its number type: one `f64`, or several side by side.
-trait Lanes:
+pub(crate) trait Lanes:
     Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self>
 {
     /// Every lane set to `v`.
@@ -95,7 +101,7 @@ impl Lanes for f64 {
 /// Adding `1.5 * 2^52` rounds `x 2/pi` to the integer `k` and leaves `k mod 4` in the two
 /// lowest bits.
 #[inline(always)]
-fn kernel<L: Lanes>(x: L) -> (L, L) {
+pub(crate) fn kernel<L: Lanes>(x: L) -> (L, L) {
     let k = L::splat;
     let shifted = x * k(std::f64::consts::FRAC_2_PI) + k(ROUNDER);
     let kf = shifted - k(ROUNDER);

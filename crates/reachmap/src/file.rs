@@ -19,7 +19,7 @@ use crate::grid::{AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout};
 /// First bytes of every map file.
 pub const MAGIC: [u8; 8] = *b"BPOSMAP\0";
 /// Version of the layout written here.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 
 /// The header, exactly as stored.
 #[repr(C)]
@@ -122,6 +122,20 @@ pub fn checksum(bytes: &[u8]) -> u64 {
     h
 }
 
+/// Bytes per chunk of [`payload_checksum`].
+pub const CHECKSUM_CHUNK_BYTES: usize = 1 << 20;
+
+/// The payload checksum: [`checksum`] of each 1 MiB chunk, computed in parallel (opening a map
+/// is mostly this pass over the file), then [`checksum`] of those values in order.
+pub fn payload_checksum(bytes: &[u8]) -> u64 {
+    use rayon::prelude::*;
+    let chunks: Vec<[u8; 8]> = bytes
+        .par_chunks(CHECKSUM_CHUNK_BYTES)
+        .map(|c| checksum(c).to_le_bytes())
+        .collect();
+    checksum(chunks.as_flattened())
+}
+
 /// The payload's parts, in order: the slot of every block (`u32`, `EMPTY` for an empty block,
 /// padded to 8 bytes); the packed direction words of every slot; the azimuth cells of every
 /// slot; the azimuth interval of every block. Only non-empty blocks take a slot: about half of
@@ -218,7 +232,7 @@ fn check(
             bytes.len()
         ));
     }
-    if checksum(&bytes[HEADER_BYTES..]) != header.payload_checksum {
+    if payload_checksum(&bytes[HEADER_BYTES..]) != header.payload_checksum {
         return Err("damaged payload (checksum mismatch)".into());
     }
     let index = &bytes[HEADER_BYTES..HEADER_BYTES + grid.blocks() * 4];
@@ -287,7 +301,7 @@ pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
         build_seconds: map.stats.seconds,
         set_bits: map.stats.set_bits,
         payload_bytes: payload.len() as u64,
-        payload_checksum: checksum(&payload),
+        payload_checksum: payload_checksum(&payload),
         header_checksum: 0,
     };
     h.header_checksum = checksum(&bytemuck::bytes_of(&h)[..HEADER_BYTES - 8]);
