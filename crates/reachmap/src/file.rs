@@ -88,52 +88,22 @@ fn io(path: &Path, source: std::io::Error) -> MapFileError {
     }
 }
 
-/// A 64-bit checksum over 8-byte words (the input is padded with zeros), in four interleaved
-/// lanes for speed. Every step is a bijection of its lane's state and the lanes are combined by
-/// XOR, so any single changed word changes the result.
-pub fn checksum(bytes: &[u8]) -> u64 {
-    const K: u64 = 0x9e37_79b9_7f4a_7c15;
-    let step = |h: u64, w: u64| (h ^ w).wrapping_mul(K).rotate_left(29);
-    let mut lanes = [
-        0x243f_6a88_85a3_08d3u64,
-        0x1319_8a2e_0370_7344,
-        0xa409_3822_299f_31d0,
-        0x082e_fa98_ec4e_6c89,
-    ];
-    let mut blocks = bytes.chunks_exact(32);
-    for b in &mut blocks {
-        for (i, lane) in lanes.iter_mut().enumerate() {
-            *lane = step(
-                *lane,
-                u64::from_le_bytes(b[8 * i..8 * i + 8].try_into().expect("8 bytes")),
-            );
-        }
-    }
-    let rest = blocks.remainder();
-    for (i, chunk) in rest.chunks(8).enumerate() {
-        let mut w = [0u8; 8];
-        w[..chunk.len()].copy_from_slice(chunk);
-        lanes[i] = step(lanes[i], u64::from_le_bytes(w));
-    }
-    let mut h = bytes.len() as u64;
-    for (i, lane) in lanes.iter().enumerate() {
-        h ^= step(*lane, i as u64).rotate_left(16 * i as u32);
-    }
-    h
-}
-
-/// Bytes per chunk of [`payload_checksum`].
-pub const CHECKSUM_CHUNK_BYTES: usize = 1 << 20;
-
-/// The payload checksum: [`checksum`] of each 1 MiB chunk, computed in parallel (opening a map
-/// is mostly this pass over the file), then [`checksum`] of those values in order.
-pub fn payload_checksum(bytes: &[u8]) -> u64 {
+/// CRC-32 (IEEE, as in gzip and PNG) of `bytes`, computed on all cores over 1 MiB chunks and
+/// combined: the same value as one sequential pass (opening a map is mostly this pass over the
+/// file). It detects every error burst of up to 32 bits, so any changed byte.
+pub fn checksum(bytes: &[u8]) -> u32 {
     use rayon::prelude::*;
-    let chunks: Vec<[u8; 8]> = bytes
-        .par_chunks(CHECKSUM_CHUNK_BYTES)
-        .map(|c| checksum(c).to_le_bytes())
-        .collect();
-    checksum(chunks.as_flattened())
+    const CHUNK_BYTES: usize = 1 << 20;
+    bytes
+        .par_chunks(CHUNK_BYTES)
+        .map(|c| crc32fast::Hasher::new_with_initial_len(crc32fast::hash(c), c.len() as u64))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .fold(crc32fast::Hasher::new(), |mut all, chunk| {
+            all.combine(&chunk);
+            all
+        })
+        .finalize()
 }
 
 /// The payload's parts, in order: the slot of every block (`u32`, `EMPTY` for an empty block,
@@ -196,7 +166,7 @@ fn check(
             header.version
         ));
     }
-    if checksum(&bytes[..HEADER_BYTES - 8]) != header.header_checksum
+    if u64::from(checksum(&bytes[..HEADER_BYTES - 8])) != header.header_checksum
         || header.header_bytes as usize != HEADER_BYTES
     {
         return Err("damaged header (checksum mismatch)".into());
@@ -232,7 +202,7 @@ fn check(
             bytes.len()
         ));
     }
-    if payload_checksum(&bytes[HEADER_BYTES..]) != header.payload_checksum {
+    if u64::from(checksum(&bytes[HEADER_BYTES..])) != header.payload_checksum {
         return Err("damaged payload (checksum mismatch)".into());
     }
     let index = &bytes[HEADER_BYTES..HEADER_BYTES + grid.blocks() * 4];
@@ -301,10 +271,10 @@ pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
         build_seconds: map.stats.seconds,
         set_bits: map.stats.set_bits,
         payload_bytes: payload.len() as u64,
-        payload_checksum: payload_checksum(&payload),
+        payload_checksum: u64::from(checksum(&payload)),
         header_checksum: 0,
     };
-    h.header_checksum = checksum(&bytemuck::bytes_of(&h)[..HEADER_BYTES - 8]);
+    h.header_checksum = u64::from(checksum(&bytemuck::bytes_of(&h)[..HEADER_BYTES - 8]));
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     }
@@ -421,5 +391,24 @@ impl MapFile {
     /// Size of the file, bytes.
     pub fn file_bytes(&self) -> usize {
         self.mmap.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checksum_is_the_crc32_of_the_whole_input() {
+        assert_eq!(checksum(b"123456789"), 0xcbf4_3926);
+        assert_eq!(checksum(b""), 0);
+        // Several chunks and a partial one: the same as one sequential pass.
+        let bytes: Vec<u8> = (0..(5usize << 19) + 77)
+            .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
+            .collect();
+        assert_eq!(checksum(&bytes), crc32fast::hash(&bytes));
+        let mut flipped = bytes.clone();
+        flipped[(2 << 20) + 5] ^= 0x04;
+        assert_ne!(checksum(&flipped), checksum(&bytes));
     }
 }
