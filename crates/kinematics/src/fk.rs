@@ -10,11 +10,20 @@ use crate::lanes::{Lanes3, V3};
 use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model, Turn};
 use crate::pose::Pose;
 
+/// The joint axis of one chain row after its joint rotation, in F1: what the Jacobian needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowAxis {
+    /// Unit direction of the row's z axis.
+    pub z: Vector3<f64>,
+    /// A point on it (the row frame's origin), mm.
+    pub origin_mm: Vector3<f64>,
+}
+
 /// Reusable scratch space for FK and Jacobian evaluation: hot loops allocate nothing.
 #[derive(Debug, Clone)]
 pub struct Data {
-    /// Frame of every chain row after its joint rotation, in F1.
-    pub frames: [Pose; CHAIN_ROWS],
+    /// Joint axis of every chain row, from the latest [`Model::fk_axes`].
+    pub axes: [RowAxis; CHAIN_ROWS],
     /// Geometric Jacobian of the flange in F1: rows 0-2 linear (mm/rad), rows 3-5 angular.
     pub jacobian: Matrix6<f64>,
 }
@@ -22,7 +31,10 @@ pub struct Data {
 impl Default for Data {
     fn default() -> Self {
         Data {
-            frames: [Pose::identity(); CHAIN_ROWS],
+            axes: [RowAxis {
+                z: Vector3::z(),
+                origin_mm: Vector3::zeros(),
+            }; CHAIN_ROWS],
             jacobian: Matrix6::zeros(),
         }
     }
@@ -272,42 +284,48 @@ impl Model {
         self.tcp_in::<V3x4>(q)
     }
 
-    /// Flange pose for `q`, storing every row frame in `data`.
-    pub fn fk_frames(&self, q: &Joints, data: &mut Data) -> Pose {
+    /// Flange pose for `q`, storing every row's joint axis in `data.axes`.
+    pub fn fk_axes(&self, q: &Joints, data: &mut Data) -> Pose {
         #[cfg(target_arch = "x86_64")]
         if has_avx2() {
             // SAFETY: the processor has AVX2.
-            return unsafe { self.fk_frames_avx2(q, data) };
+            return unsafe { self.fk_axes_avx2(q, data) };
         }
-        self.fk_frames_in::<V3>(q, data)
+        self.fk_axes_in::<V3>(q, data)
     }
 
     #[inline(always)]
-    pub(crate) fn fk_frames_in<V: Lanes3>(&self, q: &Joints, data: &mut Data) -> Pose {
-        self.chain::<V>(q, |i, f| data.frames[i] = f.pose()).pose()
+    pub(crate) fn fk_axes_in<V: Lanes3>(&self, q: &Joints, data: &mut Data) -> Pose {
+        self.chain::<V>(q, |i, f| {
+            data.axes[i] = RowAxis {
+                z: Vector3::from(f.z.components()),
+                origin_mm: Vector3::from(f.origin.components()),
+            }
+        })
+        .pose()
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn fk_frames_avx2(&self, q: &Joints, data: &mut Data) -> Pose {
-        self.fk_frames_in::<V3x4>(q, data)
+    fn fk_axes_avx2(&self, q: &Joints, data: &mut Data) -> Pose {
+        self.fk_axes_in::<V3x4>(q, data)
     }
 
     /// Flange pose for `q` and its geometric Jacobian in `data.jacobian` (F1, mm and rad).
     pub fn fk_jacobian(&self, q: &Joints, data: &mut Data) -> Pose {
-        let flange = self.fk_frames(q, data);
+        let flange = self.fk_axes(q, data);
         self.fill_jacobian(data);
         flange
     }
 
-    /// The geometric Jacobian from the frames that [`Model::fk_frames`] left in `data`.
+    /// The geometric Jacobian from the axes that [`Model::fk_axes`] left in `data`.
     #[inline(always)]
     pub fn fill_jacobian(&self, data: &mut Data) {
-        let pe = data.frames[CHAIN_ROWS - 1].translation.vector;
+        let pe = data.axes[CHAIN_ROWS - 1].origin_mm;
         let mut written = [false; 6];
-        for (frame, link) in data.frames.iter().zip(&self.links) {
-            let z = frame.rotation.matrix().column(2).into_owned() * link.coefficient;
-            let lin = z.cross(&(pe - frame.translation.vector));
+        for (axis, link) in data.axes.iter().zip(&self.links) {
+            let z = axis.z * link.coefficient;
+            let lin = z.cross(&(pe - axis.origin_mm));
             let column = [lin.x, lin.y, lin.z, z.x, z.y, z.z];
             let mut col = data.jacobian.column_mut(link.joint);
             // A joint that drives two rows (5 and 5b) adds both; the others are written once.
@@ -408,11 +426,11 @@ mod tests {
                     assert_eq!(model.flange_in::<V3>(&q), model.flange_avx2(&q));
                     assert_eq!(model.tcp_in::<V3>(&q), model.tcp_avx2(&q));
                     assert_eq!(
-                        model.fk_frames_in::<V3>(&q, &mut a),
-                        model.fk_frames_avx2(&q, &mut b)
+                        model.fk_axes_in::<V3>(&q, &mut a),
+                        model.fk_axes_avx2(&q, &mut b)
                     );
                 }
-                assert_eq!(a.frames, b.frames);
+                assert_eq!(a.axes, b.axes);
             }
         }
     }

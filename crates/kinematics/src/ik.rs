@@ -394,11 +394,13 @@ impl IkGeometry {
     }
 }
 
-/// Solves `J x = e` by Gaussian elimination with partial pivoting, unrolled for 6x6 and free of
-/// allocation; `None` when a pivot vanishes.
+/// Solves `J x = e` by Gaussian elimination with partial pivoting, free of allocation; `None`
+/// when a pivot vanishes. The rows of `[J | e]` are padded to eight lanes and updated whole, so
+/// that the row operations run as a few vector instructions (the entries left of the pivot
+/// column are never read again).
 #[inline(always)]
 fn solve6(j: &nalgebra::Matrix6<f64>, e: &Vector6<f64>) -> Option<Joints> {
-    let mut a = [[0.0f64; 7]; 6];
+    let mut a = [[0.0f64; 8]; 6];
     for (r, row) in a.iter_mut().enumerate() {
         for c in 0..6 {
             row[c] = j[(r, c)];
@@ -416,13 +418,12 @@ fn solve6(j: &nalgebra::Matrix6<f64>, e: &Vector6<f64>) -> Option<Joints> {
             return None;
         }
         a.swap(col, p);
-        let inv = 1.0 / a[col][col];
-        for r in col + 1..6 {
-            let f = a[r][col] * inv;
-            if f != 0.0 {
-                for c in col..7 {
-                    a[r][c] -= f * a[col][c];
-                }
+        let pivot = a[col];
+        let inv = 1.0 / pivot[col];
+        for row in &mut a[col + 1..] {
+            let f = row[col] * inv;
+            for (v, p) in row.iter_mut().zip(&pivot) {
+                *v -= f * p;
             }
         }
     }
@@ -492,7 +493,7 @@ impl Model {
         let rt = target.rotation.matrix();
         let pt = target.translation.vector;
         for _ in 0..MAX_NEWTON_ITERATIONS {
-            let f = self.fk_frames_in::<V>(&q, data);
+            let f = self.fk_axes_in::<V>(&q, data);
             let ep = pt - f.translation.vector;
             let er = rotation_error(rt, f.rotation.matrix());
             if ep.norm_squared() < CONVERGED_POSITION_MM * CONVERGED_POSITION_MM

@@ -14,7 +14,7 @@ mod robot_file;
 pub mod sample;
 pub mod trig;
 
-pub use fk::Data;
+pub use fk::{Data, RowAxis};
 pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution, Solutions};
 pub use model::{
     CHAIN_ROWS, DhRow, JointRange, Joints, Link, Model, WristRule, matrix_from_rows, wrap_angle,
