@@ -185,12 +185,17 @@ pub(crate) struct IkGeometry {
     a3: f64,
     d4: f64,
     rho3: f64,
-    /// Fourier coefficients of the wrist bend g33(q5) = z4 . z_flange: [c0, c1, s1, c2, s2].
-    g33: [f64; 5],
+    /// Fourier coefficients of the wrist bend g33(q5) = z4 . z_flange.
+    g33: Fourier2,
     /// g33 sampled on [0, pi] (index 0) and on [-pi, 0] (index 1), both monotone.
     q5_tables: [[f64; Q5_TABLE + 1]; 2],
     /// Whether g33 is even in q5 (no sine terms), so that it is a quadratic in cos q5.
     g33_even: bool,
+    /// G(q5) ([`wrist_rotation_of`]) entry by entry, row-major, as series in q5.
+    wrist_rotation_series: [Fourier2; 9],
+    /// The wrist offset ([`Model::wrist_offset`]) at row angle 0 of the flange row, as series
+    /// in q5.
+    wrist_offset_series: [Fourier2; 3],
 }
 
 fn wrist_rotation(links: &[Link; 7], q5: f64) -> Matrix3<f64> {
@@ -225,23 +230,28 @@ impl IkGeometry {
             );
         }
         let g = |q5: f64| wrist_rotation(links, q5)[(2, 2)];
-        let mut coeffs = [0.0; 5];
-        let n = 16;
-        for k in 0..n {
-            let q = 2.0 * PI * k as f64 / n as f64;
-            let v = g(q) / n as f64;
-            coeffs[0] += v;
-            coeffs[1] += 2.0 * v * q.cos();
-            coeffs[2] += 2.0 * v * q.sin();
-            coeffs[3] += 2.0 * v * (2.0 * q).cos();
-            coeffs[4] += 2.0 * v * (2.0 * q).sin();
-        }
+        let coeffs = fourier_fit(g);
+        // G(q5) and the wrist offset as series too, so that the seed iteration evaluates them
+        // with a few products (checked below against the chain at every table angle).
+        let wrist_rotation_series: [Fourier2; 9] =
+            std::array::from_fn(|i| fourier_fit(|q5| wrist_rotation(links, q5)[(i / 3, i % 3)]));
+        let wrist_offset_series: [Fourier2; 3] =
+            std::array::from_fn(|i| fourier_fit(|q5| chain_wrist_offset(links, q5, 0.0)[i]));
         let mut q5_tables = [[0.0; Q5_TABLE + 1]; 2];
         for (side, sign) in [1.0, -1.0].iter().enumerate() {
             for i in 0..=Q5_TABLE {
                 let q = sign * PI * i as f64 / Q5_TABLE as f64;
                 q5_tables[side][i] = g(q);
-                if (fourier(&coeffs, q).0 - g(q)).abs() > 1e-9 {
+                let h = harmonics(Rot2::from_sc(q.sin_cos()));
+                let rotation_off = (0..9).any(|k| {
+                    (dot5(&wrist_rotation_series[k], &h) - wrist_rotation(links, q)[(k / 3, k % 3)])
+                        .abs()
+                        > 1e-9
+                });
+                let offset = chain_wrist_offset(links, q, 0.0);
+                let offset_off =
+                    (0..3).any(|k| (dot5(&wrist_offset_series[k], &h) - offset[k]).abs() > 1e-6);
+                if (fourier(&coeffs, q).0 - g(q)).abs() > 1e-9 || rotation_off || offset_off {
                     return Err("the wrist rows 5, 5b and the flange do not form the coupled wrist the IK solves".into());
                 }
             }
@@ -264,6 +274,8 @@ impl IkGeometry {
             g33_even: coeffs[2].abs() < 1e-12 && coeffs[4].abs() < 1e-12,
             g33: coeffs,
             q5_tables,
+            wrist_rotation_series,
+            wrist_offset_series,
         })
     }
 
@@ -308,6 +320,24 @@ impl IkGeometry {
         // theta2 = atan2(v, u) - atan2(y, x).
         let t2 = Rot2::of(u, v).then(Rot2::of(x, y).inv());
         Some([t1, t2, t3])
+    }
+
+    /// [`Model::wrist_offset`] for joint q5 and row angle `theta6` of the flange row, from the
+    /// series in q5: theta6 turns the flange about z, so it turns the offset at theta6 = 0
+    /// the other way.
+    #[inline]
+    fn wrist_offset_at(&self, q5: Rot2, theta6: Rot2) -> Vector3<f64> {
+        let h = harmonics(q5);
+        let u = self.wrist_offset_series.map(|c| dot5(&c, &h));
+        let (c, s) = (theta6.c, theta6.s);
+        Vector3::new(c * u[0] + s * u[1], c * u[1] - s * u[0], u[2])
+    }
+
+    /// G(q5) ([`wrist_rotation_of`]) from its series.
+    #[inline]
+    fn wrist_rotation_at(&self, q5: Rot2) -> Matrix3<f64> {
+        let h = harmonics(q5);
+        Matrix3::from_fn(|r, c| dot5(&self.wrist_rotation_series[3 * r + c], &h))
     }
 
     /// q5 on the asked side with g33(q5) = `bend_cos`: in closed form when g33 is a quadratic
@@ -447,9 +477,56 @@ fn damped_step(j: &nalgebra::Matrix6<f64>, e: &Vector6<f64>) -> Option<Joints> {
     Some(js.transpose() * jjt.cholesky()?.solve(&es))
 }
 
-/// Value and derivative of a degree-2 Fourier series [c0, c1, s1, c2, s2] at `q`.
+/// A degree-2 Fourier series in q: the coefficients of [1, cos q, sin q, cos 2q, sin 2q].
+type Fourier2 = [f64; 5];
+
+/// The series of `f`, from 16 samples: exact when `f` is such a series (the coupled wrist's
+/// rotation entries and offsets are, in q5).
+fn fourier_fit(f: impl Fn(f64) -> f64) -> Fourier2 {
+    let mut coeffs = [0.0; 5];
+    let n = 16;
+    for k in 0..n {
+        let q = 2.0 * PI * k as f64 / n as f64;
+        let v = f(q) / n as f64;
+        coeffs[0] += v;
+        coeffs[1] += 2.0 * v * q.cos();
+        coeffs[2] += 2.0 * v * q.sin();
+        coeffs[3] += 2.0 * v * (2.0 * q).cos();
+        coeffs[4] += 2.0 * v * (2.0 * q).sin();
+    }
+    coeffs
+}
+
+/// The basis [1, cos q, sin q, cos 2q, sin 2q] of [`Fourier2`] at `q`.
 #[inline]
-fn fourier(c: &[f64; 5], q: f64) -> (f64, f64) {
+fn harmonics(q: Rot2) -> [f64; 5] {
+    [1.0, q.c, q.s, q.c * q.c - q.s * q.s, 2.0 * q.c * q.s]
+}
+
+#[inline]
+fn dot5(a: &[f64; 5], b: &[f64; 5]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4]
+}
+
+/// The wrist offset of [`Model::wrist_offset`] through the chain rows, for joint q5 and row
+/// angle `theta6` of the flange row: what the series are fitted to and checked against.
+fn chain_wrist_offset(links: &[Link; 7], q5: f64, theta6: f64) -> Vector3<f64> {
+    let q5 = Rot2::from_sc(q5.sin_cos());
+    let mut frame: Frame = Frame::identity();
+    for (link, row) in [
+        (&links[4], row_angle(&links[4], q5)),
+        (&links[5], row_angle(&links[5], q5)),
+        (&links[6], Rot2::from_sc(theta6.sin_cos())),
+    ] {
+        frame = frame.then(link, row.sc());
+    }
+    let (r, t) = frame.parts();
+    r.transpose() * t
+}
+
+/// Value and derivative of a [`Fourier2`] series at `q`.
+#[inline]
+fn fourier(c: &Fourier2, q: f64) -> (f64, f64) {
     let (s, co) = q.sin_cos();
     let (s2, c2) = (2.0 * s * co, co * co - s * s);
     let v = c[0] + c[1] * co + c[2] * s + c[3] * c2 + c[4] * s2;
@@ -610,17 +687,8 @@ impl Model {
 
     /// Vector from the flange to p4 (on axis 4), in flange coordinates, for wrist angles q5, q6.
     fn wrist_offset(&self, q5: f64, q6: f64) -> Vector3<f64> {
-        self.wrist_offset_of(Rot2::from_sc(q5.sin_cos()), Rot2::from_sc(q6.sin_cos()))
-    }
-
-    fn wrist_offset_of(&self, q5: Rot2, q6: Rot2) -> Vector3<f64> {
-        let l = &self.links;
-        let mut frame: Frame = Frame::identity();
-        for (link, q) in [(&l[4], q5), (&l[5], q5), (&l[6], q6)] {
-            frame = frame.then(link, row_angle(link, q).sc());
-        }
-        let (r, t) = frame.parts();
-        r.transpose() * t
+        let t6 = row_angle(&self.links[6], Rot2::from_sc(q6.sin_cos()));
+        self.ik.wrist_offset_at(Rot2::from_sc(q5.sin_cos()), t6)
     }
 
     /// Closed-form seed of one branch, refined by fixed-point iteration on the wrist offset from
@@ -644,15 +712,27 @@ impl Model {
         let mut p4 = pt;
         let theta1 = theta1.map(|t| Rot2::from_sc(t.sin_cos()));
         let mut angles = [Rot2::ZERO; 5];
-        let joints = |a: &[Rot2; 5]| {
+        // Joints 1-3 from their row angles (what the early limit check needs), then 4 and 5.
+        let arm_joints = |a: &[Rot2; 5]| {
             Joints::new(
                 a[0].angle() - l[0].offset,
                 a[1].angle() - l[1].offset,
                 a[2].angle() - l[2].offset,
-                a[3].angle() - l[3].offset,
-                a[4].angle(),
+                0.0,
+                0.0,
                 0.0,
             )
+        };
+        let joints = |a: &[Rot2; 5]| {
+            let mut q = arm_joints(a);
+            q[3] = a[3].angle() - l[3].offset;
+            q[4] = a[4].angle();
+            q
+        };
+        // Distance of p4 from axis 1, mm.
+        let radius = |p4: &Vector3<f64>| {
+            let x = p4.x - g.a0;
+            (x * x + p4.y * p4.y).sqrt()
         };
         let mut t6 = Rot2::ZERO;
         for iteration in 0..MAX_FIXED_POINT_ITERATIONS {
@@ -664,31 +744,42 @@ impl Model {
                     g.arm_in_plane(&p4, t1, big_x, branch.elbow_up)?
                 }
             };
-            // Rows 1 and 3 have no twist (checked when the model was built).
-            let r03 = t1.rot_z() * l[1].fixed.rotation.matrix() * t2.then(t3).rot_z();
-            let w = l[3].fixed.rotation.matrix().transpose() * r03.transpose() * rt;
+            // R03 = Rz(t1) RotX(-90) Rz(t2 + t3) and w = RotX(-90)^T R03^T R_target (frame 4's
+            // rotation to the target, up to Rz(theta4)) in closed form: the twists of rows 1 to
+            // 4 are 0, -90, 0 and -90 (checked when the model was built).
+            let t23 = t2.then(t3);
+            let (c1, s1, c, s) = (t1.c, t1.s, t23.c, t23.s);
+            let r03 = Matrix3::new(c1 * c, -c1 * s, -s1, s1 * c, -s1 * s, c1, -s, -c, 0.0);
+            let m = r03.transpose() * rt;
+            let w = Matrix3::from_rows(&[m.row(0).into_owned(), -m.row(2), m.row(1).into_owned()]);
             let q5 = g.q5_rot(w[(2, 2)], branch.q5_positive)?;
-            let gm = wrist_rotation_of(l, q5);
+            let gm = g.wrist_rotation_at(q5);
             // At the singular bend (axes 4 and 6 collinear) only theta4 + theta6 matters.
-            let bent = gm[(0, 2)].hypot(gm[(1, 2)]) > 1e-9 && w[(0, 2)].hypot(w[(1, 2)]) > 1e-9;
+            let off_axis = |x: f64, y: f64| x * x + y * y > 1e-18;
+            let bent = off_axis(gm[(0, 2)], gm[(1, 2)]) && off_axis(w[(0, 2)], w[(1, 2)]);
             let t4 = if bent {
                 Rot2::of(w[(0, 2)], w[(1, 2)]).then(Rot2::of(gm[(0, 2)], gm[(1, 2)]).inv())
             } else {
                 Rot2::ZERO
             };
-            let m6 = (t4.rot_z() * gm).transpose() * w;
-            t6 = Rot2::of(m6[(0, 0)], m6[(1, 0)]);
+            // theta6 from the first column of (Rz(theta4) G)^T w.
+            let x = [
+                t4.c * w[(0, 0)] + t4.s * w[(1, 0)],
+                t4.c * w[(1, 0)] - t4.s * w[(0, 0)],
+                w[(2, 0)],
+            ];
+            let m6 = |i: usize| gm[(0, i)] * x[0] + gm[(1, i)] * x[1] + gm[(2, i)] * x[2];
+            t6 = Rot2::of(m6(0), m6(1));
             angles = [t1, t2, t3, t4, q5];
             // Far from axis 1 the iteration contracts fast: a branch that is still far out of
             // the arm's limits after three steps stays there.
             if iteration == 2
-                && (p4.x - g.a0).hypot(p4.y) > 2.0 * NEAR_AXIS1_MM
-                && !self.arm_roughly_within_limits(&joints(&angles), 0.5)
+                && radius(&p4) > 2.0 * NEAR_AXIS1_MM
+                && !self.arm_roughly_within_limits(&arm_joints(&angles), 0.5)
             {
                 return None;
             }
-            let q6 = row_angle(&l[6], Rot2::ZERO).inv().then(t6);
-            let v_new = self.wrist_offset_of(q5, q6);
+            let v_new = g.wrist_offset_at(q5, t6);
             let moved = (v_new - v).norm_squared();
             v += (v_new - v) * relax;
             // Newton polishes the rest (quadratically): the seed only has to be in its basin.
@@ -698,7 +789,7 @@ impl Model {
         }
         let mut q = joints(&angles);
         q[5] = t6.angle() - l[6].offset;
-        Some((q, (p4.x - g.a0).hypot(p4.y)))
+        Some((q, radius(&p4)))
     }
 }
 
