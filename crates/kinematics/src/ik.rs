@@ -26,7 +26,7 @@ const MAX_NEWTON_ITERATIONS: usize = 60;
 const MAX_NEWTON_STEP_RAD: f64 = 0.35;
 const MAX_FIXED_POINT_ITERATIONS: usize = 40;
 /// The fixed-point seed stops when the wrist offset moves less than this (mm).
-const SEED_CONVERGED_MM: f64 = 5.0;
+const SEED_CONVERGED_MM: f64 = 10.0;
 const Q5_TABLE: usize = 128;
 /// Most solutions one pose can have here: eight branches, some doubled near axis 1.
 const MAX_SOLUTIONS: usize = 16;
