@@ -14,8 +14,8 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use crate::fk::{Data, Frame};
-use crate::model::{DhRow, Joints, Link, Model, Turn};
+use crate::fk::{Data, Frame, RowAxis};
+use crate::model::{CHAIN_ROWS, DhRow, Joints, Link, Model, Turn};
 use crate::pose::{Pose, rotation_error};
 
 /// Newton stops when the position error is below this (mm).
@@ -584,6 +584,9 @@ impl Model {
                 Some(dq)
                     if dq.iter().all(|v| v.is_finite()) && dq.amax() <= MAX_NEWTON_STEP_RAD =>
                 {
+                    if self.newton_step_settles(&dq, &data.axes) {
+                        return Some(q + dq);
+                    }
                     dq
                 }
                 // Near a singularity the Newton step blows up: damped least squares instead,
@@ -597,6 +600,33 @@ impl Model {
             q += dq;
         }
         None
+    }
+
+    /// Whether the full Newton step `dq` (which solves `J dq = e` for the current error `e`) is
+    /// so small that `q + dq` meets the convergence tolerances without another FK to confirm
+    /// it. By Taylor's bound for a chain of revolute rows, the step moves the flange by `J dq`
+    /// plus at most `R s^2 / 2` (mm) and, with the rotation-vector error, turns it by `J dq` plus
+    /// at most `s^2` (rad), where `s` sums the rows' angle steps and `R` is the largest distance
+    /// of the flange from a row origin. The step must leave each bound below a tenth of its
+    /// tolerance (the rest covers rounding and the solve).
+    #[inline(always)]
+    fn newton_step_settles(&self, dq: &Joints, axes: &[RowAxis; CHAIN_ROWS]) -> bool {
+        let s: f64 = self
+            .links
+            .iter()
+            .map(|l| (l.coefficient * dq[l.joint]).abs())
+            .sum();
+        if s * s > 0.1 * CONVERGED_ORIENTATION_RAD {
+            return false;
+        }
+        let pe = axes[CHAIN_ROWS - 1].origin_mm;
+        let reach = axes
+            .iter()
+            .map(|a| (pe - a.origin_mm).norm_squared())
+            .fold(0.0, f64::max)
+            .sqrt()
+            + 1.0;
+        0.5 * reach * s * s <= 0.1 * CONVERGED_POSITION_MM
     }
 
     /// Every distinct solution for a flange `target` (F1) within the joint limits, in the branch
@@ -848,6 +878,31 @@ mod tests {
                 .expect("converges");
             assert!(poses_match(&model.flange(&got), &target));
         }
+    }
+
+    #[test]
+    fn tracking_answers_meet_the_convergence_tolerances() {
+        // Also the answers that a small last Newton step settles without another FK.
+        let model = Model::irb5500();
+        let mut data = Data::default();
+        let mut rng = SplitMix64(12);
+        let mut converged = 0;
+        for i in 0..20_000 {
+            let q = model.random_admissible(&mut rng);
+            let spread: f64 = [1e-4, 0.01, 0.5, 2.0, 20.0][i % 5];
+            let seed =
+                q + Joints::from_fn(|_, _| (rng.next_f64() * 2.0 - 1.0) * spread.to_radians());
+            let target = model.flange(&q);
+            if let Some(got) = model.ik_track(&target, &seed, &mut data) {
+                let (dp, dr) = crate::pose::pose_distance(&model.flange(&got), &target);
+                assert!(
+                    dp < CONVERGED_POSITION_MM && dr < CONVERGED_ORIENTATION_RAD,
+                    "{dp:e} mm {dr:e} rad"
+                );
+                converged += 1;
+            }
+        }
+        assert!(converged > 19_000, "{converged}");
     }
 
     #[test]
