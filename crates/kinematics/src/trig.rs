@@ -107,12 +107,16 @@ pub(crate) fn kernel<L: Lanes>(x: L) -> (L, L) {
     let kf = shifted - k(ROUNDER);
     let r = (x - kf * k(PIO2_HI)) - kf * k(PIO2_LO);
     let z = r * r;
-    let s = r + r * z * (k(S1) + z * (k(S2) + z * (k(S3) + z * (k(S4) + z * (k(S5) + z * k(S6))))));
+    // The polynomials in Estrin's form (pairs, then powers z^2 and z^4), whose dependency chain
+    // is half as long as Horner's: FK waits on these six sines and cosines.
+    let (z2, rz) = (z * z, r * z);
+    let z4 = z2 * z2;
+    let sin_poly = (k(S1) + z * k(S2)) + z2 * (k(S3) + z * k(S4)) + z4 * (k(S5) + z * k(S6));
+    let cos_poly = (k(C1) + z * k(C2)) + z2 * (k(C3) + z * k(C4)) + z4 * (k(C5) + z * k(C6));
+    let s = r + rz * sin_poly;
     let hz = k(0.5) * z;
     let w = k(1.0) - hz;
-    let c = w
-        + (((k(1.0) - w) - hz)
-            + z * z * (k(C1) + z * (k(C2) + z * (k(C3) + z * (k(C4) + z * (k(C5) + z * k(C6)))))));
+    let c = w + (((k(1.0) - w) - hz) + z2 * cos_poly);
     L::quadrant(shifted, s, c)
 }
 
