@@ -906,6 +906,27 @@ mod tests {
     }
 
     #[test]
+    fn both_lane_builds_track_alike() {
+        // The SSE2 build runs on processors without AVX2; here it must agree bit for bit.
+        #[cfg(target_arch = "x86_64")]
+        if crate::fk::has_avx2() {
+            let model = Model::irb5500();
+            let (mut a, mut b) = (Data::default(), Data::default());
+            let mut rng = SplitMix64(13);
+            for _ in 0..2000 {
+                let q = model.random_admissible(&mut rng);
+                let seed =
+                    q + Joints::from_fn(|_, _| (rng.next_f64() * 2.0 - 1.0) * 5f64.to_radians());
+                let target = model.flange(&q);
+                let sse2 = model.ik_track_in::<crate::lanes::V3>(&target, &seed, &mut a);
+                // SAFETY: the processor has AVX2.
+                let avx2 = unsafe { model.ik_track_avx2(&target, &seed, &mut b) };
+                assert_eq!(sse2, avx2);
+            }
+        }
+    }
+
+    #[test]
     fn unreachable_pose_has_no_solution() {
         let model = Model::irb5500();
         let mut data = Data::default();
