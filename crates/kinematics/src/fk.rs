@@ -4,9 +4,9 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-#[cfg(target_arch = "x86_64")]
-use crate::lanes::avx::V3x4;
 use crate::lanes::{Lanes3, V3};
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::{avx::V3x4, has_avx2};
 use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model, Turn};
 use crate::pose::Pose;
 
@@ -151,13 +151,6 @@ fn turned<V: Lanes3>(x: V, y: V, z: V, (s, c): (f64, f64)) -> Frame<V> {
         z,
         origin: V::new(0.0, 0.0, 0.0),
     }
-}
-
-/// Whether this processor runs the AVX2 build of FK (std caches the answer).
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-pub(crate) fn has_avx2() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
 }
 
 impl Model {

@@ -185,13 +185,12 @@ pub(crate) struct IkGeometry {
     a3: f64,
     d4: f64,
     rho3: f64,
-    /// Fourier coefficients of the wrist bend g33(q5) = z4 . z_flange.
-    g33: Fourier2,
     /// g33 sampled on [0, pi] (index 0) and on [-pi, 0] (index 1), both monotone.
     q5_tables: [[f64; Q5_TABLE + 1]; 2],
     /// Whether g33 is even in q5 (no sine terms), so that it is a quadratic in cos q5.
     g33_even: bool,
-    /// G(q5) ([`wrist_rotation_of`]) entry by entry, row-major, as series in q5.
+    /// G(q5) ([`wrist_rotation_of`]) entry by entry, row-major, as series in q5; entry 8 is
+    /// the wrist bend g33(q5) = z4 . z_flange.
     wrist_rotation_series: [Fourier2; 9],
     /// The wrist offset ([`Model::wrist_offset`]) at row angle 0 of the flange row, as series
     /// in q5.
@@ -229,29 +228,30 @@ impl IkGeometry {
                     .into(),
             );
         }
-        let g = |q5: f64| wrist_rotation(links, q5)[(2, 2)];
-        let coeffs = fourier_fit(g);
-        // G(q5) and the wrist offset as series too, so that the seed iteration evaluates them
-        // with a few products (checked below against the chain at every table angle).
-        let wrist_rotation_series: [Fourier2; 9] =
-            std::array::from_fn(|i| fourier_fit(|q5| wrist_rotation(links, q5)[(i / 3, i % 3)]));
-        let wrist_offset_series: [Fourier2; 3] =
-            std::array::from_fn(|i| fourier_fit(|q5| chain_wrist_offset(links, q5, 0.0)[i]));
+        // G(q5) and the wrist offset as series, so that the seed iteration evaluates them with
+        // a few products (checked below against the chain at every table angle); the wrist
+        // bend g33 is entry (2, 2) of G.
+        let rotation = |q5: f64| -> [f64; 9] {
+            let g = wrist_rotation(links, q5);
+            std::array::from_fn(|k| g[(k / 3, k % 3)])
+        };
+        let offset = |q5: f64| -> [f64; 3] { chain_wrist_offset(links, q5, 0.0).into() };
+        let wrist_rotation_series = fourier_fit(rotation);
+        let wrist_offset_series = fourier_fit(offset);
         let mut q5_tables = [[0.0; Q5_TABLE + 1]; 2];
         for (side, sign) in [1.0, -1.0].iter().enumerate() {
             for i in 0..=Q5_TABLE {
                 let q = sign * PI * i as f64 / Q5_TABLE as f64;
-                q5_tables[side][i] = g(q);
+                let (g, v) = (rotation(q), offset(q));
+                q5_tables[side][i] = g[8];
                 let h = harmonics(Rot2::from_sc(q.sin_cos()));
-                let rotation_off = (0..9).any(|k| {
-                    (dot5(&wrist_rotation_series[k], &h) - wrist_rotation(links, q)[(k / 3, k % 3)])
-                        .abs()
-                        > 1e-9
-                });
-                let offset = chain_wrist_offset(links, q, 0.0);
-                let offset_off =
-                    (0..3).any(|k| (dot5(&wrist_offset_series[k], &h) - offset[k]).abs() > 1e-6);
-                if (fourier(&coeffs, q).0 - g(q)).abs() > 1e-9 || rotation_off || offset_off {
+                let off = |series: &[Fourier2], values: &[f64], tolerance: f64| {
+                    series
+                        .iter()
+                        .zip(values)
+                        .any(|(c, v)| (dot5(c, &h) - v).abs() > tolerance)
+                };
+                if off(&wrist_rotation_series, &g, 1e-9) || off(&wrist_offset_series, &v, 1e-6) {
                     return Err("the wrist rows 5, 5b and the flange do not form the coupled wrist the IK solves".into());
                 }
             }
@@ -271,8 +271,8 @@ impl IkGeometry {
             a3: dh[3].a_mm,
             d4: dh[3].d_mm,
             rho3: dh[3].a_mm.hypot(dh[3].d_mm),
-            g33_even: coeffs[2].abs() < 1e-12 && coeffs[4].abs() < 1e-12,
-            g33: coeffs,
+            g33_even: wrist_rotation_series[8][2].abs() < 1e-12
+                && wrist_rotation_series[8][4].abs() < 1e-12,
             q5_tables,
             wrist_rotation_series,
             wrist_offset_series,
@@ -333,6 +333,12 @@ impl IkGeometry {
         Vector3::new(c * u[0] + s * u[1], c * u[1] - s * u[0], u[2])
     }
 
+    /// The series of the wrist bend g33(q5) = z4 . z_flange.
+    #[inline]
+    fn g33(&self) -> &Fourier2 {
+        &self.wrist_rotation_series[8]
+    }
+
     /// G(q5) ([`wrist_rotation_of`]) from its series.
     #[inline]
     fn wrist_rotation_at(&self, q5: Rot2) -> Matrix3<f64> {
@@ -351,11 +357,8 @@ impl IkGeometry {
         let t = &self.q5_tables[0];
         let c = bend_cos.clamp(t[Q5_TABLE], t[0]);
         // g33 = c0 + c1 C + c2 (2 C^2 - 1), C = cos q5, monotone in C on [-1, 1].
-        let (a, b, c0) = (
-            2.0 * self.g33[3],
-            self.g33[1],
-            self.g33[0] - self.g33[3] - c,
-        );
+        let g33 = self.g33();
+        let (a, b, c0) = (2.0 * g33[3], g33[1], g33[0] - g33[3] - c);
         let cos = if a.abs() < 1e-12 {
             -c0 / b
         } else {
@@ -386,7 +389,7 @@ impl IkGeometry {
         let step = PI / Q5_TABLE as f64;
         let (mut lo, mut hi) = ((i - 1) as f64 * step, i as f64 * step);
         let f = |q: f64| {
-            let (v, d) = fourier(&self.g33, sign * q);
+            let (v, d) = fourier(self.g33(), sign * q);
             (v - c, sign * d)
         };
         let (fl, fh) = (t[i - 1] - c, t[i] - c);
@@ -480,19 +483,26 @@ fn damped_step(j: &nalgebra::Matrix6<f64>, e: &Vector6<f64>) -> Option<Joints> {
 /// A degree-2 Fourier series in q: the coefficients of [1, cos q, sin q, cos 2q, sin 2q].
 type Fourier2 = [f64; 5];
 
-/// The series of `f`, from 16 samples: exact when `f` is such a series (the coupled wrist's
-/// rotation entries and offsets are, in q5).
-fn fourier_fit(f: impl Fn(f64) -> f64) -> Fourier2 {
-    let mut coeffs = [0.0; 5];
+/// The series of each component of `f`, from 16 samples: exact when a component is such a
+/// series (the coupled wrist's rotation entries and offsets are, in q5).
+fn fourier_fit<const N: usize>(f: impl Fn(f64) -> [f64; N]) -> [Fourier2; N] {
+    let mut coeffs = [[0.0; 5]; N];
     let n = 16;
     for k in 0..n {
         let q = 2.0 * PI * k as f64 / n as f64;
-        let v = f(q) / n as f64;
-        coeffs[0] += v;
-        coeffs[1] += 2.0 * v * q.cos();
-        coeffs[2] += 2.0 * v * q.sin();
-        coeffs[3] += 2.0 * v * (2.0 * q).cos();
-        coeffs[4] += 2.0 * v * (2.0 * q).sin();
+        let basis = [
+            1.0,
+            2.0 * q.cos(),
+            2.0 * q.sin(),
+            2.0 * (2.0 * q).cos(),
+            2.0 * (2.0 * q).sin(),
+        ];
+        for (c, v) in coeffs.iter_mut().zip(f(q)) {
+            let v = v / n as f64;
+            for (ci, b) in c.iter_mut().zip(basis) {
+                *ci += b * v;
+            }
+        }
     }
     coeffs
 }
@@ -544,7 +554,7 @@ impl Model {
     /// `target` (F1). `None` when it does not converge. Joint limits are not applied.
     pub fn ik_track(&self, target: &Pose, seed: &Joints, data: &mut Data) -> Option<Joints> {
         #[cfg(target_arch = "x86_64")]
-        if crate::fk::has_avx2() {
+        if crate::lanes::has_avx2() {
             // SAFETY: the processor has AVX2.
             return unsafe { self.ik_track_avx2(target, seed, data) };
         }
@@ -909,7 +919,7 @@ mod tests {
     fn both_lane_builds_track_alike() {
         // The SSE2 build runs on processors without AVX2; here it must agree bit for bit.
         #[cfg(target_arch = "x86_64")]
-        if crate::fk::has_avx2() {
+        if crate::lanes::has_avx2() {
             let model = Model::irb5500();
             let (mut a, mut b) = (Data::default(), Data::default());
             let mut rng = SplitMix64(13);

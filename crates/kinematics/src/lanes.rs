@@ -214,6 +214,13 @@ impl Lanes3 for V3 {
     }
 }
 
+/// Whether this processor runs the AVX2 builds of FK and tracking IK (std caches the answer).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn has_avx2() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
 /// Four `f64` lanes in a 256-bit register, for processors with AVX2.
 ///
 /// Every method here is `#[inline(always)]` and executes AVX2 instructions: these types may only
