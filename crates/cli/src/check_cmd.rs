@@ -2,7 +2,6 @@
 //! (SPEC section 9). Exit status 0 when feasible, 1 when infeasible.
 
 use anyhow::Result;
-use basepos_planner::Prefilter;
 use basepos_planner::check::check;
 use serde_json::json;
 
@@ -18,7 +17,7 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
         &seg.model,
         &seg.points,
         &seg.settings,
-        Some(&map as &dyn Prefilter),
+        Some(&|p: &basepos_kinematics::Pose| map.allows(p)),
     );
     let runs: Vec<_> = c
         .runs
@@ -33,10 +32,10 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
             "{}",
             json!({
                 "feasible": c.feasible,
-                "certain_by_map": c.certain_by_map,
+                "certain_by_map": c.certain_by_prefilter,
                 "witness": c.witness.map(|w| json!({"position_mm": [w.position_mm.x, w.position_mm.y, w.position_mm.z], "index": w.index})),
                 "coverage": c.coverage.map(|v| json!({
-                    "map_bound": v.map_bound,
+                    "map_bound": v.prefilter_bound,
                     "exact": v.exact,
                     "position_mm": [v.candidate.position_mm.x, v.candidate.position_mm.y, v.candidate.position_mm.z],
                     "index": v.candidate.index,
@@ -60,12 +59,12 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
                 let cov = c.coverage.expect("infeasible");
                 say!(
                     "infeasible{}: one base reaches at most {:.0}% of the poses (map bound), exactly {:.0}% ({:.1} ms)",
-                    if c.certain_by_map {
+                    if c.certain_by_prefilter {
                         ", certain by the map alone"
                     } else {
                         ""
                     },
-                    100.0 * cov.map_bound,
+                    100.0 * cov.prefilter_bound,
                     100.0 * cov.exact,
                     c.timing_ms.0
                 );

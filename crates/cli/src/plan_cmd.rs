@@ -244,7 +244,7 @@ pub fn plan_json(p: &Plan, top: usize, all: bool) -> Value {
         "weights": p.weights,
         "counts": {
             "candidates": c.candidates, "distinct": c.distinct, "outside_platform": c.outside_platform,
-            "pruned_by_map": c.pruned_by_map, "ik_checked": c.ik_checked, "feasible": c.feasible,
+            "pruned_by_map": c.pruned, "ik_checked": c.ik_checked, "feasible": c.feasible,
         },
         "ranking": p.ranking.iter().take(top).map(|&i| entry_json(&p.results[i])).collect::<Vec<_>>(),
         "naive": {
@@ -304,7 +304,7 @@ fn plan_text(p: &Plan, top: usize) -> String {
     ));
     s.push_str(&format!(
         "candidates {} ({} distinct): outside platform {}, pruned by map {}, IK checked {}, feasible {}\n",
-        c.candidates, c.distinct, c.outside_platform, c.pruned_by_map, c.ik_checked, c.feasible
+        c.candidates, c.distinct, c.outside_platform, c.pruned, c.ik_checked, c.feasible
     ));
     for (rank, &i) in p.ranking.iter().take(top).enumerate() {
         let r = &p.results[i];
@@ -360,11 +360,14 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     } else {
         Some(map_for(&seg.model, a.segment.map.as_deref())?)
     };
+    let allows = map
+        .as_ref()
+        .map(|m| move |p: &basepos_kinematics::Pose| m.allows(p));
     let p = plan(
         &seg.model,
         &seg.points,
         &seg.settings,
-        map.as_ref().map(|m| m as &dyn Prefilter),
+        allows.as_ref().map(|f| f as &dyn Prefilter),
     );
     if let Some(out) = &a.joints_out {
         let mut csv = String::from("pose,q1,q2,q3,q4,q5,q6\n");

@@ -2,7 +2,7 @@
 //! the fewest contiguous runs of the path that each can be painted from one base.
 //!
 //! With a prefilter (the reachability map, which never rejects a reachable pose) the verdict
-//! "infeasible" is certain when every candidate is rejected, before any IK; otherwise the map's
+//! "infeasible" is certain when every candidate is rejected, before any IK; otherwise the prefilter's
 //! survivors are confirmed with IK tracks, stopping at the first feasible one. Greedy longest
 //! feasible prefix gives the fewest runs, since any part of a feasible run is feasible; each run's
 //! end is found by bisection that keeps "feasible" below and "infeasible" above, so no run can
@@ -36,7 +36,7 @@ pub struct Run {
 pub struct Coverage {
     /// Largest share of poses the prefilter allows from one candidate (an upper bound);
     /// 1 without a prefilter.
-    pub map_bound: f64,
+    pub prefilter_bound: f64,
     /// Share of poses that the candidate with that bound reaches exactly (each pose on its own,
     /// admissible IK solution).
     pub exact: f64,
@@ -51,7 +51,7 @@ pub struct SegmentCheck {
     pub feasible: bool,
     /// Whether the prefilter alone decided "infeasible" (certain: it never rejects a reachable
     /// pose).
-    pub certain_by_map: bool,
+    pub certain_by_prefilter: bool,
     /// A feasible base when there is one: the first found, trying bases at a comfortable reach
     /// first (deterministic).
     pub witness: Option<Candidate>,
@@ -174,7 +174,7 @@ fn coverage(
         })
         .count();
     Some(Coverage {
-        map_bound: *best_count as f64 / n as f64,
+        prefilter_bound: *best_count as f64 / n as f64,
         exact: reached as f64 / n as f64,
         candidate,
     })
@@ -194,14 +194,14 @@ pub fn check(
     if s.witness.is_some() {
         return SegmentCheck {
             feasible: true,
-            certain_by_map: false,
+            certain_by_prefilter: false,
             witness: s.witness,
             runs: Vec::new(),
             coverage: None,
             timing_ms: (t_verdict, 0.0),
         };
     }
-    let certain_by_map = prefilter.is_some() && s.survivors == 0;
+    let certain_by_prefilter = prefilter.is_some() && s.survivors == 0;
     let t1 = Instant::now();
     let feasible = |first: usize, last: usize| {
         first_feasible(model, &points[first..=last], settings, prefilter).is_some()
@@ -243,7 +243,7 @@ pub fn check(
     let coverage = coverage(model, &segment, settings, prefilter);
     SegmentCheck {
         feasible: false,
-        certain_by_map,
+        certain_by_prefilter,
         witness: None,
         runs,
         coverage,

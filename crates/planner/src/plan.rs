@@ -15,10 +15,17 @@ use crate::path::SurfacePoint;
 use crate::track::{Track, TrackSettings, best_track};
 
 /// A cheap test that rejects flange poses (F1) the robot cannot reach; it must never reject a
-/// reachable one. The reachability map implements it.
+/// reachable one. Any `Fn(&Pose) -> bool` is one; the command line passes the reachability map's
+/// query.
 pub trait Prefilter: Sync {
     /// `false` only when the flange pose is certainly unreachable.
     fn allows(&self, flange_in_f1: &Pose) -> bool;
+}
+
+impl<F: Fn(&Pose) -> bool + Sync> Prefilter for F {
+    fn allows(&self, flange_in_f1: &Pose) -> bool {
+        self(flange_in_f1)
+    }
 }
 
 /// What the planner is asked.
@@ -120,7 +127,7 @@ pub struct Counts {
     /// Outside the platform box.
     pub outside_platform: usize,
     /// Removed by the prefilter.
-    pub pruned_by_map: usize,
+    pub pruned: usize,
     /// Checked with IK tracks.
     pub ik_checked: usize,
     /// Feasible.
@@ -326,7 +333,7 @@ pub fn plan(
         candidates: grid.paper_count(),
         distinct: results.len(),
         outside_platform: count(Status::OutsidePlatform),
-        pruned_by_map: count(Status::Pruned),
+        pruned: count(Status::Pruned),
         ik_checked: results.len() - count(Status::OutsidePlatform) - count(Status::Pruned),
         feasible: feasible.len(),
     };

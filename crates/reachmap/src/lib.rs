@@ -1,7 +1,7 @@
 //! Reachability map of the robot (SPEC section 8): built once per robot model, stored in a
 //! file, memory-mapped, and queried "may this flange pose (F1) be reached within the limits and
 //! the wrist margin?". It never rejects a reachable pose ([`build`] says why), so pruning the
-//! cone grid with it leaves the planner's feasible set and ranking unchanged.
+//! cone grid with it (as the planner's prefilter) leaves the feasible set and ranking unchanged.
 
 pub mod build;
 pub mod file;
@@ -183,12 +183,6 @@ impl ReachMap {
             Storage::Owned(d) => d.stats,
             Storage::Mapped(f) => f.stats(),
         }
-    }
-}
-
-impl basepos_planner::Prefilter for ReachMap {
-    fn allows(&self, flange_in_f1: &Pose) -> bool {
-        ReachMap::allows(self, flange_in_f1)
     }
 }
 

@@ -11,9 +11,9 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use basepos_kinematics::{Data, Model};
+use basepos_kinematics::{Data, Model, Pose};
 use basepos_planner::plan::Segment;
-use basepos_planner::{PlanSettings, Prefilter, Status, parse_path, plan};
+use basepos_planner::{PlanSettings, Status, parse_path, plan};
 use basepos_reachmap::ReachMap;
 
 fn main() -> ExitCode {
@@ -43,7 +43,7 @@ fn main() -> ExitCode {
                 return ExitCode::from(2);
             }
         };
-        let result = plan(&model, &points, &settings, Some(&map as &dyn Prefilter));
+        let result = plan(&model, &points, &settings, Some(&|p: &Pose| map.allows(p)));
         let segment = Segment::new(&model, &points, &settings);
         let (mut continuity, mut unreachable, mut poses, mut margin_only) = (0, 0, 0, 0);
         for r in result
@@ -76,8 +76,8 @@ fn main() -> ExitCode {
         println!("{file}");
         println!(
             "  infeasible candidates {infeasible}, pruned by the map {} ({:.1} %)",
-            c.pruned_by_map,
-            100.0 * c.pruned_by_map as f64 / infeasible.max(1) as f64
+            c.pruned,
+            100.0 * c.pruned as f64 / infeasible.max(1) as f64
         );
         println!(
             "  kept but infeasible {}: {unreachable} with an unreachable pose ({poses} such poses, \

@@ -1,9 +1,9 @@
 //! Planning with the map gives exactly what planning without it gives (SPEC section 8), on all
 //! example segments; the map-only verdict of the check is certain.
 
-use basepos_kinematics::Model;
+use basepos_kinematics::{Model, Pose};
 use basepos_planner::check::check;
-use basepos_planner::{PlanSettings, Prefilter, Status, parse_path, plan};
+use basepos_planner::{PlanSettings, Status, parse_path, plan};
 use basepos_reachmap::{BuildSettings, ReachMap, build};
 
 fn scenario(name: &str) -> Vec<basepos_planner::SurfacePoint> {
@@ -35,7 +35,7 @@ fn same_feasible_set_weights_and_ranking_with_and_without_the_map() {
     ] {
         let points = scenario(name);
         let plain = plan(&model, &points, &settings, None);
-        let pruned = plan(&model, &points, &settings, Some(&map as &dyn Prefilter));
+        let pruned = plan(&model, &points, &settings, Some(&|p: &Pose| map.allows(p)));
         assert_eq!(plain.ranking, pruned.ranking, "{name}");
         assert_eq!(plain.weights, pruned.weights, "{name}");
         assert_eq!(plain.counts.feasible, pruned.counts.feasible, "{name}");
@@ -48,10 +48,7 @@ fn same_feasible_set_weights_and_ranking_with_and_without_the_map() {
             );
             assert_eq!(a.xi_star, b.xi_star);
         }
-        assert!(
-            pruned.counts.pruned_by_map > 0,
-            "{name}: the map pruned nothing"
-        );
+        assert!(pruned.counts.pruned > 0, "{name}: the map pruned nothing");
     }
 }
 
@@ -63,10 +60,10 @@ fn large_patch_is_infeasible_by_the_map_alone() {
         &model,
         &scenario("scenario4_flat_3500.csv"),
         &PlanSettings::default(),
-        Some(&map as &dyn Prefilter),
+        Some(&|p: &Pose| map.allows(p)),
     );
     assert!(!c.feasible);
     let cov = c.coverage.unwrap();
-    assert!(cov.exact <= cov.map_bound && cov.map_bound < 1.0);
+    assert!(cov.exact <= cov.prefilter_bound && cov.prefilter_bound < 1.0);
     assert!(!c.runs.is_empty());
 }
