@@ -1,4 +1,4 @@
-//! Planning with the map gives exactly what planning without it gives (SPEC section 8), on all
+//! Planning with the map gives exactly what planning without it gives (method section 8), on all
 //! example segments; the map-only verdict of the check is certain.
 
 use basepos_kinematics::{Model, Pose};

@@ -1,5 +1,5 @@
 //! `basepos check`: does the segment fit one base position, and if not, how to cut it
-//! (SPEC section 9). Exit status 0 when feasible, 1 when infeasible.
+//! (method section 9). Exit status 0 when feasible, 1 when infeasible.
 
 use anyhow::Result;
 use basepos_planner::check::check;

@@ -1,4 +1,4 @@
-//! `basepos plan`: the best base position for a path segment (SPEC sections 2, 4-7 and 10).
+//! `basepos plan`: the best base position for a path segment (method sections 2, 4-7 and 10).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -31,7 +31,8 @@ pub enum Mount {
 /// Options shared by `plan` and `check`.
 #[derive(Args)]
 pub struct SegmentArgs {
-    /// Path segment (CSV, SPEC section 2).
+    /// Path segment: CSV with x,y,z,yaw,pitch,roll (mm, degrees, cell frame F0) or
+    /// x,y,z,qw,qx,qy,qz; see docs/path-format.md.
     pub path: PathBuf,
     /// Gun standoff d_gun, mm.
     #[arg(
@@ -231,7 +232,7 @@ fn joints_deg(r: &CandidateResult) -> Vec<Vec<f64>> {
     })
 }
 
-/// The plan as the JSON object of SPEC section 10.
+/// The plan as the JSON object of method section 10.
 pub fn plan_json(p: &Plan, top: usize, all: bool) -> Value {
     let best = p.best().map(|b| {
         let mut e = entry_json(b);

@@ -1,4 +1,4 @@
-//! `basepos robot fk|ik`: the kinematics of SPEC section 3 from the command line.
+//! `basepos robot fk|ik`: the kinematics of method section 3 from the command line.
 
 use std::path::{Path, PathBuf};
 

@@ -1,4 +1,4 @@
-//! Forward kinematics `T_flange(q) = T_1 T_2 T_3 T_4 T_5 T_5b F Rz(q6)` (SPEC section 3) and the
+//! Forward kinematics `T_flange(q) = T_1 T_2 T_3 T_4 T_5 T_5b F Rz(q6)` (method section 3) and the
 //! geometric Jacobian, in which the coupled joint 5 contributes both axis 5 and axis 5b (with
 //! gear -1).
 
@@ -348,10 +348,9 @@ mod tests {
     fn reference_rows() -> Vec<(Joints, Pose)> {
         let path = concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/reference/irb5500_fk.csv"
+            "/../../data/reference/irb5500_fk.csv"
         );
-        let text = std::fs::read_to_string(path)
-            .expect("shared/reference/irb5500_fk.csv beside the repository");
+        let text = std::fs::read_to_string(path).expect("data/reference/irb5500_fk.csv");
         let mut reader = csv::ReaderBuilder::new()
             .comment(Some(b'#'))
             .from_reader(text.as_bytes());

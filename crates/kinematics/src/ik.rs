@@ -1,4 +1,4 @@
-//! Numerical inverse kinematics of the coupled-wrist chain (SPEC section 3: no closed form).
+//! Numerical inverse kinematics of the coupled-wrist chain (method section 3: no closed form).
 //!
 //! * [`Model::ik_track`]: Newton iteration on the 6x6 geometric Jacobian from a seed (the previous
 //!   path pose's joints), converging to the nearest solution.
@@ -8,7 +8,7 @@
 //!   depends only on q5 and q6); each branch is then polished by [`Model::ik_track`].
 //!
 //! Both return only converged solutions: positions within 1e-5 mm and orientations within
-//! 1e-8 rad, a hundred times inside the tolerances of SPEC section 1.
+//! 1e-8 rad, a hundred times inside the tolerances of method section 1.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 

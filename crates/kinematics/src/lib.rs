@@ -1,4 +1,4 @@
-//! Kinematics of the ABB IRB 5500 with its coupled wrist (SPEC section 3).
+//! Kinematics of the ABB IRB 5500 with its coupled wrist (method section 3).
 //!
 //! An immutable [`Model`] (read from a robot file) and a reusable scratch [`Data`]: forward
 //! kinematics of flange and TCP, the geometric Jacobian, and numerical inverse kinematics, both

@@ -1,4 +1,4 @@
-//! The immutable robot model: the coupled-wrist chain of SPEC section 3, joint limits,
+//! The immutable robot model: the coupled-wrist chain of method section 3, joint limits,
 //! wrist-singularity rule, tool and mount.
 //!
 //! Every row of the chain is written `Fixed * RotZ(offset + coefficient * q_joint)`: a modified

@@ -1,4 +1,4 @@
-//! Rigid poses, yaw-pitch-roll angles and the pose tolerances of SPEC section 1.
+//! Rigid poses, yaw-pitch-roll angles and the pose tolerances of method section 1.
 //!
 //! Positions are in millimetres, angles in radians; `R = Rz(yaw) * Ry(pitch) * Rx(roll)`.
 
@@ -7,9 +7,9 @@ use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, UnitQuaternion
 /// A rigid transform: rotation matrix and translation in millimetres.
 pub type Pose = IsometryMatrix3<f64>;
 
-/// Positions within this distance (mm) compare equal (SPEC section 1).
+/// Positions within this distance (mm) compare equal (method section 1).
 pub const POSITION_TOLERANCE_MM: f64 = 1e-3;
-/// Orientations within this angle (rad) compare equal (SPEC section 1).
+/// Orientations within this angle (rad) compare equal (method section 1).
 pub const ORIENTATION_TOLERANCE_RAD: f64 = 1e-6;
 
 /// Rotation `Rz(yaw) * Ry(pitch) * Rx(roll)` from angles in radians.
@@ -81,7 +81,7 @@ pub fn pose_distance(a: &Pose, b: &Pose) -> (f64, f64) {
     (dp, dr)
 }
 
-/// Whether two poses are equal within the SPEC section 1 tolerances.
+/// Whether two poses are equal within the method section 1 tolerances.
 pub fn poses_match(a: &Pose, b: &Pose) -> bool {
     let (dp, dr) = pose_distance(a, b);
     dp <= POSITION_TOLERANCE_MM && dr <= ORIENTATION_TOLERANCE_RAD

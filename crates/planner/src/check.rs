@@ -1,4 +1,4 @@
-//! Segment check (SPEC section 9): can one base position paint the whole segment, and if not,
+//! Segment check (method section 9): can one base position paint the whole segment, and if not,
 //! the fewest contiguous runs of the path that each can be painted from one base.
 //!
 //! With a prefilter (the reachability map, which never rejects a reachable pose) the verdict

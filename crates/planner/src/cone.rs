@@ -1,4 +1,4 @@
-//! Candidate base positions on a cone grid (paper eq. 3-6, SPEC section 5).
+//! Candidate base positions on a cone grid (paper eq. 3-6, method section 5).
 
 use nalgebra::Vector3;
 

@@ -1,4 +1,4 @@
-//! Normalisation, CRITIC weights and the weighted criterion xi* (paper eq. 10-13, SPEC
+//! Normalisation, CRITIC weights and the weighted criterion xi* (paper eq. 10-13, method
 //! section 7).
 
 /// Largest value of each criterion over the feasible set.

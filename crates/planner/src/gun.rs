@@ -1,4 +1,4 @@
-//! Gun poses (paper eq. 2, SPEC section 4): `P_i = P'_i + d_gun z'_i`, `R_i = R'_i Rx(180 deg)`,
+//! Gun poses (paper eq. 2, method section 4): `P_i = P'_i + d_gun z'_i`, `R_i = R'_i Rx(180 deg)`,
 //! and the flange targets they give in F1 for a base position.
 
 use basepos_kinematics::{Model, Pose};
@@ -25,7 +25,7 @@ pub fn gun_poses(points: &[SurfacePoint], standoff_mm: f64) -> Vec<GunPose> {
 }
 
 /// Flange targets in F1 for one base position: the rotation of each is fixed, so only a
-/// translation `-M^T b` depends on the base (SPEC section 4).
+/// translation `-M^T b` depends on the base (method section 4).
 #[derive(Debug, Clone)]
 pub struct FlangeTargets {
     rotations: Vec<Rotation3<f64>>,

@@ -1,4 +1,4 @@
-//! Base-position planning for a mobile painting manipulator (SPEC sections 2 and 4-7): the data
+//! Base-position planning for a mobile painting manipulator (method sections 2 and 4-7): the data
 //! flow reads like the method,
 //! [`path`] -> [`gun`] poses -> [`cone`] grid candidates -> prefilter -> IK [`track`]s ->
 //! criteria -> [`critic`] weights -> ranking ([`plan`]), and [`check`] answers whether a

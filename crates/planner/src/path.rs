@@ -1,4 +1,4 @@
-//! The path file (SPEC section 2): surface points with frames, read from CSV.
+//! The path file (method section 2): surface points with frames, read from CSV.
 //!
 //! Columns `x,y,z,yaw,pitch,roll` (mm, degrees, `R = Rz Ry Rx`) or `x,y,z,qw,qx,qy,qz`, in any
 //! order. `#` lines and blank lines are skipped; a UTF-8 BOM and CRLF line ends are accepted.
@@ -167,7 +167,7 @@ pub fn parse_poses(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
     Ok(points)
 }
 
-/// Reads a path from CSV text (SPEC section 2), rejecting repeated consecutive points and unit
+/// Reads a path from CSV text (method section 2), rejecting repeated consecutive points and unit
 /// mistakes. Nothing half-read is returned: any error rejects the whole file.
 pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
     let points = parse_poses(text)?;

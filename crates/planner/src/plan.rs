@@ -117,7 +117,7 @@ pub struct CandidateResult {
     pub xi_star: Option<f64>,
 }
 
-/// Candidate counts (SPEC section 10).
+/// Candidate counts (method section 10).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Counts {
     /// The paper's count (K+1) L (Q+1).

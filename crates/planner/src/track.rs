@@ -1,5 +1,5 @@
-//! Feasible joint tracks (paper section IV-A, SPEC section 6) and their criteria xi1, xi2, xi3
-//! (paper eq. 7-9, SPEC section 7).
+//! Feasible joint tracks (paper section IV-A, method section 6) and their criteria xi1, xi2, xi3
+//! (paper eq. 7-9, method section 7).
 
 use std::f64::consts::{PI, TAU};
 use std::ops::Range;
@@ -124,7 +124,7 @@ impl Default for TrackSettings {
     }
 }
 
-/// The best feasible track of base `base_mm` over poses `poses` (SPEC section 6): every IK
+/// The best feasible track of base `base_mm` over poses `poses` (method section 6): every IK
 /// branch of the first pose starts a track, each is followed by tracking IK; the feasible track
 /// with the smallest xi1 + xi2 + xi3 wins. `None` when no track is feasible.
 pub fn best_track(
