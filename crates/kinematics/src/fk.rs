@@ -4,9 +4,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use crate::lanes::{Lanes3, V3};
-#[cfg(target_arch = "x86_64")]
-use crate::lanes::{avx::V3x4, has_avx2};
+use crate::lanes::{LaneKernel, Lanes3, V3, dispatch};
 use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model, Turn};
 use crate::pose::Pose;
 
@@ -51,17 +49,6 @@ pub(crate) struct Frame<V = V3> {
 }
 
 impl<V: Lanes3> Frame<V> {
-    /// The base frame.
-    #[inline(always)]
-    pub(crate) fn identity() -> Frame<V> {
-        Frame {
-            x: V::new(1.0, 0.0, 0.0),
-            y: V::new(0.0, 1.0, 0.0),
-            z: V::new(0.0, 0.0, 1.0),
-            origin: V::new(0.0, 0.0, 0.0),
-        }
-    }
-
     /// `self * link.fixed * RotZ(theta)` for `(sin, cos)` of theta.
     #[inline(always)]
     pub(crate) fn then(&self, link: &Link, sc: (f64, f64)) -> Frame<V> {
@@ -69,10 +56,8 @@ impl<V: Lanes3> Frame<V> {
             LinkKind::Dh { twist, a, d } => self.dh_step(twist, a, d, sc),
             LinkKind::General => {
                 let f = self.times(&link.fixed);
-                Frame {
-                    origin: f.origin,
-                    ..turned(f.x, f.y, f.z, sc)
-                }
+                let (x, y) = turned(f.x, f.y, sc);
+                Frame { x, y, ..f }
             }
         }
     }
@@ -118,9 +103,12 @@ impl<V: Lanes3> Frame<V> {
             Turn::Quarters(_) => (-z, y),
             Turn::Angle(sa, ca) => (y.scale(ca) + z.scale(sa), z.scale(ca) - y.scale(sa)),
         };
+        let (x, y) = turned(self.x, y1, sc);
         Frame {
+            x,
+            y,
+            z: z1,
             origin: self.origin + self.x.scale(a) + z1.scale(d),
-            ..turned(self.x, y1, z1, sc)
         }
     }
 
@@ -141,15 +129,52 @@ impl<V: Lanes3> Frame<V> {
     }
 }
 
-/// The frame with axes `x, y, z` turned about its z axis by theta (`(sin, cos)`); the origin is
-/// left at zero for the caller to set.
+/// The x and y axes of a frame turned about its z axis by theta (`(sin, cos)`).
 #[inline(always)]
-fn turned<V: Lanes3>(x: V, y: V, z: V, (s, c): (f64, f64)) -> Frame<V> {
-    Frame {
-        x: x.scale(c) + y.scale(s),
-        y: y.scale(c) - x.scale(s),
-        z,
-        origin: V::new(0.0, 0.0, 0.0),
+fn turned<V: Lanes3>(x: V, y: V, (s, c): (f64, f64)) -> (V, V) {
+    (x.scale(c) + y.scale(s), y.scale(c) - x.scale(s))
+}
+
+/// Flange pose: [`Model::flange`] on any lanes.
+struct FlangeFk<'a>(&'a Model, &'a Joints);
+
+impl LaneKernel for FlangeFk<'_> {
+    type Output = Pose;
+    #[inline(always)]
+    fn run<V: Lanes3>(self, t: V::Token) -> Pose {
+        self.0.chain::<V>(t, self.1, |_, _| {}).pose()
+    }
+}
+
+/// TCP pose: [`Model::tcp`] on any lanes.
+struct TcpFk<'a>(&'a Model, &'a Joints);
+
+impl LaneKernel for TcpFk<'_> {
+    type Output = Pose;
+    #[inline(always)]
+    fn run<V: Lanes3>(self, t: V::Token) -> Pose {
+        let (model, q) = (self.0, self.1);
+        let flange = model.chain::<V>(t, q, |_, _| {});
+        if model.tool_translates_only {
+            flange.translated(&model.tool.translation.vector).pose()
+        } else {
+            flange.times(&model.tool).pose()
+        }
+    }
+}
+
+/// Flange pose and every row's joint axis: [`Model::fk_axes`] on any lanes.
+pub(crate) struct AxesFk<'a>(
+    pub(crate) &'a Model,
+    pub(crate) &'a Joints,
+    pub(crate) &'a mut Data,
+);
+
+impl LaneKernel for AxesFk<'_> {
+    type Output = Pose;
+    #[inline(always)]
+    fn run<V: Lanes3>(self, t: V::Token) -> Pose {
+        self.0.fk_axes_in::<V>(t, self.1, self.2)
     }
 }
 
@@ -157,17 +182,20 @@ impl Model {
     /// `(sin, cos)` of every row angle: rows 1 to 5 and the flange row each have their own
     /// joint (as [`Model::assemble`] builds them); row 5b's angle follows from row 5's.
     #[inline(always)]
-    fn row_sincos<V: Lanes3>(&self, q: &Joints) -> [(f64, f64); CHAIN_ROWS] {
+    fn row_sincos<V: Lanes3>(&self, t: V::Token, q: &Joints) -> [(f64, f64); CHAIN_ROWS] {
         let l = &self.links;
         let angle = |i: usize, j: usize| l[i].offset + l[i].coefficient * q[j];
-        let [r1, r2, r3, r4, r5, r6] = V::sin_cos6(&[
-            angle(0, 0),
-            angle(1, 1),
-            angle(2, 2),
-            angle(3, 3),
-            angle(4, 4),
-            angle(6, 5),
-        ]);
+        let [r1, r2, r3, r4, r5, r6] = V::sin_cos6(
+            t,
+            &[
+                angle(0, 0),
+                angle(1, 1),
+                angle(2, 2),
+                angle(3, 3),
+                angle(4, 4),
+                angle(6, 5),
+            ],
+        );
         let m = &self.row5b_map;
         let r5b = (m[0] * r5.0 + m[1] * r5.1, m[2] * r5.0 + m[3] * r5.1);
         [r1, r2, r3, r4, r5, r5b, r6]
@@ -177,23 +205,23 @@ impl Model {
     /// rows 1 to 4, checked when it was built): with axes 2 and 3 parallel, frame 3 needs only
     /// theta1 and theta2 + theta3, and every frame's z axis after row 1 is the same.
     #[inline(always)]
-    fn arm_frames<V: Lanes3>(&self, sc: &[(f64, f64); CHAIN_ROWS]) -> [Frame<V>; 3] {
+    fn arm_frames<V: Lanes3>(&self, t: V::Token, sc: &[(f64, f64); CHAIN_ROWS]) -> [Frame<V>; 3] {
         let dh = &self.dh;
         let [(s1, c1), (s2, c2), (s3, c3), ..] = *sc;
         let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
-        let x1 = V::new(c1, s1, 0.0);
-        let z2 = V::new(-s1, c1, 0.0);
+        let x1 = V::new(t, c1, s1, 0.0);
+        let z2 = V::new(t, -s1, c1, 0.0);
         let arm = |s: f64, c: f64, origin: V| Frame {
-            x: V::new(c1 * c, s1 * c, -s),
-            y: V::new(c1 * -s, s1 * -s, -c),
+            x: V::new(t, c1 * c, s1 * c, -s),
+            y: V::new(t, c1 * -s, s1 * -s, -c),
             z: z2,
             origin,
         };
         let f1 = Frame {
             x: x1,
-            y: V::new(-s1, c1, 0.0),
-            z: V::new(0.0, 0.0, 1.0),
-            origin: V::new(dh[0].a_mm, 0.0, dh[0].d_mm),
+            y: V::new(t, -s1, c1, 0.0),
+            z: V::new(t, 0.0, 0.0, 1.0),
+            origin: V::new(t, dh[0].a_mm, 0.0, dh[0].d_mm),
         };
         let f2 = arm(
             s2,
@@ -210,9 +238,14 @@ impl Model {
 
     /// The chain from base to flange, row by row; `visit` sees every row frame.
     #[inline(always)]
-    fn chain<V: Lanes3>(&self, q: &Joints, mut visit: impl FnMut(usize, &Frame<V>)) -> Frame<V> {
-        let sc = self.row_sincos::<V>(q);
-        let arm = self.arm_frames(&sc);
+    fn chain<V: Lanes3>(
+        &self,
+        t: V::Token,
+        q: &Joints,
+        mut visit: impl FnMut(usize, &Frame<V>),
+    ) -> Frame<V> {
+        let sc = self.row_sincos::<V>(t, q);
+        let arm = self.arm_frames(t, &sc);
         for (i, f) in arm.iter().enumerate() {
             visit(i, f);
         }
@@ -232,76 +265,28 @@ impl Model {
 
     /// Flange pose in F1 for joint values `q` (radians).
     pub fn flange(&self, q: &Joints) -> Pose {
-        #[cfg(target_arch = "x86_64")]
-        if has_avx2() {
-            // SAFETY: the processor has AVX2.
-            return unsafe { self.flange_avx2(q) };
-        }
-        self.flange_in::<V3>(q)
-    }
-
-    #[inline(always)]
-    fn flange_in<V: Lanes3>(&self, q: &Joints) -> Pose {
-        self.chain::<V>(q, |_, _| {}).pose()
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn flange_avx2(&self, q: &Joints) -> Pose {
-        self.flange_in::<V3x4>(q)
+        dispatch(FlangeFk(self, q))
     }
 
     /// TCP pose in F1 for joint values `q`.
     pub fn tcp(&self, q: &Joints) -> Pose {
-        #[cfg(target_arch = "x86_64")]
-        if has_avx2() {
-            // SAFETY: the processor has AVX2.
-            return unsafe { self.tcp_avx2(q) };
-        }
-        self.tcp_in::<V3>(q)
-    }
-
-    #[inline(always)]
-    fn tcp_in<V: Lanes3>(&self, q: &Joints) -> Pose {
-        let flange = self.chain::<V>(q, |_, _| {});
-        if self.tool_translates_only {
-            flange.translated(&self.tool.translation.vector).pose()
-        } else {
-            flange.times(&self.tool).pose()
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn tcp_avx2(&self, q: &Joints) -> Pose {
-        self.tcp_in::<V3x4>(q)
+        dispatch(TcpFk(self, q))
     }
 
     /// Flange pose for `q`, storing every row's joint axis in `data.axes`.
     pub fn fk_axes(&self, q: &Joints, data: &mut Data) -> Pose {
-        #[cfg(target_arch = "x86_64")]
-        if has_avx2() {
-            // SAFETY: the processor has AVX2.
-            return unsafe { self.fk_axes_avx2(q, data) };
-        }
-        self.fk_axes_in::<V3>(q, data)
+        dispatch(AxesFk(self, q, data))
     }
 
     #[inline(always)]
-    pub(crate) fn fk_axes_in<V: Lanes3>(&self, q: &Joints, data: &mut Data) -> Pose {
-        self.chain::<V>(q, |i, f| {
+    pub(crate) fn fk_axes_in<V: Lanes3>(&self, t: V::Token, q: &Joints, data: &mut Data) -> Pose {
+        self.chain::<V>(t, q, |i, f| {
             data.axes[i] = RowAxis {
                 z: Vector3::from(f.z.components()),
                 origin_mm: Vector3::from(f.origin.components()),
             }
         })
         .pose()
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn fk_axes_avx2(&self, q: &Joints, data: &mut Data) -> Pose {
-        self.fk_axes_in::<V3x4>(q, data)
     }
 
     /// Flange pose for `q` and its geometric Jacobian in `data.jacobian` (F1, mm and rad).
@@ -403,27 +388,27 @@ mod tests {
 
     #[test]
     fn both_lane_builds_give_the_same_bits() {
-        #[cfg(target_arch = "x86_64")]
-        if has_avx2() {
-            let model = Model::irb5500().with_tool(crate::pose::pose_from_xyz_ypr(
-                [10.0, -20.0, 250.0],
-                [0.3, -0.2, 0.1],
-            ));
-            let mut rng = crate::sample::SplitMix64(3);
-            let (mut a, mut b) = (Data::default(), Data::default());
-            for _ in 0..2000 {
-                let q = Joints::from_fn(|_, _| 20.0 * (rng.next_f64() - 0.5));
-                // SAFETY: the processor has AVX2.
-                unsafe {
-                    assert_eq!(model.flange_in::<V3>(&q), model.flange_avx2(&q));
-                    assert_eq!(model.tcp_in::<V3>(&q), model.tcp_avx2(&q));
-                    assert_eq!(
-                        model.fk_axes_in::<V3>(&q, &mut a),
-                        model.fk_axes_avx2(&q, &mut b)
-                    );
-                }
-                assert_eq!(a.axes, b.axes);
-            }
+        use crate::lanes::{Isa, dispatch_on};
+        let model = Model::irb5500().with_tool(crate::pose::pose_from_xyz_ypr(
+            [10.0, -20.0, 250.0],
+            [0.3, -0.2, 0.1],
+        ));
+        let mut rng = crate::sample::SplitMix64(3);
+        let (mut a, mut b) = (Data::default(), Data::default());
+        for _ in 0..2000 {
+            let q = Joints::from_fn(|_, _| 20.0 * (rng.next_f64() - 0.5));
+            let best = Isa::detect();
+            assert_eq!(
+                dispatch_on(Isa::Sse2, FlangeFk(&model, &q)),
+                model.flange(&q)
+            );
+            assert_eq!(dispatch_on(best, FlangeFk(&model, &q)), model.flange(&q));
+            assert_eq!(dispatch_on(Isa::Sse2, TcpFk(&model, &q)), model.tcp(&q));
+            assert_eq!(
+                dispatch_on(Isa::Sse2, AxesFk(&model, &q, &mut a)),
+                dispatch_on(best, AxesFk(&model, &q, &mut b))
+            );
+            assert_eq!(a.axes, b.axes);
         }
     }
 

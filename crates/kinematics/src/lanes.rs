@@ -179,22 +179,35 @@ impl Mul<F64x2> for V3 {
 /// What FK needs of a 3-vector type: [`V3`] (two SSE2 pairs, every x86-64 processor) or, on
 /// processors with AVX2, `avx::V3x4` (one 256-bit register). Both do the same IEEE operations
 /// lane by lane, so FK gives the same bits with either.
+///
+/// Soundness by type: a vector is only made from a [`Lanes3::Token`], and the AVX2 token
+/// ([`Avx2`]) only exists on a processor that has AVX2, so no AVX2 instruction can run
+/// elsewhere, whatever safe code in this crate does with the vectors.
 pub(crate) trait Lanes3:
     Copy + Add<Output = Self> + Sub<Output = Self> + Neg<Output = Self>
 {
+    /// What proves that this processor runs this type's instructions.
+    type Token: Copy;
     /// The vector `(x, y, z)`.
-    fn new(x: f64, y: f64, z: f64) -> Self;
+    fn new(token: Self::Token, x: f64, y: f64, z: f64) -> Self;
     /// `self * k`.
     fn scale(self, k: f64) -> Self;
     /// The components `[x, y, z]`.
     fn components(self) -> [f64; 3];
     /// `(sin, cos)` of six angles, as [`crate::trig::sin_cos6`] gives them.
-    fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6];
+    fn sin_cos6(token: Self::Token, x: &[f64; 6]) -> [(f64, f64); 6];
 }
 
+/// Proof that SSE2 is there: always, on x86-64 (part of its baseline) and for the plain pairs
+/// elsewhere.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sse2;
+
 impl Lanes3 for V3 {
+    type Token = Sse2;
+
     #[inline(always)]
-    fn new(x: f64, y: f64, z: f64) -> V3 {
+    fn new(_: Sse2, x: f64, y: f64, z: f64) -> V3 {
         V3::new(x, y, z)
     }
 
@@ -209,24 +222,97 @@ impl Lanes3 for V3 {
     }
 
     #[inline(always)]
-    fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6] {
+    fn sin_cos6(_: Sse2, x: &[f64; 6]) -> [(f64, f64); 6] {
         crate::trig::sin_cos6(x)
     }
 }
 
-/// Whether this processor runs the AVX2 builds of FK and tracking IK (std caches the answer).
-#[cfg(target_arch = "x86_64")]
+/// A computation written once for any lane type, which [`dispatch`] runs on the best lanes this
+/// processor has. Implementations mark `run` `#[inline(always)]`, so that the AVX2 entry
+/// compiles their whole body for AVX2.
+pub(crate) trait LaneKernel {
+    /// What the computation returns.
+    type Output;
+    /// Runs the computation on lanes `V`.
+    fn run<V: Lanes3>(self, token: V::Token) -> Self::Output;
+}
+
+/// The instruction sets the kernels can run on.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Isa {
+    /// Two SSE2 pairs per vector: every x86-64 processor.
+    Sse2,
+    /// One 256-bit register per vector.
+    #[cfg(target_arch = "x86_64")]
+    Avx2(Avx2),
+}
+
+impl Isa {
+    /// The best this processor has (std caches the processor's answer).
+    #[inline(always)]
+    pub(crate) fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(t) = Avx2::detect() {
+            return Isa::Avx2(t);
+        }
+        Isa::Sse2
+    }
+}
+
+/// Runs `kernel` on the best lanes this processor has: the one dispatch of the crate.
 #[inline(always)]
-pub(crate) fn has_avx2() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
+pub(crate) fn dispatch<K: LaneKernel>(kernel: K) -> K::Output {
+    dispatch_on(Isa::detect(), kernel)
+}
+
+/// Runs `kernel` on the lanes of `isa`; tests force SSE2 through it.
+#[inline(always)]
+pub(crate) fn dispatch_on<K: LaneKernel>(isa: Isa, kernel: K) -> K::Output {
+    match isa {
+        Isa::Sse2 => kernel.run::<V3>(Sse2),
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2(token) => token.run(kernel),
+    }
+}
+
+/// Proof that this processor has AVX2: only [`Avx2::detect`] makes one.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Avx2(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx2 {
+    /// The token, if this processor has AVX2.
+    #[inline(always)]
+    pub(crate) fn detect() -> Option<Avx2> {
+        std::arch::is_x86_feature_detected!("avx2").then_some(Avx2(()))
+    }
+
+    /// Runs `kernel` on AVX2 lanes.
+    #[inline(always)]
+    fn run<K: LaneKernel>(self, kernel: K) -> K::Output {
+        // SAFETY: `self` exists, so this processor has AVX2 (see `Avx2::detect`).
+        unsafe { run_avx2(self, kernel) }
+    }
+}
+
+/// `kernel` compiled for AVX2 (its `#[inline(always)]` body is inlined here).
+///
+/// # Safety
+///
+/// The processor must have AVX2; holding an [`Avx2`] token proves it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_avx2<K: LaneKernel>(token: Avx2, kernel: K) -> K::Output {
+    kernel.run::<avx::V3x4>(token)
 }
 
 /// Four `f64` lanes in a 256-bit register, for processors with AVX2.
 ///
-/// Every method here is `#[inline(always)]` and executes AVX2 instructions: these types may only
-/// be used inside functions compiled with `#[target_feature(enable = "avx2")]`, which are only
-/// called after `is_x86_feature_detected!("avx2")` (see `crate::fk`). That is the soundness
-/// argument of the `unsafe` blocks below.
+/// Every method here executes AVX2 instructions. Soundness: a value of these types is only made
+/// by a constructor that takes an [`Avx2`] token (`F64x4::new`, `V3x4::new`), and every other
+/// method takes an existing value, so these instructions only run where `Avx2::detect` found
+/// AVX2. That is the argument of the `unsafe` blocks below.
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx {
     use std::arch::x86_64::{
@@ -237,7 +323,7 @@ pub(crate) mod avx {
     };
     use std::ops::{Add, Mul, Neg, Sub};
 
-    use super::Lanes3;
+    use super::{Avx2, Lanes3};
     use crate::trig::{self, Lanes};
 
     /// Four `f64` lanes.
@@ -256,7 +342,7 @@ pub(crate) mod avx {
 
         /// The lanes `(a, b, c, d)`.
         #[inline(always)]
-        pub(crate) fn new(a: f64, b: f64, c: f64, d: f64) -> F64x4 {
+        pub(crate) fn new(_: Avx2, a: f64, b: f64, c: f64, d: f64) -> F64x4 {
             // SAFETY: see the module.
             F64x4(unsafe { _mm256_set_pd(d, c, b, a) })
         }
@@ -291,7 +377,7 @@ pub(crate) mod avx {
 
     impl Lanes for F64x4 {
         #[inline(always)]
-        fn splat(v: f64) -> F64x4 {
+        fn splat(self, v: f64) -> F64x4 {
             // SAFETY: see the module.
             F64x4(unsafe { _mm256_set1_pd(v) })
         }
@@ -351,14 +437,16 @@ pub(crate) mod avx {
     }
 
     impl Lanes3 for V3x4 {
+        type Token = Avx2;
+
         #[inline(always)]
-        fn new(x: f64, y: f64, z: f64) -> V3x4 {
-            V3x4(F64x4::new(x, y, z, 0.0))
+        fn new(t: Avx2, x: f64, y: f64, z: f64) -> V3x4 {
+            V3x4(F64x4::new(t, x, y, z, 0.0))
         }
 
         #[inline(always)]
         fn scale(self, k: f64) -> V3x4 {
-            V3x4(self.0 * F64x4::splat(k))
+            V3x4(self.0 * self.0.splat(k))
         }
 
         #[inline(always)]
@@ -368,12 +456,12 @@ pub(crate) mod avx {
         }
 
         #[inline(always)]
-        fn sin_cos6(x: &[f64; 6]) -> [(f64, f64); 6] {
+        fn sin_cos6(t: Avx2, x: &[f64; 6]) -> [(f64, f64); 6] {
             if !trig::in_fast_range(x) {
                 return x.map(trig::sin_cos);
             }
-            let (s0, c0) = trig::kernel(F64x4::new(x[0], x[1], x[2], x[3]));
-            let (s1, c1) = trig::kernel(F64x4::new(x[4], x[5], 0.0, 0.0));
+            let (s0, c0) = trig::kernel(F64x4::new(t, x[0], x[1], x[2], x[3]));
+            let (s1, c1) = trig::kernel(F64x4::new(t, x[4], x[5], 0.0, 0.0));
             let (s0, c0, s1, c1) = (s0.get(), c0.get(), s1.get(), c1.get());
             [
                 (s0[0], c0[0]),
@@ -392,26 +480,26 @@ mod tests {
     use super::*;
     use nalgebra::Vector3;
 
-    fn arithmetic_matches_nalgebra<V: Lanes3>() {
+    fn arithmetic_matches_nalgebra<V: Lanes3>(t: V::Token) {
         let (a, b) = (Vector3::new(1.5, -2.0, 3.25), Vector3::new(-0.5, 4.0, 8.0));
-        let (va, vb) = (V::new(1.5, -2.0, 3.25), V::new(-0.5, 4.0, 8.0));
+        let (va, vb) = (V::new(t, 1.5, -2.0, 3.25), V::new(t, -0.5, 4.0, 8.0));
         let v = |v: V| Vector3::from(v.components());
         assert_eq!(v(va + vb), a + b);
         assert_eq!(v(va - vb), a - b);
         assert_eq!(v(-va), -a);
         assert_eq!(v(va.scale(0.3)), a * 0.3);
         let x = [0.3, -2.0, 7.5, -11.0, 1.57, 3.0];
-        assert_eq!(V::sin_cos6(&x), x.map(crate::trig::sin_cos));
+        assert_eq!(V::sin_cos6(t, &x), x.map(crate::trig::sin_cos));
         let far = [0.0, 1.0, 2.0, 3.0, 4.0, 1e9];
-        assert_eq!(V::sin_cos6(&far), far.map(crate::trig::sin_cos));
+        assert_eq!(V::sin_cos6(t, &far), far.map(crate::trig::sin_cos));
     }
 
     #[test]
     fn vector_arithmetic_matches_nalgebra() {
-        arithmetic_matches_nalgebra::<V3>();
+        arithmetic_matches_nalgebra::<V3>(Sse2);
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            arithmetic_matches_nalgebra::<avx::V3x4>();
+        if let Some(t) = Avx2::detect() {
+            arithmetic_matches_nalgebra::<avx::V3x4>(t);
         }
     }
 }

@@ -5,15 +5,20 @@
 //! path tracking ([`Model::ik_track`]) and all branches ([`Model::ik_all`]).
 //! Inside the crate lengths are millimetres and angles radians.
 
+pub mod chain;
 mod fk;
+mod fourier;
 mod ik;
 mod lanes;
+mod linear;
 mod model;
 pub mod pose;
 mod robot_file;
+mod rot2;
 pub mod sample;
 pub mod trig;
 
+pub use chain::Topology;
 pub use fk::{Data, RowAxis};
 pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution, Solutions};
 pub use model::{

@@ -1,6 +1,9 @@
 //! The immutable robot model: the coupled-wrist chain of method section 3, joint limits,
 //! wrist-singularity rule, tool and mount.
 //!
+//! The arm's kind ([`Topology`]) is found from the rows when the model is assembled; it says
+//! which joint drives each row and picks the FK and IK kernels.
+//!
 //! Every row of the chain is written `Fixed * RotZ(offset + coefficient * q_joint)`: a modified
 //! DH row `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)` has `Fixed = RotX(alpha) Trans(a, 0, d)`
 //! because `RotZ` and `TransZ` commute. Row 5b is driven by joint 5 with coefficient -1, and the
@@ -8,6 +11,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector6};
 
+use crate::chain::Topology;
 use crate::ik::IkGeometry;
 use crate::pose::{Pose, rot_x};
 
@@ -225,6 +229,7 @@ pub struct Model {
     /// offset from the flange.
     pub(crate) tool_translates_only: bool,
     pub(crate) mount: Rotation3<f64>,
+    pub(crate) topology: Topology,
     pub(crate) ik: IkGeometry,
     /// Row 5b's angle from row 5's (both driven by joint 5), as an [`angle_map`].
     pub(crate) row5b_map: [f64; 4],
@@ -241,14 +246,15 @@ impl Model {
         tool: Pose,
         mount: Rotation3<f64>,
     ) -> Result<Model, String> {
-        let joints = [0, 1, 2, 3, 4, 4];
-        let coefficients = [1.0, 1.0, 1.0, 1.0, 1.0, -1.0];
+        let topology = Topology::of(&dh)?;
         let mut links = [Link::general(Pose::identity(), 5, 1.0, 0.0); CHAIN_ROWS];
-        for i in 0..6 {
-            links[i] = Link::from_dh(&dh[i], joints[i], coefficients[i]);
+        for (i, (joint, gear)) in topology.row_joints().into_iter().enumerate() {
+            links[i] = Link::from_dh(&dh[i], joint, gear);
         }
         links[6] = Link::general(flange, 5, 1.0, 0.0);
-        let ik = IkGeometry::new(&dh, &links)?;
+        let ik = match topology {
+            Topology::CoupledWrist => IkGeometry::new(&dh, &links)?,
+        };
         // theta5b = o5b + k5b q5 with q5 = (theta5 - o5) / k5.
         let ratio = links[5].coefficient / links[4].coefficient;
         let row5b_map = angle_map(links[5].offset - ratio * links[4].offset, ratio);
@@ -262,6 +268,7 @@ impl Model {
             tool_translates_only: translates_only(&tool),
             tool,
             mount,
+            topology,
             ik,
         })
     }

@@ -67,8 +67,9 @@ pub(crate) fn in_fast_range(x: &[f64; 6]) -> bool {
 pub(crate) trait Lanes:
     Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self>
 {
-    /// Every lane set to `v`.
-    fn splat(v: f64) -> Self;
+    /// A value of this type with every lane set to `v` (`self` only proves that such values can
+    /// be made on this processor: see `crate::lanes`).
+    fn splat(self, v: f64) -> Self;
     /// `(sin, cos)` of `x = k pi/2 + r` from sin r, cos r and `shifted`, whose two lowest bits
     /// hold `k mod 4`: swap for odd quadrants, flip signs by quadrant, without branches (angles
     /// along a random path make them unpredictable).
@@ -77,7 +78,7 @@ pub(crate) trait Lanes:
 
 impl Lanes for f64 {
     #[inline(always)]
-    fn splat(v: f64) -> f64 {
+    fn splat(self, v: f64) -> f64 {
         v
     }
 
@@ -102,7 +103,7 @@ impl Lanes for f64 {
 /// lowest bits.
 #[inline(always)]
 pub(crate) fn kernel<L: Lanes>(x: L) -> (L, L) {
-    let k = L::splat;
+    let k = |v: f64| x.splat(v);
     let shifted = x * k(std::f64::consts::FRAC_2_PI) + k(ROUNDER);
     let kf = shifted - k(ROUNDER);
     let r = (x - kf * k(PIO2_HI)) - kf * k(PIO2_LO);
@@ -122,7 +123,7 @@ pub(crate) fn kernel<L: Lanes>(x: L) -> (L, L) {
 
 impl Lanes for F64x2 {
     #[inline(always)]
-    fn splat(v: f64) -> F64x2 {
+    fn splat(self, v: f64) -> F64x2 {
         F64x2::splat(v)
     }
 

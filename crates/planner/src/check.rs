@@ -91,8 +91,8 @@ fn search(
     // Try first the bases from which the path lies at a comfortable reach (about 58 % of the
     // arm's length from the shoulder, where the examples' feasible bases cluster): the verdict
     // is the same in any order, only found sooner.
-    let comfortable = 0.58 * (model.dh_rows()[2].a_mm.abs() + model.dh_rows()[3].d_mm.abs());
-    let shoulder = nalgebra::Vector3::new(0.0, 0.0, model.dh_rows()[0].d_mm);
+    let comfortable = 0.58 * model.arm_reach_mm();
+    let shoulder = nalgebra::Vector3::new(0.0, 0.0, model.shoulder_height_mm());
     let mean_offset = |c: &Candidate| {
         let sum: nalgebra::Vector3<f64> = (0..n)
             .map(|i| targets.at(i, &c.position_mm).translation.vector)

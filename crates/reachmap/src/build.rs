@@ -17,8 +17,9 @@
 use std::f64::consts::{PI, TAU};
 use std::time::Instant;
 
-use basepos_kinematics::{Joints, Model, Pose};
-use nalgebra::{Matrix3, Vector3};
+use basepos_kinematics::pose::rot_z;
+use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use crate::grid::{
@@ -166,25 +167,18 @@ impl Acc {
     }
 }
 
-fn rot_z(angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+/// The map's decomposition of the chain (method section 8): the flange pose is
+/// `shoulder(q1) * RotZ(phi_row) * wrist(q4, q5) * RotZ(q6)` plus the upper arm's offset, with
+/// `phi_row` the row angle of q2 + q3. The shoulder frame is row 1 at q1 = 0 times row 2's
+/// fixed part.
+fn shoulder_frame(model: &Model) -> Pose {
+    let l = model.links();
+    l[0].at_angle(l[0].offset) * l[1].fixed
 }
 
-/// Links 3.. composed: frame 4 relative to the elbow's RotZ, times the wrist, for q4 and q5.
+/// Rows 4 to the flange composed (by the reference chain), for q4 and q5 at q6 = 0.
 fn wrist_transform(model: &Model, q4: f64, q5: f64) -> Pose {
-    let q = Joints::new(0.0, 0.0, 0.0, q4, q5, 0.0);
-    let l = model.links();
-    let mut t = Pose::identity();
-    for link in &l[3..] {
-        t = t
-            * link.fixed
-            * Pose::from_parts(
-                Default::default(),
-                nalgebra::Rotation3::from_matrix_unchecked(rot_z(link.angle(&q))),
-            );
-    }
-    t
+    model.chain_product(3..CHAIN_ROWS, &Joints::new(0.0, 0.0, 0.0, q4, q5, 0.0))
 }
 
 /// Builds the map of `model`. `progress(done, total)` is called as slices of Phi finish.
@@ -252,7 +246,7 @@ pub fn build(
     }
     // Joint 5 turns row 5 by +q5 and row 5b by -q5: its angular velocity is z5 - z5b, whose
     // length follows from the twist between the two axes.
-    let w5 = (2.0 - 2.0 * model.dh_rows()[5].alpha.cos()).sqrt();
+    let w5 = model.joint5_turn_rate();
     let eps_p = 0.5 * (l_phi * d_phi + l_q2 * arm + l_q4 * d_q4 + l_q5 * d_q5);
     let eps_a0 = 0.5 * (d_phi + d_q4 + w5 * d_q5);
 
@@ -270,12 +264,7 @@ pub fn build(
         n_d: s.direction_cells,
     };
 
-    let base = l[0].fixed
-        * Pose::from_parts(
-            Default::default(),
-            nalgebra::Rotation3::from_matrix_unchecked(rot_z(l[0].offset)),
-        )
-        * l[1].fixed;
+    let base = shoulder_frame(model);
     let br = *base.rotation.matrix();
     let bt = base.translation.vector;
     let t2 = l[2].fixed.translation.vector;
@@ -505,21 +494,16 @@ mod tests {
 
     #[test]
     fn decomposition_matches_forward_kinematics() {
+        // Against the reference chain (basepos_kinematics::chain), over random joints.
         let model = Model::irb5500();
         let l = model.links();
-        let base = l[0].fixed
-            * Pose::from_parts(
-                Default::default(),
-                nalgebra::Rotation3::from_matrix_unchecked(rot_z(l[0].offset)),
-            )
-            * l[1].fixed;
-        for (q2, q3, q4, q5) in [
-            (0.3, -0.2, 1.0, 0.7),
-            (-0.9, 1.1, -2.5, -1.9),
-            (2.0, 0.4, 3.0, 2.8),
-        ] {
+        let base = shoulder_frame(&model);
+        let mut rng = basepos_kinematics::sample::SplitMix64(11);
+        for _ in 0..500 {
+            let mut r = || 8.0 * (rng.next_f64() - 0.5);
+            let (q2, q3, q4, q5) = (r(), r(), r(), r());
             let q = Joints::new(0.0, q2, q3, q4, q5, 0.0);
-            let f = model.flange(&q);
+            let f = model.flange_reference(&q);
             let phi_row = q2 + q3 + l[1].offset + l[2].offset;
             let rp = base.rotation.matrix() * rot_z(phi_row);
             let w = wrist_transform(&model, q4, q5);
