@@ -140,9 +140,23 @@ fn robot_bad_input_is_one_line_and_non_zero() {
     assert_eq!(msg.lines().count(), 1, "{msg}");
 }
 
-/// The README's first command: it builds the default map into the (test's) cache on first use.
+/// The default map's cache location (`basepos map path`), seeded with the small map so that
+/// the README's first command runs as it does once its map is cached.
+fn seed_default_map() {
+    static SEEDED: std::sync::OnceLock<()> = std::sync::OnceLock::new();
+    SEEDED.get_or_init(|| {
+        let out = basepos(&["map", "path"]);
+        assert!(out.status.success());
+        let path = PathBuf::from(String::from_utf8(out.stdout).unwrap().trim());
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::copy(small_map(), &path).unwrap();
+    });
+}
+
+/// The README's first command, with the map cached.
 #[test]
 fn plan_scenario_one_json() {
+    seed_default_map();
     let out = basepos(&[
         "plan",
         &repo("data/paths/scenario1_flat_1800.csv"),
@@ -208,12 +222,9 @@ fn plan_all_and_joints_out() {
         ["outside_platform", "pruned", "infeasible", "feasible"]
             .contains(&c["status"].as_str().unwrap())
     }));
+    assert!(!v["best"].is_null());
     let csv = std::fs::read_to_string(&joints).unwrap();
-    if v["best"].is_null() {
-        assert_eq!(csv.lines().count(), 1);
-    } else {
-        assert_eq!(csv.lines().count(), 67);
-    }
+    assert_eq!(csv.lines().count(), 67);
 }
 
 #[test]
@@ -254,7 +265,6 @@ fn plan_bad_input_names_file_and_line() {
 
 #[test]
 fn check_exit_status_tells_feasible_from_infeasible() {
-    // The default map is built by `plan_scenario_one_json`; a small one keeps this test fast.
     let map = small_map();
     let v = json(&basepos(&[
         "check",
@@ -289,7 +299,10 @@ fn check_exit_status_tells_feasible_from_infeasible() {
         assert_eq!(runs.last().unwrap()["last"], 65);
     }
     let bad = tmp("check_bad.csv", "x,y,z\n");
-    assert_eq!(basepos(&["check", &bad]).status.code(), Some(2));
+    assert_eq!(
+        basepos(&["check", &bad, "--map", &map]).status.code(),
+        Some(2)
+    );
 }
 
 #[test]
@@ -625,4 +638,338 @@ fn closed_stdout_is_not_an_error() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// `--all` in text lists every distinct candidate with its status and the first reason it
+/// failed: the pose and the rule (map, reach, joint limit with the joint, wrist margin, step).
+#[test]
+fn plan_all_in_text_says_why_each_candidate_failed() {
+    let map = small_map();
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--all",
+        "--grid",
+        "4,6,5",
+        "--map",
+        &map,
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("  [")).collect();
+    assert_eq!(rows.len(), 4 * 6 * 6 + 6, "{text}");
+    let pruned: Vec<&&str> = rows.iter().filter(|r| r.contains(" pruned ")).collect();
+    assert!(!pruned.is_empty());
+    assert!(pruned.iter().all(|r| r.contains(": rejected by the map")));
+    let infeasible: Vec<&&str> = rows.iter().filter(|r| r.contains(" infeasible ")).collect();
+    assert!(infeasible.iter().all(|r| {
+        r.contains("pose ")
+            && ["no IK solution", "limit", "wrist margin", "step"]
+                .iter()
+                .any(|w| r.contains(w))
+    }));
+    assert!(
+        rows.iter()
+            .filter(|r| r.contains(" feasible "))
+            .all(|r| r.contains("xi* "))
+    );
+    // The JSON gives the same reasons, with the joint 1-based.
+    let v = json(&basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--all",
+        "--grid",
+        "4,6,5",
+        "--map",
+        &map,
+        "--format",
+        "json",
+    ]));
+    for c in v["candidates"].as_array().unwrap() {
+        let f = &c["failure"];
+        match c["status"].as_str().unwrap() {
+            "pruned" => assert_eq!(f["reason"], "map"),
+            "infeasible" => {
+                let r = f["reason"].as_str().unwrap();
+                assert!(["reach", "joint_limit", "wrist_margin", "joint_step"].contains(&r));
+                assert_eq!(f["joint"].is_null(), !r.starts_with("joint"), "{c}");
+                assert!(f["pose"].as_u64().unwrap() < 66);
+            }
+            _ => assert!(f.is_null()),
+        }
+    }
+}
+
+/// Files we write: through a link to its target, never over a device, a directory or a
+/// read-only file, errors naming the path typed, `-` for standard output.
+#[test]
+fn joints_out_is_written_safely() {
+    use std::os::unix::fs::{PermissionsExt, symlink};
+    let map = small_map();
+    let path = repo("data/paths/scenario1_flat_1800.csv");
+    let plan_to = |out: &str| {
+        basepos(&[
+            "plan",
+            &path,
+            "--grid",
+            "4,6,5",
+            "--map",
+            &map,
+            "--format",
+            "json",
+            "--joints-out",
+            out,
+        ])
+    };
+    let dir = test_dir().join("joints_out");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let target = dir.join("track.csv");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.join("link.csv");
+    symlink(&target, &link).unwrap();
+    assert!(plan_to(link.to_str().unwrap()).status.success());
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let written = std::fs::read_to_string(&target).unwrap();
+    assert!(
+        written.starts_with("pose,q1,q2,q3,q4,q5,q6\n0,"),
+        "{written}"
+    );
+
+    let ro = dir.join("ro.csv");
+    std::fs::write(&ro, "keep").unwrap();
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o444)).unwrap();
+    for (out, msg) in [
+        (ro.to_str().unwrap(), "is read-only; not replaced"),
+        ("/dev/null", "is not a regular file"),
+        (dir.to_str().unwrap(), "is a directory"),
+    ] {
+        let o = plan_to(out);
+        assert_eq!(o.status.code(), Some(2), "{out}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.starts_with(&format!("error: --joints-out {out}: {msg}")) && !err.contains(".tmp"),
+            "{err}"
+        );
+    }
+    assert_eq!(std::fs::read_to_string(&ro).unwrap(), "keep");
+    assert_eq!(
+        std::fs::metadata(&ro).unwrap().permissions().mode() & 0o777,
+        0o444
+    );
+    let under_a_file = target.join("x.csv");
+    let o = plan_to(under_a_file.to_str().unwrap());
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.starts_with(&format!("error: --joints-out {}", under_a_file.display())), "{err}");
+
+    // `-` is standard output: the JSON line, then the track.
+    let o = basepos(&[
+        "plan",
+        &path,
+        "--grid",
+        "4,6,5",
+        "--map",
+        &map,
+        "--joints-out",
+        "-",
+        "--top",
+        "1",
+    ]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.starts_with("pose,q1,q2,q3,q4,q5,q6\n"), "{text}");
+    assert!(!std::path::Path::new("-").exists());
+}
+
+/// With nothing feasible there are no weights (null) and no track file.
+#[test]
+fn nothing_feasible_has_no_weights_and_writes_no_track() {
+    let map = small_map();
+    let joints = test_dir().join("none.csv");
+    let _ = std::fs::remove_file(&joints);
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario4_flat_3500.csv"),
+        "--format",
+        "json",
+        "--grid",
+        "3,6,6",
+        "--map",
+        &map,
+        "--joints-out",
+        joints.to_str().unwrap(),
+    ]);
+    let v = json(&out);
+    assert!(v["best"].is_null() && v["weights"].is_null());
+    assert!(!joints.exists());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nothing written"));
+    let text = basepos(&[
+        "plan",
+        &repo("data/paths/scenario4_flat_3500.csv"),
+        "--grid",
+        "3,6,6",
+        "--map",
+        &map,
+    ]);
+    let text = String::from_utf8(text.stdout).unwrap();
+    assert!(text.contains("weights  none"), "{text}");
+}
+
+/// A missing map file is named with the system's reason once; an unwritable cache is found
+/// before any work, with the ways out.
+#[test]
+fn map_errors_are_said_once_and_early() {
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--map",
+        "nosuch.bpmap",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
+    assert!(err.starts_with("error: nosuch.bpmap"), "{err}");
+
+    let blocker = test_dir().join("a_file");
+    std::fs::write(&blocker, "").unwrap();
+    let t = std::time::Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_basepos"))
+        .args(["plan", &repo("data/paths/scenario1_flat_1800.csv")])
+        .env("BASEPOS_MAP_DIR", blocker.join("cache"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("BASEPOS_MAP_DIR") && err.contains("--no-map"),
+        "{err}"
+    );
+    assert!(!err.contains("building"), "no build was started: {err}");
+    // Not a timing assertion on the product: a build would take tens of seconds.
+    assert!(t.elapsed().as_secs() < 20);
+}
+
+/// A path whose angles all lie within +-2 pi draws a warning, and still plans.
+#[test]
+fn radian_paths_draw_a_warning() {
+    let map = small_map();
+    let degrees = std::fs::read_to_string(repo("data/paths/scenario1_flat_1800.csv")).unwrap();
+    let mut lines = degrees.lines();
+    let mut radians = String::new();
+    for l in lines.by_ref() {
+        radians.push_str(l);
+        radians.push('\n');
+        if l.starts_with("x,") {
+            break;
+        }
+    }
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let r: Vec<String> = v[3..].iter().map(|d| d.to_radians().to_string()).collect();
+        radians.push_str(&format!("{},{},{},{}\n", v[0], v[1], v[2], r.join(",")));
+    }
+    let f = tmp("radians.csv", &radians);
+    let out = basepos(&["plan", &f, "--grid", "3,6,4", "--map", &map]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("radians?"));
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--grid",
+        "3,6,4",
+        "--map",
+        &map,
+    ]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("radians?"));
+}
+
+/// Every numeric option takes a negative value and answers with its own message (no clap tip).
+#[test]
+fn negative_numbers_get_our_messages() {
+    let path = repo("data/paths/scenario1_flat_1800.csv");
+    for (args, msg) in [
+        (
+            vec!["--max-joint-step", "-5"],
+            "--max-joint-step -5: must be in (0, 360]",
+        ),
+        (vec!["--top", "-1"], "`-1` is not a whole number"),
+        (
+            vec!["--standoff", "-5"],
+            "--standoff -5: must be a non-negative",
+        ),
+        (
+            vec!["--grid", "-1,2,3"],
+            "--grid -1,2,3: K and L must be whole numbers",
+        ),
+        (
+            vec!["--radii", "-5,10"],
+            "--radii -5,10: need 0 <= MIN <= MAX",
+        ),
+    ] {
+        let mut all = vec!["plan", path.as_str(), "--no-map"];
+        all.extend(&args);
+        let out = basepos(&all);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(msg) && !err.contains("-- -"),
+            "{args:?}: {err}"
+        );
+    }
+    let out = basepos(&["map", "validate", "x.bpmap", "--samples", "-3"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`-3` is not a whole number"));
+    let out = basepos(&["map", "build", "--out", "/tmp/x.bpmap", "--cell-mm", "-3"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cell size -3 mm"));
+}
+
+/// The cached map is built on first use and reused after (a robot with narrow joint ranges has
+/// a map that builds in a moment).
+#[test]
+fn plan_builds_and_caches_the_map_on_first_use() {
+    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    let narrow = robot
+        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
+        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
+    assert_ne!(narrow, robot);
+    let robot_file = tmp("narrow.toml", &narrow);
+    let cache = test_dir().join("first_use_cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let run = || {
+        Command::new(env!("CARGO_BIN_EXE_basepos"))
+            .args([
+                "plan",
+                &repo("data/paths/scenario1_flat_1800.csv"),
+                "--robot",
+                &robot_file,
+                "--grid",
+                "2,4,3",
+            ])
+            .env("BASEPOS_MAP_DIR", &cache)
+            .output()
+            .unwrap()
+    };
+    let first = run();
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    assert!(String::from_utf8_lossy(&first.stderr).contains("building it once"));
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
+    let second = run();
+    assert!(second.status.success());
+    assert!(
+        second.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&second.stderr)
+    );
+    assert_eq!(first.stdout.len() > 0, true);
 }

@@ -2,11 +2,12 @@
 //! (method section 9). Exit status 0 when feasible, 1 when infeasible.
 
 use anyhow::Result;
+use basepos_kinematics::Pose;
 use basepos_planner::check::check;
-use serde_json::json;
 
 use crate::map_cmd::map_for;
-use crate::plan_cmd::{SegmentArgs, load_segment};
+use crate::output::{CheckOut, to_json};
+use crate::segment::{SegmentArgs, load_segment};
 use crate::{Format, Outcome};
 
 /// Runs `basepos check`.
@@ -17,33 +18,10 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
         &seg.model,
         &seg.points,
         &seg.settings,
-        Some(&|p: &basepos_kinematics::Pose| map.allows(p)),
+        Some(&|p: &Pose| map.allows(p)),
     );
-    let runs: Vec<_> = c
-        .runs
-        .iter()
-        .map(|r| {
-            let p = r.best.position_mm;
-            json!({"first": r.first, "last": r.last, "position_mm": [p.x, p.y, p.z], "index": r.best.index, "xi_star": r.xi_star})
-        })
-        .collect();
     match a.format {
-        Format::Json => say!(
-            "{}",
-            json!({
-                "feasible": c.feasible,
-                "certain_by_map": c.certain_by_prefilter,
-                "witness": c.witness.map(|w| json!({"position_mm": [w.position_mm.x, w.position_mm.y, w.position_mm.z], "index": w.index})),
-                "coverage": c.coverage.map(|v| json!({
-                    "map_bound": v.prefilter_bound,
-                    "exact": v.exact,
-                    "position_mm": [v.candidate.position_mm.x, v.candidate.position_mm.y, v.candidate.position_mm.z],
-                    "index": v.candidate.index,
-                })),
-                "runs": runs,
-                "timing_ms": {"verdict": c.timing_ms.0, "cut": c.timing_ms.1},
-            })
-        ),
+        Format::Json => say!("{}", to_json(&CheckOut::from(&c))),
         Format::Text => {
             if c.feasible {
                 let w = c.witness.expect("feasible");

@@ -1,5 +1,6 @@
 //! `basepos`: the command line over the planning libraries. Parses arguments, reads files,
 //! prints results and maps errors to exit statuses (docs/exit-status.md); nothing else.
+#![forbid(unsafe_code)]
 
 /// `println!` to standard output through [`emit`].
 macro_rules! say {
@@ -10,9 +11,12 @@ macro_rules! say {
 
 mod check_cmd;
 mod map_cmd;
+mod output;
 mod plan_cmd;
 mod robot_cmd;
+mod segment;
 
+use std::path::Path;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -39,7 +43,7 @@ enum Command {
     /// The best base position for a path segment.
     Plan(plan_cmd::PlanArgs),
     /// Whether a segment fits one base position, and how to cut it (exit 0 feasible, 1 not).
-    Check(plan_cmd::SegmentArgs),
+    Check(segment::SegmentArgs),
     /// The reachability map: build, info, validate, query.
     Map {
         #[command(subcommand)]
@@ -106,6 +110,30 @@ pub fn emit(text: &str) {
         eprintln!("error: standard output: {e}");
         std::process::exit(i32::from(EXIT_INTERNAL));
     }
+}
+
+/// Writes a text output file the user named (`option` FILE): `-` is standard output; any other
+/// path is written atomically by the rules of `basepos_outfile`.
+pub fn write_output(path: &Path, option: &str, text: &str) -> anyhow::Result<()> {
+    if path.as_os_str() == "-" {
+        emit(text);
+        return Ok(());
+    }
+    basepos_outfile::write_bytes(path, text.as_bytes()).map_err(|e| anyhow::anyhow!("{option} {e}"))
+}
+
+/// Parses a count option (a whole number, 0 or more), naming what is wrong.
+pub fn count(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number of 0 or more"))
+}
+
+/// Parses a seed option (a whole number from 0 to 2^64 - 1).
+pub fn seed(text: &str) -> Result<u64, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number from 0 to 18446744073709551615"))
 }
 
 /// `outer: inner: innermost`, the context chain of an error on one line.

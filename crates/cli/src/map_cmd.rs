@@ -9,10 +9,10 @@ use basepos_planner::parse_poses;
 use basepos_reachmap::{BuildSettings, MapFile, ReachMap, build, count_misses, write_map};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use serde_json::json;
 
+use crate::output::{MapGrid, MapInfoOut, MapStats, MapSteps, ValidateOut, to_json};
 use crate::robot_cmd::load_robot;
-use crate::{Format, Outcome};
+use crate::{Format, Outcome, count, seed};
 
 /// Map subcommands.
 #[derive(Subcommand)]
@@ -42,10 +42,10 @@ pub enum MapCommand {
         /// The map file.
         file: PathBuf,
         /// Random admissible configurations to try.
-        #[arg(long, default_value_t = 1_000_000)]
+        #[arg(long, default_value = "1000000", value_parser = count, allow_negative_numbers = true)]
         samples: usize,
         /// Seed of the sampler (the build samples a grid, not random values).
-        #[arg(long, default_value_t = 20_261_213)]
+        #[arg(long, default_value = "20261213", value_parser = seed, allow_negative_numbers = true)]
         seed: u64,
         #[command(flatten)]
         robot: RobotOption,
@@ -63,6 +63,11 @@ pub enum MapCommand {
         #[command(flatten)]
         robot: RobotOption,
     },
+    /// Print where `plan` and `check` keep the map of the robot (built there on first use).
+    Path {
+        #[command(flatten)]
+        robot: RobotOption,
+    },
 }
 
 /// `--robot FILE`.
@@ -77,16 +82,16 @@ pub struct RobotOption {
 #[derive(Args)]
 pub struct Resolution {
     /// Position cell side, mm.
-    #[arg(long, default_value_t = BuildSettings::default().cell_mm)]
+    #[arg(long, default_value_t = BuildSettings::default().cell_mm, allow_negative_numbers = true)]
     pub cell_mm: f64,
     /// Direction cells per axis (2-32).
-    #[arg(long, default_value_t = BuildSettings::default().direction_cells)]
+    #[arg(long, default_value_t = BuildSettings::default().direction_cells, value_parser = count, allow_negative_numbers = true)]
     pub direction_cells: usize,
     /// Largest step of q2 and q2 + q3, degrees.
-    #[arg(long, default_value_t = BuildSettings::default().arm_step_deg)]
+    #[arg(long, default_value_t = BuildSettings::default().arm_step_deg, allow_negative_numbers = true)]
     pub arm_step_deg: f64,
     /// Largest step of q4 and q5, degrees.
-    #[arg(long, default_value_t = BuildSettings::default().wrist_step_deg)]
+    #[arg(long, default_value_t = BuildSettings::default().wrist_step_deg, allow_negative_numbers = true)]
     pub wrist_step_deg: f64,
 }
 
@@ -108,10 +113,9 @@ pub fn default_map_path(model: &Model) -> PathBuf {
 fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> Result<ReachMap> {
     let bar = ProgressBar::new(1);
     bar.set_style(
-        ProgressStyle::with_template(
-            "building reachability map {bar:40} {pos}/{len} slices, {elapsed}",
-        )
-        .expect("valid template"),
+        // As wide as the terminal, never wider (a fixed bar wrapped at 80 columns).
+        ProgressStyle::with_template("building reachability map {wide_bar} {pos}/{len} {elapsed}")
+            .expect("valid template"),
     );
     let data = build(model, settings, &|done, total| {
         bar.set_length(total as u64);
@@ -132,6 +136,11 @@ pub fn map_for(model: &Model, explicit: Option<&Path>) -> Result<ReachMap> {
     match ReachMap::open(&path, model) {
         Ok(m) => Ok(m),
         Err(e) => {
+            basepos_outfile::check_writable(&path).with_context(|| {
+                "the map cache cannot be written, so the map cannot be built there: set \
+                 BASEPOS_MAP_DIR to a writable folder, or build one with `basepos map build \
+                 --out FILE` and pass `--map FILE`, or plan with `--no-map`"
+            })?;
             if path.exists() {
                 eprintln!("note: {e}; rebuilding it");
             } else {
@@ -161,6 +170,10 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
                 wrist_step_deg: r.wrist_step_deg,
             };
             let out = out.unwrap_or_else(|| default_map_path(&model));
+            if out.as_os_str() == "-" {
+                bail!("--out -: the map is a binary file; give a file name");
+            }
+            basepos_outfile::check_writable(&out).context("--out")?;
             let map = build_with_progress(&model, &settings, &out)?;
             let s = map.stats();
             let bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
@@ -183,18 +196,32 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
             let f = MapFile::open(&file, None)?;
             let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
             let matches = h.robot_hash == model.kinematic_hash();
-            let v = json!({
-                "format_version": basepos_reachmap::file::FORMAT_VERSION,
-                "robot_hash": format!("{:016x}", h.robot_hash),
-                "matches_robot": matches,
-                "file_bytes": f.file_bytes(),
-                "grid": {"cell_mm": g.cell_mm, "n_r": g.n_r, "n_z": g.n_z, "z_min_mm": g.z_min_mm, "direction_cells": g.n_d},
-                "settings": {"arm_step_deg": s.arm_step_deg, "wrist_step_deg": s.wrist_step_deg},
-                "stats": {"samples": st.samples, "build_seconds": st.seconds, "set_bits": st.set_bits,
-                          "eps_position_mm": st.eps_position_mm, "eps_direction": st.eps_direction},
-            });
+            let v = MapInfoOut {
+                format_version: basepos_reachmap::file::FORMAT_VERSION,
+                robot_hash: format!("{:016x}", h.robot_hash),
+                matches_robot: matches,
+                file_bytes: f.file_bytes(),
+                grid: MapGrid {
+                    cell_mm: g.cell_mm,
+                    n_r: g.n_r,
+                    n_z: g.n_z,
+                    z_min_mm: g.z_min_mm,
+                    direction_cells: g.n_d,
+                },
+                settings: MapSteps {
+                    arm_step_deg: s.arm_step_deg,
+                    wrist_step_deg: s.wrist_step_deg,
+                },
+                stats: MapStats {
+                    samples: st.samples,
+                    build_seconds: st.seconds,
+                    set_bits: st.set_bits,
+                    eps_position_mm: st.eps_position_mm,
+                    eps_direction: st.eps_direction,
+                },
+            };
             match format {
-                Format::Json => say!("{v}"),
+                Format::Json => say!("{}", to_json(&v)),
                 Format::Text => {
                     say!(
                         "basepos reachability map, format version {}",
@@ -249,7 +276,12 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
             match format {
                 Format::Json => say!(
                     "{}",
-                    json!({"samples": samples, "misses": misses, "seed": seed, "ms": ms})
+                    to_json(&ValidateOut {
+                        samples,
+                        misses,
+                        seed,
+                        ms,
+                    })
                 ),
                 Format::Text => {
                     say!("{misses} misses in {samples} reachable poses (seed {seed}, {ms:.0} ms)")
@@ -267,7 +299,7 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
             let map = ReachMap::open(&file, &model)?;
             let text =
                 std::fs::read_to_string(&poses).with_context(|| poses.display().to_string())?;
-            let rows = parse_poses(&text).map_err(|e| crate::plan_cmd::path_error(&poses, &e))?;
+            let rows = parse_poses(&text).map_err(|e| crate::segment::path_error(&poses, &e))?;
             let mut out = String::with_capacity(rows.len() * 2);
             for r in rows {
                 // Rebuild from position and angles so both column forms are read the same way.
@@ -276,6 +308,10 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
                 out.push_str(if map.allows(&pose) { "1\n" } else { "0\n" });
             }
             crate::emit(&out);
+        }
+        MapCommand::Path { robot } => {
+            let model = load_robot(robot.robot.as_deref())?;
+            say!("{}", default_map_path(&model).display());
         }
     }
     Ok(Outcome::Done)

@@ -1,81 +1,17 @@
 //! `basepos plan`: the best base position for a path segment (method sections 2, 4-7 and 10).
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, Result, bail};
-use basepos_kinematics::Model;
-use basepos_kinematics::pose::rotation_from_ypr;
+use anyhow::Result;
+use basepos_kinematics::Pose;
 use basepos_planner::plan::{CandidateResult, Plan};
-use basepos_planner::{
-    ConeGridSpec, PlanSettings, PlatformBox, Prefilter, SurfacePoint, TrackSettings, parse_path,
-    plan,
-};
-use clap::{Args, ValueEnum};
-use nalgebra::Vector3;
-use serde_json::{Value, json};
+use basepos_planner::{Prefilter, Reason, plan};
+use clap::Args;
 
 use crate::map_cmd::map_for;
-use crate::robot_cmd::load_robot;
-use crate::{Format, Outcome};
-
-/// How the robot hangs on its carriage.
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-pub enum Mount {
-    /// Standing, F1 axes as F0's.
-    Upright,
-    /// Hanging from the rail carriage: F1 turned 180 degrees about x.
-    Inverted,
-}
-
-/// Options shared by `plan` and `check`.
-#[derive(Args)]
-pub struct SegmentArgs {
-    /// Path segment: CSV with x,y,z,yaw,pitch,roll (mm, degrees, cell frame F0) or
-    /// x,y,z,qw,qx,qy,qz; see docs/path-format.md.
-    pub path: PathBuf,
-    /// Gun standoff d_gun, mm.
-    #[arg(
-        long,
-        default_value_t = 250.0,
-        value_name = "MM",
-        allow_negative_numbers = true
-    )]
-    pub standoff: f64,
-    /// Cone grid K,L,Q.
-    #[arg(long, default_value = "10,20,20", value_name = "K,L,Q")]
-    pub grid: String,
-    /// Cone radii MIN,MAX, mm.
-    #[arg(
-        long,
-        default_value = "600,3000",
-        value_name = "MIN,MAX",
-        allow_hyphen_values = true
-    )]
-    pub radii: String,
-    /// Platform motion range in F0, mm.
-    #[arg(
-        long,
-        value_name = "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
-        allow_hyphen_values = true
-    )]
-    pub platform: Option<String>,
-    /// Robot mount (default: the robot file's).
-    #[arg(long, value_enum)]
-    pub mount: Option<Mount>,
-    /// Largest joint change between consecutive poses, degrees.
-    #[arg(long, default_value_t = 30.0, value_name = "DEG")]
-    pub max_joint_step: f64,
-    /// Robot file (TOML); the bundled IRB 5500 when omitted.
-    #[arg(long, value_name = "FILE")]
-    pub robot: Option<PathBuf>,
-    /// Reachability map file (default: the cached map of the robot, built on first use).
-    #[arg(long, value_name = "FILE")]
-    pub map: Option<PathBuf>,
-    /// Output format.
-    #[arg(long, value_enum, default_value = "text")]
-    pub format: Format,
-}
+use crate::output::{PlanOut, joints_deg, to_json};
+use crate::segment::{SegmentArgs, load_segment};
+use crate::{Format, Outcome, count, write_output};
 
 /// `basepos plan` options.
 #[derive(Args)]
@@ -86,198 +22,17 @@ pub struct PlanArgs {
     #[arg(long, conflicts_with = "map")]
     pub no_map: bool,
     /// How many ranked entries to print.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value = "10", value_parser = count, allow_negative_numbers = true)]
     pub top: usize,
     /// Also list every candidate with its status.
     #[arg(long)]
     pub all: bool,
-    /// Write the best track here (CSV, one row per pose, degrees).
+    /// Write the best track here (CSV, one row per pose, degrees; `-` for standard output).
     #[arg(long, value_name = "FILE")]
     pub joints_out: Option<PathBuf>,
 }
 
-fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    if parts.len() != N {
-        bail!(
-            "--{option} {text}: expected {N} comma-separated numbers, found {}",
-            parts.len()
-        );
-    }
-    let mut out = [0.0f64; N];
-    for (o, p) in out.iter_mut().zip(&parts) {
-        *o = p
-            .parse()
-            .map_err(|_| anyhow::anyhow!("--{option} {text}: `{p}` is not a number"))?;
-        if !o.is_finite() {
-            bail!("--{option} {text}: `{p}` is not a finite number");
-        }
-    }
-    Ok(out)
-}
-
-/// Everything a segment command needs: robot, path points and planner settings.
-pub struct Segment {
-    /// The robot with the asked mount.
-    pub model: Model,
-    /// The path points.
-    pub points: Vec<SurfacePoint>,
-    /// Planner settings.
-    pub settings: PlanSettings,
-}
-
-/// Reads and checks the options and files of a segment command.
-pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
-    let [k, l, q] = numbers::<3>(&a.grid, "grid")?;
-    if [k, l, q]
-        .iter()
-        .any(|v| v.fract() != 0.0 || *v < 0.0 || *v > 1000.0)
-        || l < 1.0
-        || k < 1.0
-    {
-        bail!(
-            "--grid {}: K and L must be whole numbers from 1 to 1000, Q from 0 to 1000",
-            a.grid
-        );
-    }
-    let [r_min, r_max] = numbers::<2>(&a.radii, "radii")?;
-    if r_min < 0.0 || r_max < r_min {
-        bail!("--radii {}: need 0 <= MIN <= MAX", a.radii);
-    }
-    let platform = match &a.platform {
-        None => None,
-        Some(text) => {
-            let v = numbers::<6>(text, "platform")?;
-            if v[0] > v[1] || v[2] > v[3] || v[4] > v[5] {
-                bail!("--platform {text}: each minimum must not exceed its maximum");
-            }
-            Some(PlatformBox {
-                min_mm: Vector3::new(v[0], v[2], v[4]),
-                max_mm: Vector3::new(v[1], v[3], v[5]),
-            })
-        }
-    };
-    if !a.standoff.is_finite() || a.standoff < 0.0 {
-        bail!(
-            "--standoff {}: must be a non-negative number of mm",
-            a.standoff
-        );
-    }
-    if !(a.max_joint_step > 0.0 && a.max_joint_step <= 360.0) {
-        bail!(
-            "--max-joint-step {}: must be in (0, 360] degrees",
-            a.max_joint_step
-        );
-    }
-    let mut model = load_robot(a.robot.as_deref())?;
-    if let Some(m) = a.mount {
-        let roll = if m == Mount::Inverted {
-            std::f64::consts::PI
-        } else {
-            0.0
-        };
-        model = model.with_mount(rotation_from_ypr(0.0, 0.0, roll));
-    }
-    let text = std::fs::read_to_string(&a.path).with_context(|| a.path.display().to_string())?;
-    let points = parse_path(&text).map_err(|e| path_error(&a.path, &e))?;
-    let settings = PlanSettings {
-        standoff_mm: a.standoff,
-        grid: ConeGridSpec {
-            k: k as usize,
-            l: l as usize,
-            q: q as usize,
-            r_min_mm: r_min,
-            r_max_mm: r_max,
-        },
-        platform,
-        track: TrackSettings {
-            max_joint_step_rad: a.max_joint_step.to_radians(),
-        },
-    };
-    Ok(Segment {
-        model,
-        points,
-        settings,
-    })
-}
-
-/// `file:line: problem`, or `file: problem` for the file as a whole.
-pub fn path_error(file: &Path, e: &basepos_planner::PathError) -> anyhow::Error {
-    if e.line > 0 {
-        anyhow::anyhow!("{}:{e}", file.display())
-    } else {
-        anyhow::anyhow!("{}: {e}", file.display())
-    }
-}
-
-fn v3(v: &Vector3<f64>) -> [f64; 3] {
-    [v.x, v.y, v.z]
-}
-
-fn entry_json(r: &CandidateResult) -> Value {
-    json!({
-        "position_mm": v3(&r.candidate.position_mm),
-        "index": r.candidate.index,
-        "xi": r.track.as_ref().map(|t| t.xi),
-        "xi_star": r.xi_star,
-    })
-}
-
-fn joints_deg(r: &CandidateResult) -> Vec<Vec<f64>> {
-    r.track.as_ref().map_or_else(Vec::new, |t| {
-        t.joints
-            .iter()
-            .map(|q| q.iter().map(|v| v.to_degrees()).collect())
-            .collect()
-    })
-}
-
-/// The plan as the JSON object of method section 10.
-pub fn plan_json(p: &Plan, top: usize, all: bool) -> Value {
-    let best = p.best().map(|b| {
-        let mut e = entry_json(b);
-        e["joints_deg"] = json!(joints_deg(b));
-        e
-    });
-    let c = &p.counts;
-    let mut out = json!({
-        "best": best,
-        "weights": p.weights,
-        "counts": {
-            "candidates": c.candidates, "distinct": c.distinct, "outside_platform": c.outside_platform,
-            "pruned_by_map": c.pruned, "ik_checked": c.ik_checked, "feasible": c.feasible,
-        },
-        "ranking": p.ranking.iter().take(top).map(|&i| entry_json(&p.results[i])).collect::<Vec<_>>(),
-        "naive": {
-            "position_mm": v3(&p.naive.position_mm),
-            "feasible": p.naive.track.is_some(),
-            "xi": p.naive.track.as_ref().map(|t| t.xi),
-            "xi_star": p.naive.xi_star,
-            "better_candidates": p.naive.better_candidates,
-        },
-        "timing_ms": {
-            "setup": p.timing.setup, "prune": p.timing.prune, "ik": p.timing.ik,
-            "rank": p.timing.rank, "total": p.timing.total,
-        },
-    });
-    if all {
-        out["candidates"] = p
-            .results
-            .iter()
-            .map(|r| {
-                let mut e = json!({"index": r.candidate.index, "position_mm": v3(&r.candidate.position_mm), "status": r.status.name()});
-                if let Some(t) = &r.track {
-                    e["xi"] = json!(t.xi);
-                    e["xi_star"] = json!(r.xi_star);
-                }
-                e
-            })
-            .collect();
-    }
-    out
-}
-
-fn plan_text(p: &Plan, top: usize) -> String {
+fn plan_text(p: &Plan, top: usize, all: bool) -> String {
     let mut s = String::new();
     let c = &p.counts;
     match p.best() {
@@ -299,10 +54,13 @@ fn plan_text(p: &Plan, top: usize) -> String {
             ));
         }
     }
-    s.push_str(&format!(
-        "weights  w1 {:.4}  w2 {:.4}  w3 {:.4}\n",
-        p.weights[0], p.weights[1], p.weights[2]
-    ));
+    match p.weights {
+        Some(w) => s.push_str(&format!(
+            "weights  w1 {:.4}  w2 {:.4}  w3 {:.4}\n",
+            w[0], w[1], w[2]
+        )),
+        None => s.push_str("weights  none (no feasible candidate)\n"),
+    }
     s.push_str(&format!(
         "candidates {} ({} distinct): outside platform {}, pruned by map {}, IK checked {}, feasible {}\n",
         c.candidates, c.distinct, c.outside_platform, c.pruned, c.ik_checked, c.feasible
@@ -337,20 +95,40 @@ fn plan_text(p: &Plan, top: usize) -> String {
         "timing ms: setup {:.1}  prune {:.1}  ik {:.1}  rank {:.1}  total {:.1}\n",
         t.setup, t.prune, t.ik, t.rank, t.total
     ));
+    if all {
+        s.push_str("every candidate (index, position mm, status, first failure):\n");
+        for r in &p.results {
+            s.push_str(&candidate_line(r));
+        }
+    }
     s
 }
 
-/// Writes `text` to `path` through a temporary file and a rename.
-pub fn write_atomically(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp",
-        path.file_name().and_then(|f| f.to_str()).unwrap_or("out")
-    ));
-    let mut f = std::fs::File::create(&tmp).with_context(|| tmp.display().to_string())?;
-    f.write_all(text.as_bytes())
-        .and_then(|_| f.sync_all())
-        .with_context(|| tmp.display().to_string())?;
-    std::fs::rename(&tmp, path).with_context(|| path.display().to_string())
+/// One line of `--all`: index, position, status and why it failed (or its xi*).
+fn candidate_line(r: &CandidateResult) -> String {
+    let pos = r.candidate.position_mm;
+    let [k, l, q] = r.candidate.index;
+    let why = match (&r.failure, r.xi_star) {
+        (Some(f), _) => {
+            let rule = match f.reason {
+                Reason::Reach => "no IK solution within the joint limits".to_string(),
+                Reason::JointLimit(j) => format!("joint {} limit", j + 1),
+                Reason::WristMargin => "wrist margin".to_string(),
+                Reason::JointStep(j) => format!("joint {} step", j + 1),
+                Reason::Prefilter => "rejected by the map".to_string(),
+            };
+            format!("pose {}: {rule}", f.pose)
+        }
+        (None, Some(x)) => format!("xi* {x:.4}"),
+        (None, None) => String::new(),
+    };
+    format!(
+        "  [{k:>2},{l:>2},{q:>2}] {:>9.1} {:>9.1} {:>9.1}  {:<16} {why}\n",
+        pos.x,
+        pos.y,
+        pos.z,
+        r.status.name()
+    )
 }
 
 /// Runs `basepos plan`.
@@ -361,9 +139,7 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     } else {
         Some(map_for(&seg.model, a.segment.map.as_deref())?)
     };
-    let allows = map
-        .as_ref()
-        .map(|m| move |p: &basepos_kinematics::Pose| m.allows(p));
+    let allows = map.as_ref().map(|m| move |p: &Pose| m.allows(p));
     let p = plan(
         &seg.model,
         &seg.points,
@@ -371,18 +147,24 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         allows.as_ref().map(|f| f as &dyn Prefilter),
     );
     if let Some(out) = &a.joints_out {
-        let mut csv = String::from("pose,q1,q2,q3,q4,q5,q6\n");
-        if let Some(b) = p.best() {
-            for (i, row) in joints_deg(b).iter().enumerate() {
-                let v: Vec<String> = row.iter().map(|x| format!("{x:.6}")).collect();
-                csv.push_str(&format!("{i},{}\n", v.join(",")));
+        match p.best().and_then(|b| b.track.as_ref()) {
+            Some(track) => {
+                let mut csv = String::from("pose,q1,q2,q3,q4,q5,q6\n");
+                for (i, row) in joints_deg(track).iter().enumerate() {
+                    let v: Vec<String> = row.iter().map(|x| format!("{x:.6}")).collect();
+                    csv.push_str(&format!("{i},{}\n", v.join(",")));
+                }
+                write_output(out, "--joints-out", &csv)?;
             }
+            None => eprintln!(
+                "note: no feasible base, so no track: nothing written to {}",
+                out.display()
+            ),
         }
-        write_atomically(out, &csv)?;
     }
     match a.segment.format {
-        Format::Json => say!("{}", plan_json(&p, a.top, a.all)),
-        Format::Text => crate::emit(&plan_text(&p, a.top)),
+        Format::Json => say!("{}", to_json(&PlanOut::new(&p, a.top, a.all))),
+        Format::Text => crate::emit(&plan_text(&p, a.top, a.all)),
     }
     Ok(Outcome::Done)
 }

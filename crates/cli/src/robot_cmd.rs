@@ -2,13 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::output::{FkOut, IkOut, IkSolution, PoseOut, to_json};
+use crate::{Format, Outcome};
 use anyhow::{Context, Result, bail};
 use basepos_kinematics::pose::{pose_from_xyz_ypr, quaternion_wxyz, ypr_of};
 use basepos_kinematics::{Data, Joints, Model, Pose};
 use clap::{Args, Subcommand};
-use serde_json::{Value, json};
-
-use crate::{Format, Outcome};
 
 /// Robot subcommands.
 #[derive(Subcommand)]
@@ -77,19 +76,6 @@ fn finite_values(values: &[f64], what: &str) -> Result<()> {
     Ok(())
 }
 
-/// A pose as JSON: position, yaw/pitch/roll, quaternion and matrix rows.
-pub fn pose_json(p: &Pose) -> Value {
-    let t = p.translation.vector;
-    let ypr = ypr_of(&p.rotation).map(f64::to_degrees);
-    let m = p.rotation.matrix();
-    json!({
-        "position_mm": [t.x, t.y, t.z],
-        "ypr_deg": ypr,
-        "quaternion_wxyz": quaternion_wxyz(&p.rotation),
-        "matrix": (0..3).map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]).collect::<Vec<_>>(),
-    })
-}
-
 fn pose_text(name: &str, p: &Pose) -> String {
     let t = p.translation.vector;
     let [y, pi, r] = ypr_of(&p.rotation).map(f64::to_degrees);
@@ -112,7 +98,10 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
             match common.format {
                 Format::Json => say!(
                     "{}",
-                    json!({"flange": pose_json(&flange), "tcp": pose_json(&tcp)})
+                    to_json(&FkOut {
+                        flange: PoseOut::from(&flange),
+                        tcp: PoseOut::from(&tcp),
+                    })
                 ),
                 Format::Text => {
                     say!("{}", pose_text("flange", &flange));
@@ -138,32 +127,29 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
             };
             let mut data = Data::default();
             let sols = model.ik_all(&target, &mut data);
-            let rows: Vec<(Vec<f64>, bool)> = sols
+            let solutions: Vec<IkSolution> = sols
                 .as_slice()
                 .iter()
-                .map(|s| {
-                    (
-                        s.joints.iter().map(|v| v.to_degrees()).collect(),
-                        model.wrist().ok(s.joints[4]),
-                    )
+                .map(|s| IkSolution {
+                    joints_deg: std::array::from_fn(|j| s.joints[j].to_degrees()),
+                    wrist_ok: model.wrist().ok(s.joints[4]),
                 })
                 .collect();
             match common.format {
-                Format::Json => {
-                    let list: Vec<Value> = rows
-                        .iter()
-                        .map(|(q, ok)| json!({"joints_deg": q, "wrist_ok": ok}))
-                        .collect();
-                    say!("{}", json!({ "solutions": list }));
-                }
+                Format::Json => say!("{}", to_json(&IkOut { solutions })),
                 Format::Text => {
-                    say!("{} solution(s) within the joint limits", rows.len());
-                    for (q, ok) in &rows {
-                        let q: Vec<String> = q.iter().map(|v| format!("{v:9.4}")).collect();
+                    say!("{} solution(s) within the joint limits", solutions.len());
+                    for s in &solutions {
+                        let q: Vec<String> =
+                            s.joints_deg.iter().map(|v| format!("{v:9.4}")).collect();
                         say!(
                             "  q_deg {}  wrist {}",
                             q.join(" "),
-                            if *ok { "ok" } else { "too close to singular" }
+                            if s.wrist_ok {
+                                "ok"
+                            } else {
+                                "too close to singular"
+                            }
                         );
                     }
                 }

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 
 use crate::cone::Candidate;
 use crate::path::SurfacePoint;
-use crate::plan::{PlanSettings, Prefilter, RejectionHint, Segment, plan, prefilter_allows};
+use crate::plan::{PlanSettings, Prefilter, RejectionHint, Segment, plan, prefilter_rejection};
 use crate::track::best_track;
 
 /// One contiguous run of the path that one base position can paint.
@@ -83,7 +83,9 @@ fn search(
         .par_iter()
         .map_init(RejectionHint::default, |hint, c| {
             (settings.on_platform(&c.position_mm)
-                && prefilter.is_none_or(|f| prefilter_allows(f, targets, &c.position_mm, hint)))
+                && prefilter.is_none_or(|f| {
+                    prefilter_rejection(f, targets, &c.position_mm, hint).is_none()
+                }))
             .then_some(c)
         })
         .flatten()
@@ -112,6 +114,7 @@ fn search(
             &settings.track,
             &mut data,
         )
+        .ok()
         .map(|_| **c)
     });
     Search {

@@ -4,6 +4,8 @@
 //! criteria -> [`critic`] weights -> ranking ([`plan`]), and [`check`] answers whether a
 //! segment fits one base position and how to cut it.
 
+#![forbid(unsafe_code)]
+
 pub mod check;
 pub mod cone;
 pub mod critic;
@@ -14,6 +16,6 @@ pub mod track;
 
 pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
 pub use gun::{FlangeTargets, GunPose, gun_poses};
-pub use path::{PathError, SurfacePoint, parse_path, parse_poses};
+pub use path::{PathError, PathFile, SurfacePoint, parse_path, parse_poses, read_path};
 pub use plan::{Plan, PlanSettings, Prefilter, Status, plan};
-pub use track::{Track, TrackSettings};
+pub use track::{Failure, Reason, Track, TrackSettings};

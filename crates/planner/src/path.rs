@@ -95,6 +95,12 @@ fn layout(header: &[&str], line: usize) -> Result<Layout, PathError> {
 /// Reads pose rows (either column form) from CSV text, with no path-level checks; used for
 /// path files and for `basepos map query`. Any error rejects the whole text.
 pub fn parse_poses(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
+    parse_rows(text).map(|(points, _)| points)
+}
+
+/// The rows of [`parse_poses`] and the largest |angle| in degrees (angle form only).
+fn parse_rows(text: &str) -> Result<(Vec<SurfacePoint>, Option<f64>), PathError> {
+    let mut largest_angle: Option<f64> = None;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut layout_found: Option<(Layout, usize)> = None;
     let mut points = Vec::new();
@@ -132,6 +138,8 @@ pub fn parse_poses(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
         let (pos, rotation) = match layout {
             Layout::Ypr(idx) => {
                 let v = pick(idx);
+                let most = v[3].abs().max(v[4].abs()).max(v[5].abs());
+                largest_angle = Some(largest_angle.map_or(most, |m| m.max(most)));
                 let r = rotation_from_ypr(v[3].to_radians(), v[4].to_radians(), v[5].to_radians());
                 ([v[0], v[1], v[2]], r)
             }
@@ -164,13 +172,45 @@ pub fn parse_poses(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
     if points.is_empty() {
         return Err(err(0, "no path points after the header"));
     }
-    Ok(points)
+    Ok((points, largest_angle))
+}
+
+/// A path file as read: its points, and what a reader should be warned of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathFile {
+    /// The surface points in path order.
+    pub points: Vec<SurfacePoint>,
+    /// The largest |yaw|, |pitch| or |roll| in degrees, for files in the angle form.
+    pub largest_angle_deg: Option<f64>,
+}
+
+impl PathFile {
+    /// Whether the angles look like radians: all within +-2 pi and not all zero.
+    pub fn radians_suspected(&self) -> bool {
+        self.largest_angle_deg
+            .is_some_and(|a| a > 0.0 && a <= std::f64::consts::TAU)
+    }
+}
+
+/// Reads a path from CSV text (method section 2) as [`parse_path`] does, with the figures a
+/// reader should be warned of.
+pub fn read_path(text: &str) -> Result<PathFile, PathError> {
+    let (points, largest_angle_deg) = parse_rows(text)?;
+    check_path(&points)?;
+    Ok(PathFile {
+        points,
+        largest_angle_deg,
+    })
 }
 
 /// Reads a path from CSV text (method section 2), rejecting repeated consecutive points and unit
 /// mistakes. Nothing half-read is returned: any error rejects the whole file.
 pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
-    let points = parse_poses(text)?;
+    read_path(text).map(|f| f.points)
+}
+
+/// The path-level checks: no repeated consecutive point, no unit mistake.
+fn check_path(points: &[SurfacePoint]) -> Result<(), PathError> {
     for w in points.windows(2) {
         if basepos_kinematics::pose::poses_match(&w[0].frame, &w[1].frame) {
             return Err(err(
@@ -184,7 +224,7 @@ pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
             points[0].frame.translation.vector,
             points[0].frame.translation.vector,
         );
-        for p in &points {
+        for p in points {
             lo = lo.inf(&p.frame.translation.vector);
             hi = hi.sup(&p.frame.translation.vector);
         }
@@ -198,7 +238,7 @@ pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
             ));
         }
     }
-    Ok(points)
+    Ok(())
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@ use crate::cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
 use crate::critic::{critic_weights, maxima, normalise, weighted};
 use crate::gun::{FlangeTargets, gun_poses};
 use crate::path::SurfacePoint;
-use crate::track::{Track, TrackSettings, best_track};
+use crate::track::{Failure, Reason, Track, TrackSettings, best_track};
 
 /// A cheap test that rejects flange poses (F1) the robot cannot reach; it must never reject a
 /// reachable one. Any `Fn(&Pose) -> bool` is one; the command line passes the reachability map's
@@ -113,6 +113,8 @@ pub struct CandidateResult {
     pub status: Status,
     /// Its best track when feasible.
     pub track: Option<Track>,
+    /// Why it is not feasible (for IK and prefilter failures; `None` outside the platform).
+    pub failure: Option<Failure>,
     /// Its weighted criterion xi* when feasible.
     pub xi_star: Option<f64>,
 }
@@ -172,8 +174,8 @@ pub struct Plan {
     pub grid: ConeGrid,
     /// Every distinct candidate in index order.
     pub results: Vec<CandidateResult>,
-    /// CRITIC weights w1..w3.
-    pub weights: [f64; 3],
+    /// CRITIC weights w1..w3; `None` when no candidate is feasible.
+    pub weights: Option<[f64; 3]>,
     /// Indices into `results` of the feasible candidates, best first.
     pub ranking: Vec<usize>,
     /// Counts.
@@ -191,20 +193,21 @@ impl Plan {
     }
 }
 
-/// The pose that rejected the latest candidate, which [`prefilter_allows`] asks first:
+/// The pose that rejected the latest candidate, which [`prefilter_rejection`] asks first:
 /// neighbouring candidates tend to fall out of reach at the same pose.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RejectionHint(Option<usize>);
 
-/// Whether `prefilter` allows every pose at base `base_mm`. It asks first the pose in `hint`,
-/// then the others in [`FlangeTargets::rejection_order`], and records the pose that rejects.
-/// The answer does not depend on the order.
-pub fn prefilter_allows(
+/// A pose that `prefilter` rejects at base `base_mm`, or `None` when it allows every pose. It
+/// asks first the pose in `hint`, then the others in [`FlangeTargets::rejection_order`], and
+/// records the pose that rejects. Whether some pose is rejected does not depend on the order;
+/// which one is reported does.
+pub fn prefilter_rejection(
     prefilter: &dyn Prefilter,
     targets: &FlangeTargets,
     base_mm: &Vector3<f64>,
     hint: &mut RejectionHint,
-) -> bool {
+) -> Option<usize> {
     let first = hint.0.filter(|&i| i < targets.len());
     let rejected = first
         .into_iter()
@@ -219,7 +222,7 @@ pub fn prefilter_allows(
     if rejected.is_some() {
         hint.0 = rejected;
     }
-    rejected.is_none()
+    rejected
 }
 
 /// Plans the base position for one path segment.
@@ -234,30 +237,36 @@ pub fn plan(
     let n = targets.len();
     let t_setup = Instant::now();
 
-    let pre: Vec<Option<Status>> = grid
+    // Outside the platform, or pruned at a pose: decided before any IK.
+    let pre: Vec<Option<(Status, Option<Failure>)>> = grid
         .candidates
         .par_iter()
         .map_init(RejectionHint::default, |hint, c| {
             if !settings.on_platform(&c.position_mm) {
-                Some(Status::OutsidePlatform)
-            } else if prefilter
-                .is_some_and(|f| !prefilter_allows(f, &targets, &c.position_mm, hint))
-            {
-                Some(Status::Pruned)
-            } else {
-                None
+                return Some((Status::OutsidePlatform, None));
             }
+            let pose =
+                prefilter.and_then(|f| prefilter_rejection(f, &targets, &c.position_mm, hint))?;
+            let reason = Reason::Prefilter;
+            Some((Status::Pruned, Some(Failure { pose, reason })))
         })
         .collect();
     let t_prune = Instant::now();
 
-    let tracks: Vec<Option<Track>> = grid
+    let tracks: Vec<Option<Result<Track, Failure>>> = grid
         .candidates
         .par_iter()
         .zip(&pre)
-        .map_init(Data::default, |data, (c, status)| match status {
+        .map_init(Data::default, |data, (c, decided)| match decided {
             Some(_) => None,
-            None => best_track(model, &targets, &c.position_mm, 0..n, &settings.track, data),
+            None => Some(best_track(
+                model,
+                &targets,
+                &c.position_mm,
+                0..n,
+                &settings.track,
+                data,
+            )),
         })
         .collect();
     let t_ik = Instant::now();
@@ -267,15 +276,20 @@ pub fn plan(
         .iter()
         .zip(pre)
         .zip(tracks)
-        .map(|((c, status), track)| CandidateResult {
-            candidate: *c,
-            status: status.unwrap_or(if track.is_some() {
-                Status::Feasible
-            } else {
-                Status::Infeasible
-            }),
-            track,
-            xi_star: None,
+        .map(|((c, decided), tracked)| {
+            let (status, track, failure) = match (decided, tracked) {
+                (Some((status, failure)), _) => (status, None, failure),
+                (None, Some(Ok(track))) => (Status::Feasible, Some(track), None),
+                (None, Some(Err(failure))) => (Status::Infeasible, None, Some(failure)),
+                (None, None) => unreachable!("every undecided candidate is tracked"),
+            };
+            CandidateResult {
+                candidate: *c,
+                status,
+                track,
+                failure,
+                xi_star: None,
+            }
         })
         .collect();
     let feasible: Vec<usize> = (0..results.len())
@@ -311,7 +325,8 @@ pub fn plan(
         0..n,
         &settings.track,
         &mut Data::default(),
-    );
+    )
+    .ok();
     let naive_xi_star = naive_track
         .as_ref()
         .filter(|_| !feasible.is_empty())
@@ -348,7 +363,7 @@ pub fn plan(
     Plan {
         grid,
         results,
-        weights,
+        weights: (!feasible.is_empty()).then_some(weights),
         ranking,
         counts,
         timing,

@@ -68,8 +68,9 @@ fn turn_range(model: &Model, joint: usize, lo: f64, hi: f64) -> Range<i32> {
     k_lo..(k_hi + 1).max(k_lo)
 }
 
-/// Applies the q4/q6 turns (within limits) that minimise xi3; `None` when none fit.
-fn choose_turns(model: &Model, mut joints: Vec<Joints>) -> Option<Vec<Joints>> {
+/// Applies the q4/q6 turns (within limits) that minimise xi3; the joint (3 or 5) whose values
+/// fit no whole turn of its range otherwise.
+fn choose_turns(model: &Model, mut joints: Vec<Joints>) -> Result<Vec<Joints>, usize> {
     let bounds = |j: usize| {
         joints
             .iter()
@@ -79,9 +80,19 @@ fn choose_turns(model: &Model, mut joints: Vec<Joints>) -> Option<Vec<Joints>> {
     };
     let (lo4, hi4) = bounds(3);
     let (lo6, hi6) = bounds(5);
+    let (turns4, turns6) = (
+        turn_range(model, 3, lo4, hi4),
+        turn_range(model, 5, lo6, hi6),
+    );
+    if turns4.is_empty() {
+        return Err(3);
+    }
+    if turns6.is_empty() {
+        return Err(5);
+    }
     let mut best: Option<(f64, i32, i32)> = None;
-    for k4 in turn_range(model, 3, lo4, hi4) {
-        for k6 in turn_range(model, 5, lo6, hi6) {
+    for k4 in turns4 {
+        for k6 in turns6.clone() {
             let shift = TAU * f64::from(k4 + k6);
             let cost: f64 = joints.iter().map(|q| (q[3] + q[5] + shift).powi(4)).sum();
             let better = match best {
@@ -95,18 +106,73 @@ fn choose_turns(model: &Model, mut joints: Vec<Joints>) -> Option<Vec<Joints>> {
             }
         }
     }
-    let (_, k4, k6) = best?;
+    let (_, k4, k6) = best.expect("both turn ranges are non-empty");
     for q in &mut joints {
         q[3] += TAU * f64::from(k4);
         q[5] += TAU * f64::from(k6);
     }
-    Some(joints)
+    Ok(joints)
 }
 
-/// Whether one tracked pose keeps q1-q3 and q5 in limits and the wrist margin.
-fn pose_ok(model: &Model, q: &Joints) -> bool {
+/// Which rule of method section 6 a candidate broke first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reason {
+    /// No IK solution within the joint limits (pose 1 of a track), or the tracking IK lost the
+    /// pose.
+    Reach,
+    /// A joint (0-based) left its limits.
+    JointLimit(usize),
+    /// q5 came closer to a singular value than the wrist margin.
+    WristMargin,
+    /// A joint (0-based) moved more than the largest joint step.
+    JointStep(usize),
+    /// The prefilter (the reachability map) rejected the pose before any IK.
+    Prefilter,
+}
+
+impl Reason {
+    /// The name used in JSON output and `--all`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Reason::Reach => "reach",
+            Reason::JointLimit(_) => "joint_limit",
+            Reason::WristMargin => "wrist_margin",
+            Reason::JointStep(_) => "joint_step",
+            Reason::Prefilter => "map",
+        }
+    }
+
+    /// The joint concerned, 1-based, for limits and steps.
+    pub fn joint(self) -> Option<usize> {
+        match self {
+            Reason::JointLimit(j) | Reason::JointStep(j) => Some(j + 1),
+            _ => None,
+        }
+    }
+}
+
+/// Why a candidate is not feasible: the first pose (0-based, in the segment) at which its
+/// furthest-reaching track failed, and the rule it broke there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Failure {
+    /// The pose, 0-based.
+    pub pose: usize,
+    /// The rule.
+    pub reason: Reason,
+}
+
+/// The first rule one tracked pose breaks among q1-q3 and q5 limits and the wrist margin.
+fn pose_fault(model: &Model, q: &Joints) -> Option<Reason> {
     let l = model.limits();
-    (0..3).all(|j| l[j].contains(q[j])) && model.wrist().ok(q[4]) && l[4].fit_turn(q[4]).is_some()
+    if let Some(j) = (0..3).find(|&j| !l[j].contains(q[j])) {
+        return Some(Reason::JointLimit(j));
+    }
+    if !model.wrist().ok(q[4]) {
+        return Some(Reason::WristMargin);
+    }
+    l[4].fit_turn(q[4])
+        .is_none()
+        .then_some(Reason::JointLimit(4))
 }
 
 /// Settings of the feasibility test.
@@ -126,7 +192,8 @@ impl Default for TrackSettings {
 
 /// The best feasible track of base `base_mm` over poses `poses` (method section 6): every IK
 /// branch of the first pose starts a track, each is followed by tracking IK; the feasible track
-/// with the smallest xi1 + xi2 + xi3 wins. `None` when no track is feasible.
+/// with the smallest xi1 + xi2 + xi3 wins. Without one, the [`Failure`] of the track that got
+/// furthest (the first such branch on a tie); its pose counts from `poses.start`.
 pub fn best_track(
     model: &Model,
     targets: &FlangeTargets,
@@ -134,35 +201,53 @@ pub fn best_track(
     poses: Range<usize>,
     settings: &TrackSettings,
     data: &mut Data,
-) -> Option<Track> {
+) -> Result<Track, Failure> {
     let first = targets.at(poses.start, base_mm);
     let starts = model.ik_all(&first, data);
     let mut best: Option<Track> = None;
+    let mut furthest: Option<Failure> = None;
+    let mut fail = |pose: usize, reason: Reason| {
+        if furthest.is_none_or(|f| pose > f.pose) {
+            furthest = Some(Failure { pose, reason });
+        }
+    };
     for start in starts.as_slice() {
-        if !pose_ok(model, &start.joints) {
+        if let Some(reason) = pose_fault(model, &start.joints) {
+            fail(0, reason);
             continue;
         }
         let mut joints = Vec::with_capacity(poses.len());
         joints.push(start.joints);
         let mut prev = start.joints;
-        let followed = (poses.start + 1..poses.end).all(|i| {
+        let mut broke = None;
+        for i in poses.start + 1..poses.end {
             let target = targets.at(i, base_mm);
-            match model.ik_track(&target, &prev, data) {
-                Some(q)
-                    if (q - prev).amax() <= settings.max_joint_step_rad && pose_ok(model, &q) =>
-                {
-                    joints.push(q);
-                    prev = q;
-                    true
-                }
-                _ => false,
+            let Some(q) = model.ik_track(&target, &prev, data) else {
+                broke = Some((i, Reason::Reach));
+                break;
+            };
+            let step = (q - prev).abs();
+            if step.amax() > settings.max_joint_step_rad {
+                broke = Some((i, Reason::JointStep(step.imax())));
+                break;
             }
-        });
-        if !followed {
+            if let Some(reason) = pose_fault(model, &q) {
+                broke = Some((i, reason));
+                break;
+            }
+            joints.push(q);
+            prev = q;
+        }
+        if let Some((i, reason)) = broke {
+            fail(i - poses.start, reason);
             continue;
         }
-        let Some(joints) = choose_turns(model, joints) else {
-            continue;
+        let joints = match choose_turns(model, joints) {
+            Ok(joints) => joints,
+            Err(joint) => {
+                fail(poses.len() - 1, Reason::JointLimit(joint));
+                continue;
+            }
         };
         let track = Track {
             xi: criteria(model, &joints),
@@ -172,7 +257,10 @@ pub fn best_track(
             best = Some(track);
         }
     }
-    best
+    best.ok_or(furthest.unwrap_or(Failure {
+        pose: 0,
+        reason: Reason::Reach,
+    }))
 }
 
 #[cfg(test)]
@@ -203,6 +291,9 @@ mod tests {
         let model = Model::irb5500();
         let q = Joints::new(0.0, 0.0, 0.0, 3.0 * PI, 1.0, 0.5);
         let chosen = choose_turns(&model, vec![q]).unwrap();
+        let far = Joints::new(0.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+        let wound = Joints::new(0.0, 0.0, 0.0, 8.1 * PI, 1.0, 0.0);
+        assert_eq!(choose_turns(&model, vec![far, wound]), Err(3));
         let sum = chosen[0][3] + chosen[0][5];
         assert!(
             (sum - (PI + 0.5)).abs() < 1e-12 || (sum - (-PI + 0.5)).abs() < 1e-12,

@@ -7,7 +7,6 @@
 //! whole before use.
 
 use std::fs::File;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use bytemuck::{Pod, Zeroable};
@@ -57,13 +56,16 @@ const HEADER_BYTES: usize = std::mem::size_of::<Header>();
 #[derive(Debug, thiserror::Error)]
 pub enum MapFileError {
     /// It cannot be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The system's error.
         source: std::io::Error,
     },
+    /// It cannot be written there (a directory, a device, a read-only file, ...).
+    #[error(transparent)]
+    Write(#[from] basepos_outfile::OutFileError),
     /// It is not a map, or it is damaged.
     #[error("{path}: {problem}")]
     Invalid {
@@ -223,7 +225,8 @@ fn check(
     Ok((header, grid, layout, parts))
 }
 
-/// Writes `map` to `path` atomically (temporary file, sync, rename).
+/// Writes `map` to `path` atomically, by the rules of `basepos_outfile` (temporary file, sync,
+/// rename; links followed; devices, directories and read-only files refused).
 pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
     let g = &map.grid;
     let layout = SphereLayout::new(g);
@@ -275,25 +278,10 @@ pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
         header_checksum: 0,
     };
     h.header_checksum = u64::from(checksum(&bytemuck::bytes_of(&h)[..HEADER_BYTES - 8]));
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
-    }
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "map".into());
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = File::create(&tmp)?;
-        f.write_all(bytemuck::bytes_of(&h))?;
-        f.write_all(&payload)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(path, e));
-    }
+    basepos_outfile::write_atomically(path, |out| {
+        out.write_all(bytemuck::bytes_of(&h))?;
+        out.write_all(&payload)
+    })?;
     Ok(())
 }
 

@@ -1,0 +1,582 @@
+//! What `--format json` prints: one `#[derive(Serialize)]` type per object, built from the
+//! libraries' answers in one place each. `docs/json.md` is generated from these types (their
+//! doc comments are the field descriptions; see the test at the end).
+
+use basepos_kinematics::Pose;
+use basepos_kinematics::pose::{quaternion_wxyz, ypr_of};
+use basepos_planner::check::{Coverage, Run, SegmentCheck};
+use basepos_planner::plan::{CandidateResult, Counts, Naive, Plan, Timing};
+use basepos_planner::{Candidate, Failure, Track};
+use nalgebra::Vector3;
+use serde::Serialize;
+
+#[cfg(test)]
+use schemars::JsonSchema;
+
+fn xyz(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// A candidate base position of the cone grid.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct Base {
+    /// Base position in F0, mm.
+    pub position_mm: [f64; 3],
+    /// Cone-grid index [k, l, q] (method section 5).
+    pub index: [usize; 3],
+}
+
+impl From<&Candidate> for Base {
+    fn from(c: &Candidate) -> Base {
+        Base {
+            position_mm: xyz(&c.position_mm),
+            index: c.index,
+        }
+    }
+}
+
+/// A feasible candidate with its criteria.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct Ranked {
+    #[serde(flatten)]
+    base: Base,
+    /// Criteria [xi1, xi2, xi3] of its track (method section 7).
+    xi: [f64; 3],
+    /// Weighted, normalised criterion xi* (smaller is better).
+    xi_star: f64,
+}
+
+impl Ranked {
+    fn of(r: &CandidateResult) -> Option<Ranked> {
+        Some(Ranked {
+            base: Base::from(&r.candidate),
+            xi: r.track.as_ref()?.xi,
+            xi_star: r.xi_star?,
+        })
+    }
+}
+
+/// The best base position.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct Best {
+    #[serde(flatten)]
+    ranked: Ranked,
+    /// Its joint track: one row [q1..q6] per path pose, degrees (this model's convention).
+    joints_deg: Vec<[f64; 6]>,
+}
+
+/// The joint track in degrees, one row per pose.
+pub fn joints_deg(t: &Track) -> Vec<[f64; 6]> {
+    t.joints
+        .iter()
+        .map(|q| std::array::from_fn(|j| q[j].to_degrees()))
+        .collect()
+}
+
+/// Candidate counts (method section 5).
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct CountsOut {
+    /// The paper's count (K+1) L (Q+1).
+    candidates: usize,
+    /// Distinct candidates evaluated (k = 0 counted once).
+    distinct: usize,
+    /// Outside the platform box.
+    outside_platform: usize,
+    /// Rejected by the reachability map before any IK.
+    pruned_by_map: usize,
+    /// Checked with IK tracks.
+    ik_checked: usize,
+    /// Feasible.
+    feasible: usize,
+}
+
+impl From<&Counts> for CountsOut {
+    fn from(c: &Counts) -> CountsOut {
+        CountsOut {
+            candidates: c.candidates,
+            distinct: c.distinct,
+            outside_platform: c.outside_platform,
+            pruned_by_map: c.pruned,
+            ik_checked: c.ik_checked,
+            feasible: c.feasible,
+        }
+    }
+}
+
+/// The paper's naive base, P'c + 2500 mm along the normal, for comparison.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct NaiveOut {
+    /// Its position in F0, mm.
+    position_mm: [f64; 3],
+    /// Whether it has a feasible track.
+    feasible: bool,
+    /// Its criteria [xi1, xi2, xi3] when feasible.
+    xi: Option<[f64; 3]>,
+    /// Its xi* against the feasible set's maxima and weights.
+    xi_star: Option<f64>,
+    /// How many feasible candidates have a smaller xi*.
+    better_candidates: Option<usize>,
+}
+
+impl From<&Naive> for NaiveOut {
+    fn from(n: &Naive) -> NaiveOut {
+        NaiveOut {
+            position_mm: xyz(&n.position_mm),
+            feasible: n.track.is_some(),
+            xi: n.track.as_ref().map(|t| t.xi),
+            xi_star: n.xi_star,
+            better_candidates: n.better_candidates,
+        }
+    }
+}
+
+/// Wall time per stage of `plan`, milliseconds.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct PlanTiming {
+    /// Gun poses, flange targets and the cone grid.
+    setup: f64,
+    /// Platform box and map.
+    prune: f64,
+    /// IK tracks.
+    ik: f64,
+    /// Weights and ranking.
+    rank: f64,
+    /// Everything.
+    total: f64,
+}
+
+impl From<&Timing> for PlanTiming {
+    fn from(t: &Timing) -> PlanTiming {
+        PlanTiming {
+            setup: t.setup,
+            prune: t.prune,
+            ik: t.ik,
+            rank: t.rank,
+            total: t.total,
+        }
+    }
+}
+
+/// Why a candidate is not feasible.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct FailureOut {
+    /// The pose (0-based) at which its furthest-reaching track failed.
+    pose: usize,
+    /// The rule: `reach`, `joint_limit`, `wrist_margin`, `joint_step` or `map`.
+    reason: &'static str,
+    /// The joint (1-based) for `joint_limit` and `joint_step`.
+    joint: Option<usize>,
+}
+
+impl From<&Failure> for FailureOut {
+    fn from(f: &Failure) -> FailureOut {
+        FailureOut {
+            pose: f.pose,
+            reason: f.reason.name(),
+            joint: f.reason.joint(),
+        }
+    }
+}
+
+/// One candidate of `--all`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct CandidateOut {
+    #[serde(flatten)]
+    base: Base,
+    /// `outside_platform`, `pruned`, `infeasible` or `feasible`.
+    status: &'static str,
+    /// Why it failed (pruned and infeasible candidates).
+    failure: Option<FailureOut>,
+    /// Criteria of feasible candidates.
+    xi: Option<[f64; 3]>,
+    /// xi* of feasible candidates.
+    xi_star: Option<f64>,
+}
+
+impl From<&CandidateResult> for CandidateOut {
+    fn from(r: &CandidateResult) -> CandidateOut {
+        CandidateOut {
+            base: Base::from(&r.candidate),
+            status: r.status.name(),
+            failure: r.failure.as_ref().map(FailureOut::from),
+            xi: r.track.as_ref().map(|t| t.xi),
+            xi_star: r.xi_star,
+        }
+    }
+}
+
+/// `basepos plan --format json` (method section 10).
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct PlanOut {
+    /// The best base position; `null` when nothing is feasible.
+    best: Option<Best>,
+    /// CRITIC weights [w1, w2, w3]; `null` when nothing is feasible.
+    weights: Option<[f64; 3]>,
+    /// Candidate counts.
+    counts: CountsOut,
+    /// The `--top` best candidates, best first.
+    ranking: Vec<Ranked>,
+    /// The paper's naive base.
+    naive: NaiveOut,
+    /// Wall time per stage, ms.
+    timing_ms: PlanTiming,
+    /// With `--all`: every distinct candidate in index order.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    candidates: Option<Vec<CandidateOut>>,
+}
+
+impl PlanOut {
+    /// The JSON answer of a plan, with the `top` best and, with `all`, every candidate.
+    pub fn new(p: &Plan, top: usize, all: bool) -> PlanOut {
+        PlanOut {
+            best: p.best().and_then(|b| {
+                Some(Best {
+                    ranked: Ranked::of(b)?,
+                    joints_deg: joints_deg(b.track.as_ref()?),
+                })
+            }),
+            weights: p.weights,
+            counts: CountsOut::from(&p.counts),
+            ranking: p
+                .ranking
+                .iter()
+                .take(top)
+                .filter_map(|&i| Ranked::of(&p.results[i]))
+                .collect(),
+            naive: NaiveOut::from(&p.naive),
+            timing_ms: PlanTiming::from(&p.timing),
+            candidates: all.then(|| p.results.iter().map(CandidateOut::from).collect()),
+        }
+    }
+}
+
+/// How much of the segment one candidate reaches.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct CoverageOut {
+    /// Largest share of poses the map allows from one candidate (an upper bound).
+    map_bound: f64,
+    /// Share of poses that candidate reaches exactly, each on its own.
+    exact: f64,
+    #[serde(flatten)]
+    base: Base,
+}
+
+impl From<&Coverage> for CoverageOut {
+    fn from(c: &Coverage) -> CoverageOut {
+        CoverageOut {
+            map_bound: c.prefilter_bound,
+            exact: c.exact,
+            base: Base::from(&c.candidate),
+        }
+    }
+}
+
+/// One contiguous run of the path that one base can paint.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct RunOut {
+    /// First pose, 0-based.
+    first: usize,
+    /// Last pose, 0-based, inclusive.
+    last: usize,
+    #[serde(flatten)]
+    base: Base,
+    /// Its xi* within the run's own plan.
+    xi_star: f64,
+}
+
+impl From<&Run> for RunOut {
+    fn from(r: &Run) -> RunOut {
+        RunOut {
+            first: r.first,
+            last: r.last,
+            base: Base::from(&r.best),
+            xi_star: r.xi_star,
+        }
+    }
+}
+
+/// Wall time of `check`, milliseconds.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct CheckTiming {
+    /// The verdict.
+    verdict: f64,
+    /// The cut into runs.
+    cut: f64,
+}
+
+/// `basepos check --format json` (method section 9).
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct CheckOut {
+    /// Whether one base paints the whole segment.
+    feasible: bool,
+    /// Whether the map alone proved "infeasible" (certain).
+    certain_by_map: bool,
+    /// A feasible base when there is one.
+    witness: Option<Base>,
+    /// When infeasible: how much one candidate reaches.
+    coverage: Option<CoverageOut>,
+    /// When infeasible: the fewest feasible runs in path order (empty when some pose is
+    /// reachable from no candidate of its own grid).
+    runs: Vec<RunOut>,
+    /// Wall time, ms.
+    timing_ms: CheckTiming,
+}
+
+impl From<&SegmentCheck> for CheckOut {
+    fn from(c: &SegmentCheck) -> CheckOut {
+        CheckOut {
+            feasible: c.feasible,
+            certain_by_map: c.certain_by_prefilter,
+            witness: c.witness.as_ref().map(Base::from),
+            coverage: c.coverage.as_ref().map(CoverageOut::from),
+            runs: c.runs.iter().map(RunOut::from).collect(),
+            timing_ms: CheckTiming {
+                verdict: c.timing_ms.0,
+                cut: c.timing_ms.1,
+            },
+        }
+    }
+}
+
+/// A pose in F1.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct PoseOut {
+    /// Position, mm.
+    position_mm: [f64; 3],
+    /// Yaw, pitch, roll (R = Rz Ry Rx), degrees.
+    ypr_deg: [f64; 3],
+    /// Unit quaternion [w, x, y, z].
+    quaternion_wxyz: [f64; 4],
+    /// Rotation matrix, row by row.
+    matrix: [[f64; 3]; 3],
+}
+
+impl From<&Pose> for PoseOut {
+    fn from(p: &Pose) -> PoseOut {
+        let m = p.rotation.matrix();
+        PoseOut {
+            position_mm: xyz(&p.translation.vector),
+            ypr_deg: ypr_of(&p.rotation).map(f64::to_degrees),
+            quaternion_wxyz: quaternion_wxyz(&p.rotation),
+            matrix: std::array::from_fn(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]),
+        }
+    }
+}
+
+/// `basepos robot fk --format json`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct FkOut {
+    /// The flange pose.
+    pub flange: PoseOut,
+    /// The tool centre point.
+    pub tcp: PoseOut,
+}
+
+/// One IK solution.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct IkSolution {
+    /// Joint values q1..q6, degrees.
+    pub joints_deg: [f64; 6],
+    /// Whether q5 keeps the wrist margin.
+    pub wrist_ok: bool,
+}
+
+/// `basepos robot ik --format json`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct IkOut {
+    /// Every solution within the joint limits, in branch order.
+    pub solutions: Vec<IkSolution>,
+}
+
+/// The map's grid.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct MapGrid {
+    /// Position cell side, mm.
+    pub cell_mm: f64,
+    /// Cells along the radius.
+    pub n_r: usize,
+    /// Cells along z.
+    pub n_z: usize,
+    /// Lowest z, mm.
+    pub z_min_mm: f64,
+    /// Direction cells per axis.
+    pub direction_cells: usize,
+}
+
+/// The map's build steps.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct MapSteps {
+    /// Largest step of q2 and q2 + q3, degrees.
+    pub arm_step_deg: f64,
+    /// Largest step of q4 and q5, degrees.
+    pub wrist_step_deg: f64,
+}
+
+/// The map's build figures.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct MapStats {
+    /// Configurations sampled.
+    pub samples: u64,
+    /// Build time, s.
+    pub build_seconds: f64,
+    /// Direction bits set.
+    pub set_bits: u64,
+    /// Dilation bound of positions, mm.
+    pub eps_position_mm: f64,
+    /// Dilation bound of directions (chord of the unit sphere).
+    pub eps_direction: f64,
+}
+
+/// `basepos map info --format json`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct MapInfoOut {
+    /// Map file format version.
+    pub format_version: u32,
+    /// Hash of the robot model it was built for, hexadecimal.
+    pub robot_hash: String,
+    /// Whether that is the robot asked (`--robot`, default the bundled one).
+    pub matches_robot: bool,
+    /// File size, bytes.
+    pub file_bytes: usize,
+    /// Grid.
+    pub grid: MapGrid,
+    /// Build steps.
+    pub settings: MapSteps,
+    /// Build figures.
+    pub stats: MapStats,
+}
+
+/// `basepos map validate --format json`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct ValidateOut {
+    /// Random admissible configurations tried.
+    pub samples: usize,
+    /// Reachable flange poses the map rejected (must be 0).
+    pub misses: usize,
+    /// Seed of the sampler.
+    pub seed: u64,
+    /// Wall time, ms.
+    pub ms: f64,
+}
+
+/// One JSON line of any of these types (for `say!`).
+pub fn to_json<T: Serialize>(value: &T) -> String {
+    serde_json::to_string(value).expect("output types serialise")
+}
+
+#[cfg(test)]
+mod tests {
+    //! `docs/json.md` is generated from the types above: this test writes it afresh when
+    //! `BASEPOS_BLESS=1` and otherwise fails when the file differs from the types.
+    use super::*;
+    use serde_json::Value;
+
+    fn type_name(schema: &Value, defs: &Value) -> String {
+        if let Some(r) = schema.get("$ref").and_then(Value::as_str) {
+            return format!("object ({})", r.rsplit('/').next().unwrap_or(r));
+        }
+        if let Some(any) = schema.get("anyOf").and_then(Value::as_array) {
+            let parts: Vec<String> = any.iter().map(|s| type_name(s, defs)).collect();
+            return parts.join(" or ");
+        }
+        let kind = |t: &Value| match t.as_str() {
+            Some("array") => {
+                let item = schema
+                    .get("items")
+                    .map_or("?".to_string(), |i| type_name(i, defs));
+                match (schema.get("minItems"), schema.get("maxItems")) {
+                    (Some(a), Some(b)) if a == b => format!("array of {a} {item}"),
+                    _ => format!("array of {item}"),
+                }
+            }
+            Some(other) => other.to_string(),
+            None => "?".into(),
+        };
+        match schema.get("type") {
+            Some(Value::Array(types)) => types.iter().map(kind).collect::<Vec<_>>().join(" or "),
+            Some(t) => kind(t),
+            None => "any".into(),
+        }
+        .replace("integer", "whole number")
+    }
+
+    fn table(title: &str, schema: &Value, defs: &Value, out: &mut String) {
+        out.push_str(&format!("\n### {title}\n\n"));
+        if let Some(d) = schema.get("description").and_then(Value::as_str) {
+            out.push_str(&format!("{}\n\n", d.replace('\n', " ")));
+        }
+        out.push_str("| field | type | meaning |\n| --- | --- | --- |\n");
+        let props = schema["properties"].as_object().expect("an object");
+        for (name, p) in props {
+            let desc = p
+                .get("description")
+                .and_then(Value::as_str)
+                .unwrap_or("")
+                .replace('\n', " ");
+            out.push_str(&format!("| `{name}` | {} | {desc} |\n", type_name(p, defs)));
+        }
+    }
+
+    fn document<T: JsonSchema>(command: &str, out: &mut String) {
+        let schema = schemars::schema_for!(T);
+        let v = schema.as_value();
+        let empty = Value::Object(Default::default());
+        let defs = v.get("$defs").unwrap_or(&empty);
+        out.push_str(&format!("\n## `{command}`\n"));
+        table("the object", v, defs, out);
+        if let Some(d) = defs.as_object() {
+            for (name, s) in d {
+                table(name, s, defs, out);
+            }
+        }
+    }
+
+    #[test]
+    fn json_docs_are_generated_from_the_types() {
+        let mut text = String::from(
+            "# JSON output\n\n\
+             Generated from the output types in `crates/cli/src/output.rs` (their doc comments) by\n\
+             `BASEPOS_BLESS=1 cargo test --release -p basepos json_docs`; do not edit by hand.\n\
+             Every command prints one JSON object on one line with `--format json`. Lengths are\n\
+             millimetres, angles degrees, positions in F0 unless a field says otherwise; `null`\n\
+             stands for \"none\". Objects are listed with their fields in alphabetical order.\n",
+        );
+        document::<PlanOut>("basepos plan", &mut text);
+        document::<CheckOut>("basepos check", &mut text);
+        document::<FkOut>("basepos robot fk", &mut text);
+        document::<IkOut>("basepos robot ik", &mut text);
+        document::<MapInfoOut>("basepos map info", &mut text);
+        document::<ValidateOut>("basepos map validate", &mut text);
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/json.md");
+        if std::env::var_os("BASEPOS_BLESS").is_some() {
+            std::fs::write(path, &text).unwrap();
+        }
+        let current = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            current == text,
+            "docs/json.md is out of date: run BASEPOS_BLESS=1 cargo test --release -p basepos json_docs"
+        );
+    }
+}

@@ -1,0 +1,207 @@
+//! The options and files that `plan` and `check` share: the path segment, the robot, the grid
+//! and the feasibility settings (method sections 2, 4-6).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use basepos_kinematics::Model;
+use basepos_kinematics::pose::rotation_from_ypr;
+use basepos_planner::{
+    ConeGridSpec, PlanSettings, PlatformBox, SurfacePoint, TrackSettings, read_path,
+};
+use clap::{Args, ValueEnum};
+use nalgebra::Vector3;
+
+use crate::Format;
+use crate::robot_cmd::load_robot;
+
+/// How the robot hangs on its carriage.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Mount {
+    /// Standing, F1 axes as F0's.
+    Upright,
+    /// Hanging from the rail carriage: F1 turned 180 degrees about x.
+    Inverted,
+}
+
+/// Options shared by `plan` and `check`.
+#[derive(Args)]
+pub struct SegmentArgs {
+    /// Path segment: CSV with x,y,z,yaw,pitch,roll (mm, degrees, cell frame F0) or
+    /// x,y,z,qw,qx,qy,qz; see docs/path-format.md.
+    pub path: PathBuf,
+    /// Gun standoff d_gun, mm.
+    #[arg(
+        long,
+        default_value_t = 250.0,
+        value_name = "MM",
+        allow_negative_numbers = true
+    )]
+    pub standoff: f64,
+    /// Cone grid K,L,Q.
+    #[arg(
+        long,
+        default_value = "10,20,20",
+        value_name = "K,L,Q",
+        allow_hyphen_values = true
+    )]
+    pub grid: String,
+    /// Cone radii MIN,MAX, mm.
+    #[arg(
+        long,
+        default_value = "600,3000",
+        value_name = "MIN,MAX",
+        allow_hyphen_values = true
+    )]
+    pub radii: String,
+    /// Platform motion range in F0, mm.
+    #[arg(
+        long,
+        value_name = "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
+        allow_hyphen_values = true
+    )]
+    pub platform: Option<String>,
+    /// Robot mount (default: the robot file's).
+    #[arg(long, value_enum)]
+    pub mount: Option<Mount>,
+    /// Largest joint change between consecutive poses, degrees.
+    #[arg(
+        long,
+        default_value_t = 30.0,
+        value_name = "DEG",
+        allow_negative_numbers = true
+    )]
+    pub max_joint_step: f64,
+    /// Robot file (TOML); the bundled IRB 5500 when omitted.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Reachability map file (default: the cached map of the robot, built on first use).
+    #[arg(long, value_name = "FILE")]
+    pub map: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: Format,
+}
+
+fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != N {
+        bail!(
+            "--{option} {text}: expected {N} comma-separated numbers, found {}",
+            parts.len()
+        );
+    }
+    let mut out = [0.0f64; N];
+    for (o, p) in out.iter_mut().zip(&parts) {
+        *o = p
+            .parse()
+            .map_err(|_| anyhow::anyhow!("--{option} {text}: `{p}` is not a number"))?;
+        if !o.is_finite() {
+            bail!("--{option} {text}: `{p}` is not a finite number");
+        }
+    }
+    Ok(out)
+}
+
+/// Everything a segment command needs: robot, path points and planner settings.
+pub struct Segment {
+    /// The robot with the asked mount.
+    pub model: Model,
+    /// The path points.
+    pub points: Vec<SurfacePoint>,
+    /// Planner settings.
+    pub settings: PlanSettings,
+}
+
+/// Reads and checks the options and files of a segment command.
+pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
+    let [k, l, q] = numbers::<3>(&a.grid, "grid")?;
+    if [k, l, q]
+        .iter()
+        .any(|v| v.fract() != 0.0 || *v < 0.0 || *v > 1000.0)
+        || l < 1.0
+        || k < 1.0
+    {
+        bail!(
+            "--grid {}: K and L must be whole numbers from 1 to 1000, Q from 0 to 1000",
+            a.grid
+        );
+    }
+    let [r_min, r_max] = numbers::<2>(&a.radii, "radii")?;
+    if r_min < 0.0 || r_max < r_min {
+        bail!("--radii {}: need 0 <= MIN <= MAX", a.radii);
+    }
+    let platform = match &a.platform {
+        None => None,
+        Some(text) => {
+            let v = numbers::<6>(text, "platform")?;
+            if v[0] > v[1] || v[2] > v[3] || v[4] > v[5] {
+                bail!("--platform {text}: each minimum must not exceed its maximum");
+            }
+            Some(PlatformBox {
+                min_mm: Vector3::new(v[0], v[2], v[4]),
+                max_mm: Vector3::new(v[1], v[3], v[5]),
+            })
+        }
+    };
+    if !a.standoff.is_finite() || a.standoff < 0.0 {
+        bail!(
+            "--standoff {}: must be a non-negative number of mm",
+            a.standoff
+        );
+    }
+    if !(a.max_joint_step > 0.0 && a.max_joint_step <= 360.0) {
+        bail!(
+            "--max-joint-step {}: must be in (0, 360] degrees",
+            a.max_joint_step
+        );
+    }
+    let mut model = load_robot(a.robot.as_deref())?;
+    if let Some(m) = a.mount {
+        let roll = if m == Mount::Inverted {
+            std::f64::consts::PI
+        } else {
+            0.0
+        };
+        model = model.with_mount(rotation_from_ypr(0.0, 0.0, roll));
+    }
+    let text = std::fs::read_to_string(&a.path).with_context(|| a.path.display().to_string())?;
+    let file = read_path(&text).map_err(|e| path_error(&a.path, &e))?;
+    if file.radians_suspected() {
+        eprintln!(
+            "warning: {}: every angle lies within +-2 pi (largest {:.3}): radians? \
+             The path file's angles are degrees (docs/path-format.md).",
+            a.path.display(),
+            file.largest_angle_deg.unwrap_or(0.0)
+        );
+    }
+    let points = file.points;
+    let settings = PlanSettings {
+        standoff_mm: a.standoff,
+        grid: ConeGridSpec {
+            k: k as usize,
+            l: l as usize,
+            q: q as usize,
+            r_min_mm: r_min,
+            r_max_mm: r_max,
+        },
+        platform,
+        track: TrackSettings {
+            max_joint_step_rad: a.max_joint_step.to_radians(),
+        },
+    };
+    Ok(Segment {
+        model,
+        points,
+        settings,
+    })
+}
+
+/// `file:line: problem`, or `file: problem` for the file as a whole.
+pub fn path_error(file: &Path, e: &basepos_planner::PathError) -> anyhow::Error {
+    if e.line > 0 {
+        anyhow::anyhow!("{}:{e}", file.display())
+    } else {
+        anyhow::anyhow!("{}: {e}", file.display())
+    }
+}

@@ -1,0 +1,270 @@
+//! How `basepos` writes a file the user names (a joint track, a map, a report): atomically and
+//! without surprises.
+//!
+//! - The bytes go to a temporary file beside the target, are synced, and replace the target by
+//!   a rename: an interrupted write leaves the old file or nothing, never half a file.
+//! - A symbolic link is followed to its target, which is written; the link stays.
+//! - A directory, a device, a pipe or a socket is refused, and so is an existing file without
+//!   write permission (even for root, who could otherwise replace it).
+//! - An existing file keeps its mode; a new one gets the process's default.
+//! - Errors name the path as the user typed it, never the temporary file.
+#![forbid(unsafe_code)]
+
+use std::fs::{self, OpenOptions};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// Why a file could not be written; the path is the one the caller was given.
+#[derive(Debug, thiserror::Error)]
+pub enum OutFileError {
+    /// The target is something other than a regular file.
+    #[error("{path}: {what}; not replaced")]
+    NotAFile {
+        /// The path as given.
+        path: PathBuf,
+        /// What it is instead.
+        what: &'static str,
+    },
+    /// The target exists and has no write permission.
+    #[error("{path}: is read-only; not replaced")]
+    ReadOnly {
+        /// The path as given.
+        path: PathBuf,
+    },
+    /// The link chain does not end (a loop, or more than 40 links).
+    #[error("{path}: too many levels of symbolic links")]
+    LinkLoop {
+        /// The path as given.
+        path: PathBuf,
+    },
+    /// The system refused (no such folder, no permission, disk full, ...).
+    #[error("{path}")]
+    Io {
+        /// The path as given.
+        path: PathBuf,
+        /// The system's error.
+        source: io::Error,
+    },
+}
+
+/// Follows `path` through symbolic links to the file that a write should replace.
+fn final_target(path: &Path) -> Result<PathBuf, OutFileError> {
+    let mut target = path.to_path_buf();
+    for _ in 0..40 {
+        match fs::symlink_metadata(&target) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = fs::read_link(&target).map_err(|source| OutFileError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
+                target = match target.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            _ => return Ok(target),
+        }
+    }
+    Err(OutFileError::LinkLoop {
+        path: path.to_path_buf(),
+    })
+}
+
+/// Checks that `path` (typed by the user) may be written, and returns the file to replace and
+/// its mode to keep, if it exists.
+fn writable_target(path: &Path) -> Result<(PathBuf, Option<fs::Permissions>), OutFileError> {
+    let target = final_target(path)?;
+    match fs::metadata(&target) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok((target, None)),
+        Err(source) => Err(OutFileError::Io {
+            path: path.to_path_buf(),
+            source,
+        }),
+        Ok(m) => {
+            let not = |what| OutFileError::NotAFile {
+                path: path.to_path_buf(),
+                what,
+            };
+            if m.is_dir() {
+                return Err(not("is a directory"));
+            }
+            if !m.is_file() {
+                return Err(not("is not a regular file (a device, pipe or socket)"));
+            }
+            if m.permissions().readonly() {
+                return Err(OutFileError::ReadOnly {
+                    path: path.to_path_buf(),
+                });
+            }
+            Ok((target, Some(m.permissions())))
+        }
+    }
+}
+
+/// Whether a file at `path` could be written now (folders created, links followed, the same
+/// refusals as [`write_atomically`]), found by creating and removing a temporary file beside
+/// it: the check to run before a long computation whose result goes there.
+pub fn check_writable(path: &Path) -> Result<(), OutFileError> {
+    let (target, _) = writable_target(path)?;
+    let io_err = |source| OutFileError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
+        fs::create_dir_all(dir).map_err(io_err)?;
+    }
+    let probe = temporary_beside(&target);
+    OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(io_err)?;
+    fs::remove_file(&probe).map_err(io_err)
+}
+
+fn temporary_beside(target: &Path) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    target.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Writes the file at `path` atomically: `fill` writes the contents into a temporary file
+/// beside the target, which then replaces it (see the crate's rules). Missing folders are
+/// created.
+pub fn write_atomically(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), OutFileError> {
+    let (target, mode) = writable_target(path)?;
+    let io_err = |source| OutFileError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
+        fs::create_dir_all(dir).map_err(io_err)?;
+    }
+    let tmp = temporary_beside(&target);
+    let result = (|| {
+        let mut file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+        {
+            let mut out = io::BufWriter::new(&mut file);
+            fill(&mut out)?;
+            out.flush()?;
+        }
+        if let Some(mode) = mode {
+            file.set_permissions(mode)?;
+        }
+        file.sync_all()?;
+        fs::rename(&tmp, &target)
+    })();
+    if let Err(e) = result {
+        let _ = fs::remove_file(&tmp);
+        return Err(io_err(e));
+    }
+    Ok(())
+}
+
+/// [`write_atomically`] of whole bytes.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), OutFileError> {
+    write_atomically(path, |out| out.write_all(bytes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::os::unix::fs::{FileTypeExt, PermissionsExt, symlink};
+
+    fn dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("basepos-outfile-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn writes_new_files_and_replaces_old_ones_keeping_the_mode() {
+        let d = dir("plain");
+        let p = d.join("sub/out.csv");
+        write_bytes(&p, b"one").unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"one");
+        fs::set_permissions(&p, fs::Permissions::from_mode(0o640)).unwrap();
+        write_bytes(&p, b"two").unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"two");
+        assert_eq!(
+            fs::metadata(&p).unwrap().permissions().mode() & 0o777,
+            0o640
+        );
+        assert_eq!(
+            fs::read_dir(p.parent().unwrap()).unwrap().count(),
+            1,
+            "no temporary left"
+        );
+    }
+
+    #[test]
+    fn writes_through_a_link_to_its_target() {
+        let d = dir("link");
+        let target = d.join("real.csv");
+        fs::write(&target, "old").unwrap();
+        let link = d.join("link.csv");
+        symlink("real.csv", &link).unwrap();
+        write_bytes(&link, b"new").unwrap();
+        assert!(
+            fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(fs::read(&target).unwrap(), b"new");
+        let dangling = d.join("dangling.csv");
+        symlink("made.csv", &dangling).unwrap();
+        write_bytes(&dangling, b"made").unwrap();
+        assert_eq!(fs::read(d.join("made.csv")).unwrap(), b"made");
+        let (a, b) = (d.join("a"), d.join("b"));
+        symlink(&b, &a).unwrap();
+        symlink(&a, &b).unwrap();
+        assert!(matches!(
+            write_bytes(&a, b"x"),
+            Err(OutFileError::LinkLoop { .. })
+        ));
+    }
+
+    #[test]
+    fn refuses_directories_devices_and_read_only_files() {
+        let d = dir("refuse");
+        let e = write_bytes(&d, b"x").unwrap_err().to_string();
+        assert!(e.contains("is a directory"), "{e}");
+        let e = write_bytes(Path::new("/dev/null"), b"x")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("/dev/null: is not a regular file"), "{e}");
+        assert!(
+            fs::metadata("/dev/null")
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+        let ro = d.join("ro.csv");
+        fs::write(&ro, "keep").unwrap();
+        fs::set_permissions(&ro, fs::Permissions::from_mode(0o444)).unwrap();
+        let e = write_bytes(&ro, b"x").unwrap_err().to_string();
+        assert!(e.ends_with("ro.csv: is read-only; not replaced"), "{e}");
+        assert_eq!(fs::read(&ro).unwrap(), b"keep");
+        let missing = d.join("no/such/../x").join("\0bad");
+        assert!(write_bytes(&missing, b"x").is_err());
+    }
+
+    #[test]
+    fn check_writable_finds_an_unwritable_folder_before_any_work() {
+        let d = dir("check");
+        check_writable(&d.join("cache/map.bpmap")).unwrap();
+        let file = d.join("file");
+        fs::write(&file, "").unwrap();
+        let e = check_writable(&file.join("map.bpmap"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("file/map.bpmap"), "{e}");
+    }
+}
