@@ -766,7 +766,10 @@ fn joints_out_is_written_safely() {
     let o = plan_to(under_a_file.to_str().unwrap());
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.starts_with(&format!("error: --joints-out {}", under_a_file.display())), "{err}");
+    assert!(
+        err.starts_with(&format!("error: --joints-out {}", under_a_file.display())),
+        "{err}"
+    );
 
     // `-` is standard output: the JSON line, then the track.
     let o = basepos(&[
@@ -971,5 +974,12 @@ fn plan_builds_and_caches_the_map_on_first_use() {
         "{}",
         String::from_utf8_lossy(&second.stderr)
     );
-    assert_eq!(first.stdout.len() > 0, true);
+    let answer = |o: &Output| {
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        text.lines()
+            .filter(|l| !l.starts_with("timing"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(answer(&first), answer(&second));
 }

@@ -33,12 +33,12 @@ fn path_reader_inputs() {
 #[test]
 fn robot_file_inputs() {
     for (_, bytes) in inputs("robot_file") {
-        if let Ok(text) = std::str::from_utf8(&bytes) {
-            if let Ok(model) = basepos_kinematics::Model::from_toml(text) {
-                let q = basepos_kinematics::Joints::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
-                let mut data = basepos_kinematics::Data::default();
-                let _ = model.ik_all(&model.flange(&q), &mut data);
-            }
+        if let Ok(text) = std::str::from_utf8(&bytes)
+            && let Ok(model) = basepos_kinematics::Model::from_toml(text)
+        {
+            let q = basepos_kinematics::Joints::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
+            let mut data = basepos_kinematics::Data::default();
+            let _ = model.ik_all(&model.flange(&q), &mut data);
         }
     }
 }

@@ -493,19 +493,17 @@ mod tests {
     use super::*;
     use serde_json::Value;
 
-    fn type_name(schema: &Value, defs: &Value) -> String {
+    fn type_name(schema: &Value) -> String {
         if let Some(r) = schema.get("$ref").and_then(Value::as_str) {
             return format!("object ({})", r.rsplit('/').next().unwrap_or(r));
         }
         if let Some(any) = schema.get("anyOf").and_then(Value::as_array) {
-            let parts: Vec<String> = any.iter().map(|s| type_name(s, defs)).collect();
+            let parts: Vec<String> = any.iter().map(type_name).collect();
             return parts.join(" or ");
         }
         let kind = |t: &Value| match t.as_str() {
             Some("array") => {
-                let item = schema
-                    .get("items")
-                    .map_or("?".to_string(), |i| type_name(i, defs));
+                let item = schema.get("items").map_or("?".to_string(), type_name);
                 match (schema.get("minItems"), schema.get("maxItems")) {
                     (Some(a), Some(b)) if a == b => format!("array of {a} {item}"),
                     _ => format!("array of {item}"),
@@ -522,7 +520,7 @@ mod tests {
         .replace("integer", "whole number")
     }
 
-    fn table(title: &str, schema: &Value, defs: &Value, out: &mut String) {
+    fn table(title: &str, schema: &Value, out: &mut String) {
         out.push_str(&format!("\n### {title}\n\n"));
         if let Some(d) = schema.get("description").and_then(Value::as_str) {
             out.push_str(&format!("{}\n\n", d.replace('\n', " ")));
@@ -535,7 +533,7 @@ mod tests {
                 .and_then(Value::as_str)
                 .unwrap_or("")
                 .replace('\n', " ");
-            out.push_str(&format!("| `{name}` | {} | {desc} |\n", type_name(p, defs)));
+            out.push_str(&format!("| `{name}` | {} | {desc} |\n", type_name(p)));
         }
     }
 
@@ -545,10 +543,10 @@ mod tests {
         let empty = Value::Object(Default::default());
         let defs = v.get("$defs").unwrap_or(&empty);
         out.push_str(&format!("\n## `{command}`\n"));
-        table("the object", v, defs, out);
+        table("the object", v, out);
         if let Some(d) = defs.as_object() {
             for (name, s) in d {
-                table(name, s, defs, out);
+                table(name, s, out);
             }
         }
     }

@@ -30,7 +30,8 @@ const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 /// `(sin x, cos x)`.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < FAST_RANGE) {
+    // NaN goes to the standard library too.
+    if x.abs() >= FAST_RANGE || x.is_nan() {
         return x.sin_cos();
     }
     kernel(x)

@@ -51,7 +51,7 @@ fn best_tracks_reproduce_every_gun_pose() {
             .map(|&i| p.results[i].xi_star.unwrap())
             .collect();
         assert!(xs.windows(2).all(|w| w[0] <= w[1]));
-        assert!((p.weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert!((p.weights.unwrap().iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert_eq!(p.counts.candidates, 4620);
         assert_eq!(p.counts.distinct, 4221);
     }
@@ -67,7 +67,7 @@ fn large_patch_has_no_feasible_base() {
     );
     assert!(p.best().is_none());
     assert_eq!(p.counts.feasible, 0);
-    assert_eq!(p.weights, [1.0 / 3.0; 3]);
+    assert_eq!(p.weights, None);
 }
 
 #[test]
@@ -96,18 +96,20 @@ fn ranking_is_the_same_with_one_and_two_threads() {
 fn platform_box_excludes_candidates() {
     let model = Model::irb5500();
     let points = scenario("scenario1_flat_1800.csv");
-    let mut settings = PlanSettings::default();
-    settings.grid = basepos_planner::ConeGridSpec {
-        k: 4,
-        l: 8,
-        q: 4,
-        r_min_mm: 600.0,
-        r_max_mm: 3000.0,
+    let settings = PlanSettings {
+        grid: basepos_planner::ConeGridSpec {
+            k: 4,
+            l: 8,
+            q: 4,
+            r_min_mm: 600.0,
+            r_max_mm: 3000.0,
+        },
+        platform: Some(basepos_planner::PlatformBox {
+            min_mm: Vector3::new(-1e5, -1e5, -1e5),
+            max_mm: Vector3::new(1e5, 1e5, 1500.0),
+        }),
+        ..PlanSettings::default()
     };
-    settings.platform = Some(basepos_planner::PlatformBox {
-        min_mm: Vector3::new(-1e5, -1e5, -1e5),
-        max_mm: Vector3::new(1e5, 1e5, 1500.0),
-    });
     let p = plan(&model, &points, &settings, None);
     let above = p
         .results

@@ -195,7 +195,7 @@ pub fn encode_offsets(block: [f32; 2], lo: f64, hi: f64) -> [u8; 2] {
         f64::from(block[1]) - f64::from(block[0]),
     );
     // A single value (or a NaN width): the whole block interval.
-    if !(w > 0.0) {
+    if w <= 0.0 || w.is_nan() {
         return [0, 255];
     }
     let q = |v: f64| (v - b0) / w * 255.0;

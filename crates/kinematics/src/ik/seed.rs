@@ -72,11 +72,11 @@ impl IkGeometry {
         let wrist_rotation_series = fourier_fit(rotation);
         let wrist_offset_series = fourier_fit(offset);
         let mut q5_tables = [[0.0; Q5_TABLE + 1]; 2];
-        for (side, sign) in [1.0, -1.0].iter().enumerate() {
-            for i in 0..=Q5_TABLE {
+        for (table, sign) in q5_tables.iter_mut().zip([1.0, -1.0]) {
+            for (i, entry) in table.iter_mut().enumerate() {
                 let q = sign * PI * i as f64 / Q5_TABLE as f64;
                 let (g, v) = (rotation(q), offset(q));
-                q5_tables[side][i] = g[8];
+                *entry = g[8];
                 let h = harmonics(Rot2::from_sc(q.sin_cos()));
                 let off = |series: &[Fourier2], values: &[f64], tolerance: f64| {
                     series
@@ -88,8 +88,7 @@ impl IkGeometry {
                     return Err("the wrist rows 5, 5b and the flange do not form the coupled wrist the IK solves".into());
                 }
             }
-            let t = &q5_tables[side];
-            if !t.windows(2).all(|w| w[1] < w[0]) {
+            if !table.windows(2).all(|w| w[1] < w[0]) {
                 return Err(
                     "the wrist bend must grow steadily with |q5| for the IK to solve it".into(),
                 );
