@@ -12,6 +12,7 @@
 //! Both return only converged solutions: positions within 1e-5 mm and orientations within
 //! 1e-8 rad, a hundred times inside the tolerances of method section 1.
 
+mod roll;
 mod seed;
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
@@ -105,14 +106,28 @@ impl Solutions {
     }
 }
 
-/// Tracking IK: [`Model::ik_track`] on any lanes.
-struct TrackIk<'a>(&'a Model, &'a Pose, &'a Joints, &'a mut Data);
+/// What a Newton iteration aims at: a flange pose, fixed or chosen afresh from the current
+/// flange pose at every iteration.
+pub(crate) trait NewtonTarget {
+    /// The flange pose to aim at from the current flange pose `current` (F1).
+    fn flange_for(&self, current: &Pose) -> Pose;
+}
 
-impl crate::lanes::LaneKernel for TrackIk<'_> {
+impl NewtonTarget for Pose {
+    #[inline(always)]
+    fn flange_for(&self, _: &Pose) -> Pose {
+        *self
+    }
+}
+
+/// Tracking IK: [`Model::ik_track`] (and [`Model::ik_track_free_roll`]) on any lanes.
+struct TrackIk<'a, T>(&'a Model, &'a T, &'a Joints, &'a mut Data);
+
+impl<T: NewtonTarget> crate::lanes::LaneKernel for TrackIk<'_, T> {
     type Output = Option<Joints>;
     #[inline(always)]
     fn run<V: crate::lanes::Lanes3>(self, t: V::Token) -> Option<Joints> {
-        self.0.ik_track_in::<V>(t, self.1, self.2, self.3)
+        self.0.ik_track_in::<V, T>(t, self.1, self.2, self.3)
     }
 }
 
@@ -131,20 +146,19 @@ impl Model {
     /// [`Model::ik_track`] with FK on lanes `V` (and the rest compiled alike, when inlined into
     /// the AVX2 build).
     #[inline(always)]
-    fn ik_track_in<V: crate::lanes::Lanes3>(
+    fn ik_track_in<V: crate::lanes::Lanes3, T: NewtonTarget>(
         &self,
         t: V::Token,
-        target: &Pose,
+        target: &T,
         seed: &Joints,
         data: &mut Data,
     ) -> Option<Joints> {
         let mut q = *seed;
-        let rt = target.rotation.matrix();
-        let pt = target.translation.vector;
         for _ in 0..MAX_NEWTON_ITERATIONS {
             let f = self.fk_axes_in::<V>(t, &q, data);
-            let ep = pt - f.translation.vector;
-            let er = rotation_error(rt, f.rotation.matrix());
+            let aim = target.flange_for(&f);
+            let ep = aim.translation.vector - f.translation.vector;
+            let er = rotation_error(aim.rotation.matrix(), f.rotation.matrix());
             if ep.norm_squared() < CONVERGED_POSITION_MM * CONVERGED_POSITION_MM
                 && er.norm_squared() < CONVERGED_ORIENTATION_RAD * CONVERGED_ORIENTATION_RAD
             {
