@@ -146,6 +146,7 @@ mod tests {
                     [0.0, 0.0, 0.0],
                 ),
                 line: i + 2,
+                stroke: 0,
             })
             .collect()
     }

@@ -101,6 +101,7 @@ mod tests {
         let p = SurfacePoint {
             frame: pose_from_xyz_ypr([100.0, 200.0, 0.0], [0.3, 0.0, 0.0]),
             line: 2,
+            stroke: 0,
         };
         let g = gun_poses(&[p], 250.0)[0].0;
         assert!((g.translation.vector - Vector3::new(100.0, 200.0, 250.0)).norm() < 1e-12);

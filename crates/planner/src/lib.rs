@@ -11,11 +11,14 @@ pub mod cone;
 pub mod critic;
 pub mod gun;
 pub mod path;
+pub mod pcd;
 pub mod plan;
 pub mod track;
 
 pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
 pub use gun::{FlangeTargets, GunPose, gun_poses};
-pub use path::{PathError, PathFile, SurfacePoint, parse_path, parse_poses, read_path};
+pub use path::{
+    PathError, PathFile, SurfacePoint, Units, frame_from_normal, parse_path, parse_poses, read_path,
+};
 pub use plan::{Plan, PlanSettings, Prefilter, Status, plan};
 pub use track::{Failure, Reason, Track, TrackSettings};

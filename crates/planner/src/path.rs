@@ -1,11 +1,14 @@
-//! The path file (method section 2): surface points with frames, read from CSV.
+//! The path file (method section 2, docs/path-format.md): surface points with frames, read
+//! from CSV, and the point-and-normal forms that generators write.
 //!
-//! Columns `x,y,z,yaw,pitch,roll` (mm, degrees, `R = Rz Ry Rx`) or `x,y,z,qw,qx,qy,qz`, in any
-//! order. `#` lines and blank lines are skipped; a UTF-8 BOM and CRLF line ends are accepted.
+//! Orientation columns, one form per file, in any column order: `yaw,pitch,roll` (degrees,
+//! `R = Rz Ry Rx`), `qw,qx,qy,qz`, or `nx,ny,nz` (the outward normal) with an optional ellipse
+//! axis `ax,ay,az`. An optional integer `stroke` column groups consecutive poses into strokes.
+//! `#` lines and blank lines are skipped; a UTF-8 BOM and CRLF line ends are accepted.
 
 use basepos_kinematics::Pose;
 use basepos_kinematics::pose::rotation_from_ypr;
-use nalgebra::{Quaternion, Rotation3, Translation3, UnitQuaternion};
+use nalgebra::{Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
 use thiserror::Error;
 
 /// A surface path point: frame F'_i in F0, z along the outward normal, x along the spray
@@ -14,8 +17,10 @@ use thiserror::Error;
 pub struct SurfacePoint {
     /// The frame in F0 (mm).
     pub frame: Pose,
-    /// 1-based line of the file it came from.
+    /// 1-based line of the file it came from (for a binary file, the 1-based point number).
     pub line: usize,
+    /// The stroke it belongs to, numbered 0, 1, ... in path order (0 without strokes).
+    pub stroke: usize,
 }
 
 /// What is wrong with a path file; `line` is 1-based (0 when the file as a whole is wrong).
@@ -28,7 +33,7 @@ pub struct PathError {
     pub message: String,
 }
 
-fn err(line: usize, message: impl Into<String>) -> PathError {
+pub(crate) fn err(line: usize, message: impl Into<String>) -> PathError {
     PathError {
         line,
         message: message.into(),
@@ -42,24 +47,53 @@ pub const TINY_PATH_SPAN_MM: f64 = 10.0;
 /// Largest allowed deviation of a quaternion's norm from 1.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
 
-enum Layout {
-    Ypr([usize; 6]),
-    Quat([usize; 7]),
+/// The length unit of a file's coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Units {
+    /// Millimetres (the default of CSV paths).
+    Millimetres,
+    /// Metres (the default of PCL's `.pcd`).
+    Metres,
 }
+
+impl Units {
+    /// Millimetres per unit.
+    pub fn mm(self) -> f64 {
+        match self {
+            Units::Millimetres => 1.0,
+            Units::Metres => 1000.0,
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Orientation {
+    Ypr([usize; 3]),
+    Quat([usize; 4]),
+    Normal([usize; 3], Option<[usize; 3]>),
+}
+
+#[derive(Clone, Copy)]
+struct Layout {
+    position: [usize; 3],
+    orientation: Orientation,
+    stroke: Option<usize>,
+}
+
+const COLUMNS: [&str; 17] = [
+    "x", "y", "z", "yaw", "pitch", "roll", "qw", "qx", "qy", "qz", "nx", "ny", "nz", "ax", "ay",
+    "az", "stroke",
+];
 
 fn layout(header: &[&str], line: usize) -> Result<Layout, PathError> {
     let find = |name: &str| header.iter().position(|h| h.eq_ignore_ascii_case(name));
     for h in header {
-        if ![
-            "x", "y", "z", "yaw", "pitch", "roll", "qw", "qx", "qy", "qz",
-        ]
-        .iter()
-        .any(|k| h.eq_ignore_ascii_case(k))
-        {
+        if !COLUMNS.iter().any(|k| h.eq_ignore_ascii_case(k)) {
             return Err(err(
                 line,
                 format!(
-                    "unknown column `{h}` (expected x,y,z,yaw,pitch,roll or x,y,z,qw,qx,qy,qz)"
+                    "unknown column `{h}` (expected x,y,z with yaw,pitch,roll or qw,qx,qy,qz or \
+                     nx,ny,nz[,ax,ay,az], and an optional stroke)"
                 ),
             ));
         }
@@ -69,41 +103,97 @@ fn layout(header: &[&str], line: usize) -> Result<Layout, PathError> {
             return Err(err(line, format!("column `{h}` appears twice")));
         }
     }
-    let need = |names: &[&str]| -> Result<Vec<usize>, PathError> {
-        names
+    let need = |names: [&str; 3]| -> Result<[usize; 3], PathError> {
+        let v: Result<Vec<usize>, PathError> = names
             .iter()
             .map(|n| find(n).ok_or_else(|| err(line, format!("missing column `{n}`"))))
-            .collect()
+            .collect();
+        Ok(v?.try_into().expect("three"))
     };
-    let has_quat = ["qw", "qx", "qy", "qz"].iter().any(|n| find(n).is_some());
-    let has_ypr = ["yaw", "pitch", "roll"].iter().any(|n| find(n).is_some());
-    if has_quat && has_ypr {
+    let any = |names: &[&str]| names.iter().any(|n| find(n).is_some());
+    let forms = [
+        any(&["yaw", "pitch", "roll"]),
+        any(&["qw", "qx", "qy", "qz"]),
+        any(&["nx", "ny", "nz", "ax", "ay", "az"]),
+    ];
+    if forms.iter().filter(|f| **f).count() > 1 {
         return Err(err(
             line,
-            "give either yaw,pitch,roll or qw,qx,qy,qz, not both",
+            "give one orientation form: yaw,pitch,roll or qw,qx,qy,qz or nx,ny,nz[,ax,ay,az]",
         ));
     }
-    if has_quat {
-        let v = need(&["x", "y", "z", "qw", "qx", "qy", "qz"])?;
-        Ok(Layout::Quat(v.try_into().expect("seven")))
+    let position = need(["x", "y", "z"])?;
+    let orientation = if forms[1] {
+        let [w, x, y] = need(["qw", "qx", "qy"])?;
+        let z = find("qz").ok_or_else(|| err(line, "missing column `qz`"))?;
+        Orientation::Quat([w, x, y, z])
+    } else if forms[2] {
+        let normal = need(["nx", "ny", "nz"])?;
+        let axis = any(&["ax", "ay", "az"])
+            .then(|| need(["ax", "ay", "az"]))
+            .transpose()?;
+        Orientation::Normal(normal, axis)
     } else {
-        let v = need(&["x", "y", "z", "yaw", "pitch", "roll"])?;
-        Ok(Layout::Ypr(v.try_into().expect("six")))
+        Orientation::Ypr(need(["yaw", "pitch", "roll"])?)
+    };
+    Ok(Layout {
+        position,
+        orientation,
+        stroke: find("stroke"),
+    })
+}
+
+/// The frame of a surface point from its outward normal `n` and, if given, the ellipse axis
+/// `a` (any length; its part along the normal is dropped). Without an axis, x is the cell's x
+/// axis projected on the tangent plane (its y axis when the normal is within 26 degrees of x),
+/// as the cone grid's e1 (method section 5).
+pub fn frame_from_normal(
+    n: &Vector3<f64>,
+    a: Option<&Vector3<f64>>,
+) -> Result<Rotation3<f64>, String> {
+    let len = n.norm();
+    if !(len > 1e-9) || !len.is_finite() {
+        return Err(format!(
+            "the normal ({}, {}, {}) has no direction",
+            n.x, n.y, n.z
+        ));
     }
+    let z = n / len;
+    let along = |v: &Vector3<f64>| v - z * v.dot(&z);
+    let x = match a {
+        Some(a) => {
+            let t = along(a);
+            if !(t.norm() > 1e-6 * a.norm().max(1e-300)) {
+                return Err(format!(
+                    "the ellipse axis ({}, {}, {}) is parallel to the normal",
+                    a.x, a.y, a.z
+                ));
+            }
+            t.normalize()
+        }
+        None if z.x.abs() < 0.9 => along(&Vector3::x()).normalize(),
+        None => along(&Vector3::y()).normalize(),
+    };
+    let y = z.cross(&x);
+    Ok(Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+        x, y, z,
+    ])))
 }
 
-/// Reads pose rows (either column form) from CSV text, with no path-level checks; used for
-/// path files and for `basepos map query`. Any error rejects the whole text.
+/// Reads pose rows (any column form) from CSV text, with no path-level checks; used for path
+/// files and for `basepos map query`. Any error rejects the whole text.
 pub fn parse_poses(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
-    parse_rows(text).map(|(points, _)| points)
+    parse_rows(text, Units::Millimetres).map(|f| f.points)
 }
 
-/// The rows of [`parse_poses`] and the largest |angle| in degrees (angle form only).
-fn parse_rows(text: &str) -> Result<(Vec<SurfacePoint>, Option<f64>), PathError> {
-    let mut largest_angle: Option<f64> = None;
+/// The rows of a CSV path, in `units`.
+fn parse_rows(text: &str, units: Units) -> Result<PathFile, PathError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut layout_found: Option<(Layout, usize)> = None;
+    let mut largest_angle: Option<f64> = None;
+    let mut found: Option<(Layout, usize)> = None;
     let mut points = Vec::new();
+    // The latest stroke id and its line, to require each stroke's poses to be consecutive.
+    let mut strokes: Vec<(i64, usize)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let content = raw.trim();
@@ -111,8 +201,8 @@ fn parse_rows(text: &str) -> Result<(Vec<SurfacePoint>, Option<f64>), PathError>
             continue;
         }
         let fields: Vec<&str> = content.split(',').map(str::trim).collect();
-        let Some((layout, width)) = &layout_found else {
-            layout_found = Some((layout(&fields, line)?, fields.len()));
+        let Some((layout, width)) = &found else {
+            found = Some((layout(&fields, line)?, fields.len()));
             continue;
         };
         if fields.len() != *width {
@@ -124,8 +214,8 @@ fn parse_rows(text: &str) -> Result<(Vec<SurfacePoint>, Option<f64>), PathError>
                 ),
             ));
         }
-        let mut values = [0.0f64; 7];
-        for (k, f) in fields.iter().enumerate().take(7) {
+        let mut values = [0.0f64; 17];
+        for (k, f) in fields.iter().enumerate() {
             let v: f64 = f
                 .parse()
                 .map_err(|_| err(line, format!("`{f}` is not a number")))?;
@@ -135,25 +225,59 @@ fn parse_rows(text: &str) -> Result<(Vec<SurfacePoint>, Option<f64>), PathError>
             values[k] = v;
         }
         let pick = |idx: &[usize]| idx.iter().map(|&k| values[k]).collect::<Vec<f64>>();
-        let (pos, rotation) = match layout {
-            Layout::Ypr(idx) => {
-                let v = pick(idx);
-                let most = v[3].abs().max(v[4].abs()).max(v[5].abs());
+        let rotation = match layout.orientation {
+            Orientation::Ypr(idx) => {
+                let v = pick(&idx);
+                let most = v[0].abs().max(v[1].abs()).max(v[2].abs());
                 largest_angle = Some(largest_angle.map_or(most, |m| m.max(most)));
-                let r = rotation_from_ypr(v[3].to_radians(), v[4].to_radians(), v[5].to_radians());
-                ([v[0], v[1], v[2]], r)
+                rotation_from_ypr(v[0].to_radians(), v[1].to_radians(), v[2].to_radians())
             }
-            Layout::Quat(idx) => {
-                let v = pick(idx);
-                let q = Quaternion::new(v[3], v[4], v[5], v[6]);
+            Orientation::Quat(idx) => {
+                let v = pick(&idx);
+                let q = Quaternion::new(v[0], v[1], v[2], v[3]);
                 let n = q.norm();
                 if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
                     return Err(err(line, format!("quaternion norm is {n:.6}, not 1")));
                 }
-                let r: Rotation3<f64> = UnitQuaternion::from_quaternion(q).to_rotation_matrix();
-                ([v[0], v[1], v[2]], r)
+                UnitQuaternion::from_quaternion(q).to_rotation_matrix()
+            }
+            Orientation::Normal(n_idx, a_idx) => {
+                let n = Vector3::from_vec(pick(&n_idx));
+                let a = a_idx.map(|a| Vector3::from_vec(pick(&a)));
+                frame_from_normal(&n, a.as_ref()).map_err(|m| err(line, m))?
             }
         };
+        let stroke = match layout.stroke {
+            None => 0,
+            Some(k) => {
+                let v = values[k];
+                if v.fract() != 0.0 || v.abs() > 1e15 {
+                    return Err(err(
+                        line,
+                        format!("stroke `{}` is not a whole number", fields[k]),
+                    ));
+                }
+                let id = v as i64;
+                match strokes.last() {
+                    Some(&(last, _)) if last == id => {}
+                    _ => {
+                        if let Some(&(_, first)) = strokes.iter().find(|(s, _)| *s == id) {
+                            return Err(err(
+                                line,
+                                format!(
+                                    "stroke {id} appears again after another stroke (it began on \
+                                     line {first}): the poses of one stroke must be consecutive"
+                                ),
+                            ));
+                        }
+                        strokes.push((id, line));
+                    }
+                }
+                strokes.len() - 1
+            }
+        };
+        let pos = pick(&layout.position).into_iter().map(|c| c * units.mm());
+        let pos: Vec<f64> = pos.collect();
         if let Some(c) = pos.iter().find(|c| c.abs() > ABSURD_COORDINATE_MM) {
             return Err(err(
                 line,
@@ -164,24 +288,37 @@ fn parse_rows(text: &str) -> Result<(Vec<SurfacePoint>, Option<f64>), PathError>
             ));
         }
         let frame = Pose::from_parts(Translation3::new(pos[0], pos[1], pos[2]), rotation);
-        points.push(SurfacePoint { frame, line });
+        points.push(SurfacePoint {
+            frame,
+            line,
+            stroke,
+        });
     }
-    if layout_found.is_none() {
+    let Some((layout, _)) = found else {
         return Err(err(0, "no header line"));
-    }
+    };
     if points.is_empty() {
         return Err(err(0, "no path points after the header"));
     }
-    Ok((points, largest_angle))
+    Ok(PathFile {
+        points,
+        largest_angle_deg: largest_angle,
+        has_axis: !matches!(layout.orientation, Orientation::Normal(_, None)),
+        skipped: 0,
+    })
 }
 
-/// A path file as read: its points, and what a reader should be warned of.
+/// A path file as read: its points, and what a reader should know of it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathFile {
-    /// The surface points in path order.
+    /// The surface points in file order.
     pub points: Vec<SurfacePoint>,
     /// The largest |yaw|, |pitch| or |roll| in degrees, for files in the angle form.
     pub largest_angle_deg: Option<f64>,
+    /// Whether the file gives the ellipse's long axis (every form but normals alone).
+    pub has_axis: bool,
+    /// Points skipped as invalid (a point cloud's NaN points).
+    pub skipped: usize,
 }
 
 impl PathFile {
@@ -190,23 +327,24 @@ impl PathFile {
         self.largest_angle_deg
             .is_some_and(|a| a > 0.0 && a <= std::f64::consts::TAU)
     }
+
+    /// The number of strokes.
+    pub fn strokes(&self) -> usize {
+        self.points.last().map_or(0, |p| p.stroke + 1)
+    }
 }
 
-/// Reads a path from CSV text (method section 2) as [`parse_path`] does, with the figures a
-/// reader should be warned of.
-pub fn read_path(text: &str) -> Result<PathFile, PathError> {
-    let (points, largest_angle_deg) = parse_rows(text)?;
-    check_path(&points)?;
-    Ok(PathFile {
-        points,
-        largest_angle_deg,
-    })
+/// Reads a path from CSV text (method section 2) in `units`, rejecting repeated consecutive
+/// points and unit mistakes. Nothing half-read is returned: any error rejects the whole file.
+pub fn read_path(text: &str, units: Units) -> Result<PathFile, PathError> {
+    let file = parse_rows(text, units)?;
+    check_path(&file.points)?;
+    Ok(file)
 }
 
-/// Reads a path from CSV text (method section 2), rejecting repeated consecutive points and unit
-/// mistakes. Nothing half-read is returned: any error rejects the whole file.
+/// Reads a path from CSV text in millimetres: the points of [`read_path`].
 pub fn parse_path(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
-    read_path(text).map(|f| f.points)
+    read_path(text, Units::Millimetres).map(|f| f.points)
 }
 
 /// The path-level checks: no repeated consecutive point, no unit mistake.
@@ -233,7 +371,8 @@ fn check_path(points: &[SurfacePoint]) -> Result<(), PathError> {
             return Err(err(
                 0,
                 format!(
-                    "the path spans only {span:.4} mm: coordinates must be millimetres, not metres"
+                    "the path spans only {span:.4} mm: coordinates must be millimetres, not \
+                     metres (or give --units m)"
                 ),
             ));
         }
@@ -295,6 +434,61 @@ mod tests {
         ];
         for (text, line, msg) in cases {
             let e = parse_path(text).unwrap_err();
+            assert_eq!(e.line, line, "{text}: {e}");
+            assert!(e.message.contains(msg), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn reads_strokes_normals_and_metres() {
+        let text = "x,y,z,nx,ny,nz,ax,ay,az,stroke\n0,0,0,0,0,2,1,0,0,7\n0.1,0,0,0,0,1,-1,0,0,7\n0.2,0,0,0,0,1,1,0,0,3\n";
+        let f = read_path(text, Units::Metres).unwrap();
+        assert_eq!(
+            f.points.iter().map(|p| p.stroke).collect::<Vec<_>>(),
+            [0, 0, 1]
+        );
+        assert_eq!(f.strokes(), 2);
+        assert!(f.has_axis);
+        assert!((f.points[1].frame.translation.vector.x - 100.0).abs() < 1e-12);
+        let r = f.points[1].frame.rotation.matrix();
+        assert!((r.column(2) - Vector3::z()).norm() < 1e-12);
+        assert!((r.column(0) + Vector3::x()).norm() < 1e-12);
+        let bare = read_path(
+            "x,y,z,nx,ny,nz\n0,0,0,0,0,1\n100,0,0,0,1,0\n",
+            Units::Millimetres,
+        )
+        .unwrap();
+        assert!(!bare.has_axis);
+        let cases = [
+            (
+                "x,y,z,nx,ny,nz,stroke\n0,0,0,0,0,1,1\n100,0,0,0,0,1,2\n200,0,0,0,0,1,1\n",
+                4,
+                "stroke 1 appears again",
+            ),
+            (
+                "x,y,z,nx,ny,nz,stroke\n0,0,0,0,0,1,1.5\n",
+                2,
+                "not a whole number",
+            ),
+            ("x,y,z,nx,ny,nz\n0,0,0,0,0,0\n", 2, "no direction"),
+            (
+                "x,y,z,nx,ny,nz,ax,ay,az\n0,0,0,0,0,1,0,0,3\n",
+                2,
+                "parallel to the normal",
+            ),
+            (
+                "x,y,z,nx,ny,nz,ax\n0,0,0,0,0,1,1\n",
+                1,
+                "missing column `ay`",
+            ),
+            (
+                "x,y,z,nx,ny,nz,roll\n0,0,0,0,0,1,1\n",
+                1,
+                "one orientation form",
+            ),
+        ];
+        for (text, line, msg) in cases {
+            let e = read_path(text, Units::Millimetres).unwrap_err();
             assert_eq!(e.line, line, "{text}: {e}");
             assert!(e.message.contains(msg), "{text}: {e}");
         }
