@@ -169,7 +169,8 @@ impl From<&Timing> for PlanTiming {
 pub struct FailureOut {
     /// The pose (0-based) at which its furthest-reaching track failed.
     pose: usize,
-    /// The rule: `reach`, `joint_limit`, `wrist_margin`, `joint_step` or `map`.
+    /// The rule: `reach`, `joint_limit`, `wrist_margin`, `joint_step`, `configuration` (none in
+    /// the track's configuration at a stroke's first pose) or `map`.
     reason: &'static str,
     /// The joint (1-based) for `joint_limit` and `joint_step`.
     joint: Option<usize>,

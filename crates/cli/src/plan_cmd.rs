@@ -116,6 +116,9 @@ fn candidate_line(r: &CandidateResult) -> String {
                 Reason::WristMargin => "wrist margin".to_string(),
                 Reason::JointStep(j) => format!("joint {} step", j + 1),
                 Reason::Prefilter => "rejected by the map".to_string(),
+                Reason::Configuration => {
+                    "no solution in the track's configuration at the stroke's start".to_string()
+                }
             };
             format!("pose {}: {rule}", f.pose)
         }

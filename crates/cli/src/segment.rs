@@ -6,14 +6,36 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use basepos_kinematics::Model;
 use basepos_kinematics::pose::rotation_from_ypr;
+use basepos_planner::pcd::{looks_like_pcd, read_pcd};
 use basepos_planner::{
-    ConeGridSpec, PlanSettings, PlatformBox, SurfacePoint, TrackSettings, read_path,
+    ConeGridSpec, Order, PathFile, PlanSettings, PlatformBox, Spray, SurfacePoint, TrackSettings,
+    Units, read_path,
 };
 use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
 
 use crate::Format;
 use crate::robot_cmd::load_robot;
+
+/// `--units`.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum UnitsArg {
+    /// Millimetres.
+    Mm,
+    /// Metres.
+    M,
+}
+
+/// `--spray`.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum SprayArg {
+    /// The path's x axis is the ellipse's long axis.
+    Fixed,
+    /// x and -x paint alike (a half turn about the gun axis changes nothing).
+    Symmetric,
+    /// A round spray: any roll about the gun axis.
+    Round,
+}
 
 /// How the robot hangs on its carriage.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -27,9 +49,21 @@ pub enum Mount {
 /// Options shared by `plan` and `check`.
 #[derive(Args)]
 pub struct SegmentArgs {
-    /// Path segment: CSV with x,y,z,yaw,pitch,roll (mm, degrees, cell frame F0) or
-    /// x,y,z,qw,qx,qy,qz; see docs/path-format.md.
+    /// Path segment: CSV with x,y,z and yaw,pitch,roll (degrees) or qw,qx,qy,qz or
+    /// nx,ny,nz[,ax,ay,az], an optional stroke column (cell frame F0), or a PCL .pcd point
+    /// cloud with normals (a target set); see docs/path-format.md.
     pub path: PathBuf,
+    /// Length unit of the file's coordinates (default: mm for CSV, m for .pcd).
+    #[arg(long, value_enum)]
+    pub units: Option<UnitsArg>,
+    /// How the spray depends on the gun's roll: `fixed` (the path's x axis is the ellipse's
+    /// long axis), `symmetric` (x and -x alike), `round` (any roll).
+    #[arg(long, value_enum, default_value = "fixed")]
+    pub spray: SprayArg,
+    /// Treat the poses as a target set: no order, no continuity, each reached on its own (the
+    /// default for .pcd files).
+    #[arg(long)]
+    pub targets: bool,
     /// Gun standoff d_gun, mm.
     #[arg(
         long,
@@ -165,8 +199,27 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         };
         model = model.with_mount(rotation_from_ypr(0.0, 0.0, roll));
     }
-    let text = std::fs::read_to_string(&a.path).with_context(|| a.path.display().to_string())?;
-    let file = read_path(&text).map_err(|e| path_error(&a.path, &e))?;
+    let (file, is_pcd) = read_segment_file(&a.path, a.units)?;
+    let spray = match a.spray {
+        SprayArg::Fixed => Spray::Fixed,
+        SprayArg::Symmetric => Spray::Symmetric,
+        SprayArg::Round => Spray::Round,
+    };
+    if !file.has_axis && spray == Spray::Fixed {
+        bail!(
+            "{}: the points give no ellipse axis (a normal only), so the spray's long axis is \
+             unknown: use --spray round for a round spray, or --spray symmetric to take the cell's \
+             x axis on the surface as the ellipse axis (docs/path-format.md)",
+            a.path.display()
+        );
+    }
+    if file.skipped > 0 {
+        eprintln!(
+            "note: {}: {} invalid (NaN) points skipped",
+            a.path.display(),
+            file.skipped
+        );
+    }
     if file.radians_suspected() {
         eprintln!(
             "warning: {}: every angle lies within +-2 pi (largest {:.3}): radians? \
@@ -188,6 +241,12 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         platform,
         track: TrackSettings {
             max_joint_step_rad: a.max_joint_step.to_radians(),
+            spray,
+            order: if a.targets || is_pcd {
+                Order::Targets
+            } else {
+                Order::Path
+            },
         },
     };
     Ok(Segment {
@@ -195,6 +254,29 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         points,
         settings,
     })
+}
+
+/// Reads a path file: a PCD point cloud (by its `.pcd` name or its first line) or a CSV path,
+/// in the asked unit or the format's default; also says whether it was a PCD.
+fn read_segment_file(path: &Path, units: Option<UnitsArg>) -> Result<(PathFile, bool)> {
+    let bytes = std::fs::read(path).with_context(|| path.display().to_string())?;
+    let named_pcd = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("pcd"));
+    let is_pcd = named_pcd || looks_like_pcd(&bytes);
+    let unit = |default| match units {
+        None => default,
+        Some(UnitsArg::Mm) => Units::Millimetres,
+        Some(UnitsArg::M) => Units::Metres,
+    };
+    let file = if is_pcd {
+        read_pcd(&bytes, unit(Units::Metres))
+    } else {
+        let text = String::from_utf8(bytes)
+            .map_err(|_| anyhow::anyhow!("{}: not UTF-8 text", path.display()))?;
+        read_path(&text, unit(Units::Millimetres))
+    };
+    Ok((file.map_err(|e| path_error(path, &e))?, is_pcd))
 }
 
 /// `file:line: problem`, or `file: problem` for the file as a whole.

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use crate::cone::Candidate;
 use crate::path::SurfacePoint;
 use crate::plan::{PlanSettings, Prefilter, RejectionHint, Segment, plan, prefilter_rejection};
-use crate::track::best_track;
+use crate::track::{Order, best_track};
 
 /// One contiguous run of the path that one base position can paint.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,16 +76,15 @@ fn search(
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Search {
-    let Segment { targets, grid } = segment;
-    let n = targets.len();
+    let (grid, aims) = (&segment.grid, &segment.aims);
+    let n = aims.len();
     let survivors: Vec<&Candidate> = grid
         .candidates
         .par_iter()
         .map_init(RejectionHint::default, |hint, c| {
             (settings.on_platform(&c.position_mm)
-                && prefilter.is_none_or(|f| {
-                    prefilter_rejection(f, targets, &c.position_mm, hint).is_none()
-                }))
+                && prefilter
+                    .is_none_or(|f| prefilter_rejection(f, aims, &c.position_mm, hint).is_none()))
             .then_some(c)
         })
         .flatten()
@@ -97,7 +96,7 @@ fn search(
     let shoulder = nalgebra::Vector3::new(0.0, 0.0, model.shoulder_height_mm());
     let mean_offset = |c: &Candidate| {
         let sum: nalgebra::Vector3<f64> = (0..n)
-            .map(|i| targets.at(i, &c.position_mm).translation.vector)
+            .map(|i| aims.flange.at(i, &c.position_mm).translation.vector)
             .sum();
         ((sum / n as f64 - shoulder).norm() - comfortable).abs()
     };
@@ -108,9 +107,8 @@ fn search(
         let mut data = Data::default();
         best_track(
             model,
-            targets,
+            &segment.poses(),
             &c.position_mm,
-            0..n,
             &settings.track,
             &mut data,
         )
@@ -146,12 +144,12 @@ fn coverage(
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Coverage> {
-    let Segment { targets, grid } = segment;
-    let n = targets.len();
+    let (grid, aims) = (&segment.grid, &segment.aims);
+    let n = aims.len();
     let allowed = |c: &Candidate| {
         prefilter.map_or(n, |f| {
             (0..n)
-                .filter(|&i| f.allows(&targets.at(i, &c.position_mm)))
+                .filter(|&i| !aims.rejected(f, i, &c.position_mm))
                 .count()
         })
     };
@@ -169,9 +167,7 @@ fn coverage(
     let mut data = Data::default();
     let reached = (0..n)
         .filter(|&i| {
-            model
-                .ik_all(&targets.at(i, &candidate.position_mm), &mut data)
-                .as_slice()
+            aims.solutions(model, i, &candidate.position_mm, &mut data)
                 .iter()
                 .any(|s| model.admissible(&s.joints))
         })
@@ -206,6 +202,17 @@ pub fn check(
     }
     let certain_by_prefilter = prefilter.is_some() && s.survivors == 0;
     let t1 = Instant::now();
+    if settings.track.order == Order::Targets {
+        // A target set has no order to cut along: its coverage is the answer.
+        return SegmentCheck {
+            feasible: false,
+            certain_by_prefilter,
+            witness: None,
+            runs: Vec::new(),
+            coverage: coverage(model, &segment, settings, prefilter),
+            timing_ms: (t_verdict, 0.0),
+        };
+    }
     let feasible = |first: usize, last: usize| {
         first_feasible(model, &points[first..=last], settings, prefilter).is_some()
     };

@@ -44,16 +44,28 @@ fn pearson(a: &[f64], b: &[f64]) -> f64 {
 /// CRITIC weights of the normalised criteria: `C_t = sigma_t sum_s (1 - r_st)`, `w = C / sum C`,
 /// equal weights when `sum C = 0` (for example a single feasible candidate).
 pub fn critic_weights(normalised: &[[f64; 3]]) -> [f64; 3] {
+    critic_weights_of(normalised, [true; 3])
+}
+
+/// CRITIC weights over the criteria marked `used` only (sums over used criteria; weight 0 for
+/// the others; equal weights among the used ones when `sum C = 0`).
+pub fn critic_weights_of(normalised: &[[f64; 3]], used: [bool; 3]) -> [f64; 3] {
+    let k = used.iter().filter(|u| **u).count().max(1) as f64;
+    let equal = used.map(|u| if u { 1.0 / k } else { 0.0 });
     if normalised.is_empty() {
-        return [1.0 / 3.0; 3];
+        return equal;
     }
     let cols: Vec<Vec<f64>> = (0..3)
         .map(|t| normalised.iter().map(|x| x[t]).collect())
         .collect();
     let c: Vec<f64> = (0..3)
         .map(|t| {
+            if !used[t] {
+                return 0.0;
+            }
             population_std(&cols[t])
                 * (0..3)
+                    .filter(|&s| used[s])
                     .map(|s| {
                         1.0 - if s == t {
                             1.0
@@ -66,7 +78,7 @@ pub fn critic_weights(normalised: &[[f64; 3]]) -> [f64; 3] {
         .collect();
     let total: f64 = c.iter().sum();
     if total <= 0.0 || !total.is_finite() {
-        return [1.0 / 3.0; 3];
+        return equal;
     }
     [c[0] / total, c[1] / total, c[2] / total]
 }

@@ -16,9 +16,9 @@ pub mod plan;
 pub mod track;
 
 pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
-pub use gun::{FlangeTargets, GunPose, gun_poses};
+pub use gun::{Aims, FlangeTargets, GunPose, Spray, gun_poses};
 pub use path::{
     PathError, PathFile, SurfacePoint, Units, frame_from_normal, parse_path, parse_poses, read_path,
 };
 pub use plan::{Plan, PlanSettings, Prefilter, Status, plan};
-pub use track::{Failure, Reason, Track, TrackSettings};
+pub use track::{Failure, Order, Reason, Track, TrackSettings};

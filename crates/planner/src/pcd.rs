@@ -378,7 +378,10 @@ mod tests {
                 good.replace("SIZE 4 4 4 4 4 4 4", "SIZE 4 4 4 3 4 4 4"),
                 "is not valid",
             ),
-            (good.replace("DATA ascii\n0 0 0 0 0 1 0\n", ""), "before its DATA"),
+            (
+                good.replace("DATA ascii\n0 0 0 0 0 1 0\n", ""),
+                "before its DATA",
+            ),
             (header("binary", 2) + "abc", "truncated"),
             (
                 good.replace("WIDTH 1", "WIDTH 99999999999")

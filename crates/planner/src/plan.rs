@@ -9,10 +9,10 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use crate::cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
-use crate::critic::{critic_weights, maxima, normalise, weighted};
-use crate::gun::{FlangeTargets, gun_poses};
+use crate::critic::{critic_weights_of, maxima, normalise, weighted};
+use crate::gun::{Aims, gun_poses};
 use crate::path::SurfacePoint;
-use crate::track::{Failure, Reason, Track, TrackSettings, best_track};
+use crate::track::{Failure, Order, Poses, Reason, Track, TrackSettings, best_track};
 
 /// A cheap test that rejects flange poses (F1) the robot cannot reach; it must never reject a
 /// reachable one. Any `Fn(&Pose) -> bool` is one; the command line passes the reachability map's
@@ -48,22 +48,42 @@ impl PlanSettings {
     }
 }
 
-/// The search space of one segment: the flange targets of its gun poses and its cone grid.
+/// The search space of one segment: the IK targets of its gun poses, its strokes and its cone
+/// grid.
 #[derive(Debug, Clone)]
 pub struct Segment {
-    /// Flange targets in F1, one per path pose.
-    pub targets: FlangeTargets,
+    /// IK targets in F1, one per pose, for the spray's freedom.
+    pub aims: Aims,
+    /// Strokes: consecutive ranges of poses (one stroke without a `stroke` column).
+    pub strokes: Vec<std::ops::Range<usize>>,
     /// The cone grid of candidate bases.
     pub grid: ConeGrid,
 }
 
 impl Segment {
-    /// Gun poses, flange targets and cone grid of `points`.
+    /// Gun poses, IK targets, strokes and cone grid of `points`.
     pub fn new(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) -> Segment {
         let guns = gun_poses(points, settings.standoff_mm);
+        let mut strokes = Vec::new();
+        let mut start = 0;
+        for i in 1..=points.len() {
+            if i == points.len() || points[i].stroke != points[i - 1].stroke {
+                strokes.push(start..i);
+                start = i;
+            }
+        }
         Segment {
-            targets: FlangeTargets::new(model, &guns),
+            aims: Aims::new(model, &guns, settings.track.spray),
+            strokes,
             grid: ConeGrid::new(points, settings.standoff_mm, settings.grid),
+        }
+    }
+
+    /// The poses as the track search sees them.
+    pub fn poses(&self) -> Poses<'_> {
+        Poses {
+            aims: &self.aims,
+            strokes: &self.strokes,
         }
     }
 }
@@ -204,21 +224,21 @@ pub struct RejectionHint(Option<usize>);
 /// which one is reported does.
 pub fn prefilter_rejection(
     prefilter: &dyn Prefilter,
-    targets: &FlangeTargets,
+    aims: &Aims,
     base_mm: &Vector3<f64>,
     hint: &mut RejectionHint,
 ) -> Option<usize> {
-    let first = hint.0.filter(|&i| i < targets.len());
+    let first = hint.0.filter(|&i| i < aims.len());
     let rejected = first
         .into_iter()
         .chain(
-            targets
+            aims.flange
                 .rejection_order()
                 .iter()
                 .copied()
                 .filter(|&i| Some(i) != first),
         )
-        .find(|&i| !prefilter.allows(&targets.at(i, base_mm)));
+        .find(|&i| aims.rejected(prefilter, i, base_mm));
     if rejected.is_some() {
         hint.0 = rejected;
     }
@@ -233,8 +253,8 @@ pub fn plan(
     prefilter: Option<&dyn Prefilter>,
 ) -> Plan {
     let t0 = Instant::now();
-    let Segment { targets, grid } = Segment::new(model, points, settings);
-    let n = targets.len();
+    let segment = Segment::new(model, points, settings);
+    let (grid, poses) = (&segment.grid, segment.poses());
     let t_setup = Instant::now();
 
     // Outside the platform, or pruned at a pose: decided before any IK.
@@ -245,8 +265,8 @@ pub fn plan(
             if !settings.on_platform(&c.position_mm) {
                 return Some((Status::OutsidePlatform, None));
             }
-            let pose =
-                prefilter.and_then(|f| prefilter_rejection(f, &targets, &c.position_mm, hint))?;
+            let pose = prefilter
+                .and_then(|f| prefilter_rejection(f, &segment.aims, &c.position_mm, hint))?;
             let reason = Reason::Prefilter;
             Some((Status::Pruned, Some(Failure { pose, reason })))
         })
@@ -261,9 +281,8 @@ pub fn plan(
             Some(_) => None,
             None => Some(best_track(
                 model,
-                &targets,
+                &poses,
                 &c.position_mm,
-                0..n,
                 &settings.track,
                 data,
             )),
@@ -301,7 +320,9 @@ pub fn plan(
         .collect();
     let max = maxima(&xis);
     let normalised: Vec<[f64; 3]> = xis.iter().map(|x| normalise(x, &max)).collect();
-    let weights = critic_weights(&normalised);
+    // A target set has no joint motion: its weights are CRITIC's over xi1 and xi3 alone.
+    let used = [true, settings.track.order == Order::Path, true];
+    let weights = critic_weights_of(&normalised, used);
     for (&i, x) in feasible.iter().zip(&normalised) {
         results[i].xi_star = Some(weighted(x, &weights));
     }
@@ -320,9 +341,8 @@ pub fn plan(
         points[grid.center_point].frame.translation.vector + grid.normal * NAIVE_DISTANCE_MM;
     let naive_track = best_track(
         model,
-        &targets,
+        &poses,
         &naive_position,
-        0..n,
         &settings.track,
         &mut Data::default(),
     )
@@ -361,7 +381,7 @@ pub fn plan(
         total: ms(t0, Instant::now()),
     };
     Plan {
-        grid,
+        grid: segment.grid.clone(),
         results,
         weights: (!feasible.is_empty()).then_some(weights),
         ranking,

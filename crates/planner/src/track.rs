@@ -4,10 +4,10 @@
 use std::f64::consts::{PI, TAU};
 use std::ops::Range;
 
-use basepos_kinematics::{Data, Joints, Model};
+use basepos_kinematics::{Data, Joints, Model, Solution};
 use nalgebra::Vector3;
 
-use crate::gun::FlangeTargets;
+use crate::gun::{Aims, Spray, nearest_in_branch};
 
 /// A feasible joint track over consecutive path poses and its criteria.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,8 +31,15 @@ fn half_ranges(model: &Model) -> [(f64, f64); 3] {
     [0, 1, 2].map(|j| ((l[j].max - l[j].min) / 2.0, (l[j].max + l[j].min) / 2.0))
 }
 
-/// xi1 (closeness to the joint limits), xi2 (joint motion), xi3 (q4 + q6 wind-up) of a track.
+/// xi1 (closeness to the joint limits), xi2 (joint motion), xi3 (q4 + q6 wind-up) of a track
+/// that is one stroke.
 pub fn criteria(model: &Model, joints: &[Joints]) -> [f64; 3] {
+    criteria_of_strokes(model, joints, &[0..joints.len()])
+}
+
+/// The criteria of a track made of `strokes` (ranges of `joints`): xi2 counts the steps within
+/// strokes only (the transitions between strokes are free moves), and is 0 without any step.
+pub fn criteria_of_strokes(model: &Model, joints: &[Joints], strokes: &[Range<usize>]) -> [f64; 3] {
     let hm = half_ranges(model);
     let n = joints.len() as f64;
     let mut s1 = 0.0;
@@ -42,16 +49,19 @@ pub fn criteria(model: &Model, joints: &[Joints]) -> [f64; 3] {
         }
     }
     let xi1 = (s1 / (3.0 * n)).powf(0.25);
-    let xi2 = if joints.len() < 2 {
-        0.0
-    } else {
-        let mut s2 = 0.0;
-        for w in joints.windows(2) {
+    let (mut s2, mut steps) = (0.0, 0usize);
+    for stroke in strokes {
+        for w in joints[stroke.clone()].windows(2) {
+            steps += 1;
             for (j, (h, _)) in hm.iter().enumerate() {
                 s2 += ((w[1][j] - w[0][j]) / h).powi(2);
             }
         }
-        (s2 / (3.0 * (n - 1.0))).sqrt()
+    }
+    let xi2 = if steps == 0 {
+        0.0
+    } else {
+        (s2 / (3.0 * steps as f64)).sqrt()
     };
     let s3: f64 = joints
         .iter()
@@ -70,7 +80,7 @@ fn turn_range(model: &Model, joint: usize, lo: f64, hi: f64) -> Range<i32> {
 
 /// Applies the q4/q6 turns (within limits) that minimise xi3; the joint (3 or 5) whose values
 /// fit no whole turn of its range otherwise.
-fn choose_turns(model: &Model, mut joints: Vec<Joints>) -> Result<Vec<Joints>, usize> {
+fn choose_turns(model: &Model, joints: &mut [Joints]) -> Result<(), usize> {
     let bounds = |j: usize| {
         joints
             .iter()
@@ -107,11 +117,22 @@ fn choose_turns(model: &Model, mut joints: Vec<Joints>) -> Result<Vec<Joints>, u
         }
     }
     let (_, k4, k6) = best.expect("both turn ranges are non-empty");
-    for q in &mut joints {
+    for q in joints.iter_mut() {
         q[3] += TAU * f64::from(k4);
         q[5] += TAU * f64::from(k6);
     }
-    Ok(joints)
+    Ok(())
+}
+
+/// With q6 free (a round spray on the flange axis), `q6 = -q4` wherever that lies within q6's
+/// limits: the wind-up q4 + q6 is then 0, and q6 moves exactly as much as q4.
+fn unwind_q6(model: &Model, joints: &mut [Joints]) {
+    let r6 = model.limits()[5];
+    if joints.iter().all(|q| r6.contains(-q[3])) {
+        for q in joints.iter_mut() {
+            q[5] = -q[3];
+        }
+    }
 }
 
 /// Which rule of method section 6 a candidate broke first.
@@ -126,6 +147,9 @@ pub enum Reason {
     WristMargin,
     /// A joint (0-based) moved more than the largest joint step.
     JointStep(usize),
+    /// At the first pose of a stroke, no solution in the track's configuration (shoulder,
+    /// elbow, wrist), which is kept across the free transition between strokes.
+    Configuration,
     /// The prefilter (the reachability map) rejected the pose before any IK.
     Prefilter,
 }
@@ -138,6 +162,7 @@ impl Reason {
             Reason::JointLimit(_) => "joint_limit",
             Reason::WristMargin => "wrist_margin",
             Reason::JointStep(_) => "joint_step",
+            Reason::Configuration => "configuration",
             Reason::Prefilter => "map",
         }
     }
@@ -175,35 +200,79 @@ fn pose_fault(model: &Model, q: &Joints) -> Option<Reason> {
         .then_some(Reason::JointLimit(4))
 }
 
+/// Whether the poses are a path (in order, continuous within strokes) or a target set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Order {
+    /// A path: one continuous joint track per stroke (method section 6).
+    #[default]
+    Path,
+    /// A target set (a point cloud): no order and no continuity; each target is reached on its
+    /// own by any admissible configuration.
+    Targets,
+}
+
 /// Settings of the feasibility test.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackSettings {
-    /// Largest change of any joint between consecutive poses, radians.
+    /// Largest change of any joint between consecutive poses of a stroke, radians.
     pub max_joint_step_rad: f64,
+    /// The spray's freedom about the gun axis.
+    pub spray: Spray,
+    /// Path or target set.
+    pub order: Order,
 }
 
 impl Default for TrackSettings {
     fn default() -> Self {
         TrackSettings {
             max_joint_step_rad: 30f64.to_radians(),
+            spray: Spray::Fixed,
+            order: Order::Path,
         }
     }
 }
 
-/// The best feasible track of base `base_mm` over poses `poses` (method section 6): every IK
-/// branch of the first pose starts a track, each is followed by tracking IK; the feasible track
-/// with the smallest xi1 + xi2 + xi3 wins. Without one, the [`Failure`] of the track that got
-/// furthest (the first such branch on a tie); its pose counts from `poses.start`.
+/// The poses of a segment and how they are to be reached: the IK targets and the strokes.
+#[derive(Debug, Clone)]
+pub struct Poses<'a> {
+    /// IK targets per pose.
+    pub aims: &'a Aims,
+    /// Strokes: consecutive ranges of poses, in path order, covering all of them.
+    pub strokes: &'a [Range<usize>],
+}
+
+/// The best feasible track of base `base_mm` (method section 6). For a path, every IK branch
+/// of the first pose starts a track, followed by tracking IK within each stroke; at the first
+/// pose of each later stroke (after a free transition) the track continues in the same
+/// configuration, from the solution nearest to the previous pose. The feasible track with the
+/// smallest xi1 + xi2 + xi3 wins. For a target set, each target takes its own best admissible
+/// solution. Without a feasible track, the [`Failure`] of the one that got furthest (the first
+/// such branch on a tie).
 pub fn best_track(
     model: &Model,
-    targets: &FlangeTargets,
+    poses: &Poses,
     base_mm: &Vector3<f64>,
-    poses: Range<usize>,
     settings: &TrackSettings,
     data: &mut Data,
 ) -> Result<Track, Failure> {
-    let first = targets.at(poses.start, base_mm);
-    let starts = model.ik_all(&first, data);
+    match settings.order {
+        Order::Path => best_path_track(model, poses, base_mm, settings, data),
+        Order::Targets => target_track(model, poses.aims, base_mm, data),
+    }
+}
+
+fn best_path_track(
+    model: &Model,
+    poses: &Poses,
+    base_mm: &Vector3<f64>,
+    settings: &TrackSettings,
+    data: &mut Data,
+) -> Result<Track, Failure> {
+    let aims = poses.aims;
+    let n = aims.len();
+    let starts = aims.solutions(model, 0, base_mm, data);
+    // The solutions at the first pose of each later stroke, found once per base when needed.
+    let mut stroke_starts: Vec<Option<Vec<Solution>>> = vec![None; poses.strokes.len()];
     let mut best: Option<Track> = None;
     let mut furthest: Option<Failure> = None;
     let mut fail = |pose: usize, reason: Reason| {
@@ -211,46 +280,58 @@ pub fn best_track(
             furthest = Some(Failure { pose, reason });
         }
     };
-    for start in starts.as_slice() {
+    'start: for start in &starts {
         if let Some(reason) = pose_fault(model, &start.joints) {
             fail(0, reason);
             continue;
         }
-        let mut joints = Vec::with_capacity(poses.len());
+        let mut joints = Vec::with_capacity(n);
         joints.push(start.joints);
         let mut prev = start.joints;
-        let mut broke = None;
-        for i in poses.start + 1..poses.end {
-            let target = targets.at(i, base_mm);
-            let Some(q) = model.ik_track(&target, &prev, data) else {
-                broke = Some((i, Reason::Reach));
-                break;
-            };
-            let step = (q - prev).abs();
-            if step.amax() > settings.max_joint_step_rad {
-                broke = Some((i, Reason::JointStep(step.imax())));
-                break;
+        for (k, stroke) in poses.strokes.iter().enumerate() {
+            let mut first = stroke.start;
+            if k > 0 {
+                let sols = stroke_starts[k]
+                    .get_or_insert_with(|| aims.solutions(model, stroke.start, base_mm, data));
+                let ok = |q: &Joints| pose_fault(model, q).is_none();
+                let Some(q) = nearest_in_branch(sols, start.branch, &prev, ok) else {
+                    fail(stroke.start, Reason::Configuration);
+                    continue 'start;
+                };
+                joints.push(q);
+                prev = q;
             }
-            if let Some(reason) = pose_fault(model, &q) {
-                broke = Some((i, reason));
-                break;
+            first += 1;
+            for i in first..stroke.end {
+                let Some(q) = aims.follow(model, i, base_mm, &prev, data) else {
+                    fail(i, Reason::Reach);
+                    continue 'start;
+                };
+                let step = (q - prev).abs();
+                if step.amax() > settings.max_joint_step_rad {
+                    fail(i, Reason::JointStep(step.imax()));
+                    continue 'start;
+                }
+                if let Some(reason) = pose_fault(model, &q) {
+                    fail(i, reason);
+                    continue 'start;
+                }
+                joints.push(q);
+                prev = q;
             }
-            joints.push(q);
-            prev = q;
         }
-        if let Some((i, reason)) = broke {
-            fail(i - poses.start, reason);
-            continue;
+        if aims.q6_free() {
+            unwind_q6(model, &mut joints);
         }
-        let joints = match choose_turns(model, joints) {
-            Ok(joints) => joints,
-            Err(joint) => {
-                fail(poses.len() - 1, Reason::JointLimit(joint));
-                continue;
+        // Each stroke takes its own whole turns of q4 and q6: the transitions are free moves.
+        for stroke in poses.strokes {
+            if let Err(joint) = choose_turns(model, &mut joints[stroke.clone()]) {
+                fail(stroke.end - 1, Reason::JointLimit(joint));
+                continue 'start;
             }
-        };
+        }
         let track = Track {
-            xi: criteria(model, &joints),
+            xi: criteria_of_strokes(model, &joints, poses.strokes),
             joints,
         };
         if best.as_ref().is_none_or(|b| track.xi_sum() < b.xi_sum()) {
@@ -261,6 +342,62 @@ pub fn best_track(
         pose: 0,
         reason: Reason::Reach,
     }))
+}
+
+/// A target set's track: at each target the admissible solution, with its best whole turns of
+/// q4 and q6 (and q6 = -q4 when q6 is free), whose share of xi1^4 + xi3^4 is smallest. xi2 is 0.
+fn target_track(
+    model: &Model,
+    aims: &Aims,
+    base_mm: &Vector3<f64>,
+    data: &mut Data,
+) -> Result<Track, Failure> {
+    let hm = half_ranges(model);
+    let cost = |q: &Joints| {
+        let c1: f64 = (0..3)
+            .map(|j| ((q[j] - hm[j].1).abs() / hm[j].0).powi(4))
+            .sum::<f64>()
+            / 3.0;
+        c1 + ((q[3] + q[5]) / (4.0 * PI)).powi(4)
+    };
+    let mut joints = Vec::with_capacity(aims.len());
+    for i in 0..aims.len() {
+        let sols = aims.solutions(model, i, base_mm, data);
+        let mut first_fault = None;
+        let mut chosen: Option<(f64, Joints)> = None;
+        for s in &sols {
+            if let Some(reason) = pose_fault(model, &s.joints) {
+                first_fault.get_or_insert(reason);
+                continue;
+            }
+            let mut one = [s.joints];
+            if aims.q6_free() {
+                unwind_q6(model, &mut one);
+            }
+            if let Err(joint) = choose_turns(model, &mut one) {
+                first_fault.get_or_insert(Reason::JointLimit(joint));
+                continue;
+            }
+            let c = cost(&one[0]);
+            if chosen.is_none_or(|(best, _)| c < best) {
+                chosen = Some((c, one[0]));
+            }
+        }
+        match chosen {
+            Some((_, q)) => joints.push(q),
+            None => {
+                return Err(Failure {
+                    pose: i,
+                    reason: first_fault.unwrap_or(Reason::Reach),
+                });
+            }
+        }
+    }
+    let singles: Vec<Range<usize>> = (0..joints.len()).map(|i| i..i + 1).collect();
+    Ok(Track {
+        xi: criteria_of_strokes(model, &joints, &singles),
+        joints,
+    })
 }
 
 #[cfg(test)]
@@ -290,10 +427,11 @@ mod tests {
     fn turns_minimise_wind_up_within_limits() {
         let model = Model::irb5500();
         let q = Joints::new(0.0, 0.0, 0.0, 3.0 * PI, 1.0, 0.5);
-        let chosen = choose_turns(&model, vec![q]).unwrap();
+        let mut chosen = [q];
+        choose_turns(&model, &mut chosen).unwrap();
         let far = Joints::new(0.0, 0.0, 0.0, 0.0, 1.0, 0.0);
         let wound = Joints::new(0.0, 0.0, 0.0, 8.1 * PI, 1.0, 0.0);
-        assert_eq!(choose_turns(&model, vec![far, wound]), Err(3));
+        assert_eq!(choose_turns(&model, &mut [far, wound]), Err(3));
         let sum = chosen[0][3] + chosen[0][5];
         assert!(
             (sum - (PI + 0.5)).abs() < 1e-12 || (sum - (-PI + 0.5)).abs() < 1e-12,

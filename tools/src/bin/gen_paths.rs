@@ -1,10 +1,13 @@
-//! Writes the four example path segments of `data/paths/` (docs/examples.md): freeform patches
-//! like the paper's Fig. 4, each with a raster path of 66 points.
+//! Writes the example inputs of `data/paths/` (docs/examples.md): the four segments of the
+//! paper's kind (freeform patches with a raster of 66 points), rasters as stroke generators write
+//! them (stroke ids; the ellipse axis along each stroke's direction, so flipping at every
+//! reversal, or constant; the same points as normals only), a 2,116-pose raster at 40 mm for the
+//! long-path benchmark, and a point cloud (PCL `.pcd`, metres, ASCII and binary) of both faces of
+//! a blade-like part.
 //!
 //! Run: `cargo run --release -p basepos-tools --bin gen-paths [-- OUT_DIR]`
 
 use std::f64::consts::PI;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use basepos_kinematics::pose::{rotation_from_ypr, ypr_of};
@@ -64,46 +67,136 @@ fn surface(u: f64, v: f64, side: f64) -> (f64, f64, f64) {
     (h, dh_du / (side / 2.0), dh_dv / (side / 2.0))
 }
 
-fn patch_rows(p: &Patch) -> Vec<[f64; 6]> {
+/// Where the spray ellipse's long axis points.
+#[derive(Clone, Copy, PartialEq)]
+enum Axis {
+    /// Across the passes (the same way on every pass).
+    Across,
+    /// Along the travel direction: flips by half a turn at every pass reversal.
+    Travel,
+    /// Along the passes, the same way on every pass.
+    Along,
+}
+
+/// One raster point: position, frame (z = normal), pass.
+struct RasterPoint {
+    position: Vector3<f64>,
+    frame: Rotation3<f64>,
+    pass: usize,
+}
+
+/// A boustrophedon raster over a patch: `passes` passes of `per_pass` points.
+fn raster(p: &Patch, passes: usize, per_pass: usize, axis: Axis) -> Vec<RasterPoint> {
     let lean = Rotation3::from_axis_angle(&Vector3::x_axis(), p.lean_deg.to_radians());
     let centre = Vector3::from(CENTRE_MM);
     let mut rows = Vec::new();
-    for pass in 0..PASSES {
-        let v = -1.0 + 2.0 * (pass as f64 + 0.5) / PASSES as f64;
-        for i in 0..POINTS_PER_PASS {
-            let s = -1.0 + 2.0 * i as f64 / (POINTS_PER_PASS - 1) as f64;
+    for pass in 0..passes {
+        let v = -1.0 + 2.0 * (pass as f64 + 0.5) / passes as f64;
+        for i in 0..per_pass {
+            let s = -1.0 + 2.0 * i as f64 / (per_pass - 1) as f64;
             // Boustrophedon: every other pass runs back.
-            let u = if pass % 2 == 0 { s } else { -s };
+            let forward = pass % 2 == 0;
+            let u = if forward { s } else { -s };
             let (h, hx, hy) = surface(u, v, p.side_mm);
             let local = Vector3::new(u * p.side_mm / 2.0, v * p.side_mm / 2.0, h);
             let normal = Vector3::new(-hx, -hy, 1.0).normalize();
-            // Spray ellipse long axis across the passes (along y), the same way round every pass.
-            let across = Vector3::y();
-            let x = (across - normal * across.dot(&normal)).normalize();
+            let wanted = match axis {
+                Axis::Across => Vector3::y(),
+                Axis::Along => Vector3::x(),
+                Axis::Travel if forward => Vector3::x(),
+                Axis::Travel => -Vector3::x(),
+            };
+            let x = (wanted - normal * wanted.dot(&normal)).normalize();
             let y = normal.cross(&x);
             let r = lean * Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, normal]));
-            let pos = centre + lean * local;
-            let [yaw, pitch, roll] = ypr_of(&r).map(f64::to_degrees);
-            // Round-trip check of the angle convention.
-            debug_assert!(
-                (rotation_from_ypr(yaw.to_radians(), pitch.to_radians(), roll.to_radians())
-                    .matrix()
-                    - r.matrix())
-                .amax()
-                    < 1e-9
-            );
-            rows.push([pos.x, pos.y, pos.z, yaw, pitch, roll]);
+            rows.push(RasterPoint {
+                position: centre + lean * local,
+                frame: r,
+                pass,
+            });
         }
     }
     rows
 }
 
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let tmp = path.with_extension("csv.tmp");
-    let mut f = std::fs::File::create(&tmp)?;
-    f.write_all(text.as_bytes())?;
-    f.sync_all()?;
-    std::fs::rename(&tmp, path)
+/// A raster as CSV lines: `x,y,z,yaw,pitch,roll` (and `stroke`), or `x,y,z,nx,ny,nz,stroke`.
+fn raster_csv(points: &[RasterPoint], normals_only: bool, strokes: bool) -> String {
+    let mut text = String::from(match (normals_only, strokes) {
+        (true, _) => "x,y,z,nx,ny,nz,stroke\n",
+        (false, true) => "x,y,z,yaw,pitch,roll,stroke\n",
+        (false, false) => "x,y,z,yaw,pitch,roll\n",
+    });
+    for p in points {
+        let t = p.position;
+        if normals_only {
+            let n = p.frame * Vector3::z();
+            text.push_str(&format!(
+                "{:.3},{:.3},{:.3},{:.6},{:.6},{:.6},{}\n",
+                t.x, t.y, t.z, n.x, n.y, n.z, p.pass
+            ));
+            continue;
+        }
+        let [yaw, pitch, roll] = ypr_of(&p.frame).map(f64::to_degrees);
+        // Round-trip check of the angle convention.
+        debug_assert!(
+            (rotation_from_ypr(yaw.to_radians(), pitch.to_radians(), roll.to_radians()).matrix()
+                - p.frame.matrix())
+            .amax()
+                < 1e-9
+        );
+        text.push_str(&format!(
+            "{:.3},{:.3},{:.3},{yaw:.6},{pitch:.6},{roll:.6}",
+            t.x, t.y, t.z
+        ));
+        if strokes {
+            text.push_str(&format!(",{}", p.pass));
+        }
+        text.push('\n');
+    }
+    text
+}
+
+/// Both faces of a blade-like part standing on its root: a cambered plate `span` mm high and
+/// `chord` mm wide, its faces sampled on a grid; positions in metres with outward normals.
+fn blade_points(span: f64, chord: f64, rows: usize, cols: usize) -> Vec<[f64; 6]> {
+    let root = Vector3::new(0.0, 1200.0, 300.0);
+    let mut out = Vec::new();
+    for face in [1.0, -1.0] {
+        for r in 0..rows {
+            let h = span * (r as f64 + 0.5) / rows as f64;
+            // A slight twist along the span.
+            let twist = 0.25 * h / span;
+            for c in 0..cols {
+                let s = -1.0 + 2.0 * (c as f64 + 0.5) / cols as f64;
+                // Camber line y = k (1 - s^2) across the chord; the faces lie 15 mm either side.
+                let k = 0.08 * chord;
+                let (x, y) = (0.5 * chord * s, k * (1.0 - s * s));
+                let slope = -2.0 * k * s / (0.5 * chord);
+                let n_local = Vector3::new(-slope, 1.0, 0.0).normalize() * face;
+                let p_local = Vector3::new(x, y, h) + n_local * 15.0;
+                let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), twist);
+                let p = root + turn * p_local;
+                let n = turn * n_local;
+                out.push([p.x / 1000.0, p.y / 1000.0, p.z / 1000.0, n.x, n.y, n.z]);
+            }
+        }
+    }
+    out
+}
+
+const PCD_FIELDS: &str = "FIELDS x y z normal_x normal_y normal_z\nSIZE 4 4 4 4 4 4\nTYPE F F F F F F\nCOUNT 1 1 1 1 1 1";
+
+fn pcd_header(n: usize, data: &str) -> String {
+    format!(
+        "# .PCD v0.7 - Point Cloud Data file format\n# Generated by tools/src/bin/gen_paths.rs: both faces of a blade-like part, metres.\n\
+         VERSION 0.7\n{PCD_FIELDS}\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA {data}\n"
+    )
+}
+
+fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    basepos_outfile::write_bytes(path, bytes).map_err(std::io::Error::other)?;
+    println!("wrote {}", path.display());
+    Ok(())
 }
 
 fn main() -> std::io::Result<()> {
@@ -113,21 +206,64 @@ fn main() -> std::io::Result<()> {
         .unwrap_or_else(|| PathBuf::from("data/paths"));
     std::fs::create_dir_all(&out)?;
     for p in &PATCHES {
-        let mut text = format!(
+        let text = format!(
             "# {}\n# Generated by tools/src/bin/gen_paths.rs; raster of {PASSES} passes x {POINTS_PER_PASS} points.\n\
-             # Frame: z = outward surface normal, x = spray ellipse long axis (across the passes).\n\
-             x,y,z,yaw,pitch,roll\n",
-            p.title
+             # Frame: z = outward surface normal, x = spray ellipse long axis (across the passes).\n{}",
+            p.title,
+            raster_csv(
+                &raster(p, PASSES, POINTS_PER_PASS, Axis::Across),
+                false,
+                false
+            )
         );
-        for r in patch_rows(p) {
-            text.push_str(&format!(
-                "{:.3},{:.3},{:.3},{:.6},{:.6},{:.6}\n",
-                r[0], r[1], r[2], r[3], r[4], r[5]
-            ));
-        }
-        let path = out.join(p.file);
-        write_atomically(&path, &text)?;
-        println!("wrote {}", path.display());
+        write(&out.join(p.file), text.as_bytes())?;
     }
+    // Scenario 1's surface as a stroke generator writes it: 8 strokes of 23 points (80 mm).
+    let s1 = &PATCHES[0];
+    let head = |what: &str| {
+        format!(
+            "# Scenario 1's surface (1.8 m x 1.8 m), 8 strokes x 23 points, stroke ids; {what}.\n\
+             # Generated by tools/src/bin/gen_paths.rs.\n"
+        )
+    };
+    for (file, axis, what) in [
+        (
+            "raster_strokes_travel.csv",
+            Axis::Travel,
+            "ellipse axis along each stroke's travel (flips at every reversal)",
+        ),
+        (
+            "raster_strokes_along.csv",
+            Axis::Along,
+            "ellipse axis along the passes, the same way on every stroke",
+        ),
+    ] {
+        let text = head(what) + &raster_csv(&raster(s1, 8, 23, axis), false, true);
+        write(&out.join(file), text.as_bytes())?;
+    }
+    let text = head("points and outward normals only")
+        + &raster_csv(&raster(s1, 8, 23, Axis::Along), true, true);
+    write(&out.join("raster_strokes_normals.csv"), text.as_bytes())?;
+    // The long-path benchmark: 46 strokes x 46 points at 40 mm.
+    let text = format!(
+        "# Scenario 1's surface, 46 strokes x 46 points (40 mm): 2,116 poses, the long-path benchmark.\n\
+         # Generated by tools/src/bin/gen_paths.rs; ellipse axis across the strokes.\n{}",
+        raster_csv(&raster(s1, 46, 46, Axis::Across), false, true)
+    );
+    write(&out.join("raster_2116_40mm.csv"), text.as_bytes())?;
+    // Both faces of a blade-like part, 1.2 m span, 400 mm chord, as a point cloud.
+    let blade = blade_points(1200.0, 400.0, 12, 6);
+    let mut ascii = pcd_header(blade.len(), "ascii");
+    let mut binary = pcd_header(blade.len(), "binary").into_bytes();
+    for p in &blade {
+        let w: Vec<String> = p.iter().map(|v| format!("{:.6}", *v as f32)).collect();
+        ascii.push_str(&w.join(" "));
+        ascii.push('\n');
+        for v in p {
+            binary.extend_from_slice(&(*v as f32).to_le_bytes());
+        }
+    }
+    write(&out.join("blade_two_faces.pcd"), ascii.as_bytes())?;
+    write(&out.join("blade_two_faces_binary.pcd"), &binary)?;
     Ok(())
 }

@@ -52,8 +52,8 @@ fn main() -> ExitCode {
             .filter(|r| r.status == Status::Infeasible)
         {
             let mut bad = 0;
-            for i in 0..segment.targets.len() {
-                let target = segment.targets.at(i, &r.candidate.position_mm);
+            for i in 0..segment.aims.len() {
+                let target = segment.aims.flange.at(i, &r.candidate.position_mm);
                 let solutions = model.ik_all(&target, &mut data);
                 if !solutions
                     .as_slice()
