@@ -31,6 +31,44 @@ fn half_ranges(model: &Model) -> [(f64, f64); 3] {
     [0, 1, 2].map(|j| ((l[j].max - l[j].min) / 2.0, (l[j].max + l[j].min) / 2.0))
 }
 
+/// Largest distance (rad, any joint) of a tracked answer from its extrapolated seed for the
+/// answer to be kept: far below the joint steps, so that it is the solution the last pose leads
+/// to.
+const PREDICTED_RAD: f64 = 0.02;
+
+/// One pose's share of the xi1 sum: `sum_j (|q_j - m_j| / h_j)^4` over joints 1-3.
+#[inline]
+fn limit_term(hm: &[(f64, f64); 3], q: &Joints) -> f64 {
+    let mut s = 0.0;
+    for (j, (h, m)) in hm.iter().enumerate() {
+        s += ((q[j] - m).abs() / h).powi(4);
+    }
+    s
+}
+
+/// One step's share of the xi2 sum: `sum_j ((b_j - a_j) / h_j)^2` over joints 1-3.
+#[inline]
+fn step_term(hm: &[(f64, f64); 3], a: &Joints, b: &Joints) -> f64 {
+    let mut s = 0.0;
+    for (j, (h, _)) in hm.iter().enumerate() {
+        s += ((b[j] - a[j]) / h).powi(2);
+    }
+    s
+}
+
+/// xi1 + xi2 from partial sums (of `n` poses and `steps` steps in all): never more than the
+/// final xi1 + xi2 + xi3, since every term is non-negative (up to rounding, which the caller's
+/// relative margin of 1e-12 covers).
+fn lower_bound(s1: f64, s2: f64, n: usize, steps: usize) -> f64 {
+    let xi1 = (s1 / (3.0 * n as f64)).powf(0.25);
+    let xi2 = if steps == 0 {
+        0.0
+    } else {
+        (s2 / (3.0 * steps as f64)).sqrt()
+    };
+    xi1 + xi2
+}
+
 /// xi1 (closeness to the joint limits), xi2 (joint motion), xi3 (q4 + q6 wind-up) of a track
 /// that is one stroke.
 pub fn criteria(model: &Model, joints: &[Joints]) -> [f64; 3] {
@@ -42,20 +80,13 @@ pub fn criteria(model: &Model, joints: &[Joints]) -> [f64; 3] {
 pub fn criteria_of_strokes(model: &Model, joints: &[Joints], strokes: &[Range<usize>]) -> [f64; 3] {
     let hm = half_ranges(model);
     let n = joints.len() as f64;
-    let mut s1 = 0.0;
-    for q in joints {
-        for (j, (h, m)) in hm.iter().enumerate() {
-            s1 += ((q[j] - m).abs() / h).powi(4);
-        }
-    }
+    let s1: f64 = joints.iter().map(|q| limit_term(&hm, q)).sum();
     let xi1 = (s1 / (3.0 * n)).powf(0.25);
     let (mut s2, mut steps) = (0.0, 0usize);
     for stroke in strokes {
         for w in joints[stroke.clone()].windows(2) {
             steps += 1;
-            for (j, (h, _)) in hm.iter().enumerate() {
-                s2 += ((w[1][j] - w[0][j]) / h).powi(2);
-            }
+            s2 += step_term(&hm, &w[0], &w[1]);
         }
     }
     let xi2 = if steps == 0 {
@@ -280,6 +311,8 @@ fn best_path_track(
             furthest = Some(Failure { pose, reason });
         }
     };
+    let hm = half_ranges(model);
+    let steps = n - poses.strokes.len();
     'start: for start in &starts {
         if let Some(reason) = pose_fault(model, &start.joints) {
             fail(0, reason);
@@ -288,6 +321,10 @@ fn best_path_track(
         let mut joints = Vec::with_capacity(n);
         joints.push(start.joints);
         let mut prev = start.joints;
+        // Partial sums of xi1^4 and xi2^2 terms: a lower bound of the final xi1 + xi2 + xi3, so
+        // that a track which can no longer beat the best one found is dropped (the answer is
+        // the same: only a strictly smaller sum wins).
+        let (mut s1, mut s2) = (limit_term(&hm, &start.joints), 0.0);
         for (k, stroke) in poses.strokes.iter().enumerate() {
             let mut first = stroke.start;
             if k > 0 {
@@ -303,7 +340,18 @@ fn best_path_track(
             }
             first += 1;
             for i in first..stroke.end {
-                let Some(q) = aims.follow(model, i, base_mm, &prev, data) else {
+                // Within a stroke the joints move smoothly: the tracking starts from the linear
+                // extrapolation of the last two poses (fewer Newton steps than from the last
+                // pose), and keeps that answer only when it lies within PREDICTED_RAD of the
+                // prediction; otherwise it starts again from the last pose, as without it.
+                let predicted = (i >= stroke.start + 2)
+                    .then(|| prev * 2.0 - joints[i - 2])
+                    .and_then(|seed| {
+                        aims.follow(model, i, base_mm, &seed, data)
+                            .filter(|q| (q - seed).amax() < PREDICTED_RAD)
+                    });
+                let Some(q) = predicted.or_else(|| aims.follow(model, i, base_mm, &prev, data))
+                else {
                     fail(i, Reason::Reach);
                     continue 'start;
                 };
@@ -316,8 +364,20 @@ fn best_path_track(
                     fail(i, reason);
                     continue 'start;
                 }
+                s1 += limit_term(&hm, &q);
+                s2 += step_term(&hm, &prev, &q);
                 joints.push(q);
                 prev = q;
+                if i % 32 == 0
+                    && let Some(b) = &best
+                    && lower_bound(s1, s2, n, steps) > b.xi_sum() * (1.0 + 1e-12)
+                {
+                    continue 'start;
+                }
+            }
+            if k > 0 {
+                // The stroke's first pose counts toward xi1 (its step from the last one does not).
+                s1 += limit_term(&hm, &joints[stroke.start]);
             }
         }
         if aims.q6_free() {
