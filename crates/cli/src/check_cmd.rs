@@ -7,6 +7,7 @@ use basepos_planner::check::check;
 
 use crate::map_cmd::map_for;
 use crate::output::{CheckOut, to_json};
+use crate::plan_cmd::failure_text;
 use crate::segment::{SegmentArgs, load_segment};
 use crate::{Format, Outcome};
 
@@ -46,21 +47,36 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
                     100.0 * cov.exact,
                     c.timing_ms.0
                 );
-                if c.runs.is_empty() {
+                if c.runs.is_empty() && c.runs_complete {
                     say!(
                         "some pose cannot be reached from any candidate of its own grid; no cut helps"
                     );
-                } else {
+                } else if c.runs_complete {
                     say!(
                         "cut into {} run(s) ({:.1} ms):",
                         c.runs.len(),
                         c.timing_ms.1
                     );
+                } else {
+                    let last = c.runs.last().map_or(0, |r| r.last);
+                    say!(
+                        "the cut stopped after {} runs at pose {last} of {} ({:.1} ms): this path \
+                         needs more stations than a segment should; regenerate it (the reasons \
+                         below say where it breaks; an ellipse axis that flips by half a turn \
+                         needs --spray symmetric)",
+                        c.runs.len(),
+                        seg.points.len(),
+                        c.timing_ms.1
+                    );
                 }
                 for r in &c.runs {
                     let p = r.best.position_mm;
+                    let ends = r
+                        .ends_because
+                        .as_ref()
+                        .map_or(String::new(), |f| format!("  ends at {}", failure_text(f)));
                     say!(
-                        "  poses {:>3}..={:<3} base {:.1} {:.1} {:.1} mm  xi* {:.4}",
+                        "  poses {:>3}..={:<3} base {:.1} {:.1} {:.1} mm  xi* {:.4}{ends}",
                         r.first,
                         r.last,
                         p.x,

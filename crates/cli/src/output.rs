@@ -294,6 +294,9 @@ pub struct RunOut {
     base: Base,
     /// Its xi* within the run's own plan.
     xi_star: f64,
+    /// Why it cannot take the next pose (pose counted in the whole segment), from the base the
+    /// search found for it; `null` for the last run.
+    ends_because: Option<FailureOut>,
 }
 
 impl From<&Run> for RunOut {
@@ -303,6 +306,7 @@ impl From<&Run> for RunOut {
             last: r.last,
             base: Base::from(&r.best),
             xi_star: r.xi_star,
+            ends_because: r.ends_because.as_ref().map(FailureOut::from),
         }
     }
 }
@@ -330,8 +334,10 @@ pub struct CheckOut {
     /// When infeasible: how much one candidate reaches.
     coverage: Option<CoverageOut>,
     /// When infeasible: the fewest feasible runs in path order (empty when some pose is
-    /// reachable from no candidate of its own grid).
+    /// reachable from no candidate of its own grid; for a target set, always empty).
     runs: Vec<RunOut>,
+    /// Whether `runs` covers the segment: false when the cut stopped after 64 runs.
+    runs_complete: bool,
     /// Wall time, ms.
     timing_ms: CheckTiming,
 }
@@ -344,6 +350,7 @@ impl From<&SegmentCheck> for CheckOut {
             witness: c.witness.as_ref().map(Base::from),
             coverage: c.coverage.as_ref().map(CoverageOut::from),
             runs: c.runs.iter().map(RunOut::from).collect(),
+            runs_complete: c.runs_complete,
             timing_ms: CheckTiming {
                 verdict: c.timing_ms.0,
                 cut: c.timing_ms.1,

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use basepos_kinematics::Pose;
 use basepos_planner::plan::{CandidateResult, Plan};
-use basepos_planner::{Prefilter, Reason, plan};
+use basepos_planner::{Failure, Prefilter, Reason, plan};
 use clap::Args;
 
 use crate::map_cmd::map_for;
@@ -109,19 +109,7 @@ fn candidate_line(r: &CandidateResult) -> String {
     let pos = r.candidate.position_mm;
     let [k, l, q] = r.candidate.index;
     let why = match (&r.failure, r.xi_star) {
-        (Some(f), _) => {
-            let rule = match f.reason {
-                Reason::Reach => "no IK solution within the joint limits".to_string(),
-                Reason::JointLimit(j) => format!("joint {} limit", j + 1),
-                Reason::WristMargin => "wrist margin".to_string(),
-                Reason::JointStep(j) => format!("joint {} step", j + 1),
-                Reason::Prefilter => "rejected by the map".to_string(),
-                Reason::Configuration => {
-                    "no solution in the track's configuration at the stroke's start".to_string()
-                }
-            };
-            format!("pose {}: {rule}", f.pose)
-        }
+        (Some(f), _) => failure_text(f),
         (None, Some(x)) => format!("xi* {x:.4}"),
         (None, None) => String::new(),
     };
@@ -132,6 +120,21 @@ fn candidate_line(r: &CandidateResult) -> String {
         pos.z,
         r.status.name()
     )
+}
+
+/// `pose N: <the rule broken>`, for people.
+pub fn failure_text(f: &Failure) -> String {
+    let rule = match f.reason {
+        Reason::Reach => "no IK solution within the joint limits".to_string(),
+        Reason::JointLimit(j) => format!("joint {} limit", j + 1),
+        Reason::WristMargin => "wrist margin".to_string(),
+        Reason::JointStep(j) => format!("joint {} step", j + 1),
+        Reason::Prefilter => "rejected by the map".to_string(),
+        Reason::Configuration => {
+            "no solution in the track's configuration at the stroke's start".to_string()
+        }
+    };
+    format!("pose {}: {rule}", f.pose)
 }
 
 /// Runs `basepos plan`.

@@ -4,9 +4,11 @@
 //! With a prefilter (the reachability map, which never rejects a reachable pose) the verdict
 //! "infeasible" is certain when every candidate is rejected, before any IK; otherwise the prefilter's
 //! survivors are confirmed with IK tracks, stopping at the first feasible one. Greedy longest
-//! feasible prefix gives the fewest runs, since any part of a feasible run is feasible; each run's
-//! end is found by bisection that keeps "feasible" below and "infeasible" above, so no run can
-//! take the next pose without becoming infeasible.
+//! feasible prefixes give the fewest runs, as far as a part of a feasible run is feasible (each
+//! run is judged on its own cone grid, so this is the method's assumption, not a theorem). Each
+//! run's end is found by exponential search and then bisection, which keep "feasible" below and
+//! "infeasible" above: about 2 log2(L) checks for a run of L poses. A cut into more than
+//! [`MAX_RUNS`] runs stops there; every run says why it cannot take the next pose.
 
 use std::time::Instant;
 
@@ -16,7 +18,7 @@ use rayon::prelude::*;
 use crate::cone::Candidate;
 use crate::path::SurfacePoint;
 use crate::plan::{PlanSettings, Prefilter, RejectionHint, Segment, plan, prefilter_rejection};
-use crate::track::{Order, best_track};
+use crate::track::{Failure, Order, best_track};
 
 /// One contiguous run of the path that one base position can paint.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,7 +31,15 @@ pub struct Run {
     pub best: Candidate,
     /// Its xi* within the run's plan.
     pub xi_star: f64,
+    /// Why the run cannot take the next pose, seen from the base the search found for it
+    /// (pose counted in the whole segment); `None` for the last run (and when that base does
+    /// reach the next pose, the longer run failing on its own grid).
+    pub ends_because: Option<Failure>,
 }
+
+/// A cut into more runs than this stops there: such a path is not a segment to cut but one to
+/// regenerate, and each run costs a sweep of IK over its own cone grid (docs/decisions.md).
+pub const MAX_RUNS: usize = 64;
 
 /// How much of the segment one candidate can reach, when the whole cannot be painted.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,8 +66,10 @@ pub struct SegmentCheck {
     /// first (deterministic).
     pub witness: Option<Candidate>,
     /// When infeasible: the fewest runs, in path order; empty when some pose is unreachable
-    /// from every candidate of its own grid (then no cut helps).
+    /// from every candidate of its own grid (then no cut helps). At most [`MAX_RUNS`].
     pub runs: Vec<Run>,
+    /// Whether `runs` covers the whole segment (false when the cut stopped at [`MAX_RUNS`]).
+    pub runs_complete: bool,
     /// When infeasible: coverage figures.
     pub coverage: Option<Coverage>,
     /// Wall time of the verdict and of the cut, milliseconds.
@@ -196,6 +208,7 @@ pub fn check(
             certain_by_prefilter: false,
             witness: s.witness,
             runs: Vec::new(),
+            runs_complete: true,
             coverage: None,
             timing_ms: (t_verdict, 0.0),
         };
@@ -209,44 +222,83 @@ pub fn check(
             certain_by_prefilter,
             witness: None,
             runs: Vec::new(),
+            runs_complete: true,
             coverage: coverage(model, &segment, settings, prefilter),
             timing_ms: (t_verdict, 0.0),
         };
     }
-    let feasible = |first: usize, last: usize| {
-        first_feasible(model, &points[first..=last], settings, prefilter).is_some()
+    let witness = |first: usize, last: usize| {
+        first_feasible(model, &points[first..=last], settings, prefilter)
     };
     let n = points.len();
     let mut runs = Vec::new();
+    let mut runs_complete = true;
     let mut start = 0;
     while start < n {
-        if !feasible(start, start) {
-            runs.clear();
+        if runs.len() == MAX_RUNS {
+            runs_complete = false;
             break;
         }
-        // Invariant: [start, lo] feasible, [start, hi] infeasible.
+        let Some(mut base) = witness(start, start) else {
+            runs.clear();
+            break;
+        };
+        // Exponential search, then bisection. Invariant: [start, lo] feasible (from `base`)
+        // and, once found, [start, hi] infeasible; a run of L poses costs about 2 log2(L)
+        // checks.
         let mut lo = start;
-        // The whole segment (start 0) is already known to be infeasible.
-        if start > 0 && n - 1 > start && feasible(start, n - 1) {
-            lo = n - 1;
-        } else {
-            let mut hi = n - 1;
+        let mut hi = None;
+        while lo < n - 1 {
+            let next = (start + 2 * (lo - start + 1) - 1).min(n - 1);
+            // The whole segment (start 0) is already known to be infeasible.
+            let found = (start > 0 || next < n - 1)
+                .then(|| witness(start, next))
+                .flatten();
+            match found {
+                Some(b) => (lo, base) = (next, b),
+                None => {
+                    hi = Some(next);
+                    break;
+                }
+            }
+        }
+        if let Some(mut hi) = hi {
             while hi - lo > 1 {
                 let mid = lo + (hi - lo) / 2;
-                if feasible(start, mid) {
-                    lo = mid
-                } else {
-                    hi = mid
+                match witness(start, mid) {
+                    Some(b) => (lo, base) = (mid, b),
+                    None => hi = mid,
                 }
             }
         }
         let p = plan(model, &points[start..=lo], settings, prefilter);
         let best = p.best().expect("the run was found feasible");
+        // Seen from the run's own base (which need not be a candidate of the longer run's
+        // grid, so it may even reach the next pose: then no reason is given).
+        let ends_because = (lo + 1 < n)
+            .then(|| {
+                let longer = Segment::new(model, &points[start..=lo + 1], settings);
+                let mut data = Data::default();
+                best_track(
+                    model,
+                    &longer.poses(),
+                    &base.position_mm,
+                    &settings.track,
+                    &mut data,
+                )
+                .err()
+                .map(|f| Failure {
+                    pose: start + f.pose,
+                    ..f
+                })
+            })
+            .flatten();
         runs.push(Run {
             first: start,
             last: lo,
             best: best.candidate,
             xi_star: best.xi_star.expect("ranked"),
+            ends_because,
         });
         start = lo + 1;
     }
@@ -256,6 +308,7 @@ pub fn check(
         certain_by_prefilter,
         witness: None,
         runs,
+        runs_complete,
         coverage,
         timing_ms: (t_verdict, t1.elapsed().as_secs_f64() * 1e3),
     }
