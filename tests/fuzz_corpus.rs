@@ -18,14 +18,33 @@ fn inputs(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
     out
 }
 
+/// A path input's first byte picks the unit (even: mm, odd: m), the rest is the file.
 #[test]
 fn path_reader_inputs() {
     for (path, bytes) in inputs("path_reader") {
-        if let Ok(text) = std::str::from_utf8(&bytes) {
-            let r = basepos_planner::parse_path(text);
+        let Some((&unit, rest)) = bytes.split_first() else {
+            continue;
+        };
+        let units = if unit & 1 == 0 {
+            basepos_planner::Units::Millimetres
+        } else {
+            basepos_planner::Units::Metres
+        };
+        if let Ok(text) = std::str::from_utf8(rest) {
+            let r = basepos_planner::read_path(text, units);
             if path.components().any(|c| c.as_os_str() == "seeds") {
                 assert!(r.is_ok(), "{}: {r:?}", path.display());
             }
+        }
+    }
+}
+
+#[test]
+fn pcd_reader_inputs() {
+    for (path, bytes) in inputs("pcd_reader") {
+        let r = basepos_planner::pcd::read_pcd(&bytes, basepos_planner::Units::Metres);
+        if path.components().any(|c| c.as_os_str() == "seeds") {
+            assert!(r.is_ok(), "{}: {r:?}", path.display());
         }
     }
 }

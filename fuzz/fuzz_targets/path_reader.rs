@@ -1,16 +1,34 @@
-//! The path reader must reject bad text with an error, never panic.
+//! The path reader must reject bad text with an error, never panic, in every column form
+//! (angles, quaternions, normals with or without an axis, strokes) and both units.
 #![no_main]
+use basepos_planner::{
+    ConeGrid, ConeGridSpec, PlanSettings, Spray, TrackSettings, Units, gun_poses, read_path,
+};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    if let Ok(text) = std::str::from_utf8(data) {
-        if let Ok(points) = basepos_planner::parse_path(text) {
-            // What it accepts must be usable: gun poses and a cone grid.
-            let guns = basepos_planner::gun_poses(&points, 250.0);
-            assert_eq!(guns.len(), points.len());
-            let spec = basepos_planner::ConeGridSpec { k: 2, l: 3, q: 2, r_min_mm: 600.0, r_max_mm: 3000.0 };
-            let grid = basepos_planner::ConeGrid::new(&points, 250.0, spec);
-            assert!(grid.candidates.iter().all(|c| c.position_mm.iter().all(|v| v.is_finite())));
-        }
+    let Some((&unit, rest)) = data.split_first() else {
+        return;
+    };
+    let units = if unit & 1 == 0 { Units::Millimetres } else { Units::Metres };
+    if let Ok(text) = std::str::from_utf8(rest)
+        && let Ok(file) = read_path(text, units)
+    {
+        // What it accepts must be usable: gun poses, a cone grid and the segment's strokes.
+        let points = &file.points;
+        let guns = gun_poses(points, 250.0);
+        assert_eq!(guns.len(), points.len());
+        let spec = ConeGridSpec { k: 2, l: 3, q: 2, r_min_mm: 600.0, r_max_mm: 3000.0 };
+        let grid = ConeGrid::new(points, 250.0, spec);
+        assert!(grid.candidates.iter().all(|c| c.position_mm.iter().all(|v| v.is_finite())));
+        let settings = PlanSettings {
+            grid: spec,
+            track: TrackSettings { spray: Spray::Symmetric, ..TrackSettings::default() },
+            ..PlanSettings::default()
+        };
+        let model = basepos_kinematics::Model::irb5500();
+        let segment = basepos_planner::plan::Segment::new(&model, points, &settings);
+        assert_eq!(segment.strokes.iter().map(|s| s.len()).sum::<usize>(), points.len());
+        assert_eq!(segment.strokes.len(), file.strokes());
     }
 });

@@ -101,33 +101,39 @@ fn writable_target(path: &Path) -> Result<(PathBuf, Option<fs::Permissions>), Ou
     }
 }
 
-/// Whether a file at `path` could be written now (folders created, links followed, the same
-/// refusals as [`write_atomically`]), found by creating and removing a temporary file beside
-/// it: the check to run before a long computation whose result goes there.
-pub fn check_writable(path: &Path) -> Result<(), OutFileError> {
-    let (target, _) = writable_target(path)?;
-    let io_err = |source| OutFileError::Io {
+fn io_error(path: &Path) -> impl Fn(io::Error) -> OutFileError + '_ {
+    move |source| OutFileError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
-        fs::create_dir_all(dir).map_err(io_err)?;
     }
-    let probe = temporary_beside(&target);
-    OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&probe)
-        .map_err(io_err)?;
-    fs::remove_file(&probe).map_err(io_err)
 }
 
-fn temporary_beside(target: &Path) -> PathBuf {
+/// The file to replace, its mode to keep if it exists, and a fresh temporary file's path
+/// beside it, with the target's folders created.
+fn prepare(path: &Path) -> Result<(PathBuf, Option<fs::Permissions>, PathBuf), OutFileError> {
+    let (target, mode) = writable_target(path)?;
+    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
+        fs::create_dir_all(dir).map_err(io_error(path))?;
+    }
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    target.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    let tmp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    Ok((target, mode, tmp))
+}
+
+/// Whether a file at `path` could be written now (folders created, links followed, the same
+/// refusals as [`write_atomically`]), found by creating and removing a temporary file beside
+/// it: the check to run before a long computation whose result goes there.
+pub fn check_writable(path: &Path) -> Result<(), OutFileError> {
+    let (_, _, probe) = prepare(path)?;
+    OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(io_error(path))?;
+    fs::remove_file(&probe).map_err(io_error(path))
 }
 
 /// Writes the file at `path` atomically: `fill` writes the contents into a temporary file
@@ -137,15 +143,7 @@ pub fn write_atomically(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), OutFileError> {
-    let (target, mode) = writable_target(path)?;
-    let io_err = |source| OutFileError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
-        fs::create_dir_all(dir).map_err(io_err)?;
-    }
-    let tmp = temporary_beside(&target);
+    let (target, mode, tmp) = prepare(path)?;
     let result = (|| {
         let mut file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
         {
@@ -161,7 +159,7 @@ pub fn write_atomically(
     })();
     if let Err(e) = result {
         let _ = fs::remove_file(&tmp);
-        return Err(io_err(e));
+        return Err(io_error(path)(e));
     }
     Ok(())
 }
