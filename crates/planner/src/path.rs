@@ -152,7 +152,8 @@ pub fn frame_from_normal(
     a: Option<&Vector3<f64>>,
 ) -> Result<Rotation3<f64>, String> {
     let len = n.norm();
-    if !(len > 1e-9) || !len.is_finite() {
+    // NaN fails every comparison: it lands here too.
+    if len.is_nan() || len <= 1e-9 || !len.is_finite() {
         return Err(format!(
             "the normal ({}, {}, {}) has no direction",
             n.x, n.y, n.z
@@ -163,7 +164,8 @@ pub fn frame_from_normal(
     let x = match a {
         Some(a) => {
             let t = along(a);
-            if !(t.norm() > 1e-6 * a.norm().max(1e-300)) {
+            let along = t.norm();
+            if along.is_nan() || along <= 1e-6 * a.norm().max(1e-300) {
                 return Err(format!(
                     "the ellipse axis ({}, {}, {}) is parallel to the normal",
                     a.x, a.y, a.z

@@ -72,7 +72,7 @@ fn lower_bound(s1: f64, s2: f64, n: usize, steps: usize) -> f64 {
 /// xi1 (closeness to the joint limits), xi2 (joint motion), xi3 (q4 + q6 wind-up) of a track
 /// that is one stroke.
 pub fn criteria(model: &Model, joints: &[Joints]) -> [f64; 3] {
-    criteria_of_strokes(model, joints, &[0..joints.len()])
+    criteria_of_strokes(model, joints, std::slice::from_ref(&(0..joints.len())))
 }
 
 /// The criteria of a track made of `strokes` (ranges of `joints`): xi2 counts the steps within
