@@ -36,6 +36,10 @@ fn half_ranges(model: &Model) -> [(f64, f64); 3] {
 /// to.
 const PREDICTED_RAD: f64 = 0.02;
 
+/// The extrapolation is tried only after a step smaller than this (rad, every joint): its error
+/// grows with the square of the step, and a rejected try costs a second tracking.
+const PREDICT_BELOW_RAD: f64 = 0.05;
+
 /// One pose's share of the xi1 sum: `sum_j (|q_j - m_j| / h_j)^4` over joints 1-3.
 #[inline]
 fn limit_term(hm: &[(f64, f64); 3], q: &Joints) -> f64 {
@@ -340,13 +344,16 @@ fn best_path_track(
             }
             first += 1;
             for i in first..stroke.end {
-                // Within a stroke the joints move smoothly: the tracking starts from the linear
-                // extrapolation of the last two poses (fewer Newton steps than from the last
-                // pose), and keeps that answer only when it lies within PREDICTED_RAD of the
-                // prediction; otherwise it starts again from the last pose, as without it.
+                // Within a stroke the joints move smoothly: where the last step was small the
+                // tracking starts from the linear extrapolation of the last two poses (fewer
+                // Newton steps than from the last pose), and keeps that answer only when it lies
+                // within PREDICTED_RAD of the prediction; otherwise it starts again from the last
+                // pose, as without it.
                 let predicted = (i >= stroke.start + 2)
-                    .then(|| prev * 2.0 - joints[i - 2])
-                    .and_then(|seed| {
+                    .then(|| prev - joints[i - 2])
+                    .filter(|step| step.amax() < PREDICT_BELOW_RAD)
+                    .and_then(|step| {
+                        let seed = prev + step;
                         aims.follow(model, i, base_mm, &seed, data)
                             .filter(|q| (q - seed).amax() < PREDICTED_RAD)
                     });
