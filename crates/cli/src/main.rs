@@ -10,6 +10,7 @@ macro_rules! say {
 }
 
 mod check_cmd;
+mod cover_cmd;
 mod map_cmd;
 mod output;
 mod plan_cmd;
@@ -44,6 +45,9 @@ enum Command {
     Plan(plan_cmd::PlanArgs),
     /// Whether a segment fits one base position, and how to cut it (exit 0 feasible, 1 not).
     Check(segment::SegmentArgs),
+    /// The fewest base stations for a surface too large for one base, with a path for each
+    /// (exit 0 one station, 1 more).
+    Cover(cover_cmd::CoverArgs),
     /// The reachability map: build, info, validate, query.
     Map {
         #[command(subcommand)]
@@ -78,6 +82,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Robot { command } => robot_cmd::run(command),
         Command::Plan(args) => plan_cmd::run(args),
         Command::Check(args) => check_cmd::run(args),
+        Command::Cover(args) => cover_cmd::run(args),
         Command::Map { command } => map_cmd::run(command),
     }
 }

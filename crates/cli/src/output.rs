@@ -571,6 +571,7 @@ mod tests {
         );
         document::<PlanOut>("basepos plan", &mut text);
         document::<CheckOut>("basepos check", &mut text);
+        document::<crate::cover_cmd::CoverOut>("basepos cover", &mut text);
         document::<FkOut>("basepos robot fk", &mut text);
         document::<IkOut>("basepos robot ik", &mut text);
         document::<MapInfoOut>("basepos map info", &mut text);

@@ -145,6 +145,8 @@ pub struct Segment {
     pub points: Vec<SurfacePoint>,
     /// Planner settings.
     pub settings: PlanSettings,
+    /// Whether the file was a point cloud (`.pcd`).
+    pub is_pcd: bool,
 }
 
 /// Reads and checks the options and files of a segment command.
@@ -253,6 +255,7 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         model,
         points,
         settings,
+        is_pcd,
     })
 }
 

@@ -8,6 +8,7 @@
 
 pub mod check;
 pub mod cone;
+pub mod cover;
 pub mod critic;
 pub mod gun;
 pub mod path;

@@ -246,6 +246,12 @@ pub enum Order {
     Targets,
 }
 
+/// Whether a solution of one target (within the joint limits, as `ik_all` gives them) is
+/// admissible: q1-q3 and q5 within limits and the wrist margin kept.
+pub fn admissible_target(model: &Model, q: &Joints) -> bool {
+    pose_fault(model, q).is_none()
+}
+
 /// Settings of the feasibility test.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackSettings {
