@@ -23,3 +23,8 @@ median "plan wall_2116_40mm (default grid)" $bin plan data/paths/wall_2116_40mm.
 median "plan wall_2116_40mm (--grid 20,40,20)" $bin plan data/paths/wall_2116_40mm.csv --grid 20,40,20
 median "plan raster_2116_40mm (default grid)" $bin plan data/paths/raster_2116_40mm.csv
 median "check check_worst_2000 (every run one pose)" $bin check data/paths/check_worst_2000.csv
+median "cover scenario4_flat_3500" $bin cover data/paths/scenario4_flat_3500.csv
+median "cover panel_3200x2400 (330 poses)" $bin cover data/paths/panel_3200x2400.csv
+median "cover panel_3200x2400_2000 (2,000 poses)" $bin cover data/paths/panel_3200x2400_2000.csv
+median "cover blade_2600_two_faces.pcd (targets)" $bin cover data/paths/blade_2600_two_faces.pcd --spray round
+median "check panel_3200x2400_2000" $bin check data/paths/panel_3200x2400_2000.csv

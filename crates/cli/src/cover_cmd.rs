@@ -299,13 +299,10 @@ fn write_stations(
             lines,
         }
     };
-    let units = if seg.is_pcd || args.units.is_none() {
-        String::new()
-    } else {
-        format!(
-            " --units {}",
-            format!("{:?}", args.units.expect("given")).to_lowercase()
-        )
+    // A cloud's stations are written in mm, the CSV default; a CSV's keep the unit asked.
+    let units = match args.units {
+        Some(u) if !seg.is_pcd => format!(" --units {}", format!("{u:?}").to_lowercase()),
+        _ => String::new(),
     };
     let options = plan_options(args, targets || seg.is_pcd) + &units;
     let mut files = Vec::new();

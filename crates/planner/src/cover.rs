@@ -292,8 +292,8 @@ fn pool_lower_bound(
             break;
         }
         samples.push(far);
-        for i in 0..n {
-            dist[i] = dist[i].min((at(i) - at(far)).norm());
+        for (i, d) in dist.iter_mut().enumerate() {
+            *d = d.min((at(i) - at(far)).norm());
         }
     }
     // The pool bases each sample allows, as bit sets.
@@ -606,7 +606,7 @@ fn cover_targets(
     };
     let all = {
         let mut u = vec![u64::MAX; words];
-        if n % 64 != 0 {
+        if !n.is_multiple_of(64) {
             u[words - 1] = (1u64 << (n % 64)) - 1;
         }
         u
