@@ -47,7 +47,11 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
                     100.0 * cov.exact,
                     c.timing_ms.0
                 );
-                if c.runs.is_empty() && c.runs_complete {
+                if seg.settings.track.order == basepos_planner::Order::Targets {
+                    say!(
+                        "a target set has no order to cut along; `basepos cover` finds the fewest stations"
+                    );
+                } else if c.runs.is_empty() && c.runs_complete {
                     say!(
                         "some pose cannot be reached from any candidate of its own grid; no cut helps"
                     );

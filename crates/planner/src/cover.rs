@@ -4,8 +4,9 @@
 //! * A **path** is cut into patches by guillotine cuts in the segment's own frame (u along the
 //!   passes, v across): a region that one base can paint is a patch; otherwise each axis is
 //!   tried (at the top two levels; below, the region's longer axis) with its largest feasible
-//!   prefix, found by bisection over the poses' coordinates, or a cut at the median when no
-//!   prefix is feasible, and the option with the fewest patches wins. A patch's path is the
+//!   prefix from either end, found by bisection over the poses' coordinates, or a cut at the
+//!   median when no prefix is feasible; the option with the fewest patches wins, then the one
+//!   whose smallest patch is largest. A patch's path is the
 //!   original path clipped to its region: the original order, each pass piece in its direction,
 //!   the pieces joined as strokes. Feasibility is the segment check's (map first, IK to confirm).
 //! * A **target set** is covered by set cover over a pool of candidate bases (the cone grids
@@ -228,34 +229,53 @@ impl PatchSearch<'_> {
                 high.lo[a] = x + (1e-9_f64).max(x.abs() * 1e-12);
                 (low, high)
             };
-            // The largest feasible prefix [lo, c[k]] (bisection; c[0] alone is tried first).
-            let prefix_ok = |s: &mut Self, k: usize| {
-                let (low, _) = cut(c[k]);
-                let p = s.poses(&low);
-                s.feasible(&p)
-            };
-            let option = if prefix_ok(self, 0) {
-                let (mut ok, mut bad) = (0, c.len() - 1);
-                while bad - ok > 1 {
-                    let mid = ok + (bad - ok) / 2;
-                    if prefix_ok(self, mid) {
-                        ok = mid
+            // The largest feasible prefix from the low side [lo, c[k]] or from the high side
+            // [c[k], hi] (bisection; the one-coordinate end is tried first).
+            for from_high in [false, true] {
+                let m = c.len() - 1;
+                let part = |s: &mut Self, k: usize| {
+                    let (low, high) = if from_high {
+                        cut(c[m - k - 1])
                     } else {
-                        bad = mid
+                        cut(c[k])
+                    };
+                    let p = s.poses(if from_high { &high } else { &low });
+                    s.feasible(&p)
+                };
+                let option = if part(self, 0) {
+                    let (mut ok, mut bad) = (0, m);
+                    while bad - ok > 1 {
+                        let mid = ok + (bad - ok) / 2;
+                        if part(self, mid) { ok = mid } else { bad = mid }
                     }
+                    let (low, high) = if from_high {
+                        cut(c[m - ok - 1])
+                    } else {
+                        cut(c[ok])
+                    };
+                    let (done, rest) = if from_high { (high, low) } else { (low, high) };
+                    let mut out = vec![done];
+                    out.extend(self.patches(rest, depth + 1));
+                    out
+                } else if !from_high {
+                    let (low, high) = cut(c[(c.len() - 1) / 2]);
+                    let mut out = self.patches(low, depth + 1);
+                    out.extend(self.patches(high, depth + 1));
+                    out
+                } else {
+                    // The median cut does not depend on the side.
+                    continue;
+                };
+                // Fewer patches, then the larger smallest patch (no needless slivers).
+                let smallest =
+                    |o: &[Region]| o.iter().map(|r| self.owned(r).len()).min().unwrap_or(0);
+                let better = best.as_ref().is_none_or(|b| {
+                    option.len() < b.len()
+                        || option.len() == b.len() && smallest(&option) > smallest(b)
+                });
+                if better {
+                    best = Some(option);
                 }
-                let (low, high) = cut(c[ok]);
-                let mut out = vec![low];
-                out.extend(self.patches(high, depth + 1));
-                out
-            } else {
-                let (low, high) = cut(c[(c.len() - 1) / 2]);
-                let mut out = self.patches(low, depth + 1);
-                out.extend(self.patches(high, depth + 1));
-                out
-            };
-            if best.as_ref().is_none_or(|b| option.len() < b.len()) {
-                best = Some(option);
             }
         }
         // A region with one coordinate only on each axis that is still infeasible is one pose
