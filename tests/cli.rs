@@ -1176,3 +1176,45 @@ fn cover_of_a_target_set() {
         .sum();
     assert_eq!(poses, 144);
 }
+
+/// `plan --base X,Y,Z` scores one given base with the same rules: the grid's best base, given
+/// back with `--grid`, has the best's xi* and no better candidate; without `--grid` there is no
+/// xi*; an unreachable base says why.
+#[test]
+fn plan_scores_a_given_base() {
+    let map = small_map();
+    let f = repo("data/paths/scenario1_flat_1800.csv");
+    let grid = json(&basepos(&[
+        "plan", &f, "--map", &map, "--format", "json", "--grid", "10,20,20",
+    ]));
+    let p = grid["best"]["position_mm"].as_array().unwrap();
+    let base = format!("--base={},{},{}", p[0], p[1], p[2]);
+    let v = json(&basepos(&[
+        "plan", &f, &base, "--map", &map, "--format", "json", "--grid", "10,20,20",
+    ]));
+    assert_eq!(v["feasible"], true);
+    let close = |a: &serde_json::Value, b: &serde_json::Value| {
+        let (a, b) = (a.as_array().unwrap(), b.as_array().unwrap());
+        a.iter()
+            .zip(b)
+            .all(|(x, y)| (x.as_f64().unwrap() - y.as_f64().unwrap()).abs() < 1e-12)
+    };
+    assert!(close(&v["xi"], &grid["best"]["xi"]));
+    assert!(
+        (v["xi_star"].as_f64().unwrap() - grid["best"]["xi_star"].as_f64().unwrap()).abs() < 1e-12
+    );
+    assert_eq!(v["better_candidates"], 0);
+    assert_eq!(v["weights"], grid["weights"]);
+    let raw = json(&basepos(&["plan", &f, &base, "--format", "json"]));
+    assert!(raw["xi_star"].is_null() && close(&raw["xi"], &grid["best"]["xi"]));
+    let text = basepos(&["plan", &f, &base]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("give --grid"));
+    let far = json(&basepos(&[
+        "plan", &f, "--base", "0,0,0", "--format", "json",
+    ]));
+    assert_eq!(far["feasible"], false);
+    assert_eq!(far["failure"]["reason"], "reach");
+    let bad = basepos(&["plan", &f, "--base", "1,2"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--base 1,2: expected 3"));
+}

@@ -148,7 +148,7 @@ fn plan_options(a: &SegmentArgs, targets: bool) -> String {
     let mut o = format!(
         "--standoff {} --grid {} --radii {} --max-joint-step {} --spray {}",
         a.standoff,
-        a.grid,
+        a.grid_text(),
         a.radii,
         a.max_joint_step,
         format!("{:?}", a.spray).to_lowercase()

@@ -260,6 +260,51 @@ impl PlanOut {
     }
 }
 
+/// `basepos plan --base X,Y,Z --format json`: one given base, scored with the same rules.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct GivenBaseOut {
+    /// The base position in F0, mm.
+    pub position_mm: [f64; 3],
+    /// Whether it has a feasible track.
+    pub feasible: bool,
+    /// Why not, when it has none.
+    pub failure: Option<FailureOut>,
+    /// Criteria [xi1, xi2, xi3] of its track (raw, not normalised).
+    pub xi: Option<[f64; 3]>,
+    /// Its xi* against the grid's feasible set (with `--grid` only; `null` otherwise or when the
+    /// grid has no feasible candidate).
+    pub xi_star: Option<f64>,
+    /// How many feasible grid candidates have a smaller xi* (with `--grid`).
+    pub better_candidates: Option<usize>,
+    /// The grid's CRITIC weights used for xi* (with `--grid`).
+    pub weights: Option<[f64; 3]>,
+    /// Its joint track, one row per pose, degrees.
+    pub joints_deg: Option<Vec<[f64; 6]>>,
+}
+
+impl GivenBaseOut {
+    /// The answer for base `position_mm` with its track or failure, scored against `grid`.
+    pub fn new(
+        position_mm: &Vector3<f64>,
+        track: &Result<Track, Failure>,
+        grid: Option<&Plan>,
+    ) -> GivenBaseOut {
+        let t = track.as_ref().ok();
+        let scored = t.and_then(|t| grid.and_then(|g| g.score(&t.xi)));
+        GivenBaseOut {
+            position_mm: xyz(position_mm),
+            feasible: t.is_some(),
+            failure: track.as_ref().err().map(FailureOut::from),
+            xi: t.map(|t| t.xi),
+            xi_star: scored.map(|s| s.0),
+            better_candidates: scored.map(|s| s.1),
+            weights: grid.and_then(|g| g.weights),
+            joints_deg: t.map(joints_deg),
+        }
+    }
+}
+
 /// How much of the segment one candidate reaches.
 #[derive(Serialize)]
 #[cfg_attr(test, derive(JsonSchema))]
@@ -570,6 +615,7 @@ mod tests {
              stands for \"none\". Objects are listed with their fields in alphabetical order.\n",
         );
         document::<PlanOut>("basepos plan", &mut text);
+        document::<GivenBaseOut>("basepos plan --base", &mut text);
         document::<CheckOut>("basepos check", &mut text);
         document::<crate::cover_cmd::CoverOut>("basepos cover", &mut text);
         document::<FkOut>("basepos robot fk", &mut text);

@@ -4,13 +4,14 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use basepos_kinematics::Pose;
+use basepos_planner::plan::evaluate_base;
 use basepos_planner::plan::{CandidateResult, Plan};
-use basepos_planner::{Failure, Prefilter, Reason, plan};
+use basepos_planner::{Failure, Prefilter, Reason, Track, plan};
 use clap::Args;
 
 use crate::map_cmd::map_for;
-use crate::output::{PlanOut, joints_deg, to_json};
-use crate::segment::{SegmentArgs, load_segment};
+use crate::output::{GivenBaseOut, PlanOut, joints_deg, to_json};
+use crate::segment::{SegmentArgs, load_segment, numbers};
 use crate::{Format, Outcome, count, write_output};
 
 /// `basepos plan` options.
@@ -27,6 +28,10 @@ pub struct PlanArgs {
     /// Also list every candidate with its status.
     #[arg(long)]
     pub all: bool,
+    /// Evaluate this one base position (F0, mm) instead of the grid: feasible or why not, its
+    /// criteria, and with `--grid` its xi* against the grid's feasible set.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub base: Option<String>,
     /// Write the best track here (CSV, one row per pose, degrees; `-` for standard output).
     #[arg(long, value_name = "FILE")]
     pub joints_out: Option<PathBuf>,
@@ -137,8 +142,92 @@ pub fn failure_text(f: &Failure) -> String {
     format!("pose {}: {rule}", f.pose)
 }
 
+/// Writes a track as CSV (`pose,q1..q6`, degrees) to `--joints-out`, or says why not.
+fn write_track(out: &std::path::Path, track: Option<&Track>) -> Result<()> {
+    match track {
+        Some(track) => {
+            let mut csv = String::from("pose,q1,q2,q3,q4,q5,q6\n");
+            for (i, row) in joints_deg(track).iter().enumerate() {
+                let v: Vec<String> = row.iter().map(|x| format!("{x:.6}")).collect();
+                csv.push_str(&format!("{i},{}\n", v.join(",")));
+            }
+            write_output(out, "--joints-out", &csv)
+        }
+        None => {
+            eprintln!(
+                "note: no feasible base, so no track: nothing written to {}",
+                out.display()
+            );
+            Ok(())
+        }
+    }
+}
+
+/// `basepos plan --base`: one given base, scored against the grid when `--grid` is given.
+fn run_given_base(a: &PlanArgs, text: &str) -> Result<Outcome> {
+    let seg = load_segment(&a.segment)?;
+    let [x, y, z] = numbers::<3>(text, "base")?;
+    let base = nalgebra::Vector3::new(x, y, z);
+    let track = evaluate_base(&seg.model, &seg.points, &seg.settings, &base);
+    let grid = match &a.segment.grid {
+        None => None,
+        Some(_) => {
+            let map = if a.no_map {
+                None
+            } else {
+                Some(map_for(&seg.model, a.segment.map.as_deref())?)
+            };
+            let allows = map.as_ref().map(|m| move |p: &Pose| m.allows(p));
+            Some(plan(
+                &seg.model,
+                &seg.points,
+                &seg.settings,
+                allows.as_ref().map(|f| f as &dyn Prefilter),
+            ))
+        }
+    };
+    if let Some(out) = &a.joints_out {
+        write_track(out, track.as_ref().ok())?;
+    }
+    let v = GivenBaseOut::new(&base, &track, grid.as_ref());
+    match a.segment.format {
+        Format::Json => say!("{}", to_json(&v)),
+        Format::Text => {
+            match &track {
+                Ok(t) => say!(
+                    "base {x:.1} {y:.1} {z:.1} mm: feasible; criteria xi1 {:.4}  xi2 {:.4}  xi3 {:.4}",
+                    t.xi[0],
+                    t.xi[1],
+                    t.xi[2]
+                ),
+                Err(f) => say!(
+                    "base {x:.1} {y:.1} {z:.1} mm: infeasible ({})",
+                    failure_text(f)
+                ),
+            }
+            match (&grid, v.xi_star, v.better_candidates) {
+                (_, Some(s), Some(b)) => say!(
+                    "xi* {s:.4} against the grid's {} feasible candidates ({b} better)",
+                    grid.as_ref().map_or(0, |g| g.counts.feasible)
+                ),
+                (Some(g), _, _) if track.is_ok() && g.weights.is_none() => {
+                    say!("no xi*: the grid has no feasible candidate to normalise against")
+                }
+                (None, _, _) if track.is_ok() => say!(
+                    "no xi*: it needs a feasible set to normalise against; give --grid K,L,Q to use a cone grid's"
+                ),
+                _ => {}
+            }
+        }
+    }
+    Ok(Outcome::Done)
+}
+
 /// Runs `basepos plan`.
 pub fn run(a: PlanArgs) -> Result<Outcome> {
+    if let Some(text) = &a.base {
+        return run_given_base(&a, text);
+    }
     let seg = load_segment(&a.segment)?;
     let map = if a.no_map {
         None
@@ -153,20 +242,7 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         allows.as_ref().map(|f| f as &dyn Prefilter),
     );
     if let Some(out) = &a.joints_out {
-        match p.best().and_then(|b| b.track.as_ref()) {
-            Some(track) => {
-                let mut csv = String::from("pose,q1,q2,q3,q4,q5,q6\n");
-                for (i, row) in joints_deg(track).iter().enumerate() {
-                    let v: Vec<String> = row.iter().map(|x| format!("{x:.6}")).collect();
-                    csv.push_str(&format!("{i},{}\n", v.join(",")));
-                }
-                write_output(out, "--joints-out", &csv)?;
-            }
-            None => eprintln!(
-                "note: no feasible base, so no track: nothing written to {}",
-                out.display()
-            ),
-        }
+        write_track(out, p.best().and_then(|b| b.track.as_ref()))?;
     }
     match a.segment.format {
         Format::Json => say!("{}", to_json(&PlanOut::new(&p, a.top, a.all))),

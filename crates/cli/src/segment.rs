@@ -72,14 +72,9 @@ pub struct SegmentArgs {
         allow_negative_numbers = true
     )]
     pub standoff: f64,
-    /// Cone grid K,L,Q.
-    #[arg(
-        long,
-        default_value = "10,20,20",
-        value_name = "K,L,Q",
-        allow_hyphen_values = true
-    )]
-    pub grid: String,
+    /// Cone grid K,L,Q (default 10,20,20).
+    #[arg(long, value_name = "K,L,Q", allow_hyphen_values = true)]
+    pub grid: Option<String>,
     /// Cone radii MIN,MAX, mm.
     #[arg(
         long,
@@ -117,7 +112,7 @@ pub struct SegmentArgs {
     pub format: Format,
 }
 
-fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {
+pub fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != N {
         bail!(
@@ -137,6 +132,13 @@ fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {
     Ok(out)
 }
 
+impl SegmentArgs {
+    /// The grid as given, or the default 10,20,20.
+    pub fn grid_text(&self) -> &str {
+        self.grid.as_deref().unwrap_or("10,20,20")
+    }
+}
+
 /// Everything a segment command needs: robot, path points and planner settings.
 pub struct Segment {
     /// The robot with the asked mount.
@@ -151,17 +153,15 @@ pub struct Segment {
 
 /// Reads and checks the options and files of a segment command.
 pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
-    let [k, l, q] = numbers::<3>(&a.grid, "grid")?;
+    let grid = a.grid_text();
+    let [k, l, q] = numbers::<3>(grid, "grid")?;
     if [k, l, q]
         .iter()
         .any(|v| v.fract() != 0.0 || *v < 0.0 || *v > 1000.0)
         || l < 1.0
         || k < 1.0
     {
-        bail!(
-            "--grid {}: K and L must be whole numbers from 1 to 1000, Q from 0 to 1000",
-            a.grid
-        );
+        bail!("--grid {grid}: K and L must be whole numbers from 1 to 1000, Q from 0 to 1000");
     }
     let [r_min, r_max] = numbers::<2>(&a.radii, "radii")?;
     if r_min < 0.0 || r_max < r_min {

@@ -204,9 +204,25 @@ pub struct Plan {
     pub timing: Timing,
     /// The paper's naive base.
     pub naive: Naive,
+    /// Largest xi1, xi2, xi3 over the feasible set (what xi* normalises by).
+    pub maxima: [f64; 3],
 }
 
 impl Plan {
+    /// The xi* of a track with criteria `xi` against this plan's feasible set (its maxima and
+    /// weights), and how many feasible candidates have a smaller xi*; `None` without a
+    /// feasible set.
+    pub fn score(&self, xi: &[f64; 3]) -> Option<(f64, usize)> {
+        let w = self.weights?;
+        let x = weighted(&normalise(xi, &self.maxima), &w);
+        let better = self
+            .ranking
+            .iter()
+            .filter(|&&i| self.results[i].xi_star.expect("ranked") < x)
+            .count();
+        Some((x, better))
+    }
+
     /// The best candidate, if any is feasible.
     pub fn best(&self) -> Option<&CandidateResult> {
         self.ranking.first().map(|&i| &self.results[i])
@@ -347,22 +363,6 @@ pub fn plan(
         &mut Data::default(),
     )
     .ok();
-    let naive_xi_star = naive_track
-        .as_ref()
-        .filter(|_| !feasible.is_empty())
-        .map(|t| weighted(&normalise(&t.xi, &max), &weights));
-    let naive = Naive {
-        position_mm: naive_position,
-        better_candidates: naive_xi_star.map(|x| {
-            ranking
-                .iter()
-                .filter(|&&i| results[i].xi_star.expect("ranked") < x)
-                .count()
-        }),
-        track: naive_track,
-        xi_star: naive_xi_star,
-    };
-
     let count = |s: Status| results.iter().filter(|r| r.status == s).count();
     let counts = Counts {
         candidates: grid.paper_count(),
@@ -380,13 +380,45 @@ pub fn plan(
         rank: ms(t_ik, t_rank),
         total: ms(t0, Instant::now()),
     };
-    Plan {
+    let mut p = Plan {
         grid: segment.grid.clone(),
         results,
         weights: (!feasible.is_empty()).then_some(weights),
         ranking,
         counts,
         timing,
-        naive,
-    }
+        naive: Naive {
+            position_mm: naive_position,
+            track: None,
+            xi_star: None,
+            better_candidates: None,
+        },
+        maxima: max,
+    };
+    let scored = naive_track.as_ref().and_then(|t| p.score(&t.xi));
+    p.naive = Naive {
+        position_mm: naive_position,
+        xi_star: scored.map(|s| s.0),
+        better_candidates: scored.map(|s| s.1),
+        track: naive_track,
+    };
+    p
+}
+
+/// The best feasible track of one given base position (F0, mm) for `points`, with the same
+/// rules as every candidate's, or why it has none (`basepos plan --base`).
+pub fn evaluate_base(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    base_mm: &Vector3<f64>,
+) -> Result<Track, Failure> {
+    let segment = Segment::new(model, points, settings);
+    best_track(
+        model,
+        &segment.poses(),
+        base_mm,
+        &settings.track,
+        &mut Data::default(),
+    )
 }
