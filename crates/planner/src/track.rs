@@ -334,7 +334,12 @@ fn best_path_track(
         // Partial sums of xi1^4 and xi2^2 terms: a lower bound of the final xi1 + xi2 + xi3, so
         // that a track which can no longer beat the best one found is dropped (the answer is
         // the same: only a strictly smaller sum wins).
-        let (mut s1, mut s2) = (limit_term(&hm, &start.joints), 0.0);
+        // Only a track after the first feasible one can be dropped: the first pays nothing.
+        let bound = best.as_ref().map(|b| b.xi_sum() * (1.0 + 1e-12));
+        let (mut s1, mut s2) = (0.0, 0.0);
+        if bound.is_some() {
+            s1 = limit_term(&hm, &start.joints);
+        }
         for (k, stroke) in poses.strokes.iter().enumerate() {
             let mut first = stroke.start;
             if k > 0 {
@@ -377,18 +382,17 @@ fn best_path_track(
                     fail(i, reason);
                     continue 'start;
                 }
-                s1 += limit_term(&hm, &q);
-                s2 += step_term(&hm, &prev, &q);
+                if let Some(b) = bound {
+                    s1 += limit_term(&hm, &q);
+                    s2 += step_term(&hm, &prev, &q);
+                    if i % 32 == 0 && lower_bound(s1, s2, n, steps) > b {
+                        continue 'start;
+                    }
+                }
                 joints.push(q);
                 prev = q;
-                if i % 32 == 0
-                    && let Some(b) = &best
-                    && lower_bound(s1, s2, n, steps) > b.xi_sum() * (1.0 + 1e-12)
-                {
-                    continue 'start;
-                }
             }
-            if k > 0 {
+            if k > 0 && bound.is_some() {
                 // The stroke's first pose counts toward xi1 (its step from the last one does not).
                 s1 += limit_term(&hm, &joints[stroke.start]);
             }
