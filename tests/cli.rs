@@ -737,7 +737,7 @@ fn joints_out_is_written_safely() {
     );
     let written = std::fs::read_to_string(&target).unwrap();
     assert!(
-        written.starts_with("pose,q1,q2,q3,q4,q5,q6\n0,"),
+        written.starts_with("t_s,pose,q1,q2,q3,q4,q5,q6\n0.0000,0,"),
         "{written}"
     );
 
@@ -786,7 +786,7 @@ fn joints_out_is_written_safely() {
     ]);
     assert!(o.status.success());
     let text = String::from_utf8(o.stdout).unwrap();
-    assert!(text.starts_with("pose,q1,q2,q3,q4,q5,q6\n"), "{text}");
+    assert!(text.starts_with("t_s,pose,q1,q2,q3,q4,q5,q6\n"), "{text}");
     assert!(!std::path::Path::new("-").exists());
 }
 
@@ -1116,6 +1116,8 @@ fn cover_cuts_into_few_stations_whose_files_plan_alike() {
                 "{path}"
             );
             assert!(std::path::Path::new(&path.replace(".csv", ".plan.json")).exists());
+            let module = std::fs::read_to_string(path.replace(".csv", ".mod")).unwrap();
+            assert!(module.starts_with("MODULE Station") && module.contains("MoveL p0001"));
         }
     }
     // With an overlap, poses near a cut belong to both sides.
@@ -1214,7 +1216,98 @@ fn plan_scores_a_given_base() {
     ]));
     assert_eq!(far["feasible"], false);
     assert_eq!(far["failure"]["reason"], "reach");
+    let slow = basepos(&["plan", &f, "--base", "0,0,0", "--speed", "-5"]);
+    assert!(String::from_utf8_lossy(&slow.stderr).contains("--speed -5: must be a positive"));
     let bad = basepos(&["plan", &f, "--base", "1,2"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--base 1,2: expected 3"));
+}
+
+/// Gun speed in `plan`: the best base's, the top entries' and the naive base's (when
+/// feasible), `--rank-by speed`, the `t_s` column, and a RAPID module against its golden file.
+#[test]
+fn plan_reports_gun_speed_and_writes_rapid() {
+    let dir = test_dir().join("speed");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let joints = dir.join("j.csv");
+    let module = dir.join("p.mod");
+    let f = "../../data/paths/raster_strokes_along.csv";
+    let v = json(&basepos(&[
+        "plan",
+        f,
+        "--no-map",
+        "--format",
+        "json",
+        "--top",
+        "3",
+        "--speed",
+        "800",
+        "--joints-out",
+        joints.to_str().unwrap(),
+        "--rapid",
+        module.to_str().unwrap(),
+    ]));
+    let s = &v["best"]["speed"];
+    assert_eq!(s["programmed_mm_s"], 800.0);
+    let (mean, min) = (
+        s["mean_mm_s"].as_f64().unwrap(),
+        s["min_mm_s"].as_f64().unwrap(),
+    );
+    assert!(
+        mean > 0.0 && mean <= 800.0 + 1e-9 && min <= 800.0 + 1e-9,
+        "{s}"
+    );
+    assert!(
+        s["transition_s"].as_f64().unwrap() > 0.0,
+        "8 strokes have 7 transitions"
+    );
+    assert!(v["axis_limits"].as_str().unwrap().starts_with("stand-in"));
+    for r in v["ranking"].as_array().unwrap() {
+        assert!(r["speed"]["std_mm_s"].as_f64().is_some());
+    }
+    let csv = std::fs::read_to_string(&joints).unwrap();
+    let times: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(times.len(), 184);
+    assert!(times.windows(2).all(|w| w[1] > w[0]));
+    let by_speed = json(&basepos(&[
+        "plan",
+        f,
+        "--no-map",
+        "--grid",
+        "4,8,6",
+        "--format",
+        "json",
+        "--top",
+        "50",
+        "--rank-by",
+        "speed",
+        "--speed",
+        "800",
+    ]));
+    let stds: Vec<f64> = by_speed["ranking"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["speed"]["std_mm_s"].as_f64().unwrap())
+        .collect();
+    assert!(stds.windows(2).all(|w| w[0] <= w[1]), "{stds:?}");
+    // The module against its golden file (BASEPOS_BLESS=1 writes it afresh).
+    let text = std::fs::read_to_string(&module).unwrap();
+    let golden = repo("tests/golden/raster_strokes_along.mod");
+    if std::env::var_os("BASEPOS_BLESS").is_some() {
+        std::fs::write(&golden, &text).unwrap();
+    }
+    assert_eq!(
+        text,
+        std::fs::read_to_string(&golden).unwrap(),
+        "the RAPID module changed"
+    );
+    assert_eq!(text.matches("MoveL ").count(), 184);
+    assert_eq!(text.matches("MoveJ ").count(), 7);
+    assert!(text.starts_with("MODULE BasePos\n") && text.ends_with("ENDMODULE\n"));
 }

@@ -12,7 +12,7 @@ use clap::Args;
 use serde::Serialize;
 
 use crate::map_cmd::map_for;
-use crate::output::{Base, PlanOut, to_json};
+use crate::output::{Base, PlanOut, Speeds, to_json};
 use crate::segment::{SegmentArgs, load_segment};
 use crate::{Format, Outcome};
 
@@ -32,9 +32,18 @@ pub struct CoverArgs {
         allow_negative_numbers = true
     )]
     pub overlap: f64,
-    /// Write each station's path (a CSV that `plan` reads) and its `plan` JSON here.
+    /// Write each station's path (a CSV that `plan` reads), its `plan` JSON and, for a path, its
+    /// RAPID module here.
     #[arg(long, value_name = "DIR")]
     pub out_dir: Option<PathBuf>,
+    /// Programmed gun speed of the stations' RAPID modules, mm/s.
+    #[arg(
+        long,
+        default_value_t = 500.0,
+        value_name = "MM_S",
+        allow_negative_numbers = true
+    )]
+    pub speed: f64,
 }
 
 /// A station's base.
@@ -188,7 +197,7 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
     let targets = seg.settings.track.order == Order::Targets;
     let files = match &a.out_dir {
         None => vec![None; found.stations.len()],
-        Some(dir) => write_stations(dir, &a.segment, &seg, &found.stations, targets, &allows)?
+        Some(dir) => write_stations(dir, &a, &seg, &found.stations, targets, &allows)?
             .into_iter()
             .map(Some)
             .collect(),
@@ -271,12 +280,13 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
 /// `station_NN.plan.json` (that plan) for each station; returns the path files.
 fn write_stations(
     dir: &Path,
-    args: &SegmentArgs,
+    cover_args: &CoverArgs,
     seg: &crate::segment::Segment,
     stations: &[Station],
     targets: bool,
     prefilter: &dyn Prefilter,
 ) -> Result<Vec<PathBuf>> {
+    let args = &cover_args.segment;
     let text;
     let rows = if seg.is_pcd {
         Rows::Cloud
@@ -324,10 +334,30 @@ fn write_stations(
         basepos_outfile::write_bytes(&file, csv.as_bytes())
             .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
         let p = plan(&seg.model, &s.points, &seg.settings, Some(prefilter));
-        let json = to_json(&PlanOut::new(&p, 10, false)) + "\n";
+        let json = to_json(&PlanOut::new(&p, 10, false, &Speeds::default())) + "\n";
         let plan_file = dir.join(format!("station_{:02}.plan.json", k + 1));
         basepos_outfile::write_bytes(&plan_file, json.as_bytes())
             .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
+        // A path station's robot program (a target set has no order to program).
+        if let (Some(b), false) = (p.best(), targets) {
+            let strokes = basepos_planner::plan::strokes_of(&s.points);
+            let origin = format!("basepos cover {}, station {}", args.path.display(), k + 1);
+            let module = crate::rapid::Program {
+                name: &format!("Station{:02}", k + 1),
+                origin: &origin,
+                model: &seg.model,
+                base_mm: b.candidate.position_mm,
+                joints: &b.track.as_ref().expect("feasible").joints,
+                strokes: &strokes,
+                speed_mm_s: cover_args.speed,
+            }
+            .module();
+            basepos_outfile::write_bytes(
+                &dir.join(format!("station_{:02}.mod", k + 1)),
+                module.as_bytes(),
+            )
+            .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
+        }
         files.push(file);
     }
     Ok(files)

@@ -14,6 +14,7 @@ mod cover_cmd;
 mod map_cmd;
 mod output;
 mod plan_cmd;
+mod rapid;
 mod robot_cmd;
 mod segment;
 

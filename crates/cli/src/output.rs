@@ -6,6 +6,7 @@ use basepos_kinematics::Pose;
 use basepos_kinematics::pose::{quaternion_wxyz, ypr_of};
 use basepos_planner::check::{Coverage, Run, SegmentCheck};
 use basepos_planner::plan::{CandidateResult, Counts, Naive, Plan, Timing};
+use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{Candidate, Failure, Track};
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -36,6 +37,55 @@ impl From<&Candidate> for Base {
     }
 }
 
+/// The gun's speed along a track (method section 12); the axis limits behind it may be a
+/// stand-in (see `axis_limits` of the object).
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct SpeedOut {
+    /// The programmed speed, mm/s.
+    programmed_mm_s: f64,
+    /// Painted length over painting time, mm/s.
+    mean_mm_s: f64,
+    /// Time-weighted standard deviation of the speed, mm/s.
+    std_mm_s: f64,
+    /// Smallest speed away from the strokes' start and stop ramps, mm/s.
+    min_mm_s: f64,
+    /// Share of the painted length below 95 % of the programmed speed.
+    slow_share: f64,
+    /// Painting time (strokes, ramps included), s.
+    time_s: f64,
+    /// Time of the transitions between strokes, s.
+    transition_s: f64,
+    /// The axis (1-based) that slows the gun most; `null` when the programmed speed is kept.
+    limiting_axis: Option<usize>,
+}
+
+impl From<&SpeedProfile> for SpeedOut {
+    fn from(s: &SpeedProfile) -> SpeedOut {
+        SpeedOut {
+            programmed_mm_s: s.programmed_mm_s,
+            mean_mm_s: s.mean_mm_s,
+            std_mm_s: s.std_mm_s,
+            min_mm_s: s.min_mm_s,
+            slow_share: s.slow_share,
+            time_s: s.time_s,
+            transition_s: s.transition_s,
+            limiting_axis: s.limiting_axis,
+        }
+    }
+}
+
+/// The speed profiles of a plan's candidates (by result index) and of its naive base.
+#[derive(Default)]
+pub struct Speeds {
+    /// By index into the plan's results.
+    pub of: std::collections::HashMap<usize, SpeedProfile>,
+    /// The naive base's.
+    pub naive: Option<SpeedProfile>,
+    /// Where the axis limits come from.
+    pub source: Option<String>,
+}
+
 /// A feasible candidate with its criteria.
 #[derive(Serialize)]
 #[cfg_attr(test, derive(JsonSchema))]
@@ -46,14 +96,17 @@ pub struct Ranked {
     xi: [f64; 3],
     /// Weighted, normalised criterion xi* (smaller is better).
     xi_star: f64,
+    /// The gun's speed along its track (best, `--top` entries, `--rank-by speed`).
+    speed: Option<SpeedOut>,
 }
 
 impl Ranked {
-    fn of(r: &CandidateResult) -> Option<Ranked> {
+    fn of(r: &CandidateResult, speed: Option<&SpeedProfile>) -> Option<Ranked> {
         Some(Ranked {
             base: Base::from(&r.candidate),
             xi: r.track.as_ref()?.xi,
             xi_star: r.xi_star?,
+            speed: speed.map(SpeedOut::from),
         })
     }
 }
@@ -121,16 +174,19 @@ pub struct NaiveOut {
     xi_star: Option<f64>,
     /// How many feasible candidates have a smaller xi*.
     better_candidates: Option<usize>,
+    /// The gun's speed along its track, when feasible.
+    speed: Option<SpeedOut>,
 }
 
-impl From<&Naive> for NaiveOut {
-    fn from(n: &Naive) -> NaiveOut {
+impl NaiveOut {
+    fn new(n: &Naive, speed: Option<&SpeedProfile>) -> NaiveOut {
         NaiveOut {
             position_mm: xyz(&n.position_mm),
             feasible: n.track.is_some(),
             xi: n.track.as_ref().map(|t| t.xi),
             xi_star: n.xi_star,
             better_candidates: n.better_candidates,
+            speed: speed.map(SpeedOut::from),
         }
     }
 }
@@ -228,6 +284,9 @@ pub struct PlanOut {
     ranking: Vec<Ranked>,
     /// The paper's naive base.
     naive: NaiveOut,
+    /// Where the axis speed and acceleration limits behind `speed` come from (`null` when the
+    /// robot file gives none, and then there is no speed).
+    axis_limits: Option<String>,
     /// Wall time per stage, ms.
     timing_ms: PlanTiming,
     /// With `--all`: every distinct candidate in index order.
@@ -237,11 +296,12 @@ pub struct PlanOut {
 
 impl PlanOut {
     /// The JSON answer of a plan, with the `top` best and, with `all`, every candidate.
-    pub fn new(p: &Plan, top: usize, all: bool) -> PlanOut {
+    pub fn new(p: &Plan, top: usize, all: bool, speeds: &Speeds) -> PlanOut {
         PlanOut {
-            best: p.best().and_then(|b| {
+            best: p.ranking.first().and_then(|&i| {
+                let b = &p.results[i];
                 Some(Best {
-                    ranked: Ranked::of(b)?,
+                    ranked: Ranked::of(b, speeds.of.get(&i))?,
                     joints_deg: joints_deg(b.track.as_ref()?),
                 })
             }),
@@ -251,9 +311,10 @@ impl PlanOut {
                 .ranking
                 .iter()
                 .take(top)
-                .filter_map(|&i| Ranked::of(&p.results[i]))
+                .filter_map(|&i| Ranked::of(&p.results[i], speeds.of.get(&i)))
                 .collect(),
-            naive: NaiveOut::from(&p.naive),
+            naive: NaiveOut::new(&p.naive, speeds.naive.as_ref()),
+            axis_limits: speeds.source.clone(),
             timing_ms: PlanTiming::from(&p.timing),
             candidates: all.then(|| p.results.iter().map(CandidateOut::from).collect()),
         }
@@ -281,6 +342,8 @@ pub struct GivenBaseOut {
     pub weights: Option<[f64; 3]>,
     /// Its joint track, one row per pose, degrees.
     pub joints_deg: Option<Vec<[f64; 6]>>,
+    /// The gun's speed along its track.
+    pub speed: Option<SpeedOut>,
 }
 
 impl GivenBaseOut {
@@ -289,6 +352,7 @@ impl GivenBaseOut {
         position_mm: &Vector3<f64>,
         track: &Result<Track, Failure>,
         grid: Option<&Plan>,
+        speed: Option<&SpeedProfile>,
     ) -> GivenBaseOut {
         let t = track.as_ref().ok();
         let scored = t.and_then(|t| grid.and_then(|g| g.score(&t.xi)));
@@ -301,6 +365,7 @@ impl GivenBaseOut {
             better_candidates: scored.map(|s| s.1),
             weights: grid.and_then(|g| g.weights),
             joints_deg: t.map(joints_deg),
+            speed: speed.map(SpeedOut::from),
         }
     }
 }

@@ -2,16 +2,16 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use basepos_kinematics::Pose;
-use basepos_planner::plan::evaluate_base;
-use basepos_planner::plan::{CandidateResult, Plan};
+use basepos_planner::plan::{CandidateResult, Plan, evaluate_base, strokes_of};
+use basepos_planner::speed::{SpeedProfile, rank_by_speed, simulate};
 use basepos_planner::{Failure, Prefilter, Reason, Track, plan};
 use clap::Args;
 
 use crate::map_cmd::map_for;
-use crate::output::{GivenBaseOut, PlanOut, joints_deg, to_json};
-use crate::segment::{SegmentArgs, load_segment, numbers};
+use crate::output::{GivenBaseOut, PlanOut, Speeds, joints_deg, to_json};
+use crate::segment::{Segment, SegmentArgs, load_segment, numbers};
 use crate::{Format, Outcome, count, write_output};
 
 /// `basepos plan` options.
@@ -28,19 +28,34 @@ pub struct PlanArgs {
     /// Also list every candidate with its status.
     #[arg(long)]
     pub all: bool,
+    /// Programmed gun speed for the speed simulation, mm/s.
+    #[arg(
+        long,
+        default_value_t = 500.0,
+        value_name = "MM_S",
+        allow_negative_numbers = true
+    )]
+    pub speed: f64,
+    /// Rank the feasible bases by xi* (the paper's) or by the deviation of the gun speed (then
+    /// xi*).
+    #[arg(long, value_enum, default_value = "xi")]
+    pub rank_by: RankBy,
     /// Evaluate this one base position (F0, mm) instead of the grid: feasible or why not, its
     /// criteria, and with `--grid` its xi* against the grid's feasible set.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub base: Option<String>,
+    /// Write an ABB RAPID module for the best base (or `--base`) here (`-` for standard output).
+    #[arg(long, value_name = "FILE.mod")]
+    pub rapid: Option<PathBuf>,
     /// Write the best track here (CSV, one row per pose, degrees; `-` for standard output).
     #[arg(long, value_name = "FILE")]
     pub joints_out: Option<PathBuf>,
 }
 
-fn plan_text(p: &Plan, top: usize, all: bool) -> String {
+fn plan_text(p: &Plan, top: usize, all: bool, speeds: &Speeds) -> String {
     let mut s = String::new();
     let c = &p.counts;
-    match p.best() {
+    match p.ranking.first().map(|&i| &p.results[i]) {
         None => s.push_str("best base position: none feasible\n"),
         Some(b) => {
             let t = b.track.as_ref().expect("feasible");
@@ -57,6 +72,10 @@ fn plan_text(p: &Plan, top: usize, all: bool) -> String {
                 "criteria xi1 {:.4}  xi2 {:.4}  xi3 {:.4}\n",
                 t.xi[0], t.xi[1], t.xi[2]
             ));
+            if let Some(sp) = speeds.of.get(&p.ranking[0]) {
+                s.push_str(&speed_text(sp));
+                s.push('\n');
+            }
         }
     }
     match p.weights {
@@ -95,6 +114,14 @@ fn plan_text(p: &Plan, top: usize, all: bool) -> String {
             (true, _, _) => "feasible".to_string(),
         }
     ));
+    if let Some(sp) = &speeds.naive {
+        s.push_str(&format!("  naive {}\n", speed_text(sp)));
+    }
+    if let Some(src) = &speeds.source
+        && (!speeds.of.is_empty() || speeds.naive.is_some())
+    {
+        s.push_str(&format!("axis limits: {src}\n"));
+    }
     let t = &p.timing;
     s.push_str(&format!(
         "timing ms: setup {:.1}  prune {:.1}  ik {:.1}  rank {:.1}  total {:.1}\n",
@@ -142,14 +169,53 @@ pub fn failure_text(f: &Failure) -> String {
     format!("pose {}: {rule}", f.pose)
 }
 
-/// Writes a track as CSV (`pose,q1..q6`, degrees) to `--joints-out`, or says why not.
-fn write_track(out: &std::path::Path, track: Option<&Track>) -> Result<()> {
+/// `--rank-by`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
+pub enum RankBy {
+    /// xi*, the paper's ranking.
+    Xi,
+    /// The time-weighted deviation of the gun speed, then xi*.
+    Speed,
+}
+
+/// The gun speed along `track` for the segment's strokes, when the robot has axis limits and
+/// the poses are a path.
+fn speed_of(seg: &Segment, track: &Track, programmed: f64) -> Option<SpeedProfile> {
+    if seg.settings.track.order == basepos_planner::Order::Targets {
+        return None;
+    }
+    simulate(&seg.model, &strokes_of(&seg.points), track, programmed)
+}
+
+/// One line about a speed profile, for people.
+fn speed_text(s: &SpeedProfile) -> String {
+    format!(
+        "gun speed mean {:.0} mm/s  std {:.1}  min {:.0}  below 95 % on {:.0} % of the length  painting {:.2} s (+{:.2} s transitions){}",
+        s.mean_mm_s,
+        s.std_mm_s,
+        s.min_mm_s,
+        100.0 * s.slow_share,
+        s.time_s,
+        s.transition_s,
+        s.limiting_axis
+            .map_or(String::new(), |a| format!("  limited by axis {a}"))
+    )
+}
+
+/// Writes a track as CSV (`t_s,pose,q1..q6`: time at the pose, s, then degrees) to
+/// `--joints-out`, or says why not.
+fn write_track(
+    out: &std::path::Path,
+    track: Option<&Track>,
+    speed: Option<&SpeedProfile>,
+) -> Result<()> {
     match track {
         Some(track) => {
-            let mut csv = String::from("pose,q1,q2,q3,q4,q5,q6\n");
+            let mut csv = String::from("t_s,pose,q1,q2,q3,q4,q5,q6\n");
             for (i, row) in joints_deg(track).iter().enumerate() {
                 let v: Vec<String> = row.iter().map(|x| format!("{x:.6}")).collect();
-                csv.push_str(&format!("{i},{}\n", v.join(",")));
+                let t = speed.map_or(String::new(), |s| format!("{:.4}", s.pose_times_s[i]));
+                csv.push_str(&format!("{t},{i},{}\n", v.join(",")));
             }
             write_output(out, "--joints-out", &csv)
         }
@@ -161,6 +227,45 @@ fn write_track(out: &std::path::Path, track: Option<&Track>) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// Writes the RAPID module of `track` from `base_mm` to `--rapid`, or says why not.
+fn write_rapid(
+    a: &PlanArgs,
+    seg: &Segment,
+    base_mm: &nalgebra::Vector3<f64>,
+    track: Option<&Track>,
+) -> Result<()> {
+    let Some(out) = &a.rapid else {
+        return Ok(());
+    };
+    let Some(track) = track else {
+        eprintln!(
+            "note: no feasible base, so no program: nothing written to {}",
+            out.display()
+        );
+        return Ok(());
+    };
+    if seg.settings.track.order == basepos_planner::Order::Targets {
+        bail!("--rapid: a target set has no path order to program; plan it as a path");
+    }
+    let origin = format!(
+        "basepos plan {} --speed {}",
+        a.segment.path.display(),
+        a.speed
+    );
+    let strokes = strokes_of(&seg.points);
+    let module = crate::rapid::Program {
+        name: "BasePos",
+        origin: &origin,
+        model: &seg.model,
+        base_mm: *base_mm,
+        joints: &track.joints,
+        strokes: &strokes,
+        speed_mm_s: a.speed,
+    }
+    .module();
+    write_output(out, "--rapid", &module)
 }
 
 /// `basepos plan --base`: one given base, scored against the grid when `--grid` is given.
@@ -186,10 +291,12 @@ fn run_given_base(a: &PlanArgs, text: &str) -> Result<Outcome> {
             ))
         }
     };
+    let speed = track.as_ref().ok().and_then(|t| speed_of(&seg, t, a.speed));
+    write_rapid(a, &seg, &base, track.as_ref().ok())?;
     if let Some(out) = &a.joints_out {
-        write_track(out, track.as_ref().ok())?;
+        write_track(out, track.as_ref().ok(), speed.as_ref())?;
     }
-    let v = GivenBaseOut::new(&base, &track, grid.as_ref());
+    let v = GivenBaseOut::new(&base, &track, grid.as_ref(), speed.as_ref());
     match a.segment.format {
         Format::Json => say!("{}", to_json(&v)),
         Format::Text => {
@@ -223,8 +330,48 @@ fn run_given_base(a: &PlanArgs, text: &str) -> Result<Outcome> {
     Ok(Outcome::Done)
 }
 
+/// The gun speeds a plan reports: the best and `top` entries (every feasible one to rank by
+/// speed, which then reorders the ranking) and the naive base.
+pub fn plan_speeds(
+    seg: &Segment,
+    p: &mut Plan,
+    top: usize,
+    rank_by: RankBy,
+    programmed: f64,
+) -> Speeds {
+    let mut speeds = Speeds {
+        source: seg.model.axes().map(|a| a.source.clone()),
+        ..Speeds::default()
+    };
+    let wanted: Vec<usize> = match rank_by {
+        RankBy::Speed => p.ranking.clone(),
+        RankBy::Xi => p.ranking.iter().take(top.max(1)).copied().collect(),
+    };
+    for i in wanted {
+        if let Some(s) = p.results[i]
+            .track
+            .as_ref()
+            .and_then(|t| speed_of(seg, t, programmed))
+        {
+            speeds.of.insert(i, s);
+        }
+    }
+    speeds.naive = p
+        .naive
+        .track
+        .as_ref()
+        .and_then(|t| speed_of(seg, t, programmed));
+    if rank_by == RankBy::Speed {
+        rank_by_speed(p, |i| speeds.of.get(&i).map(|s| s.std_mm_s));
+    }
+    speeds
+}
+
 /// Runs `basepos plan`.
 pub fn run(a: PlanArgs) -> Result<Outcome> {
+    if !(a.speed.is_finite() && a.speed > 0.0) {
+        bail!("--speed {}: must be a positive number of mm/s", a.speed);
+    }
     if let Some(text) = &a.base {
         return run_given_base(&a, text);
     }
@@ -241,12 +388,29 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         &seg.settings,
         allows.as_ref().map(|f| f as &dyn Prefilter),
     );
+    let mut p = p;
+    let speeds = plan_speeds(&seg, &mut p, a.top, a.rank_by, a.speed);
+    if let Some(&i) = p.ranking.first() {
+        write_rapid(
+            &a,
+            &seg,
+            &p.results[i].candidate.position_mm,
+            p.results[i].track.as_ref(),
+        )?;
+    } else {
+        write_rapid(&a, &seg, &nalgebra::Vector3::zeros(), None)?;
+    }
     if let Some(out) = &a.joints_out {
-        write_track(out, p.best().and_then(|b| b.track.as_ref()))?;
+        let best = p.ranking.first().copied();
+        write_track(
+            out,
+            best.and_then(|i| p.results[i].track.as_ref()),
+            best.and_then(|i| speeds.of.get(&i)),
+        )?;
     }
     match a.segment.format {
-        Format::Json => say!("{}", to_json(&PlanOut::new(&p, a.top, a.all))),
-        Format::Text => crate::emit(&plan_text(&p, a.top, a.all)),
+        Format::Json => say!("{}", to_json(&PlanOut::new(&p, a.top, a.all, &speeds))),
+        Format::Text => crate::emit(&plan_text(&p, a.top, a.all, &speeds)),
     }
     Ok(Outcome::Done)
 }

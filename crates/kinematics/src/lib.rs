@@ -22,7 +22,8 @@ pub use chain::Topology;
 pub use fk::{Data, RowAxis};
 pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution, Solutions};
 pub use model::{
-    CHAIN_ROWS, DhRow, JointRange, Joints, Link, Model, WristRule, matrix_from_rows, wrap_angle,
+    AxisLimits, CHAIN_ROWS, DhRow, JointRange, Joints, Link, Model, WristRule, matrix_from_rows,
+    wrap_angle,
 };
 pub use pose::Pose;
 pub use robot_file::{IRB5500_TOML, RobotFileError};

@@ -215,6 +215,17 @@ pub fn wrap_angle(angle: f64) -> f64 {
     a
 }
 
+/// Speed and acceleration limits of the six axes, with where the figures come from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisLimits {
+    /// Largest speed per axis, rad/s.
+    pub speed_rad_s: [f64; 6],
+    /// Largest acceleration per axis, rad/s^2.
+    pub accel_rad_s2: [f64; 6],
+    /// Where the figures come from (shown with every output that uses them).
+    pub source: String,
+}
+
 /// The robot: chain, limits, wrist rule, tool and mount. Immutable once built; see [`crate::Data`]
 /// for the scratch space that hot loops reuse.
 #[derive(Debug, Clone)]
@@ -231,6 +242,9 @@ pub struct Model {
     pub(crate) mount: Rotation3<f64>,
     pub(crate) topology: Topology,
     pub(crate) ik: IkGeometry,
+    /// Axis speed and acceleration limits, when the robot file gives them (not part of the
+    /// kinematic hash: the map does not depend on them).
+    pub(crate) axes: Option<AxisLimits>,
     /// Row 5b's angle from row 5's (both driven by joint 5), as an [`angle_map`].
     pub(crate) row5b_map: [f64; 4],
 }
@@ -270,6 +284,7 @@ impl Model {
             mount,
             topology,
             ik,
+            axes: None,
         })
     }
 
@@ -315,6 +330,19 @@ impl Model {
             tool,
             ..self.clone()
         }
+    }
+
+    /// A copy of this model with these axis limits.
+    pub fn with_axes(&self, axes: Option<AxisLimits>) -> Model {
+        Model {
+            axes,
+            ..self.clone()
+        }
+    }
+
+    /// The axis speed and acceleration limits, if the robot file gives them.
+    pub fn axes(&self) -> Option<&AxisLimits> {
+        self.axes.as_ref()
     }
 
     /// A copy of this model with another mount rotation.

@@ -7,7 +7,7 @@ use nalgebra::{Translation3, Vector3};
 use serde::Deserialize;
 use thiserror::Error;
 
-use crate::model::{DhRow, JointRange, Model, WristRule};
+use crate::model::{AxisLimits, DhRow, JointRange, Model, WristRule};
 use crate::pose::{Pose, rotation_from_ypr};
 
 /// The bundled IRB 5500 robot file, the default when no `--robot` is given.
@@ -61,6 +61,15 @@ struct RobotFile {
     limits: Limits,
     wrist: Wrist,
     mount: Option<Mount>,
+    axes: Option<Axes>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Axes {
+    speed_deg_s: [f64; 6],
+    accel_deg_s2: [f64; 6],
+    source: String,
 }
 
 #[derive(Debug, Deserialize)]
@@ -241,8 +250,28 @@ impl Model {
             }
             None => Default::default(),
         };
-        Model::assemble(file.name, dh, flange, limits, wrist, tool, mount)
-            .map_err(|p| invalid("dh", p))
+        let axes = match &file.axes {
+            None => None,
+            Some(a) => {
+                for (key, v) in [
+                    ("axes.speed_deg_s", &a.speed_deg_s),
+                    ("axes.accel_deg_s2", &a.accel_deg_s2),
+                ] {
+                    finite(key, v)?;
+                    if let Some(x) = v.iter().find(|x| !(**x > 0.0 && **x < 1e6)) {
+                        return Err(invalid(key, format!("{x} is not in (0, 1e6)")));
+                    }
+                }
+                Some(AxisLimits {
+                    speed_rad_s: a.speed_deg_s.map(f64::to_radians),
+                    accel_rad_s2: a.accel_deg_s2.map(f64::to_radians),
+                    source: a.source.clone(),
+                })
+            }
+        };
+        let model = Model::assemble(file.name, dh, flange, limits, wrist, tool, mount)
+            .map_err(|p| invalid("dh", p))?;
+        Ok(model.with_axes(axes))
     }
 }
 

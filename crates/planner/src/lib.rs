@@ -14,6 +14,7 @@ pub mod gun;
 pub mod path;
 pub mod pcd;
 pub mod plan;
+pub mod speed;
 pub mod track;
 
 pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};

@@ -48,6 +48,19 @@ impl PlanSettings {
     }
 }
 
+/// The strokes of `points`: ranges of consecutive poses with one stroke number.
+pub fn strokes_of(points: &[SurfacePoint]) -> Vec<std::ops::Range<usize>> {
+    let mut strokes = Vec::new();
+    let mut start = 0;
+    for i in 1..=points.len() {
+        if i == points.len() || points[i].stroke != points[i - 1].stroke {
+            strokes.push(start..i);
+            start = i;
+        }
+    }
+    strokes
+}
+
 /// The search space of one segment: the IK targets of its gun poses, its strokes and its cone
 /// grid.
 #[derive(Debug, Clone)]
@@ -64,17 +77,9 @@ impl Segment {
     /// Gun poses, IK targets, strokes and cone grid of `points`.
     pub fn new(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) -> Segment {
         let guns = gun_poses(points, settings.standoff_mm);
-        let mut strokes = Vec::new();
-        let mut start = 0;
-        for i in 1..=points.len() {
-            if i == points.len() || points[i].stroke != points[i - 1].stroke {
-                strokes.push(start..i);
-                start = i;
-            }
-        }
         Segment {
             aims: Aims::new(model, &guns, settings.track.spray),
-            strokes,
+            strokes: strokes_of(points),
             grid: ConeGrid::new(points, settings.standoff_mm, settings.grid),
         }
     }

@@ -1,0 +1,221 @@
+//! A robot program for a planned base: an ABB RAPID module (docs/rapid.md). The base position
+//! goes into the rail's three external axes; a `MoveAbsJ` goes to the first pose's joints; each
+//! stroke is a `MoveL` sequence through robtargets (TCP in the cell frame, this model's
+//! configuration as `confdata`), joined by `MoveJ` transitions. Plain text: no crate needed.
+
+use std::fmt::Write as _;
+use std::ops::Range;
+
+use basepos_kinematics::{Joints, Model, Pose};
+use nalgebra::{Translation3, UnitQuaternion, Vector3};
+
+/// What a module is written from.
+pub struct Program<'a> {
+    /// The module's name (a RAPID identifier).
+    pub name: &'a str,
+    /// A line saying where it comes from (input, options).
+    pub origin: &'a str,
+    /// The robot.
+    pub model: &'a Model,
+    /// The base position in F0, mm (the rail's external axes).
+    pub base_mm: Vector3<f64>,
+    /// The track, one joint vector per pose.
+    pub joints: &'a [Joints],
+    /// The strokes, ranges of poses.
+    pub strokes: &'a [Range<usize>],
+    /// The programmed painting speed, mm/s.
+    pub speed_mm_s: f64,
+}
+
+/// A RAPID number: fixed decimals without a negative zero.
+fn num(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
+/// `[w,x,y,z]` of a rotation, w >= 0.
+fn quaternion(r: &nalgebra::Rotation3<f64>) -> [f64; 4] {
+    let q = UnitQuaternion::from_rotation_matrix(r);
+    let q = if q.w < 0.0 {
+        -q.into_inner()
+    } else {
+        q.into_inner()
+    };
+    [q.w, q.i, q.j, q.k]
+}
+
+/// ABB's quarter-turn number of an axis angle: floor(q / 90 deg).
+fn quadrant(q: f64) -> i64 {
+    (q.to_degrees() / 90.0).floor() as i64
+}
+
+/// `confdata` [cf1, cf4, cf6, cfx] of this model's joints: the quarter turns of axes 1, 4 and
+/// 6, and cfx = 4 (wrist centre behind axis 1) + 2 (elbow below the shoulder-wrist line) +
+/// 1 (q5 < 0).
+pub fn confdata(model: &Model, q: &Joints) -> [i64; 4] {
+    let frame = |rows: usize| model.chain_product(0..rows, q);
+    let (f1, shoulder, elbow, wrist) = (frame(1), frame(2), frame(3), frame(4));
+    let w = wrist.translation.vector;
+    let forward = f1.rotation * Vector3::x();
+    let behind = (w - f1.translation.vector).dot(&forward) < 0.0;
+    let s = shoulder.translation.vector;
+    let axis2 = shoulder.rotation * Vector3::z();
+    let below = (elbow.translation.vector - s).cross(&(w - s)).dot(&axis2) < 0.0;
+    let cfx = 4 * i64::from(behind) + 2 * i64::from(below) + i64::from(q[4] < 0.0);
+    [quadrant(q[0]), quadrant(q[3]), quadrant(q[5]), cfx]
+}
+
+impl Program<'_> {
+    /// The external axes: the base's x, y, z on the rail, 9E9 for the three unused.
+    fn eax(&self) -> String {
+        let b = self.base_mm;
+        format!(
+            "[{},{},{},9E9,9E9,9E9]",
+            num(b.x, 2),
+            num(b.y, 2),
+            num(b.z, 2)
+        )
+    }
+
+    /// The module's text.
+    pub fn module(&self) -> String {
+        let m = self.model;
+        let base = Pose::from_parts(Translation3::from(self.base_mm), *m.mount());
+        let tool = m.tool();
+        let tq = quaternion(&tool.rotation);
+        let tt = tool.translation.vector;
+        let mut out = String::new();
+        let w = &mut out;
+        let _ = writeln!(w, "MODULE {}", self.name);
+        let _ = writeln!(w, "  ! Written by basepos: {}", self.origin);
+        let _ = writeln!(
+            w,
+            "  ! Base position (rail axes eax_a..eax_c, mm): {}",
+            self.eax()
+        );
+        let _ = writeln!(
+            w,
+            "  ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes."
+        );
+        if let Some(a) = m.axes() {
+            let _ = writeln!(w, "  ! Axis limits used to plan: {}", a.source);
+        }
+        let _ = writeln!(
+            w,
+            "  PERS tooldata tGun := [TRUE,[[{},{},{}],[{},{},{},{}]],[5,[0,0,100],[1,0,0,0],0,0,0]];",
+            num(tt.x, 3),
+            num(tt.y, 3),
+            num(tt.z, 3),
+            num(tq[0], 7),
+            num(tq[1], 7),
+            num(tq[2], 7),
+            num(tq[3], 7)
+        );
+        let _ = writeln!(
+            w,
+            "  PERS wobjdata wCell := [FALSE,TRUE,\"\",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];"
+        );
+        let v = num(self.speed_mm_s, 1);
+        let _ = writeln!(w, "  CONST speeddata vPaint := [{v},500,5000,1000];");
+        let q0 = &self.joints[0];
+        let _ = writeln!(
+            w,
+            "  CONST jointtarget jStart := [[{}],{}];",
+            (0..6)
+                .map(|j| num(q0[j].to_degrees(), 4))
+                .collect::<Vec<_>>()
+                .join(","),
+            self.eax()
+        );
+        for (i, q) in self.joints.iter().enumerate() {
+            let tcp = base * m.tcp(q);
+            let p = tcp.translation.vector;
+            let r = quaternion(&tcp.rotation);
+            let c = confdata(m, q);
+            let _ = writeln!(
+                w,
+                "  CONST robtarget p{:04} := [[{},{},{}],[{},{},{},{}],[{},{},{},{}],{}];",
+                i + 1,
+                num(p.x, 3),
+                num(p.y, 3),
+                num(p.z, 3),
+                num(r[0], 7),
+                num(r[1], 7),
+                num(r[2], 7),
+                num(r[3], 7),
+                c[0],
+                c[1],
+                c[2],
+                c[3],
+                self.eax()
+            );
+        }
+        let _ = writeln!(w, "  PROC main()");
+        let _ = writeln!(
+            w,
+            "    MoveAbsJ jStart\\NoEOffs, v1000, fine, tGun\\WObj:=wCell;"
+        );
+        for (k, stroke) in self.strokes.iter().enumerate() {
+            let _ = writeln!(
+                w,
+                "    ! Stroke {}: poses {} to {}",
+                k + 1,
+                stroke.start + 1,
+                stroke.end
+            );
+            if k > 0 {
+                let _ = writeln!(
+                    w,
+                    "    MoveJ p{:04}, v1000, z50, tGun\\WObj:=wCell;",
+                    stroke.start + 1
+                );
+            }
+            for i in stroke.clone() {
+                let zone = if i + 1 == stroke.end { "fine" } else { "z1" };
+                let _ = writeln!(
+                    w,
+                    "    MoveL p{:04}, vPaint, {zone}, tGun\\WObj:=wCell;",
+                    i + 1
+                );
+            }
+        }
+        let _ = writeln!(w, "  ENDPROC");
+        let _ = writeln!(w, "ENDMODULE");
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_have_no_negative_zero() {
+        assert_eq!(num(-0.00001, 3), "0.000");
+        assert_eq!(num(-1.5, 1), "-1.5");
+    }
+
+    #[test]
+    fn confdata_follows_the_ik_branches() {
+        let model = Model::irb5500();
+        let mut data = basepos_kinematics::Data::default();
+        let q = Joints::new(0.3, 0.2, -0.1, 2.0, 0.8, -1.7);
+        let sols = model.ik_all(&model.flange(&q), &mut data);
+        // Each branch of one pose has its own cfx; the quarter turns follow the angles.
+        let mut seen = std::collections::HashSet::new();
+        for s in sols.as_slice() {
+            let c = confdata(&model, &s.joints);
+            assert_eq!(c[3] & 1, i64::from(s.joints[4] < 0.0));
+            assert_eq!(c[3] & 4 != 0, !s.branch.shoulder_front, "{s:?}");
+            assert!(seen.insert(c[3]), "two branches share cfx {}", c[3]);
+        }
+        assert_eq!(confdata(&model, &q)[..3], [0, 1, -2]);
+    }
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Writes RAPID modules for the bundled examples and checks them with the `rapidchecker` Python
+# package (a RAPID grammar and format checker), installed into target/pyenv from PyPI. A
+# cross-check only: neither the product nor its tests need Python.
+# Usage: tools/check-rapid.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -q -p basepos
+env=target/pyenv
+[ -x $env/bin/python ] || python3 -m venv $env
+$env/bin/pip install -q rapidchecker==0.1.5
+out=target/rapid
+mkdir -p $out
+for f in scenario1_flat_1800 raster_strokes_along raster_strokes_travel; do
+  target/release/basepos plan data/paths/$f.csv --rapid $out/$f.mod --spray symmetric >/dev/null
+done
+target/release/basepos plan data/paths/scenario1_flat_1800.csv --base=-1504.5,326.1,1173.6 --rapid $out/given_base.mod >/dev/null
+target/release/basepos cover data/paths/panel_3200x2400.csv --out-dir $out/cover >/dev/null || true
+# rapidchecker checks the files it is given (a folder: only its *.sys); it prints the errors and
+# exits 1 on any. A deliberately broken copy must fail, so that a silent pass means something.
+$env/bin/python -m rapidchecker $out/*.mod $out/cover/*.mod tests/golden/*.mod
+sed 's/ENDPROC/ENDPRC/' $out/scenario1_flat_1800.mod > $out/broken.txt
+if $env/bin/python -m rapidchecker $out/broken.txt >/dev/null; then
+  echo "rapidchecker passed a broken module: the check means nothing" >&2; exit 1
+fi
+echo "rapidchecker: $(ls $out/*.mod $out/cover/*.mod tests/golden/*.mod | wc -l) modules, no error"
