@@ -520,6 +520,11 @@ fn bad_input_table() {
             robot.replacen("d_mm = 1510.5", "d_mm = nan", 1),
             "key `dh[3]`: NaN is not a finite number",
         ),
+        (
+            "axis_speed",
+            robot.replacen("speed_deg_s = [137.0", "speed_deg_s = [-1.0", 1),
+            "key `axes.speed_deg_s`: -1 is not in (0, 1e6)",
+        ),
     ];
     for (name, text, msg) in robots {
         let f = tmp(&format!("bad_{name}.toml"), text);
