@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::map_cmd::map_for;
 use crate::output::{Base, PlanOut, Speeds, to_json};
-use crate::segment::{SegmentArgs, load_segment};
+use crate::segment::{SegmentArgs, SpeedArg, load_segment};
 use crate::{Format, Outcome};
 
 #[cfg(test)]
@@ -36,14 +36,8 @@ pub struct CoverArgs {
     /// RAPID module here.
     #[arg(long, value_name = "DIR")]
     pub out_dir: Option<PathBuf>,
-    /// Programmed gun speed of the stations' RAPID modules, mm/s.
-    #[arg(
-        long,
-        default_value_t = 500.0,
-        value_name = "MM_S",
-        allow_negative_numbers = true
-    )]
-    pub speed: f64,
+    #[command(flatten)]
+    pub speed: SpeedArg,
 }
 
 /// A station's base.
@@ -349,7 +343,7 @@ fn write_stations(
                 base_mm: b.candidate.position_mm,
                 joints: &b.track.as_ref().expect("feasible").joints,
                 strokes: &strokes,
-                speed_mm_s: cover_args.speed,
+                speed_mm_s: cover_args.speed.mm_s,
             }
             .module();
             basepos_outfile::write_bytes(

@@ -11,7 +11,7 @@ use clap::Args;
 
 use crate::map_cmd::map_for;
 use crate::output::{GivenBaseOut, PlanOut, Speeds, joints_deg, to_json};
-use crate::segment::{Segment, SegmentArgs, load_segment, numbers};
+use crate::segment::{Segment, SegmentArgs, SpeedArg, load_segment, numbers};
 use crate::{Format, Outcome, count, write_output};
 
 /// `basepos plan` options.
@@ -28,14 +28,8 @@ pub struct PlanArgs {
     /// Also list every candidate with its status.
     #[arg(long)]
     pub all: bool,
-    /// Programmed gun speed for the speed simulation, mm/s.
-    #[arg(
-        long,
-        default_value_t = 500.0,
-        value_name = "MM_S",
-        allow_negative_numbers = true
-    )]
-    pub speed: f64,
+    #[command(flatten)]
+    pub speed: SpeedArg,
     /// Rank the feasible bases by xi* (the paper's) or by the deviation of the gun speed (then
     /// xi*).
     #[arg(long, value_enum, default_value = "xi")]
@@ -252,7 +246,7 @@ fn write_rapid(
     let origin = format!(
         "basepos plan {} --speed {}",
         a.segment.path.display(),
-        a.speed
+        a.speed.mm_s
     );
     let strokes = strokes_of(&seg.points);
     let module = crate::rapid::Program {
@@ -262,7 +256,7 @@ fn write_rapid(
         base_mm: *base_mm,
         joints: &track.joints,
         strokes: &strokes,
-        speed_mm_s: a.speed,
+        speed_mm_s: a.speed.mm_s,
     }
     .module();
     write_output(out, "--rapid", &module)
@@ -291,7 +285,10 @@ fn run_given_base(a: &PlanArgs, text: &str) -> Result<Outcome> {
             ))
         }
     };
-    let speed = track.as_ref().ok().and_then(|t| speed_of(&seg, t, a.speed));
+    let speed = track
+        .as_ref()
+        .ok()
+        .and_then(|t| speed_of(&seg, t, a.speed.mm_s));
     write_rapid(a, &seg, &base, track.as_ref().ok())?;
     if let Some(out) = &a.joints_out {
         write_track(out, track.as_ref().ok(), speed.as_ref())?;
@@ -369,9 +366,7 @@ pub fn plan_speeds(
 
 /// Runs `basepos plan`.
 pub fn run(a: PlanArgs) -> Result<Outcome> {
-    if !(a.speed.is_finite() && a.speed > 0.0) {
-        bail!("--speed {}: must be a positive number of mm/s", a.speed);
-    }
+    a.speed.checked()?;
     if let Some(text) = &a.base {
         return run_given_base(&a, text);
     }
@@ -389,7 +384,7 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         allows.as_ref().map(|f| f as &dyn Prefilter),
     );
     let mut p = p;
-    let speeds = plan_speeds(&seg, &mut p, a.top, a.rank_by, a.speed);
+    let speeds = plan_speeds(&seg, &mut p, a.top, a.rank_by, a.speed.mm_s);
     if let Some(&i) = p.ranking.first() {
         write_rapid(
             &a,

@@ -6,8 +6,9 @@
 use std::fmt::Write as _;
 use std::ops::Range;
 
+use basepos_kinematics::pose::quaternion_wxyz;
 use basepos_kinematics::{Joints, Model, Pose};
-use nalgebra::{Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Translation3, Vector3};
 
 /// What a module is written from.
 pub struct Program<'a> {
@@ -38,17 +39,6 @@ fn num(v: f64, decimals: usize) -> String {
     } else {
         s
     }
-}
-
-/// `[w,x,y,z]` of a rotation, w >= 0.
-fn quaternion(r: &nalgebra::Rotation3<f64>) -> [f64; 4] {
-    let q = UnitQuaternion::from_rotation_matrix(r);
-    let q = if q.w < 0.0 {
-        -q.into_inner()
-    } else {
-        q.into_inner()
-    };
-    [q.w, q.i, q.j, q.k]
 }
 
 /// ABB's quarter-turn number of an axis angle: floor(q / 90 deg).
@@ -89,7 +79,7 @@ impl Program<'_> {
         let m = self.model;
         let base = Pose::from_parts(Translation3::from(self.base_mm), *m.mount());
         let tool = m.tool();
-        let tq = quaternion(&tool.rotation);
+        let tq = quaternion_wxyz(&tool.rotation);
         let tt = tool.translation.vector;
         let mut out = String::new();
         let w = &mut out;
@@ -137,7 +127,7 @@ impl Program<'_> {
         for (i, q) in self.joints.iter().enumerate() {
             let tcp = base * m.tcp(q);
             let p = tcp.translation.vector;
-            let r = quaternion(&tcp.rotation);
+            let r = quaternion_wxyz(&tcp.rotation);
             let c = confdata(m, q);
             let _ = writeln!(
                 w,

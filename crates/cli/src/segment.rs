@@ -17,6 +17,29 @@ use nalgebra::Vector3;
 use crate::Format;
 use crate::robot_cmd::load_robot;
 
+/// `--speed`: the programmed gun speed (the speed simulation and the RAPID modules).
+#[derive(Args)]
+pub struct SpeedArg {
+    /// Programmed gun speed, mm/s.
+    #[arg(
+        long = "speed",
+        default_value_t = 500.0,
+        value_name = "MM_S",
+        allow_negative_numbers = true
+    )]
+    pub mm_s: f64,
+}
+
+impl SpeedArg {
+    /// The speed, checked: a positive number of mm/s.
+    pub fn checked(&self) -> Result<f64> {
+        if !(self.mm_s.is_finite() && self.mm_s > 0.0) {
+            bail!("--speed {}: must be a positive number of mm/s", self.mm_s);
+        }
+        Ok(self.mm_s)
+    }
+}
+
 /// `--units`.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum UnitsArg {
