@@ -49,7 +49,7 @@ pub struct PlanArgs {
 fn plan_text(p: &Plan, top: usize, all: bool, speeds: &Speeds) -> String {
     let mut s = String::new();
     let c = &p.counts;
-    match p.ranking.first().map(|&i| &p.results[i]) {
+    match p.best() {
         None => s.push_str("best base position: none feasible\n"),
         Some(b) => {
             let t = b.track.as_ref().expect("feasible");
@@ -227,13 +227,12 @@ fn write_track(
 fn write_rapid(
     a: &PlanArgs,
     seg: &Segment,
-    base_mm: &nalgebra::Vector3<f64>,
-    track: Option<&Track>,
+    planned: Option<(&nalgebra::Vector3<f64>, &Track)>,
 ) -> Result<()> {
     let Some(out) = &a.rapid else {
         return Ok(());
     };
-    let Some(track) = track else {
+    let Some((base_mm, track)) = planned else {
         eprintln!(
             "note: no feasible base, so no program: nothing written to {}",
             out.display()
@@ -289,7 +288,7 @@ fn run_given_base(a: &PlanArgs, text: &str) -> Result<Outcome> {
         .as_ref()
         .ok()
         .and_then(|t| speed_of(&seg, t, a.speed.mm_s));
-    write_rapid(a, &seg, &base, track.as_ref().ok())?;
+    write_rapid(a, &seg, track.as_ref().ok().map(|t| (&base, t)))?;
     if let Some(out) = &a.joints_out {
         write_track(out, track.as_ref().ok(), speed.as_ref())?;
     }
@@ -385,16 +384,10 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     );
     let mut p = p;
     let speeds = plan_speeds(&seg, &mut p, a.top, a.rank_by, a.speed.mm_s);
-    if let Some(&i) = p.ranking.first() {
-        write_rapid(
-            &a,
-            &seg,
-            &p.results[i].candidate.position_mm,
-            p.results[i].track.as_ref(),
-        )?;
-    } else {
-        write_rapid(&a, &seg, &nalgebra::Vector3::zeros(), None)?;
-    }
+    let best = p
+        .best()
+        .and_then(|b| Some((&b.candidate.position_mm, b.track.as_ref()?)));
+    write_rapid(&a, &seg, best)?;
     if let Some(out) = &a.joints_out {
         let best = p.ranking.first().copied();
         write_track(

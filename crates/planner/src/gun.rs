@@ -158,11 +158,6 @@ impl Aims {
         self.flange.is_empty()
     }
 
-    /// The spray.
-    pub fn spray(&self) -> Spray {
-        self.spray
-    }
-
     /// Whether the roll about the gun axis is free and is joint 6 alone (round spray, tool on
     /// the flange axis): then q6 may be chosen freely pose by pose.
     pub fn q6_free(&self) -> bool {

@@ -394,19 +394,17 @@ pub fn plan(
         timing,
         naive: Naive {
             position_mm: naive_position,
-            track: None,
+            track: naive_track,
             xi_star: None,
             better_candidates: None,
         },
         maxima: max,
     };
-    let scored = naive_track.as_ref().and_then(|t| p.score(&t.xi));
-    p.naive = Naive {
-        position_mm: naive_position,
-        xi_star: scored.map(|s| s.0),
-        better_candidates: scored.map(|s| s.1),
-        track: naive_track,
-    };
+    // The naive base scored against the feasible set just ranked.
+    if let Some((x, better)) = p.naive.track.as_ref().and_then(|t| p.score(&t.xi)) {
+        p.naive.xi_star = Some(x);
+        p.naive.better_candidates = Some(better);
+    }
     p
 }
 

@@ -341,7 +341,6 @@ fn best_path_track(
             s1 = limit_term(&hm, &start.joints);
         }
         for (k, stroke) in poses.strokes.iter().enumerate() {
-            let mut first = stroke.start;
             if k > 0 {
                 let sols = stroke_starts[k]
                     .get_or_insert_with(|| aims.solutions(model, stroke.start, base_mm, data));
@@ -353,8 +352,8 @@ fn best_path_track(
                 joints.push(q);
                 prev = q;
             }
-            first += 1;
-            for i in first..stroke.end {
+            // The stroke's first pose is placed (the track's start, or by the branch above).
+            for i in stroke.start + 1..stroke.end {
                 // Within a stroke the joints move smoothly: where the last step was small the
                 // tracking starts from the linear extrapolation of the last two poses (fewer
                 // Newton steps than from the last pose), and keeps that answer only when it lies
