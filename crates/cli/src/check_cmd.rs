@@ -22,7 +22,10 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
         Some(&|p: &Pose| map.allows(p)),
     );
     match a.format {
-        Format::Json => say!("{}", to_json(&CheckOut::from(&c))),
+        Format::Json => say!(
+            "{}",
+            to_json(&CheckOut::new(&c, seg.settings.cell.as_deref()))
+        ),
         Format::Text => {
             if c.feasible {
                 let w = c.witness.expect("feasible");
@@ -75,10 +78,12 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
                 }
                 for r in &c.runs {
                     let p = r.best.position_mm;
-                    let ends = r
-                        .ends_because
-                        .as_ref()
-                        .map_or(String::new(), |f| format!("  ends at {}", failure_text(f)));
+                    let ends = r.ends_because.as_ref().map_or(String::new(), |f| {
+                        format!(
+                            "  ends at {}",
+                            failure_text(f, seg.settings.cell.as_deref())
+                        )
+                    });
                     say!(
                         "  poses {:>3}..={:<3} base {:.1} {:.1} {:.1} mm  xi* {:.4}{ends}",
                         r.first,

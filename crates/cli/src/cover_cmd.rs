@@ -328,7 +328,13 @@ fn write_stations(
         basepos_outfile::write_bytes(&file, csv.as_bytes())
             .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
         let p = plan(&seg.model, &s.points, &seg.settings, Some(prefilter));
-        let json = to_json(&PlanOut::new(&p, 10, false, &Speeds::default())) + "\n";
+        let json = to_json(&PlanOut::new(
+            &p,
+            10,
+            false,
+            &Speeds::default(),
+            seg.settings.cell.as_deref(),
+        )) + "\n";
         let plan_file = dir.join(format!("station_{:02}.plan.json", k + 1));
         basepos_outfile::write_bytes(&plan_file, json.as_bytes())
             .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;

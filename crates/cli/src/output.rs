@@ -2,12 +2,13 @@
 //! libraries' answers in one place each. `docs/json.md` is generated from these types (their
 //! doc comments are the field descriptions; see the test at the end).
 
+use basepos_collision::{Cell, Contact, Other};
 use basepos_kinematics::Pose;
 use basepos_kinematics::pose::{quaternion_wxyz, ypr_of};
 use basepos_planner::check::{Coverage, Run, SegmentCheck};
 use basepos_planner::plan::{CandidateResult, Counts, Naive, Plan, Timing};
 use basepos_planner::speed::SpeedProfile;
-use basepos_planner::{Candidate, Failure, Track};
+use basepos_planner::{Candidate, Failure, Reason, Track};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -119,6 +120,25 @@ pub struct Best {
     ranked: Ranked,
     /// Its joint track: one row [q1..q6] per path pose, degrees (this model's convention).
     joints_deg: Vec<[f64; 6]>,
+    /// With `--part` or `--obstacle`: the smallest distance from any robot solid to any object
+    /// along the track (its poses and the joint-linear motion between them, to within 0.5 mm),
+    /// mm.
+    clearance_mm: Option<f64>,
+    /// The robot solid and the object (`part NAME` or `obstacle NAME`) `clearance_mm` was
+    /// measured between, and the pose nearest to where.
+    clearance_at: Option<ClearanceAt>,
+}
+
+/// Where the smallest clearance of the best track is.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct ClearanceAt {
+    /// The robot solid.
+    pub solid: String,
+    /// The object.
+    pub object: String,
+    /// The nearest pose, 0-based.
+    pub pose: usize,
 }
 
 /// The joint track in degrees, one row per pose.
@@ -143,6 +163,8 @@ pub struct CountsOut {
     pruned_by_map: usize,
     /// Checked with IK tracks.
     ik_checked: usize,
+    /// Failed only by a collision (pedestal, or every track IK allows); 0 without meshes.
+    collision: usize,
     /// Feasible.
     feasible: usize,
 }
@@ -155,6 +177,7 @@ impl From<&Counts> for CountsOut {
             outside_platform: c.outside_platform,
             pruned_by_map: c.pruned,
             ik_checked: c.ik_checked,
+            collision: c.collision,
             feasible: c.feasible,
         }
     }
@@ -203,6 +226,8 @@ pub struct PlanTiming {
     ik: f64,
     /// Weights and ranking.
     rank: f64,
+    /// The best track's smallest clearance (with `--part` or `--obstacle`).
+    clearance: f64,
     /// Everything.
     total: f64,
 }
@@ -214,6 +239,7 @@ impl From<&Timing> for PlanTiming {
             prune: t.prune,
             ik: t.ik,
             rank: t.rank,
+            clearance: t.clearance,
             total: t.total,
         }
     }
@@ -223,21 +249,52 @@ impl From<&Timing> for PlanTiming {
 #[derive(Serialize)]
 #[cfg_attr(test, derive(JsonSchema))]
 pub struct FailureOut {
-    /// The pose (0-based) at which its furthest-reaching track failed.
-    pose: usize,
+    /// The pose (0-based) at which its furthest-reaching track failed; `null` for a collision
+    /// of the pedestal, which does not depend on any pose.
+    pose: Option<usize>,
     /// The rule: `reach`, `joint_limit`, `wrist_margin`, `joint_step`, `configuration` (none in
-    /// the track's configuration at a stroke's first pose) or `map`.
+    /// the track's configuration at a stroke's first pose), `map` or `collision`.
     reason: &'static str,
     /// The joint (1-based) for `joint_limit` and `joint_step`.
     joint: Option<usize>,
+    /// For `collision`: the robot solid (its name in the robot file).
+    solid: Option<String>,
+    /// For `collision`: what it came too close to, `part NAME`, `obstacle NAME` or `robot
+    /// SOLID`.
+    object: Option<String>,
 }
 
-impl From<&Failure> for FailureOut {
-    fn from(f: &Failure) -> FailureOut {
+/// The names of a contact's robot solid and of what it touched, and whether the solid is
+/// static (the pedestal: no pose is involved).
+pub fn contact_names(cell: &Cell, c: &Contact) -> (String, String, bool) {
+    let solids = &cell.solids().solids;
+    let other = match c.other {
+        Other::Object(o) => {
+            let obj = &cell.scene().objects[o];
+            format!("{} {}", obj.role.name(), obj.name)
+        }
+        Other::Solid(b) => format!("robot {}", solids[b].name),
+    };
+    (
+        solids[c.solid].name.clone(),
+        other,
+        solids[c.solid].is_static(),
+    )
+}
+
+impl FailureOut {
+    /// The JSON form of `f`; `cell` names the solids and objects of a collision.
+    pub fn new(f: &Failure, cell: Option<&Cell>) -> FailureOut {
+        let names = match (f.reason, cell) {
+            (Reason::Collision(c), Some(cell)) => Some(contact_names(cell, &c)),
+            _ => None,
+        };
         FailureOut {
-            pose: f.pose,
+            pose: (!names.as_ref().is_some_and(|n| n.2)).then_some(f.pose),
             reason: f.reason.name(),
             joint: f.reason.joint(),
+            solid: names.as_ref().map(|n| n.0.clone()),
+            object: names.map(|n| n.1),
         }
     }
 }
@@ -248,9 +305,9 @@ impl From<&Failure> for FailureOut {
 pub struct CandidateOut {
     #[serde(flatten)]
     base: Base,
-    /// `outside_platform`, `pruned`, `infeasible` or `feasible`.
+    /// `outside_platform`, `pruned`, `infeasible`, `collision` or `feasible`.
     status: &'static str,
-    /// Why it failed (pruned and infeasible candidates).
+    /// Why it failed (pruned, infeasible and collision candidates).
     failure: Option<FailureOut>,
     /// Criteria of feasible candidates.
     xi: Option<[f64; 3]>,
@@ -258,12 +315,12 @@ pub struct CandidateOut {
     xi_star: Option<f64>,
 }
 
-impl From<&CandidateResult> for CandidateOut {
-    fn from(r: &CandidateResult) -> CandidateOut {
+impl CandidateOut {
+    fn new(r: &CandidateResult, cell: Option<&Cell>) -> CandidateOut {
         CandidateOut {
             base: Base::from(&r.candidate),
             status: r.status.name(),
-            failure: r.failure.as_ref().map(FailureOut::from),
+            failure: r.failure.as_ref().map(|f| FailureOut::new(f, cell)),
             xi: r.track.as_ref().map(|t| t.xi),
             xi_star: r.xi_star,
         }
@@ -289,6 +346,9 @@ pub struct PlanOut {
     axis_limits: Option<String>,
     /// Wall time per stage, ms.
     timing_ms: PlanTiming,
+    /// Wall time of reading the `--part` and `--obstacle` meshes and building their BVHs, ms
+    /// (not in `timing_ms.total`); `null` without meshes.
+    mesh_load_ms: Option<f64>,
     /// With `--all`: every distinct candidate in index order.
     #[serde(skip_serializing_if = "Option::is_none")]
     candidates: Option<Vec<CandidateOut>>,
@@ -296,13 +356,28 @@ pub struct PlanOut {
 
 impl PlanOut {
     /// The JSON answer of a plan, with the `top` best and, with `all`, every candidate.
-    pub fn new(p: &Plan, top: usize, all: bool, speeds: &Speeds) -> PlanOut {
+    pub fn new(p: &Plan, top: usize, all: bool, speeds: &Speeds, cell: Option<&Cell>) -> PlanOut {
+        let at = |c: &basepos_collision::Clearance| {
+            let cell = cell?;
+            let contact = Contact {
+                solid: c.solid,
+                other: Other::Object(c.object),
+            };
+            let (solid, object, _) = contact_names(cell, &contact);
+            Some(ClearanceAt {
+                solid,
+                object,
+                pose: c.pose,
+            })
+        };
         PlanOut {
             best: p.ranking.first().and_then(|&i| {
                 let b = &p.results[i];
                 Some(Best {
                     ranked: Ranked::of(b, speeds.of.get(&i))?,
                     joints_deg: joints_deg(b.track.as_ref()?),
+                    clearance_mm: p.best_clearance.map(|c| c.distance_mm),
+                    clearance_at: p.best_clearance.as_ref().and_then(at),
                 })
             }),
             weights: p.weights,
@@ -316,7 +391,23 @@ impl PlanOut {
             naive: NaiveOut::new(&p.naive, speeds.naive.as_ref()),
             axis_limits: speeds.source.clone(),
             timing_ms: PlanTiming::from(&p.timing),
-            candidates: all.then(|| p.results.iter().map(CandidateOut::from).collect()),
+            mesh_load_ms: None,
+            candidates: all.then(|| {
+                p.results
+                    .iter()
+                    .map(|r| CandidateOut::new(r, cell))
+                    .collect()
+            }),
+        }
+    }
+}
+
+impl PlanOut {
+    /// The same answer, with the time the meshes took to load.
+    pub fn with_mesh_time(self, mesh_load_ms: Option<f64>) -> PlanOut {
+        PlanOut {
+            mesh_load_ms,
+            ..self
         }
     }
 }
@@ -353,13 +444,14 @@ impl GivenBaseOut {
         track: &Result<Track, Failure>,
         grid: Option<&Plan>,
         speed: Option<&SpeedProfile>,
+        cell: Option<&Cell>,
     ) -> GivenBaseOut {
         let t = track.as_ref().ok();
         let scored = t.and_then(|t| grid.and_then(|g| g.score(&t.xi)));
         GivenBaseOut {
             position_mm: xyz(position_mm),
             feasible: t.is_some(),
-            failure: track.as_ref().err().map(FailureOut::from),
+            failure: track.as_ref().err().map(|f| FailureOut::new(f, cell)),
             xi: t.map(|t| t.xi),
             xi_star: scored.map(|s| s.0),
             better_candidates: scored.map(|s| s.1),
@@ -409,14 +501,14 @@ pub struct RunOut {
     ends_because: Option<FailureOut>,
 }
 
-impl From<&Run> for RunOut {
-    fn from(r: &Run) -> RunOut {
+impl RunOut {
+    fn new(r: &Run, cell: Option<&Cell>) -> RunOut {
         RunOut {
             first: r.first,
             last: r.last,
             base: Base::from(&r.best),
             xi_star: r.xi_star,
-            ends_because: r.ends_because.as_ref().map(FailureOut::from),
+            ends_because: r.ends_because.as_ref().map(|f| FailureOut::new(f, cell)),
         }
     }
 }
@@ -452,14 +544,15 @@ pub struct CheckOut {
     timing_ms: CheckTiming,
 }
 
-impl From<&SegmentCheck> for CheckOut {
-    fn from(c: &SegmentCheck) -> CheckOut {
+impl CheckOut {
+    /// The JSON answer of a check; `cell` names the solids and objects of collisions.
+    pub fn new(c: &SegmentCheck, cell: Option<&Cell>) -> CheckOut {
         CheckOut {
             feasible: c.feasible,
             certain_by_map: c.certain_by_prefilter,
             witness: c.witness.as_ref().map(Base::from),
             coverage: c.coverage.as_ref().map(CoverageOut::from),
-            runs: c.runs.iter().map(RunOut::from).collect(),
+            runs: c.runs.iter().map(|r| RunOut::new(r, cell)).collect(),
             runs_complete: c.runs_complete,
             timing_ms: CheckTiming {
                 verdict: c.timing_ms.0,

@@ -10,9 +10,10 @@ use basepos_planner::{Failure, Prefilter, Reason, Track, plan};
 use clap::Args;
 
 use crate::map_cmd::map_for;
-use crate::output::{GivenBaseOut, PlanOut, Speeds, joints_deg, to_json};
+use crate::output::{GivenBaseOut, PlanOut, Speeds, contact_names, joints_deg, to_json};
 use crate::segment::{Segment, SegmentArgs, SpeedArg, load_segment, numbers};
 use crate::{Format, Outcome, count, write_output};
+use basepos_collision::Cell;
 
 /// `basepos plan` options.
 #[derive(Args)]
@@ -46,7 +47,14 @@ pub struct PlanArgs {
     pub joints_out: Option<PathBuf>,
 }
 
-fn plan_text(p: &Plan, top: usize, all: bool, speeds: &Speeds) -> String {
+fn plan_text(
+    p: &Plan,
+    top: usize,
+    all: bool,
+    speeds: &Speeds,
+    cell: Option<&Cell>,
+    mesh_ms: Option<f64>,
+) -> String {
     let mut s = String::new();
     let c = &p.counts;
     match p.best() {
@@ -70,6 +78,19 @@ fn plan_text(p: &Plan, top: usize, all: bool, speeds: &Speeds) -> String {
                 s.push_str(&speed_text(sp));
                 s.push('\n');
             }
+            if let (Some(c), Some(cell)) = (&p.best_clearance, cell) {
+                let contact = basepos_collision::Contact {
+                    solid: c.solid,
+                    other: basepos_collision::Other::Object(c.object),
+                };
+                let (solid, object, _) = contact_names(cell, &contact);
+                s.push_str(&format!(
+                    "clearance {:.1} mm (at least {:.0} asked): {solid} to {object}, near pose {}\n",
+                    c.distance_mm,
+                    cell.clearance_mm(),
+                    c.pose
+                ));
+            }
         }
     }
     match p.weights {
@@ -80,8 +101,14 @@ fn plan_text(p: &Plan, top: usize, all: bool, speeds: &Speeds) -> String {
         None => s.push_str("weights  none (no feasible candidate)\n"),
     }
     s.push_str(&format!(
-        "candidates {} ({} distinct): outside platform {}, pruned by map {}, IK checked {}, feasible {}\n",
-        c.candidates, c.distinct, c.outside_platform, c.pruned, c.ik_checked, c.feasible
+        "candidates {} ({} distinct): outside platform {}, pruned by map {}, IK checked {}, {}feasible {}\n",
+        c.candidates,
+        c.distinct,
+        c.outside_platform,
+        c.pruned,
+        c.ik_checked,
+        cell.map_or(String::new(), |_| format!("collision {}, ", c.collision)),
+        c.feasible
     ));
     for (rank, &i) in p.ranking.iter().take(top).enumerate() {
         let r = &p.results[i];
@@ -118,24 +145,34 @@ fn plan_text(p: &Plan, top: usize, all: bool, speeds: &Speeds) -> String {
     }
     let t = &p.timing;
     s.push_str(&format!(
-        "timing ms: setup {:.1}  prune {:.1}  ik {:.1}  rank {:.1}  total {:.1}\n",
-        t.setup, t.prune, t.ik, t.rank, t.total
+        "timing ms: setup {:.1}  prune {:.1}  ik {:.1}  rank {:.1}  {}total {:.1}\n",
+        t.setup,
+        t.prune,
+        t.ik,
+        t.rank,
+        cell.map_or(String::new(), |_| format!("clearance {:.1}  ", t.clearance)),
+        t.total
     ));
+    if let Some(ms) = mesh_ms {
+        s.push_str(&format!(
+            "meshes read and indexed in {ms:.1} ms (not in the total)\n"
+        ));
+    }
     if all {
         s.push_str("every candidate (index, position mm, status, first failure):\n");
         for r in &p.results {
-            s.push_str(&candidate_line(r));
+            s.push_str(&candidate_line(r, cell));
         }
     }
     s
 }
 
 /// One line of `--all`: index, position, status and why it failed (or its xi*).
-fn candidate_line(r: &CandidateResult) -> String {
+fn candidate_line(r: &CandidateResult, cell: Option<&Cell>) -> String {
     let pos = r.candidate.position_mm;
     let [k, l, q] = r.candidate.index;
     let why = match (&r.failure, r.xi_star) {
-        (Some(f), _) => failure_text(f),
+        (Some(f), _) => failure_text(f, cell),
         (None, Some(x)) => format!("xi* {x:.4}"),
         (None, None) => String::new(),
     };
@@ -149,7 +186,7 @@ fn candidate_line(r: &CandidateResult) -> String {
 }
 
 /// `pose N: <the rule broken>`, for people.
-pub fn failure_text(f: &Failure) -> String {
+pub fn failure_text(f: &Failure, cell: Option<&Cell>) -> String {
     let rule = match f.reason {
         Reason::Reach => "no IK solution within the joint limits".to_string(),
         Reason::JointLimit(j) => format!("joint {} limit", j + 1),
@@ -159,6 +196,16 @@ pub fn failure_text(f: &Failure) -> String {
         Reason::Configuration => {
             "no solution in the track's configuration at the stroke's start".to_string()
         }
+        Reason::Collision(c) => match cell {
+            Some(cell) => {
+                let (solid, other, is_static) = contact_names(cell, &c);
+                if is_static {
+                    return format!("collision before IK: {solid} within the clearance of {other}");
+                }
+                format!("collision: {solid} within the clearance of {other}")
+            }
+            None => "collision".to_string(),
+        },
     };
     format!("pose {}: {rule}", f.pose)
 }
@@ -292,7 +339,8 @@ fn run_given_base(a: &PlanArgs, text: &str) -> Result<Outcome> {
     if let Some(out) = &a.joints_out {
         write_track(out, track.as_ref().ok(), speed.as_ref())?;
     }
-    let v = GivenBaseOut::new(&base, &track, grid.as_ref(), speed.as_ref());
+    let cell = seg.settings.cell.as_deref();
+    let v = GivenBaseOut::new(&base, &track, grid.as_ref(), speed.as_ref(), cell);
     match a.segment.format {
         Format::Json => say!("{}", to_json(&v)),
         Format::Text => {
@@ -305,7 +353,7 @@ fn run_given_base(a: &PlanArgs, text: &str) -> Result<Outcome> {
                 ),
                 Err(f) => say!(
                     "base {x:.1} {y:.1} {z:.1} mm: infeasible ({})",
-                    failure_text(f)
+                    failure_text(f, cell)
                 ),
             }
             match (&grid, v.xi_star, v.better_candidates) {
@@ -396,9 +444,13 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
             best.and_then(|i| speeds.of.get(&i)),
         )?;
     }
+    let cell = seg.settings.cell.as_deref();
     match a.segment.format {
-        Format::Json => say!("{}", to_json(&PlanOut::new(&p, a.top, a.all, &speeds))),
-        Format::Text => crate::emit(&plan_text(&p, a.top, a.all, &speeds)),
+        Format::Json => say!(
+            "{}",
+            to_json(&PlanOut::new(&p, a.top, a.all, &speeds, cell).with_mesh_time(seg.mesh_ms))
+        ),
+        Format::Text => crate::emit(&plan_text(&p, a.top, a.all, &speeds, cell, seg.mesh_ms)),
     }
     Ok(Outcome::Done)
 }

@@ -2,8 +2,10 @@
 //! and the feasibility settings (method sections 2, 4-6).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
+use basepos_collision::{Cell, MeshFormat, MeshUnits, Object, Role, Scene, read_mesh};
 use basepos_kinematics::Model;
 use basepos_kinematics::pose::rotation_from_ypr;
 use basepos_planner::pcd::{looks_like_pcd, read_pcd};
@@ -130,6 +132,28 @@ pub struct SegmentArgs {
     /// Reachability map file (default: the cached map of the robot, built on first use).
     #[arg(long, value_name = "FILE")]
     pub map: Option<PathBuf>,
+    /// The part to paint: an STL (binary or ASCII) or OBJ mesh in F0 (repeatable). With any
+    /// mesh, the robot's solids must keep --clearance from it (docs/collision.md).
+    #[arg(long, value_name = "FILE")]
+    pub part: Vec<PathBuf>,
+    /// Anything else in the cell (floor, booth walls, rail, fixtures): STL or OBJ in F0
+    /// (repeatable).
+    #[arg(long, value_name = "FILE")]
+    pub obstacle: Vec<PathBuf>,
+    /// Length unit of the mesh files.
+    #[arg(long, value_enum, default_value = "mm")]
+    pub mesh_units: UnitsArg,
+    /// Smallest distance every robot solid keeps from the part and the obstacles, mm.
+    #[arg(
+        long,
+        default_value_t = 20.0,
+        value_name = "MM",
+        allow_negative_numbers = true
+    )]
+    pub clearance: f64,
+    /// Check the robot's self-collision pairs even without a mesh.
+    #[arg(long)]
+    pub self_collision: bool,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
@@ -172,6 +196,8 @@ pub struct Segment {
     pub settings: PlanSettings,
     /// Whether the file was a point cloud (`.pcd`).
     pub is_pcd: bool,
+    /// Wall time of reading the meshes and building their BVHs, ms, when there are meshes.
+    pub mesh_ms: Option<f64>,
 }
 
 /// Reads and checks the options and files of a segment command.
@@ -254,6 +280,10 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         );
     }
     let points = file.points;
+    let t_mesh = std::time::Instant::now();
+    let cell = load_cell(a, &model)?;
+    let mesh_ms = (!(a.part.is_empty() && a.obstacle.is_empty()))
+        .then(|| t_mesh.elapsed().as_secs_f64() * 1e3);
     let settings = PlanSettings {
         standoff_mm: a.standoff,
         grid: ConeGridSpec {
@@ -264,6 +294,7 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
             r_max_mm: r_max,
         },
         platform,
+        cell,
         track: TrackSettings {
             max_joint_step_rad: a.max_joint_step.to_radians(),
             spray,
@@ -279,7 +310,57 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         points,
         settings,
         is_pcd,
+        mesh_ms,
     })
+}
+
+/// Reads the `--part` and `--obstacle` meshes and sets up the collision check, when any mesh
+/// or `--self-collision` is given.
+fn load_cell(a: &SegmentArgs, model: &Model) -> Result<Option<Arc<Cell>>> {
+    if !(a.clearance.is_finite() && a.clearance >= 0.0) {
+        bail!(
+            "--clearance {}: must be a non-negative number of mm",
+            a.clearance
+        );
+    }
+    if a.part.is_empty() && a.obstacle.is_empty() && !a.self_collision {
+        return Ok(None);
+    }
+    let units = match a.mesh_units {
+        UnitsArg::Mm => MeshUnits::Millimetres,
+        UnitsArg::M => MeshUnits::Metres,
+    };
+    let mut scene = Scene::default();
+    let files = a.part.iter().map(|f| (f, Role::Part));
+    for (file, role) in files.chain(a.obstacle.iter().map(|f| (f, Role::Obstacle))) {
+        scene
+            .objects
+            .push(load_object(file, role, units).with_context(|| file.display().to_string())?);
+    }
+    let robot = a
+        .robot
+        .as_ref()
+        .map_or("the bundled robot file".to_string(), |r| {
+            r.display().to_string()
+        });
+    let cell = Cell::new(model, scene, a.clearance).with_context(|| robot)?;
+    Ok(Some(Arc::new(cell)))
+}
+
+/// One mesh file as a cell object, named by the file's name.
+pub fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
+    let format = file
+        .extension()
+        .and_then(|e| e.to_str())
+        .and_then(MeshFormat::from_extension)
+        .ok_or_else(|| anyhow::anyhow!("unknown mesh format: name it .stl or .obj"))?;
+    let bytes = std::fs::read(file)?;
+    let mesh = read_mesh(&bytes, format, units)?;
+    let name = file.file_name().map_or_else(
+        || file.display().to_string(),
+        |n| n.to_string_lossy().into(),
+    );
+    Ok(Object::new(name, role, mesh)?)
 }
 
 /// Reads a path file: a PCD point cloud (by its `.pcd` name or its first line) or a CSV path,

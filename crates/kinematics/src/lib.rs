@@ -16,6 +16,7 @@ pub mod pose;
 mod robot_file;
 mod rot2;
 pub mod sample;
+pub mod solids;
 pub mod trig;
 
 pub use chain::Topology;
@@ -27,3 +28,4 @@ pub use model::{
 };
 pub use pose::Pose;
 pub use robot_file::{IRB5500_TOML, RobotFileError};
+pub use solids::{FRAME_NAMES, Solid, Solids};

@@ -14,6 +14,7 @@ use nalgebra::{Matrix3, Rotation3, Translation3, Vector6};
 use crate::chain::Topology;
 use crate::ik::IkGeometry;
 use crate::pose::{Pose, rot_x};
+use crate::solids::Solids;
 
 /// Joint values q1..q6 in radians, in this model's convention (see docs/robot-file.md).
 pub type Joints = Vector6<f64>;
@@ -245,6 +246,8 @@ pub struct Model {
     /// Axis speed and acceleration limits, when the robot file gives them (not part of the
     /// kinematic hash: the map does not depend on them).
     pub(crate) axes: Option<AxisLimits>,
+    /// Collision solids, when the robot file gives them (not part of the kinematic hash).
+    pub(crate) solids: Option<Solids>,
     /// Row 5b's angle from row 5's (both driven by joint 5), as an [`angle_map`].
     pub(crate) row5b_map: [f64; 4],
 }
@@ -285,6 +288,7 @@ impl Model {
             topology,
             ik,
             axes: None,
+            solids: None,
         })
     }
 

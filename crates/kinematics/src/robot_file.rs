@@ -9,6 +9,7 @@ use thiserror::Error;
 
 use crate::model::{AxisLimits, DhRow, JointRange, Model, WristRule};
 use crate::pose::{Pose, rotation_from_ypr};
+use crate::solids::{FRAME_NAMES, Solid, Solids};
 
 /// The bundled IRB 5500 robot file, the default when no `--robot` is given.
 pub const IRB5500_TOML: &str = include_str!("../../../data/robots/irb5500.toml");
@@ -62,6 +63,26 @@ struct RobotFile {
     wrist: Wrist,
     mount: Option<Mount>,
     axes: Option<Axes>,
+    collision: Option<Collision>,
+    #[serde(default)]
+    solid: Vec<SolidEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Collision {
+    self_pairs: Vec<[String; 2]>,
+    source: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SolidEntry {
+    name: String,
+    frame: String,
+    a_mm: [f64; 3],
+    b_mm: [f64; 3],
+    radius_mm: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -269,10 +290,99 @@ impl Model {
                 })
             }
         };
+        let solids = solids(&file)?;
         let model = Model::assemble(file.name, dh, flange, limits, wrist, tool, mount)
             .map_err(|p| invalid("dh", p))?;
-        Ok(model.with_axes(axes))
+        Ok(model.with_axes(axes).with_solids(solids))
     }
+}
+
+/// Largest coordinate and radius of a collision solid, mm.
+const MAX_SOLID_MM: f64 = 1e5;
+
+/// The `[[solid]]` entries and the `[collision]` section, validated.
+fn solids(file: &RobotFile) -> Result<Option<Solids>, RobotFileError> {
+    let Some(c) = &file.collision else {
+        if file.solid.is_empty() {
+            return Ok(None);
+        }
+        return Err(invalid(
+            "collision",
+            "missing: [[solid]] entries need a [collision] section (self_pairs, source)",
+        ));
+    };
+    if file.solid.is_empty() {
+        return Err(invalid("solid", "[collision] is given but no [[solid]]"));
+    }
+    let mut solids = Vec::with_capacity(file.solid.len());
+    for (i, e) in file.solid.iter().enumerate() {
+        let key = format!("solid[{i}]");
+        if solids.iter().any(|s: &Solid| s.name == e.name) || e.name.is_empty() {
+            return Err(invalid(
+                format!("{key}.name"),
+                format!("\"{}\" is empty or used twice", e.name),
+            ));
+        }
+        let frame = FRAME_NAMES
+            .iter()
+            .position(|f| *f == e.frame)
+            .ok_or_else(|| {
+                invalid(
+                    format!("{key}.frame"),
+                    format!(
+                        "\"{}\" is not one of {}",
+                        e.frame,
+                        FRAME_NAMES.map(|f| format!("\"{f}\"")).join(", ")
+                    ),
+                )
+            })?;
+        for (k, v) in [("a_mm", &e.a_mm[..]), ("b_mm", &e.b_mm[..])] {
+            finite(&format!("{key}.{k}"), v)?;
+            if let Some(x) = v.iter().find(|x| x.abs() > MAX_SOLID_MM) {
+                return Err(invalid(
+                    format!("{key}.{k}"),
+                    format!("{x} mm is larger than {MAX_SOLID_MM} mm"),
+                ));
+            }
+        }
+        if !(e.radius_mm > 0.0 && e.radius_mm <= MAX_SOLID_MM) {
+            return Err(invalid(
+                format!("{key}.radius_mm"),
+                format!("{} is not in (0, {MAX_SOLID_MM}] mm", e.radius_mm),
+            ));
+        }
+        solids.push(Solid {
+            name: e.name.clone(),
+            frame,
+            a_mm: Vector3::from(e.a_mm),
+            b_mm: Vector3::from(e.b_mm),
+            radius_mm: e.radius_mm,
+        });
+    }
+    let mut self_pairs = Vec::with_capacity(c.self_pairs.len());
+    for (i, [x, y]) in c.self_pairs.iter().enumerate() {
+        let index = |name: &str| {
+            solids.iter().position(|s| s.name == name).ok_or_else(|| {
+                invalid(
+                    format!("collision.self_pairs[{i}]"),
+                    format!("no solid is named \"{name}\""),
+                )
+            })
+        };
+        let pair = [index(x)?, index(y)?];
+        if pair[0] == pair[1] {
+            return Err(invalid(
+                format!("collision.self_pairs[{i}]"),
+                format!("pairs \"{x}\" with itself"),
+            ));
+        }
+        self_pairs.push(pair);
+    }
+    Ok(Some(Solids {
+        solids,
+        self_pairs,
+        source: c.source.clone(),
+    }))
 }
 
 #[cfg(test)]
@@ -301,6 +411,12 @@ mod tests {
         assert!(broken("row = \"5b\"", "row = \"6\"").contains("dh[5].row"));
         assert!(broken("d_mm = 436.0\n", "").contains("d_mm"));
         assert!(broken("q6 = [-720.0, 720.0]", "q6 = [-720.0]").contains("q6"));
+        assert!(broken("frame = \"flange\"", "frame = \"6\"").contains("solid[7].frame"));
+        assert!(broken("radius_mm = 45.0", "radius_mm = -1.0").contains("radius_mm"));
+        assert!(
+            broken("[\"gun\", \"lower_arm\"]", "[\"gun\", \"arm\"]")
+                .contains("collision.self_pairs[0]")
+        );
         let wrong_type = broken("a_mm = 1300.0", "a_mm = \"long\"");
         assert!(
             wrong_type.starts_with("28: ") && wrong_type.contains("a_mm"),

@@ -2,8 +2,10 @@
 //! path -> gun poses -> cone-grid candidates -> prefilter -> IK tracks -> criteria -> CRITIC
 //! weights -> ranking.
 
+use std::sync::Arc;
 use std::time::Instant;
 
+use basepos_collision::{Cell, Clearance};
 use basepos_kinematics::{Data, Model, Pose};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -29,7 +31,7 @@ impl<F: Fn(&Pose) -> bool + Sync> Prefilter for F {
 }
 
 /// What the planner is asked.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct PlanSettings {
     /// Gun standoff d_gun, mm.
     pub standoff_mm: f64,
@@ -39,6 +41,8 @@ pub struct PlanSettings {
     pub platform: Option<PlatformBox>,
     /// Track feasibility settings.
     pub track: TrackSettings,
+    /// The part, the obstacles and the robot's solids, when collisions are checked.
+    pub cell: Option<Arc<Cell>>,
 }
 
 impl PlanSettings {
@@ -71,6 +75,8 @@ pub struct Segment {
     pub strokes: Vec<std::ops::Range<usize>>,
     /// The cone grid of candidate bases.
     pub grid: ConeGrid,
+    /// The cell checked for collisions, if any.
+    pub cell: Option<Arc<Cell>>,
 }
 
 impl Segment {
@@ -81,6 +87,7 @@ impl Segment {
             aims: Aims::new(model, &guns, settings.track.spray),
             strokes: strokes_of(points),
             grid: ConeGrid::new(points, settings.standoff_mm, settings.grid),
+            cell: settings.cell.clone(),
         }
     }
 
@@ -89,6 +96,7 @@ impl Segment {
         Poses {
             aims: &self.aims,
             strokes: &self.strokes,
+            cell: self.cell.as_deref(),
         }
     }
 }
@@ -100,6 +108,7 @@ impl Default for PlanSettings {
             grid: ConeGridSpec::default(),
             platform: None,
             track: TrackSettings::default(),
+            cell: None,
         }
     }
 }
@@ -113,6 +122,9 @@ pub enum Status {
     Pruned,
     /// IK found no feasible track.
     Infeasible,
+    /// Every track that IK allows, or the pedestal, comes too close to the part, an obstacle
+    /// or the robot itself.
+    Collision,
     /// A feasible track exists.
     Feasible,
 }
@@ -124,6 +136,7 @@ impl Status {
             Status::OutsidePlatform => "outside_platform",
             Status::Pruned => "pruned",
             Status::Infeasible => "infeasible",
+            Status::Collision => "collision",
             Status::Feasible => "feasible",
         }
     }
@@ -157,6 +170,8 @@ pub struct Counts {
     pub pruned: usize,
     /// Checked with IK tracks.
     pub ik_checked: usize,
+    /// Failed only by a collision (the pedestal, or every track IK allows).
+    pub collision: usize,
     /// Feasible.
     pub feasible: usize,
 }
@@ -172,6 +187,8 @@ pub struct Timing {
     pub ik: f64,
     /// Weights and ranking.
     pub rank: f64,
+    /// The best track's smallest clearance (with a cell).
+    pub clearance: f64,
     /// Everything.
     pub total: f64,
 }
@@ -211,6 +228,8 @@ pub struct Plan {
     pub naive: Naive,
     /// Largest xi1, xi2, xi3 over the feasible set (what xi* normalises by).
     pub maxima: [f64; 3],
+    /// The smallest clearance along the best track, with a cell of at least one object.
+    pub best_clearance: Option<Clearance>,
 }
 
 impl Plan {
@@ -320,7 +339,13 @@ pub fn plan(
             let (status, track, failure) = match (decided, tracked) {
                 (Some((status, failure)), _) => (status, None, failure),
                 (None, Some(Ok(track))) => (Status::Feasible, Some(track), None),
-                (None, Some(Err(failure))) => (Status::Infeasible, None, Some(failure)),
+                (None, Some(Err(failure))) => {
+                    let status = match failure.reason {
+                        Reason::Collision(_) => Status::Collision,
+                        _ => Status::Infeasible,
+                    };
+                    (status, None, Some(failure))
+                }
                 (None, None) => unreachable!("every undecided candidate is tracked"),
             };
             CandidateResult {
@@ -357,6 +382,13 @@ pub fn plan(
             .then(results[a].candidate.index.cmp(&results[b].candidate.index))
     });
     let t_rank = Instant::now();
+    let best_clearance = segment.cell.as_ref().and_then(|cell| {
+        let best = &results[*ranking.first()?];
+        let joints = &best.track.as_ref().expect("feasible").joints;
+        let swept = settings.track.order == Order::Path;
+        cell.track_clearance(model, &best.candidate.position_mm, joints, swept)
+    });
+    let t_clearance = Instant::now();
 
     let naive_position =
         points[grid.center_point].frame.translation.vector + grid.normal * NAIVE_DISTANCE_MM;
@@ -375,6 +407,7 @@ pub fn plan(
         outside_platform: count(Status::OutsidePlatform),
         pruned: count(Status::Pruned),
         ik_checked: results.len() - count(Status::OutsidePlatform) - count(Status::Pruned),
+        collision: count(Status::Collision),
         feasible: feasible.len(),
     };
     let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
@@ -383,6 +416,7 @@ pub fn plan(
         prune: ms(t_setup, t_prune),
         ik: ms(t_prune, t_ik),
         rank: ms(t_ik, t_rank),
+        clearance: ms(t_rank, t_clearance),
         total: ms(t0, Instant::now()),
     };
     let mut p = Plan {
@@ -399,6 +433,7 @@ pub fn plan(
             better_candidates: None,
         },
         maxima: max,
+        best_clearance,
     };
     // The naive base scored against the feasible set just ranked.
     if let Some((x, better)) = p.naive.track.as_ref().and_then(|t| p.score(&t.xi)) {

@@ -4,6 +4,7 @@
 use std::f64::consts::{PI, TAU};
 use std::ops::Range;
 
+use basepos_collision::{Cell, Contact};
 use basepos_kinematics::{Data, Joints, Model, Solution};
 use nalgebra::Vector3;
 
@@ -187,6 +188,9 @@ pub enum Reason {
     Configuration,
     /// The prefilter (the reachability map) rejected the pose before any IK.
     Prefilter,
+    /// A robot solid came within the clearance of the part or an obstacle, or touched another
+    /// solid (method section 13). A static solid (the pedestal) is found before any IK.
+    Collision(Contact),
 }
 
 impl Reason {
@@ -199,6 +203,7 @@ impl Reason {
             Reason::JointStep(_) => "joint_step",
             Reason::Configuration => "configuration",
             Reason::Prefilter => "map",
+            Reason::Collision(_) => "collision",
         }
     }
 
@@ -280,6 +285,8 @@ pub struct Poses<'a> {
     pub aims: &'a Aims,
     /// Strokes: consecutive ranges of poses, in path order, covering all of them.
     pub strokes: &'a [Range<usize>],
+    /// The cell whose objects the robot must keep clear of, if any.
+    pub cell: Option<&'a Cell>,
 }
 
 /// The best feasible track of base `base_mm` (method section 6). For a path, every IK branch
@@ -288,7 +295,10 @@ pub struct Poses<'a> {
 /// configuration, from the solution nearest to the previous pose. The feasible track with the
 /// smallest xi1 + xi2 + xi3 wins. For a target set, each target takes its own best admissible
 /// solution. Without a feasible track, the [`Failure`] of the one that got furthest (the first
-/// such branch on a tie).
+/// such branch on a tie; a complete track that collides counts as further than any IK failure).
+/// With a cell, a base whose pedestal is too close to an object fails before any IK, and a
+/// track must keep the clearance along its whole motion ([`Cell::track_contact`]): the best
+/// track is the best collision-free one.
 pub fn best_track(
     model: &Model,
     poses: &Poses,
@@ -296,9 +306,15 @@ pub fn best_track(
     settings: &TrackSettings,
     data: &mut Data,
 ) -> Result<Track, Failure> {
+    if let Some(contact) = poses.cell.and_then(|c| c.pedestal_contact(model, base_mm)) {
+        return Err(Failure {
+            pose: 0,
+            reason: Reason::Collision(contact),
+        });
+    }
     match settings.order {
         Order::Path => best_path_track(model, poses, base_mm, settings, data),
-        Order::Targets => target_track(model, poses.aims, base_mm, data),
+        Order::Targets => target_track(model, poses.aims, poses.cell, base_mm, data),
     }
 }
 
@@ -316,9 +332,14 @@ fn best_path_track(
     let mut stroke_starts: Vec<Option<Vec<Solution>>> = vec![None; poses.strokes.len()];
     let mut best: Option<Track> = None;
     let mut furthest: Option<Failure> = None;
+    let reach = |f: &Failure| match f.reason {
+        Reason::Collision(_) => n + f.pose,
+        _ => f.pose,
+    };
     let mut fail = |pose: usize, reason: Reason| {
-        if furthest.is_none_or(|f| pose > f.pose) {
-            furthest = Some(Failure { pose, reason });
+        let new = Failure { pose, reason };
+        if furthest.is_none_or(|f| reach(&new) > reach(&f)) {
+            furthest = Some(new);
         }
     };
     let hm = half_ranges(model);
@@ -411,6 +432,14 @@ fn best_path_track(
             joints,
         };
         if best.as_ref().is_none_or(|b| track.xi_sum() < b.xi_sum()) {
+            // Only a track that would win is checked for collisions.
+            if let Some((pose, contact)) = poses
+                .cell
+                .and_then(|c| c.track_contact(model, base_mm, &track.joints, true))
+            {
+                fail(pose, Reason::Collision(contact));
+                continue;
+            }
             best = Some(track);
         }
     }
@@ -420,11 +449,13 @@ fn best_path_track(
     }))
 }
 
-/// A target set's track: at each target the admissible solution, with its best whole turns of
-/// q4 and q6 (and q6 = -q4 when q6 is free), whose share of xi1^4 + xi3^4 is smallest. xi2 is 0.
+/// A target set's track: at each target the admissible (and, with a cell, collision-free)
+/// solution, with its best whole turns of q4 and q6 (and q6 = -q4 when q6 is free), whose share
+/// of xi1^4 + xi3^4 is smallest. xi2 is 0.
 fn target_track(
     model: &Model,
     aims: &Aims,
+    cell: Option<&Cell>,
     base_mm: &Vector3<f64>,
     data: &mut Data,
 ) -> Result<Track, Failure> {
@@ -440,7 +471,7 @@ fn target_track(
     for i in 0..aims.len() {
         let sols = aims.solutions(model, i, base_mm, data);
         let mut first_fault = None;
-        let mut chosen: Option<(f64, Joints)> = None;
+        let mut admissible: Vec<(f64, Joints)> = Vec::with_capacity(sols.len());
         for s in &sols {
             if let Some(reason) = pose_fault(model, &s.joints) {
                 first_fault.get_or_insert(reason);
@@ -454,17 +485,22 @@ fn target_track(
                 first_fault.get_or_insert(Reason::JointLimit(joint));
                 continue;
             }
-            let c = cost(&one[0]);
-            if chosen.is_none_or(|(best, _)| c < best) {
-                chosen = Some((c, one[0]));
-            }
+            admissible.push((cost(&one[0]), one[0]));
         }
+        // The cheapest first; with a cell, the cheapest that keeps the clearance.
+        admissible.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut collided = None;
+        let chosen = admissible.iter().find(|(_, q)| {
+            let contact = cell.and_then(|c| c.track_contact(model, base_mm, &[*q], false));
+            collided = collided.or(contact.map(|(_, c)| Reason::Collision(c)));
+            contact.is_none()
+        });
         match chosen {
-            Some((_, q)) => joints.push(q),
+            Some((_, q)) => joints.push(*q),
             None => {
                 return Err(Failure {
                     pose: i,
-                    reason: first_fault.unwrap_or(Reason::Reach),
+                    reason: collided.or(first_fault).unwrap_or(Reason::Reach),
                 });
             }
         }

@@ -3,13 +3,17 @@
 //! them (stroke ids; the ellipse axis along each stroke's direction, so flipping at every
 //! reversal, or constant; the same points as normals only), a 2,116-pose raster at 40 mm for the
 //! long-path benchmark, and a point cloud (PCL `.pcd`, metres, ASCII and binary) of both faces of
-//! a blade-like part.
+//! a blade-like part. Into `data/parts/` (beside OUT_DIR) it writes solids for the collision
+//! examples (docs/collision.md): each scenario's surface as a 30 mm plate, a car-body-sized box
+//! under scenario 1's surface, and a booth wall; with `--fine N` also scenario 1's plate with
+//! about N triangles (the collision benchmark; not committed).
 //!
-//! Run: `cargo run --release -p basepos-tools --bin gen-paths [-- OUT_DIR]`
+//! Run: `cargo run --release -p basepos-tools --bin gen-paths [-- OUT_DIR] [--fine N]`
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
+use basepos_collision::Mesh;
 use basepos_kinematics::pose::{rotation_from_ypr, ypr_of};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
@@ -65,6 +69,108 @@ fn surface(u: f64, v: f64, side: f64) -> (f64, f64, f64) {
             - 0.3 * PI * u * (PI * u * v).sin());
     // Slopes per mm of the patch coordinates.
     (h, dh_du / (side / 2.0), dh_dv / (side / 2.0))
+}
+
+/// Thickness of the example plates, mm.
+const PLATE_MM: f64 = 30.0;
+
+/// A patch's surface as a closed plate: an `n` x `n` grid of the painted face (outward normal
+/// up), the same grid `PLATE_MM` behind it, and the four edges, faces outward.
+fn plate(p: &Patch, n: usize) -> Mesh {
+    let lean = Rotation3::from_axis_angle(&Vector3::x_axis(), p.lean_deg.to_radians());
+    let centre = Vector3::from(CENTRE_MM);
+    let id = |i: usize, j: usize, back: usize| (back * (n + 1) * (n + 1) + j * (n + 1) + i) as u32;
+    let mut vertices = vec![[0.0; 3]; 2 * (n + 1) * (n + 1)];
+    for j in 0..=n {
+        for i in 0..=n {
+            let (u, v) = (
+                -1.0 + 2.0 * i as f64 / n as f64,
+                -1.0 + 2.0 * j as f64 / n as f64,
+            );
+            let (h, hx, hy) = surface(u, v, p.side_mm);
+            let normal = lean * Vector3::new(-hx, -hy, 1.0).normalize();
+            let top = centre + lean * Vector3::new(u * p.side_mm / 2.0, v * p.side_mm / 2.0, h);
+            let back = top - normal * PLATE_MM;
+            vertices[id(i, j, 0) as usize] = [top.x, top.y, top.z];
+            vertices[id(i, j, 1) as usize] = [back.x, back.y, back.z];
+        }
+    }
+    let mut triangles = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let [a, b, c, d] = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            let (a0, b0, c0, d0) = (
+                id(a.0, a.1, 0),
+                id(b.0, b.1, 0),
+                id(c.0, c.1, 0),
+                id(d.0, d.1, 0),
+            );
+            triangles.extend([[a0, b0, c0], [a0, c0, d0]]);
+            let (a1, b1, c1, d1) = (
+                id(a.0, a.1, 1),
+                id(b.0, b.1, 1),
+                id(c.0, c.1, 1),
+                id(d.0, d.1, 1),
+            );
+            triangles.extend([[a1, c1, b1], [a1, d1, c1]]);
+        }
+    }
+    // The boundary of the painted face, counter-clockwise seen from outside; each edge p -> q
+    // gets the side quad q, p, p', q' (primes behind).
+    let mut boundary = Vec::new();
+    boundary.extend((0..n).map(|i| ((i, 0), (i + 1, 0))));
+    boundary.extend((0..n).map(|j| ((n, j), (n, j + 1))));
+    boundary.extend((0..n).map(|i| ((i + 1, n), (i, n))));
+    boundary.extend((0..n).map(|j| ((0, j + 1), (0, j))));
+    for ((pi, pj), (qi, qj)) in boundary {
+        let (p0, q0, p1, q1) = (id(pi, pj, 0), id(qi, qj, 0), id(pi, pj, 1), id(qi, qj, 1));
+        triangles.extend([[q0, p0, p1], [q0, p1, q1]]);
+    }
+    Mesh {
+        vertices,
+        triangles,
+    }
+}
+
+/// Writes a closed example solid as binary STL, after checking that it is closed and faces out.
+fn write_solid(path: &Path, mesh: &Mesh) -> std::io::Result<()> {
+    assert!(
+        mesh.is_closed() && mesh.signed_volume6() > 0.0,
+        "{}",
+        path.display()
+    );
+    write(path, &mesh.to_binary_stl())
+}
+
+/// The example solids of `data/parts/` (and, with `fine`, the benchmark plate).
+fn write_parts(dir: &Path, fine: Option<usize>) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    for (k, p) in PATCHES.iter().enumerate() {
+        write_solid(
+            &dir.join(format!("scenario{}_plate.stl", k + 1)),
+            &plate(p, 36),
+        )?;
+    }
+    // A car body (4.5 m x 1.8 m x 0.7 m) under scenario 1's surface, from the floor up to 70 mm
+    // below the plate's lowest point.
+    write_solid(
+        &dir.join("car_body_box.stl"),
+        &Mesh::cuboid([-2250.0, -900.0, 0.0], [2250.0, 900.0, 680.0]),
+    )?;
+    // A booth wall 10 m long, 4 m high and 100 mm thick, behind the robot's side of the part:
+    // its face 2.1 m from the part's centre.
+    write_solid(
+        &dir.join("booth_wall.stl"),
+        &Mesh::cuboid([-2200.0, -5000.0, 0.0], [-2100.0, 5000.0, 4000.0]),
+    )?;
+    if let Some(triangles) = fine {
+        // Top and back faces hold 4 n^2 of the 4 n^2 + 8 n triangles.
+        let n = ((triangles as f64 / 4.0).sqrt().round() as usize).max(2);
+        let m = plate(&PATCHES[0], n);
+        let file = std::env::temp_dir().join(format!("scenario1_plate_{}.stl", m.triangles.len()));
+        write_solid(&file, &m)?;
+    }
+    Ok(())
 }
 
 /// Where the spray ellipse's long axis points.
@@ -228,11 +334,19 @@ fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 fn main() -> std::io::Result<()> {
-    let out = std::env::args()
-        .nth(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let fine = args.iter().position(|a| a == "--fine").map(|i| {
+        args.get(i + 1)
+            .and_then(|n| n.parse().ok())
+            .expect("--fine N")
+    });
+    let out = args
+        .first()
+        .filter(|a| !a.starts_with("--"))
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("data/paths"));
     std::fs::create_dir_all(&out)?;
+    write_parts(&out.with_file_name("parts"), fine)?;
     for p in &PATCHES {
         let text = format!(
             "# {}\n# Generated by tools/src/bin/gen_paths.rs; raster of {PASSES} passes x {POINTS_PER_PASS} points.\n\

@@ -1,0 +1,475 @@
+//! Collision and clearance of a base and its joint track (method section 13).
+//!
+//! The robot's solids (capsules on the chain's frames) must keep `clearance_mm` from every
+//! object of the cell at every configuration the robot passes through: the poses of a track and
+//! the joint-linear motion between consecutive ones (within a stroke, and the free transition
+//! between strokes, which the RAPID export runs as a `MoveJ`). Self-collision pairs must not
+//! touch. Nothing is sampled blindly. A capsule moves no further than its segment's ends, so a
+//! test at one configuration with the capsule grown by the ends' largest displacement covers a
+//! whole stretch of the track:
+//! - over a range of poses, the ends' exact displacements between the poses (FK) plus how far
+//!   each step's curve can leave its chord, `A / 8` with `A = 2 (sum_k |dtheta_k|)^2 R` a bound
+//!   on the ends' second derivative along a joint-linear step (`R`, [`Solids::lever_arms_mm`],
+//!   bounds their distance from every axis);
+//! - within a step, `w / 2 (|chord| + A)` for a sub-step of width `w`.
+//!
+//! Ranges are tested from the whole track down, and split only where a grown capsule touches,
+//! down to sub-steps on which no point moves more than [`SWEEP_TOLERANCE_MM`]; there the plain
+//! capsule decides.
+
+use basepos_kinematics::solids::segment_in;
+use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose, Solids};
+use nalgebra::{Translation3, Vector3};
+
+use crate::scene::{Scene, WorldCapsule};
+
+/// How far any point of a solid may move within the smallest stretch tested, mm: the
+/// clearance is guaranteed to within this.
+pub const SWEEP_TOLERANCE_MM: f64 = 0.5;
+
+/// How close [`Cell::track_clearance`] gets to the true smallest distance, mm.
+pub const CLEARANCE_TOLERANCE_MM: f64 = 10.0;
+
+/// What a solid touched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Other {
+    /// An object of the scene (index).
+    Object(usize),
+    /// Another solid of the robot (index).
+    Solid(usize),
+}
+
+/// A robot solid (index into the model's solids) that came too close to something.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Contact {
+    /// The robot solid.
+    pub solid: usize,
+    /// What it came too close to.
+    pub other: Other,
+}
+
+/// The smallest clearance found along a track, and between what.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearance {
+    /// Distance, mm (to within [`CLEARANCE_TOLERANCE_MM`] along the steps).
+    pub distance_mm: f64,
+    /// The pose nearest to where it was measured (0-based).
+    pub pose: usize,
+    /// The robot solid (index).
+    pub solid: usize,
+    /// The scene object (index).
+    pub object: usize,
+}
+
+/// Why a cell cannot be set up.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum CellError {
+    /// The robot file has no collision solids.
+    #[error(
+        "the robot file has no collision solids ([[solid]] and [collision]; docs/robot-file.md)"
+    )]
+    NoSolids,
+    /// The clearance is negative or not a number.
+    #[error("clearance {0} mm must be a number of at least 0")]
+    Clearance(f64),
+}
+
+/// The robot's solids, the cell's objects and the clearance: everything the collision rule
+/// needs. Immutable; shared by every candidate.
+#[derive(Debug)]
+pub struct Cell {
+    solids: Solids,
+    /// Per solid and row, its lever arm, mm.
+    arms: Vec<[f64; CHAIN_ROWS]>,
+    rows: [(usize, f64); CHAIN_ROWS],
+    mount: nalgebra::Rotation3<f64>,
+    scene: Scene,
+    clearance_mm: f64,
+}
+
+/// One test of the sweep: a moving solid against an object or a self pair.
+#[derive(Debug, Clone, Copy)]
+struct Test {
+    solid: usize,
+    other: Other,
+}
+
+impl Test {
+    fn contact(&self) -> Contact {
+        Contact {
+            solid: self.solid,
+            other: self.other,
+        }
+    }
+}
+
+/// A stretch of a track: poses `i..=j`, or the fractions `lo..hi` of step `i` (to pose i + 1).
+#[derive(Debug, Clone, Copy)]
+enum Span {
+    Poses(usize, usize),
+    Step(usize, f64, f64),
+}
+
+/// A track prepared for sweeping: the capsules at every pose, and per step and solid the
+/// chord of the ends and the bound `A` on their second derivative.
+struct Sweep<'a> {
+    cell: &'a Cell,
+    model: &'a Model,
+    base: Pose,
+    joints: &'a [Joints],
+    at_pose: Vec<Vec<WorldCapsule>>,
+    chord: Vec<Vec<f64>>,
+    accel: Vec<Vec<f64>>,
+}
+
+/// One stretch seen from its middle: the capsules there, the pose nearest, and per solid how
+/// far its ends move at most within the stretch.
+struct Node {
+    capsules: Vec<WorldCapsule>,
+    near: usize,
+    grow: Vec<f64>,
+}
+
+/// The larger displacement of a capsule's two ends.
+fn moved(a: &WorldCapsule, b: &WorldCapsule) -> f64 {
+    (a.ends[0] - b.ends[0])
+        .norm()
+        .max((a.ends[1] - b.ends[1]).norm())
+}
+
+impl<'a> Sweep<'a> {
+    fn new(cell: &'a Cell, model: &'a Model, base_mm: &Vector3<f64>, joints: &'a [Joints]) -> Self {
+        let base = cell.base_pose(base_mm);
+        let at_pose: Vec<Vec<WorldCapsule>> =
+            joints.iter().map(|q| cell.posed(model, &base, q)).collect();
+        let n_solids = cell.solids.solids.len();
+        let mut chord = Vec::with_capacity(joints.len());
+        let mut accel = Vec::with_capacity(joints.len());
+        for l in 0..joints.len().saturating_sub(1) {
+            let dq = joints[l + 1] - joints[l];
+            let turn: [f64; CHAIN_ROWS] = std::array::from_fn(|r| {
+                let (j, k) = cell.rows[r];
+                (k * dq[j]).abs()
+            });
+            chord.push(
+                (0..n_solids)
+                    .map(|s| moved(&at_pose[l][s], &at_pose[l + 1][s]))
+                    .collect(),
+            );
+            accel.push((0..n_solids).map(|s| cell.accel_bound(s, &turn)).collect());
+        }
+        Sweep {
+            cell,
+            model,
+            base,
+            joints,
+            at_pose,
+            chord,
+            accel,
+        }
+    }
+
+    fn root(&self) -> Span {
+        Span::Poses(0, self.joints.len() - 1)
+    }
+
+    fn node(&self, span: Span) -> Node {
+        let n_solids = self.cell.solids.solids.len();
+        match span {
+            Span::Poses(i, j) if i == j => Node {
+                capsules: self.at_pose[i].clone(),
+                near: i,
+                grow: vec![0.0; n_solids],
+            },
+            Span::Poses(i, j) => {
+                let m = (i + j) / 2;
+                let grow = (0..n_solids)
+                    .map(|s| {
+                        let far = (i..=j)
+                            .map(|l| moved(&self.at_pose[l][s], &self.at_pose[m][s]))
+                            .fold(0.0, f64::max);
+                        let sag = (i..j).map(|l| self.accel[l][s] / 8.0).fold(0.0, f64::max);
+                        far + sag
+                    })
+                    .collect();
+                Node {
+                    capsules: self.at_pose[m].clone(),
+                    near: m,
+                    grow,
+                }
+            }
+            Span::Step(i, lo, hi) => {
+                let mid = 0.5 * (lo + hi);
+                let q = self.joints[i] + (self.joints[i + 1] - self.joints[i]) * mid;
+                let w = hi - lo;
+                Node {
+                    capsules: self.cell.posed(self.model, &self.base, &q),
+                    near: if mid < 0.5 { i } else { i + 1 },
+                    // From the middle, along the chord plus twice the curve's distance from it,
+                    // or the speed bound |chord| + A over half the width.
+                    grow: (0..n_solids)
+                        .map(|s| {
+                            let (c, a) = (self.chord[i][s], self.accel[i][s]);
+                            (0.5 * w * (c + a)).min(0.5 * w * c + 0.25 * a)
+                        })
+                        .collect(),
+                }
+            }
+        }
+    }
+
+    /// Hands the parts of a stretch to `push`, last first, or nothing when it cannot be split
+    /// further (one pose, or a sub-step on which `moving` is within the tolerance): a range of
+    /// poses in halves, a range of one step as that step, a step in halves.
+    fn split(&self, span: Span, moving: f64, tolerance: f64, mut push: impl FnMut(Span)) {
+        match span {
+            Span::Poses(i, j) if i == j => {}
+            Span::Poses(i, j) if j == i + 1 => push(Span::Step(i, 0.0, 1.0)),
+            Span::Poses(i, j) => {
+                let m = (i + j) / 2;
+                push(Span::Poses(m, j));
+                push(Span::Poses(i, m));
+            }
+            Span::Step(_, _, _) if moving <= tolerance => {}
+            Span::Step(i, lo, hi) => {
+                let mid = 0.5 * (lo + hi);
+                push(Span::Step(i, mid, hi));
+                push(Span::Step(i, lo, mid));
+            }
+        }
+    }
+}
+
+impl Cell {
+    /// The cell of `model`'s solids among `scene`'s objects.
+    pub fn new(model: &Model, scene: Scene, clearance_mm: f64) -> Result<Cell, CellError> {
+        let solids = model.solids().ok_or(CellError::NoSolids)?.clone();
+        if !(clearance_mm >= 0.0 && clearance_mm.is_finite()) {
+            return Err(CellError::Clearance(clearance_mm));
+        }
+        let mut rows = [(0, 0.0); CHAIN_ROWS];
+        for (r, link) in rows.iter_mut().zip(model.links()) {
+            *r = (link.joint, link.coefficient);
+        }
+        Ok(Cell {
+            arms: solids.lever_arms_mm(model),
+            solids,
+            rows,
+            mount: *model.mount(),
+            scene,
+            clearance_mm,
+        })
+    }
+
+    /// The bound `A` on the second derivative of solid `s`'s points along a joint-linear step
+    /// that turns the rows by `turn` (rad), mm.
+    fn accel_bound(&self, s: usize, turn: &[f64; CHAIN_ROWS]) -> f64 {
+        let arms = &self.arms[s];
+        let mut before = 0.0;
+        let mut total = 0.0;
+        for k in 0..CHAIN_ROWS {
+            let after: f64 = (k..CHAIN_ROWS).map(|j| arms[j] * turn[j]).sum();
+            total += turn[k] * (2.0 * arms[k] * before + after);
+            before += turn[k];
+        }
+        total
+    }
+
+    /// The robot's solids.
+    pub fn solids(&self) -> &Solids {
+        &self.solids
+    }
+
+    /// The cell's objects.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The clearance every solid keeps from every object, mm.
+    pub fn clearance_mm(&self) -> f64 {
+        self.clearance_mm
+    }
+
+    fn base_pose(&self, base_mm: &Vector3<f64>) -> Pose {
+        Pose::from_parts(Translation3::from(*base_mm), self.mount)
+    }
+
+    fn posed(&self, model: &Model, base: &Pose, q: &Joints) -> Vec<WorldCapsule> {
+        let frames = model.frames(q).map(|f| base * f);
+        self.solids
+            .solids
+            .iter()
+            .map(|s| WorldCapsule {
+                ends: segment_in(&frames, s),
+                radius_mm: s.radius_mm,
+            })
+            .collect()
+    }
+
+    /// Every solid's capsule in F0 at joints `q` of the robot standing at `base_mm`.
+    pub fn capsules(&self, model: &Model, base_mm: &Vector3<f64>, q: &Joints) -> Vec<WorldCapsule> {
+        self.posed(model, &self.base_pose(base_mm), q)
+    }
+
+    /// The first static solid (on the base frame: the pedestal) that comes within the
+    /// clearance of an object, with the robot at `base_mm`: such a base is refused before IK.
+    pub fn pedestal_contact(&self, model: &Model, base_mm: &Vector3<f64>) -> Option<Contact> {
+        let caps = self.capsules(model, base_mm, &Joints::zeros());
+        self.solids
+            .solids
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.is_static())
+            .find_map(|(s, _)| {
+                self.scene
+                    .objects
+                    .iter()
+                    .position(|o| o.touches(&caps[s], self.clearance_mm))
+                    .map(|o| Contact {
+                        solid: s,
+                        other: Other::Object(o),
+                    })
+            })
+    }
+
+    /// The tests a moving configuration needs: each moving solid against each object, and the
+    /// self pairs.
+    fn tests(&self) -> Vec<Test> {
+        let mut tests = Vec::new();
+        for (s, solid) in self.solids.solids.iter().enumerate() {
+            if !solid.is_static() {
+                tests.extend((0..self.scene.objects.len()).map(|o| Test {
+                    solid: s,
+                    other: Other::Object(o),
+                }));
+            }
+        }
+        tests.extend(self.solids.self_pairs.iter().map(|&[a, b]| Test {
+            solid: a,
+            other: Other::Solid(b),
+        }));
+        tests
+    }
+
+    /// How far test `t`'s two sides move towards each other at most in `node`.
+    fn closing(t: &Test, node: &Node) -> f64 {
+        match t.other {
+            Other::Object(_) => node.grow[t.solid],
+            Other::Solid(b) => node.grow[t.solid] + node.grow[b],
+        }
+    }
+
+    /// Whether test `t` fails at `caps`, with the gap narrowed by `extra_mm`.
+    fn touches(&self, t: &Test, caps: &[WorldCapsule], extra_mm: f64) -> bool {
+        match t.other {
+            Other::Object(o) => {
+                self.scene.objects[o].touches(&caps[t.solid], self.clearance_mm + extra_mm)
+            }
+            Other::Solid(b) => caps[t.solid].distance_to(&caps[b]) <= extra_mm,
+        }
+    }
+
+    /// A configuration of the track at which the plain capsule of some test is too close, or
+    /// `None` when the whole track keeps the rule. `joints` are consecutive configurations
+    /// joined by joint-linear motion; with `swept` false only the configurations themselves
+    /// count (a target set, which has no motion between targets).
+    pub fn track_contact(
+        &self,
+        model: &Model,
+        base_mm: &Vector3<f64>,
+        joints: &[Joints],
+        swept: bool,
+    ) -> Option<(usize, Contact)> {
+        let tests = self.tests();
+        if tests.is_empty() || joints.is_empty() {
+            return None;
+        }
+        if !swept {
+            for (i, q) in joints.iter().enumerate() {
+                let caps = self.capsules(model, base_mm, q);
+                if let Some(t) = tests.iter().find(|t| self.touches(t, &caps, 0.0)) {
+                    return Some((i, t.contact()));
+                }
+            }
+            return None;
+        }
+        let sweep = Sweep::new(self, model, base_mm, joints);
+        let mut stack: Vec<(Span, Test)> = tests.iter().rev().map(|&t| (sweep.root(), t)).collect();
+        while let Some((span, t)) = stack.pop() {
+            let node = sweep.node(span);
+            let closing = Self::closing(&t, &node);
+            if !self.touches(&t, &node.capsules, closing) {
+                continue;
+            }
+            // The grown capsules touch: the plain ones here may already.
+            if closing > 0.0 && self.touches(&t, &node.capsules, 0.0) || closing == 0.0 {
+                return Some((node.near, t.contact()));
+            }
+            // Within the tolerance of a configuration that keeps the rule, or split.
+            sweep.split(span, closing, SWEEP_TOLERANCE_MM, |part| {
+                stack.push((part, t))
+            });
+        }
+        None
+    }
+
+    /// The smallest distance from any solid to any object along the track (to within
+    /// [`CLEARANCE_TOLERANCE_MM`] along the steps when `swept`), or `None` without objects:
+    /// branch and bound, where a stretch whose distance at its middle less the motion bound
+    /// cannot beat the best so far is not split.
+    pub fn track_clearance(
+        &self,
+        model: &Model,
+        base_mm: &Vector3<f64>,
+        joints: &[Joints],
+        swept: bool,
+    ) -> Option<Clearance> {
+        if self.scene.objects.is_empty() || joints.is_empty() {
+            return None;
+        }
+        let sweep = Sweep::new(self, model, base_mm, joints);
+        let mut best: Option<Clearance> = None;
+        let solids = &self.solids.solids;
+        let mut consider = |s: usize, o: usize, capsule: &WorldCapsule, near: usize| {
+            let d = self.scene.objects[o].distance_to(capsule);
+            if best.is_none_or(|b| d < b.distance_mm) {
+                best = Some(Clearance {
+                    distance_mm: d,
+                    pose: near,
+                    solid: s,
+                    object: o,
+                });
+            }
+            (d, best.map_or(d, |b| b.distance_mm))
+        };
+        // The poses first (a static solid has only one), so that the bound is low early.
+        for (s, solid) in solids.iter().enumerate() {
+            let poses = if solid.is_static() { 1 } else { joints.len() };
+            for o in 0..self.scene.objects.len() {
+                for (i, caps) in sweep.at_pose.iter().take(poses).enumerate() {
+                    consider(s, o, &caps[s], i);
+                }
+            }
+        }
+        if !swept {
+            return best;
+        }
+        for s in (0..solids.len()).filter(|&s| !solids[s].is_static()) {
+            for o in 0..self.scene.objects.len() {
+                let mut stack = vec![sweep.root()];
+                while let Some(span) = stack.pop() {
+                    let node = sweep.node(span);
+                    let moving = node.grow[s];
+                    let (d, floor) = consider(s, o, &node.capsules[s], node.near);
+                    if d - moving >= floor - CLEARANCE_TOLERANCE_MM {
+                        continue;
+                    }
+                    sweep.split(span, moving, CLEARANCE_TOLERANCE_MM, |part| {
+                        stack.push(part)
+                    });
+                }
+            }
+        }
+        best
+    }
+}

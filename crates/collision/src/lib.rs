@@ -1,0 +1,17 @@
+//! The part and the cell are solid (method section 13): meshes read from STL and OBJ files, the
+//! robot's capsules on the chain's frames, and the rule that every solid keeps a clearance from
+//! every object along a whole joint track.
+//!
+//! Geometry queries are parry's (`parry3d-f64`, its BVH over each triangle mesh); lengths are
+//! millimetres in the cell frame F0.
+
+#![forbid(unsafe_code)]
+
+pub mod cell;
+pub mod mesh;
+pub mod proximity;
+pub mod scene;
+
+pub use cell::{Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM};
+pub use mesh::{Mesh, MeshError, MeshFormat, MeshUnits, read_mesh};
+pub use scene::{Object, Role, Scene, WorldCapsule};

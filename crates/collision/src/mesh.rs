@@ -1,0 +1,482 @@
+//! Triangle meshes of the part and the cell, read from STL (binary or ASCII) and OBJ files and
+//! checked before use.
+
+use std::collections::HashMap;
+use std::io::Cursor;
+
+/// A checked triangle mesh in the cell frame F0, mm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    /// Vertex positions, mm, all finite.
+    pub vertices: Vec<[f64; 3]>,
+    /// Triangles as vertex indices, none degenerate.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Length unit of a mesh file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MeshUnits {
+    /// Millimetres (the default: CAD exports in a painting cell).
+    #[default]
+    Millimetres,
+    /// Metres.
+    Metres,
+}
+
+impl MeshUnits {
+    fn scale(self) -> f64 {
+        match self {
+            MeshUnits::Millimetres => 1.0,
+            MeshUnits::Metres => 1000.0,
+        }
+    }
+}
+
+/// The file formats read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// STL, binary or ASCII (told apart by the file's size, not its first word).
+    Stl,
+    /// Wavefront OBJ (faces triangulated; materials ignored).
+    Obj,
+}
+
+impl MeshFormat {
+    /// The format of a file named with extension `ext` (case-insensitive), if known.
+    pub fn from_extension(ext: &str) -> Option<MeshFormat> {
+        match ext.to_ascii_lowercase().as_str() {
+            "stl" => Some(MeshFormat::Stl),
+            "obj" => Some(MeshFormat::Obj),
+            _ => None,
+        }
+    }
+}
+
+/// Most triangles a mesh may have (about 2 GB of BVH and vertices).
+pub const MAX_TRIANGLES: usize = 20_000_000;
+/// Largest extent of a mesh, mm: a painting cell is at most a few tens of metres.
+pub const MAX_EXTENT_MM: f64 = 100_000.0;
+/// Smallest extent of a mesh, mm: anything smaller is a unit mistake.
+pub const MIN_EXTENT_MM: f64 = 1.0;
+
+/// What is wrong with a mesh file.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum MeshError {
+    /// The bytes are not a mesh of the format.
+    #[error("not a readable {format} file: {reason}")]
+    Unreadable {
+        /// "STL" or "OBJ".
+        format: &'static str,
+        /// The reader's message.
+        reason: String,
+    },
+    /// No triangles.
+    #[error("the mesh has no triangles")]
+    Empty,
+    /// Too many triangles.
+    #[error("{0} triangles is more than the {MAX_TRIANGLES} supported")]
+    TooManyTriangles(usize),
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {vertex} has a coordinate that is not a finite number ({value})")]
+    NotFinite {
+        /// 0-based vertex index.
+        vertex: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A face refers to a vertex that does not exist.
+    #[error("triangle {triangle} refers to vertex {vertex}, but there are {vertices}")]
+    BadIndex {
+        /// 0-based triangle index.
+        triangle: usize,
+        /// The index.
+        vertex: usize,
+        /// How many vertices there are.
+        vertices: usize,
+    },
+    /// Triangles of zero area.
+    #[error(
+        "{count} of {total} triangles are degenerate (zero area; first: triangle {first}): \
+         repair the mesh (remove zero-area faces) and export it again"
+    )]
+    Degenerate {
+        /// How many.
+        count: usize,
+        /// Of how many.
+        total: usize,
+        /// The first, 0-based.
+        first: usize,
+    },
+    /// The mesh is implausibly large or small for its unit.
+    #[error("its size ({extent_mm:.6} mm across) is absurd for a part or a cell: {hint}")]
+    AbsurdSize {
+        /// Largest side of its bounding box, mm.
+        extent_mm: f64,
+        /// What to try.
+        hint: &'static str,
+    },
+}
+
+/// Reads a mesh file's bytes in `format` and `units`, and checks it.
+pub fn read_mesh(bytes: &[u8], format: MeshFormat, units: MeshUnits) -> Result<Mesh, MeshError> {
+    let (vertices, triangles) = match format {
+        MeshFormat::Stl => read_stl(bytes)?,
+        MeshFormat::Obj => read_obj(bytes)?,
+    };
+    checked(vertices, triangles, units)
+}
+
+/// Vertices and triangles as a reader gives them, before the checks.
+type Raw = (Vec<[f64; 3]>, Vec<[usize; 3]>);
+
+/// Binary STL: an 80-byte header, a triangle count, 50 bytes per triangle. Some exporters start
+/// the header with "solid", the ASCII keyword; the size tells the two apart.
+fn is_binary_stl(bytes: &[u8]) -> bool {
+    bytes.len() >= 84 && {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+        bytes.len() as u64 == 84 + 50 * n
+    }
+}
+
+fn read_stl(bytes: &[u8]) -> Result<Raw, MeshError> {
+    let unreadable = |e: std::io::Error| MeshError::Unreadable {
+        format: "STL",
+        reason: e.to_string(),
+    };
+    let binary = is_binary_stl(bytes);
+    if binary {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        if n > MAX_TRIANGLES {
+            return Err(MeshError::TooManyTriangles(n));
+        }
+    }
+    let mesh = if binary && bytes.starts_with(b"solid") {
+        // The STL reader takes a header that starts with "solid" for ASCII: blank it.
+        let mut copy = bytes.to_vec();
+        copy[..5].fill(b' ');
+        stl_io::read_stl(&mut Cursor::new(copy))
+    } else if !binary && !bytes.starts_with(b"solid") {
+        return Err(MeshError::Unreadable {
+            format: "STL",
+            reason: format!(
+                "{} bytes is neither a binary STL (84 + 50 bytes per triangle, as its header \
+                 counts them) nor an ASCII one (which starts with \"solid\")",
+                bytes.len()
+            ),
+        });
+    } else {
+        stl_io::read_stl(&mut Cursor::new(bytes))
+    }
+    .map_err(unreadable)?;
+    let vertices = mesh.vertices.iter().map(|v| v.0.map(f64::from)).collect();
+    let triangles = mesh.faces.iter().map(|f| f.vertices).collect();
+    Ok((vertices, triangles))
+}
+
+fn read_obj(bytes: &[u8]) -> Result<Raw, MeshError> {
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: false,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let (models, _materials) = tobj::load_obj_buf(&mut Cursor::new(bytes), &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| MeshError::Unreadable {
+        format: "OBJ",
+        reason: e.to_string(),
+    })?;
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for m in &models {
+        let base = vertices.len();
+        let p = &m.mesh.positions;
+        vertices.extend(p.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+        if triangles.len() + m.mesh.indices.len() / 3 > MAX_TRIANGLES {
+            return Err(MeshError::TooManyTriangles(
+                triangles.len() + m.mesh.indices.len() / 3,
+            ));
+        }
+        triangles.extend(m.mesh.indices.chunks_exact(3).map(|t| {
+            [
+                base + t[0] as usize,
+                base + t[1] as usize,
+                base + t[2] as usize,
+            ]
+        }));
+    }
+    Ok((vertices, triangles))
+}
+
+/// Scales to mm and checks: triangles present and not too many, finite coordinates, valid
+/// indices, no zero-area triangle, a plausible size. Exactly repeated vertices are merged (STL
+/// repeats each vertex per triangle), so that shared edges are found.
+fn checked(
+    vertices: Vec<[f64; 3]>,
+    triangles: Vec<[usize; 3]>,
+    units: MeshUnits,
+) -> Result<Mesh, MeshError> {
+    if triangles.is_empty() {
+        return Err(MeshError::Empty);
+    }
+    if triangles.len() > MAX_TRIANGLES {
+        return Err(MeshError::TooManyTriangles(triangles.len()));
+    }
+    let s = units.scale();
+    let mut merged: Vec<[f64; 3]> = Vec::with_capacity(vertices.len());
+    let mut index_of: HashMap<[u64; 3], u32> = HashMap::with_capacity(vertices.len());
+    let mut remap = Vec::with_capacity(vertices.len());
+    for (i, v) in vertices.iter().enumerate() {
+        if let Some(&value) = v.iter().find(|x| !x.is_finite()) {
+            return Err(MeshError::NotFinite { vertex: i, value });
+        }
+        let p = v.map(|x| x * s + 0.0);
+        let key = p.map(f64::to_bits);
+        let next = merged.len() as u32;
+        let id = *index_of.entry(key).or_insert(next);
+        if id == next {
+            merged.push(p);
+        }
+        remap.push(id);
+    }
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in &merged {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    let mut out = Vec::with_capacity(triangles.len());
+    let (mut degenerate, mut first) = (0, None);
+    for (t, tri) in triangles.iter().enumerate() {
+        if let Some(&v) = tri.iter().find(|&&v| v >= vertices.len()) {
+            return Err(MeshError::BadIndex {
+                triangle: t,
+                vertex: v,
+                vertices: vertices.len(),
+            });
+        }
+        let ids = tri.map(|v| remap[v]);
+        let [a, b, c] = ids.map(|i| nalgebra::Vector3::from(merged[i as usize]));
+        // Zero area relative to the mesh's size (the cross product of exact repeats is 0).
+        let area2 = (b - a).cross(&(c - a)).norm();
+        if ids[0] == ids[1]
+            || ids[1] == ids[2]
+            || ids[0] == ids[2]
+            || area2.partial_cmp(&(1e-12 * extent * extent)) != Some(std::cmp::Ordering::Greater)
+        {
+            degenerate += 1;
+            first.get_or_insert(t);
+            continue;
+        }
+        out.push(ids);
+    }
+    if let Some(first) = first {
+        return Err(MeshError::Degenerate {
+            count: degenerate,
+            total: triangles.len(),
+            first,
+        });
+    }
+    if extent > MAX_EXTENT_MM {
+        return Err(MeshError::AbsurdSize {
+            extent_mm: extent,
+            hint: "more than 100 m; is it in millimetres read as metres (drop --mesh-units m)?",
+        });
+    }
+    if extent < MIN_EXTENT_MM {
+        return Err(MeshError::AbsurdSize {
+            extent_mm: extent,
+            hint: "less than 1 mm; is it in metres (add --mesh-units m)?",
+        });
+    }
+    Ok(Mesh {
+        vertices: merged,
+        triangles: out,
+    })
+}
+
+impl Mesh {
+    /// Whether the mesh is closed and consistently oriented: every edge is shared by exactly
+    /// two triangles that run along it in opposite directions. Such a mesh bounds a solid.
+    pub fn is_closed(&self) -> bool {
+        let mut directed: HashMap<(u32, u32), u32> =
+            HashMap::with_capacity(3 * self.triangles.len());
+        for t in &self.triangles {
+            for k in 0..3 {
+                *directed.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
+            }
+        }
+        directed
+            .iter()
+            .all(|(&(a, b), &n)| n == 1 && directed.get(&(b, a)) == Some(&1))
+    }
+
+    /// Six times the signed volume (positive when the triangles face outwards).
+    pub fn signed_volume6(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| nalgebra::Vector3::from(self.vertices[i as usize]));
+                a.dot(&b.cross(&c))
+            })
+            .sum()
+    }
+
+    /// The same mesh with every triangle turned the other way.
+    pub fn flipped(mut self) -> Mesh {
+        for t in &mut self.triangles {
+            t.swap(1, 2);
+        }
+        self
+    }
+
+    /// An axis-aligned box as a closed mesh facing outwards, mm (for examples and tests).
+    pub fn cuboid(min_mm: [f64; 3], max_mm: [f64; 3]) -> Mesh {
+        let v = |i: usize| {
+            [0, 1, 2].map(|k| {
+                if i >> k & 1 == 1 {
+                    max_mm[k]
+                } else {
+                    min_mm[k]
+                }
+            })
+        };
+        let vertices = (0..8).map(v).collect();
+        // Faces as quads of corner indices (bit k set = max along axis k), outward.
+        let quads = [
+            [0, 2, 3, 1], // z min
+            [4, 5, 7, 6], // z max
+            [0, 1, 5, 4], // y min
+            [2, 6, 7, 3], // y max
+            [0, 4, 6, 2], // x min
+            [1, 3, 7, 5], // x max
+        ];
+        let triangles = quads
+            .iter()
+            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+            .collect();
+        Mesh {
+            vertices,
+            triangles,
+        }
+    }
+
+    /// The mesh as binary STL bytes (f32 coordinates), for examples and tests.
+    pub fn to_binary_stl(&self) -> Vec<u8> {
+        let mut out = vec![0u8; 80];
+        out[..18].copy_from_slice(b"basepos binary STL");
+        out.extend((self.triangles.len() as u32).to_le_bytes());
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| nalgebra::Vector3::from(self.vertices[i as usize]));
+            let n = (b - a).cross(&(c - a)).normalize();
+            for v in [n, a, b, c] {
+                for x in v.iter() {
+                    out.extend((*x as f32).to_le_bytes());
+                }
+            }
+            out.extend([0, 0]);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cube() -> Mesh {
+        Mesh::cuboid([0.0; 3], [100.0, 200.0, 300.0])
+    }
+
+    #[test]
+    fn cuboid_is_closed_and_faces_out() {
+        let m = cube();
+        assert!(m.is_closed());
+        assert!((m.signed_volume6() - 6.0 * 100.0 * 200.0 * 300.0).abs() < 1e-6);
+        assert!(m.clone().flipped().signed_volume6() < 0.0);
+        let mut open = m.clone();
+        open.triangles.pop();
+        assert!(!open.is_closed());
+    }
+
+    #[test]
+    fn binary_stl_round_trip_even_with_a_solid_header() {
+        let m = cube();
+        let mut bytes = m.to_binary_stl();
+        let back = read_mesh(&bytes, MeshFormat::Stl, MeshUnits::Millimetres).unwrap();
+        assert_eq!(back.triangles.len(), 12);
+        assert_eq!(back.vertices.len(), 8);
+        assert!(back.is_closed());
+        bytes[..6].copy_from_slice(b"solid ");
+        let back = read_mesh(&bytes, MeshFormat::Stl, MeshUnits::Millimetres).unwrap();
+        assert_eq!(back.triangles.len(), 12);
+    }
+
+    #[test]
+    fn ascii_stl_and_obj_in_metres() {
+        let stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
+                   vertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+        let m = read_mesh(stl.as_bytes(), MeshFormat::Stl, MeshUnits::Metres).unwrap();
+        assert_eq!(m.vertices[1], [1000.0, 0.0, 0.0]);
+        assert!(!m.is_closed());
+        let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+        let m = read_mesh(obj.as_bytes(), MeshFormat::Obj, MeshUnits::Metres).unwrap();
+        assert_eq!(m.triangles.len(), 2);
+    }
+
+    #[test]
+    fn bad_meshes_are_refused_with_the_reason() {
+        let mm = MeshUnits::Millimetres;
+        let err = |b: &[u8], f| read_mesh(b, f, mm).unwrap_err();
+        assert_eq!(
+            err(b"solid empty\nendsolid empty\n", MeshFormat::Stl),
+            MeshError::Empty
+        );
+        assert!(matches!(
+            err(b"hello", MeshFormat::Stl),
+            MeshError::Unreadable { .. }
+        ));
+        assert!(matches!(
+            err(b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", MeshFormat::Obj),
+            MeshError::NotFinite { vertex: 1, .. } | MeshError::Unreadable { .. }
+        ));
+        assert_eq!(
+            err(
+                b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nv 0 5 0\nf 1 2 4\n",
+                MeshFormat::Obj
+            ),
+            MeshError::Degenerate {
+                count: 1,
+                total: 2,
+                first: 0
+            }
+        );
+        let tiny = Mesh::cuboid([0.0; 3], [0.5, 0.5, 0.5]).to_binary_stl();
+        assert!(matches!(
+            err(&tiny, MeshFormat::Stl),
+            MeshError::AbsurdSize { .. }
+        ));
+        let huge = Mesh::cuboid([0.0; 3], [200.0, 1.0, 1.0]).to_binary_stl();
+        assert!(matches!(
+            read_mesh(&huge, MeshFormat::Stl, MeshUnits::Metres).unwrap_err(),
+            MeshError::AbsurdSize { .. }
+        ));
+        // A binary header counting more triangles than the file holds.
+        let mut cut = cube().to_binary_stl();
+        cut.truncate(cut.len() - 10);
+        assert!(matches!(
+            err(&cut, MeshFormat::Stl),
+            MeshError::Unreadable { .. }
+        ));
+        let mut nan = cube().to_binary_stl();
+        nan[84 + 12..84 + 16].copy_from_slice(&f32::NAN.to_le_bytes());
+        assert!(matches!(
+            err(&nan, MeshFormat::Stl),
+            MeshError::NotFinite { .. }
+        ));
+    }
+}

@@ -1,0 +1,247 @@
+//! The part and the cell as parry triangle meshes with their BVH: what the robot must keep
+//! clear of. The one boundary between our nalgebra types and parry's glam ones is here.
+
+use nalgebra::{Point3, Vector3};
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry3d_f64::math::{Pose as ParryPose, Vector as ParryVector};
+use parry3d_f64::partitioning::BvhNode;
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::{TriMesh, TriMeshFlags};
+
+use crate::mesh::{Mesh, MeshError};
+use crate::proximity::{
+    segment_box_gap, segment_near_box, segment_segment, segment_triangle, segment_triangle_bound,
+};
+
+/// What an object is to the planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// The part being painted (`--part`).
+    Part,
+    /// Anything else in the cell: floor, booth walls, the rail, fixtures (`--obstacle`).
+    Obstacle,
+}
+
+impl Role {
+    /// The name used in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Part => "part",
+            Role::Obstacle => "obstacle",
+        }
+    }
+}
+
+/// One mesh of the cell.
+pub struct Object {
+    /// Its name (the file's, as the user gave it).
+    pub name: String,
+    /// Part or obstacle.
+    pub role: Role,
+    /// Whether it bounds a solid (closed and consistently oriented): then being inside it is a
+    /// collision too; otherwise only its surface counts.
+    pub closed: bool,
+    /// Its triangle count.
+    pub triangles: usize,
+    shape: TriMesh,
+    aabb: Aabb,
+}
+
+impl std::fmt::Debug for Object {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Object")
+            .field("name", &self.name)
+            .field("role", &self.role)
+            .field("closed", &self.closed)
+            .field("triangles", &self.triangles)
+            .finish()
+    }
+}
+
+pub(crate) fn to_parry(p: &Point3<f64>) -> ParryVector {
+    ParryVector::new(p.x, p.y, p.z)
+}
+
+/// A capsule in F0: segment ends and radius, mm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorldCapsule {
+    /// Segment ends, mm.
+    pub ends: [Point3<f64>; 2],
+    /// Radius, mm.
+    pub radius_mm: f64,
+}
+
+impl WorldCapsule {
+    fn aabb(&self, extra_mm: f64) -> Aabb {
+        let r = Vector3::repeat(self.radius_mm + extra_mm);
+        let lo = self.ends[0].coords.inf(&self.ends[1].coords) - r;
+        let hi = self.ends[0].coords.sup(&self.ends[1].coords) + r;
+        Aabb::new(
+            ParryVector::new(lo.x, lo.y, lo.z),
+            ParryVector::new(hi.x, hi.y, hi.z),
+        )
+    }
+
+    /// Distance between the two capsules' surfaces (0 when they overlap), mm.
+    pub fn distance_to(&self, other: &WorldCapsule) -> f64 {
+        let d = segment_segment(&self.ends, &other.ends);
+        (d - self.radius_mm - other.radius_mm).max(0.0)
+    }
+}
+
+impl Object {
+    /// A cell object from a checked mesh. A closed mesh is oriented outwards first (its signed
+    /// volume decides) so that inside and outside are told apart.
+    pub fn new(name: String, role: Role, mesh: Mesh) -> Result<Object, MeshError> {
+        let closed = mesh.is_closed();
+        let mesh = if closed && mesh.signed_volume6() < 0.0 {
+            mesh.flipped()
+        } else {
+            mesh
+        };
+        let triangles = mesh.triangles.len();
+        let vertices: Vec<ParryVector> = mesh
+            .vertices
+            .iter()
+            .map(|v| ParryVector::new(v[0], v[1], v[2]))
+            .collect();
+        let flags = if closed {
+            TriMeshFlags::ORIENTED
+        } else {
+            TriMeshFlags::empty()
+        };
+        let shape = TriMesh::with_flags(vertices, mesh.triangles, flags).map_err(|e| {
+            MeshError::Unreadable {
+                format: "mesh",
+                reason: e.to_string(),
+            }
+        })?;
+        let aabb = shape.local_aabb();
+        Ok(Object {
+            name,
+            role,
+            closed,
+            triangles,
+            shape,
+            aabb,
+        })
+    }
+
+    fn triangle(&self, i: u32) -> [Point3<f64>; 3] {
+        let t = self.shape.triangle(i);
+        [t.a, t.b, t.c].map(|v| Point3::new(v.x, v.y, v.z))
+    }
+
+    /// Whether `capsule`, grown by `extra_mm`, touches this object (its surface, or for a closed
+    /// object its inside). The BVH skips every box the grown capsule cannot reach; the
+    /// triangles left are tested exactly.
+    pub fn touches(&self, capsule: &WorldCapsule, extra_mm: f64) -> bool {
+        if !self.aabb.intersects(&capsule.aabb(extra_mm)) {
+            return false;
+        }
+        let r = capsule.radius_mm + extra_mm;
+        let seg = &capsule.ends;
+        let near = |n: &BvhNode| {
+            let (lo, hi) = node_box(n);
+            segment_near_box(seg, &lo, &hi, r) && segment_box_gap(seg, &lo, &hi) <= r
+        };
+        let hit = self.shape.bvh().leaves(near).any(|i| {
+            let t = self.triangle(i);
+            segment_triangle_bound(seg, &t) <= r && segment_triangle(seg, &t) <= r
+        });
+        // Clear of the surface: entirely inside or entirely outside; one point tells.
+        hit || (self.closed && self.contains(&capsule.ends[0]))
+    }
+
+    fn contains(&self, p: &Point3<f64>) -> bool {
+        let id = ParryPose::IDENTITY;
+        self.shape.contains_point(&id, to_parry(p))
+    }
+
+    /// Distance from `capsule` to this object's surface, mm (0 inside a closed object): a
+    /// best-first search of the BVH.
+    pub fn distance_to(&self, capsule: &WorldCapsule) -> f64 {
+        if self.closed && self.contains(&capsule.ends[0]) {
+            return 0.0;
+        }
+        let seg = &capsule.ends;
+        let best = self.shape.bvh().find_best(
+            f64::INFINITY,
+            |n: &BvhNode, _| {
+                let (lo, hi) = node_box(n);
+                segment_box_gap(seg, &lo, &hi)
+            },
+            |i, best| {
+                let t = self.triangle(i);
+                (segment_triangle_bound(seg, &t) < best).then(|| segment_triangle(seg, &t))
+            },
+        );
+        best.map_or(f64::INFINITY, |(_, d)| (d - capsule.radius_mm).max(0.0))
+    }
+
+    /// The object's bounding box in F0, mm: `[min, max]`.
+    pub fn bounds_mm(&self) -> [[f64; 3]; 2] {
+        let (a, b) = (self.aabb.mins, self.aabb.maxs);
+        [[a.x, a.y, a.z], [b.x, b.y, b.z]]
+    }
+}
+
+fn node_box(n: &BvhNode) -> (Vector3<f64>, Vector3<f64>) {
+    let b = n.aabb();
+    (
+        Vector3::new(b.mins.x, b.mins.y, b.mins.z),
+        Vector3::new(b.maxs.x, b.maxs.y, b.maxs.z),
+    )
+}
+
+/// The cell's objects.
+#[derive(Debug, Default)]
+pub struct Scene {
+    /// Parts and obstacles, in the order given.
+    pub objects: Vec<Object>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn capsule(a: [f64; 3], b: [f64; 3], r: f64) -> WorldCapsule {
+        WorldCapsule {
+            ends: [Point3::from(a), Point3::from(b)],
+            radius_mm: r,
+        }
+    }
+
+    #[test]
+    fn a_closed_box_holds_what_is_inside_an_open_one_does_not() {
+        let m = Mesh::cuboid([0.0; 3], [1000.0; 3]);
+        let closed = Object::new("box".into(), Role::Part, m.clone()).unwrap();
+        assert!(closed.closed);
+        let inside = capsule([400.0; 3], [600.0; 3], 10.0);
+        assert!(closed.touches(&inside, 0.0));
+        assert_eq!(closed.distance_to(&inside), 0.0);
+        // An inward-facing copy is turned round.
+        let flipped = Object::new("box".into(), Role::Part, m.clone().flipped()).unwrap();
+        assert!(flipped.touches(&inside, 0.0));
+        let mut open = m;
+        open.triangles.truncate(10);
+        let open = Object::new("shell".into(), Role::Part, open).unwrap();
+        assert!(!open.closed && !open.touches(&inside, 0.0));
+        let outside = capsule([1100.0, 500.0, 500.0], [1300.0, 500.0, 500.0], 50.0);
+        assert!(!closed.touches(&outside, 0.0));
+        assert!(!closed.touches(&outside, 49.0));
+        assert!(closed.touches(&outside, 51.0));
+        let d = closed.distance_to(&outside);
+        assert!((d - 50.0).abs() < 1e-6, "{d}");
+    }
+
+    #[test]
+    fn segment_distance_cases() {
+        let c = |a, b| capsule(a, b, 0.0);
+        let x = c([0.0, 0.0, 0.0], [10.0, 0.0, 0.0]);
+        assert!((x.distance_to(&c([5.0, 3.0, -1.0], [5.0, 3.0, 1.0])) - 3.0).abs() < 1e-12);
+        assert!((x.distance_to(&c([12.0, 0.0, 0.0], [20.0, 0.0, 0.0])) - 2.0).abs() < 1e-12);
+        assert!((x.distance_to(&c([3.0, 4.0, 0.0], [3.0, 4.0, 0.0])) - 4.0).abs() < 1e-12);
+        assert!((x.distance_to(&c([0.0, 1.0, 0.0], [10.0, 1.0, 0.0])) - 1.0).abs() < 1e-12);
+    }
+}
