@@ -71,3 +71,28 @@ fn map_open_inputs() {
         }
     }
 }
+
+/// A mesh input's first byte picks the format (bit 0: STL, OBJ) and the unit (bit 1: mm, m).
+#[test]
+fn mesh_reader_inputs() {
+    use basepos_collision::{MeshFormat, MeshUnits, read_mesh};
+    for (path, bytes) in inputs("mesh_reader") {
+        let Some((&head, rest)) = bytes.split_first() else {
+            continue;
+        };
+        let format = if head & 1 == 0 {
+            MeshFormat::Stl
+        } else {
+            MeshFormat::Obj
+        };
+        let units = if head & 2 == 0 {
+            MeshUnits::Millimetres
+        } else {
+            MeshUnits::Metres
+        };
+        let r = read_mesh(rest, format, units);
+        if path.components().any(|c| c.as_os_str() == "seeds") {
+            assert!(r.is_ok(), "{}: {r:?}", path.display());
+        }
+    }
+}

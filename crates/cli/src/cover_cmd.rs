@@ -165,6 +165,22 @@ fn plan_options(a: &SegmentArgs, targets: bool) -> String {
     if targets {
         o.push_str(" --targets");
     }
+    // The collision check, so that the station is planned among the same solids.
+    for (flag, files) in [("--part", &a.part), ("--obstacle", &a.obstacle)] {
+        for f in files.iter() {
+            o.push_str(&format!(" {flag} {}", f.display()));
+        }
+    }
+    if !(a.part.is_empty() && a.obstacle.is_empty()) || a.self_collision {
+        o.push_str(&format!(
+            " --clearance {} --mesh-units {}",
+            a.clearance,
+            format!("{:?}", a.mesh_units).to_lowercase()
+        ));
+    }
+    if a.self_collision {
+        o.push_str(" --self-collision");
+    }
     o
 }
 

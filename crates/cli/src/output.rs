@@ -121,8 +121,8 @@ pub struct Best {
     /// Its joint track: one row [q1..q6] per path pose, degrees (this model's convention).
     joints_deg: Vec<[f64; 6]>,
     /// With `--part` or `--obstacle`: the smallest distance from any robot solid to any object
-    /// along the track (its poses and the joint-linear motion between them, to within 0.5 mm),
-    /// mm.
+    /// along the track (its poses and the joint-linear motion between them, to within 5 % of it
+    /// and at least 2 mm), mm.
     clearance_mm: Option<f64>,
     /// The robot solid and the object (`part NAME` or `obstacle NAME`) `clearance_mm` was
     /// measured between, and the pose nearest to where.

@@ -27,8 +27,11 @@ use crate::scene::{Scene, WorldCapsule};
 /// clearance is guaranteed to within this.
 pub const SWEEP_TOLERANCE_MM: f64 = 0.5;
 
-/// How close [`Cell::track_clearance`] gets to the true smallest distance, mm.
-pub const CLEARANCE_TOLERANCE_MM: f64 = 10.0;
+/// How close [`Cell::track_clearance`] gets to the true smallest distance `d`, mm: 5 % of it,
+/// at least 2 mm (precise where the robot comes close, cheap where it stays far).
+pub fn clearance_tolerance_mm(d: f64) -> f64 {
+    (0.05 * d).max(2.0)
+}
 
 /// What a solid touched.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -51,7 +54,7 @@ pub struct Contact {
 /// The smallest clearance found along a track, and between what.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clearance {
-    /// Distance, mm (to within [`CLEARANCE_TOLERANCE_MM`] along the steps).
+    /// Distance, mm (to within [`clearance_tolerance_mm`] along the steps).
     pub distance_mm: f64,
     /// The pose nearest to where it was measured (0-based).
     pub pose: usize,
@@ -124,8 +127,8 @@ struct Sweep<'a> {
 
 /// One stretch seen from its middle: the capsules there, the pose nearest, and per solid how
 /// far its ends move at most within the stretch.
-struct Node {
-    capsules: Vec<WorldCapsule>,
+struct Node<'a> {
+    capsules: std::borrow::Cow<'a, [WorldCapsule]>,
     near: usize,
     grow: Vec<f64>,
 }
@@ -173,11 +176,11 @@ impl<'a> Sweep<'a> {
         Span::Poses(0, self.joints.len() - 1)
     }
 
-    fn node(&self, span: Span) -> Node {
+    fn node(&self, span: Span) -> Node<'_> {
         let n_solids = self.cell.solids.solids.len();
         match span {
             Span::Poses(i, j) if i == j => Node {
-                capsules: self.at_pose[i].clone(),
+                capsules: (&self.at_pose[i][..]).into(),
                 near: i,
                 grow: vec![0.0; n_solids],
             },
@@ -193,7 +196,7 @@ impl<'a> Sweep<'a> {
                     })
                     .collect();
                 Node {
-                    capsules: self.at_pose[m].clone(),
+                    capsules: (&self.at_pose[m][..]).into(),
                     near: m,
                     grow,
                 }
@@ -203,7 +206,7 @@ impl<'a> Sweep<'a> {
                 let q = self.joints[i] + (self.joints[i + 1] - self.joints[i]) * mid;
                 let w = hi - lo;
                 Node {
-                    capsules: self.cell.posed(self.model, &self.base, &q),
+                    capsules: self.cell.posed(self.model, &self.base, &q).into(),
                     near: if mid < 0.5 { i } else { i + 1 },
                     // From the middle, along the chord plus twice the curve's distance from it,
                     // or the speed bound |chord| + A over half the width.
@@ -218,10 +221,9 @@ impl<'a> Sweep<'a> {
         }
     }
 
-    /// Hands the parts of a stretch to `push`, last first, or nothing when it cannot be split
-    /// further (one pose, or a sub-step on which `moving` is within the tolerance): a range of
-    /// poses in halves, a range of one step as that step, a step in halves.
-    fn split(&self, span: Span, moving: f64, tolerance: f64, mut push: impl FnMut(Span)) {
+    /// Hands the parts of a stretch to `push`, last first: a range of poses in halves, a
+    /// range of one step as that step, a step in halves; one pose has none.
+    fn split(&self, span: Span, mut push: impl FnMut(Span)) {
         match span {
             Span::Poses(i, j) if i == j => {}
             Span::Poses(i, j) if j == i + 1 => push(Span::Step(i, 0.0, 1.0)),
@@ -230,7 +232,6 @@ impl<'a> Sweep<'a> {
                 push(Span::Poses(m, j));
                 push(Span::Poses(i, m));
             }
-            Span::Step(_, _, _) if moving <= tolerance => {}
             Span::Step(i, lo, hi) => {
                 let mid = 0.5 * (lo + hi);
                 push(Span::Step(i, mid, hi));
@@ -393,28 +394,36 @@ impl Cell {
             }
             return None;
         }
+        // Each stretch carries the tests still open on it, so that its middle is computed
+        // once for all of them.
         let sweep = Sweep::new(self, model, base_mm, joints);
-        let mut stack: Vec<(Span, Test)> = tests.iter().rev().map(|&t| (sweep.root(), t)).collect();
-        while let Some((span, t)) = stack.pop() {
+        let mut stack: Vec<(Span, Vec<Test>)> = vec![(sweep.root(), tests)];
+        while let Some((span, open)) = stack.pop() {
             let node = sweep.node(span);
-            let closing = Self::closing(&t, &node);
-            if !self.touches(&t, &node.capsules, closing) {
-                continue;
+            let mut still = Vec::new();
+            for t in open {
+                let closing = Self::closing(&t, &node);
+                if !self.touches(&t, &node.capsules, closing) {
+                    continue;
+                }
+                // The grown capsules touch: the plain ones here may already.
+                if closing == 0.0 || self.touches(&t, &node.capsules, 0.0) {
+                    return Some((node.near, t.contact()));
+                }
+                // Within the tolerance of a configuration that keeps the rule, or still open.
+                if !matches!(span, Span::Step(..)) || closing > SWEEP_TOLERANCE_MM {
+                    still.push(t);
+                }
             }
-            // The grown capsules touch: the plain ones here may already.
-            if closing > 0.0 && self.touches(&t, &node.capsules, 0.0) || closing == 0.0 {
-                return Some((node.near, t.contact()));
+            if !still.is_empty() {
+                sweep.split(span, |part| stack.push((part, still.clone())));
             }
-            // Within the tolerance of a configuration that keeps the rule, or split.
-            sweep.split(span, closing, SWEEP_TOLERANCE_MM, |part| {
-                stack.push((part, t))
-            });
         }
         None
     }
 
     /// The smallest distance from any solid to any object along the track (to within
-    /// [`CLEARANCE_TOLERANCE_MM`] along the steps when `swept`), or `None` without objects:
+    /// [`clearance_tolerance_mm`] along the steps when `swept`), or `None` without objects:
     /// branch and bound, where a stretch whose distance at its middle less the motion bound
     /// cannot beat the best so far is not split.
     pub fn track_clearance(
@@ -430,46 +439,129 @@ impl Cell {
         let sweep = Sweep::new(self, model, base_mm, joints);
         let mut best: Option<Clearance> = None;
         let solids = &self.solids.solids;
-        let mut consider = |s: usize, o: usize, capsule: &WorldCapsule, near: usize| {
-            let d = self.scene.objects[o].distance_to(capsule);
+        // The distance to `o` of `capsule` when below `cap`, which then updates the best.
+        let consider = |best: &mut Option<Clearance>,
+                        s: usize,
+                        o: usize,
+                        capsule: &WorldCapsule,
+                        near: usize,
+                        cap: f64| {
+            let d = self.scene.objects[o].distance_below(capsule, cap)?;
             if best.is_none_or(|b| d < b.distance_mm) {
-                best = Some(Clearance {
+                *best = Some(Clearance {
                     distance_mm: d,
                     pose: near,
                     solid: s,
                     object: o,
                 });
             }
-            (d, best.map_or(d, |b| b.distance_mm))
+            Some(d)
         };
         // The poses first (a static solid has only one), so that the bound is low early.
         for (s, solid) in solids.iter().enumerate() {
             let poses = if solid.is_static() { 1 } else { joints.len() };
             for o in 0..self.scene.objects.len() {
                 for (i, caps) in sweep.at_pose.iter().take(poses).enumerate() {
-                    consider(s, o, &caps[s], i);
+                    let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
+                    consider(&mut best, s, o, &caps[s], i, floor);
                 }
             }
         }
         if !swept {
             return best;
         }
-        for s in (0..solids.len()).filter(|&s| !solids[s].is_static()) {
-            for o in 0..self.scene.objects.len() {
-                let mut stack = vec![sweep.root()];
-                while let Some(span) = stack.pop() {
-                    let node = sweep.node(span);
-                    let moving = node.grow[s];
-                    let (d, floor) = consider(s, o, &node.capsules[s], node.near);
-                    if d - moving >= floor - CLEARANCE_TOLERANCE_MM {
-                        continue;
-                    }
-                    sweep.split(span, moving, CLEARANCE_TOLERANCE_MM, |part| {
-                        stack.push(part)
-                    });
+        let pairs: Vec<(usize, usize)> = (0..solids.len())
+            .filter(|&s| !solids[s].is_static())
+            .flat_map(|s| (0..self.scene.objects.len()).map(move |o| (s, o)))
+            .collect();
+        let mut stack = vec![(sweep.root(), pairs)];
+        while let Some((span, open)) = stack.pop() {
+            let node = sweep.node(span);
+            let mut still = Vec::new();
+            for (s, o) in open {
+                let moving = node.grow[s];
+                let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
+                // Only a distance below `floor + moving - tolerance` can matter: above it, no
+                // configuration of the stretch beats the best by more than the tolerance.
+                let tolerance = clearance_tolerance_mm(floor.min(1e9));
+                let cap = floor + (moving - tolerance).max(0.0);
+                let Some(d) = consider(&mut best, s, o, &node.capsules[s], node.near, cap) else {
+                    continue;
+                };
+                let floor = best.map_or(d, |b| b.distance_mm);
+                let tolerance = clearance_tolerance_mm(floor);
+                let settled = matches!(span, Span::Step(..)) && moving <= tolerance;
+                if d - moving < floor - tolerance && !settled {
+                    still.push((s, o));
                 }
+            }
+            if !still.is_empty() {
+                sweep.split(span, |part| stack.push((part, still.clone())));
             }
         }
         best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Mesh;
+    use crate::scene::{Object, Role};
+    use proptest::prelude::*;
+
+    /// Distance from `p` to the box `[lo, hi]` (0 inside).
+    fn box_distance(p: &nalgebra::Point3<f64>, lo: [f64; 3], hi: [f64; 3]) -> f64 {
+        Vector3::from_fn(|k, _| (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0)).norm()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// The sweep never misses: when it finds no contact, no sampled configuration of the
+        /// step comes closer than the clearance (less the tolerance); when a sample does, it
+        /// reports a contact.
+        #[test]
+        fn the_sweep_never_misses_a_contact(
+            a in proptest::collection::vec(-1.0f64..1.0, 6),
+            b in proptest::collection::vec(-1.0f64..1.0, 6),
+            shift in -600.0f64..600.0,
+        ) {
+            let model = Model::irb5500();
+            let (lo, hi) = ([1200.0, -400.0 + shift, 0.0], [1800.0, 400.0 + shift, 1500.0]);
+            let scene = Scene {
+                objects: vec![Object::new("box".into(), Role::Obstacle, Mesh::cuboid(lo, hi)).unwrap()],
+            };
+            let cell = Cell::new(&model.with_solids(model.solids().map(|s| Solids {
+                self_pairs: vec![],
+                ..s.clone()
+            })), scene, 20.0).unwrap();
+            let l = model.limits();
+            let q = |v: &[f64]| Joints::from_fn(|j, _| {
+                let (m, h) = (0.5 * (l[j].min + l[j].max), 0.5 * (l[j].max - l[j].min).min(6.0));
+                m + h * v[j]
+            });
+            let (qa, qb) = (q(&a), q(&b) * 0.1 + q(&a) * 0.9);
+            let base = Vector3::zeros();
+            let found = cell.track_contact(&model, &base, &[qa, qb], true);
+            let mut lowest = f64::INFINITY;
+            for k in 0..=100 {
+                let qk = qa + (qb - qa) * (k as f64 / 100.0);
+                for (c, solid) in cell.capsules(&model, &base, &qk).iter().zip(&cell.solids().solids) {
+                    if solid.is_static() {
+                        continue;
+                    }
+                    for i in 0..=20 {
+                        let p = c.ends[0] + (c.ends[1] - c.ends[0]) * (i as f64 / 20.0);
+                        lowest = lowest.min(box_distance(&p, lo, hi) - c.radius_mm);
+                    }
+                }
+            }
+            if found.is_none() {
+                prop_assert!(lowest >= 20.0 - SWEEP_TOLERANCE_MM - 1e-9, "missed: {}", lowest);
+            }
+            if lowest < 20.0 - 1e-9 {
+                prop_assert!(found.is_some(), "a sample at {} mm went unreported", lowest);
+            }
+        }
     }
 }

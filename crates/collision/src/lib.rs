@@ -12,6 +12,8 @@ pub mod mesh;
 pub mod proximity;
 pub mod scene;
 
-pub use cell::{Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM};
+pub use cell::{
+    Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM, clearance_tolerance_mm,
+};
 pub use mesh::{Mesh, MeshError, MeshFormat, MeshUnits, read_mesh};
 pub use scene::{Object, Role, Scene, WorldCapsule};

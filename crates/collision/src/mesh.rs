@@ -2,7 +2,32 @@
 //! checked before use.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::io::Cursor;
+
+/// A fast hasher for vertex keys (the bits of three coordinates): multiply-rotate, as rustc's
+/// own `FxHasher`. Not for untrusted keys that could collide on purpose; a mesh file at worst
+/// makes its own load slower.
+#[derive(Default)]
+struct VertexHasher(u64);
+
+impl Hasher for VertexHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
 
 /// A checked triangle mesh in the cell frame F0, mm.
 #[derive(Debug, Clone, PartialEq)]
@@ -225,7 +250,8 @@ fn checked(
     }
     let s = units.scale();
     let mut merged: Vec<[f64; 3]> = Vec::with_capacity(vertices.len());
-    let mut index_of: HashMap<[u64; 3], u32> = HashMap::with_capacity(vertices.len());
+    let mut index_of: HashMap<[u64; 3], u32, BuildHasherDefault<VertexHasher>> =
+        HashMap::with_capacity_and_hasher(vertices.len(), Default::default());
     let mut remap = Vec::with_capacity(vertices.len());
     for (i, v) in vertices.iter().enumerate() {
         if let Some(&value) = v.iter().find(|x| !x.is_finite()) {
@@ -303,16 +329,18 @@ impl Mesh {
     /// Whether the mesh is closed and consistently oriented: every edge is shared by exactly
     /// two triangles that run along it in opposite directions. Such a mesh bounds a solid.
     pub fn is_closed(&self) -> bool {
-        let mut directed: HashMap<(u32, u32), u32> =
-            HashMap::with_capacity(3 * self.triangles.len());
-        for t in &self.triangles {
-            for k in 0..3 {
-                *directed.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
-            }
-        }
-        directed
+        let mut directed: Vec<u64> = self
+            .triangles
             .iter()
-            .all(|(&(a, b), &n)| n == 1 && directed.get(&(b, a)) == Some(&1))
+            .flat_map(|t| (0..3).map(move |k| u64::from(t[k]) << 32 | u64::from(t[(k + 1) % 3])))
+            .collect();
+        directed.sort_unstable();
+        let once = |e: u64| {
+            let at = directed.partition_point(|&x| x < e);
+            at < directed.len() && directed[at] == e && directed.get(at + 1) != Some(&e)
+        };
+        directed.windows(2).all(|w| w[0] != w[1])
+            && directed.iter().all(|&e| once(e.rotate_left(32)))
     }
 
     /// Six times the signed volume (positive when the triangles face outwards).

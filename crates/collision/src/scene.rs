@@ -154,19 +154,30 @@ impl Object {
     }
 
     fn contains(&self, p: &Point3<f64>) -> bool {
-        let id = ParryPose::IDENTITY;
-        self.shape.contains_point(&id, to_parry(p))
+        let (lo, hi) = (self.aabb.mins, self.aabb.maxs);
+        let inside_box = (p.x >= lo.x && p.x <= hi.x)
+            && (p.y >= lo.y && p.y <= hi.y)
+            && (p.z >= lo.z && p.z <= hi.z);
+        inside_box && self.shape.contains_point(&ParryPose::IDENTITY, to_parry(p))
     }
 
     /// Distance from `capsule` to this object's surface, mm (0 inside a closed object): a
     /// best-first search of the BVH.
     pub fn distance_to(&self, capsule: &WorldCapsule) -> f64 {
+        self.distance_below(capsule, f64::INFINITY)
+            .unwrap_or(f64::INFINITY)
+    }
+
+    /// [`Object::distance_to`] when it is below `cap_mm`, else `None`: boxes no nearer than the
+    /// cap are not searched.
+    pub fn distance_below(&self, capsule: &WorldCapsule, cap_mm: f64) -> Option<f64> {
         if self.closed && self.contains(&capsule.ends[0]) {
-            return 0.0;
+            return Some(0.0);
         }
         let seg = &capsule.ends;
+        let r = capsule.radius_mm;
         let best = self.shape.bvh().find_best(
-            f64::INFINITY,
+            cap_mm + r,
             |n: &BvhNode, _| {
                 let (lo, hi) = node_box(n);
                 segment_box_gap(seg, &lo, &hi)
@@ -176,7 +187,7 @@ impl Object {
                 (segment_triangle_bound(seg, &t) < best).then(|| segment_triangle(seg, &t))
             },
         );
-        best.map_or(f64::INFINITY, |(_, d)| (d - capsule.radius_mm).max(0.0))
+        best.map(|(_, d)| (d - r).max(0.0))
     }
 
     /// The object's bounding box in F0, mm: `[min, max]`.
