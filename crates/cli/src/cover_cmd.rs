@@ -235,49 +235,70 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
             total: found.timing_ms,
         },
     };
+    let mut t = String::new();
+    put!(
+        t,
+        "{} station(s) for {} poses ({}; lower bound {}), platform travel {:.0} mm ({:.0} ms)",
+        out.count,
+        seg.points.len(),
+        if out.minimal {
+            "minimal"
+        } else {
+            "not proven minimal"
+        },
+        out.lower_bound,
+        out.travel_mm,
+        found.timing_ms
+    );
+    for (k, (s, f)) in found.stations.iter().zip(&files).enumerate() {
+        let p = s.base.position_mm;
+        put!(
+            t,
+            "  station {:>2}: {:>4} poses  base {:.1} {:.1} {:.1} mm  index {:?}  xi* {}{}",
+            k + 1,
+            s.poses.len(),
+            p.x,
+            p.y,
+            p.z,
+            s.base.index,
+            if s.xi_star.is_finite() {
+                format!("{:.4}", s.xi_star)
+            } else {
+                "-".into()
+            },
+            f.as_ref()
+                .map_or(String::new(), |f| format!("  {}", f.display()))
+        );
+    }
+    if !found.uncovered.is_empty() {
+        put!(
+            t,
+            "  {} poses cannot be painted from any base: {:?}",
+            found.uncovered.len(),
+            found.uncovered
+        );
+    }
+    if let Some(path) = &a.segment.report {
+        let stations = found
+            .stations
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let xi = s.xi_star.is_finite().then_some(s.xi_star);
+                let label = format!("station {}", k + 1);
+                let (poses, base) = (s.poses.clone(), s.base.position_mm);
+                crate::report::station(&seg, label, poses, &s.points, base, xi)
+            })
+            .collect();
+        let answer = basepos_report::Answer::Cover {
+            cover: &found,
+            stations,
+        };
+        crate::report::write(path, &seg, t.clone(), answer)?;
+    }
     match a.segment.format {
         Format::Json => say!("{}", to_json(&out)),
-        Format::Text => {
-            say!(
-                "{} station(s) for {} poses ({}; lower bound {}), platform travel {:.0} mm ({:.0} ms)",
-                out.count,
-                seg.points.len(),
-                if out.minimal {
-                    "minimal"
-                } else {
-                    "not proven minimal"
-                },
-                out.lower_bound,
-                out.travel_mm,
-                found.timing_ms
-            );
-            for (k, (s, f)) in found.stations.iter().zip(&files).enumerate() {
-                let p = s.base.position_mm;
-                say!(
-                    "  station {:>2}: {:>4} poses  base {:.1} {:.1} {:.1} mm  index {:?}  xi* {}{}",
-                    k + 1,
-                    s.poses.len(),
-                    p.x,
-                    p.y,
-                    p.z,
-                    s.base.index,
-                    if s.xi_star.is_finite() {
-                        format!("{:.4}", s.xi_star)
-                    } else {
-                        "-".into()
-                    },
-                    f.as_ref()
-                        .map_or(String::new(), |f| format!("  {}", f.display()))
-                );
-            }
-            if !found.uncovered.is_empty() {
-                say!(
-                    "  {} poses cannot be painted from any base: {:?}",
-                    found.uncovered.len(),
-                    found.uncovered
-                );
-            }
-        }
+        Format::Text => crate::emit(&t),
     }
     Ok(if found.stations.len() == 1 && found.uncovered.is_empty() {
         Outcome::Done

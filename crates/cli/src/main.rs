@@ -9,12 +9,20 @@ macro_rules! say {
     };
 }
 
+/// Appends one formatted line to a `String`.
+macro_rules! put {
+    ($s:expr, $($arg:tt)*) => {
+        $s.push_str(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 mod check_cmd;
 mod cover_cmd;
 mod map_cmd;
 mod output;
 mod plan_cmd;
 mod rapid;
+mod report;
 mod robot_cmd;
 mod segment;
 

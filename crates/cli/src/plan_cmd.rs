@@ -415,6 +415,9 @@ pub fn plan_speeds(
 pub fn run(a: PlanArgs) -> Result<Outcome> {
     a.speed.checked()?;
     if let Some(text) = &a.base {
+        if a.segment.report.is_some() {
+            bail!("--report shows a search of the cone grid; it does not go with --base");
+        }
         return run_given_base(&a, text);
     }
     let seg = load_segment(&a.segment)?;
@@ -445,12 +448,23 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         )?;
     }
     let cell = seg.settings.cell.as_deref();
+    let text = plan_text(&p, a.top, a.all, &speeds, cell, seg.mesh_ms);
+    if let Some(path) = &a.segment.report {
+        let best = p.ranking.first().and_then(|i| speeds.of.get(i));
+        let answer = basepos_report::Answer::Plan {
+            plan: &p,
+            best_speed: best,
+            naive_speed: speeds.naive.as_ref(),
+            top: a.top,
+        };
+        crate::report::write(path, &seg, text.clone(), answer)?;
+    }
     match a.segment.format {
         Format::Json => say!(
             "{}",
             to_json(&PlanOut::new(&p, a.top, a.all, &speeds, cell).with_mesh_time(seg.mesh_ms))
         ),
-        Format::Text => crate::emit(&plan_text(&p, a.top, a.all, &speeds, cell, seg.mesh_ms)),
+        Format::Text => crate::emit(&text),
     }
     Ok(Outcome::Done)
 }

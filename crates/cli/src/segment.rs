@@ -157,6 +157,10 @@ pub struct SegmentArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
+    /// Also write a self-contained HTML report here: 3-D view, joint and speed plots,
+    /// criteria and the text summary (docs/report.md; `-` for standard output).
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
 }
 
 pub fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {

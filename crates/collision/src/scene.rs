@@ -127,7 +127,8 @@ impl Object {
         })
     }
 
-    fn triangle(&self, i: u32) -> [Point3<f64>; 3] {
+    /// Triangle `i` (below [`Object::triangles`]) in F0, mm.
+    pub fn triangle(&self, i: u32) -> [Point3<f64>; 3] {
         let t = self.shape.triangle(i);
         [t.a, t.b, t.c].map(|v| Point3::new(v.x, v.y, v.z))
     }

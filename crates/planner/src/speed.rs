@@ -42,6 +42,9 @@ pub struct SpeedProfile {
     pub limiting_axis: Option<usize>,
     /// Time at each path pose from the first, s (transitions included).
     pub pose_times_s: Vec<f64>,
+    /// The speed along the painted length: `[length painted so far, speed]` per sampled
+    /// interval (mm, mm/s), strokes one after another.
+    pub trace: Vec<[f64; 2]>,
 }
 
 /// Largest distance between samples along a step, mm.
@@ -222,6 +225,7 @@ pub fn simulate(
     let mut pose_times = vec![0.0; track.joints.len()];
     let mut clock = 0.0;
     let mut transition = 0.0;
+    let mut trace = Vec::new();
     for (k, stroke) in strokes.iter().enumerate() {
         if k > 0 {
             let t = joint_move_s(
@@ -309,6 +313,7 @@ pub fn simulate(
                 let v = h / dt;
                 intervals.push((v, dt));
                 length += h;
+                trace.push([length, v]);
                 time += dt;
                 if v < 0.95 * programmed_mm_s {
                     slow_length += h;
@@ -356,6 +361,7 @@ pub fn simulate(
         transition_s: transition,
         limiting_axis: (*slow > 0.0).then_some(axis + 1),
         pose_times_s: pose_times,
+        trace,
     })
 }
 

@@ -1,0 +1,514 @@
+//! One self-contained HTML file that shows a plan, a check or a cover (docs/report.md): a 3-D
+//! view of the path, the meshes, the candidates and the robot (a canvas drawn by a few hundred
+//! lines of our own JavaScript, no library, no network), the joints and the gun speed along
+//! the path (inline SVG), the criteria of the best candidates, and the text summary with the
+//! command that made it. The file is polyglot XHTML: it parses as HTML and as XML.
+//!
+//! Libraries do not write files: [`render`] returns the text.
+
+#![forbid(unsafe_code)]
+
+mod plot;
+
+use basepos_collision::{Cell, Scene};
+use basepos_kinematics::solids::segment_in;
+use basepos_kinematics::{Model, Pose};
+use basepos_planner::check::SegmentCheck;
+use basepos_planner::cover::Cover;
+use basepos_planner::plan::{Plan, Status};
+use basepos_planner::speed::SpeedProfile;
+use basepos_planner::{SurfacePoint, Track, gun_poses};
+use nalgebra::{Translation3, Vector3};
+use serde::Serialize;
+
+/// Most mesh triangles the 3-D view draws; larger meshes are thinned evenly (and say so).
+pub const MAX_DRAWN_TRIANGLES: usize = 30_000;
+
+/// A base with the track painted from it (a plan's best, a run of a check, a cover station).
+#[derive(Debug, Clone)]
+pub struct Station {
+    /// Label in the view and the tables.
+    pub label: String,
+    /// The poses it paints (indices into the segment).
+    pub poses: Vec<usize>,
+    /// The base position in F0, mm.
+    pub base_mm: Vector3<f64>,
+    /// Its track over `poses`, when known.
+    pub track: Option<Track>,
+    /// Its xi* within its own plan.
+    pub xi_star: Option<f64>,
+}
+
+/// What the report shows.
+pub enum Answer<'a> {
+    /// `basepos plan`: the candidates, the best and naive bases, the criteria; the best
+    /// track's and the naive track's gun speed when simulated.
+    Plan {
+        /// The plan.
+        plan: &'a Plan,
+        /// The best base's gun speed.
+        best_speed: Option<&'a SpeedProfile>,
+        /// The naive base's gun speed.
+        naive_speed: Option<&'a SpeedProfile>,
+        /// How many ranked candidates the criteria view shows.
+        top: usize,
+    },
+    /// `basepos check`: the verdict and the runs.
+    Check {
+        /// The check.
+        check: &'a SegmentCheck,
+        /// One station per run, with its track.
+        runs: Vec<Station>,
+    },
+    /// `basepos cover`: the stations and the platform route.
+    Cover {
+        /// The cover.
+        cover: &'a Cover,
+        /// One station per cover station, in route order, with its track.
+        stations: Vec<Station>,
+    },
+}
+
+/// Everything a report needs.
+pub struct Report<'a> {
+    /// The command line that made it, as typed.
+    pub command: String,
+    /// The command's text answer.
+    pub summary: String,
+    /// The robot.
+    pub model: &'a Model,
+    /// The segment's points.
+    pub points: &'a [SurfacePoint],
+    /// Gun standoff, mm.
+    pub standoff_mm: f64,
+    /// Strokes of the segment.
+    pub strokes: &'a [std::ops::Range<usize>],
+    /// The cell, when meshes were given.
+    pub cell: Option<&'a Cell>,
+    /// The answer.
+    pub answer: Answer<'a>,
+}
+
+#[derive(Serialize)]
+struct Drawn {
+    poses: Vec<[f64; 6]>,
+    standoff: f64,
+    strokes: Vec<[usize; 2]>,
+    meshes: Vec<DrawnMesh>,
+    statuses: Vec<&'static str>,
+    candidates: Option<Vec<[f64; 5]>>,
+    bases: Vec<DrawnBase>,
+    stations: Vec<DrawnStation>,
+    route: Vec<[f64; 3]>,
+    tracks: Vec<DrawnTrack>,
+}
+
+#[derive(Serialize)]
+struct DrawnMesh {
+    name: String,
+    role: &'static str,
+    triangles: usize,
+    drawn: usize,
+    tri: Vec<f32>,
+}
+
+#[derive(Serialize)]
+struct DrawnBase {
+    at: [f64; 3],
+    kind: &'static str,
+    label: String,
+    station: usize,
+}
+
+#[derive(Serialize)]
+struct DrawnStation {
+    poses: Vec<usize>,
+}
+
+#[derive(Serialize)]
+struct DrawnTrack {
+    label: String,
+    poses: Vec<usize>,
+    /// Per pose, the chain's frame origins in F0, flat.
+    chain: Vec<Vec<f32>>,
+    /// Per pose, the solids as `[ax, ay, az, bx, by, bz, r]`, flat.
+    capsules: Vec<Vec<f32>>,
+}
+
+const STATUSES: [Status; 5] = [
+    Status::OutsidePlatform,
+    Status::Pruned,
+    Status::Infeasible,
+    Status::Collision,
+    Status::Feasible,
+];
+
+fn xyz(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// Text for XML and HTML alike.
+pub(crate) fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn meshes(scene: Option<&Scene>) -> Vec<DrawnMesh> {
+    let Some(scene) = scene else {
+        return Vec::new();
+    };
+    let total: usize = scene.objects.iter().map(|o| o.triangles).sum();
+    let stride = total.div_ceil(MAX_DRAWN_TRIANGLES).max(1);
+    scene
+        .objects
+        .iter()
+        .map(|o| {
+            let mut tri = Vec::new();
+            let mut drawn = 0;
+            for i in (0..o.triangles).step_by(stride) {
+                for v in o.triangle(i as u32) {
+                    tri.extend([v.x as f32, v.y as f32, v.z as f32]);
+                }
+                drawn += 1;
+            }
+            DrawnMesh {
+                name: o.name.clone(),
+                role: o.role.name(),
+                triangles: o.triangles,
+                drawn,
+                tri,
+            }
+        })
+        .collect()
+}
+
+fn drawn_track(model: &Model, label: &str, s: &Station) -> Option<DrawnTrack> {
+    let track = s.track.as_ref()?;
+    let base = Pose::from_parts(Translation3::from(s.base_mm), *model.mount());
+    let mut chain = Vec::with_capacity(track.joints.len());
+    let mut capsules = Vec::with_capacity(track.joints.len());
+    for q in &track.joints {
+        let frames = model.frames(q).map(|f| base * f);
+        chain.push(
+            frames
+                .iter()
+                .flat_map(|f| {
+                    let t = f.translation.vector;
+                    [t.x as f32, t.y as f32, t.z as f32]
+                })
+                .collect(),
+        );
+        let mut c = Vec::new();
+        for solid in model.solids().map_or(&[][..], |s| &s.solids) {
+            let [a, b] = segment_in(&frames, solid);
+            c.extend([a.x, a.y, a.z, b.x, b.y, b.z, solid.radius_mm].map(|v| v as f32));
+        }
+        capsules.push(c);
+    }
+    Some(DrawnTrack {
+        label: label.to_string(),
+        poses: s.poses.clone(),
+        chain,
+        capsules,
+    })
+}
+
+/// The best track of a plan as a station.
+fn best_station(plan: &Plan, n: usize) -> Option<Station> {
+    let b = plan.best()?;
+    Some(Station {
+        label: "best".into(),
+        poses: (0..n).collect(),
+        base_mm: b.candidate.position_mm,
+        track: b.track.clone(),
+        xi_star: b.xi_star,
+    })
+}
+
+fn scene_of(r: &Report) -> Drawn {
+    let guns = gun_poses(r.points, r.standoff_mm);
+    let poses = guns
+        .iter()
+        .map(|g| {
+            let t = g.0.translation.vector;
+            let z = g.0.rotation * Vector3::z();
+            [t.x, t.y, t.z, z.x, z.y, z.z]
+        })
+        .collect();
+    let mut d = Drawn {
+        poses,
+        standoff: r.standoff_mm,
+        strokes: r.strokes.iter().map(|s| [s.start, s.end]).collect(),
+        meshes: meshes(r.cell.map(|c| c.scene())),
+        statuses: STATUSES.map(|s| s.name()).to_vec(),
+        candidates: None,
+        bases: Vec::new(),
+        stations: Vec::new(),
+        route: Vec::new(),
+        tracks: Vec::new(),
+    };
+    match &r.answer {
+        Answer::Plan { plan, .. } => {
+            let max = plan
+                .ranking
+                .iter()
+                .filter_map(|&i| plan.results[i].xi_star)
+                .fold(0.0f64, f64::max)
+                .max(1e-12);
+            d.candidates = Some(
+                plan.results
+                    .iter()
+                    .map(|c| {
+                        let p = c.candidate.position_mm;
+                        let s = STATUSES.iter().position(|s| *s == c.status).unwrap_or(0);
+                        [p.x, p.y, p.z, s as f64, c.xi_star.map_or(-1.0, |x| x / max)]
+                    })
+                    .collect(),
+            );
+            if let Some(s) = best_station(plan, r.points.len()) {
+                d.bases.push(DrawnBase {
+                    at: xyz(&s.base_mm),
+                    kind: "best",
+                    label: "best".into(),
+                    station: 0,
+                });
+                d.tracks.extend(drawn_track(r.model, "best base", &s));
+            }
+            d.bases.push(DrawnBase {
+                at: xyz(&plan.naive.position_mm),
+                kind: "naive",
+                label: "naive".into(),
+                station: 0,
+            });
+        }
+        Answer::Check { runs: list, .. } | Answer::Cover { stations: list, .. } => {
+            for (k, s) in list.iter().enumerate() {
+                d.bases.push(DrawnBase {
+                    at: xyz(&s.base_mm),
+                    kind: "station",
+                    label: s.label.clone(),
+                    station: k,
+                });
+                d.stations.push(DrawnStation {
+                    poses: s.poses.clone(),
+                });
+                d.tracks.extend(drawn_track(r.model, &s.label, s));
+            }
+            if matches!(r.answer, Answer::Cover { .. }) {
+                d.route = list.iter().map(|s| xyz(&s.base_mm)).collect();
+            }
+        }
+    }
+    d
+}
+
+/// JSON that may sit inside a `<script>` and a CDATA section: no `</` and no `]]>` (both can
+/// only occur within strings, where `\/` and `\u003e` mean the same).
+fn script_safe_json<T: Serialize>(v: &T) -> String {
+    serde_json::to_string(v)
+        .expect("the scene serialises")
+        .replace("</", "<\\/")
+        .replace("]]>", "]]\\u003e")
+}
+
+const STYLE: &str = include_str!("style.css");
+const VIEW_JS: &str = include_str!("view.js");
+
+/// The HTML text of the report.
+pub fn render(r: &Report) -> String {
+    let kind = match r.answer {
+        Answer::Plan { .. } => "plan",
+        Answer::Check { .. } => "check",
+        Answer::Cover { .. } => "cover",
+    };
+    let scene = scene_of(r);
+    let mut body = String::new();
+    body.push_str(&format!(
+        "<h1>basepos {kind}</h1>\n<p class=\"command\"><code>{}</code></p>\n",
+        escape(&r.command)
+    ));
+    body.push_str(&view_section(&scene));
+    body.push_str(&answer_tables(r));
+    body.push_str("<section id=\"plots\">\n<h2>Along the path</h2>\n");
+    let tracks: Vec<Station> = match &r.answer {
+        Answer::Plan { plan, .. } => best_station(plan, r.points.len()).into_iter().collect(),
+        Answer::Check { runs, .. } => runs.clone(),
+        Answer::Cover { stations, .. } => stations.clone(),
+    };
+    if tracks.iter().all(|t| t.track.is_none()) {
+        body.push_str("<p>No feasible track: nothing to plot.</p>\n");
+    }
+    body.push_str(&plot::joints(r.model, r.points.len(), &tracks));
+    if let Answer::Plan {
+        best_speed,
+        naive_speed,
+        plan,
+        top,
+    } = &r.answer
+    {
+        body.push_str(&plot::speed(
+            *best_speed,
+            *naive_speed,
+            plan.naive.track.is_some(),
+        ));
+        body.push_str(&plot::criteria(plan, *top));
+    }
+    body.push_str("</section>\n");
+    body.push_str(&format!(
+        "<section id=\"summary\">\n<h2>Summary</h2>\n<pre>{}</pre>\n</section>\n",
+        escape(&r.summary)
+    ));
+    format!(
+        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n\
+         <meta charset=\"utf-8\"/>\n<title>basepos {kind}: {}</title>\n<style>\n{STYLE}</style>\n\
+         </head>\n<body>\n{body}<script>//<![CDATA[\nconst DATA = {};\n//END DATA\n{VIEW_JS}//]]></script>\n\
+         </body>\n</html>\n",
+        escape(&r.command),
+        script_safe_json(&scene),
+    )
+}
+
+fn view_section(scene: &Drawn) -> String {
+    let mut s = String::from(
+        "<section id=\"view-section\">\n<h2>3-D view</h2>\n<div class=\"controls\">\
+         <button data-view=\"front\">front</button> <button data-view=\"side\">side</button> \
+         <button data-view=\"top\">top</button> <button data-view=\"iso\">iso</button> \
+         <label><input type=\"checkbox\" data-show=\"meshes\" checked=\"checked\"/> meshes</label> \
+         <label><input type=\"checkbox\" data-show=\"candidates\" checked=\"checked\"/> candidates</label> \
+         <label><input type=\"checkbox\" data-show=\"robot\" checked=\"checked\"/> robot</label> \
+         <select id=\"track\"></select> \
+         <input type=\"range\" id=\"pose\" min=\"0\" max=\"0\" value=\"0\"/> <span id=\"pose-label\"></span>\
+         </div>\n<canvas id=\"view\" width=\"1100\" height=\"700\"></canvas>\n\
+         <p class=\"hint\">Drag to orbit, shift-drag or right-drag to pan, wheel to zoom. \
+         The path: the stroke order (black) through the gun positions, the gun axes to the \
+         surface points (coloured by station). ",
+    );
+    if scene.candidates.is_some() {
+        s.push_str("Candidates: ");
+    }
+    for (name, colour) in [
+        ("pruned by the map", "#d9d9d9"),
+        ("outside the platform", "#bbbbbb"),
+        ("infeasible", "#e08060"),
+        ("collision", "#b0308f"),
+        ("feasible (green: small xi*, yellow: large)", "#2a9d4a"),
+    ] {
+        s.push_str(&format!(
+            "<span class=\"swatch\" style=\"background:{colour}\"></span> {name} "
+        ));
+    }
+    s.push_str(
+        "; blue ring: best base, grey ring: the paper's naive base; orange: the robot's solids.",
+    );
+    for m in &scene.meshes {
+        if m.drawn < m.triangles {
+            s.push_str(&format!(
+                " {} is drawn with {} of its {} triangles.",
+                escape(&m.name),
+                m.drawn,
+                m.triangles
+            ));
+        }
+    }
+    s.push_str("</p>\n</section>\n");
+    s
+}
+
+fn answer_tables(r: &Report) -> String {
+    let mut s = String::from("<section id=\"answer\">\n");
+    match &r.answer {
+        Answer::Plan { plan, .. } => {
+            s.push_str("<h2>Candidates</h2>\n<table class=\"counts\">\n<tr><th>status</th><th>candidates</th></tr>\n");
+            for st in STATUSES {
+                let n = plan.results.iter().filter(|c| c.status == st).count();
+                s.push_str(&format!(
+                    "<tr data-status=\"{0}\"><td>{0}</td><td>{n}</td></tr>\n",
+                    st.name()
+                ));
+            }
+            s.push_str(&format!(
+                "<tr><td>distinct</td><td>{}</td></tr>\n</table>\n",
+                plan.results.len()
+            ));
+            if let Some(c) = plan.best_clearance {
+                let (solid, object) = r.cell.map_or((String::new(), String::new()), |cell| {
+                    let o = &cell.scene().objects[c.object];
+                    (
+                        cell.solids().solids[c.solid].name.clone(),
+                        format!("{} {}", o.role.name(), o.name),
+                    )
+                });
+                s.push_str(&format!(
+                    "<p class=\"clearance\">Smallest clearance along the best track: {:.1} mm, {} to {}, near pose {}.</p>\n",
+                    c.distance_mm,
+                    escape(&solid),
+                    escape(&object),
+                    c.pose
+                ));
+            }
+        }
+        Answer::Check { check, runs } => {
+            s.push_str(&format!(
+                "<h2>Check</h2>\n<p class=\"verdict\">{}</p>\n",
+                if check.feasible {
+                    "feasible: one base paints the whole segment"
+                } else {
+                    "infeasible from one base"
+                }
+            ));
+            s.push_str(&stations_table(runs));
+        }
+        Answer::Cover { cover, stations } => {
+            s.push_str(&format!(
+                "<h2>Cover</h2>\n<p>{} station(s), lower bound {}, platform travel {:.0} mm; {} pose(s) uncovered.</p>\n",
+                cover.stations.len(),
+                cover.lower_bound,
+                cover.travel_mm,
+                cover.uncovered.len()
+            ));
+            s.push_str(&stations_table(stations));
+        }
+    }
+    s.push_str("</section>\n");
+    s
+}
+
+fn stations_table(list: &[Station]) -> String {
+    let mut s = String::from(
+        "<table class=\"stations\">\n<tr><th>station</th><th>poses</th><th>base x, y, z (mm)</th><th>xi*</th></tr>\n",
+    );
+    for st in list {
+        let (first, last) = (
+            st.poses.first().copied().unwrap_or(0),
+            st.poses.last().copied().unwrap_or(0),
+        );
+        s.push_str(&format!(
+            "<tr class=\"station\"><td>{}</td><td>{} ({first}..{last})</td><td>{:.1}, {:.1}, {:.1}</td><td>{}</td></tr>\n",
+            escape(&st.label),
+            st.poses.len(),
+            st.base_mm.x,
+            st.base_mm.y,
+            st.base_mm.z,
+            st.xi_star.map_or("-".into(), |x| format!("{x:.4}"))
+        ));
+    }
+    s.push_str("</table>\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_json_cannot_end_its_script_or_cdata() {
+        let v = serde_json::json!({"name": "a</script>]]>b", "n": [1.5, 2]});
+        let s = script_safe_json(&v);
+        assert!(!s.contains("</") && !s.contains("]]>"), "{s}");
+        let back: serde_json::Value = serde_json::from_str(&s).unwrap();
+        assert_eq!(back, v);
+        assert_eq!(escape("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");
+    }
+}

@@ -1,0 +1,260 @@
+//! The report's 2-D plots as inline SVG: the joints along the path with their limits and the
+//! wrist margin (method sections 6-7), the gun speed against the programmed speed (section 12),
+//! and the criteria of the best candidates with the CRITIC weights (section 7).
+
+use basepos_kinematics::Model;
+use basepos_planner::plan::Plan;
+use basepos_planner::speed::SpeedProfile;
+
+use crate::{Station, escape};
+
+const W: f64 = 1100.0;
+const STATION_COLOURS: [&str; 10] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
+];
+
+/// A linear map from `[lo, hi]` onto `[a, b]`.
+fn scale(lo: f64, hi: f64, a: f64, b: f64) -> impl Fn(f64) -> f64 {
+    let span = if hi > lo { hi - lo } else { 1.0 };
+    move |v| a + (v - lo) / span * (b - a)
+}
+
+fn points(xy: impl Iterator<Item = (f64, f64)>) -> String {
+    xy.map(|(x, y)| format!("{x:.1},{y:.1}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// q1..q6 (degrees) along the poses for every station's track, one panel per joint, with the
+/// joint limits (when within view) and, for q5, the wrist-margin bands around the singular
+/// values.
+pub fn joints(model: &Model, poses: usize, tracks: &[Station]) -> String {
+    let (ph, gap, left, right) = (120.0, 26.0, 60.0, 20.0);
+    let h = 6.0 * (ph + gap) + 20.0;
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot joints\" width=\"{W}\" height=\"{h}\" \
+         viewBox=\"0 0 {W} {h}\">\n<text x=\"{left}\" y=\"12\">Joints along the path (degrees, \
+         against the pose number), with their limits (dashed) and for q5 the wrist margin (shaded)</text>\n"
+    );
+    let x = scale(0.0, poses.saturating_sub(1).max(1) as f64, left, W - right);
+    let limits = model.limits();
+    let wrist = model.wrist();
+    for j in 0..6 {
+        let top = 20.0 + j as f64 * (ph + gap);
+        let values: Vec<f64> = tracks
+            .iter()
+            .filter_map(|t| t.track.as_ref())
+            .flat_map(|t| t.joints.iter().map(move |q| q[j].to_degrees()))
+            .collect();
+        let (lim_lo, lim_hi) = (limits[j].min.to_degrees(), limits[j].max.to_degrees());
+        let (mut lo, mut hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(*v), b.max(*v))
+            });
+        if !lo.is_finite() {
+            (lo, hi) = (lim_lo, lim_hi);
+        }
+        // Limits within 90 degrees of the data are shown on scale; farther ones are named.
+        if lim_lo >= lo - 90.0 {
+            lo = lo.min(lim_lo);
+        }
+        if lim_hi <= hi + 90.0 {
+            hi = hi.max(lim_hi);
+        }
+        let pad = 0.05 * (hi - lo).max(1.0);
+        let (lo, hi) = (lo - pad, hi + pad);
+        let y = scale(lo, hi, top + ph, top);
+        s.push_str(&format!(
+            "<g class=\"joint-panel\" data-joint=\"{0}\">\n<rect x=\"{left}\" y=\"{top}\" width=\"{1}\" \
+             height=\"{ph}\" fill=\"none\" stroke=\"#999\"/>\n<text x=\"4\" y=\"{2}\">q{0}</text>\n\
+             <text x=\"{3}\" y=\"{4}\" text-anchor=\"end\">{hi:.0}</text><text x=\"{3}\" y=\"{5}\" \
+             text-anchor=\"end\">{lo:.0}</text>\n",
+            j + 1,
+            W - left - right,
+            top + ph / 2.0,
+            left - 4.0,
+            top + 10.0,
+            top + ph
+        ));
+        if j == 4 {
+            for sv in &wrist.singular_q5 {
+                let base = sv.to_degrees();
+                let m = wrist.margin.to_degrees();
+                let mut k = ((lo - base) / 360.0).floor() - 1.0;
+                while base + 360.0 * k - m <= hi {
+                    let (a, b) = (base + 360.0 * k - m, base + 360.0 * k + m);
+                    let (a, b) = (a.max(lo), b.min(hi));
+                    if b > a {
+                        s.push_str(&format!(
+                            "<rect class=\"wrist-margin\" x=\"{left}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"#f4c0c0\"/>\n",
+                            y(b),
+                            W - left - right,
+                            y(a) - y(b)
+                        ));
+                    }
+                    k += 1.0;
+                }
+            }
+        }
+        for (v, name) in [(lim_lo, "min"), (lim_hi, "max")] {
+            if v >= lo && v <= hi {
+                let (x2, yv) = (W - right, y(v));
+                s.push_str(&format!(
+                    "<line class=\"limit\" x1=\"{left}\" x2=\"{x2:.1}\" y1=\"{yv:.1}\" y2=\"{yv:.1}\" stroke=\"#c00\" stroke-dasharray=\"5,4\"/>\n"
+                ));
+            } else {
+                s.push_str(&format!(
+                    "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\" fill=\"#c00\">{name} limit {v:.0} off scale</text>\n",
+                    W - right - 4.0,
+                    if name == "min" { top + ph - 4.0 } else { top + 12.0 }
+                ));
+            }
+        }
+        for (k, t) in tracks.iter().enumerate() {
+            let Some(track) = &t.track else { continue };
+            // One curve per station, broken where its poses are not consecutive (a station's
+            // patch may take several pieces of the path).
+            let mut d = String::new();
+            for (n, (&i, q)) in t.poses.iter().zip(&track.joints).enumerate() {
+                let jump = n == 0 || t.poses[n - 1] + 1 != i;
+                d.push_str(&format!(
+                    "{}{:.1},{:.1} ",
+                    if jump { "M" } else { "L" },
+                    x(i as f64),
+                    y(q[j].to_degrees())
+                ));
+            }
+            s.push_str(&format!(
+                "<path class=\"joint\" data-joint=\"{}\" data-station=\"{k}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" d=\"{}\"/>\n",
+                j + 1,
+                STATION_COLOURS[k % STATION_COLOURS.len()],
+                d.trim_end()
+            ));
+        }
+        s.push_str("</g>\n");
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The gun speed along the painted length for the best base and the naive one, against the
+/// programmed speed.
+pub fn speed(
+    best: Option<&SpeedProfile>,
+    naive: Option<&SpeedProfile>,
+    naive_feasible: bool,
+) -> String {
+    let Some(b) = best else {
+        return "<p class=\"no-speed\">No gun speed: no feasible base, or the robot file has no axis limits.</p>\n"
+            .into();
+    };
+    let (h, left, right, top, bottom) = (300.0, 60.0, 20.0, 24.0, 30.0);
+    let curves: Vec<(&str, &str, &SpeedProfile)> =
+        [("best", "#0044cc", Some(b)), ("naive", "#888888", naive)]
+            .into_iter()
+            .filter_map(|(n, c, p)| p.map(|p| (n, c, p)))
+            .collect();
+    let length = curves
+        .iter()
+        .filter_map(|c| c.2.trace.last().map(|t| t[0]))
+        .fold(1.0, f64::max);
+    let vmax = curves
+        .iter()
+        .flat_map(|c| c.2.trace.iter().map(|t| t[1]))
+        .fold(b.programmed_mm_s, f64::max)
+        * 1.1;
+    let x = scale(0.0, length, left, W - right);
+    let y = scale(0.0, vmax, h - bottom, top);
+    let naive_note = if naive.is_some() {
+        ", naive base (grey)"
+    } else if naive_feasible {
+        ""
+    } else {
+        "; the naive base is infeasible"
+    };
+    let (programmed, x2, yp) = (b.programmed_mm_s, W - right, y(b.programmed_mm_s));
+    let (pw, phh, lx, ty, by, rx, bty) = (
+        W - left - right,
+        h - top - bottom,
+        left - 4.0,
+        top + 10.0,
+        h - bottom,
+        W - right,
+        h - 10.0,
+    );
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot speed\" width=\"{W}\" height=\"{h}\" viewBox=\"0 0 {W} {h}\">\n\
+         <text x=\"{left}\" y=\"14\">Gun speed (mm/s) along the painted length (mm): best base (blue){naive_note}, programmed {programmed:.0} mm/s (dashed)</text>\n\
+         <rect x=\"{left}\" y=\"{top}\" width=\"{pw}\" height=\"{phh}\" fill=\"none\" stroke=\"#999\"/>\n\
+         <line class=\"programmed\" x1=\"{left}\" x2=\"{x2:.1}\" y1=\"{yp:.1}\" y2=\"{yp:.1}\" stroke=\"#c00\" stroke-dasharray=\"5,4\"/>\n\
+         <text x=\"{lx:.1}\" y=\"{ty:.1}\" text-anchor=\"end\">{vmax:.0}</text><text x=\"{lx:.1}\" y=\"{by:.1}\" text-anchor=\"end\">0</text>\n\
+         <text x=\"{rx:.1}\" y=\"{bty:.1}\" text-anchor=\"end\">{length:.0} mm</text>\n"
+    );
+    for (name, colour, p) in curves {
+        s.push_str(&format!(
+            "<polyline class=\"speed {name}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.5\" points=\"{}\"/>\n",
+            points(p.trace.iter().map(|t| (x(t[0]), y(t[1]))))
+        ));
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// Grouped bars of xi1, xi2, xi3 (each over the feasible set's largest) and xi* for the `top`
+/// ranked candidates, with the CRITIC weights.
+pub fn criteria(plan: &Plan, top: usize) -> String {
+    let Some(w) = plan.weights else {
+        return "<p class=\"no-criteria\">No feasible candidate: no criteria.</p>\n".into();
+    };
+    let ranked: Vec<usize> = plan.ranking.iter().take(top.max(1)).copied().collect();
+    let (h, left, top_m, bottom) = (280.0, 60.0, 30.0, 40.0);
+    let group = (W - left - 20.0) / ranked.len() as f64;
+    let bar = group / 5.0;
+    let y = scale(0.0, 1.0, h - bottom, top_m);
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot criteria\" width=\"{W}\" height=\"{h}\" viewBox=\"0 0 {W} {h}\">\n\
+         <text x=\"{left}\" y=\"14\">The {} best candidates: xi1, xi2, xi3 (each over the feasible set's largest) and xi*; \
+         CRITIC weights w1 {:.3}, w2 {:.3}, w3 {:.3}</text>\n",
+        ranked.len(),
+        w[0],
+        w[1],
+        w[2]
+    );
+    let colours = ["#4e79a7", "#f28e2b", "#59a14f", "#222222"];
+    for (g, &i) in ranked.iter().enumerate() {
+        let r = &plan.results[i];
+        let Some(t) = &r.track else { continue };
+        let values = [
+            t.xi[0] / plan.maxima[0].max(1e-300),
+            t.xi[1] / plan.maxima[1].max(1e-300),
+            t.xi[2] / plan.maxima[2].max(1e-300),
+            r.xi_star.unwrap_or(0.0),
+        ];
+        for (k, v) in values.iter().enumerate() {
+            let x0 = left + g as f64 * group + k as f64 * bar;
+            s.push_str(&format!(
+                "<rect class=\"bar\" data-rank=\"{}\" data-criterion=\"{}\" x=\"{x0:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"/>\n",
+                g + 1,
+                ["xi1", "xi2", "xi3", "xi*"][k],
+                y(*v),
+                bar * 0.9,
+                (h - bottom) - y(*v),
+                colours[k]
+            ));
+        }
+        s.push_str(&format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">#{} {}</text>\n",
+            left + g as f64 * group + 2.0 * bar,
+            h - bottom + 14.0,
+            g + 1,
+            escape(&format!("{:?}", r.candidate.index))
+        ));
+    }
+    s.push_str(&format!(
+        "<text x=\"{left}\" y=\"{:.1}\">xi1 blue, xi2 orange, xi3 green, xi* black</text>\n</svg>\n",
+        h - 6.0
+    ));
+    s
+}

@@ -1,0 +1,205 @@
+// The report's 3-D view: a plain canvas 2-D renderer (perspective, painter's order), no
+// libraries. DATA is the scene the report embeds (crates/report/src/lib.rs).
+(function () {
+  "use strict";
+  // `#only-ID` in the address shows that section alone (for screenshots and printing).
+  if (location.hash.startsWith("#only-")) {
+    const keep = location.hash.slice(6);
+    document.querySelectorAll("body > section, body > h1, body > p").forEach((el) => {
+      if (el.id !== keep) el.style.display = "none";
+    });
+  }
+  const D = DATA;
+  const cv = document.getElementById("view");
+  const ctx = cv.getContext("2d");
+  const slider = document.getElementById("pose");
+  const trackSel = document.getElementById("track");
+  const poseLabel = document.getElementById("pose-label");
+  const show = { meshes: true, candidates: true, robot: true };
+  const STATUS_COLOURS = {
+    outside_platform: "#bbbbbb", pruned: "#d9d9d9", infeasible: "#e08060",
+    collision: "#b0308f", feasible: "#2a9d4a",
+  };
+  const STATION_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+    "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
+
+  // Bounds of everything drawn, for the initial camera.
+  const all = [];
+  D.poses.forEach((p) => all.push(p.slice(0, 3)));
+  D.bases.forEach((b) => all.push(b.at));
+  (D.candidates || []).forEach((c) => all.push(c.slice(0, 3)));
+  let lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  all.forEach((p) => { for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], p[k]); hi[k] = Math.max(hi[k], p[k]); } });
+  const centre = [0, 1, 2].map((k) => 0.5 * (lo[k] + hi[k]));
+  const extent = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1000);
+  const cam = { yaw: -0.6, pitch: 0.45, dist: 1.7 * extent, target: centre.slice() };
+  const PRESETS = {
+    front: [0, 0], side: [Math.PI / 2, 0], top: [0, Math.PI / 2 - 1e-3], iso: [-0.6, 0.45],
+  };
+
+  function basis() {
+    const cy = Math.cos(cam.yaw), sy = Math.sin(cam.yaw);
+    const cp = Math.cos(cam.pitch), sp = Math.sin(cam.pitch);
+    // right, forward (into the screen), up
+    return { r: [cy, sy, 0], f: [-sy * cp, cy * cp, sp], u: [sy * sp, -cy * sp, cp] };
+  }
+  function project(p, b) {
+    const d = [p[0] - cam.target[0], p[1] - cam.target[1], p[2] - cam.target[2]];
+    const x = d[0] * b.r[0] + d[1] * b.r[1] + d[2] * b.r[2];
+    const y = d[0] * b.f[0] + d[1] * b.f[1] + d[2] * b.f[2];
+    const z = d[0] * b.u[0] + d[1] * b.u[1] + d[2] * b.u[2];
+    const depth = Math.max(cam.dist + y, 1);
+    const s = (0.9 * cv.height * 1.6) / depth;
+    return [cv.width / 2 + x * s, cv.height / 2 - z * s, depth, s];
+  }
+  function xiColour(x) {
+    // feasible: green (best, small xi*) to yellow (large)
+    const t = Math.max(0, Math.min(1, x));
+    const r = Math.round(40 + 200 * t), g = Math.round(160 + 40 * t);
+    return `rgb(${r},${g},60)`;
+  }
+  function station(i) {
+    for (let s = 0; s < D.stations.length; s++) if (D.stations[s].poses.includes(i)) return s;
+    return -1;
+  }
+  const poseStation = D.poses.map((_, i) => station(i));
+
+  function draw() {
+    const b = basis();
+    ctx.fillStyle = "#ffffff";
+    ctx.fillRect(0, 0, cv.width, cv.height);
+    const items = []; // [depth, fn]
+    if (show.meshes) {
+      const light = b.f;
+      D.meshes.forEach((m) => {
+        const t = m.tri;
+        const base = m.role === "part" ? [120, 150, 200] : [170, 160, 140];
+        // Obstacles are see-through: walls are large and the painter's order coarse.
+        const alpha = m.role === "part" ? 0.7 : 0.3;
+        for (let i = 0; i + 8 < t.length; i += 9) {
+          const a = [t[i], t[i + 1], t[i + 2]], c = [t[i + 3], t[i + 4], t[i + 5]], e = [t[i + 6], t[i + 7], t[i + 8]];
+          const u = [c[0] - a[0], c[1] - a[1], c[2] - a[2]], v = [e[0] - a[0], e[1] - a[1], e[2] - a[2]];
+          const n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+          const nl = Math.hypot(n[0], n[1], n[2]) || 1;
+          const shade = 0.45 + 0.55 * Math.abs((n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) / nl);
+          const pa = project(a, b), pc = project(c, b), pe = project(e, b);
+          const col = `rgba(${Math.round(base[0] * shade)},${Math.round(base[1] * shade)},${Math.round(base[2] * shade)},${alpha})`;
+          items.push([(pa[2] + pc[2] + pe[2]) / 3, () => {
+            ctx.fillStyle = col; ctx.beginPath(); ctx.moveTo(pa[0], pa[1]); ctx.lineTo(pc[0], pc[1]);
+            ctx.lineTo(pe[0], pe[1]); ctx.closePath(); ctx.fill();
+          }]);
+        }
+      });
+    }
+    if (show.candidates && D.candidates) {
+      D.candidates.forEach((c) => {
+        const p = project(c, b);
+        const status = D.statuses[c[3]];
+        const col = status === "feasible" ? xiColour(c[4]) : STATUS_COLOURS[status];
+        const size = status === "feasible" ? 5 : 2.5;
+        items.push([p[2], () => { ctx.fillStyle = col; ctx.fillRect(p[0] - size / 2, p[1] - size / 2, size, size); }]);
+      });
+    }
+    // The path: surface points (coloured by station), gun axes, stroke order.
+    D.poses.forEach((q, i) => {
+      const tcp = project(q, b), tip = project([q[0] + q[3] * D.standoff, q[1] + q[4] * D.standoff, q[2] + q[5] * D.standoff], b);
+      const s = poseStation[i];
+      const col = s >= 0 ? STATION_COLOURS[s % STATION_COLOURS.length] : "#333333";
+      // The surface point lies on the part's face: drawn a little nearer than it, not under it.
+      items.push([Math.min(tcp[2], tip[2]) - 60, () => {
+        ctx.strokeStyle = "rgba(60,60,60,0.5)"; ctx.lineWidth = 1; ctx.beginPath();
+        ctx.moveTo(tcp[0], tcp[1]); ctx.lineTo(tip[0], tip[1]); ctx.stroke();
+        ctx.fillStyle = col; ctx.beginPath(); ctx.arc(tip[0], tip[1], 3.5, 0, 2 * Math.PI); ctx.fill();
+      }]);
+    });
+    D.strokes.forEach(([s, e]) => {
+      for (let i = s; i + 1 < e; i++) {
+        const a = project(D.poses[i], b), c = project(D.poses[i + 1], b);
+        items.push([(a[2] + c[2]) / 2 - 1, () => {
+          ctx.strokeStyle = "#222222"; ctx.lineWidth = 1.5; ctx.beginPath();
+          ctx.moveTo(a[0], a[1]); ctx.lineTo(c[0], c[1]); ctx.stroke();
+        }]);
+      }
+    });
+    // The robot at the chosen pose of the chosen track.
+    const tr = D.tracks[Number(trackSel.value)] || null;
+    if (show.robot && tr) {
+      const k = Math.min(Number(slider.value), tr.poses.length - 1);
+      poseLabel.textContent = `pose ${tr.poses[k]} (${k + 1} of ${tr.poses.length})`;
+      const caps = tr.capsules[k];
+      for (let i = 0; i + 6 < caps.length; i += 7) {
+        const a = project(caps.slice(i, i + 3), b), c = project(caps.slice(i + 3, i + 6), b);
+        const w = Math.max(2, 2 * caps[i + 6] * Math.min(a[3], c[3]));
+        items.push([(a[2] + c[2]) / 2 - 5, () => {
+          ctx.strokeStyle = "rgba(230,120,20,0.8)"; ctx.lineCap = "round"; ctx.lineWidth = w;
+          ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(c[0], c[1]); ctx.stroke();
+        }]);
+      }
+      const chain = tr.chain[k];
+      items.push([-1e9, () => {
+        ctx.strokeStyle = "#402000"; ctx.lineWidth = 2; ctx.lineCap = "round"; ctx.beginPath();
+        for (let i = 0; i + 2 < chain.length; i += 3) {
+          const p = project(chain.slice(i, i + 3), b);
+          if (i === 0) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]);
+        }
+        ctx.stroke();
+      }]);
+    }
+    items.sort((x, y) => y[0] - x[0]);
+    items.forEach((it) => it[1]());
+    // Bases and the route on top.
+    if (D.route.length > 1) {
+      ctx.setLineDash([6, 4]); ctx.strokeStyle = "#555555"; ctx.lineWidth = 1.5; ctx.beginPath();
+      D.route.forEach((p, i) => { const q = project(p, b); if (i === 0) ctx.moveTo(q[0], q[1]); else ctx.lineTo(q[0], q[1]); });
+      ctx.stroke(); ctx.setLineDash([]);
+    }
+    D.bases.forEach((base) => {
+      const p = project(base.at, b);
+      ctx.lineWidth = 2.5;
+      ctx.strokeStyle = base.kind === "naive" ? "#777777" : (base.kind === "station" ? STATION_COLOURS[base.station % STATION_COLOURS.length] : "#0044cc");
+      ctx.beginPath(); ctx.arc(p[0], p[1], base.kind === "best" ? 9 : 7, 0, 2 * Math.PI); ctx.stroke();
+      ctx.fillStyle = "#111111"; ctx.font = "12px sans-serif"; ctx.fillText(base.label, p[0] + 11, p[1] - 8);
+    });
+    // Axes triad at the lower left.
+    const o = [50, cv.height - 50];
+    [["x", [1, 0, 0], "#cc0000"], ["y", [0, 1, 0], "#008800"], ["z", [0, 0, 1], "#0000cc"]].forEach(([n, v, col]) => {
+      const dx = v[0] * b.r[0] + v[1] * b.r[1] + v[2] * b.r[2], dz = v[0] * b.u[0] + v[1] * b.u[1] + v[2] * b.u[2];
+      ctx.strokeStyle = col; ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(o[0], o[1]);
+      ctx.lineTo(o[0] + 30 * dx, o[1] - 30 * dz); ctx.stroke();
+      ctx.fillStyle = col; ctx.fillText(n, o[0] + 34 * dx, o[1] - 34 * dz);
+    });
+  }
+
+  function setTrack() {
+    const tr = D.tracks[Number(trackSel.value)];
+    slider.max = tr ? tr.poses.length - 1 : 0;
+    slider.value = Math.min(Number(slider.value), slider.max);
+    draw();
+  }
+  D.tracks.forEach((t, i) => { const o = document.createElement("option"); o.value = i; o.textContent = t.label; trackSel.appendChild(o); });
+  trackSel.addEventListener("change", setTrack);
+  slider.addEventListener("input", draw);
+  document.querySelectorAll("[data-view]").forEach((el) => el.addEventListener("click", () => {
+    const [yaw, pitch] = PRESETS[el.dataset.view]; cam.yaw = yaw; cam.pitch = pitch; cam.target = centre.slice(); draw();
+  }));
+  document.querySelectorAll("[data-show]").forEach((el) => el.addEventListener("change", () => { show[el.dataset.show] = el.checked; draw(); }));
+  let drag = null;
+  cv.addEventListener("contextmenu", (e) => e.preventDefault());
+  cv.addEventListener("mousedown", (e) => { drag = { x: e.clientX, y: e.clientY, pan: e.shiftKey || e.button === 2 }; });
+  window.addEventListener("mouseup", () => { drag = null; });
+  window.addEventListener("mousemove", (e) => {
+    if (!drag) return;
+    const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+    drag.x = e.clientX; drag.y = e.clientY;
+    if (drag.pan) {
+      const b = basis(), s = cam.dist / (0.9 * cv.height * 1.6);
+      for (let k = 0; k < 3; k++) cam.target[k] += (-dx * b.r[k] + dy * b.u[k]) * s;
+    } else {
+      cam.yaw -= dx * 0.01;
+      cam.pitch = Math.max(-Math.PI / 2 + 1e-3, Math.min(Math.PI / 2 - 1e-3, cam.pitch + dy * 0.01));
+    }
+    draw();
+  });
+  cv.addEventListener("wheel", (e) => { e.preventDefault(); cam.dist *= Math.exp(e.deltaY * 0.001); draw(); }, { passive: false });
+  setTrack();
+})();
