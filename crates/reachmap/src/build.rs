@@ -23,7 +23,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use crate::grid::{
-    AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout, box_dilated, canonical,
+    AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout, box_dilated,
     direction_bound, encode_offsets,
 };
 
@@ -274,6 +274,7 @@ pub fn build(
         .map(|(q4, q5)| wrist_transform(model, q4, q5))
         .collect();
     let layout = SphereLayout::new(&grid);
+    let geometry = Geometry::new(&grid, eps_p);
     let done = std::sync::atomic::AtomicUsize::new(0);
 
     // A few large chunks of Phi slices, one accumulator each (an accumulator is the whole map).
@@ -293,20 +294,15 @@ pub fn build(
                 let rp = br * rot_z(phi_row);
                 // Wrist contributions of this slice, then q2 outermost: for one q2 the flange
                 // stays within the wrist's reach, so the cells touched stay in cache.
-                let slice: Vec<(Vector3<f64>, Vector3<f64>)> = wrists
-                    .iter()
-                    .map(|w| {
-                        (
-                            rp * w.translation.vector + bt,
-                            rp * w.rotation.matrix().column(2),
-                        )
-                    })
-                    .collect();
+                let slice = Slice::new(&wrists, &rp, &bt);
+                let mut located = Located::default();
                 for i in 0..n_q2 {
                     let (s, c) = (q2_lo + off2 + d_q2 * i as f64).sin_cos();
                     let u = br * Vector3::new(c * t2.x - s * t2.y, s * t2.x + c * t2.y, t2.z);
-                    for (k, a) in &slice {
-                        mark(&grid, &layout, &mut acc, &(k + u), a, eps_p);
+                    for start in (0..slice.len()).step_by(CHUNK) {
+                        let n = CHUNK.min(slice.len() - start);
+                        locate(&geometry, &slice, start, n, &u, &mut located);
+                        mark(&grid, &layout, &mut acc, &located, n);
                     }
                 }
                 acc.samples += (n_q2 * slice.len()) as u64;
@@ -337,44 +333,174 @@ pub fn build(
     })
 }
 
-#[inline(always)]
-fn mark(
-    grid: &Grid,
-    layout: &SphereLayout,
-    acc: &mut Acc,
-    p: &Vector3<f64>,
-    a: &Vector3<f64>,
-    eps_p: f64,
-) {
-    let c = canonical(p, a);
-    let Some((ir, iz)) = grid.position_cell(c.r_mm, c.z_mm) else {
-        return;
-    };
-    let (row, bit) = grid.direction_cell(&c.a_rel);
-    // A unit vector's cell always meets the sphere (tested in `grid`); queries agree.
-    let Some(index) = layout.index(row, bit) else {
-        return;
-    };
-    let (word, mask) = (index / 64, 1u64 << (index % 64));
-    let cell = Grid::azimuth_cell(&c.a_rel);
-    let words = layout.words();
-    // sin psi0 in f32, to the nearest; the dilation widens by more than the rounding.
-    let s = c.psi_sc.0 as f32;
-    for side in 0..2 {
-        let on_side = if side == 0 {
-            p.x >= -eps_p
-        } else {
-            p.x <= eps_p
+/// Samples located per batch: enough to fill the vector units, few enough to stay in L1.
+const CHUNK: usize = 128;
+
+/// One Phi slice's wrist contributions, as structure of arrays: flange offset `k` (before the
+/// upper arm's `U(q2)`) and flange z axis `a`, mm and unit vectors in the arm's frame at q1 = 0.
+struct Slice {
+    k: [Vec<f64>; 3],
+    a: [Vec<f64>; 3],
+}
+
+impl Slice {
+    fn new(wrists: &[Pose], rp: &nalgebra::Matrix3<f64>, bt: &Vector3<f64>) -> Slice {
+        let mut s = Slice {
+            k: std::array::from_fn(|_| Vec::with_capacity(wrists.len())),
+            a: std::array::from_fn(|_| Vec::with_capacity(wrists.len())),
         };
-        if !on_side {
+        for w in wrists {
+            let k = rp * w.translation.vector + bt;
+            let a = rp * w.rotation.matrix().column(2);
+            for j in 0..3 {
+                s.k[j].push(k[j]);
+                s.a[j].push(a[j]);
+            }
+        }
+        s
+    }
+
+    fn len(&self) -> usize {
+        self.k[0].len()
+    }
+}
+
+/// The grid's numbers the locating loop needs, as plain floats.
+struct Geometry {
+    cell_mm: f64,
+    z_min_mm: f64,
+    n_r: f64,
+    n_z: f64,
+    n_z_cells: u32,
+    n_d: f64,
+    n_d_cells: u32,
+    eps_p: f64,
+}
+
+impl Geometry {
+    fn new(grid: &Grid, eps_p: f64) -> Geometry {
+        Geometry {
+            cell_mm: grid.cell_mm,
+            z_min_mm: grid.z_min_mm,
+            n_r: grid.n_r as f64,
+            n_z: grid.n_z as f64,
+            n_z_cells: grid.n_z as u32,
+            n_d: grid.n_d as f64,
+            n_d_cells: grid.n_d as u32,
+            eps_p,
+        }
+    }
+}
+
+/// Where a batch of samples falls: per sample the position cell `ir * n_z + iz` (`u32::MAX`
+/// outside the grid), the dense direction cell `(ix * n_d + iy) * n_d + iz` of the canonical
+/// direction, the azimuth cell, the sides (bit 0: side 0, bit 1: side 1) and `sin psi0` in f32.
+struct Located {
+    cell: [u32; CHUNK],
+    dense: [u32; CHUNK],
+    azimuth: [u8; CHUNK],
+    sides: [u8; CHUNK],
+    s: [f32; CHUNK],
+}
+
+impl Default for Located {
+    fn default() -> Self {
+        Located {
+            cell: [0; CHUNK],
+            dense: [0; CHUNK],
+            azimuth: [0; CHUNK],
+            sides: [0; CHUNK],
+            s: [0.0; CHUNK],
+        }
+    }
+}
+
+/// Locates samples `start..start + n` of `slice` with the upper arm at `u`: the canonical form
+/// ([`canonical`]) and the cells of [`Grid::position_cell`], [`Grid::direction_cell`] and
+/// [`Grid::azimuth_cell`], by the same arithmetic in the same order (so the same bits), in a
+/// branch-free loop the compiler vectorises; with AVX2 when the processor has it.
+fn locate(g: &Geometry, slice: &Slice, start: usize, n: usize, u: &Vector3<f64>, out: &mut Located) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2 (checked just above).
+        unsafe { locate_avx2(g, slice, start, n, u, out) };
+        return;
+    }
+    locate_lanes(g, slice, start, n, u, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn locate_avx2(g: &Geometry, slice: &Slice, start: usize, n: usize, u: &Vector3<f64>, out: &mut Located) {
+    locate_lanes(g, slice, start, n, u, out);
+}
+
+#[inline(always)]
+fn locate_lanes(g: &Geometry, slice: &Slice, start: usize, n: usize, u: &Vector3<f64>, out: &mut Located) {
+    let r = start..start + n;
+    let (kx, ky, kz) = (&slice.k[0][r.clone()], &slice.k[1][r.clone()], &slice.k[2][r.clone()]);
+    let (ax, ay, az) = (&slice.a[0][r.clone()], &slice.a[1][r.clone()], &slice.a[2][r]);
+    let top = g.n_d - 1.0;
+    let az_top = (crate::grid::AZIMUTH_AXIS_CELLS - 1) as f64;
+    let az_n = crate::grid::AZIMUTH_AXIS_CELLS as f64;
+    // `v` clamped to [0, hi] and truncated: what `v.clamp(0.0, hi) as i32` gives (0 for NaN,
+    // which `max` turns into 0), written so that the conversion vectorises.
+    #[inline(always)]
+    fn floor_in(v: f64, hi: f64) -> u32 {
+        let v = v.max(0.0).min(hi);
+        // SAFETY: `v` is finite and within [0, hi], and every `hi` here is below 2^31.
+        unsafe { v.to_int_unchecked::<i32>() as u32 }
+    }
+    for i in 0..n {
+        let (px, py, pz) = (kx[i] + u.x, ky[i] + u.y, kz[i] + u.z);
+        let rr = (px * px + py * py).sqrt();
+        let far = rr > 1e-12;
+        let inv = 1.0 / rr;
+        let c = if far { px * inv } else { 1.0 };
+        let s = if far { py * inv } else { 0.0 };
+        let (a_x, a_y, a_z) = (ax[i] * c + ay[i] * s, -ax[i] * s + ay[i] * c, az[i]);
+        let ir = rr / g.cell_mm;
+        let iz = (pz - g.z_min_mm) / g.cell_mm;
+        let inside = ir >= 0.0 && iz >= 0.0 && ir < g.n_r && iz < g.n_z;
+        let cell = floor_in(ir, g.n_r) * g.n_z_cells + floor_in(iz, g.n_z);
+        out.cell[i] = if inside { cell } else { u32::MAX };
+        let dense = |v: f64| floor_in((v + 1.0) * 0.5 * g.n_d, top);
+        out.dense[i] = (dense(a_x) * g.n_d_cells + dense(a_y)) * g.n_d_cells + dense(a_z);
+        let axis = |v: f64| floor_in((v + 1.0) * 0.5 * az_n, az_top);
+        let n = crate::grid::AZIMUTH_AXIS_CELLS as u32;
+        out.azimuth[i] = ((axis(a_x) * n + axis(a_y)) * n + axis(a_z)) as u8;
+        out.sides[i] = u8::from(px >= -g.eps_p) | (u8::from(px <= g.eps_p) << 1);
+        // sin psi0 in f32, to the nearest; the dilation widens by more than the rounding.
+        out.s[i] = s as f32;
+    }
+}
+
+/// Marks a located batch in the accumulator: its direction bit in each side's block, and its
+/// `sin psi0` (its negative on side 1) in the block's azimuth-cell range.
+fn mark(grid: &Grid, layout: &SphereLayout, acc: &mut Acc, located: &Located, n: usize) {
+    let (words, per_side) = (layout.words(), grid.n_r * grid.n_z);
+    for i in 0..n {
+        let cell = located.cell[i];
+        if cell == u32::MAX {
             continue;
         }
-        let b = grid.block(side, ir, iz);
-        acc.bits[b * words + word] |= mask;
-        let u = if side == 0 { s } else { -s };
-        let i = b * AZIMUTH_CELLS + cell;
-        acc.umin[i] = acc.umin[i].min(u);
-        acc.umax[i] = acc.umax[i].max(u);
+        // A unit vector's cell always meets the sphere (tested in `grid`); queries agree.
+        let Some(index) = layout.dense_index(located.dense[i] as usize) else {
+            continue;
+        };
+        let (word, mask) = (index / 64, 1u64 << (index % 64));
+        let s = located.s[i];
+        for side in 0..2 {
+            if located.sides[i] & (1 << side) == 0 {
+                continue;
+            }
+            let b = side * per_side + cell as usize;
+            acc.bits[b * words + word] |= mask;
+            let u = if side == 0 { s } else { -s };
+            let j = b * AZIMUTH_CELLS + usize::from(located.azimuth[i]);
+            acc.umin[j] = acc.umin[j].min(u);
+            acc.umax[j] = acc.umax[j].max(u);
+        }
     }
 }
 

@@ -296,7 +296,13 @@ impl SphereLayout {
     /// Packed index of the dense cell (`row`, `bit`), if it meets the sphere.
     #[inline]
     pub fn index(&self, row: usize, bit: u32) -> Option<usize> {
-        let i = self.indices[row * self.n_d + bit.trailing_zeros() as usize];
+        self.dense_index(row * self.n_d + bit.trailing_zeros() as usize)
+    }
+
+    /// Packed index of dense cell `dense` (`row * n_d + bit position`), if it meets the sphere.
+    #[inline]
+    pub fn dense_index(&self, dense: usize) -> Option<usize> {
+        let i = self.indices[dense];
         (i != u16::MAX).then_some(usize::from(i))
     }
 
