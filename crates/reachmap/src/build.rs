@@ -516,30 +516,34 @@ fn dilate(grid: &Grid, layout: &SphereLayout, acc: &Acc, eps_p: f64, eps_a0: f64
     let words = layout.words();
     let mut dir = vec![0u64; acc.bits.len()];
     let mut filled = vec![false; grid.blocks()];
-    let mut dense = vec![0u32; rows];
     let mut az = vec![[f64::INFINITY, f64::NEG_INFINITY]; grid.blocks() * AZIMUTH_CELLS];
-    for side in 0..2 {
-        for ir in 0..grid.n_r {
-            let r_lo = ir as f64 * grid.cell_mm;
-            let (k, margin) = match direction_bound(r_lo, eps_p, eps_a0) {
-                Some(ea) => ((ea / cd).ceil() as usize, 3.0 * eps_p / (r_lo - eps_p)),
-                None => (usize::MAX, PI),
-            };
-            for iz in 0..grid.n_z {
-                let b = grid.block(side, ir, iz);
+    // Directions, block by block in parallel (each block's result depends on it alone).
+    dir.par_chunks_mut(words)
+        .zip(filled.par_iter_mut())
+        .zip(az.par_chunks_mut(AZIMUTH_CELLS))
+        .enumerate()
+        .for_each_init(
+            || vec![0u32; rows],
+            |dense, (b, ((out, filled), az))| {
+                let ir = (b % (grid.n_r * grid.n_z)) / grid.n_z;
                 let src = &acc.bits[b * words..(b + 1) * words];
                 if src.iter().all(|&w| w == 0) {
-                    continue;
+                    return;
                 }
-                filled[b] = true;
+                *filled = true;
+                let r_lo = ir as f64 * grid.cell_mm;
+                let (k, margin) = match direction_bound(r_lo, eps_p, eps_a0) {
+                    Some(ea) => ((ea / cd).ceil() as usize, 3.0 * eps_p / (r_lo - eps_p)),
+                    None => (usize::MAX, PI),
+                };
                 if k >= n_d {
                     dense.copy_from_slice(layout.masks());
                 } else {
-                    layout.unpack(src, &mut dense);
-                    dense = box_dilated(&dense, n_d, k);
+                    layout.unpack(src, dense);
+                    *dense = box_dilated(dense, n_d, k);
                 }
-                layout.pack(&dense, &mut dir[b * words..(b + 1) * words]);
-                for cell in 0..AZIMUTH_CELLS {
+                layout.pack(dense, out);
+                for (cell, iv) in az.iter_mut().enumerate() {
                     let i = b * AZIMUTH_CELLS + cell;
                     if acc.umin[i] > acc.umax[i] {
                         continue;
@@ -549,11 +553,10 @@ fn dilate(grid: &Grid, layout: &SphereLayout, acc: &Acc, eps_p: f64, eps_a0: f64
                         (f64::from(acc.umin[i]) - 1e-7).clamp(-1.0, 1.0).asin() - margin,
                         (f64::from(acc.umax[i]) + 1e-7).clamp(-1.0, 1.0).asin() + margin,
                     );
-                    az[i] = if hi - lo >= TAU { [-PI, PI] } else { [lo, hi] };
+                    *iv = if hi - lo >= TAU { [-PI, PI] } else { [lo, hi] };
                 }
-            }
-        }
-    }
+            },
+        );
     // Positions, block by block in parallel.
     let kp = (eps_p / grid.cell_mm).ceil() as i64;
     let mut bits = vec![0u64; grid.blocks() * words];
