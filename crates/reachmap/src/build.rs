@@ -23,8 +23,8 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use crate::grid::{
-    AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout, box_dilated,
-    direction_bound, encode_offsets,
+    AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout, box_dilated, direction_bound,
+    encode_offsets,
 };
 
 /// Resolution of a map build.
@@ -419,7 +419,14 @@ impl Default for Located {
 /// ([`canonical`]) and the cells of [`Grid::position_cell`], [`Grid::direction_cell`] and
 /// [`Grid::azimuth_cell`], by the same arithmetic in the same order (so the same bits), in a
 /// branch-free loop the compiler vectorises; with AVX2 when the processor has it.
-fn locate(g: &Geometry, slice: &Slice, start: usize, n: usize, u: &Vector3<f64>, out: &mut Located) {
+fn locate(
+    g: &Geometry,
+    slice: &Slice,
+    start: usize,
+    n: usize,
+    u: &Vector3<f64>,
+    out: &mut Located,
+) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2 (checked just above).
@@ -431,15 +438,37 @@ fn locate(g: &Geometry, slice: &Slice, start: usize, n: usize, u: &Vector3<f64>,
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn locate_avx2(g: &Geometry, slice: &Slice, start: usize, n: usize, u: &Vector3<f64>, out: &mut Located) {
+fn locate_avx2(
+    g: &Geometry,
+    slice: &Slice,
+    start: usize,
+    n: usize,
+    u: &Vector3<f64>,
+    out: &mut Located,
+) {
     locate_lanes(g, slice, start, n, u, out);
 }
 
 #[inline(always)]
-fn locate_lanes(g: &Geometry, slice: &Slice, start: usize, n: usize, u: &Vector3<f64>, out: &mut Located) {
+fn locate_lanes(
+    g: &Geometry,
+    slice: &Slice,
+    start: usize,
+    n: usize,
+    u: &Vector3<f64>,
+    out: &mut Located,
+) {
     let r = start..start + n;
-    let (kx, ky, kz) = (&slice.k[0][r.clone()], &slice.k[1][r.clone()], &slice.k[2][r.clone()]);
-    let (ax, ay, az) = (&slice.a[0][r.clone()], &slice.a[1][r.clone()], &slice.a[2][r]);
+    let (kx, ky, kz) = (
+        &slice.k[0][r.clone()],
+        &slice.k[1][r.clone()],
+        &slice.k[2][r.clone()],
+    );
+    let (ax, ay, az) = (
+        &slice.a[0][r.clone()],
+        &slice.a[1][r.clone()],
+        &slice.a[2][r],
+    );
     let top = g.n_d - 1.0;
     let az_top = (crate::grid::AZIMUTH_AXIS_CELLS - 1) as f64;
     let az_n = crate::grid::AZIMUTH_AXIS_CELLS as f64;
