@@ -301,7 +301,12 @@ pub fn build(
                     let u = br * Vector3::new(c * t2.x - s * t2.y, s * t2.x + c * t2.y, t2.z);
                     for start in (0..slice.len()).step_by(CHUNK) {
                         let n = CHUNK.min(slice.len() - start);
-                        locate(&geometry, &slice, start, n, &u, &mut located);
+                        let batch = Batch {
+                            slice: &slice,
+                            range: start..start + n,
+                            u,
+                        };
+                        locate(&geometry, &batch, &mut located);
                         mark(&grid, &layout, &mut acc, &located, n);
                     }
                 }
@@ -415,50 +420,37 @@ impl Default for Located {
     }
 }
 
-/// Locates samples `start..start + n` of `slice` with the upper arm at `u`: the canonical form
-/// ([`canonical`]) and the cells of [`Grid::position_cell`], [`Grid::direction_cell`] and
-/// [`Grid::azimuth_cell`], by the same arithmetic in the same order (so the same bits), in a
-/// branch-free loop the compiler vectorises; with AVX2 when the processor has it.
-fn locate(
-    g: &Geometry,
-    slice: &Slice,
-    start: usize,
-    n: usize,
-    u: &Vector3<f64>,
-    out: &mut Located,
-) {
+/// A batch of samples: `range` of a slice's wrist samples with the upper arm at `u`.
+struct Batch<'a> {
+    slice: &'a Slice,
+    range: std::ops::Range<usize>,
+    u: Vector3<f64>,
+}
+
+/// Locates a batch: the canonical form ([`canonical`]) and the cells of
+/// [`Grid::position_cell`], [`Grid::direction_cell`] and [`Grid::azimuth_cell`], by the same
+/// arithmetic in the same order (so the same bits), in a branch-free loop the compiler
+/// vectorises; with AVX2 when the processor has it.
+fn locate(g: &Geometry, batch: &Batch, out: &mut Located) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2 (checked just above).
-        unsafe { locate_avx2(g, slice, start, n, u, out) };
+        unsafe { locate_avx2(g, batch, out) };
         return;
     }
-    locate_lanes(g, slice, start, n, u, out);
+    locate_lanes(g, batch, out);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn locate_avx2(
-    g: &Geometry,
-    slice: &Slice,
-    start: usize,
-    n: usize,
-    u: &Vector3<f64>,
-    out: &mut Located,
-) {
-    locate_lanes(g, slice, start, n, u, out);
+fn locate_avx2(g: &Geometry, batch: &Batch, out: &mut Located) {
+    locate_lanes(g, batch, out);
 }
 
 #[inline(always)]
-fn locate_lanes(
-    g: &Geometry,
-    slice: &Slice,
-    start: usize,
-    n: usize,
-    u: &Vector3<f64>,
-    out: &mut Located,
-) {
-    let r = start..start + n;
+fn locate_lanes(g: &Geometry, batch: &Batch, out: &mut Located) {
+    let (slice, r, u) = (batch.slice, batch.range.clone(), &batch.u);
+    let n = r.len();
     let (kx, ky, kz) = (
         &slice.k[0][r.clone()],
         &slice.k[1][r.clone()],

@@ -98,21 +98,12 @@ fn plate(p: &Patch, n: usize) -> Mesh {
     let mut triangles = Vec::new();
     for j in 0..n {
         for i in 0..n {
-            let [a, b, c, d] = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
-            let (a0, b0, c0, d0) = (
-                id(a.0, a.1, 0),
-                id(b.0, b.1, 0),
-                id(c.0, c.1, 0),
-                id(d.0, d.1, 0),
-            );
-            triangles.extend([[a0, b0, c0], [a0, c0, d0]]);
-            let (a1, b1, c1, d1) = (
-                id(a.0, a.1, 1),
-                id(b.0, b.1, 1),
-                id(c.0, c.1, 1),
-                id(d.0, d.1, 1),
-            );
-            triangles.extend([[a1, c1, b1], [a1, d1, c1]]);
+            let quad = |layer| {
+                [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)].map(|(u, v)| id(u, v, layer))
+            };
+            let ([a0, b0, c0, d0], [a1, b1, c1, d1]) = (quad(0), quad(1));
+            // The painted face counter-clockwise seen from outside, the back face the other way.
+            triangles.extend([[a0, b0, c0], [a0, c0, d0], [a1, c1, b1], [a1, d1, c1]]);
         }
     }
     // The boundary of the painted face, counter-clockwise seen from outside; each edge p -> q
