@@ -20,12 +20,16 @@
 use basepos_kinematics::solids::segment_in;
 use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose, Solids};
 use nalgebra::{Translation3, Vector3};
+use rayon::prelude::*;
 
 use crate::scene::{Scene, WorldCapsule};
 
 /// How far any point of a solid may move within the smallest stretch tested, mm: the
 /// clearance is guaranteed to within this.
 pub const SWEEP_TOLERANCE_MM: f64 = 0.5;
+
+/// Poses per piece of a track that [`Cell::track_clearance`] searches on its own (in parallel).
+const CLEARANCE_PIECE_POSES: usize = 8;
 
 /// How close [`Cell::track_clearance`] gets to the true smallest distance `d`, mm: 5 % of it,
 /// at least 2 mm (precise where the robot comes close, cheap where it stays far).
@@ -474,31 +478,56 @@ impl Cell {
             .filter(|&s| !solids[s].is_static())
             .flat_map(|s| (0..self.scene.objects.len()).map(move |o| (s, o)))
             .collect();
-        let mut stack = vec![(sweep.root(), pairs)];
-        while let Some((span, open)) = stack.pop() {
-            let node = sweep.node(span);
-            let mut still = Vec::new();
-            for (s, o) in open {
-                let moving = node.grow[s];
-                let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
-                // Only a distance below `floor + moving - tolerance` can matter: above it, no
-                // configuration of the stretch beats the best by more than the tolerance.
-                let tolerance = clearance_tolerance_mm(floor.min(1e9));
-                let cap = floor + (moving - tolerance).max(0.0);
-                let Some(d) = consider(&mut best, s, o, &node.capsules[s], node.near, cap) else {
-                    continue;
-                };
-                let floor = best.map_or(d, |b| b.distance_mm);
-                let tolerance = clearance_tolerance_mm(floor);
-                let settled = matches!(span, Span::Step(..)) && moving <= tolerance;
-                if d - moving < floor - tolerance && !settled {
-                    still.push((s, o));
+        // The track in pieces of a few poses, searched in parallel, each from the best of the
+        // poses (the pieces share their end poses, so together they hold every step).
+        let last = joints.len() - 1;
+        let pieces: Vec<Span> = (0..last.max(1))
+            .step_by(CLEARANCE_PIECE_POSES)
+            .map(|i| Span::Poses(i, (i + CLEARANCE_PIECE_POSES).min(last)))
+            .collect();
+        let start = best;
+        let found = pieces
+            .into_par_iter()
+            .map(|piece| {
+                let mut best = start;
+                let mut stack = vec![(piece, pairs.clone())];
+                while let Some((span, open)) = stack.pop() {
+                    let node = sweep.node(span);
+                    let mut still = Vec::new();
+                    for &(s, o) in &open {
+                        let moving = node.grow[s];
+                        let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
+                        // Only a distance below `floor + moving - tolerance` can matter: above
+                        // it, no configuration of the stretch beats the best by more than the
+                        // tolerance.
+                        let tolerance = clearance_tolerance_mm(floor.min(1e9));
+                        let cap = floor + (moving - tolerance).max(0.0);
+                        let capsule = &node.capsules[s];
+                        let Some(d) = consider(&mut best, s, o, capsule, node.near, cap) else {
+                            continue;
+                        };
+                        let floor = best.map_or(d, |b| b.distance_mm);
+                        let tolerance = clearance_tolerance_mm(floor);
+                        let settled = matches!(span, Span::Step(..)) && moving <= tolerance;
+                        if d - moving < floor - tolerance && !settled {
+                            still.push((s, o));
+                        }
+                    }
+                    if !still.is_empty() {
+                        sweep.split(span, |part| stack.push((part, still.clone())));
+                    }
                 }
-            }
-            if !still.is_empty() {
-                sweep.split(span, |part| stack.push((part, still.clone())));
-            }
-        }
+                best
+            })
+            .reduce(
+                || start,
+                |a, b| match (a, b) {
+                    (Some(x), Some(y)) if y.distance_mm < x.distance_mm => Some(y),
+                    (None, y) => y,
+                    (x, _) => x,
+                },
+            );
+        best = found;
         best
     }
 }
