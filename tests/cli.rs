@@ -1649,3 +1649,41 @@ fn cover_and_check_reports_hold_their_stations() {
     let bad = basepos(&["plan", &path, "--base", "0,0,0", "--report", "x.html"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// A mesh as another tool exported it (tests/meshes/README.md): metres, and a few zero-area
+/// triangles, which are left out with a note instead of refusing the file.
+#[test]
+fn a_cad_export_with_zero_area_triangles_loads() {
+    let mesh = repo("tests/meshes/crb15000_link_1.stl");
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--no-map",
+        "--top",
+        "0",
+        "--mesh-units",
+        "m",
+        "--obstacle",
+        &mesh,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("4 of 862 triangles have zero area and are left out"),
+        "{err}"
+    );
+    // Read in millimetres it is too small to be a part: the message says which unit to try.
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--no-map",
+        "--obstacle",
+        &mesh,
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--mesh-units m"));
+}

@@ -360,6 +360,14 @@ pub fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> 
         .ok_or_else(|| anyhow::anyhow!("unknown mesh format: name it .stl or .obj"))?;
     let bytes = std::fs::read(file)?;
     let mesh = read_mesh(&bytes, format, units)?;
+    if let Some((first, _)) = mesh.slivers.first() {
+        eprintln!(
+            "note: {}: {} of {} triangles have zero area and are left out (first: triangle {first})",
+            file.display(),
+            mesh.slivers.len(),
+            mesh.slivers.len() + mesh.triangles.len()
+        );
+    }
     let name = file.file_name().map_or_else(
         || file.display().to_string(),
         |n| n.to_string_lossy().into(),

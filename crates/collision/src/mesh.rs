@@ -36,6 +36,10 @@ pub struct Mesh {
     pub vertices: Vec<[f64; 3]>,
     /// Triangles as vertex indices, none degenerate.
     pub triangles: Vec<[u32; 3]>,
+    /// The file's zero-area triangles (its 0-based index, and its vertices): left out of the
+    /// geometry (they add no surface: CAD exports often hold a few), kept for the closedness
+    /// test (their edges pair with their neighbours').
+    pub slivers: Vec<(usize, [u32; 3])>,
 }
 
 /// Length unit of a mesh file.
@@ -119,10 +123,10 @@ pub enum MeshError {
         /// How many vertices there are.
         vertices: usize,
     },
-    /// Triangles of zero area.
+    /// Every triangle has zero area: there is no surface.
     #[error(
-        "{count} of {total} triangles are degenerate (zero area; first: triangle {first}): \
-         repair the mesh (remove zero-area faces) and export it again"
+        "all {count} of {total} triangles are degenerate (zero area; first: triangle {first}): \
+         the mesh has no surface; export it again"
     )]
     Degenerate {
         /// How many.
@@ -144,6 +148,9 @@ pub enum MeshError {
 
 /// Reads a mesh file's bytes in `format` and `units`, and checks it.
 pub fn read_mesh(bytes: &[u8], format: MeshFormat, units: MeshUnits) -> Result<Mesh, MeshError> {
+    if bytes.is_empty() {
+        return Err(MeshError::Empty);
+    }
     let (vertices, triangles) = match format {
         MeshFormat::Stl => read_stl(bytes)?,
         MeshFormat::Obj => read_obj(bytes)?,
@@ -276,7 +283,7 @@ fn checked(
     }
     let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
     let mut out = Vec::with_capacity(triangles.len());
-    let (mut degenerate, mut first) = (0, None);
+    let mut slivers = Vec::new();
     for (t, tri) in triangles.iter().enumerate() {
         if let Some(&v) = tri.iter().find(|&&v| v >= vertices.len()) {
             return Err(MeshError::BadIndex {
@@ -294,17 +301,16 @@ fn checked(
             || ids[0] == ids[2]
             || area2.partial_cmp(&(1e-12 * extent * extent)) != Some(std::cmp::Ordering::Greater)
         {
-            degenerate += 1;
-            first.get_or_insert(t);
+            slivers.push((t, ids));
             continue;
         }
         out.push(ids);
     }
-    if let Some(first) = first {
+    if out.is_empty() {
         return Err(MeshError::Degenerate {
-            count: degenerate,
+            count: slivers.len(),
             total: triangles.len(),
-            first,
+            first: slivers.first().map_or(0, |s| s.0),
         });
     }
     if extent > MAX_EXTENT_MM {
@@ -322,6 +328,7 @@ fn checked(
     Ok(Mesh {
         vertices: merged,
         triangles: out,
+        slivers,
     })
 }
 
@@ -332,6 +339,7 @@ impl Mesh {
         let mut directed: Vec<u64> = self
             .triangles
             .iter()
+            .chain(self.slivers.iter().map(|(_, t)| t))
             .flat_map(|t| (0..3).map(move |k| u64::from(t[k]) << 32 | u64::from(t[(k + 1) % 3])))
             .collect();
         directed.sort_unstable();
@@ -356,7 +364,8 @@ impl Mesh {
 
     /// The same mesh with every triangle turned the other way.
     pub fn flipped(mut self) -> Mesh {
-        for t in &mut self.triangles {
+        let slivers = self.slivers.iter_mut().map(|(_, t)| t);
+        for t in self.triangles.iter_mut().chain(slivers) {
             t.swap(1, 2);
         }
         self
@@ -390,17 +399,25 @@ impl Mesh {
         Mesh {
             vertices,
             triangles,
+            slivers: Vec::new(),
         }
     }
 
-    /// The mesh as binary STL bytes (f32 coordinates), for examples and tests.
+    /// The mesh as binary STL bytes (f32 coordinates; slivers included), for examples and
+    /// tests.
     pub fn to_binary_stl(&self) -> Vec<u8> {
         let mut out = vec![0u8; 80];
         out[..18].copy_from_slice(b"basepos binary STL");
-        out.extend((self.triangles.len() as u32).to_le_bytes());
-        for t in &self.triangles {
+        let all: Vec<&[u32; 3]> = self
+            .triangles
+            .iter()
+            .chain(self.slivers.iter().map(|(_, t)| t))
+            .collect();
+        out.extend((all.len() as u32).to_le_bytes());
+        for t in all {
             let [a, b, c] = t.map(|i| nalgebra::Vector3::from(self.vertices[i as usize]));
-            let n = (b - a).cross(&(c - a)).normalize();
+            let n = (b - a).cross(&(c - a));
+            let n = if n.norm() > 0.0 { n.normalize() } else { n };
             for v in [n, a, b, c] {
                 for x in v.iter() {
                     out.extend((*x as f32).to_le_bytes());
@@ -418,6 +435,26 @@ mod tests {
 
     fn cube() -> Mesh {
         Mesh::cuboid([0.0; 3], [100.0, 200.0, 300.0])
+    }
+
+    #[test]
+    fn a_sliver_keeps_a_closed_mesh_closed() {
+        // A box whose top face is split by a collinear point on one edge: the sliver (two
+        // corners and the point between them) is left out of the geometry but its edges still
+        // pair with its neighbours', so the box stays a solid.
+        let mut m = cube();
+        m.vertices.push([50.0, 0.0, 300.0]);
+        let e = (m.vertices.len() - 1) as u32;
+        // The top face is [4, 5, 7], [4, 7, 6]; its edge 4-5 runs along y = 0 at z = 300.
+        let top = m.triangles.iter().position(|t| *t == [4, 5, 7]).unwrap();
+        m.triangles[top] = [4, e, 7];
+        m.triangles.push([e, 5, 7]);
+        m.slivers.push((99, [4, 5, e]));
+        let bytes = m.to_binary_stl();
+        let back = read_mesh(&bytes, MeshFormat::Stl, MeshUnits::Millimetres).unwrap();
+        assert_eq!(back.slivers.len(), 1);
+        assert_eq!(back.triangles.len(), 13);
+        assert!(back.is_closed());
     }
 
     #[test]
@@ -472,14 +509,19 @@ mod tests {
             err(b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", MeshFormat::Obj),
             MeshError::NotFinite { vertex: 1, .. } | MeshError::Unreadable { .. }
         ));
+        // A zero-area triangle among others is left out (and kept for the topology); a mesh
+        // of nothing else has no surface.
+        let some = b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nv 0 5 0\nf 1 2 4\n";
+        let m = read_mesh(some, MeshFormat::Obj, mm).unwrap();
         assert_eq!(
-            err(
-                b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nv 0 5 0\nf 1 2 4\n",
-                MeshFormat::Obj
-            ),
+            (m.triangles.len(), m.slivers.len(), m.slivers[0].0),
+            (1, 1, 0)
+        );
+        assert_eq!(
+            err(b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", MeshFormat::Obj),
             MeshError::Degenerate {
                 count: 1,
-                total: 2,
+                total: 1,
                 first: 0
             }
         );

@@ -120,6 +120,7 @@ fn plate(p: &Patch, n: usize) -> Mesh {
     Mesh {
         vertices,
         triangles,
+        slivers: Vec::new(),
     }
 }
 
