@@ -170,6 +170,35 @@ fn is_binary_stl(bytes: &[u8]) -> bool {
     }
 }
 
+/// An ASCII STL as the STL reader wants it: exporters also write `SOLID` and `FACET` in capitals,
+/// a bare `solid` without a name, and a byte-order mark or blank lines first. Keywords are
+/// lower-cased (numbers do not mind), the first line is given a name, what comes before it is
+/// dropped.
+fn ascii_stl(bytes: &[u8]) -> Result<Vec<u8>, MeshError> {
+    let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let start = text
+        .iter()
+        .position(|b| !b.is_ascii_whitespace())
+        .unwrap_or(text.len());
+    let mut text = text[start..].to_ascii_lowercase();
+    if !text.starts_with(b"solid") {
+        return Err(MeshError::Unreadable {
+            format: "STL",
+            reason: format!(
+                "{} bytes is neither a binary STL (84 + 50 bytes per triangle, as its header \
+                 counts them) nor an ASCII one (which starts with \"solid\")",
+                bytes.len()
+            ),
+        });
+    }
+    match text.get(5) {
+        Some(b' ') => {}
+        Some(b'\t') => text[5] = b' ',
+        _ => drop(text.splice(5..5, *b" unnamed")),
+    }
+    Ok(text)
+}
+
 fn read_stl(bytes: &[u8]) -> Result<Raw, MeshError> {
     let unreadable = |e: std::io::Error| MeshError::Unreadable {
         format: "STL",
@@ -182,22 +211,13 @@ fn read_stl(bytes: &[u8]) -> Result<Raw, MeshError> {
             return Err(MeshError::TooManyTriangles(n));
         }
     }
-    let mesh = if binary && bytes.starts_with(b"solid") {
+    let mesh = if binary {
         // The STL reader takes a header that starts with "solid" for ASCII: blank it.
         let mut copy = bytes.to_vec();
         copy[..5].fill(b' ');
         stl_io::read_stl(&mut Cursor::new(copy))
-    } else if !binary && !bytes.starts_with(b"solid") {
-        return Err(MeshError::Unreadable {
-            format: "STL",
-            reason: format!(
-                "{} bytes is neither a binary STL (84 + 50 bytes per triangle, as its header \
-                 counts them) nor an ASCII one (which starts with \"solid\")",
-                bytes.len()
-            ),
-        });
     } else {
-        stl_io::read_stl(&mut Cursor::new(bytes))
+        stl_io::read_stl(&mut Cursor::new(ascii_stl(bytes)?))
     }
     .map_err(unreadable)?;
     let vertices = mesh.vertices.iter().map(|v| v.0.map(f64::from)).collect();
@@ -479,6 +499,24 @@ mod tests {
         bytes[..6].copy_from_slice(b"solid ");
         let back = read_mesh(&bytes, MeshFormat::Stl, MeshUnits::Millimetres).unwrap();
         assert_eq!(back.triangles.len(), 12);
+    }
+
+    #[test]
+    fn ascii_stl_as_exporters_write_it() {
+        let body = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 10 0 0\nvertex 0 10 0\n\
+                    endloop\nendfacet\n";
+        for text in [
+            format!("solid\n{body}endsolid\n"),
+            format!("SOLID PART\n{}ENDSOLID PART\n", body.to_uppercase()),
+            format!(
+                "\u{feff}\n  solid x\r\n{}endsolid x\r\n",
+                body.replace('\n', "\r\n")
+            ),
+            format!("solid\t tab\n{body}endsolid\n"),
+        ] {
+            let m = read_mesh(text.as_bytes(), MeshFormat::Stl, MeshUnits::Millimetres);
+            assert_eq!(m.map(|m| m.triangles.len()), Ok(1), "{text:?}");
+        }
     }
 
     #[test]
