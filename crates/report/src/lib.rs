@@ -395,13 +395,17 @@ fn view_section(scene: &Drawn) -> String {
         ("collision", "#b0308f"),
         ("feasible (green: small xi*, yellow: large)", "#2a9d4a"),
     ] {
-        s.push_str(&format!(
-            "<span class=\"swatch\" style=\"background:{colour}\"></span> {name} "
-        ));
+        if scene.candidates.is_some() {
+            s.push_str(&format!(
+                "<span class=\"swatch\" style=\"background:{colour}\"></span> {name} "
+            ));
+        }
     }
-    s.push_str(
-        "; blue ring: best base, grey ring: the paper's naive base; orange: the robot's solids.",
-    );
+    s.push_str(if scene.candidates.is_some() {
+        "; blue ring: best base, grey ring: the paper's naive base; orange: the robot's solids."
+    } else {
+        "Rings: the bases (dashed: the platform's route between stations); orange: the robot's solids."
+    });
     for m in &scene.meshes {
         if m.drawn < m.triangles {
             s.push_str(&format!(
