@@ -2,7 +2,7 @@
 //! libraries' answers in one place each. `docs/json.md` is generated from these types (their
 //! doc comments are the field descriptions; see the test at the end).
 
-use basepos_collision::{Cell, Contact, Other};
+use basepos_collision::{Cell, Contact};
 use basepos_kinematics::Pose;
 use basepos_kinematics::pose::{quaternion_wxyz, ypr_of};
 use basepos_planner::check::{Coverage, Run, SegmentCheck};
@@ -267,18 +267,11 @@ pub struct FailureOut {
 /// The names of a contact's robot solid and of what it touched, and whether the solid is
 /// static (the pedestal: no pose is involved).
 pub fn contact_names(cell: &Cell, c: &Contact) -> (String, String, bool) {
-    let solids = &cell.solids().solids;
-    let other = match c.other {
-        Other::Object(o) => {
-            let obj = &cell.scene().objects[o];
-            format!("{} {}", obj.role.name(), obj.name)
-        }
-        Other::Solid(b) => format!("robot {}", solids[b].name),
-    };
+    let solid = &cell.solids().solids[c.solid];
     (
-        solids[c.solid].name.clone(),
-        other,
-        solids[c.solid].is_static(),
+        solid.name.clone(),
+        cell.name_of(&c.other),
+        solid.is_static(),
     )
 }
 
@@ -358,12 +351,7 @@ impl PlanOut {
     /// The JSON answer of a plan, with the `top` best and, with `all`, every candidate.
     pub fn new(p: &Plan, top: usize, all: bool, speeds: &Speeds, cell: Option<&Cell>) -> PlanOut {
         let at = |c: &basepos_collision::Clearance| {
-            let cell = cell?;
-            let contact = Contact {
-                solid: c.solid,
-                other: Other::Object(c.object),
-            };
-            let (solid, object, _) = contact_names(cell, &contact);
+            let (solid, object, _) = contact_names(cell?, &c.contact());
             Some(ClearanceAt {
                 solid,
                 object,

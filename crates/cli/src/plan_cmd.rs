@@ -79,11 +79,7 @@ fn plan_text(
                 s.push('\n');
             }
             if let (Some(c), Some(cell)) = (&p.best_clearance, cell) {
-                let contact = basepos_collision::Contact {
-                    solid: c.solid,
-                    other: basepos_collision::Other::Object(c.object),
-                };
-                let (solid, object, _) = contact_names(cell, &contact);
+                let (solid, object, _) = contact_names(cell, &c.contact());
                 s.push_str(&format!(
                     "clearance {:.1} mm (at least {:.0} asked): {solid} to {object}, near pose {}\n",
                     c.distance_mm,

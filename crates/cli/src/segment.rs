@@ -352,7 +352,7 @@ fn load_cell(a: &SegmentArgs, model: &Model) -> Result<Option<Arc<Cell>>> {
 }
 
 /// One mesh file as a cell object, named by the file's name.
-pub fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
+fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
     let format = file
         .extension()
         .and_then(|e| e.to_str())

@@ -19,7 +19,7 @@
 
 use basepos_kinematics::solids::segment_in;
 use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose, Solids};
-use nalgebra::{Translation3, Vector3};
+use nalgebra::{Point3, Translation3, Vector3};
 use rayon::prelude::*;
 
 use crate::scene::{Scene, WorldCapsule};
@@ -66,6 +66,16 @@ pub struct Clearance {
     pub solid: usize,
     /// The scene object (index).
     pub object: usize,
+}
+
+impl Clearance {
+    /// The solid and object it was measured between, as a contact.
+    pub fn contact(&self) -> Contact {
+        Contact {
+            solid: self.solid,
+            other: Other::Object(self.object),
+        }
+    }
 }
 
 /// Why a cell cannot be set up.
@@ -290,6 +300,17 @@ impl Cell {
         &self.scene
     }
 
+    /// How reports name what a solid met: `part NAME`, `obstacle NAME` or `robot SOLID`.
+    pub fn name_of(&self, other: &Other) -> String {
+        match *other {
+            Other::Object(o) => {
+                let obj = &self.scene.objects[o];
+                format!("{} {}", obj.role.name(), obj.name)
+            }
+            Other::Solid(b) => format!("robot {}", self.solids.solids[b].name),
+        }
+    }
+
     /// The clearance every solid keeps from every object, mm.
     pub fn clearance_mm(&self) -> f64 {
         self.clearance_mm
@@ -318,18 +339,26 @@ impl Cell {
 
     /// The first static solid (on the base frame: the pedestal) that comes within the
     /// clearance of an object, with the robot at `base_mm`: such a base is refused before IK.
-    pub fn pedestal_contact(&self, model: &Model, base_mm: &Vector3<f64>) -> Option<Contact> {
-        let caps = self.capsules(model, base_mm, &Joints::zeros());
+    /// Needs no FK: these solids sit on the base frame itself.
+    pub fn pedestal_contact(&self, base_mm: &Vector3<f64>) -> Option<Contact> {
+        let base = self.base_pose(base_mm);
         self.solids
             .solids
             .iter()
             .enumerate()
             .filter(|(_, s)| s.is_static())
-            .find_map(|(s, _)| {
+            .find_map(|(s, solid)| {
+                let capsule = WorldCapsule {
+                    ends: [
+                        base * Point3::from(solid.a_mm),
+                        base * Point3::from(solid.b_mm),
+                    ],
+                    radius_mm: solid.radius_mm,
+                };
                 self.scene
                     .objects
                     .iter()
-                    .position(|o| o.touches(&caps[s], self.clearance_mm))
+                    .position(|o| o.touches(&capsule, self.clearance_mm))
                     .map(|o| Contact {
                         solid: s,
                         other: Other::Object(o),

@@ -438,11 +438,8 @@ fn answer_tables(r: &Report) -> String {
             ));
             if let Some(c) = plan.best_clearance {
                 let (solid, object) = r.cell.map_or((String::new(), String::new()), |cell| {
-                    let o = &cell.scene().objects[c.object];
-                    (
-                        cell.solids().solids[c.solid].name.clone(),
-                        format!("{} {}", o.role.name(), o.name),
-                    )
+                    let name = cell.solids().solids[c.solid].name.clone();
+                    (name, cell.name_of(&c.contact().other))
                 });
                 s.push_str(&format!(
                     "<p class=\"clearance\">Smallest clearance along the best track: {:.1} mm, {} to {}, near pose {}.</p>\n",

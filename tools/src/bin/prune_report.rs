@@ -13,7 +13,7 @@ use std::process::ExitCode;
 
 use basepos_kinematics::{Data, Model, Pose};
 use basepos_planner::plan::Segment;
-use basepos_planner::{PlanSettings, Status, parse_path, plan};
+use basepos_planner::{PlanSettings, Status, plan};
 use basepos_reachmap::ReachMap;
 
 fn main() -> ExitCode {
@@ -33,13 +33,10 @@ fn main() -> ExitCode {
     let settings = PlanSettings::default();
     let mut data = Data::default();
     for file in &args[1..] {
-        let points = match std::fs::read_to_string(file)
-            .map_err(|e| e.to_string())
-            .and_then(|t| parse_path(&t).map_err(|e| e.to_string()))
-        {
+        let points = match basepos_tools::read_points(file) {
             Ok(p) => p,
             Err(e) => {
-                eprintln!("error: {file}: {e}");
+                eprintln!("error: {e}");
                 return ExitCode::from(2);
             }
         };

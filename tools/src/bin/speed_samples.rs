@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use basepos_kinematics::Model;
 use basepos_planner::plan::strokes_of;
 use basepos_planner::speed::{simulate, stroke_samples};
-use basepos_planner::{PlanSettings, parse_path, plan};
+use basepos_planner::{PlanSettings, plan};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
@@ -19,13 +19,10 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     };
     let speed: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(500.0);
-    let points = match std::fs::read_to_string(file)
-        .map_err(|e| e.to_string())
-        .and_then(|t| parse_path(&t).map_err(|e| e.to_string()))
-    {
+    let points = match basepos_tools::read_points(file) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("error: {file}: {e}");
+            eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };
