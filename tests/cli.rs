@@ -3,71 +3,8 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn repo(rel: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn test_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("basepos-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// Runs the binary with its default map folder inside the test's temporary folder.
-fn basepos(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_basepos"))
-        .args(args)
-        .env("BASEPOS_MAP_DIR", test_dir().join("cache"))
-        .output()
-        .expect("runs")
-}
-
-/// A small map (coarse resolution, same guarantee), built once per test run.
-fn small_map() -> String {
-    static MAP: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    MAP.get_or_init(|| {
-        let out = test_dir()
-            .join("small.bpmap")
-            .to_string_lossy()
-            .into_owned();
-        let o = basepos(&[
-            "map",
-            "build",
-            "--out",
-            &out,
-            "--cell-mm",
-            "80",
-            "--direction-cells",
-            "16",
-            "--arm-step-deg",
-            "2",
-            "--wrist-step-deg",
-            "4",
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        out
-    })
-    .clone()
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON")
-}
-
-fn tmp(name: &str, text: &str) -> String {
-    let p = test_dir().join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
-}
+mod util;
+use util::*;
 
 #[test]
 fn robot_fk_matches_the_spec_at_zero_and_takes_negative_numbers() {
@@ -1303,6 +1240,15 @@ fn plan_reports_gun_speed_and_writes_rapid() {
     assert!(stds.windows(2).all(|w| w[0] <= w[1]), "{stds:?}");
     // The module against its golden file (BASEPOS_BLESS=1 writes it afresh).
     let text = std::fs::read_to_string(&module).unwrap();
+    // The header names the command as typed, temporary paths included: checked here, and kept
+    // out of the golden file.
+    let (head, text) = text.split_once('\n').unwrap();
+    let (written_by, rest) = text.split_once('\n').unwrap();
+    assert!(written_by.starts_with(
+        "  ! Written by: basepos plan ../../data/paths/raster_strokes_along.csv --no-map"
+    ));
+    assert!(written_by.ends_with(&format!("--rapid {}", module.display())));
+    let text = format!("{head}\n{rest}");
     let golden = repo("tests/golden/raster_strokes_along.mod");
     if std::env::var_os("BASEPOS_BLESS").is_some() {
         std::fs::write(&golden, &text).unwrap();

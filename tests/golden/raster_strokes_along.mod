@@ -1,5 +1,4 @@
 MODULE BasePos
-  ! Written by basepos: basepos plan ../../data/paths/raster_strokes_along.csv --speed 800
   ! Base position (rail axes eax_a..eax_c, mm): [-1699.70,-112.50,1173.01,9E9,9E9,9E9]
   ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes.
   ! Axis limits used to plan: stand-in: IRB 5400 speeds (ROS-Industrial abb_irb5400_support), accelerations assumed (full speed in 0.25 s)

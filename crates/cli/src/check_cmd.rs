@@ -79,8 +79,7 @@ fn check_text(c: &SegmentCheck, seg: &Segment) -> String {
             w.index,
             c.timing_ms.0
         );
-    } else {
-        let cov = c.coverage.expect("infeasible");
+    } else if let Some(cov) = c.coverage {
         put!(
             t,
             "infeasible{}: one base reaches at most {:.0}% of the poses (map bound), exactly {:.0}% ({:.1} ms)",
@@ -142,6 +141,14 @@ fn check_text(c: &SegmentCheck, seg: &Segment) -> String {
                 r.xi_star
             );
         }
+    } else {
+        put!(
+            t,
+            "infeasible: no candidate of the cone grid lies in the platform ({} distinct, all \
+             outside it); widen the platform box (a floor range z = 0 needs bases off the floor \
+             too), or score a base you choose with `basepos plan --base X,Y,Z`",
+            seg.settings.grid.distinct()
+        );
     }
     t
 }

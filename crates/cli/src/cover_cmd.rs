@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use basepos_kinematics::Pose;
+use basepos_outfile::escape::shell_word;
 use basepos_planner::cover::{CoverSettings, Station, cover};
 use basepos_planner::{Order, Prefilter, SurfacePoint, plan};
 use clap::Args;
@@ -151,13 +152,16 @@ fn plan_options(a: &SegmentArgs, targets: bool) -> String {
     let mut o = format!(
         "--standoff {} --grid {} --radii {} --max-joint-step {} --spray {}",
         a.standoff,
-        a.grid_text(),
-        a.radii,
+        shell_word(a.grid_text().as_ref()),
+        shell_word(a.radii.as_ref()),
         a.max_joint_step,
         format!("{:?}", a.spray).to_lowercase()
     );
     if let Some(p) = &a.platform {
-        o.push_str(&format!(" --platform={p}"));
+        o.push_str(&format!(
+            " {}",
+            shell_word(format!("--platform={p}").as_ref())
+        ));
     }
     if let Some(m) = a.mount {
         o.push_str(&format!(" --mount {}", format!("{m:?}").to_lowercase()));
@@ -168,7 +172,7 @@ fn plan_options(a: &SegmentArgs, targets: bool) -> String {
     // The collision check, so that the station is planned among the same solids.
     for (flag, files) in [("--part", &a.part), ("--obstacle", &a.obstacle)] {
         for f in files.iter() {
-            o.push_str(&format!(" {flag} {}", f.display()));
+            o.push_str(&format!(" {flag} {}", shell_word(f.as_os_str())));
         }
     }
     if !(a.part.is_empty() && a.obstacle.is_empty()) || a.self_collision {
@@ -346,16 +350,16 @@ fn write_stations(
         _ => String::new(),
     };
     let options = plan_options(args, targets || seg.is_pcd) + &units;
+    let command = crate::command_line();
     let mut files = Vec::new();
     for (k, s) in stations.iter().enumerate() {
         let file = dir.join(format!("station_{:02}.csv", k + 1));
         let mut csv = format!(
-            "# Station {} of {} written by `basepos cover {}`: {} poses of the input.\n# Plan it with: basepos plan {} {options}\n{}\n",
+            "# Station {} of {}, {} poses of the input, written by: {command}\n# Plan it with: basepos plan {} {options}\n{}\n",
             k + 1,
             stations.len(),
-            args.path.display(),
             s.poses.len(),
-            file.display(),
+            shell_word(file.as_os_str()),
             rows.header()
         );
         for p in &s.points {
@@ -378,7 +382,7 @@ fn write_stations(
         // A path station's robot program (a target set has no order to program).
         if let (Some(b), false) = (p.best(), targets) {
             let strokes = basepos_planner::plan::strokes_of(&s.points);
-            let origin = format!("basepos cover {}, station {}", args.path.display(), k + 1);
+            let origin = format!("{command}, station {}", k + 1);
             let module = crate::rapid::Program {
                 name: &format!("Station{:02}", k + 1),
                 origin: &origin,

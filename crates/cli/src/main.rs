@@ -9,6 +9,13 @@ macro_rules! say {
     };
 }
 
+/// `eprintln!` of a note or error for the terminal, control characters escaped.
+macro_rules! note {
+    ($($arg:tt)*) => {
+        eprintln!("{}", basepos_outfile::escape::one_line(&format!($($arg)*)))
+    };
+}
+
 /// Appends one formatted line to a `String`.
 macro_rules! put {
     ($s:expr, $($arg:tt)*) => {
@@ -99,14 +106,14 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     std::panic::set_hook(Box::new(|info| {
-        eprintln!("error: internal error (please report it): {info}")
+        note!("error: internal error (please report it): {info}")
     }));
     match std::panic::catch_unwind(move || run(cli)) {
         Err(_) => ExitCode::from(EXIT_INTERNAL),
         Ok(Ok(Outcome::Done)) => ExitCode::from(EXIT_OK),
         Ok(Ok(Outcome::Infeasible)) => ExitCode::from(EXIT_INFEASIBLE),
         Ok(Err(e)) => {
-            eprintln!("error: {}", error_chain(&e));
+            note!("error: {}", error_chain(&e));
             ExitCode::from(EXIT_INPUT)
         }
     }
@@ -121,7 +128,7 @@ pub fn emit(text: &str) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
             std::process::exit(i32::from(EXIT_OK));
         }
-        eprintln!("error: standard output: {e}");
+        note!("error: standard output: {e}");
         std::process::exit(i32::from(EXIT_INTERNAL));
     }
 }
@@ -134,6 +141,13 @@ pub fn write_output(path: &Path, option: &str, text: &str) -> anyhow::Result<()>
         return Ok(());
     }
     basepos_outfile::write_bytes(path, text.as_bytes()).map_err(|e| anyhow::anyhow!("{option} {e}"))
+}
+
+/// The command as the user typed it, quoted for a shell and free of control characters, for
+/// the headers of the files we write (`basepos` stands for the program's own path).
+pub fn command_line() -> String {
+    let words = std::env::args_os().skip(1);
+    basepos_outfile::escape::shell_command(std::iter::once("basepos".into()).chain(words))
 }
 
 /// Parses a count option (a whole number, 0 or more), naming what is wrong.

@@ -142,9 +142,9 @@ pub fn map_for(model: &Model, explicit: Option<&Path>) -> Result<ReachMap> {
                  --out FILE` and pass `--map FILE`, or plan with `--no-map`"
             })?;
             if path.exists() {
-                eprintln!("note: {e}; rebuilding it");
+                note!("note: {e}; rebuilding it");
             } else {
-                eprintln!(
+                note!(
                     "note: no reachability map for this robot yet; building it once at {}",
                     path.display()
                 );

@@ -257,7 +257,7 @@ fn write_track(
             write_output(out, "--joints-out", &csv)
         }
         None => {
-            eprintln!(
+            note!(
                 "note: no feasible base, so no track: nothing written to {}",
                 out.display()
             );
@@ -276,7 +276,7 @@ fn write_rapid(
         return Ok(());
     };
     let Some((base_mm, track)) = planned else {
-        eprintln!(
+        note!(
             "note: no feasible base, so no program: nothing written to {}",
             out.display()
         );
@@ -285,11 +285,7 @@ fn write_rapid(
     if seg.settings.track.order == basepos_planner::Order::Targets {
         bail!("--rapid: a target set has no path order to program; plan it as a path");
     }
-    let origin = format!(
-        "basepos plan {} --speed {}",
-        a.segment.path.display(),
-        a.speed.mm_s
-    );
+    let origin = crate::command_line();
     let strokes = strokes_of(&seg.points);
     let module = crate::rapid::Program {
         name: "BasePos",

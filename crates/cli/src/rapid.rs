@@ -8,13 +8,14 @@ use std::ops::Range;
 
 use basepos_kinematics::pose::quaternion_wxyz;
 use basepos_kinematics::{Joints, Model, Pose};
+use basepos_outfile::escape::one_line;
 use nalgebra::{Translation3, Vector3};
 
 /// What a module is written from.
 pub struct Program<'a> {
     /// The module's name (a RAPID identifier).
     pub name: &'a str,
-    /// A line saying where it comes from (input, options).
+    /// Where it comes from: the command as typed (any text: it is escaped into a comment).
     pub origin: &'a str,
     /// The robot.
     pub model: &'a Model,
@@ -84,7 +85,7 @@ impl Program<'_> {
         let mut out = String::new();
         let w = &mut out;
         let _ = writeln!(w, "MODULE {}", self.name);
-        let _ = writeln!(w, "  ! Written by basepos: {}", self.origin);
+        let _ = writeln!(w, "  ! Written by: {}", one_line(self.origin));
         let _ = writeln!(
             w,
             "  ! Base position (rail axes eax_a..eax_c, mm): {}",
@@ -95,7 +96,7 @@ impl Program<'_> {
             "  ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes."
         );
         if let Some(a) = m.axes() {
-            let _ = writeln!(w, "  ! Axis limits used to plan: {}", a.source);
+            let _ = writeln!(w, "  ! Axis limits used to plan: {}", one_line(&a.source));
         }
         let _ = writeln!(
             w,

@@ -269,14 +269,14 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         );
     }
     if file.skipped > 0 {
-        eprintln!(
+        note!(
             "note: {}: {} invalid (NaN) points skipped",
             a.path.display(),
             file.skipped
         );
     }
     if file.radians_suspected() {
-        eprintln!(
+        note!(
             "warning: {}: every angle lies within +-2 pi (largest {:.3}): radians? \
              The path file's angles are degrees (docs/path-format.md).",
             a.path.display(),
@@ -361,7 +361,7 @@ fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
     let bytes = std::fs::read(file)?;
     let mesh = read_mesh(&bytes, format, units)?;
     if let Some((first, _)) = mesh.slivers.first() {
-        eprintln!(
+        note!(
             "note: {}: {} of {} triangles have zero area and are left out (first: triangle {first})",
             file.display(),
             mesh.slivers.len(),

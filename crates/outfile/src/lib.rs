@@ -10,6 +10,8 @@
 //! - Errors name the path as the user typed it, never the temporary file.
 #![forbid(unsafe_code)]
 
+pub mod escape;
+
 use std::fs::{self, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};

@@ -19,6 +19,13 @@ pub struct ConeGridSpec {
     pub r_max_mm: f64,
 }
 
+impl ConeGridSpec {
+    /// Distinct candidates: K L (Q+1) + Q+1 (the k = 0 ring is one point per radius).
+    pub fn distinct(&self) -> usize {
+        (self.k * self.l + 1) * (self.q + 1)
+    }
+}
+
 impl Default for ConeGridSpec {
     fn default() -> Self {
         ConeGridSpec {

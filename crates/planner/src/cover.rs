@@ -159,6 +159,9 @@ struct PatchSearch<'a> {
     prefilter: Option<&'a dyn Prefilter>,
     overlap: f64,
     verdicts: HashMap<Vec<usize>, bool>,
+    /// Patches found per region and depth class (the top two levels try more cuts): without
+    /// it the search for both ends at every level is exponential in the patch count.
+    found: HashMap<([u64; 4], bool), Vec<Region>>,
 }
 
 impl PatchSearch<'_> {
@@ -195,6 +198,19 @@ impl PatchSearch<'_> {
 
     /// The fewest patches of `r` found, as regions; `depth` counts the cuts above it.
     fn patches(&mut self, r: Region, depth: usize) -> Vec<Region> {
+        let key = (
+            [r.lo[0], r.lo[1], r.hi[0], r.hi[1]].map(f64::to_bits),
+            depth < 2,
+        );
+        if let Some(found) = self.found.get(&key) {
+            return found.clone();
+        }
+        let found = self.search_patches(r, depth);
+        self.found.insert(key, found.clone());
+        found
+    }
+
+    fn search_patches(&mut self, r: Region, depth: usize) -> Vec<Region> {
         let owned = self.owned(&r);
         if owned.is_empty() {
             return Vec::new();
@@ -514,6 +530,7 @@ fn cover_path(
         prefilter,
         overlap: cover.overlap_mm.max(0.0),
         verdicts: HashMap::new(),
+        found: HashMap::new(),
     };
     let regions = search.patches(Region { lo, hi }, 0);
     let mut stations = Vec::new();

@@ -1,0 +1,167 @@
+//! End-to-end tests of the hardening battery (issue 26): crashes, hangs and injections found by
+//! trying the binary as a user or an attacker would. Each test failed before its fix.
+
+mod util;
+use util::*;
+
+/// A flat floor (z = 0) in front of the part: no cone candidate lies on it.
+const FLOOR: &str = "--platform=-5000,5000,-3000,-300,0,0";
+
+/// A door-panel raster 1.2 m wide, 0.8 m high, facing -y: 9 strokes of 31 points (279 poses).
+fn door_panel() -> String {
+    let mut rows = String::from("x,y,z,nx,ny,nz,ax,ay,az,stroke\n");
+    for s in 0..9 {
+        let z = 500 + 100 * s;
+        let mut xs: Vec<i32> = (0..31).map(|i| -600 + 40 * i).collect();
+        if s % 2 == 1 {
+            xs.reverse();
+        }
+        for x in xs {
+            rows.push_str(&format!("{x},0,{z},0,-1,0,1,0,0,{s}\n"));
+        }
+    }
+    tmp("door_panel_279.csv", &rows)
+}
+
+/// Row 0a: `check` with a platform that holds no candidate answered with a panic.
+#[test]
+fn check_with_no_candidate_on_the_platform_says_so() {
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let map = small_map();
+    let o = basepos(&["check", &scenario, FLOOR, "--map", &map]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(!err.contains("internal error"), "{err}");
+    assert!(
+        text.contains("no candidate of the cone grid lies in the platform")
+            && text.contains("widen the platform"),
+        "{text}"
+    );
+    let o = basepos(&["check", &scenario, FLOOR, "--map", &map, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["feasible"], false);
+    assert!(v["coverage"].is_null());
+}
+
+/// Row 0b: `cover` of a door panel on a floor platform ran for 14 minutes (the patch search
+/// tried both ends of every cut at every level, exponential in the patches); the memo of
+/// regions makes it a few seconds. The test bounds the work, not the time: it would not end.
+#[test]
+fn cover_on_a_floor_platform_ends() {
+    let door = door_panel();
+    let map = small_map();
+    let o = basepos(&["cover", &door, FLOOR, "--map", &map, "--format", "json"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let covered: usize = v["stations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["poses"].as_array().unwrap().len())
+        .sum();
+    let uncovered = v["uncovered"].as_array().unwrap().len();
+    assert_eq!(covered + uncovered, 279, "{v}");
+}
+
+/// The name that tried to inject code: newlines, then RAPID's module and procedure words.
+const EVIL: &str = "a\nENDMODULE\nMODULE evil\nPROC main()\nx.csv";
+
+/// Rows 1 and 2: a path file or folder whose name holds newlines added lines of code to the
+/// RAPID module and split the station CSV's header comment.
+#[test]
+fn names_with_newlines_reach_no_written_file_raw() {
+    let dir = test_dir().join("inject");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(EVIL);
+    std::fs::copy(repo("data/paths/raster_strokes_along.csv"), &path).unwrap();
+    let (path, module) = (path.to_str().unwrap(), dir.join("r.mod"));
+    let o = basepos(&[
+        "plan",
+        path,
+        "--no-map",
+        "--rapid",
+        module.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&module).unwrap();
+    let starting = |w: &str| {
+        text.lines()
+            .filter(|l| l.trim_start().starts_with(w))
+            .count()
+    };
+    assert_eq!(
+        (starting("MODULE"), starting("ENDMODULE")),
+        (1, 1),
+        "{text}"
+    );
+    assert!(!text.lines().any(|l| l == "x.csv"));
+    assert!(text.contains("! Written by: basepos plan $'"), "{text}");
+    // Every line is a comment, a declaration, a move or a module or procedure bracket.
+    let known = [
+        "!",
+        "MODULE ",
+        "ENDMODULE",
+        "PERS ",
+        "CONST ",
+        "PROC main()",
+        "ENDPROC",
+        "Move",
+    ];
+    for line in text.lines() {
+        assert!(
+            known.iter().any(|k| line.trim_start().starts_with(k)),
+            "{line}"
+        );
+    }
+    assert_eq!(starting("PROC main()"), 1);
+
+    let out_dir = dir.join("out\nx,y\n1,2");
+    let map = small_map();
+    let o = basepos(&[
+        "cover",
+        path,
+        "--map",
+        &map,
+        "--out-dir",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let csv = std::fs::read_to_string(out_dir.join("station_01.csv")).unwrap();
+    let comments = csv.lines().take_while(|l| l.starts_with('#')).count();
+    assert_eq!(comments, 2, "{csv}");
+    assert!(csv.lines().nth(2).unwrap().starts_with("x,y,z,"), "{csv}");
+    let module = std::fs::read_to_string(out_dir.join("station_01.mod")).unwrap();
+    let procs = module
+        .lines()
+        .filter(|l| l.trim_start().starts_with("PROC "))
+        .count();
+    assert_eq!(procs, 1, "{module}");
+    // The station file plans again, as its header says.
+    let station = out_dir.join("station_01.csv");
+    let o = basepos(&["plan", station.to_str().unwrap(), "--no-map"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Row 13: control bytes of a name or value are escaped in every message.
+#[test]
+fn messages_escape_control_bytes() {
+    let o = basepos(&["plan", "x\u{1b}[31m\u{7f}.csv", "--no-map"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("x\\x1b[31m\\x7f.csv"), "{err}");
+    assert!(!err.contains('\u{1b}'), "{err}");
+    let bad = tmp("esc.csv", "x,y,z,yaw,pitch,roll\n1,2,\u{1b}[2J,0,0,0\n");
+    let o = basepos(&["plan", &bad, "--no-map"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains('\u{1b}') && err.contains("\\x1b[2J"), "{err}");
+}

@@ -1,0 +1,72 @@
+//! Helpers shared by the end-to-end tests: the binary, the repository's files, a small map and
+//! temporary files. Each test file uses some of them.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+pub fn repo(rel: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+        .to_string_lossy()
+        .into_owned()
+}
+
+pub fn test_dir() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("basepos-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs the binary with its default map folder inside the test's temporary folder.
+pub fn basepos(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_basepos"))
+        .args(args)
+        .env("BASEPOS_MAP_DIR", test_dir().join("cache"))
+        .output()
+        .expect("runs")
+}
+
+/// A small map (coarse resolution, same guarantee), built once per test run.
+pub fn small_map() -> String {
+    static MAP: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    MAP.get_or_init(|| {
+        let out = test_dir()
+            .join("small.bpmap")
+            .to_string_lossy()
+            .into_owned();
+        let o = basepos(&[
+            "map",
+            "build",
+            "--out",
+            &out,
+            "--cell-mm",
+            "80",
+            "--direction-cells",
+            "16",
+            "--arm-step-deg",
+            "2",
+            "--wrist-step-deg",
+            "4",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    })
+    .clone()
+}
+
+pub fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+pub fn tmp(name: &str, text: &str) -> String {
+    let p = test_dir().join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
