@@ -165,3 +165,30 @@ fn messages_escape_control_bytes() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains('\u{1b}') && err.contains("\\x1b[2J"), "{err}");
 }
+
+/// Row 10: the pose that rejected a map-pruned candidate changed between runs with 2 threads
+/// (each thread's hint); the output is now the same for any thread count.
+#[test]
+fn plan_all_is_the_same_for_any_thread_count() {
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let map = small_map();
+    let args = [
+        "plan", &scenario, "--all", "--map", &map, "--format", "json",
+    ];
+    let untimed = |threads: &str| {
+        let mut v = json(&basepos_with(&args, &[("RAYON_NUM_THREADS", threads)]));
+        v.as_object_mut().unwrap().remove("timing_ms");
+        v
+    };
+    let one = untimed("1");
+    let pruned = one["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["status"] == "pruned")
+        .count();
+    assert!(pruned > 1000, "{pruned}");
+    for threads in ["2", "3", "7"] {
+        assert!(untimed(threads) == one, "{threads} threads differ from one");
+    }
+}

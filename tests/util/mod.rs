@@ -21,9 +21,15 @@ pub fn test_dir() -> PathBuf {
 
 /// Runs the binary with its default map folder inside the test's temporary folder.
 pub fn basepos(args: &[&str]) -> Output {
+    basepos_with(args, &[])
+}
+
+/// [`basepos`] with more environment variables.
+pub fn basepos_with(args: &[&str], env: &[(&str, &str)]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_basepos"))
         .args(args)
         .env("BASEPOS_MAP_DIR", test_dir().join("cache"))
+        .envs(env.iter().copied())
         .output()
         .expect("runs")
 }

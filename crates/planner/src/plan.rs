@@ -285,6 +285,9 @@ pub fn prefilter_rejection(
     rejected
 }
 
+/// Candidates pruned in sequence with one [`RejectionHint`] (a fixed split of the grid).
+const PRUNE_CHUNK: usize = 64;
+
 /// Plans the base position for one path segment.
 pub fn plan(
     model: &Model,
@@ -298,17 +301,23 @@ pub fn plan(
     let t_setup = Instant::now();
 
     // Outside the platform, or pruned at a pose: decided before any IK.
+    // Fixed chunks, each with its own hint, so that the pose reported for a pruned candidate
+    // does not depend on how the threads share the work.
+    let aims = &segment.aims;
     let pre: Vec<Option<(Status, Option<Failure>)>> = grid
         .candidates
-        .par_iter()
-        .map_init(RejectionHint::default, |hint, c| {
-            if !settings.on_platform(&c.position_mm) {
-                return Some((Status::OutsidePlatform, None));
-            }
-            let pose = prefilter
-                .and_then(|f| prefilter_rejection(f, &segment.aims, &c.position_mm, hint))?;
-            let reason = Reason::Prefilter;
-            Some((Status::Pruned, Some(Failure { pose, reason })))
+        .par_chunks(PRUNE_CHUNK)
+        .flat_map_iter(|chunk| {
+            let mut hint = RejectionHint::default();
+            chunk.iter().map(move |c| {
+                if !settings.on_platform(&c.position_mm) {
+                    return Some((Status::OutsidePlatform, None));
+                }
+                let pose = prefilter
+                    .and_then(|f| prefilter_rejection(f, aims, &c.position_mm, &mut hint))?;
+                let reason = Reason::Prefilter;
+                Some((Status::Pruned, Some(Failure { pose, reason })))
+            })
         })
         .collect();
     let t_prune = Instant::now();
