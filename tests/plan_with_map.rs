@@ -37,16 +37,19 @@ fn same_feasible_set_weights_and_ranking_with_and_without_the_map() {
         let plain = plan(&model, &points, &settings, None);
         let pruned = plan(&model, &points, &settings, Some(&|p: &Pose| map.allows(p)));
         assert_eq!(plain.ranking, pruned.ranking, "{name}");
-        assert_eq!(plain.weights, pruned.weights, "{name}");
+        assert_eq!(plain.normalisation, pruned.normalisation, "{name}");
         assert_eq!(plain.counts.feasible, pruned.counts.feasible, "{name}");
         for (a, b) in plain.results.iter().zip(&pruned.results) {
             assert_eq!(
-                a.status == Status::Feasible,
-                b.status == Status::Feasible,
+                a.outcome.status() == Status::Feasible,
+                b.outcome.status() == Status::Feasible,
                 "{name} {:?}",
                 a.candidate.index
             );
-            assert_eq!(a.xi_star, b.xi_star);
+            let xi = |r: &basepos_planner::plan::CandidateResult| {
+                r.outcome.feasible().map(|f| f.xi_star)
+            };
+            assert_eq!(xi(a), xi(b));
         }
         assert!(pruned.counts.pruned > 0, "{name}: the map pruned nothing");
     }
@@ -62,8 +65,14 @@ fn large_patch_is_infeasible_by_the_map_alone() {
         &PlanSettings::default(),
         Some(&|p: &Pose| map.allows(p)),
     );
-    assert!(!c.feasible);
-    let cov = c.coverage.unwrap();
+    assert!(!c.feasible());
+    let basepos_planner::check::Verdict::Infeasible {
+        coverage: Some(cov),
+        ..
+    } = c.verdict
+    else {
+        panic!("{c:?}");
+    };
     assert!(cov.exact <= cov.prefilter_bound && cov.prefilter_bound < 1.0);
-    assert!(!c.runs.is_empty());
+    assert!(!c.runs().is_empty());
 }

@@ -4,17 +4,17 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
-use basepos_kinematics::Pose;
+use anyhow::{Result, bail};
 use basepos_outfile::escape::shell_word;
-use basepos_planner::cover::{CoverSettings, Station, cover};
-use basepos_planner::{Order, Prefilter, SurfacePoint, plan};
-use clap::Args;
+use basepos_planner::cover::{Cover, CoverSettings, Station, cover};
+use basepos_planner::plan::strokes_of;
+use basepos_planner::{Order, Prefilter, SurfacePoint};
+use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use crate::map_cmd::map_for;
-use crate::output::{Base, PlanOut, Speeds, to_json};
-use crate::segment::{SegmentArgs, SpeedArg, load_segment};
+use crate::map_cmd::prefilter_for;
+use crate::output::{Base, PlanOut, to_json};
+use crate::segment::{Segment, SegmentArgs, SpeedArg, load_segment};
 use crate::{Format, Outcome};
 
 #[cfg(test)]
@@ -93,9 +93,182 @@ pub struct CoverOut {
     timing_ms: CoverTiming,
 }
 
+impl CoverOut {
+    fn new(found: &Cover, files: &[Option<PathBuf>]) -> CoverOut {
+        CoverOut {
+            stations: found
+                .stations
+                .iter()
+                .zip(files)
+                .map(|(s, f)| StationOut {
+                    poses: s.poses.clone(),
+                    base: StationBase {
+                        base: Base::from(&s.base),
+                        xi_star: s.xi_star,
+                    },
+                    path_file: f.as_ref().map(|p| p.display().to_string()),
+                })
+                .collect(),
+            count: found.stations.len(),
+            lower_bound: found.lower_bound,
+            minimal: found.lower_bound == found.stations.len(),
+            uncovered: found.uncovered.clone(),
+            travel_mm: found.travel_mm,
+            timing_ms: CoverTiming {
+                total: found.timing_ms,
+            },
+        }
+    }
+}
+
+/// The name of a value of an option's enum, as the option takes it.
+fn option_name<T: ValueEnum>(v: &T) -> String {
+    v.to_possible_value()
+        .map_or_else(String::new, |p| p.get_name().to_string())
+}
+
+/// The option words that plan a station's file with the settings the cover used.
+fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
+    let s = &seg.settings;
+    let g = &s.grid;
+    let mut o = format!(
+        "--standoff {} --grid {},{},{} --radii {},{} --max-joint-step {} --spray {}",
+        s.standoff_mm,
+        g.k,
+        g.l,
+        g.q,
+        g.r_min_mm,
+        g.r_max_mm,
+        s.track.max_joint_step_rad.to_degrees(),
+        option_name(&a.spray)
+    );
+    let mut word = |w: String| o.push_str(&format!(" {}", shell_word(w.as_ref())));
+    if let Some(b) = &s.platform {
+        let (lo, hi) = (b.min_mm, b.max_mm);
+        word(format!(
+            "--platform={},{},{},{},{},{}",
+            lo.x, hi.x, lo.y, hi.y, lo.z, hi.z
+        ));
+    }
+    if let Some(m) = a.mount {
+        word(format!("--mount={}", option_name(&m)));
+    }
+    if let Some(r) = &a.robot {
+        word(format!("--robot={}", r.display()));
+    }
+    if s.track.order == Order::Targets {
+        word("--targets".into());
+    }
+    // A cloud's stations are written in mm, the CSV default; a CSV's keep the unit asked.
+    if let (Some(u), Some(_)) = (a.units, &seg.csv_text) {
+        word(format!("--units={}", option_name(&u)));
+    }
+    for (flag, files) in [("--part", &a.part), ("--obstacle", &a.obstacle)] {
+        for f in files {
+            word(format!("{flag}={}", f.display()));
+        }
+    }
+    if let Some(cell) = &s.cell {
+        word(format!("--clearance={}", cell.clearance_mm()));
+        word(format!("--mesh-units={}", option_name(&a.mesh_units)));
+    }
+    if a.self_collision {
+        word("--self-collision".into());
+    }
+    o
+}
+
+/// Runs `basepos cover`.
+pub fn run(a: CoverArgs) -> Result<Outcome> {
+    if !(a.overlap.is_finite() && a.overlap >= 0.0) {
+        bail!(
+            "--overlap {}: must be a non-negative number of mm",
+            a.overlap
+        );
+    }
+    let mut seg = load_segment(&a.segment)?;
+    seg.settings.speed.programmed_mm_s = a.speed.checked()?;
+    let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
+    let settings = CoverSettings {
+        overlap_mm: a.overlap,
+    };
+    let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
+    let found = cover(&seg.model, &seg.points, &seg.settings, &settings, f);
+    let files = match &a.out_dir {
+        None => vec![None; found.stations.len()],
+        Some(dir) => write_stations(dir, &a, &seg, &found.stations)?
+            .into_iter()
+            .map(Some)
+            .collect(),
+    };
+    let text = cover_text(&found, &files, seg.points.len());
+    if let Some(path) = &a.segment.report {
+        crate::report::write(
+            path,
+            &seg,
+            text.clone(),
+            basepos_report::Answer::Cover(&found),
+        )?;
+    }
+    match a.segment.format {
+        Format::Json => say!("{}", to_json(&CoverOut::new(&found, &files))),
+        Format::Text => crate::emit(&text),
+    }
+    Ok(if found.stations.len() == 1 && found.uncovered.is_empty() {
+        Outcome::Done
+    } else {
+        Outcome::Infeasible
+    })
+}
+
+/// `cover`'s answer for people.
+fn cover_text(found: &Cover, files: &[Option<PathBuf>], poses: usize) -> String {
+    let mut t = String::new();
+    let minimal = found.lower_bound == found.stations.len();
+    put!(
+        t,
+        "{} station(s) for {poses} poses ({}; lower bound {}), platform travel {:.0} mm ({:.0} ms)",
+        found.stations.len(),
+        if minimal {
+            "minimal"
+        } else {
+            "not proven minimal"
+        },
+        found.lower_bound,
+        found.travel_mm,
+        found.timing_ms
+    );
+    for (k, (s, f)) in found.stations.iter().zip(files).enumerate() {
+        let p = s.base.position_mm;
+        put!(
+            t,
+            "  station {:>2}: {:>4} poses  base {:.1} {:.1} {:.1} mm  index {:?}  xi* {}{}",
+            k + 1,
+            s.poses.len(),
+            p.x,
+            p.y,
+            p.z,
+            s.base.index,
+            s.xi_star.map_or("-".into(), |x| format!("{x:.4}")),
+            f.as_ref()
+                .map_or(String::new(), |f| format!("  {}", f.display()))
+        );
+    }
+    if !found.uncovered.is_empty() {
+        put!(
+            t,
+            "  {} poses cannot be painted from any base: {:?}",
+            found.uncovered.len(),
+            found.uncovered
+        );
+    }
+    t
+}
+
 /// The columns of a patch file and how each point's row is written.
 enum Rows<'a> {
-    /// A CSV input: its header, the index of its stroke column (if any), its lines.
+    /// A CSV input: its header, the index of its stroke column (if any), its lines (as read
+    /// once by `load_segment`).
     Csv {
         header: String,
         stroke_column: Option<usize>,
@@ -105,7 +278,29 @@ enum Rows<'a> {
     Cloud,
 }
 
-impl Rows<'_> {
+impl<'a> Rows<'a> {
+    /// The rows of the segment's input: its CSV lines, or a cloud's points.
+    fn of(seg: &'a Segment) -> Rows<'a> {
+        let Some(text) = &seg.csv_text else {
+            return Rows::Cloud;
+        };
+        let lines: Vec<&str> = text.lines().collect();
+        let header = lines
+            .iter()
+            .map(|l| l.trim().trim_start_matches('\u{feff}'))
+            .find(|l| !l.is_empty() && !l.starts_with('#'))
+            .unwrap_or_default()
+            .to_string();
+        let stroke_column = header
+            .split(',')
+            .position(|h| h.trim().eq_ignore_ascii_case("stroke"));
+        Rows::Csv {
+            header,
+            stroke_column,
+            lines,
+        }
+    }
+
     fn header(&self) -> String {
         match self {
             Rows::Csv {
@@ -147,257 +342,64 @@ impl Rows<'_> {
     }
 }
 
-/// The option words that reproduce the segment settings for `plan` on a station's file.
-fn plan_options(a: &SegmentArgs, targets: bool) -> String {
-    let mut o = format!(
-        "--standoff {} --grid {} --radii {} --max-joint-step {} --spray {}",
-        a.standoff,
-        shell_word(a.grid_text().as_ref()),
-        shell_word(a.radii.as_ref()),
-        a.max_joint_step,
-        format!("{:?}", a.spray).to_lowercase()
-    );
-    if let Some(p) = &a.platform {
-        o.push_str(&format!(
-            " {}",
-            shell_word(format!("--platform={p}").as_ref())
-        ));
+/// A station's points as a path file: the header, then each point's input row (a CSV
+/// path's own line with its stroke renumbered, or a cloud's point in mm).
+fn station_csv(s: &Station, rows: &Rows, comments: &str) -> String {
+    let mut csv = format!("{comments}{}\n", rows.header());
+    for p in &s.points {
+        csv.push_str(&rows.row(p));
+        csv.push('\n');
     }
-    if let Some(m) = a.mount {
-        o.push_str(&format!(" --mount {}", format!("{m:?}").to_lowercase()));
-    }
-    if targets {
-        o.push_str(" --targets");
-    }
-    // The collision check, so that the station is planned among the same solids.
-    for (flag, files) in [("--part", &a.part), ("--obstacle", &a.obstacle)] {
-        for f in files.iter() {
-            o.push_str(&format!(" {flag} {}", shell_word(f.as_os_str())));
-        }
-    }
-    if !(a.part.is_empty() && a.obstacle.is_empty()) || a.self_collision {
-        o.push_str(&format!(
-            " --clearance {} --mesh-units {}",
-            a.clearance,
-            format!("{:?}", a.mesh_units).to_lowercase()
-        ));
-    }
-    if a.self_collision {
-        o.push_str(" --self-collision");
-    }
-    o
+    csv
 }
 
-/// Runs `basepos cover`.
-pub fn run(a: CoverArgs) -> Result<Outcome> {
-    if !(a.overlap.is_finite() && a.overlap >= 0.0) {
-        bail!(
-            "--overlap {}: must be a non-negative number of mm",
-            a.overlap
-        );
-    }
-    let seg = load_segment(&a.segment)?;
-    let map = map_for(&seg.model, a.segment.map.as_deref())?;
-    let allows = |p: &Pose| map.allows(p);
-    let found = cover(
-        &seg.model,
-        &seg.points,
-        &seg.settings,
-        &CoverSettings {
-            overlap_mm: a.overlap,
-        },
-        Some(&allows),
-    );
-    let targets = seg.settings.track.order == Order::Targets;
-    let files = match &a.out_dir {
-        None => vec![None; found.stations.len()],
-        Some(dir) => write_stations(dir, &a, &seg, &found.stations, targets, &allows)?
-            .into_iter()
-            .map(Some)
-            .collect(),
-    };
-    let out = CoverOut {
-        stations: found
-            .stations
-            .iter()
-            .zip(&files)
-            .map(|(s, f)| StationOut {
-                poses: s.poses.clone(),
-                base: StationBase {
-                    base: Base::from(&s.base),
-                    xi_star: s.xi_star.is_finite().then_some(s.xi_star),
-                },
-                path_file: f.as_ref().map(|p| p.display().to_string()),
-            })
-            .collect(),
-        count: found.stations.len(),
-        lower_bound: found.lower_bound,
-        minimal: found.lower_bound == found.stations.len(),
-        uncovered: found.uncovered.clone(),
-        travel_mm: found.travel_mm,
-        timing_ms: CoverTiming {
-            total: found.timing_ms,
-        },
-    };
-    let mut t = String::new();
-    put!(
-        t,
-        "{} station(s) for {} poses ({}; lower bound {}), platform travel {:.0} mm ({:.0} ms)",
-        out.count,
-        seg.points.len(),
-        if out.minimal {
-            "minimal"
-        } else {
-            "not proven minimal"
-        },
-        out.lower_bound,
-        out.travel_mm,
-        found.timing_ms
-    );
-    for (k, (s, f)) in found.stations.iter().zip(&files).enumerate() {
-        let p = s.base.position_mm;
-        put!(
-            t,
-            "  station {:>2}: {:>4} poses  base {:.1} {:.1} {:.1} mm  index {:?}  xi* {}{}",
-            k + 1,
-            s.poses.len(),
-            p.x,
-            p.y,
-            p.z,
-            s.base.index,
-            if s.xi_star.is_finite() {
-                format!("{:.4}", s.xi_star)
-            } else {
-                "-".into()
-            },
-            f.as_ref()
-                .map_or(String::new(), |f| format!("  {}", f.display()))
-        );
-    }
-    if !found.uncovered.is_empty() {
-        put!(
-            t,
-            "  {} poses cannot be painted from any base: {:?}",
-            found.uncovered.len(),
-            found.uncovered
-        );
-    }
-    if let Some(path) = &a.segment.report {
-        let stations = found
-            .stations
-            .iter()
-            .enumerate()
-            .map(|(k, s)| {
-                let xi = s.xi_star.is_finite().then_some(s.xi_star);
-                let label = format!("station {}", k + 1);
-                let (poses, base) = (s.poses.clone(), s.base.position_mm);
-                crate::report::station(&seg, label, poses, &s.points, base, xi)
-            })
-            .collect();
-        let answer = basepos_report::Answer::Cover {
-            cover: &found,
-            stations,
-        };
-        crate::report::write(path, &seg, t.clone(), answer)?;
-    }
-    match a.segment.format {
-        Format::Json => say!("{}", to_json(&out)),
-        Format::Text => crate::emit(&t),
-    }
-    Ok(if found.stations.len() == 1 && found.uncovered.is_empty() {
-        Outcome::Done
-    } else {
-        Outcome::Infeasible
-    })
-}
-
-/// Writes `station_NN.csv` (the station's path, which `plan` reads with the same options) and
-/// `station_NN.plan.json` (that plan) for each station; returns the path files.
+/// Writes `station_NN.csv` (the station's path, which `plan` reads with the same options),
+/// `station_NN.plan.json` (its plan) and, for a path, `station_NN.mod` for each station;
+/// returns the path files.
 fn write_stations(
     dir: &Path,
-    cover_args: &CoverArgs,
-    seg: &crate::segment::Segment,
+    a: &CoverArgs,
+    seg: &Segment,
     stations: &[Station],
-    targets: bool,
-    prefilter: &dyn Prefilter,
 ) -> Result<Vec<PathBuf>> {
-    let args = &cover_args.segment;
-    let text;
-    let rows = if seg.is_pcd {
-        Rows::Cloud
-    } else {
-        text =
-            std::fs::read_to_string(&args.path).with_context(|| args.path.display().to_string())?;
-        let lines: Vec<&str> = text.lines().collect();
-        let header = lines
-            .iter()
-            .map(|l| l.trim().trim_start_matches('\u{feff}'))
-            .find(|l| !l.is_empty() && !l.starts_with('#'))
-            .unwrap_or_default()
-            .to_string();
-        let stroke_column = header
-            .split(',')
-            .position(|h| h.trim().eq_ignore_ascii_case("stroke"));
-        Rows::Csv {
-            header,
-            stroke_column,
-            lines,
-        }
-    };
-    // A cloud's stations are written in mm, the CSV default; a CSV's keep the unit asked.
-    let units = match args.units {
-        Some(u) if !seg.is_pcd => format!(" --units {}", format!("{u:?}").to_lowercase()),
-        _ => String::new(),
-    };
-    let options = plan_options(args, targets || seg.is_pcd) + &units;
+    let options = plan_options(&a.segment, seg);
+    let rows = Rows::of(seg);
     let command = crate::command_line();
+    let source = seg.model.axes().map(|x| x.source.as_str());
+    let cell = seg.settings.cell.as_deref();
+    let write = |file: &Path, text: &str| {
+        basepos_outfile::write_bytes(file, text.as_bytes())
+            .map_err(|e| anyhow::anyhow!("--out-dir {e}"))
+    };
     let mut files = Vec::new();
     for (k, s) in stations.iter().enumerate() {
-        let file = dir.join(format!("station_{:02}.csv", k + 1));
-        let mut csv = format!(
-            "# Station {} of {}, {} poses of the input, written by: {command}\n# Plan it with: basepos plan {} {options}\n{}\n",
+        let name = |ext: &str| dir.join(format!("station_{:02}.{ext}", k + 1));
+        let file = name("csv");
+        let comments = format!(
+            "# Station {} of {}, {} poses of the input, written by: {command}\n# Plan it with: basepos plan {} {options}\n",
             k + 1,
             stations.len(),
             s.poses.len(),
             shell_word(file.as_os_str()),
-            rows.header()
         );
-        for p in &s.points {
-            csv.push_str(&rows.row(p));
-            csv.push('\n');
-        }
-        basepos_outfile::write_bytes(&file, csv.as_bytes())
-            .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
-        let p = plan(&seg.model, &s.points, &seg.settings, Some(prefilter));
-        let json = to_json(&PlanOut::new(
-            &p,
-            10,
-            false,
-            &Speeds::default(),
-            seg.settings.cell.as_deref(),
-        )) + "\n";
-        let plan_file = dir.join(format!("station_{:02}.plan.json", k + 1));
-        basepos_outfile::write_bytes(&plan_file, json.as_bytes())
-            .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
+        write(&file, &station_csv(s, &rows, &comments))?;
+        let json = to_json(&PlanOut::new(&s.plan, 10, false, source, cell)) + "\n";
+        write(&name("plan.json"), &json)?;
         // A path station's robot program (a target set has no order to program).
-        if let (Some(b), false) = (p.best(), targets) {
-            let strokes = basepos_planner::plan::strokes_of(&s.points);
+        if let (Some(track), Order::Path) = (&s.track, seg.settings.track.order) {
+            let strokes = strokes_of(&s.points);
             let origin = format!("{command}, station {}", k + 1);
             let module = crate::rapid::Program {
                 name: &format!("Station{:02}", k + 1),
                 origin: &origin,
                 model: &seg.model,
-                base_mm: b.candidate.position_mm,
-                joints: &b.track.as_ref().expect("feasible").joints,
+                base_mm: s.base.position_mm,
+                joints: &track.joints,
                 strokes: &strokes,
-                speed_mm_s: cover_args.speed.mm_s,
+                speed_mm_s: a.speed.mm_s,
             }
             .module();
-            basepos_outfile::write_bytes(
-                &dir.join(format!("station_{:02}.mod", k + 1)),
-                module.as_bytes(),
-            )
-            .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
+            write(&name("mod"), &module)?;
         }
         files.push(file);
     }

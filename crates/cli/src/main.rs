@@ -28,6 +28,7 @@ mod cover_cmd;
 mod map_cmd;
 mod output;
 mod plan_cmd;
+mod plan_text;
 mod rapid;
 mod report;
 mod robot_cmd;

@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use basepos_kinematics::Model;
 use basepos_kinematics::pose::{pose_from_xyz_ypr, ypr_of};
-use basepos_planner::parse_poses;
+use basepos_kinematics::{Model, Pose};
+use basepos_planner::{Prefilter, parse_poses};
 use basepos_reachmap::{BuildSettings, MapFile, ReachMap, build, count_misses, write_map};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -152,6 +152,28 @@ pub fn map_for(model: &Model, explicit: Option<&Path>) -> Result<ReachMap> {
             build_with_progress(model, &BuildSettings::default(), &path)
         }
     }
+}
+
+/// The reachability map as the planner's prefilter.
+pub struct MapPrefilter(ReachMap);
+
+impl Prefilter for MapPrefilter {
+    fn allows(&self, flange_in_f1: &Pose) -> bool {
+        self.0.allows(flange_in_f1)
+    }
+}
+
+/// The prefilter of a segment command, built once: the map of `--map FILE` or the cached one
+/// ([`map_for`]), or none with `--no-map`.
+pub fn prefilter_for(
+    model: &Model,
+    explicit: Option<&Path>,
+    no_map: bool,
+) -> Result<Option<MapPrefilter>> {
+    if no_map {
+        return Ok(None);
+    }
+    Ok(Some(MapPrefilter(map_for(model, explicit)?)))
 }
 
 /// Runs a map subcommand.

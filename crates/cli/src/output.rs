@@ -2,13 +2,15 @@
 //! libraries' answers in one place each. `docs/json.md` is generated from these types (their
 //! doc comments are the field descriptions; see the test at the end).
 
-use basepos_collision::{Cell, Contact};
+use basepos_collision::Cell;
 use basepos_kinematics::Pose;
 use basepos_kinematics::pose::{quaternion_wxyz, ypr_of};
-use basepos_planner::check::{Coverage, Run, SegmentCheck};
-use basepos_planner::plan::{CandidateResult, Counts, Naive, Plan, Timing};
+use basepos_planner::check::{Coverage, Cut, Run, SegmentCheck, Verdict};
+use basepos_planner::plan::{Assessed, CandidateResult, Counts, Plan, RankedBase, Status, Timing};
 use basepos_planner::speed::SpeedProfile;
-use basepos_planner::{Candidate, Failure, Reason, Track};
+use basepos_planner::track::Rule;
+use basepos_planner::{Candidate, Failure, Reason, Track, Xi};
+use basepos_report::names;
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -76,17 +78,6 @@ impl From<&SpeedProfile> for SpeedOut {
     }
 }
 
-/// The speed profiles of a plan's candidates (by result index) and of its naive base.
-#[derive(Default)]
-pub struct Speeds {
-    /// By index into the plan's results.
-    pub of: std::collections::HashMap<usize, SpeedProfile>,
-    /// The naive base's.
-    pub naive: Option<SpeedProfile>,
-    /// Where the axis limits come from.
-    pub source: Option<String>,
-}
-
 /// A feasible candidate with its criteria.
 #[derive(Serialize)]
 #[cfg_attr(test, derive(JsonSchema))]
@@ -94,7 +85,8 @@ pub struct Ranked {
     #[serde(flatten)]
     base: Base,
     /// Criteria [xi1, xi2, xi3] of its track (method section 7).
-    xi: [f64; 3],
+    #[cfg_attr(test, schemars(with = "Vec<f64>"))]
+    xi: Xi,
     /// Weighted, normalised criterion xi* (smaller is better).
     xi_star: f64,
     /// The gun's speed along its track (best, `--top` entries, `--rank-by speed`).
@@ -102,13 +94,13 @@ pub struct Ranked {
 }
 
 impl Ranked {
-    fn of(r: &CandidateResult, speed: Option<&SpeedProfile>) -> Option<Ranked> {
-        Some(Ranked {
-            base: Base::from(&r.candidate),
-            xi: r.track.as_ref()?.xi,
-            xi_star: r.xi_star?,
-            speed: speed.map(SpeedOut::from),
-        })
+    fn of(r: &RankedBase) -> Ranked {
+        Ranked {
+            base: Base::from(r.candidate),
+            xi: r.feasible.track.xi.clone(),
+            xi_star: r.feasible.xi_star,
+            speed: r.feasible.speed.as_ref().map(SpeedOut::from),
+        }
     }
 }
 
@@ -192,7 +184,8 @@ pub struct NaiveOut {
     /// Whether it has a feasible track.
     feasible: bool,
     /// Its criteria [xi1, xi2, xi3] when feasible.
-    xi: Option<[f64; 3]>,
+    #[cfg_attr(test, schemars(with = "Option<Vec<f64>>"))]
+    xi: Option<Xi>,
     /// Its xi* against the feasible set's maxima and weights.
     xi_star: Option<f64>,
     /// How many feasible candidates have a smaller xi*.
@@ -202,14 +195,14 @@ pub struct NaiveOut {
 }
 
 impl NaiveOut {
-    fn new(n: &Naive, speed: Option<&SpeedProfile>) -> NaiveOut {
+    fn new(n: &Assessed) -> NaiveOut {
         NaiveOut {
             position_mm: xyz(&n.position_mm),
-            feasible: n.track.is_some(),
-            xi: n.track.as_ref().map(|t| t.xi),
-            xi_star: n.xi_star,
-            better_candidates: n.better_candidates,
-            speed: speed.map(SpeedOut::from),
+            feasible: n.track.is_ok(),
+            xi: n.track.as_ref().ok().map(|t| t.xi.clone()),
+            xi_star: n.score.map(|s| s.xi_star),
+            better_candidates: n.score.map(|s| s.better_candidates),
+            speed: n.speed.as_ref().map(SpeedOut::from),
         }
     }
 }
@@ -226,6 +219,9 @@ pub struct PlanTiming {
     ik: f64,
     /// Weights and ranking.
     rank: f64,
+    /// Gun-speed profiles of the best bases (and of every feasible one with `--rank-by
+    /// speed`).
+    speed: f64,
     /// The best track's smallest clearance (with `--part` or `--obstacle`).
     clearance: f64,
     /// Everything.
@@ -239,6 +235,7 @@ impl From<&Timing> for PlanTiming {
             prune: t.prune,
             ik: t.ik,
             rank: t.rank,
+            speed: t.speed,
             clearance: t.clearance,
             total: t.total,
         }
@@ -254,7 +251,8 @@ pub struct FailureOut {
     pose: Option<usize>,
     /// The rule: `reach`, `joint_limit`, `wrist_margin`, `joint_step`, `configuration` (none in
     /// the track's configuration at a stroke's first pose), `map` or `collision`.
-    reason: &'static str,
+    #[cfg_attr(test, schemars(with = "String"))]
+    reason: Rule,
     /// The joint (1-based) for `joint_limit` and `joint_step`.
     joint: Option<usize>,
     /// For `collision`: the robot solid (its name in the robot file).
@@ -264,30 +262,19 @@ pub struct FailureOut {
     object: Option<String>,
 }
 
-/// The names of a contact's robot solid and of what it touched, and whether the solid is
-/// static (the pedestal: no pose is involved).
-pub fn contact_names(cell: &Cell, c: &Contact) -> (String, String, bool) {
-    let solid = &cell.solids().solids[c.solid];
-    (
-        solid.name.clone(),
-        cell.name_of(&c.other),
-        solid.is_static(),
-    )
-}
-
 impl FailureOut {
     /// The JSON form of `f`; `cell` names the solids and objects of a collision.
     pub fn new(f: &Failure, cell: Option<&Cell>) -> FailureOut {
         let names = match (f.reason, cell) {
-            (Reason::Collision(c), Some(cell)) => Some(contact_names(cell, &c)),
+            (Reason::Collision(c), Some(cell)) => Some(names::contact(cell, &c)),
             _ => None,
         };
         FailureOut {
-            pose: (!names.as_ref().is_some_and(|n| n.2)).then_some(f.pose),
-            reason: f.reason.name(),
+            pose: (!names.as_ref().is_some_and(|n| n.solid_is_static)).then_some(f.pose),
+            reason: f.reason.rule(),
             joint: f.reason.joint(),
-            solid: names.as_ref().map(|n| n.0.clone()),
-            object: names.map(|n| n.1),
+            solid: names.as_ref().map(|n| n.solid.clone()),
+            object: names.map(|n| n.other),
         }
     }
 }
@@ -299,23 +286,26 @@ pub struct CandidateOut {
     #[serde(flatten)]
     base: Base,
     /// `outside_platform`, `pruned`, `infeasible`, `collision` or `feasible`.
-    status: &'static str,
+    #[cfg_attr(test, schemars(with = "String"))]
+    status: Status,
     /// Why it failed (pruned, infeasible and collision candidates).
     failure: Option<FailureOut>,
     /// Criteria of feasible candidates.
-    xi: Option<[f64; 3]>,
+    #[cfg_attr(test, schemars(with = "Option<Vec<f64>>"))]
+    xi: Option<Xi>,
     /// xi* of feasible candidates.
     xi_star: Option<f64>,
 }
 
 impl CandidateOut {
     fn new(r: &CandidateResult, cell: Option<&Cell>) -> CandidateOut {
+        let feasible = r.outcome.feasible();
         CandidateOut {
             base: Base::from(&r.candidate),
-            status: r.status.name(),
-            failure: r.failure.as_ref().map(|f| FailureOut::new(f, cell)),
-            xi: r.track.as_ref().map(|t| t.xi),
-            xi_star: r.xi_star,
+            status: r.outcome.status(),
+            failure: r.outcome.failure().map(|f| FailureOut::new(&f, cell)),
+            xi: feasible.map(|f| f.track.xi.clone()),
+            xi_star: feasible.map(|f| f.xi_star),
         }
     }
 }
@@ -327,7 +317,7 @@ pub struct PlanOut {
     /// The best base position; `null` when nothing is feasible.
     best: Option<Best>,
     /// CRITIC weights [w1, w2, w3]; `null` when nothing is feasible.
-    weights: Option<[f64; 3]>,
+    weights: Option<Vec<f64>>,
     /// Candidate counts.
     counts: CountsOut,
     /// The `--top` best candidates, best first.
@@ -348,36 +338,35 @@ pub struct PlanOut {
 }
 
 impl PlanOut {
-    /// The JSON answer of a plan, with the `top` best and, with `all`, every candidate.
-    pub fn new(p: &Plan, top: usize, all: bool, speeds: &Speeds, cell: Option<&Cell>) -> PlanOut {
+    /// The JSON answer of a plan, with the `top` best and, with `all`, every candidate;
+    /// `axis_limits` says where the speed limits come from.
+    pub fn new(
+        p: &Plan,
+        top: usize,
+        all: bool,
+        axis_limits: Option<&str>,
+        cell: Option<&Cell>,
+    ) -> PlanOut {
         let at = |c: &basepos_collision::Clearance| {
-            let (solid, object, _) = contact_names(cell?, &c.contact());
+            let n = names::contact(cell?, &c.contact());
             Some(ClearanceAt {
-                solid,
-                object,
+                solid: n.solid,
+                object: n.other,
                 pose: c.pose,
             })
         };
         PlanOut {
-            best: p.ranking.first().and_then(|&i| {
-                let b = &p.results[i];
-                Some(Best {
-                    ranked: Ranked::of(b, speeds.of.get(&i))?,
-                    joints_deg: joints_deg(b.track.as_ref()?),
-                    clearance_mm: p.best_clearance.map(|c| c.distance_mm),
-                    clearance_at: p.best_clearance.as_ref().and_then(at),
-                })
+            best: p.best().map(|b| Best {
+                ranked: Ranked::of(&b),
+                joints_deg: joints_deg(&b.feasible.track),
+                clearance_mm: p.best_clearance.map(|c| c.distance_mm),
+                clearance_at: p.best_clearance.as_ref().and_then(at),
             }),
-            weights: p.weights,
+            weights: p.normalisation.as_ref().map(|n| n.weights.clone()),
             counts: CountsOut::from(&p.counts),
-            ranking: p
-                .ranking
-                .iter()
-                .take(top)
-                .filter_map(|&i| Ranked::of(&p.results[i], speeds.of.get(&i)))
-                .collect(),
-            naive: NaiveOut::new(&p.naive, speeds.naive.as_ref()),
-            axis_limits: speeds.source.clone(),
+            ranking: p.ranked().take(top).map(|b| Ranked::of(&b)).collect(),
+            naive: NaiveOut::new(&p.naive),
+            axis_limits: axis_limits.map(String::from),
             timing_ms: PlanTiming::from(&p.timing),
             mesh_load_ms: None,
             candidates: all.then(|| {
@@ -388,9 +377,7 @@ impl PlanOut {
             }),
         }
     }
-}
 
-impl PlanOut {
     /// The same answer, with the time the meshes took to load.
     pub fn with_mesh_time(self, mesh_load_ms: Option<f64>) -> PlanOut {
         PlanOut {
@@ -411,14 +398,15 @@ pub struct GivenBaseOut {
     /// Why not, when it has none.
     pub failure: Option<FailureOut>,
     /// Criteria [xi1, xi2, xi3] of its track (raw, not normalised).
-    pub xi: Option<[f64; 3]>,
+    #[cfg_attr(test, schemars(with = "Option<Vec<f64>>"))]
+    pub xi: Option<Xi>,
     /// Its xi* against the grid's feasible set (with `--grid` only; `null` otherwise or when the
     /// grid has no feasible candidate).
     pub xi_star: Option<f64>,
     /// How many feasible grid candidates have a smaller xi* (with `--grid`).
     pub better_candidates: Option<usize>,
     /// The grid's CRITIC weights used for xi* (with `--grid`).
-    pub weights: Option<[f64; 3]>,
+    pub weights: Option<Vec<f64>>,
     /// Its joint track, one row per pose, degrees.
     pub joints_deg: Option<Vec<[f64; 6]>>,
     /// The gun's speed along its track.
@@ -426,26 +414,19 @@ pub struct GivenBaseOut {
 }
 
 impl GivenBaseOut {
-    /// The answer for base `position_mm` with its track or failure, scored against `grid`.
-    pub fn new(
-        position_mm: &Vector3<f64>,
-        track: &Result<Track, Failure>,
-        grid: Option<&Plan>,
-        speed: Option<&SpeedProfile>,
-        cell: Option<&Cell>,
-    ) -> GivenBaseOut {
-        let t = track.as_ref().ok();
-        let scored = t.and_then(|t| grid.and_then(|g| g.score(&t.xi)));
+    /// The answer for a given base, scored against `grid` when it was planned.
+    pub fn new(base: &Assessed, grid: Option<&Plan>, cell: Option<&Cell>) -> GivenBaseOut {
+        let t = base.track.as_ref().ok();
         GivenBaseOut {
-            position_mm: xyz(position_mm),
+            position_mm: xyz(&base.position_mm),
             feasible: t.is_some(),
-            failure: track.as_ref().err().map(|f| FailureOut::new(f, cell)),
-            xi: t.map(|t| t.xi),
-            xi_star: scored.map(|s| s.0),
-            better_candidates: scored.map(|s| s.1),
-            weights: grid.and_then(|g| g.weights),
+            failure: base.track.as_ref().err().map(|f| FailureOut::new(f, cell)),
+            xi: t.map(|t| t.xi.clone()),
+            xi_star: base.score.map(|s| s.xi_star),
+            better_candidates: base.score.map(|s| s.better_candidates),
+            weights: grid.and_then(|g| g.normalisation.as_ref().map(|n| n.weights.clone())),
             joints_deg: t.map(joints_deg),
-            speed: speed.map(SpeedOut::from),
+            speed: base.speed.as_ref().map(SpeedOut::from),
         }
     }
 }
@@ -535,13 +516,32 @@ pub struct CheckOut {
 impl CheckOut {
     /// The JSON answer of a check; `cell` names the solids and objects of collisions.
     pub fn new(c: &SegmentCheck, cell: Option<&Cell>) -> CheckOut {
+        let (witness, certain_by_map, coverage, runs_complete) = match &c.verdict {
+            Verdict::Feasible { witness, .. } => (Some(Base::from(witness)), false, None, true),
+            Verdict::Infeasible {
+                certain_by_prefilter,
+                coverage,
+                cut,
+            } => (
+                None,
+                *certain_by_prefilter,
+                coverage.as_ref().map(CoverageOut::from),
+                !matches!(
+                    cut,
+                    Cut::Runs {
+                        complete: false,
+                        ..
+                    }
+                ),
+            ),
+        };
         CheckOut {
-            feasible: c.feasible,
-            certain_by_map: c.certain_by_prefilter,
-            witness: c.witness.as_ref().map(Base::from),
-            coverage: c.coverage.as_ref().map(CoverageOut::from),
-            runs: c.runs.iter().map(|r| RunOut::new(r, cell)).collect(),
-            runs_complete: c.runs_complete,
+            feasible: c.feasible(),
+            certain_by_map,
+            witness,
+            coverage,
+            runs: c.runs().iter().map(|r| RunOut::new(r, cell)).collect(),
+            runs_complete,
             timing_ms: CheckTiming {
                 verdict: c.timing_ms.0,
                 cut: c.timing_ms.1,
@@ -678,6 +678,14 @@ pub struct ValidateOut {
     pub seed: u64,
     /// Wall time, ms.
     pub ms: f64,
+}
+
+/// The JSON name of a unit enum's value (a status, a rule), for text output.
+pub fn name_of<T: Serialize>(value: &T) -> String {
+    match serde_json::to_value(value) {
+        Ok(serde_json::Value::String(s)) => s,
+        _ => String::new(),
+    }
 }
 
 /// One JSON line of any of these types (for `say!`).

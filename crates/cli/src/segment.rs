@@ -198,10 +198,10 @@ pub struct Segment {
     pub points: Vec<SurfacePoint>,
     /// Planner settings.
     pub settings: PlanSettings,
-    /// Whether the file was a point cloud (`.pcd`).
-    pub is_pcd: bool,
     /// Wall time of reading the meshes and building their BVHs, ms, when there are meshes.
     pub mesh_ms: Option<f64>,
+    /// The text of a CSV path file (`None` for a point cloud).
+    pub csv_text: Option<String>,
 }
 
 /// Reads and checks the options and files of a segment command.
@@ -254,7 +254,11 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         };
         model = model.with_mount(rotation_from_ypr(0.0, 0.0, roll));
     }
-    let (file, is_pcd) = read_segment_file(&a.path, a.units)?;
+    let SegmentFile {
+        file,
+        is_pcd,
+        csv_text,
+    } = read_segment_file(&a.path, a.units)?;
     let spray = match a.spray {
         SprayArg::Fixed => Spray::Fixed,
         SprayArg::Symmetric => Spray::Symmetric,
@@ -299,6 +303,7 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         },
         platform,
         cell,
+        speed: Default::default(),
         track: TrackSettings {
             max_joint_step_rad: a.max_joint_step.to_radians(),
             spray,
@@ -313,8 +318,8 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         model,
         points,
         settings,
-        is_pcd,
         mesh_ms,
+        csv_text,
     })
 }
 
@@ -375,9 +380,17 @@ fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
     Ok(Object::new(name, role, mesh)?)
 }
 
+/// A segment file as read: its points and, for a CSV path, its text (the station files of
+/// `cover` copy their rows from it).
+struct SegmentFile {
+    file: PathFile,
+    is_pcd: bool,
+    csv_text: Option<String>,
+}
+
 /// Reads a path file: a PCD point cloud (by its `.pcd` name or its first line) or a CSV path,
-/// in the asked unit or the format's default; also says whether it was a PCD.
-fn read_segment_file(path: &Path, units: Option<UnitsArg>) -> Result<(PathFile, bool)> {
+/// in the asked unit or the format's default.
+fn read_segment_file(path: &Path, units: Option<UnitsArg>) -> Result<SegmentFile> {
     let bytes = std::fs::read(path).with_context(|| path.display().to_string())?;
     let named_pcd = path
         .extension()
@@ -388,14 +401,18 @@ fn read_segment_file(path: &Path, units: Option<UnitsArg>) -> Result<(PathFile, 
         Some(UnitsArg::Mm) => Units::Millimetres,
         Some(UnitsArg::M) => Units::Metres,
     };
-    let file = if is_pcd {
-        read_pcd(&bytes, unit(Units::Metres))
+    let (file, csv_text) = if is_pcd {
+        (read_pcd(&bytes, unit(Units::Metres)), None)
     } else {
         let text = String::from_utf8(bytes)
             .map_err(|_| anyhow::anyhow!("{}: not UTF-8 text", path.display()))?;
-        read_path(&text, unit(Units::Millimetres))
+        (read_path(&text, unit(Units::Millimetres)), Some(text))
     };
-    Ok((file.map_err(|e| path_error(path, &e))?, is_pcd))
+    Ok(SegmentFile {
+        file: file.map_err(|e| path_error(path, &e))?,
+        is_pcd,
+        csv_text,
+    })
 }
 
 /// `file:line: problem`, or `file: problem` for the file as a whole.

@@ -300,17 +300,6 @@ impl Cell {
         &self.scene
     }
 
-    /// How reports name what a solid met: `part NAME`, `obstacle NAME` or `robot SOLID`.
-    pub fn name_of(&self, other: &Other) -> String {
-        match *other {
-            Other::Object(o) => {
-                let obj = &self.scene.objects[o];
-                format!("{} {}", obj.role.name(), obj.name)
-            }
-            Other::Solid(b) => format!("robot {}", self.solids.solids[b].name),
-        }
-    }
-
     /// The clearance every solid keeps from every object, mm.
     pub fn clearance_mm(&self) -> f64 {
         self.clearance_mm

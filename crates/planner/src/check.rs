@@ -17,8 +17,8 @@ use rayon::prelude::*;
 
 use crate::cone::Candidate;
 use crate::path::SurfacePoint;
-use crate::plan::{PlanSettings, Prefilter, RejectionHint, Segment, plan, prefilter_rejection};
-use crate::track::{Failure, Order, best_track};
+use crate::plan::{PlanSettings, Prefilter, RejectionHint, SearchSpace, plan, prefilter_rejection};
+use crate::track::{Failure, Order, Track, best_track};
 
 /// One contiguous run of the path that one base position can paint.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +31,8 @@ pub struct Run {
     pub best: Candidate,
     /// Its xi* within the run's plan.
     pub xi_star: f64,
+    /// Its track over the run's poses.
+    pub track: Track,
     /// Why the run cannot take the next pose, seen from the base the search found for it
     /// (pose counted in the whole segment); `None` for the last run (and when that base does
     /// reach the next pose, the longer run failing on its own grid).
@@ -54,40 +56,87 @@ pub struct Coverage {
     pub candidate: Candidate,
 }
 
+/// How an infeasible segment is cut.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cut {
+    /// A target set has no order to cut along (`cover` finds its stations).
+    Unordered,
+    /// Some pose is reached by no candidate of its own grid: no cut helps.
+    Impossible,
+    /// The fewest runs, in path order.
+    Runs {
+        /// At most [`MAX_RUNS`].
+        runs: Vec<Run>,
+        /// Whether they cover the whole segment (false when the cut stopped at [`MAX_RUNS`]).
+        complete: bool,
+    },
+}
+
+/// The verdict of a segment check.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// One base paints the whole segment: the first found, trying bases at a comfortable reach
+    /// first (deterministic), with its track.
+    Feasible {
+        /// The base.
+        witness: Candidate,
+        /// Its track.
+        track: Track,
+    },
+    /// No candidate paints it all.
+    Infeasible {
+        /// Whether the prefilter alone decided (certain: it never rejects a reachable pose).
+        certain_by_prefilter: bool,
+        /// How much one candidate reaches; `None` when no candidate lies on the platform.
+        coverage: Option<Coverage>,
+        /// How to cut it.
+        cut: Cut,
+    },
+}
+
 /// The answer of a segment check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SegmentCheck {
-    /// Whether one base position paints the whole segment.
-    pub feasible: bool,
-    /// Whether the prefilter alone decided "infeasible" (certain: it never rejects a reachable
-    /// pose).
-    pub certain_by_prefilter: bool,
-    /// A feasible base when there is one: the first found, trying bases at a comfortable reach
-    /// first (deterministic).
-    pub witness: Option<Candidate>,
-    /// When infeasible: the fewest runs, in path order; empty when some pose is unreachable
-    /// from every candidate of its own grid (then no cut helps). At most [`MAX_RUNS`].
-    pub runs: Vec<Run>,
-    /// Whether `runs` covers the whole segment (false when the cut stopped at [`MAX_RUNS`]).
-    pub runs_complete: bool,
-    /// When infeasible: coverage figures.
-    pub coverage: Option<Coverage>,
+    /// Feasible or not, and how to cut it.
+    pub verdict: Verdict,
     /// Wall time of the verdict and of the cut, milliseconds.
     pub timing_ms: (f64, f64),
 }
 
+impl SegmentCheck {
+    /// Whether one base paints the whole segment.
+    pub fn feasible(&self) -> bool {
+        matches!(self.verdict, Verdict::Feasible { .. })
+    }
+
+    /// The runs of the cut (none when feasible or when no cut helps).
+    pub fn runs(&self) -> &[Run] {
+        match &self.verdict {
+            Verdict::Infeasible {
+                cut: Cut::Runs { runs, .. },
+                ..
+            } => runs,
+            _ => &[],
+        }
+    }
+}
+
 /// Outcome of the search for one feasible base.
 struct Search {
-    witness: Option<Candidate>,
+    witness: Option<(Candidate, Track)>,
     survivors: usize,
 }
 
-fn search(
+/// The candidates on the platform that the prefilter allows at every pose, those from which
+/// the path lies at a comfortable reach first (about 58 % of the arm's length from the
+/// shoulder, where the examples' feasible bases cluster): the verdict is the same in any
+/// order, only found sooner.
+fn survivors<'a>(
     model: &Model,
-    segment: &Segment,
+    segment: &'a SearchSpace,
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
-) -> Search {
+) -> Vec<&'a Candidate> {
     let (grid, aims) = (&segment.grid, &segment.aims);
     let n = aims.len();
     let survivors: Vec<&Candidate> = grid
@@ -101,9 +150,6 @@ fn search(
         })
         .flatten()
         .collect();
-    // Try first the bases from which the path lies at a comfortable reach (about 58 % of the
-    // arm's length from the shoulder, where the examples' feasible bases cluster): the verdict
-    // is the same in any order, only found sooner.
     let comfortable = 0.58 * model.arm_reach_mm();
     let shoulder = nalgebra::Vector3::new(0.0, 0.0, model.shoulder_height_mm());
     let mean_offset = |c: &Candidate| {
@@ -112,10 +158,20 @@ fn search(
             .sum();
         ((sum / n as f64 - shoulder).norm() - comfortable).abs()
     };
-    let mut survivors: Vec<(f64, &Candidate)> =
+    let mut keyed: Vec<(f64, &Candidate)> =
         survivors.into_iter().map(|c| (mean_offset(c), c)).collect();
-    survivors.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.index.cmp(&b.1.index)));
-    let witness = survivors.par_iter().map(|(_, c)| c).find_map_first(|c| {
+    keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.index.cmp(&b.1.index)));
+    keyed.into_iter().map(|(_, c)| c).collect()
+}
+
+fn search(
+    model: &Model,
+    segment: &SearchSpace,
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+) -> Search {
+    let survivors = survivors(model, segment, settings, prefilter);
+    let witness = survivors.par_iter().find_map_first(|c| {
         let mut data = Data::default();
         best_track(
             model,
@@ -125,7 +181,7 @@ fn search(
             &mut data,
         )
         .ok()
-        .map(|_| **c)
+        .map(|t| (**c, t))
     });
     Search {
         witness,
@@ -141,18 +197,15 @@ pub fn first_feasible(
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Candidate> {
-    search(
-        model,
-        &Segment::new(model, points, settings),
-        settings,
-        prefilter,
-    )
-    .witness
+    let space = SearchSpace::new(model, points, settings);
+    search(model, &space, settings, prefilter)
+        .witness
+        .map(|(c, _)| c)
 }
 
 fn coverage(
     model: &Model,
-    segment: &Segment,
+    segment: &SearchSpace,
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Coverage> {
@@ -199,117 +252,142 @@ pub fn check(
     prefilter: Option<&dyn Prefilter>,
 ) -> SegmentCheck {
     let t0 = Instant::now();
-    let segment = Segment::new(model, points, settings);
+    let segment = SearchSpace::new(model, points, settings);
     let s = search(model, &segment, settings, prefilter);
     let t_verdict = t0.elapsed().as_secs_f64() * 1e3;
-    if s.witness.is_some() {
+    if let Some((witness, track)) = s.witness {
         return SegmentCheck {
-            feasible: true,
-            certain_by_prefilter: false,
-            witness: s.witness,
-            runs: Vec::new(),
-            runs_complete: true,
-            coverage: None,
+            verdict: Verdict::Feasible { witness, track },
             timing_ms: (t_verdict, 0.0),
         };
     }
-    let certain_by_prefilter = prefilter.is_some() && s.survivors == 0;
     let t1 = Instant::now();
-    if settings.track.order == Order::Targets {
-        // A target set has no order to cut along: its coverage is the answer.
-        return SegmentCheck {
-            feasible: false,
-            certain_by_prefilter,
-            witness: None,
-            runs: Vec::new(),
-            runs_complete: true,
+    let cut = match settings.track.order {
+        Order::Targets => Cut::Unordered,
+        Order::Path => cut(model, points, settings, prefilter),
+    };
+    SegmentCheck {
+        verdict: Verdict::Infeasible {
+            certain_by_prefilter: prefilter.is_some() && s.survivors == 0,
             coverage: coverage(model, &segment, settings, prefilter),
-            timing_ms: (t_verdict, 0.0),
-        };
+            cut,
+        },
+        timing_ms: (t_verdict, t1.elapsed().as_secs_f64() * 1e3),
     }
+}
+
+/// The fewest runs of an infeasible path: greedy longest feasible prefixes (see the module).
+fn cut(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+) -> Cut {
     let witness = |first: usize, last: usize| {
         first_feasible(model, &points[first..=last], settings, prefilter)
     };
     let n = points.len();
     let mut runs = Vec::new();
-    let mut runs_complete = true;
     let mut start = 0;
     while start < n {
         if runs.len() == MAX_RUNS {
-            runs_complete = false;
-            break;
+            return Cut::Runs {
+                runs,
+                complete: false,
+            };
         }
-        let Some(mut base) = witness(start, start) else {
-            runs.clear();
-            break;
+        let Some(base) = witness(start, start) else {
+            return Cut::Impossible;
         };
-        // Exponential search, then bisection. Invariant: [start, lo] feasible (from `base`)
-        // and, once found, [start, hi] infeasible; a run of L poses costs about 2 log2(L)
-        // checks.
-        let mut lo = start;
-        let mut hi = None;
-        while lo < n - 1 {
-            let next = (start + 2 * (lo - start + 1) - 1).min(n - 1);
-            // The whole segment (start 0) is already known to be infeasible.
-            let found = (start > 0 || next < n - 1)
-                .then(|| witness(start, next))
-                .flatten();
-            match found {
-                Some(b) => (lo, base) = (next, b),
-                None => {
-                    hi = Some(next);
-                    break;
-                }
-            }
-        }
-        if let Some(mut hi) = hi {
-            while hi - lo > 1 {
-                let mid = lo + (hi - lo) / 2;
-                match witness(start, mid) {
-                    Some(b) => (lo, base) = (mid, b),
-                    None => hi = mid,
-                }
-            }
-        }
-        let p = plan(model, &points[start..=lo], settings, prefilter);
-        let best = p.best().expect("the run was found feasible");
-        // Seen from the run's own base (which need not be a candidate of the longer run's
-        // grid, so it may even reach the next pose: then no reason is given).
-        let ends_because = (lo + 1 < n)
-            .then(|| {
-                let longer = Segment::new(model, &points[start..=lo + 1], settings);
-                let mut data = Data::default();
-                best_track(
-                    model,
-                    &longer.poses(),
-                    &base.position_mm,
-                    &settings.track,
-                    &mut data,
-                )
-                .err()
-                .map(|f| Failure {
-                    pose: start + f.pose,
-                    ..f
-                })
-            })
-            .flatten();
-        runs.push(Run {
-            first: start,
-            last: lo,
-            best: best.candidate,
-            xi_star: best.xi_star.expect("ranked"),
-            ends_because,
-        });
-        start = lo + 1;
+        let (last, base) = longest_run(start, n, base, &witness);
+        runs.push(run(model, points, settings, prefilter, start..=last, &base));
+        start = last + 1;
     }
-    let coverage = coverage(model, &segment, settings, prefilter);
-    SegmentCheck {
-        feasible: false,
-        certain_by_prefilter,
-        witness: None,
+    Cut::Runs {
         runs,
-        runs_complete,
-        coverage,
-        timing_ms: (t_verdict, t1.elapsed().as_secs_f64() * 1e3),
+        complete: true,
+    }
+}
+
+/// The last pose of the longest feasible run from `start` (of `n` poses), and its base:
+/// exponential search, then bisection. Invariant: [start, lo] feasible (from `base`) and,
+/// once found, [start, hi] infeasible; a run of L poses costs about 2 log2(L) checks.
+fn longest_run(
+    start: usize,
+    n: usize,
+    mut base: Candidate,
+    witness: &dyn Fn(usize, usize) -> Option<Candidate>,
+) -> (usize, Candidate) {
+    let mut lo = start;
+    let mut hi = None;
+    while lo < n - 1 {
+        let next = (start + 2 * (lo - start + 1) - 1).min(n - 1);
+        // The whole segment (start 0) is already known to be infeasible.
+        let found = (start > 0 || next < n - 1)
+            .then(|| witness(start, next))
+            .flatten();
+        match found {
+            Some(b) => (lo, base) = (next, b),
+            None => {
+                hi = Some(next);
+                break;
+            }
+        }
+    }
+    if let Some(mut hi) = hi {
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            match witness(start, mid) {
+                Some(b) => (lo, base) = (mid, b),
+                None => hi = mid,
+            }
+        }
+    }
+    (lo, base)
+}
+
+/// The run of poses `poses`, planned on its own, and why it cannot take the next pose, seen
+/// from `base`, the base its search found (which need not be a candidate of the longer run's
+/// grid, so it may even reach the next pose: then no reason is given).
+fn run(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+    poses: std::ops::RangeInclusive<usize>,
+    base: &Candidate,
+) -> Run {
+    let (start, last) = (*poses.start(), *poses.end());
+    let p = plan(model, &points[poses], settings, prefilter);
+    let ends_because = (last + 1 < points.len())
+        .then(|| {
+            let longer = SearchSpace::new(model, &points[start..=last + 1], settings);
+            let mut data = Data::default();
+            best_track(
+                model,
+                &longer.poses(),
+                &base.position_mm,
+                &settings.track,
+                &mut data,
+            )
+            .err()
+            .map(|f| Failure {
+                pose: start + f.pose,
+                ..f
+            })
+        })
+        .flatten();
+    // The run was found feasible on its own grid, the grid its plan searches.
+    let (best, xi_star, track) = match p.best() {
+        Some(b) => (*b.candidate, b.feasible.xi_star, b.feasible.track.clone()),
+        None => unreachable!("a run is found feasible on its own grid, which its plan searches"),
+    };
+    Run {
+        first: start,
+        last,
+        best,
+        xi_star,
+        track,
+        ends_because,
     }
 }

@@ -1,20 +1,25 @@
 //! Normalisation, CRITIC weights and the weighted criterion xi* (paper eq. 10-13, method
 //! section 7).
 
-/// Largest value of each criterion over the feasible set.
-pub fn maxima(xis: &[[f64; 3]]) -> [f64; 3] {
-    let mut m = [0.0f64; 3];
+use crate::criteria::Xi;
+
+/// Largest value of each criterion over the feasible set (0 for an empty set).
+pub fn maxima(xis: &[&Xi]) -> Vec<f64> {
+    let mut m = vec![0.0f64; crate::criteria::CRITERIA.len()];
     for x in xis {
-        for t in 0..3 {
-            m[t] = m[t].max(x[t]);
+        for (t, m) in m.iter_mut().enumerate() {
+            *m = m.max(x[t]);
         }
     }
     m
 }
 
 /// `xi_t / max_t`, 0 where the maximum is 0.
-pub fn normalise(xi: &[f64; 3], max: &[f64; 3]) -> [f64; 3] {
-    [0, 1, 2].map(|t| if max[t] > 0.0 { xi[t] / max[t] } else { 0.0 })
+pub fn normalise(xi: &Xi, max: &[f64]) -> Vec<f64> {
+    max.iter()
+        .enumerate()
+        .map(|(t, &m)| if m > 0.0 { xi[t] / m } else { 0.0 })
+        .collect()
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -41,30 +46,30 @@ fn pearson(a: &[f64], b: &[f64]) -> f64 {
     (cov / (sa * sb)).clamp(-1.0, 1.0)
 }
 
-/// CRITIC weights of the normalised criteria: `C_t = sigma_t sum_s (1 - r_st)`, `w = C / sum C`,
-/// equal weights when `sum C = 0` (for example a single feasible candidate).
-pub fn critic_weights(normalised: &[[f64; 3]]) -> [f64; 3] {
-    critic_weights_of(normalised, [true; 3])
-}
-
-/// CRITIC weights over the criteria marked `used` only (sums over used criteria; weight 0 for
-/// the others; equal weights among the used ones when `sum C = 0`).
-pub fn critic_weights_of(normalised: &[[f64; 3]], used: [bool; 3]) -> [f64; 3] {
+/// CRITIC weights of the normalised criteria (rows: candidates, columns: criteria) over the
+/// criteria marked `used`: `C_t = sigma_t sum_s (1 - r_st)` with sums over the used criteria,
+/// `w = C / sum C`, weight 0 for the others, and equal weights among the used ones when
+/// `sum C = 0` (for example a single feasible candidate).
+pub fn critic_weights(normalised: &[Vec<f64>], used: &[bool]) -> Vec<f64> {
     let k = used.iter().filter(|u| **u).count().max(1) as f64;
-    let equal = used.map(|u| if u { 1.0 / k } else { 0.0 });
+    let equal: Vec<f64> = used
+        .iter()
+        .map(|&u| if u { 1.0 / k } else { 0.0 })
+        .collect();
     if normalised.is_empty() {
         return equal;
     }
-    let cols: Vec<Vec<f64>> = (0..3)
+    let criteria = used.len();
+    let cols: Vec<Vec<f64>> = (0..criteria)
         .map(|t| normalised.iter().map(|x| x[t]).collect())
         .collect();
-    let c: Vec<f64> = (0..3)
+    let c: Vec<f64> = (0..criteria)
         .map(|t| {
             if !used[t] {
                 return 0.0;
             }
             population_std(&cols[t])
-                * (0..3)
+                * (0..criteria)
                     .filter(|&s| used[s])
                     .map(|s| {
                         1.0 - if s == t {
@@ -80,12 +85,12 @@ pub fn critic_weights_of(normalised: &[[f64; 3]], used: [bool; 3]) -> [f64; 3] {
     if total <= 0.0 || !total.is_finite() {
         return equal;
     }
-    [c[0] / total, c[1] / total, c[2] / total]
+    c.iter().map(|c| c / total).collect()
 }
 
-/// `w1 xi*_1 + w2 xi*_2 + w3 xi*_3`.
-pub fn weighted(normalised: &[f64; 3], w: &[f64; 3]) -> f64 {
-    (0..3).map(|t| normalised[t] * w[t]).sum()
+/// `sum_t w_t xi*_t`.
+pub fn weighted(normalised: &[f64], w: &[f64]) -> f64 {
+    normalised.iter().zip(w).map(|(x, w)| x * w).sum()
 }
 
 #[cfg(test)]
@@ -98,8 +103,9 @@ mod tests {
         //   t1: 1.0, 0.5, 0.0   t2: 0.0, 0.5, 1.0   t3: 1.0, 1.0, 1.0
         // sigma1 = sigma2 = sqrt(1/6); sigma3 = 0; r12 = -1; r13 = r23 = 0 (t3 constant).
         // C1 = sigma1 ((1 - r12) + (1 - r13)) = sqrt(1/6) * 3, C2 the same, C3 = 0.
-        let table = [[1.0, 0.0, 1.0], [0.5, 0.5, 1.0], [0.0, 1.0, 1.0]];
-        let w = critic_weights(&table);
+        let all = [true; 3];
+        let table = [[1.0, 0.0, 1.0], [0.5, 0.5, 1.0], [0.0, 1.0, 1.0]].map(Vec::from);
+        let w = critic_weights(&table, &all);
         assert!(
             (w[0] - 0.5).abs() < 1e-12 && (w[1] - 0.5).abs() < 1e-12 && w[2].abs() < 1e-12,
             "{w:?}"
@@ -107,18 +113,27 @@ mod tests {
         // A less symmetric table, worked by hand:
         //   t1: 1, 0.5  t2: 0.25, 1  t3: 1, 1  -> sigma1 = 0.25, sigma2 = 0.375, sigma3 = 0,
         //   r12 = -1, r13 = r23 = 0: C1 = 0.25 * 3 = 0.75, C2 = 0.375 * 3 = 1.125, sum 1.875.
-        let w = critic_weights(&[[1.0, 0.25, 1.0], [0.5, 1.0, 1.0]]);
+        let w = critic_weights(&[vec![1.0, 0.25, 1.0], vec![0.5, 1.0, 1.0]], &all);
         assert!(
             (w[0] - 0.4).abs() < 1e-12 && (w[1] - 0.6).abs() < 1e-12 && w[2].abs() < 1e-12,
             "{w:?}"
         );
-        assert_eq!(critic_weights(&[[0.3, 0.2, 0.1]]), [1.0 / 3.0; 3]);
+        assert_eq!(critic_weights(&[vec![0.3, 0.2, 0.1]], &all), [1.0 / 3.0; 3]);
+        // Any number of criteria; an unused one gets no weight.
+        let w = critic_weights(
+            &[vec![1.0, 0.0, 7.0, 1.0], vec![0.0, 1.0, 3.0, 1.0]],
+            &[true, true, false, true],
+        );
+        assert!(
+            (w[0] - 0.5).abs() < 1e-12 && (w[1] - 0.5).abs() < 1e-12 && w[2] == 0.0,
+            "{w:?}"
+        );
     }
 
     #[test]
     fn normalise_divides_by_the_maximum() {
-        let xis = [[2.0, 0.0, 1.0], [4.0, 0.0, 0.5]];
-        let m = maxima(&xis);
+        let xis = [vec![2.0, 0.0, 1.0], vec![4.0, 0.0, 0.5]].map(Xi::from_values);
+        let m = maxima(&[&xis[0], &xis[1]]);
         assert_eq!(normalise(&xis[0], &m), [0.5, 0.0, 1.0]);
     }
 }

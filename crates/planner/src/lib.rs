@@ -1,14 +1,16 @@
 //! Base-position planning for a mobile painting manipulator (method sections 2 and 4-7): the data
 //! flow reads like the method,
-//! [`path`] -> [`gun`] poses -> [`cone`] grid candidates -> prefilter -> IK [`track`]s ->
-//! criteria -> [`critic`] weights -> ranking ([`plan`]), and [`check`] answers whether a
-//! segment fits one base position and how to cut it.
+//! [`path`] -> [`gun`] poses -> [`cone`] grid candidates -> prefilter -> IK [`track`]s (with
+//! collisions) -> [`criteria`] -> [`critic`] weights -> ranking ([`plan`]); [`check`] answers
+//! whether a segment fits one base position and how to cut it, and [`cover`] finds the fewest
+//! stations for a larger one.
 
 #![forbid(unsafe_code)]
 
 pub mod check;
 pub mod cone;
 pub mod cover;
+pub mod criteria;
 pub mod critic;
 pub mod gun;
 pub mod path;
@@ -18,9 +20,10 @@ pub mod speed;
 pub mod track;
 
 pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
+pub use criteria::{CRITERIA, Criterion, Xi};
 pub use gun::{Aims, FlangeTargets, GunPose, Spray, gun_poses};
 pub use path::{
     PathError, PathFile, SurfacePoint, Units, frame_from_normal, parse_path, parse_poses, read_path,
 };
-pub use plan::{Plan, PlanSettings, Prefilter, Status, plan};
+pub use plan::{Plan, PlanSettings, Prefilter, RankBy, Status, plan};
 pub use track::{Failure, Order, Reason, Track, TrackSettings};

@@ -167,26 +167,6 @@ fn limiting_joint(b: &Bounds, axes: &AxisLimits) -> usize {
         .expect("six joints")
 }
 
-/// Ranks the feasible candidates of `plan` by the time-weighted deviation of their gun speed
-/// (`std_of`, by result index; those without one last), then by xi*, then by index.
-pub fn rank_by_speed(plan: &mut crate::plan::Plan, std_of: impl Fn(usize) -> Option<f64>) {
-    let results = &plan.results;
-    plan.ranking.sort_by(|&a, &b| {
-        let (sa, sb) = (
-            std_of(a).unwrap_or(f64::INFINITY),
-            std_of(b).unwrap_or(f64::INFINITY),
-        );
-        sa.total_cmp(&sb)
-            .then(
-                results[a]
-                    .xi_star
-                    .unwrap_or(f64::INFINITY)
-                    .total_cmp(&results[b].xi_star.unwrap_or(f64::INFINITY)),
-            )
-            .then(results[a].candidate.index.cmp(&results[b].candidate.index))
-    });
-}
-
 /// Time of a joint move from `a` to `b` with each axis at its speed and acceleration limits
 /// (the slowest axis decides), s.
 pub fn joint_move_s(axes: &AxisLimits, a: &Joints, b: &Joints) -> f64 {
@@ -387,7 +367,7 @@ mod tests {
         (
             Track {
                 joints,
-                xi: [0.0; 3],
+                xi: crate::criteria::Xi::from_values(vec![0.0; 3]),
             },
             r,
         )

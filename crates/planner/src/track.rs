@@ -1,13 +1,15 @@
-//! Feasible joint tracks (paper section IV-A, method section 6) and their criteria xi1, xi2, xi3
-//! (paper eq. 7-9, method section 7).
+//! Feasible joint tracks (paper section IV-A, method section 6), each with the values of the
+//! ranking criteria ([`crate::criteria`]).
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 use std::ops::Range;
 
 use basepos_collision::{Cell, Contact};
 use basepos_kinematics::{Data, Joints, Model, Solution};
 use nalgebra::Vector3;
+use serde::Serialize;
 
+use crate::criteria::{JointLimits, JointMotion, TrackView, WindUp, Xi, half_ranges, prefix_bound};
 use crate::gun::{Aims, Spray, nearest_in_branch};
 
 /// A feasible joint track over consecutive path poses and its criteria.
@@ -15,21 +17,25 @@ use crate::gun::{Aims, Spray, nearest_in_branch};
 pub struct Track {
     /// Joint values per pose, radians, with the q4/q6 turns that minimise xi3.
     pub joints: Vec<Joints>,
-    /// `[xi1, xi2, xi3]`.
-    pub xi: [f64; 3],
+    /// The values of the criteria ([`crate::criteria::CRITERIA`]).
+    pub xi: Xi,
 }
 
 impl Track {
-    /// `xi1 + xi2 + xi3`, which picks a base's track among its feasible ones.
-    pub fn xi_sum(&self) -> f64 {
-        self.xi.iter().sum()
+    /// The track of `joints` (ranges `strokes` of it are strokes) with its criteria.
+    pub fn new(model: &Model, joints: Vec<Joints>, strokes: &[Range<usize>]) -> Track {
+        let xi = Xi::of(&TrackView {
+            model,
+            joints: &joints,
+            strokes,
+        });
+        Track { joints, xi }
     }
-}
 
-/// Half range `h_j` and middle `m_j` of joints 1-3 (radians).
-fn half_ranges(model: &Model) -> [(f64, f64); 3] {
-    let l = model.limits();
-    [0, 1, 2].map(|j| ((l[j].max - l[j].min) / 2.0, (l[j].max + l[j].min) / 2.0))
+    /// The sum of the criteria, which picks a base's track among its feasible ones.
+    pub fn xi_sum(&self) -> f64 {
+        self.xi.sum()
+    }
 }
 
 /// Largest distance (rad, any joint) of a tracked answer from its extrapolated seed for the
@@ -40,71 +46,6 @@ const PREDICTED_RAD: f64 = 0.02;
 /// The extrapolation is tried only after a step smaller than this (rad, every joint): its error
 /// grows with the square of the step, and a rejected try costs a second tracking.
 const PREDICT_BELOW_RAD: f64 = 0.05;
-
-/// One pose's share of the xi1 sum: `sum_j (|q_j - m_j| / h_j)^4` over joints 1-3.
-#[inline]
-fn limit_term(hm: &[(f64, f64); 3], q: &Joints) -> f64 {
-    let mut s = 0.0;
-    for (j, (h, m)) in hm.iter().enumerate() {
-        s += ((q[j] - m).abs() / h).powi(4);
-    }
-    s
-}
-
-/// One step's share of the xi2 sum: `sum_j ((b_j - a_j) / h_j)^2` over joints 1-3.
-#[inline]
-fn step_term(hm: &[(f64, f64); 3], a: &Joints, b: &Joints) -> f64 {
-    let mut s = 0.0;
-    for (j, (h, _)) in hm.iter().enumerate() {
-        s += ((b[j] - a[j]) / h).powi(2);
-    }
-    s
-}
-
-/// xi1 + xi2 from partial sums (of `n` poses and `steps` steps in all): never more than the
-/// final xi1 + xi2 + xi3, since every term is non-negative (up to rounding, which the caller's
-/// relative margin of 1e-12 covers).
-fn lower_bound(s1: f64, s2: f64, n: usize, steps: usize) -> f64 {
-    let xi1 = (s1 / (3.0 * n as f64)).powf(0.25);
-    let xi2 = if steps == 0 {
-        0.0
-    } else {
-        (s2 / (3.0 * steps as f64)).sqrt()
-    };
-    xi1 + xi2
-}
-
-/// xi1 (closeness to the joint limits), xi2 (joint motion), xi3 (q4 + q6 wind-up) of a track
-/// that is one stroke.
-pub fn criteria(model: &Model, joints: &[Joints]) -> [f64; 3] {
-    criteria_of_strokes(model, joints, std::slice::from_ref(&(0..joints.len())))
-}
-
-/// The criteria of a track made of `strokes` (ranges of `joints`): xi2 counts the steps within
-/// strokes only (the transitions between strokes are free moves), and is 0 without any step.
-pub fn criteria_of_strokes(model: &Model, joints: &[Joints], strokes: &[Range<usize>]) -> [f64; 3] {
-    let hm = half_ranges(model);
-    let n = joints.len() as f64;
-    let s1: f64 = joints.iter().map(|q| limit_term(&hm, q)).sum();
-    let xi1 = (s1 / (3.0 * n)).powf(0.25);
-    let (mut s2, mut steps) = (0.0, 0usize);
-    for stroke in strokes {
-        for w in joints[stroke.clone()].windows(2) {
-            steps += 1;
-            s2 += step_term(&hm, &w[0], &w[1]);
-        }
-    }
-    let xi2 = if steps == 0 {
-        0.0
-    } else {
-        (s2 / (3.0 * steps as f64)).sqrt()
-    };
-    let s3: f64 = joints
-        .iter()
-        .map(|q| ((q[3] + q[5]) / (4.0 * PI)).powi(4))
-        .sum();
-    [xi1, xi2, (s3 / n).powf(0.25)]
-}
 
 /// Whole turns `k` with `[lo, hi] + 2 pi k` inside the joint's range.
 fn turn_range(model: &Model, joint: usize, lo: f64, hi: f64) -> Range<i32> {
@@ -193,17 +134,38 @@ pub enum Reason {
     Collision(Contact),
 }
 
+/// The rule a [`Reason`] names, without its data: what the output calls it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Rule {
+    /// [`Reason::Reach`].
+    Reach,
+    /// [`Reason::JointLimit`].
+    JointLimit,
+    /// [`Reason::WristMargin`].
+    WristMargin,
+    /// [`Reason::JointStep`].
+    JointStep,
+    /// [`Reason::Configuration`].
+    Configuration,
+    /// [`Reason::Prefilter`]: the reachability map.
+    #[serde(rename = "map")]
+    Prefilter,
+    /// [`Reason::Collision`].
+    Collision,
+}
+
 impl Reason {
-    /// The name used in JSON output and `--all`.
-    pub fn name(self) -> &'static str {
+    /// The rule, without its data.
+    pub fn rule(self) -> Rule {
         match self {
-            Reason::Reach => "reach",
-            Reason::JointLimit(_) => "joint_limit",
-            Reason::WristMargin => "wrist_margin",
-            Reason::JointStep(_) => "joint_step",
-            Reason::Configuration => "configuration",
-            Reason::Prefilter => "map",
-            Reason::Collision(_) => "collision",
+            Reason::Reach => Rule::Reach,
+            Reason::JointLimit(_) => Rule::JointLimit,
+            Reason::WristMargin => Rule::WristMargin,
+            Reason::JointStep(_) => Rule::JointStep,
+            Reason::Configuration => Rule::Configuration,
+            Reason::Prefilter => Rule::Prefilter,
+            Reason::Collision(_) => Rule::Collision,
         }
     }
 
@@ -257,6 +219,9 @@ pub fn admissible_target(model: &Model, q: &Joints) -> bool {
     pose_fault(model, q).is_none()
 }
 
+/// Largest joint step between consecutive poses by default, degrees (method section 6).
+pub const DEFAULT_MAX_JOINT_STEP_DEG: f64 = 30.0;
+
 /// Settings of the feasibility test.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackSettings {
@@ -271,7 +236,7 @@ pub struct TrackSettings {
 impl Default for TrackSettings {
     fn default() -> Self {
         TrackSettings {
-            max_joint_step_rad: 30f64.to_radians(),
+            max_joint_step_rad: DEFAULT_MAX_JOINT_STEP_DEG.to_radians(),
             spray: Spray::Fixed,
             order: Order::Path,
         }
@@ -359,7 +324,7 @@ fn best_path_track(
         let bound = best.as_ref().map(|b| b.xi_sum() * (1.0 + 1e-12));
         let (mut s1, mut s2) = (0.0, 0.0);
         if bound.is_some() {
-            s1 = limit_term(&hm, &start.joints);
+            s1 = JointLimits::pose_term(&hm, &start.joints);
         }
         for (k, stroke) in poses.strokes.iter().enumerate() {
             if k > 0 {
@@ -403,9 +368,9 @@ fn best_path_track(
                     continue 'start;
                 }
                 if let Some(b) = bound {
-                    s1 += limit_term(&hm, &q);
-                    s2 += step_term(&hm, &prev, &q);
-                    if i % 32 == 0 && lower_bound(s1, s2, n, steps) > b {
+                    s1 += JointLimits::pose_term(&hm, &q);
+                    s2 += JointMotion::step_term(&hm, &prev, &q);
+                    if i % 32 == 0 && prefix_bound(s1, s2, n, steps) > b {
                         continue 'start;
                     }
                 }
@@ -414,7 +379,7 @@ fn best_path_track(
             }
             if k > 0 && bound.is_some() {
                 // The stroke's first pose counts toward xi1 (its step from the last one does not).
-                s1 += limit_term(&hm, &joints[stroke.start]);
+                s1 += JointLimits::pose_term(&hm, &joints[stroke.start]);
             }
         }
         if aims.q6_free() {
@@ -427,10 +392,7 @@ fn best_path_track(
                 continue 'start;
             }
         }
-        let track = Track {
-            xi: criteria_of_strokes(model, &joints, poses.strokes),
-            joints,
-        };
+        let track = Track::new(model, joints, poses.strokes);
         if best.as_ref().is_none_or(|b| track.xi_sum() < b.xi_sum()) {
             // Only a track that would win is checked for collisions.
             if let Some((pose, contact)) = poses
@@ -460,13 +422,7 @@ fn target_track(
     data: &mut Data,
 ) -> Result<Track, Failure> {
     let hm = half_ranges(model);
-    let cost = |q: &Joints| {
-        let c1: f64 = (0..3)
-            .map(|j| ((q[j] - hm[j].1).abs() / hm[j].0).powi(4))
-            .sum::<f64>()
-            / 3.0;
-        c1 + ((q[3] + q[5]) / (4.0 * PI)).powi(4)
-    };
+    let cost = |q: &Joints| JointLimits::pose_term(&hm, q) / 3.0 + WindUp::pose_term(q);
     let mut joints = Vec::with_capacity(aims.len());
     for i in 0..aims.len() {
         let sols = aims.solutions(model, i, base_mm, data);
@@ -506,34 +462,13 @@ fn target_track(
         }
     }
     let singles: Vec<Range<usize>> = (0..joints.len()).map(|i| i..i + 1).collect();
-    Ok(Track {
-        xi: criteria_of_strokes(model, &joints, &singles),
-        joints,
-    })
+    Ok(Track::new(model, joints, &singles))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn criteria_of_a_hand_made_track() {
-        let model = Model::irb5500();
-        // At the middle of joints 1-3: xi1 = 0; no motion: xi2 = 0.
-        let hm = half_ranges(&model);
-        let mid = Joints::new(hm[0].1, hm[1].1, hm[2].1, PI, 1.0, PI);
-        let xi = criteria(&model, &[mid, mid]);
-        assert!(xi[0].abs() < 1e-12 && xi[1].abs() < 1e-12);
-        // q4 + q6 = 2 pi everywhere: xi3 = 2 pi / 4 pi = 0.5.
-        assert!((xi[2] - 0.5).abs() < 1e-12);
-        // One joint at its limit at one of two poses: xi1 = (1 / 6)^(1/4).
-        let mut at_limit = mid;
-        at_limit[0] = model.limits()[0].max;
-        let xi = criteria(&model, &[mid, at_limit]);
-        assert!((xi[0] - (1.0f64 / 6.0).powf(0.25)).abs() < 1e-12);
-        // Step of h_1 on joint 1 once: xi2 = sqrt(1 / 3).
-        assert!((xi[1] - (1.0f64 / 3.0).sqrt()).abs() < 1e-12);
-    }
+    use std::f64::consts::PI;
 
     #[test]
     fn turns_minimise_wind_up_within_limits() {

@@ -107,7 +107,9 @@ fn a_base_inside_a_box_part_is_refused_before_ik() {
     let base = Vector3::new(-1504.5, 326.1, 1173.6);
     let around = Mesh::cuboid([-2500.0, -700.0, 900.0], [-1000.0, 1200.0, 2200.0]);
     let cell = cell(&model, vec![("box", Role::Part, around)]);
-    let err = evaluate_base(&model, &points, &settings(Some(cell.clone())), &base).unwrap_err();
+    let err = evaluate_base(&model, &points, &settings(Some(cell.clone())), &base, None)
+        .track
+        .unwrap_err();
     let Reason::Collision(contact) = err.reason else {
         panic!("{err:?}");
     };
@@ -117,7 +119,11 @@ fn a_base_inside_a_box_part_is_refused_before_ik() {
     );
     assert_eq!(contact.other, Other::Object(0));
     // Without the box that base is feasible.
-    assert!(evaluate_base(&model, &points, &settings(None), &base).is_ok());
+    assert!(
+        evaluate_base(&model, &points, &settings(None), &base, None)
+            .track
+            .is_ok()
+    );
 }
 
 #[test]
@@ -128,7 +134,7 @@ fn a_wall_in_the_arms_way_forces_another_base_that_keeps_the_clearance() {
     let with_plate = cell(&model, vec![("plate", Role::Part, plate.clone())]);
     let first = plan(&model, &points, &settings(Some(with_plate.clone())), None);
     let b1 = first.best().expect("feasible with the plate");
-    let track = b1.track.as_ref().unwrap();
+    let track = &b1.feasible.track;
     // A 400 mm block around the elbow at the middle pose: in that track's way.
     let mid = track.joints[track.joints.len() / 2];
     let elbow = with_plate
@@ -155,10 +161,10 @@ fn a_wall_in_the_arms_way_forces_another_base_that_keeps_the_clearance() {
         .iter()
         .find(|r| r.candidate.index == b1.candidate.index)
         .unwrap();
-    assert_eq!(old.status, Status::Collision);
+    assert_eq!(old.outcome.status(), Status::Collision);
     let b2 = second.best().expect("another base is feasible");
     assert_ne!(b2.candidate.index, b1.candidate.index);
-    let joints = &b2.track.as_ref().unwrap().joints;
+    let joints = &b2.feasible.track.joints;
     let brute = brute_clearance(
         &model,
         &both,
@@ -198,12 +204,12 @@ fn scenario1_with_its_plate_a_car_body_and_a_booth_wall() {
     let mut pedestal = 0;
     for (a, b) in open.results.iter().zip(&closed.results) {
         assert_eq!(a.candidate.index, b.candidate.index);
-        match (a.status, b.status) {
+        match (a.outcome.status(), b.outcome.status()) {
             (Status::Feasible, Status::Collision) => {
                 // Every base that lost its track did so at a contact with the wall: the lower
                 // bases, whose lower arm or forearm swings back towards it.
-                let Some(Reason::Collision(c)) = b.failure.map(|f| f.reason) else {
-                    panic!("{:?}", b.failure);
+                let Some(Reason::Collision(c)) = b.outcome.failure().map(|f| f.reason) else {
+                    panic!("{:?}", b.outcome);
                 };
                 assert_eq!(c.other, Other::Object(2), "{:?}", b.candidate.index);
                 assert!(
@@ -216,8 +222,8 @@ fn scenario1_with_its_plate_a_car_body_and_a_booth_wall() {
             // The pedestal is checked before IK: a base that IK would refuse anyway is reported
             // by its pedestal's contact.
             (Status::Infeasible, Status::Collision) => {
-                let Some(Reason::Collision(c)) = b.failure.map(|f| f.reason) else {
-                    panic!("{:?}", b.failure);
+                let Some(Reason::Collision(c)) = b.outcome.failure().map(|f| f.reason) else {
+                    panic!("{:?}", b.outcome);
                 };
                 assert!(cell.solids().solids[c.solid].is_static());
                 pedestal += 1;

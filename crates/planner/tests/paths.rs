@@ -4,7 +4,7 @@
 
 use basepos_kinematics::pose::pose_from_xyz_ypr;
 use basepos_kinematics::{Model, Pose};
-use basepos_planner::check::{MAX_RUNS, check};
+use basepos_planner::check::{Cut, MAX_RUNS, Verdict, check};
 use basepos_planner::pcd::read_pcd;
 use basepos_planner::plan::{Plan, Status};
 use basepos_planner::{
@@ -63,7 +63,7 @@ fn assert_reaches(
 fn feasible(p: &Plan) -> Vec<[usize; 3]> {
     p.results
         .iter()
-        .filter(|r| r.status == Status::Feasible)
+        .filter(|r| r.outcome.status() == Status::Feasible)
         .map(|r| r.candidate.index)
         .collect()
 }
@@ -80,7 +80,7 @@ fn symmetric_spray_makes_a_flipping_axis_harmless() {
     assert_eq!(feasible(&travel), feasible(&along));
     let (a, b) = (travel.best().unwrap(), along.best().unwrap());
     assert_eq!(a.candidate.index, b.candidate.index);
-    assert!((a.xi_star.unwrap() - b.xi_star.unwrap()).abs() < 1e-9);
+    assert!((a.feasible.xi_star - b.feasible.xi_star).abs() < 1e-9);
 }
 
 /// Read as one stroke (no stroke ids), a path whose axis flips at every pass end is feasible
@@ -99,7 +99,8 @@ fn fixed_spray_on_a_flipping_axis_needs_strokes() {
     assert_eq!(p.counts.feasible, 0);
     // The candidates that got furthest broke on joint 6's step at a pass end.
     assert!(p.results.iter().any(|r| {
-        r.failure
+        r.outcome
+            .failure()
             .is_some_and(|f| f.reason == Reason::JointStep(5) && f.pose % 23 == 0)
     }));
     assert!(plan(&model, &with_strokes, &s, None).counts.feasible > 0);
@@ -113,7 +114,7 @@ fn round_spray_frees_joint_6() {
     let points = csv("raster_strokes_normals.csv");
     let p = plan(&model, &points, &settings(Spray::Round, Order::Path), None);
     let best = p.best().expect("feasible");
-    let track = best.track.as_ref().unwrap();
+    let track = &best.feasible.track;
     assert_eq!(track.xi[2], 0.0);
     for q in &track.joints {
         assert!((q[3] + q[5]).abs() < 1e-12);
@@ -138,7 +139,7 @@ fn round_spray_with_a_tool_off_the_flange_axis() {
     let points = csv("raster_strokes_normals.csv");
     let p = plan(&model, &points, &s, None);
     let best = p.best().expect("feasible");
-    let track = best.track.as_ref().unwrap();
+    let track = &best.feasible.track;
     assert_reaches(&model, &best.candidate.position_mm, &track.joints, &points);
 }
 
@@ -167,9 +168,9 @@ fn two_face_blade_target_set_in_metres() {
     let q = plan(&model, &binary.points, &s, None);
     assert_eq!(feasible(&p), feasible(&q));
     let best = p.best().expect("a base reaches both faces");
-    let track = best.track.as_ref().unwrap();
+    let track = &best.feasible.track;
     assert_eq!(track.xi[1], 0.0, "a target set has no joint motion");
-    assert_eq!(p.weights.unwrap()[1], 0.0);
+    assert_eq!(p.normalisation.as_ref().unwrap().weights[1], 0.0);
     assert_reaches(
         &model,
         &best.candidate.position_mm,
@@ -183,7 +184,10 @@ fn two_face_blade_target_set_in_metres() {
         ..far[0]
     });
     let c = check(&model, &far, &s, None);
-    assert!(!c.feasible && c.runs.is_empty() && c.coverage.is_some());
+    let Verdict::Infeasible { coverage, cut, .. } = &c.verdict else {
+        panic!("feasible: {c:?}");
+    };
+    assert!(coverage.is_some() && *cut == Cut::Unordered);
 }
 
 /// Strokes: continuity and xi2 apply within strokes; the configuration is kept across the
@@ -194,7 +198,7 @@ fn strokes_are_continuous_within_and_free_between() {
     let points = csv("raster_strokes_along.csv");
     assert_eq!(points.last().unwrap().stroke, 7);
     let p = plan(&model, &points, &PlanSettings::default(), None);
-    let track = p.best().expect("feasible").track.as_ref().unwrap();
+    let track = &p.best().expect("feasible").feasible.track;
     let step = 30f64.to_radians();
     for (a, b) in points.windows(2).zip(track.joints.windows(2)) {
         if a[0].stroke == a[1].stroke {
@@ -203,9 +207,15 @@ fn strokes_are_continuous_within_and_free_between() {
     }
     // xi2 counts the steps within strokes only.
     let strokes: Vec<std::ops::Range<usize>> = (0..8).map(|k| k * 23..(k + 1) * 23).collect();
-    let xi = basepos_planner::track::criteria_of_strokes(&model, &track.joints, &strokes);
+    let view = |strokes| basepos_planner::criteria::TrackView {
+        model: &model,
+        joints: &track.joints,
+        strokes,
+    };
+    let xi = basepos_planner::Xi::of(&view(&strokes));
     assert!((xi[1] - track.xi[1]).abs() < 1e-15);
-    let whole = basepos_planner::track::criteria(&model, &track.joints);
+    let one_stroke = 0..track.joints.len();
+    let whole = basepos_planner::Xi::of(&view(std::slice::from_ref(&one_stroke)));
     assert!(whole[1] > xi[1], "the transitions would add motion");
 }
 
@@ -242,16 +252,21 @@ fn the_cut_is_bounded_when_every_run_is_one_pose() {
         ..s.grid
     };
     let c = check(&model, &flipping, &s, None);
-    assert!(!c.feasible);
-    assert_eq!(c.runs.len(), MAX_RUNS);
-    assert!(!c.runs_complete);
+    let Verdict::Infeasible {
+        cut: Cut::Runs { runs, complete },
+        ..
+    } = &c.verdict
+    else {
+        panic!("{c:?}");
+    };
+    assert_eq!(runs.len(), MAX_RUNS);
+    assert!(!complete);
     assert!(
-        c.runs
-            .iter()
+        runs.iter()
             .enumerate()
             .all(|(i, r)| r.first == i && r.last == i)
     );
-    assert!(c.runs.iter().all(|r| {
+    assert!(runs.iter().all(|r| {
         r.ends_because
             .is_some_and(|f| f.reason == Reason::JointStep(5))
     }));

@@ -26,7 +26,7 @@ fn best_tracks_reproduce_every_gun_pose() {
         let best = p
             .best()
             .unwrap_or_else(|| panic!("{name}: no feasible base"));
-        let track = best.track.as_ref().unwrap();
+        let track = &best.feasible.track;
         let guns = gun_poses(&points, settings.standoff_mm);
         assert_eq!(track.joints.len(), guns.len());
         let base = Pose::from_parts(
@@ -45,13 +45,9 @@ fn best_tracks_reproduce_every_gun_pose() {
             assert!((w[1] - w[0]).amax() <= settings.track.max_joint_step_rad + 1e-12);
         }
         // The ranking is ascending in xi* and the weights sum to 1.
-        let xs: Vec<f64> = p
-            .ranking
-            .iter()
-            .map(|&i| p.results[i].xi_star.unwrap())
-            .collect();
+        let xs: Vec<f64> = p.ranked().map(|r| r.feasible.xi_star).collect();
         assert!(xs.windows(2).all(|w| w[0] <= w[1]));
-        assert!((p.weights.unwrap().iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert!((p.normalisation.unwrap().weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert_eq!(p.counts.candidates, 4620);
         assert_eq!(p.counts.distinct, 4221);
     }
@@ -67,7 +63,7 @@ fn large_patch_has_no_feasible_base() {
     );
     assert!(p.best().is_none());
     assert_eq!(p.counts.feasible, 0);
-    assert_eq!(p.weights, None);
+    assert_eq!(p.normalisation, None);
 }
 
 #[test]
@@ -85,10 +81,12 @@ fn ranking_is_the_same_with_one_and_two_threads() {
     let (a, b, c) = (run(1), run(2), run(2));
     assert_eq!(b.ranking, c.ranking, "repeated runs differ");
     assert_eq!(a.ranking, b.ranking);
-    assert_eq!(a.weights, b.weights);
+    assert_eq!(a.normalisation, b.normalisation);
     for (x, y) in a.results.iter().zip(&b.results) {
-        assert_eq!(x.status, y.status);
-        assert_eq!(x.xi_star, y.xi_star);
+        assert_eq!(x.outcome.status(), y.outcome.status());
+        let xi =
+            |r: &basepos_planner::plan::CandidateResult| r.outcome.feasible().map(|f| f.xi_star);
+        assert_eq!(xi(x), xi(y));
     }
 }
 
@@ -127,22 +125,23 @@ fn check_cuts_the_large_patch_into_feasible_runs() {
     let settings = PlanSettings::default();
     for name in FEASIBLE {
         assert!(
-            check(&model, &scenario(name), &settings, None).feasible,
+            check(&model, &scenario(name), &settings, None).feasible(),
             "{name}"
         );
     }
     let points = scenario("scenario4_flat_3500.csv");
     let c = check(&model, &points, &settings, None);
-    assert!(!c.feasible);
-    assert!(c.runs.len() >= 2, "{:?}", c.runs);
-    assert_eq!(c.runs[0].first, 0);
-    assert_eq!(c.runs.last().unwrap().last, points.len() - 1);
-    for (i, r) in c.runs.iter().enumerate() {
+    assert!(!c.feasible());
+    let runs = c.runs();
+    assert!(runs.len() >= 2, "{runs:?}");
+    assert_eq!(runs[0].first, 0);
+    assert_eq!(runs.last().unwrap().last, points.len() - 1);
+    for (i, r) in runs.iter().enumerate() {
         if i > 0 {
-            assert_eq!(r.first, c.runs[i - 1].last + 1);
+            assert_eq!(r.first, runs[i - 1].last + 1);
         }
         let p = plan(&model, &points[r.first..=r.last], &settings, None);
-        assert_eq!(p.best().unwrap().candidate, r.best, "run {i}");
+        assert_eq!(*p.best().unwrap().candidate, r.best, "run {i}");
         if r.last + 1 < points.len() {
             assert!(
                 first_feasible(&model, &points[r.first..=r.last + 1], &settings, None).is_none(),

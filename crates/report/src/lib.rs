@@ -8,15 +8,18 @@
 
 #![forbid(unsafe_code)]
 
+pub mod names;
+mod palette;
 mod plot;
+
+pub use palette::{PALETTE, Palette};
 
 use basepos_collision::{Cell, Scene};
 use basepos_kinematics::solids::segment_in;
 use basepos_kinematics::{Model, Pose};
-use basepos_planner::check::SegmentCheck;
+use basepos_planner::check::{SegmentCheck, Verdict};
 use basepos_planner::cover::Cover;
 use basepos_planner::plan::{Plan, Status};
-use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{SurfacePoint, Track, gun_poses};
 use nalgebra::{Translation3, Vector3};
 use serde::Serialize;
@@ -26,7 +29,7 @@ pub const MAX_DRAWN_TRIANGLES: usize = 30_000;
 
 /// A base with the track painted from it (a plan's best, a run of a check, a cover station).
 #[derive(Debug, Clone)]
-pub struct Station {
+pub(crate) struct StationView {
     /// Label in the view and the tables.
     pub label: String,
     /// The poses it paints (indices into the segment).
@@ -39,34 +42,73 @@ pub struct Station {
     pub xi_star: Option<f64>,
 }
 
-/// What the report shows.
+/// What the report shows: the planner's answer as it came.
 pub enum Answer<'a> {
-    /// `basepos plan`: the candidates, the best and naive bases, the criteria; the best
-    /// track's and the naive track's gun speed when simulated.
+    /// `basepos plan`: the candidates, the best and naive bases (with their gun speed), the
+    /// criteria.
     Plan {
         /// The plan.
         plan: &'a Plan,
-        /// The best base's gun speed.
-        best_speed: Option<&'a SpeedProfile>,
-        /// The naive base's gun speed.
-        naive_speed: Option<&'a SpeedProfile>,
         /// How many ranked candidates the criteria view shows.
         top: usize,
     },
     /// `basepos check`: the verdict and the runs.
-    Check {
-        /// The check.
-        check: &'a SegmentCheck,
-        /// One station per run, with its track.
-        runs: Vec<Station>,
-    },
+    Check(&'a SegmentCheck),
     /// `basepos cover`: the stations and the platform route.
-    Cover {
-        /// The cover.
-        cover: &'a Cover,
-        /// One station per cover station, in route order, with its track.
-        stations: Vec<Station>,
-    },
+    Cover(&'a Cover),
+}
+
+impl Answer<'_> {
+    /// The bases of the answer with their tracks: the best, the check's base or runs, the
+    /// cover's stations; `n` poses in the segment.
+    fn stations(&self, n: usize) -> Vec<StationView> {
+        match self {
+            Answer::Plan { plan, .. } => plan
+                .best()
+                .map(|b| StationView {
+                    label: "best".into(),
+                    poses: (0..n).collect(),
+                    base_mm: b.candidate.position_mm,
+                    track: Some(b.feasible.track.clone()),
+                    xi_star: Some(b.feasible.xi_star),
+                })
+                .into_iter()
+                .collect(),
+            Answer::Check(check) => match &check.verdict {
+                Verdict::Feasible { witness, track } => vec![StationView {
+                    label: "the base".into(),
+                    poses: (0..n).collect(),
+                    base_mm: witness.position_mm,
+                    track: Some(track.clone()),
+                    xi_star: None,
+                }],
+                Verdict::Infeasible { .. } => check
+                    .runs()
+                    .iter()
+                    .enumerate()
+                    .map(|(k, r)| StationView {
+                        label: format!("run {}", k + 1),
+                        poses: (r.first..=r.last).collect(),
+                        base_mm: r.best.position_mm,
+                        track: Some(r.track.clone()),
+                        xi_star: Some(r.xi_star),
+                    })
+                    .collect(),
+            },
+            Answer::Cover(cover) => cover
+                .stations
+                .iter()
+                .enumerate()
+                .map(|(k, s)| StationView {
+                    label: format!("station {}", k + 1),
+                    poses: s.poses.clone(),
+                    base_mm: s.base.position_mm,
+                    track: s.track.clone(),
+                    xi_star: s.xi_star,
+                })
+                .collect(),
+        }
+    }
 }
 
 /// Everything a report needs.
@@ -91,11 +133,12 @@ pub struct Report<'a> {
 
 #[derive(Serialize)]
 struct Drawn {
+    palette: &'static Palette,
     poses: Vec<[f64; 6]>,
     standoff: f64,
     strokes: Vec<[usize; 2]>,
     meshes: Vec<DrawnMesh>,
-    statuses: Vec<&'static str>,
+    statuses: Vec<Status>,
     candidates: Option<Vec<[f64; 5]>>,
     bases: Vec<DrawnBase>,
     stations: Vec<DrawnStation>,
@@ -135,24 +178,34 @@ struct DrawnTrack {
     capsules: Vec<Vec<f32>>,
 }
 
-const STATUSES: [Status; 5] = [
-    Status::OutsidePlatform,
-    Status::Pruned,
-    Status::Infeasible,
-    Status::Collision,
-    Status::Feasible,
-];
+/// The JSON name of a status (`feasible`, ...).
+fn status_name(s: Status) -> String {
+    serde_json::to_value(s)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
+}
 
 fn xyz(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// Text for XML and HTML alike.
+/// Text for XML and HTML alike: markup characters as entities, and control characters
+/// (which XML does not allow) shown as `\u{..}`; line breaks stay.
 pub(crate) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\n' => out.push('\n'),
+            c if c.is_control() => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 fn meshes(scene: Option<&Scene>) -> Vec<DrawnMesh> {
@@ -184,7 +237,7 @@ fn meshes(scene: Option<&Scene>) -> Vec<DrawnMesh> {
         .collect()
 }
 
-fn drawn_track(model: &Model, label: &str, s: &Station) -> Option<DrawnTrack> {
+fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack> {
     let track = s.track.as_ref()?;
     let base = Pose::from_parts(Translation3::from(s.base_mm), *model.mount());
     let mut chain = Vec::with_capacity(track.joints.len());
@@ -215,18 +268,6 @@ fn drawn_track(model: &Model, label: &str, s: &Station) -> Option<DrawnTrack> {
     })
 }
 
-/// The best track of a plan as a station.
-fn best_station(plan: &Plan, n: usize) -> Option<Station> {
-    let b = plan.best()?;
-    Some(Station {
-        label: "best".into(),
-        poses: (0..n).collect(),
-        base_mm: b.candidate.position_mm,
-        track: b.track.clone(),
-        xi_star: b.xi_star,
-    })
-}
-
 fn scene_of(r: &Report) -> Drawn {
     let guns = gun_poses(r.points, r.standoff_mm);
     let poses = guns
@@ -238,23 +279,24 @@ fn scene_of(r: &Report) -> Drawn {
         })
         .collect();
     let mut d = Drawn {
+        palette: &PALETTE,
         poses,
         standoff: r.standoff_mm,
         strokes: r.strokes.iter().map(|s| [s.start, s.end]).collect(),
         meshes: meshes(r.cell.map(|c| c.scene())),
-        statuses: STATUSES.map(|s| s.name()).to_vec(),
+        statuses: Status::ALL.to_vec(),
         candidates: None,
         bases: Vec::new(),
         stations: Vec::new(),
         route: Vec::new(),
         tracks: Vec::new(),
     };
+    let stations = r.answer.stations(r.points.len());
     match &r.answer {
         Answer::Plan { plan, .. } => {
             let max = plan
-                .ranking
-                .iter()
-                .filter_map(|&i| plan.results[i].xi_star)
+                .ranked()
+                .map(|b| b.feasible.xi_star)
                 .fold(0.0f64, f64::max)
                 .max(1e-12);
             d.candidates = Some(
@@ -262,19 +304,21 @@ fn scene_of(r: &Report) -> Drawn {
                     .iter()
                     .map(|c| {
                         let p = c.candidate.position_mm;
-                        let s = STATUSES.iter().position(|s| *s == c.status).unwrap_or(0);
-                        [p.x, p.y, p.z, s as f64, c.xi_star.map_or(-1.0, |x| x / max)]
+                        let st = c.outcome.status();
+                        let s = Status::ALL.iter().position(|s| *s == st).unwrap_or(0);
+                        let x = c.outcome.feasible().map_or(-1.0, |f| f.xi_star / max);
+                        [p.x, p.y, p.z, s as f64, x]
                     })
                     .collect(),
             );
-            if let Some(s) = best_station(plan, r.points.len()) {
+            for s in &stations {
                 d.bases.push(DrawnBase {
                     at: xyz(&s.base_mm),
                     kind: "best",
                     label: "best".into(),
                     station: 0,
                 });
-                d.tracks.extend(drawn_track(r.model, "best base", &s));
+                d.tracks.extend(drawn_track(r.model, "best base", s));
             }
             d.bases.push(DrawnBase {
                 at: xyz(&plan.naive.position_mm),
@@ -283,8 +327,8 @@ fn scene_of(r: &Report) -> Drawn {
                 station: 0,
             });
         }
-        Answer::Check { runs: list, .. } | Answer::Cover { stations: list, .. } => {
-            for (k, s) in list.iter().enumerate() {
+        Answer::Check(_) | Answer::Cover(_) => {
+            for (k, s) in stations.iter().enumerate() {
                 d.bases.push(DrawnBase {
                     at: xyz(&s.base_mm),
                     kind: "station",
@@ -296,8 +340,8 @@ fn scene_of(r: &Report) -> Drawn {
                 });
                 d.tracks.extend(drawn_track(r.model, &s.label, s));
             }
-            if matches!(r.answer, Answer::Cover { .. }) {
-                d.route = list.iter().map(|s| xyz(&s.base_mm)).collect();
+            if matches!(r.answer, Answer::Cover(_)) {
+                d.route = stations.iter().map(|s| xyz(&s.base_mm)).collect();
             }
         }
     }
@@ -320,8 +364,8 @@ const VIEW_JS: &str = include_str!("view.js");
 pub fn render(r: &Report) -> String {
     let kind = match r.answer {
         Answer::Plan { .. } => "plan",
-        Answer::Check { .. } => "check",
-        Answer::Cover { .. } => "cover",
+        Answer::Check(_) => "check",
+        Answer::Cover(_) => "cover",
     };
     let scene = scene_of(r);
     let mut body = String::new();
@@ -332,26 +376,16 @@ pub fn render(r: &Report) -> String {
     body.push_str(&view_section(&scene));
     body.push_str(&answer_tables(r));
     body.push_str("<section id=\"plots\">\n<h2>Along the path</h2>\n");
-    let tracks: Vec<Station> = match &r.answer {
-        Answer::Plan { plan, .. } => best_station(plan, r.points.len()).into_iter().collect(),
-        Answer::Check { runs, .. } => runs.clone(),
-        Answer::Cover { stations, .. } => stations.clone(),
-    };
+    let tracks = r.answer.stations(r.points.len());
     if tracks.iter().all(|t| t.track.is_none()) {
         body.push_str("<p>No feasible track: nothing to plot.</p>\n");
     }
     body.push_str(&plot::joints(r.model, r.points.len(), &tracks));
-    if let Answer::Plan {
-        best_speed,
-        naive_speed,
-        plan,
-        top,
-    } = &r.answer
-    {
+    if let Answer::Plan { plan, top } = &r.answer {
         body.push_str(&plot::speed(
-            *best_speed,
-            *naive_speed,
-            plan.naive.track.is_some(),
+            plan.best().and_then(|b| b.feasible.speed.as_ref()),
+            plan.naive.speed.as_ref(),
+            plan.naive.track.is_ok(),
         ));
         body.push_str(&plot::criteria(plan, *top));
     }
@@ -388,12 +422,13 @@ fn view_section(scene: &Drawn) -> String {
     if scene.candidates.is_some() {
         s.push_str("Candidates: ");
     }
+    let st = &PALETTE.statuses;
     for (name, colour) in [
-        ("pruned by the map", "#d9d9d9"),
-        ("outside the platform", "#bbbbbb"),
-        ("infeasible", "#e08060"),
-        ("collision", "#b0308f"),
-        ("feasible (green: small xi*, yellow: large)", "#2a9d4a"),
+        ("pruned by the map", st.pruned),
+        ("outside the platform", st.outside_platform),
+        ("infeasible", st.infeasible),
+        ("collision", st.collision),
+        ("feasible (green: small xi*, yellow: large)", st.feasible),
     ] {
         if scene.candidates.is_some() {
             s.push_str(&format!(
@@ -425,11 +460,15 @@ fn answer_tables(r: &Report) -> String {
     match &r.answer {
         Answer::Plan { plan, .. } => {
             s.push_str("<h2>Candidates</h2>\n<table class=\"counts\">\n<tr><th>status</th><th>candidates</th></tr>\n");
-            for st in STATUSES {
-                let n = plan.results.iter().filter(|c| c.status == st).count();
+            for st in Status::ALL {
+                let n = plan
+                    .results
+                    .iter()
+                    .filter(|c| c.outcome.status() == st)
+                    .count();
                 s.push_str(&format!(
                     "<tr data-status=\"{0}\"><td>{0}</td><td>{n}</td></tr>\n",
-                    st.name()
+                    status_name(st)
                 ));
             }
             s.push_str(&format!(
@@ -438,8 +477,8 @@ fn answer_tables(r: &Report) -> String {
             ));
             if let Some(c) = plan.best_clearance {
                 let (solid, object) = r.cell.map_or((String::new(), String::new()), |cell| {
-                    let name = cell.solids().solids[c.solid].name.clone();
-                    (name, cell.name_of(&c.contact().other))
+                    let n = names::contact(cell, &c.contact());
+                    (n.solid, n.other)
                 });
                 s.push_str(&format!(
                     "<p class=\"clearance\">Smallest clearance along the best track: {:.1} mm, {} to {}, near pose {}.</p>\n",
@@ -450,18 +489,18 @@ fn answer_tables(r: &Report) -> String {
                 ));
             }
         }
-        Answer::Check { check, runs } => {
+        Answer::Check(check) => {
             s.push_str(&format!(
                 "<h2>Check</h2>\n<p class=\"verdict\">{}</p>\n",
-                if check.feasible {
+                if check.feasible() {
                     "feasible: one base paints the whole segment"
                 } else {
                     "infeasible from one base"
                 }
             ));
-            s.push_str(&stations_table(runs));
+            s.push_str(&stations_table(&r.answer.stations(r.points.len())));
         }
-        Answer::Cover { cover, stations } => {
+        Answer::Cover(cover) => {
             s.push_str(&format!(
                 "<h2>Cover</h2>\n<p>{} station(s), lower bound {}, platform travel {:.0} mm; {} pose(s) uncovered.</p>\n",
                 cover.stations.len(),
@@ -469,14 +508,14 @@ fn answer_tables(r: &Report) -> String {
                 cover.travel_mm,
                 cover.uncovered.len()
             ));
-            s.push_str(&stations_table(stations));
+            s.push_str(&stations_table(&r.answer.stations(r.points.len())));
         }
     }
     s.push_str("</section>\n");
     s
 }
 
-fn stations_table(list: &[Station]) -> String {
+fn stations_table(list: &[StationView]) -> String {
     let mut s = String::from(
         "<table class=\"stations\">\n<tr><th>station</th><th>poses</th><th>base x, y, z (mm)</th><th>xi*</th></tr>\n",
     );

@@ -6,13 +6,12 @@ use basepos_kinematics::Model;
 use basepos_planner::plan::Plan;
 use basepos_planner::speed::SpeedProfile;
 
-use crate::{Station, escape};
+use basepos_planner::CRITERIA;
+
+use crate::palette::PALETTE;
+use crate::{StationView, escape};
 
 const W: f64 = 1100.0;
-const STATION_COLOURS: [&str; 10] = [
-    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
-    "#bcbd22", "#17becf",
-];
 
 /// A linear map from `[lo, hi]` onto `[a, b]`.
 fn scale(lo: f64, hi: f64, a: f64, b: f64) -> impl Fn(f64) -> f64 {
@@ -29,7 +28,7 @@ fn points(xy: impl Iterator<Item = (f64, f64)>) -> String {
 /// q1..q6 (degrees) along the poses for every station's track, one panel per joint, with the
 /// joint limits (when within view) and, for q5, the wrist-margin bands around the singular
 /// values.
-pub fn joints(model: &Model, poses: usize, tracks: &[Station]) -> String {
+pub fn joints(model: &Model, poses: usize, tracks: &[StationView]) -> String {
     let (ph, gap, left, right) = (120.0, 26.0, 60.0, 20.0);
     let h = 6.0 * (ph + gap) + 20.0;
     let mut s = format!(
@@ -88,10 +87,11 @@ pub fn joints(model: &Model, poses: usize, tracks: &[Station]) -> String {
                     let (a, b) = (a.max(lo), b.min(hi));
                     if b > a {
                         s.push_str(&format!(
-                            "<rect class=\"wrist-margin\" x=\"{left}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"#f4c0c0\"/>\n",
+                            "<rect class=\"wrist-margin\" x=\"{left}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"/>\n",
                             y(b),
                             W - left - right,
-                            y(a) - y(b)
+                            y(a) - y(b),
+                            PALETTE.wrist_margin
                         ));
                     }
                     k += 1.0;
@@ -129,7 +129,7 @@ pub fn joints(model: &Model, poses: usize, tracks: &[Station]) -> String {
             s.push_str(&format!(
                 "<path class=\"joint\" data-joint=\"{}\" data-station=\"{k}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" d=\"{}\"/>\n",
                 j + 1,
-                STATION_COLOURS[k % STATION_COLOURS.len()],
+                PALETTE.series[k % PALETTE.series.len()],
                 d.trim_end()
             ));
         }
@@ -151,11 +151,13 @@ pub fn speed(
             .into();
     };
     let (h, left, right, top, bottom) = (300.0, 60.0, 20.0, 24.0, 30.0);
-    let curves: Vec<(&str, &str, &SpeedProfile)> =
-        [("best", "#0044cc", Some(b)), ("naive", "#888888", naive)]
-            .into_iter()
-            .filter_map(|(n, c, p)| p.map(|p| (n, c, p)))
-            .collect();
+    let curves: Vec<(&str, &str, &SpeedProfile)> = [
+        ("best", PALETTE.best, Some(b)),
+        ("naive", PALETTE.naive, naive),
+    ]
+    .into_iter()
+    .filter_map(|(n, c, p)| p.map(|p| (n, c, p)))
+    .collect();
     let length = curves
         .iter()
         .filter_map(|c| c.2.trace.last().map(|t| t[0]))
@@ -202,59 +204,75 @@ pub fn speed(
     s
 }
 
-/// Grouped bars of xi1, xi2, xi3 (each over the feasible set's largest) and xi* for the `top`
-/// ranked candidates, with the CRITIC weights.
+/// Grouped bars of every criterion (each over the feasible set's largest) and xi* for the
+/// `top` ranked candidates, with the CRITIC weights.
 pub fn criteria(plan: &Plan, top: usize) -> String {
-    let Some(w) = plan.weights else {
+    let Some(norm) = &plan.normalisation else {
         return "<p class=\"no-criteria\">No feasible candidate: no criteria.</p>\n".into();
     };
-    let ranked: Vec<usize> = plan.ranking.iter().take(top.max(1)).copied().collect();
+    let ranked: Vec<_> = plan.ranked().take(top.max(1)).collect();
+    let names: Vec<&str> = CRITERIA.iter().map(|c| c.name()).chain(["xi*"]).collect();
     let (h, left, top_m, bottom) = (280.0, 60.0, 30.0, 40.0);
     let group = (W - left - 20.0) / ranked.len() as f64;
-    let bar = group / 5.0;
+    let bar = group / (names.len() + 1) as f64;
     let y = scale(0.0, 1.0, h - bottom, top_m);
+    let weights: Vec<String> = norm
+        .weights
+        .iter()
+        .enumerate()
+        .map(|(t, w)| format!("w{} {w:.3}", t + 1))
+        .collect();
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot criteria\" width=\"{W}\" height=\"{h}\" viewBox=\"0 0 {W} {h}\">\n\
-         <text x=\"{left}\" y=\"14\">The {} best candidates: xi1, xi2, xi3 (each over the feasible set's largest) and xi*; \
-         CRITIC weights w1 {:.3}, w2 {:.3}, w3 {:.3}</text>\n",
+         <text x=\"{left}\" y=\"14\">The {} best candidates: {} (each over the feasible set's largest) and xi*; \
+         CRITIC weights {}</text>\n",
         ranked.len(),
-        w[0],
-        w[1],
-        w[2]
+        names[..names.len() - 1].join(", "),
+        weights.join(", ")
     );
-    let colours = ["#4e79a7", "#f28e2b", "#59a14f", "#222222"];
-    for (g, &i) in ranked.iter().enumerate() {
-        let r = &plan.results[i];
-        let Some(t) = &r.track else { continue };
-        let values = [
-            t.xi[0] / plan.maxima[0].max(1e-300),
-            t.xi[1] / plan.maxima[1].max(1e-300),
-            t.xi[2] / plan.maxima[2].max(1e-300),
-            r.xi_star.unwrap_or(0.0),
-        ];
-        for (k, v) in values.iter().enumerate() {
+    for (g, r) in ranked.iter().enumerate() {
+        let xi = &r.feasible.track.xi;
+        let values = (0..CRITERIA.len())
+            .map(|t| xi[t] / norm.maxima[t].max(1e-300))
+            .chain([r.feasible.xi_star]);
+        for (k, v) in values.enumerate() {
             let x0 = left + g as f64 * group + k as f64 * bar;
             s.push_str(&format!(
                 "<rect class=\"bar\" data-rank=\"{}\" data-criterion=\"{}\" x=\"{x0:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"/>\n",
                 g + 1,
-                ["xi1", "xi2", "xi3", "xi*"][k],
-                y(*v),
+                names[k],
+                y(v),
                 bar * 0.9,
-                (h - bottom) - y(*v),
-                colours[k]
+                (h - bottom) - y(v),
+                criterion_colour(k, names.len())
             ));
         }
         s.push_str(&format!(
             "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">#{} {}</text>\n",
-            left + g as f64 * group + 2.0 * bar,
+            left + g as f64 * group + names.len() as f64 * bar / 2.0,
             h - bottom + 14.0,
             g + 1,
             escape(&format!("{:?}", r.candidate.index))
         ));
     }
+    let legend: Vec<String> = names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| format!("{n} {}", PALETTE.name_of(criterion_colour(k, names.len()))))
+        .collect();
     s.push_str(&format!(
-        "<text x=\"{left}\" y=\"{:.1}\">xi1 blue, xi2 orange, xi3 green, xi* black</text>\n</svg>\n",
-        h - 6.0
+        "<text x=\"{left}\" y=\"{:.1}\">{}</text>\n</svg>\n",
+        h - 6.0,
+        legend.join(", ")
     ));
     s
+}
+
+/// The colour of bar `k` of `n` (the last, xi*, in ink).
+fn criterion_colour(k: usize, n: usize) -> &'static str {
+    if k + 1 == n {
+        PALETTE.ink
+    } else {
+        PALETTE.series[k % PALETTE.series.len()]
+    }
 }

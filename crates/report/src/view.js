@@ -16,12 +16,9 @@
   const trackSel = document.getElementById("track");
   const poseLabel = document.getElementById("pose-label");
   const show = { meshes: true, candidates: true, robot: true };
-  const STATUS_COLOURS = {
-    outside_platform: "#bbbbbb", pruned: "#d9d9d9", infeasible: "#e08060",
-    collision: "#b0308f", feasible: "#2a9d4a",
-  };
-  const STATION_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
-    "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
+  // The palette comes with the data, from the report's Rust (palette.rs).
+  const STATUS_COLOURS = D.palette.statuses;
+  const STATION_COLOURS = D.palette.series;
 
   // Bounds of everything drawn, for the initial camera.
   const all = [];
@@ -156,7 +153,7 @@
     D.bases.forEach((base) => {
       const p = project(base.at, b);
       ctx.lineWidth = 2.5;
-      ctx.strokeStyle = base.kind === "naive" ? "#777777" : (base.kind === "station" ? STATION_COLOURS[base.station % STATION_COLOURS.length] : "#0044cc");
+      ctx.strokeStyle = base.kind === "naive" ? D.palette.naive : (base.kind === "station" ? STATION_COLOURS[base.station % STATION_COLOURS.length] : D.palette.best);
       ctx.beginPath(); ctx.arc(p[0], p[1], base.kind === "best" ? 9 : 7, 0, 2 * Math.PI); ctx.stroke();
       ctx.fillStyle = "#111111"; ctx.font = "12px sans-serif"; ctx.fillText(base.label, p[0] + 11, p[1] - 8);
     });

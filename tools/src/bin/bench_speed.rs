@@ -22,7 +22,7 @@ fn main() {
             std::fs::read_to_string(format!("data/paths/{name}")).expect("run from the repository");
         let points = parse_path(&text).expect("a valid path");
         let p = plan(&model, &points, &PlanSettings::default(), None);
-        let Some(track) = p.best().and_then(|b| b.track.as_ref()) else {
+        let Some(track) = p.best().map(|b| &b.feasible.track) else {
             println!("{name:28} no feasible base");
             continue;
         };

@@ -12,7 +12,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use basepos_kinematics::{Data, Model, Pose};
-use basepos_planner::plan::Segment;
+use basepos_planner::plan::SearchSpace;
 use basepos_planner::{PlanSettings, Status, plan};
 use basepos_reachmap::ReachMap;
 
@@ -41,12 +41,12 @@ fn main() -> ExitCode {
             }
         };
         let result = plan(&model, &points, &settings, Some(&|p: &Pose| map.allows(p)));
-        let segment = Segment::new(&model, &points, &settings);
+        let segment = SearchSpace::new(&model, &points, &settings);
         let (mut continuity, mut unreachable, mut poses, mut margin_only) = (0, 0, 0, 0);
         for r in result
             .results
             .iter()
-            .filter(|r| r.status == Status::Infeasible)
+            .filter(|r| r.outcome.status() == Status::Infeasible)
         {
             let mut bad = 0;
             for i in 0..segment.aims.len() {

@@ -28,7 +28,7 @@ fn main() -> ExitCode {
     };
     let model = Model::irb5500();
     let p = plan(&model, &points, &PlanSettings::default(), None);
-    let Some(track) = p.best().and_then(|b| b.track.as_ref()) else {
+    let Some(track) = p.best().map(|b| &b.feasible.track) else {
         eprintln!("{file}: no feasible base");
         return ExitCode::from(1);
     };

@@ -4,14 +4,14 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use crate::cone::Candidate;
-use crate::plan::{Prefilter, RejectionHint, Segment, prefilter_rejection};
+use crate::plan::{Prefilter, RejectionHint, SearchSpace, prefilter_rejection};
 
 /// Lower bound on the stations: a greedy clique of poses that pairwise share no base of
 /// `pool` by `prefilter` (certain: it never rejects a reachable pose), over up to 48 poses
 /// spread by farthest-point sampling, and at least 2 when no pool base is allowed at every
 /// pose. Without a prefilter, 1.
 pub(super) fn pool_lower_bound(
-    segment: &Segment,
+    segment: &SearchSpace,
     pool: &[Candidate],
     prefilter: Option<&dyn Prefilter>,
 ) -> usize {

@@ -10,7 +10,7 @@ use super::stations::{CoverSettings, Found, Station, clip};
 use crate::check::first_feasible;
 use crate::cone::{Candidate, ConeGrid};
 use crate::path::SurfacePoint;
-use crate::plan::{PlanSettings, Prefilter, Segment, plan};
+use crate::plan::{PlanSettings, Prefilter, SearchSpace, plan};
 
 /// The segment's own frame: coordinates (u, v) of every pose, u along the passes (the mean
 /// travel within strokes, or the points' longest spread), v across, in the plane of the normal
@@ -227,7 +227,7 @@ impl PatchSearch<'_> {
 pub(super) fn cover_path(
     model: &Model,
     points: &[SurfacePoint],
-    segment: &Segment,
+    segment: &SearchSpace,
     settings: &PlanSettings,
     cover: &CoverSettings,
     prefilter: Option<&dyn Prefilter>,
@@ -260,13 +260,8 @@ pub(super) fn cover_path(
         let clipped = clip(points, &poses);
         let p = plan(model, &clipped, settings, prefilter);
         pool.extend(p.grid.candidates.iter().copied());
-        match p.best() {
-            Some(b) => stations.push(Station {
-                poses,
-                points: clipped,
-                base: b.candidate,
-                xi_star: b.xi_star.expect("ranked"),
-            }),
+        match Station::planned(poses, clipped, p) {
+            Some(station) => stations.push(station),
             None => uncovered.extend(search.owned(&r)),
         }
     }

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::stations::{Found, Station, clip};
 use crate::cone::{Candidate, ConeGrid};
 use crate::path::SurfacePoint;
-use crate::plan::{PlanSettings, Prefilter, Segment, plan};
+use crate::plan::{PlanSettings, Prefilter, SearchSpace, evaluate_base, plan};
 use crate::track::admissible_target;
 
 /// Target sets up to this size are also covered exactly (branch and bound over whole sets).
@@ -51,7 +51,7 @@ fn spread(points: &[SurfacePoint], k: usize) -> Vec<usize> {
 pub(super) fn cover_targets(
     model: &Model,
     points: &[SurfacePoint],
-    segment: &Segment,
+    segment: &SearchSpace,
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Found {
@@ -201,15 +201,21 @@ pub(super) fn cover_targets(
         let poses: Vec<usize> = (0..n).filter(|&i| owner[i] == s).collect();
         let clipped = clip(points, &poses);
         let own = plan(model, &clipped, settings, prefilter);
-        let (base, xi_star) = own.best().map_or((pool[k], f64::NAN), |b| {
-            (b.candidate, b.xi_star.expect("ranked"))
-        });
-        stations.push(Station {
-            poses,
-            points: clipped,
-            base,
-            xi_star,
-        });
+        let station = if own.best().is_some() {
+            Station::planned(poses, clipped, own)
+        } else {
+            let base = pool[k];
+            let track = evaluate_base(model, &clipped, settings, &base.position_mm, None);
+            Some(Station {
+                poses,
+                points: clipped,
+                plan: own,
+                base,
+                track: track.track.ok(),
+                xi_star: None,
+            })
+        };
+        stations.extend(station);
     }
     let uncovered: Vec<usize> = (0..n).filter(|&i| owner[i] == usize::MAX).collect();
     (stations, uncovered, pool)

@@ -11,25 +11,52 @@ use super::route::route;
 use super::set_cover::cover_targets;
 use crate::cone::Candidate;
 use crate::path::SurfacePoint;
-use crate::plan::{PlanSettings, Prefilter, Segment};
+use crate::plan::{Plan, PlanSettings, Prefilter, SearchSpace};
 use crate::track::Order;
+use crate::track::Track;
 
-/// One station: a base and the poses it paints.
-#[derive(Debug, Clone, PartialEq)]
+/// One station: a base and the poses it paints, with the plan of those poses.
+#[derive(Debug, Clone)]
 pub struct Station {
     /// The poses it paints, 0-based indices into the input, in input order.
     pub poses: Vec<usize>,
     /// Its points as a path of their own (clipped, strokes renumbered), what `plan` reads.
     pub points: Vec<SurfacePoint>,
-    /// The base: the best of the patch's own plan (paths) or the chosen pool base (targets).
+    /// The plan of `points` on their own cone grid.
+    pub plan: Plan,
+    /// The base: the best of that plan or, for a target set whose plan finds none, the pool
+    /// base that reaches its targets.
     pub base: Candidate,
-    /// Its xi* in that plan; NaN for a target-set station whose own plan finds no base (its
-    /// base is then the pool base that reaches its targets).
-    pub xi_star: f64,
+    /// The base's track over `points` (`None` only for a pool base that collides there).
+    pub track: Option<Track>,
+    /// The base's xi* in the plan; `None` for a pool base.
+    pub xi_star: Option<f64>,
+}
+
+impl Station {
+    /// The station of `poses` painted from the best base of its own plan, if it has one.
+    pub(super) fn planned(
+        poses: Vec<usize>,
+        points: Vec<SurfacePoint>,
+        plan: Plan,
+    ) -> Option<Station> {
+        let (base, track, xi_star) = {
+            let b = plan.best()?;
+            (*b.candidate, b.feasible.track.clone(), b.feasible.xi_star)
+        };
+        Some(Station {
+            poses,
+            points,
+            plan,
+            base,
+            track: Some(track),
+            xi_star: Some(xi_star),
+        })
+    }
 }
 
 /// The answer of `cover`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Cover {
     /// Stations in visiting order.
     pub stations: Vec<Station>,
@@ -82,7 +109,7 @@ pub fn cover(
     prefilter: Option<&dyn Prefilter>,
 ) -> Cover {
     let t0 = Instant::now();
-    let segment = Segment::new(model, points, settings);
+    let segment = SearchSpace::new(model, points, settings);
     let (stations, uncovered, pool) = match settings.track.order {
         Order::Path => cover_path(model, points, &segment, settings, cover, prefilter),
         Order::Targets => cover_targets(model, points, &segment, settings, prefilter),

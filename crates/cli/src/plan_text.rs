@@ -1,0 +1,269 @@
+//! What `basepos plan` prints for people: the best base and its criteria, the weights, the
+//! counts, the ranking, the naive base, the timings and, with `--all`, every candidate.
+
+use basepos_collision::Cell;
+use basepos_planner::plan::{Assessed, CandidateResult, Plan};
+use basepos_planner::speed::SpeedProfile;
+use basepos_planner::{Failure, Reason};
+use basepos_report::names;
+
+use crate::output::name_of;
+use crate::segment::Segment;
+
+/// `plan`'s whole text answer.
+pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
+    let cell = seg.settings.cell.as_deref();
+    let mut s = best_text(p, cell);
+    match &p.normalisation {
+        Some(n) => put!(s, "weights  {}", numbered("w", &n.weights)),
+        None => put!(s, "weights  none (no feasible candidate)"),
+    }
+    let c = &p.counts;
+    put!(
+        s,
+        "candidates {} ({} distinct): outside platform {}, pruned by map {}, IK checked {}, {}feasible {}",
+        c.candidates,
+        c.distinct,
+        c.outside_platform,
+        c.pruned,
+        c.ik_checked,
+        cell.map_or(String::new(), |_| format!("collision {}, ", c.collision)),
+        c.feasible
+    );
+    for (rank, b) in p.ranked().take(top).enumerate() {
+        let pos = b.candidate.position_mm;
+        put!(
+            s,
+            "  #{:<3} {:>9.1} {:>9.1} {:>9.1} mm  index {:?}  xi* {:.4}",
+            rank + 1,
+            pos.x,
+            pos.y,
+            pos.z,
+            b.candidate.index,
+            b.feasible.xi_star
+        );
+    }
+    s.push_str(&naive_text(&p.naive));
+    s.push_str(&timing_text(p, seg));
+    if all {
+        put!(
+            s,
+            "every candidate (index, position mm, status, first failure):"
+        );
+        for r in &p.results {
+            s.push_str(&candidate_line(r, cell));
+        }
+    }
+    s
+}
+
+/// `xi1 0.1234  xi2 ...`: values with 1-based numbered names.
+fn numbered(prefix: &str, values: &[f64]) -> String {
+    values
+        .iter()
+        .enumerate()
+        .map(|(t, v)| format!("{prefix}{} {v:.4}", t + 1))
+        .collect::<Vec<_>>()
+        .join("  ")
+}
+
+/// The best base, its criteria, gun speed and clearance.
+fn best_text(p: &Plan, cell: Option<&Cell>) -> String {
+    let mut s = String::new();
+    let Some(b) = p.best() else {
+        put!(s, "best base position: none feasible");
+        return s;
+    };
+    let pos = b.candidate.position_mm;
+    put!(
+        s,
+        "best base position: {:.1} {:.1} {:.1} mm  index {:?}  xi* {:.4}",
+        pos.x,
+        pos.y,
+        pos.z,
+        b.candidate.index,
+        b.feasible.xi_star
+    );
+    put!(
+        s,
+        "criteria {}",
+        numbered("xi", b.feasible.track.xi.values())
+    );
+    if let Some(sp) = &b.feasible.speed {
+        put!(s, "{}", speed_text(sp));
+    }
+    if let (Some(c), Some(cell)) = (&p.best_clearance, cell) {
+        let n = names::contact(cell, &c.contact());
+        put!(
+            s,
+            "clearance {:.1} mm (at least {:.0} asked): {} to {}, near pose {}",
+            c.distance_mm,
+            cell.clearance_mm(),
+            n.solid,
+            n.other,
+            c.pose
+        );
+    }
+    s
+}
+
+/// The paper's naive base, its verdict and gun speed.
+fn naive_text(n: &Assessed) -> String {
+    let mut s = String::new();
+    put!(
+        s,
+        "naive base (P'c + 2500 mm n) {:.1} {:.1} {:.1}: {}",
+        n.position_mm.x,
+        n.position_mm.y,
+        n.position_mm.z,
+        match (&n.track, n.score) {
+            (Err(_), _) => "infeasible".to_string(),
+            (Ok(_), Some(sc)) => format!(
+                "feasible, xi* {:.4}, {} candidates better",
+                sc.xi_star, sc.better_candidates
+            ),
+            (Ok(_), None) => "feasible".to_string(),
+        }
+    );
+    if let Some(sp) = &n.speed {
+        put!(s, "  naive {}", speed_text(sp));
+    }
+    s
+}
+
+/// Where the axis limits come from (when a speed was shown), the stage times and the meshes'.
+fn timing_text(p: &Plan, seg: &Segment) -> String {
+    let mut s = String::new();
+    let shown = p.ranked().any(|b| b.feasible.speed.is_some()) || p.naive.speed.is_some();
+    if let (Some(axes), true) = (seg.model.axes(), shown) {
+        put!(s, "axis limits: {}", axes.source);
+    }
+    let t = &p.timing;
+    put!(
+        s,
+        "timing ms: setup {:.1}  prune {:.1}  ik {:.1}  rank {:.1}  speed {:.1}  {}total {:.1}",
+        t.setup,
+        t.prune,
+        t.ik,
+        t.rank,
+        t.speed,
+        seg.settings
+            .cell
+            .as_ref()
+            .map_or(String::new(), |_| format!("clearance {:.1}  ", t.clearance)),
+        t.total
+    );
+    if let Some(ms) = seg.mesh_ms {
+        put!(
+            s,
+            "meshes read and indexed in {ms:.1} ms (not in the total)"
+        );
+    }
+    s
+}
+
+/// One line of `--all`: index, position, status and why it failed (or its xi*).
+fn candidate_line(r: &CandidateResult, cell: Option<&Cell>) -> String {
+    let pos = r.candidate.position_mm;
+    let [k, l, q] = r.candidate.index;
+    let why = match (r.outcome.failure(), r.outcome.feasible()) {
+        (Some(f), _) => failure_text(&f, cell),
+        (None, Some(f)) => format!("xi* {:.4}", f.xi_star),
+        (None, None) => String::new(),
+    };
+    format!(
+        "  [{k:>2},{l:>2},{q:>2}] {:>9.1} {:>9.1} {:>9.1}  {:<16} {why}\n",
+        pos.x,
+        pos.y,
+        pos.z,
+        name_of(&r.outcome.status())
+    )
+}
+
+/// `pose N: <the rule broken>`, for people.
+pub fn failure_text(f: &Failure, cell: Option<&Cell>) -> String {
+    let rule = match f.reason {
+        Reason::Reach => "no IK solution within the joint limits".to_string(),
+        Reason::JointLimit(j) => format!("joint {} limit", j + 1),
+        Reason::WristMargin => "wrist margin".to_string(),
+        Reason::JointStep(j) => format!("joint {} step", j + 1),
+        Reason::Prefilter => "rejected by the map".to_string(),
+        Reason::Configuration => {
+            "no solution in the track's configuration at the stroke's start".to_string()
+        }
+        Reason::Collision(c) => match cell {
+            Some(cell) => {
+                let n = names::contact(cell, &c);
+                if n.solid_is_static {
+                    return format!(
+                        "collision before IK: {} within the clearance of {}",
+                        n.solid, n.other
+                    );
+                }
+                format!("collision: {} within the clearance of {}", n.solid, n.other)
+            }
+            None => "collision".to_string(),
+        },
+    };
+    format!("pose {}: {rule}", f.pose)
+}
+
+/// One line about a speed profile, for people.
+pub fn speed_text(s: &SpeedProfile) -> String {
+    format!(
+        "gun speed mean {:.0} mm/s  std {:.1}  min {:.0}  below 95 % on {:.0} % of the length  painting {:.2} s (+{:.2} s transitions){}",
+        s.mean_mm_s,
+        s.std_mm_s,
+        s.min_mm_s,
+        100.0 * s.slow_share,
+        s.time_s,
+        s.transition_s,
+        s.limiting_axis
+            .map_or(String::new(), |a| format!("  limited by axis {a}"))
+    )
+}
+
+/// `plan --base`'s text: feasible or why not, and its xi* against the grid.
+pub fn given_base_text(given: &Assessed, grid: Option<&Plan>, cell: Option<&Cell>) -> String {
+    let mut s = String::new();
+    let p = given.position_mm;
+    match &given.track {
+        Ok(t) => put!(
+            s,
+            "base {:.1} {:.1} {:.1} mm: feasible; criteria {}",
+            p.x,
+            p.y,
+            p.z,
+            numbered("xi", t.xi.values())
+        ),
+        Err(f) => put!(
+            s,
+            "base {:.1} {:.1} {:.1} mm: infeasible ({})",
+            p.x,
+            p.y,
+            p.z,
+            failure_text(f, cell)
+        ),
+    }
+    match (grid, given.score) {
+        (Some(g), Some(sc)) => put!(
+            s,
+            "xi* {:.4} against the grid's {} feasible candidates ({} better)",
+            sc.xi_star,
+            g.counts.feasible,
+            sc.better_candidates
+        ),
+        (Some(_), None) if given.track.is_ok() => {
+            put!(
+                s,
+                "no xi*: the grid has no feasible candidate to normalise against"
+            )
+        }
+        (None, _) if given.track.is_ok() => put!(
+            s,
+            "no xi*: it needs a feasible set to normalise against; give --grid K,L,Q to use a cone grid's"
+        ),
+        _ => {}
+    }
+    s
+}
