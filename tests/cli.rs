@@ -1059,7 +1059,7 @@ fn cover_cuts_into_few_stations_whose_files_plan_alike() {
             );
             assert!(std::path::Path::new(&path.replace(".csv", ".plan.json")).exists());
             let module = std::fs::read_to_string(path.replace(".csv", ".mod")).unwrap();
-            assert!(module.starts_with("MODULE Station") && module.contains("MoveL p0001"));
+            assert!(module.starts_with("MODULE Station") && module.contains("MoveL p0002"));
         }
     }
     // With an overlap, poses near a cut belong to both sides.
@@ -1258,7 +1258,9 @@ fn plan_reports_gun_speed_and_writes_rapid() {
         std::fs::read_to_string(&golden).unwrap(),
         "the RAPID module changed"
     );
-    assert_eq!(text.matches("MoveL ").count(), 184);
+    // Each stroke starts where the arm stands (jStart, or the joint move to its first pose):
+    // no zero-length move to it.
+    assert_eq!(text.matches("MoveL ").count(), 184 - 8);
     assert_eq!(text.matches("MoveJ ").count(), 7);
     assert!(text.starts_with("MODULE BasePos\n") && text.ends_with("ENDMODULE\n"));
 }

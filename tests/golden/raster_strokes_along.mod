@@ -193,7 +193,6 @@ MODULE BasePos
   PROC main()
     MoveAbsJ jStart\NoEOffs, v1000, fine, tGun\WObj:=wCell;
     ! Stroke 1: poses 1 to 23
-    MoveL p0001, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0002, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0003, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0004, vPaint, z1, tGun\WObj:=wCell;
@@ -218,7 +217,6 @@ MODULE BasePos
     MoveL p0023, vPaint, fine, tGun\WObj:=wCell;
     ! Stroke 2: poses 24 to 46
     MoveJ p0024, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0024, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0025, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0026, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0027, vPaint, z1, tGun\WObj:=wCell;
@@ -243,7 +241,6 @@ MODULE BasePos
     MoveL p0046, vPaint, fine, tGun\WObj:=wCell;
     ! Stroke 3: poses 47 to 69
     MoveJ p0047, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0047, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0048, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0049, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0050, vPaint, z1, tGun\WObj:=wCell;
@@ -268,7 +265,6 @@ MODULE BasePos
     MoveL p0069, vPaint, fine, tGun\WObj:=wCell;
     ! Stroke 4: poses 70 to 92
     MoveJ p0070, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0070, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0071, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0072, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0073, vPaint, z1, tGun\WObj:=wCell;
@@ -293,7 +289,6 @@ MODULE BasePos
     MoveL p0092, vPaint, fine, tGun\WObj:=wCell;
     ! Stroke 5: poses 93 to 115
     MoveJ p0093, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0093, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0094, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0095, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0096, vPaint, z1, tGun\WObj:=wCell;
@@ -318,7 +313,6 @@ MODULE BasePos
     MoveL p0115, vPaint, fine, tGun\WObj:=wCell;
     ! Stroke 6: poses 116 to 138
     MoveJ p0116, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0116, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0117, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0118, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0119, vPaint, z1, tGun\WObj:=wCell;
@@ -343,7 +337,6 @@ MODULE BasePos
     MoveL p0138, vPaint, fine, tGun\WObj:=wCell;
     ! Stroke 7: poses 139 to 161
     MoveJ p0139, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0139, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0140, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0141, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0142, vPaint, z1, tGun\WObj:=wCell;
@@ -368,7 +361,6 @@ MODULE BasePos
     MoveL p0161, vPaint, fine, tGun\WObj:=wCell;
     ! Stroke 8: poses 162 to 184
     MoveJ p0162, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0162, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0163, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0164, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0165, vPaint, z1, tGun\WObj:=wCell;

@@ -175,6 +175,10 @@ fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
     if a.self_collision {
         word("--self-collision".into());
     }
+    word(format!("--speed={}", s.speed.programmed_mm_s));
+    if s.speed.run_up_mm > 0.0 {
+        word(format!("--run-up={}", s.speed.run_up_mm));
+    }
     o
 }
 
@@ -187,7 +191,7 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
         );
     }
     let mut seg = load_segment(&a.segment)?;
-    seg.settings.speed.programmed_mm_s = a.speed.checked()?;
+    seg.settings.speed = a.speed.settings(seg.settings.speed)?;
     let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
     let settings = CoverSettings {
         overlap_mm: a.overlap,
@@ -396,7 +400,7 @@ fn write_stations(
                 base_mm: s.base.position_mm,
                 joints: &track.joints,
                 strokes: &strokes,
-                speed_mm_s: a.speed.mm_s,
+                speed: &seg.settings.speed,
             }
             .module();
             write(&name("mod"), &module)?;

@@ -181,160 +181,192 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
     match cmd {
         MapCommand::Build {
             out,
-            resolution: r,
+            resolution,
             robot,
-        } => {
-            let model = load_robot(robot.robot.as_deref())?;
-            let settings = BuildSettings {
-                cell_mm: r.cell_mm,
-                direction_cells: r.direction_cells,
-                arm_step_deg: r.arm_step_deg,
-                wrist_step_deg: r.wrist_step_deg,
-            };
-            let out = out.unwrap_or_else(|| default_map_path(&model));
-            if out.as_os_str() == "-" {
-                bail!("--out -: the map is a binary file; give a file name");
-            }
-            basepos_outfile::check_writable(&out).context("--out")?;
-            let map = build_with_progress(&model, &settings, &out)?;
-            let s = map.stats();
-            let bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
-            say!(
-                "wrote {} ({:.1} MB): {} samples in {:.1} s, eps {:.1} mm / {:.3}",
-                out.display(),
-                bytes as f64 / 1e6,
-                s.samples,
-                s.seconds,
-                s.eps_position_mm,
-                s.eps_direction
-            );
-        }
+        } => run_build(out, &resolution, &robot)?,
         MapCommand::Info {
             file,
             robot,
             format,
-        } => {
-            let model = load_robot(robot.robot.as_deref())?;
-            let f = MapFile::open(&file, None)?;
-            let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
-            let matches = h.robot_hash == model.kinematic_hash();
-            let v = MapInfoOut {
-                format_version: basepos_reachmap::file::FORMAT_VERSION,
-                robot_hash: format!("{:016x}", h.robot_hash),
-                matches_robot: matches,
-                file_bytes: f.file_bytes(),
-                grid: MapGrid {
-                    cell_mm: g.cell_mm,
-                    n_r: g.n_r,
-                    n_z: g.n_z,
-                    z_min_mm: g.z_min_mm,
-                    direction_cells: g.n_d,
-                },
-                settings: MapSteps {
-                    arm_step_deg: s.arm_step_deg,
-                    wrist_step_deg: s.wrist_step_deg,
-                },
-                stats: MapStats {
-                    samples: st.samples,
-                    build_seconds: st.seconds,
-                    set_bits: st.set_bits,
-                    eps_position_mm: st.eps_position_mm,
-                    eps_direction: st.eps_direction,
-                },
-            };
-            match format {
-                Format::Json => say!("{}", to_json(&v)),
-                Format::Text => {
-                    say!(
-                        "basepos reachability map, format version {}",
-                        basepos_reachmap::file::FORMAT_VERSION
-                    );
-                    say!(
-                        "robot hash {:016x} ({})",
-                        h.robot_hash,
-                        if matches {
-                            "matches this robot"
-                        } else {
-                            "another robot"
-                        }
-                    );
-                    say!("file {:.1} MB", f.file_bytes() as f64 / 1e6);
-                    say!(
-                        "grid {} x {} cells of {} mm from z = {:.0} mm, {}^3 direction cells",
-                        g.n_r,
-                        g.n_z,
-                        g.cell_mm,
-                        g.z_min_mm,
-                        g.n_d
-                    );
-                    say!(
-                        "steps: arm {} deg, wrist {} deg",
-                        s.arm_step_deg,
-                        s.wrist_step_deg
-                    );
-                    say!(
-                        "built from {} samples in {:.1} s; {} direction bits set; bounds {:.1} mm, {:.3}",
-                        st.samples,
-                        st.seconds,
-                        st.set_bits,
-                        st.eps_position_mm,
-                        st.eps_direction
-                    );
-                }
-            }
-        }
+        } => run_info(&file, &robot, format)?,
         MapCommand::Validate {
             file,
             samples,
             seed,
             robot,
             format,
-        } => {
-            let model = load_robot(robot.robot.as_deref())?;
-            let map = ReachMap::open(&file, &model)?;
-            let t = std::time::Instant::now();
-            let misses = count_misses(&map, &model, samples, seed);
-            let ms = t.elapsed().as_secs_f64() * 1e3;
-            match format {
-                Format::Json => say!(
-                    "{}",
-                    to_json(&ValidateOut {
-                        samples,
-                        misses,
-                        seed,
-                        ms,
-                    })
-                ),
-                Format::Text => {
-                    say!("{misses} misses in {samples} reachable poses (seed {seed}, {ms:.0} ms)")
-                }
-            }
-            if misses > 0 {
-                bail!(
-                    "{}: the map rejected {misses} reachable poses",
-                    file.display()
-                );
-            }
-        }
-        MapCommand::Query { file, poses, robot } => {
-            let model = load_robot(robot.robot.as_deref())?;
-            let map = ReachMap::open(&file, &model)?;
-            let text =
-                std::fs::read_to_string(&poses).with_context(|| poses.display().to_string())?;
-            let rows = parse_poses(&text).map_err(|e| crate::segment::path_error(&poses, &e))?;
-            let mut out = String::with_capacity(rows.len() * 2);
-            for r in rows {
-                // Rebuild from position and angles so both column forms are read the same way.
-                let t = r.frame.translation.vector;
-                let pose = pose_from_xyz_ypr([t.x, t.y, t.z], ypr_of(&r.frame.rotation));
-                out.push_str(if map.allows(&pose) { "1\n" } else { "0\n" });
-            }
-            crate::emit(&out);
-        }
+        } => run_validate(&file, samples, seed, &robot, format)?,
+        MapCommand::Query { file, poses, robot } => run_query(&file, &poses, &robot)?,
         MapCommand::Path { robot } => {
             let model = load_robot(robot.robot.as_deref())?;
             say!("{}", default_map_path(&model).display());
         }
     }
     Ok(Outcome::Done)
+}
+
+/// `basepos map build`.
+fn run_build(out: Option<PathBuf>, r: &Resolution, robot: &RobotOption) -> Result<()> {
+    let model = load_robot(robot.robot.as_deref())?;
+    let settings = BuildSettings {
+        cell_mm: r.cell_mm,
+        direction_cells: r.direction_cells,
+        arm_step_deg: r.arm_step_deg,
+        wrist_step_deg: r.wrist_step_deg,
+    };
+    let out = out.unwrap_or_else(|| default_map_path(&model));
+    if out.as_os_str() == "-" {
+        bail!("--out -: the map is a binary file; give a file name");
+    }
+    basepos_outfile::check_writable(&out).context("--out")?;
+    let map = build_with_progress(&model, &settings, &out)?;
+    let s = map.stats();
+    let bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
+    say!(
+        "wrote {} ({:.1} MB): {} samples in {:.1} s, eps {:.1} mm / {:.3}",
+        out.display(),
+        bytes as f64 / 1e6,
+        s.samples,
+        s.seconds,
+        s.eps_position_mm,
+        s.eps_direction
+    );
+    Ok(())
+}
+
+/// `basepos map info`.
+fn run_info(file: &Path, robot: &RobotOption, format: Format) -> Result<()> {
+    let model = load_robot(robot.robot.as_deref())?;
+    let f = MapFile::open(file, None)?;
+    let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
+    let matches = h.robot_hash == model.kinematic_hash();
+    let v = MapInfoOut {
+        format_version: basepos_reachmap::file::FORMAT_VERSION,
+        robot_hash: format!("{:016x}", h.robot_hash),
+        matches_robot: matches,
+        file_bytes: f.file_bytes(),
+        grid: MapGrid {
+            cell_mm: g.cell_mm,
+            n_r: g.n_r,
+            n_z: g.n_z,
+            z_min_mm: g.z_min_mm,
+            direction_cells: g.n_d,
+        },
+        settings: MapSteps {
+            arm_step_deg: s.arm_step_deg,
+            wrist_step_deg: s.wrist_step_deg,
+        },
+        stats: MapStats {
+            samples: st.samples,
+            build_seconds: st.seconds,
+            set_bits: st.set_bits,
+            eps_position_mm: st.eps_position_mm,
+            eps_direction: st.eps_direction,
+        },
+    };
+    match format {
+        Format::Json => say!("{}", to_json(&v)),
+        Format::Text => crate::emit(&info_text(&f, matches)),
+    }
+    Ok(())
+}
+
+/// `map info`'s text.
+fn info_text(f: &MapFile, matches: bool) -> String {
+    let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
+    let mut t = String::new();
+    put!(
+        t,
+        "basepos reachability map, format version {}",
+        basepos_reachmap::file::FORMAT_VERSION
+    );
+    put!(
+        t,
+        "robot hash {:016x} ({})",
+        h.robot_hash,
+        if matches {
+            "matches this robot"
+        } else {
+            "another robot"
+        }
+    );
+    put!(t, "file {:.1} MB", f.file_bytes() as f64 / 1e6);
+    put!(
+        t,
+        "grid {} x {} cells of {} mm from z = {:.0} mm, {}^3 direction cells",
+        g.n_r,
+        g.n_z,
+        g.cell_mm,
+        g.z_min_mm,
+        g.n_d
+    );
+    put!(
+        t,
+        "steps: arm {} deg, wrist {} deg",
+        s.arm_step_deg,
+        s.wrist_step_deg
+    );
+    put!(
+        t,
+        "built from {} samples in {:.1} s; {} direction bits set; bounds {:.1} mm, {:.3}",
+        st.samples,
+        st.seconds,
+        st.set_bits,
+        st.eps_position_mm,
+        st.eps_direction
+    );
+    t
+}
+
+/// `basepos map validate`.
+fn run_validate(
+    file: &Path,
+    samples: usize,
+    seed: u64,
+    robot: &RobotOption,
+    format: Format,
+) -> Result<()> {
+    let model = load_robot(robot.robot.as_deref())?;
+    let map = ReachMap::open(file, &model)?;
+    let t = std::time::Instant::now();
+    let misses = count_misses(&map, &model, samples, seed);
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    match format {
+        Format::Json => say!(
+            "{}",
+            to_json(&ValidateOut {
+                samples,
+                misses,
+                seed,
+                ms,
+            })
+        ),
+        Format::Text => {
+            say!("{misses} misses in {samples} reachable poses (seed {seed}, {ms:.0} ms)")
+        }
+    }
+    if misses > 0 {
+        bail!(
+            "{}: the map rejected {misses} reachable poses",
+            file.display()
+        );
+    }
+    Ok(())
+}
+
+/// `basepos map query`.
+fn run_query(file: &Path, poses: &Path, robot: &RobotOption) -> Result<()> {
+    let model = load_robot(robot.robot.as_deref())?;
+    let map = ReachMap::open(file, &model)?;
+    let text = std::fs::read_to_string(poses).with_context(|| poses.display().to_string())?;
+    let rows = parse_poses(&text).map_err(|e| crate::segment::path_error(poses, &e))?;
+    let mut out = String::with_capacity(rows.len() * 2);
+    for r in rows {
+        // Rebuild from position and angles so both column forms are read the same way.
+        let t = r.frame.translation.vector;
+        let pose = pose_from_xyz_ypr([t.x, t.y, t.z], ypr_of(&r.frame.rotation));
+        out.push_str(if map.allows(&pose) { "1\n" } else { "0\n" });
+    }
+    crate::emit(&out);
+    Ok(())
 }

@@ -41,22 +41,32 @@ impl From<&Candidate> for Base {
 }
 
 /// The gun's speed along a track (method section 12); the axis limits behind it may be a
-/// stand-in (see `axis_limits` of the object).
+/// stand-in (see `axis_limits` of the object). The first four figures describe the painted
+/// length at speed: the painted length less the strokes' start and stop ramps, which are
+/// given apart.
 #[derive(Serialize)]
 #[cfg_attr(test, derive(JsonSchema))]
 pub struct SpeedOut {
     /// The programmed speed, mm/s.
     programmed_mm_s: f64,
-    /// Painted length over painting time, mm/s.
+    /// Painted length at speed over its time, mm/s.
     mean_mm_s: f64,
-    /// Time-weighted standard deviation of the speed, mm/s.
+    /// Time-weighted standard deviation of the speed at speed, mm/s.
     std_mm_s: f64,
-    /// Smallest speed away from the strokes' start and stop ramps, mm/s.
+    /// Smallest speed at speed, mm/s.
     min_mm_s: f64,
-    /// Share of the painted length below 95 % of the programmed speed.
+    /// Share of the painted length at speed below 95 % of the programmed speed.
     slow_share: f64,
-    /// Painting time (strokes, ramps included), s.
+    /// Painted length in the start and stop ramps (from rest until the speed first reaches
+    /// what the limits allow, and after it last does), mm; a `--run-up` moves them off the
+    /// painted length.
+    ramp_mm: f64,
+    /// Time in those ramps, s.
+    ramp_s: f64,
+    /// Painting time (the painted length, ramps included), s.
     time_s: f64,
+    /// Time of the run-ups before and after the strokes (gun off), s.
+    run_up_s: f64,
     /// Time of the transitions between strokes, s.
     transition_s: f64,
     /// The axis (1-based) that slows the gun most; `null` when the programmed speed is kept.
@@ -71,7 +81,10 @@ impl From<&SpeedProfile> for SpeedOut {
             std_mm_s: s.std_mm_s,
             min_mm_s: s.min_mm_s,
             slow_share: s.slow_share,
+            ramp_mm: s.ramp_mm,
+            ramp_s: s.ramp_s,
             time_s: s.time_s,
+            run_up_s: s.run_up_s,
             transition_s: s.transition_s,
             limiting_axis: s.limiting_axis,
         }

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
-use basepos_planner::plan::{Assessed, Plan, RankBy, evaluate_base, strokes_of};
+use basepos_planner::plan::{Assessed, Plan, RankBy, SpeedSettings, evaluate_base, strokes_of};
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{Order, Prefilter, Track, plan};
 use clap::Args;
@@ -60,12 +60,14 @@ pub enum RankByArg {
 /// The segment of `a` with the plan's speed and ranking settings.
 fn plan_segment(a: &PlanArgs) -> Result<Segment> {
     let mut seg = load_segment(&a.segment)?;
-    seg.settings.speed.programmed_mm_s = a.speed.checked()?;
-    seg.settings.speed.profiled = a.top;
-    seg.settings.speed.rank_by = match a.rank_by {
-        RankByArg::Xi => RankBy::Xi,
-        RankByArg::Speed => RankBy::Speed,
-    };
+    seg.settings.speed = a.speed.settings(SpeedSettings {
+        profiled: a.top,
+        rank_by: match a.rank_by {
+            RankByArg::Xi => RankBy::Xi,
+            RankByArg::Speed => RankBy::Speed,
+        },
+        ..seg.settings.speed
+    })?;
     Ok(seg)
 }
 
@@ -150,7 +152,7 @@ type Planned<'a> = (&'a Vector3<f64>, &'a Track, Option<&'a SpeedProfile>);
 /// `--rapid` and `--joints-out` for the planned base, or a note that there is none.
 fn write_files(a: &PlanArgs, seg: &Segment, planned: Option<Planned>) -> Result<()> {
     if let Some(out) = &a.rapid {
-        write_rapid(out, a.speed.mm_s, seg, planned.map(|(b, t, _)| (b, t)))?;
+        write_rapid(out, seg, planned.map(|(b, t, _)| (b, t)))?;
     }
     if let Some(out) = &a.joints_out {
         match planned {
@@ -176,12 +178,7 @@ fn track_csv(track: &Track, speed: Option<&SpeedProfile>) -> String {
 }
 
 /// Writes the RAPID module of `track` from `base_mm` to `out`, or says why not.
-fn write_rapid(
-    out: &Path,
-    speed_mm_s: f64,
-    seg: &Segment,
-    planned: Option<(&Vector3<f64>, &Track)>,
-) -> Result<()> {
+fn write_rapid(out: &Path, seg: &Segment, planned: Option<(&Vector3<f64>, &Track)>) -> Result<()> {
     let Some((base_mm, track)) = planned else {
         note!(
             "note: no feasible base, so no program: nothing written to {}",
@@ -201,7 +198,7 @@ fn write_rapid(
         base_mm: *base_mm,
         joints: &track.joints,
         strokes: &strokes,
-        speed_mm_s,
+        speed: &seg.settings.speed,
     }
     .module();
     write_output(out, "--rapid", &module)

@@ -211,12 +211,16 @@ pub fn failure_text(f: &Failure, cell: Option<&Cell>) -> String {
 /// One line about a speed profile, for people.
 pub fn speed_text(s: &SpeedProfile) -> String {
     format!(
-        "gun speed mean {:.0} mm/s  std {:.1}  min {:.0}  below 95 % on {:.0} % of the length  painting {:.2} s (+{:.2} s transitions){}",
+        "gun speed at speed: mean {:.0} mm/s  std {:.1}  min {:.0}  below 95 % on {:.0} % of that length; \
+         ramps {:.0} mm in {:.2} s; painting {:.2} s (+{:.2} s run-ups, +{:.2} s transitions){}",
         s.mean_mm_s,
         s.std_mm_s,
         s.min_mm_s,
         100.0 * s.slow_share,
+        s.ramp_mm,
+        s.ramp_s,
         s.time_s,
+        s.run_up_s,
         s.transition_s,
         s.limiting_axis
             .map_or(String::new(), |a| format!("  limited by axis {a}"))

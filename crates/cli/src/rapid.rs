@@ -9,6 +9,7 @@ use std::ops::Range;
 use basepos_kinematics::pose::quaternion_wxyz;
 use basepos_kinematics::{Joints, Model, Pose};
 use basepos_outfile::escape::one_line;
+use basepos_planner::plan::SpeedSettings;
 use nalgebra::{Translation3, Vector3};
 
 /// What a module is written from.
@@ -25,8 +26,8 @@ pub struct Program<'a> {
     pub joints: &'a [Joints],
     /// The strokes, ranges of poses.
     pub strokes: &'a [Range<usize>],
-    /// The programmed painting speed, mm/s.
-    pub speed_mm_s: f64,
+    /// The programmed painting speed and the run-up.
+    pub speed: &'a SpeedSettings,
 }
 
 /// A RAPID number: fixed decimals without a negative zero.
@@ -75,6 +76,107 @@ impl Program<'_> {
         )
     }
 
+    /// A `CONST robtarget` named `name`: the TCP of joints `q` from `base`, moved `along_mm`
+    /// straight away from pose `toward`'s TCP (a run-up point; 0 for the pose itself).
+    fn robtarget(
+        &self,
+        name: &str,
+        base: &Pose,
+        q: &Joints,
+        along_mm: f64,
+        toward: usize,
+    ) -> String {
+        let m = self.model;
+        let tcp = base * m.tcp(q);
+        let mut p = tcp.translation.vector;
+        if along_mm > 0.0 {
+            let other = (base * m.tcp(&self.joints[toward])).translation.vector;
+            p += (p - other).try_normalize(1e-9).unwrap_or_default() * along_mm;
+        }
+        let r = quaternion_wxyz(&tcp.rotation);
+        let c = confdata(m, q);
+        format!(
+            "  CONST robtarget {name} := [[{},{},{}],[{},{},{},{}],[{},{},{},{}],{}];",
+            num(p.x, 3),
+            num(p.y, 3),
+            num(p.z, 3),
+            num(r[0], 7),
+            num(r[1], 7),
+            num(r[2], 7),
+            num(r[3], 7),
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            self.eax()
+        )
+    }
+
+    /// The run-up targets of stroke `k`: (name, pose it extends, the pose it leads away from).
+    fn run_ups(&self, k: usize, stroke: &Range<usize>) -> Vec<(String, usize, usize)> {
+        if self.speed.run_up_mm <= 0.0 || stroke.len() < 2 {
+            return Vec::new();
+        }
+        vec![
+            (
+                format!("pRunIn{:02}", k + 1),
+                stroke.start,
+                stroke.start + 1,
+            ),
+            (
+                format!("pRunOut{:02}", k + 1),
+                stroke.end - 1,
+                stroke.end - 2,
+            ),
+        ]
+    }
+
+    /// The moves of stroke `k`: to its start (a joint move between strokes, the run-in with a
+    /// run-up), through its poses at the painting speed, and out along the run-up.
+    fn stroke_moves(&self, k: usize, stroke: &Range<usize>) -> String {
+        let mut w = String::new();
+        let _ = writeln!(
+            w,
+            "    ! Stroke {}: poses {} to {}",
+            k + 1,
+            stroke.start + 1,
+            stroke.end
+        );
+        let run_ups = self.run_ups(k, stroke);
+        // Where the arm stands before the stroke's first painting move: jStart is pose 0.
+        let mut first = stroke.start;
+        match run_ups.first() {
+            Some((name, ..)) => {
+                let _ = writeln!(w, "    MoveJ {name}, v1000, z10, tGun\\WObj:=wCell;");
+            }
+            None if k > 0 => {
+                let _ = writeln!(
+                    w,
+                    "    MoveJ p{:04}, v1000, z50, tGun\\WObj:=wCell;",
+                    first + 1
+                );
+                first += 1;
+            }
+            None => first += 1,
+        }
+        for i in first..stroke.end {
+            let zone = if i + 1 == stroke.end && run_ups.is_empty() {
+                "fine"
+            } else {
+                "z1"
+            };
+            let _ = writeln!(
+                w,
+                "    MoveL p{:04}, vPaint, {zone}, tGun\\WObj:=wCell;",
+                i + 1
+            );
+        }
+        if let Some((name, ..)) = run_ups.get(1) {
+            let _ = writeln!(w, "    MoveL {name}, vPaint, fine, tGun\\WObj:=wCell;");
+        }
+        w
+    }
+
     /// The module's text.
     pub fn module(&self) -> String {
         let m = self.model;
@@ -113,7 +215,7 @@ impl Program<'_> {
             w,
             "  PERS wobjdata wCell := [FALSE,TRUE,\"\",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];"
         );
-        let v = num(self.speed_mm_s, 1);
+        let v = num(self.speed.programmed_mm_s, 1);
         let _ = writeln!(w, "  CONST speeddata vPaint := [{v},500,5000,1000];");
         let q0 = &self.joints[0];
         let _ = writeln!(
@@ -126,27 +228,21 @@ impl Program<'_> {
             self.eax()
         );
         for (i, q) in self.joints.iter().enumerate() {
-            let tcp = base * m.tcp(q);
-            let p = tcp.translation.vector;
-            let r = quaternion_wxyz(&tcp.rotation);
-            let c = confdata(m, q);
             let _ = writeln!(
                 w,
-                "  CONST robtarget p{:04} := [[{},{},{}],[{},{},{},{}],[{},{},{},{}],{}];",
-                i + 1,
-                num(p.x, 3),
-                num(p.y, 3),
-                num(p.z, 3),
-                num(r[0], 7),
-                num(r[1], 7),
-                num(r[2], 7),
-                num(r[3], 7),
-                c[0],
-                c[1],
-                c[2],
-                c[3],
-                self.eax()
+                "{}",
+                self.robtarget(&format!("p{:04}", i + 1), &base, q, 0.0, 0)
             );
+        }
+        for (k, stroke) in self.strokes.iter().enumerate() {
+            for (name, pose, next) in self.run_ups(k, stroke) {
+                let d = self.speed.run_up_mm;
+                let _ = writeln!(
+                    w,
+                    "{}",
+                    self.robtarget(&name, &base, &self.joints[pose], d, next)
+                );
+            }
         }
         let _ = writeln!(w, "  PROC main()");
         let _ = writeln!(
@@ -154,28 +250,7 @@ impl Program<'_> {
             "    MoveAbsJ jStart\\NoEOffs, v1000, fine, tGun\\WObj:=wCell;"
         );
         for (k, stroke) in self.strokes.iter().enumerate() {
-            let _ = writeln!(
-                w,
-                "    ! Stroke {}: poses {} to {}",
-                k + 1,
-                stroke.start + 1,
-                stroke.end
-            );
-            if k > 0 {
-                let _ = writeln!(
-                    w,
-                    "    MoveJ p{:04}, v1000, z50, tGun\\WObj:=wCell;",
-                    stroke.start + 1
-                );
-            }
-            for i in stroke.clone() {
-                let zone = if i + 1 == stroke.end { "fine" } else { "z1" };
-                let _ = writeln!(
-                    w,
-                    "    MoveL p{:04}, vPaint, {zone}, tGun\\WObj:=wCell;",
-                    i + 1
-                );
-            }
+            w.push_str(&self.stroke_moves(k, stroke));
         }
         let _ = writeln!(w, "  ENDPROC");
         let _ = writeln!(w, "ENDMODULE");

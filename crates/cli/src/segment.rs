@@ -9,6 +9,7 @@ use basepos_collision::{Cell, MeshFormat, MeshUnits, Object, Role, Scene, read_m
 use basepos_kinematics::Model;
 use basepos_kinematics::pose::rotation_from_ypr;
 use basepos_planner::pcd::{looks_like_pcd, read_pcd};
+use basepos_planner::plan::{DEFAULT_GUN_SPEED_MM_S, SpeedSettings};
 use basepos_planner::{
     ConeGridSpec, Order, PathFile, PlanSettings, PlatformBox, Spray, SurfacePoint, TrackSettings,
     Units, read_path,
@@ -19,26 +20,43 @@ use nalgebra::Vector3;
 use crate::Format;
 use crate::robot_cmd::load_robot;
 
-/// `--speed`: the programmed gun speed (the speed simulation and the RAPID modules).
+/// `--speed` and `--run-up`: the programmed gun speed (the speed simulation and the RAPID
+/// modules).
 #[derive(Args)]
 pub struct SpeedArg {
     /// Programmed gun speed, mm/s.
     #[arg(
         long = "speed",
-        default_value_t = 500.0,
+        default_value_t = DEFAULT_GUN_SPEED_MM_S,
         value_name = "MM_S",
         allow_negative_numbers = true
     )]
     pub mm_s: f64,
+    /// Run-up before and after each stroke, mm: the gun moves this far straight on with the
+    /// gun off, to reach its speed before it paints (and in the RAPID module).
+    #[arg(
+        long = "run-up",
+        default_value_t = 0.0,
+        value_name = "MM",
+        allow_negative_numbers = true
+    )]
+    pub run_up_mm: f64,
 }
 
 impl SpeedArg {
-    /// The speed, checked: a positive number of mm/s.
-    pub fn checked(&self) -> Result<f64> {
+    /// The speed settings, checked: a positive speed, a run-up of 0 to 10 m.
+    pub fn settings(&self, base: SpeedSettings) -> Result<SpeedSettings> {
         if !(self.mm_s.is_finite() && self.mm_s > 0.0) {
             bail!("--speed {}: must be a positive number of mm/s", self.mm_s);
         }
-        Ok(self.mm_s)
+        if !(self.run_up_mm.is_finite() && (0.0..=10_000.0).contains(&self.run_up_mm)) {
+            bail!("--run-up {}: must be 0 to 10000 mm", self.run_up_mm);
+        }
+        Ok(SpeedSettings {
+            programmed_mm_s: self.mm_s,
+            run_up_mm: self.run_up_mm,
+            ..base
+        })
     }
 }
 

@@ -37,13 +37,156 @@ struct Field {
     count: usize,
 }
 
-/// Reads a PCD file's points with normals, in `units`.
-pub fn read_pcd(bytes: &[u8], units: Units) -> Result<PathFile, PathError> {
-    let mut pos = 0;
-    let mut line = 0;
-    let (mut names, mut sizes, mut kinds, mut counts) = (None, None, None, None);
-    let (mut width, mut height, mut points) = (None::<usize>, None::<usize>, None::<usize>);
-    let data = loop {
+/// The header lines as given, before they are checked against each other.
+#[derive(Default)]
+struct RawHeader {
+    names: Option<Vec<String>>,
+    sizes: Option<Vec<usize>>,
+    kinds: Option<Vec<u8>>,
+    counts: Option<Vec<usize>>,
+    width: Option<usize>,
+    height: Option<usize>,
+    points: Option<usize>,
+}
+
+/// Stores `value` in `slot`, refusing a header line given twice.
+fn once<T>(slot: &mut Option<T>, value: T, key: &str, line: usize) -> Result<(), PathError> {
+    if slot.is_some() {
+        return Err(err(line, format!("{key} is given twice")));
+    }
+    *slot = Some(value);
+    Ok(())
+}
+
+impl RawHeader {
+    /// Takes one header line (`key` upper-cased, then its words); `Some` for the DATA line.
+    fn take(&mut self, key: &str, rest: &[&str], line: usize) -> Result<Option<Data>, PathError> {
+        let whole = |w: &str| -> Result<usize, PathError> {
+            w.parse::<usize>()
+                .map_err(|_| err(line, format!("{key}: `{w}` is not a whole number")))
+        };
+        let wholes = || rest.iter().map(|w| whole(w)).collect::<Result<Vec<_>, _>>();
+        let one = || match rest {
+            [w] => whole(w),
+            _ => Err(err(line, format!("{key} takes one number"))),
+        };
+        match key {
+            "VERSION" | "VIEWPOINT" => {}
+            "FIELDS" | "COLUMNS" => {
+                let names = rest.iter().map(|s| s.to_string()).collect();
+                once(&mut self.names, names, "FIELDS", line)?
+            }
+            "SIZE" => once(&mut self.sizes, wholes()?, key, line)?,
+            "TYPE" => {
+                let kinds: Result<Vec<u8>, PathError> = rest
+                    .iter()
+                    .map(|w| match w.as_bytes() {
+                        [c @ (b'F' | b'I' | b'U')] => Ok(*c),
+                        _ => Err(err(line, format!("TYPE: `{w}` is not F, I or U"))),
+                    })
+                    .collect();
+                once(&mut self.kinds, kinds?, key, line)?
+            }
+            "COUNT" => once(&mut self.counts, wholes()?, key, line)?,
+            "WIDTH" => once(&mut self.width, one()?, key, line)?,
+            "HEIGHT" => once(&mut self.height, one()?, key, line)?,
+            "POINTS" => once(&mut self.points, one()?, key, line)?,
+            "DATA" => return data_kind(rest, line).map(Some),
+            other => return Err(err(line, format!("unknown header line `{other}`"))),
+        }
+        Ok(None)
+    }
+
+    /// The fields, checked: one name, size, type and count each, no name twice.
+    fn fields(&self) -> Result<Vec<Field>, PathError> {
+        let names = self
+            .names
+            .as_ref()
+            .ok_or_else(|| err(0, "no FIELDS line"))?;
+        let n = names.len();
+        let sizes = self.sizes.as_ref().ok_or_else(|| err(0, "no SIZE line"))?;
+        let kinds = self.kinds.as_ref().ok_or_else(|| err(0, "no TYPE line"))?;
+        let counts = self.counts.clone().unwrap_or_else(|| vec![1; n]);
+        if sizes.len() != n || kinds.len() != n || counts.len() != n {
+            return Err(err(
+                0,
+                format!("FIELDS names {n} fields, but SIZE, TYPE or COUNT do not"),
+            ));
+        }
+        let fields: Vec<Field> = (0..n)
+            .map(|i| Field {
+                name: names[i].to_ascii_lowercase(),
+                size: sizes[i],
+                kind: kinds[i],
+                count: counts[i],
+            })
+            .collect();
+        for (i, f) in fields.iter().enumerate() {
+            if fields[..i].iter().any(|g| g.name == f.name) {
+                return Err(err(0, format!("FIELDS names `{}` twice", f.name)));
+            }
+            let ok = match f.kind {
+                b'F' => matches!(f.size, 4 | 8),
+                _ => matches!(f.size, 1 | 2 | 4 | 8),
+            };
+            if !ok || f.count == 0 || f.count > 100_000 {
+                return Err(err(
+                    0,
+                    format!(
+                        "field `{}`: size {} count {} of type {} is not valid",
+                        f.name, f.size, f.count, f.kind as char
+                    ),
+                ));
+            }
+        }
+        Ok(fields)
+    }
+
+    /// The number of points: POINTS, or WIDTH x HEIGHT, which must agree.
+    fn point_count(&self) -> Result<usize, PathError> {
+        let n = match (self.points, self.width, self.height) {
+            (Some(p), Some(w), Some(h)) if w.checked_mul(h) != Some(p) => {
+                return Err(err(0, format!("POINTS {p} is not WIDTH {w} x HEIGHT {h}")));
+            }
+            (Some(p), _, _) => p,
+            (None, Some(w), Some(h)) => w
+                .checked_mul(h)
+                .ok_or_else(|| err(0, "WIDTH x HEIGHT overflows"))?,
+            _ => return Err(err(0, "no POINTS line (nor WIDTH and HEIGHT)")),
+        };
+        if n == 0 {
+            return Err(err(0, "the cloud has no points"));
+        }
+        if n > MAX_POINTS {
+            return Err(err(
+                0,
+                format!("{n} points is more than {MAX_POINTS}: a damaged header?"),
+            ));
+        }
+        Ok(n)
+    }
+}
+
+/// The DATA line's kind.
+fn data_kind(rest: &[&str], line: usize) -> Result<Data, PathError> {
+    match rest.first().map(|w| w.to_ascii_lowercase()).as_deref() {
+        Some("ascii") => Ok(Data::Ascii),
+        Some("binary") => Ok(Data::Binary),
+        Some("binary_compressed") => Err(err(
+            line,
+            "DATA binary_compressed is not read: save the cloud as ascii or binary \
+             (pcl_convert_pcd_ascii_binary)",
+        )),
+        _ => Err(err(line, "DATA must be ascii or binary")),
+    }
+}
+
+/// The header up to its DATA line: its lines, the data's kind, where the data starts and the
+/// header's last line number.
+fn read_header(bytes: &[u8]) -> Result<(RawHeader, Data, usize, usize), PathError> {
+    let (mut pos, mut line) = (0, 0);
+    let mut raw = RawHeader::default();
+    loop {
         if pos >= bytes.len() {
             return Err(err(0, "the header ends before its DATA line"));
         }
@@ -53,8 +196,14 @@ pub fn read_pcd(bytes: &[u8], units: Units) -> Result<PathFile, PathError> {
             .map_or(bytes.len(), |e| pos + e);
         line += 1;
         let text = std::str::from_utf8(&bytes[pos..end])
-            .map_err(|_| err(line, "the header is not text"))?
-            .trim();
+            .map_err(|_| err(line, "the header is not text"))?;
+        // A byte-order mark before the first line, as some editors write it.
+        let text = if line == 1 {
+            text.trim_start_matches('\u{feff}')
+        } else {
+            text
+        };
+        let text = text.trim();
         pos = (end + 1).min(bytes.len());
         if text.is_empty() || text.starts_with('#') {
             continue;
@@ -62,116 +211,14 @@ pub fn read_pcd(bytes: &[u8], units: Units) -> Result<PathFile, PathError> {
         let mut words = text.split_whitespace();
         let key = words.next().unwrap_or("").to_ascii_uppercase();
         let rest: Vec<&str> = words.collect();
-        let whole = |w: &str| -> Result<usize, PathError> {
-            w.parse::<usize>()
-                .map_err(|_| err(line, format!("{key}: `{w}` is not a whole number")))
-        };
-        let one = |rest: &[&str]| -> Result<usize, PathError> {
-            match rest {
-                [w] => whole(w),
-                _ => Err(err(line, format!("{key} takes one number"))),
-            }
-        };
-        match key.as_str() {
-            "VERSION" | "VIEWPOINT" => {}
-            "FIELDS" | "COLUMNS" => {
-                names = Some(rest.iter().map(|s| s.to_string()).collect::<Vec<_>>())
-            }
-            "SIZE" => {
-                sizes = Some(
-                    rest.iter()
-                        .map(|w| whole(w))
-                        .collect::<Result<Vec<_>, _>>()?,
-                )
-            }
-            "TYPE" => {
-                let k: Result<Vec<u8>, PathError> = rest
-                    .iter()
-                    .map(|w| match w.as_bytes() {
-                        [c @ (b'F' | b'I' | b'U')] => Ok(*c),
-                        _ => Err(err(line, format!("TYPE: `{w}` is not F, I or U"))),
-                    })
-                    .collect();
-                kinds = Some(k?);
-            }
-            "COUNT" => {
-                counts = Some(
-                    rest.iter()
-                        .map(|w| whole(w))
-                        .collect::<Result<Vec<_>, _>>()?,
-                )
-            }
-            "WIDTH" => width = Some(one(&rest)?),
-            "HEIGHT" => height = Some(one(&rest)?),
-            "POINTS" => points = Some(one(&rest)?),
-            "DATA" => match rest.first().map(|w| w.to_ascii_lowercase()).as_deref() {
-                Some("ascii") => break Data::Ascii,
-                Some("binary") => break Data::Binary,
-                Some("binary_compressed") => {
-                    return Err(err(
-                        line,
-                        "DATA binary_compressed is not read: save the cloud as ascii or binary \
-                         (pcl_convert_pcd_ascii_binary)",
-                    ));
-                }
-                _ => return Err(err(line, "DATA must be ascii or binary")),
-            },
-            other => return Err(err(line, format!("unknown header line `{other}`"))),
-        }
-    };
-    let names = names.ok_or_else(|| err(0, "no FIELDS line"))?;
-    let n_fields = names.len();
-    let sizes = sizes.ok_or_else(|| err(0, "no SIZE line"))?;
-    let kinds = kinds.ok_or_else(|| err(0, "no TYPE line"))?;
-    let counts = counts.unwrap_or_else(|| vec![1; n_fields]);
-    if sizes.len() != n_fields || kinds.len() != n_fields || counts.len() != n_fields {
-        return Err(err(
-            0,
-            format!("FIELDS names {n_fields} fields, but SIZE, TYPE or COUNT do not"),
-        ));
-    }
-    let fields: Vec<Field> = (0..n_fields)
-        .map(|i| Field {
-            name: names[i].to_ascii_lowercase(),
-            size: sizes[i],
-            kind: kinds[i],
-            count: counts[i],
-        })
-        .collect();
-    for f in &fields {
-        let ok = match f.kind {
-            b'F' => matches!(f.size, 4 | 8),
-            _ => matches!(f.size, 1 | 2 | 4 | 8),
-        };
-        if !ok || f.count == 0 || f.count > 100_000 {
-            return Err(err(
-                0,
-                format!(
-                    "field `{}`: size {} count {} of type {} is not valid",
-                    f.name, f.size, f.count, f.kind as char
-                ),
-            ));
+        if let Some(data) = raw.take(&key, &rest, line)? {
+            return Ok((raw, data, pos, line));
         }
     }
-    let n = match (points, width, height) {
-        (Some(p), Some(w), Some(h)) if w.checked_mul(h) != Some(p) => {
-            return Err(err(0, format!("POINTS {p} is not WIDTH {w} x HEIGHT {h}")));
-        }
-        (Some(p), _, _) => p,
-        (None, Some(w), Some(h)) => w
-            .checked_mul(h)
-            .ok_or_else(|| err(0, "WIDTH x HEIGHT overflows"))?,
-        _ => return Err(err(0, "no POINTS line (nor WIDTH and HEIGHT)")),
-    };
-    if n == 0 {
-        return Err(err(0, "the cloud has no points"));
-    }
-    if n > MAX_POINTS {
-        return Err(err(
-            0,
-            format!("{n} points is more than {MAX_POINTS}: a damaged header?"),
-        ));
-    }
+}
+
+/// The columns of `x y z normal_x normal_y normal_z` among `fields`: each one float.
+fn wanted_fields(fields: &[Field]) -> Result<[usize; 6], PathError> {
     let wanted = ["x", "y", "z", "normal_x", "normal_y", "normal_z"];
     let mut at = [0usize; 6];
     for (k, w) in wanted.iter().enumerate() {
@@ -189,86 +236,103 @@ pub fn read_pcd(bytes: &[u8], units: Units) -> Result<PathFile, PathError> {
         }
         at[k] = i;
     }
+    Ok(at)
+}
+
+/// The wanted values of each point of ASCII data (lines after the header's `line`).
+fn ascii_values(
+    body: &[u8],
+    fields: &[Field],
+    at: &[usize; 6],
+    n: usize,
+    mut line: usize,
+) -> Result<Vec<[f64; 6]>, PathError> {
+    let text = std::str::from_utf8(body).map_err(|_| err(0, "the ascii data is not text"))?;
+    let columns: usize = fields.iter().map(|f| f.count).sum();
+    // Column of each field's first value.
+    let first: Vec<usize> = fields
+        .iter()
+        .scan(0, |c, f| {
+            let here = *c;
+            *c += f.count;
+            Some(here)
+        })
+        .collect();
     let mut values: Vec<[f64; 6]> = Vec::with_capacity(n.min(1 << 20));
-    match data {
-        Data::Ascii => {
-            let text = std::str::from_utf8(&bytes[pos..])
-                .map_err(|_| err(0, "the ascii data is not text"))?;
-            let columns: usize = fields.iter().map(|f| f.count).sum();
-            // Column of each field's first value.
-            let mut first = Vec::with_capacity(n_fields);
-            let mut c = 0;
-            for f in &fields {
-                first.push(c);
-                c += f.count;
-            }
-            for raw in text.lines() {
-                line += 1;
-                let t = raw.trim();
-                if t.is_empty() || t.starts_with('#') {
-                    continue;
-                }
-                let words: Vec<&str> = t.split_whitespace().collect();
-                if words.len() != columns {
-                    return Err(err(
-                        line,
-                        format!("{} values, but the fields give {columns}", words.len()),
-                    ));
-                }
-                let mut v = [0.0; 6];
-                for (k, &i) in at.iter().enumerate() {
-                    let w = words[first[i]];
-                    v[k] = w
-                        .parse()
-                        .map_err(|_| err(line, format!("`{w}` is not a number")))?;
-                }
-                values.push(v);
-                if values.len() > n {
-                    return Err(err(line, format!("more points than POINTS {n}")));
-                }
-            }
+    for raw in text.lines() {
+        line += 1;
+        let t = raw.trim();
+        if t.is_empty() || t.starts_with('#') {
+            continue;
         }
-        Data::Binary => {
-            let record: usize = fields.iter().map(|f| f.size * f.count).sum();
-            let need = record
-                .checked_mul(n)
-                .ok_or_else(|| err(0, "the data size overflows"))?;
-            let body = &bytes[pos..];
-            if body.len() < need {
-                return Err(err(
-                    0,
-                    format!(
-                        "binary data holds {} bytes, {n} points need {need}: truncated",
-                        body.len()
-                    ),
-                ));
-            }
-            let mut offset = Vec::with_capacity(n_fields);
-            let mut o = 0;
-            for f in &fields {
-                offset.push(o);
-                o += f.size * f.count;
-            }
-            for p in 0..n {
-                let rec = &body[p * record..(p + 1) * record];
-                let mut v = [0.0; 6];
-                for (k, &i) in at.iter().enumerate() {
-                    let b = &rec[offset[i]..offset[i] + fields[i].size];
-                    v[k] = match b.len() {
-                        4 => f64::from(f32::from_le_bytes(b.try_into().expect("four bytes"))),
-                        _ => f64::from_le_bytes(b.try_into().expect("eight bytes")),
-                    };
-                }
-                values.push(v);
-            }
+        let words: Vec<&str> = t.split_whitespace().collect();
+        if words.len() != columns {
+            return Err(err(
+                line,
+                format!("{} values, but the fields give {columns}", words.len()),
+            ));
+        }
+        let mut v = [0.0; 6];
+        for (k, &i) in at.iter().enumerate() {
+            let w = words[first[i]];
+            v[k] = w
+                .parse()
+                .map_err(|_| err(line, format!("`{w}` is not a number")))?;
+        }
+        values.push(v);
+        if values.len() > n {
+            return Err(err(line, format!("more points than POINTS {n}")));
         }
     }
-    if values.len() != n {
+    Ok(values)
+}
+
+/// The wanted values of each of the `n` records of binary (little-endian) data.
+fn binary_values(
+    body: &[u8],
+    fields: &[Field],
+    at: &[usize; 6],
+    n: usize,
+) -> Result<Vec<[f64; 6]>, PathError> {
+    let record: usize = fields.iter().map(|f| f.size * f.count).sum();
+    let need = record
+        .checked_mul(n)
+        .ok_or_else(|| err(0, "the data size overflows"))?;
+    if body.len() < need {
         return Err(err(
             0,
-            format!("{} points, but POINTS says {n}", values.len()),
+            format!(
+                "binary data holds {} bytes, {n} points need {need}: truncated",
+                body.len()
+            ),
         ));
     }
+    let offset: Vec<usize> = fields
+        .iter()
+        .scan(0, |o, f| {
+            let here = *o;
+            *o += f.size * f.count;
+            Some(here)
+        })
+        .collect();
+    let value = |b: &[u8]| match *b {
+        [a, b, c, d] => f64::from(f32::from_le_bytes([a, b, c, d])),
+        [a, b, c, d, e, f, g, h] => f64::from_le_bytes([a, b, c, d, e, f, g, h]),
+        _ => f64::NAN,
+    };
+    Ok((0..n)
+        .map(|p| {
+            let rec = &body[p * record..(p + 1) * record];
+            at.map(|i| value(&rec[offset[i]..offset[i] + fields[i].size]))
+        })
+        .collect())
+}
+
+/// The surface points of the values (in `units`), NaN points skipped and counted.
+fn surface_points(
+    values: &[[f64; 6]],
+    units: Units,
+) -> Result<(Vec<SurfacePoint>, usize), PathError> {
     let mut out = Vec::with_capacity(values.len());
     let mut skipped = 0;
     for (p, v) in values.iter().enumerate() {
@@ -295,11 +359,32 @@ pub fn read_pcd(bytes: &[u8], units: Units) -> Result<PathFile, PathError> {
             stroke: 0,
         });
     }
-    if out.is_empty() {
+    Ok((out, skipped))
+}
+
+/// Reads a PCD file's points with normals, in `units`.
+pub fn read_pcd(bytes: &[u8], units: Units) -> Result<PathFile, PathError> {
+    let (raw, data, pos, line) = read_header(bytes)?;
+    let fields = raw.fields()?;
+    let n = raw.point_count()?;
+    let at = wanted_fields(&fields)?;
+    let body = &bytes[pos..];
+    let values = match data {
+        Data::Ascii => ascii_values(body, &fields, &at, n, line)?,
+        Data::Binary => binary_values(body, &fields, &at, n)?,
+    };
+    if values.len() != n {
+        return Err(err(
+            0,
+            format!("{} points, but POINTS says {n}", values.len()),
+        ));
+    }
+    let (points, skipped) = surface_points(&values, units)?;
+    if points.is_empty() {
         return Err(err(0, format!("all {n} points are invalid (NaN)")));
     }
     Ok(PathFile {
-        points: out,
+        points,
         largest_angle_deg: None,
         has_axis: false,
         skipped,
@@ -401,5 +486,32 @@ mod tests {
             let e = read_pcd(text.as_bytes(), Units::Metres).unwrap_err();
             assert!(e.message.contains(msg), "{msg}: {e}");
         }
+    }
+
+    #[test]
+    fn repeated_fields_or_header_lines_are_refused_and_a_bom_is_read() {
+        let body = "1 2 3 0 0 1 0\n";
+        let good = format!("{}{body}", header("ascii", 1));
+        assert_eq!(
+            read_pcd(good.as_bytes(), Units::Metres)
+                .unwrap()
+                .points
+                .len(),
+            1
+        );
+        let bom = format!("\u{feff}{good}");
+        assert_eq!(
+            read_pcd(bom.as_bytes(), Units::Metres)
+                .unwrap()
+                .points
+                .len(),
+            1
+        );
+        let twice_x = good.replace("FIELDS x y z", "FIELDS x x z");
+        let e = read_pcd(twice_x.as_bytes(), Units::Metres).unwrap_err();
+        assert!(e.to_string().contains("names `x` twice"), "{e}");
+        let twice_width = good.replace("WIDTH 1\n", "WIDTH 1\nWIDTH 1\n");
+        let e = read_pcd(twice_width.as_bytes(), Units::Metres).unwrap_err();
+        assert!(e.to_string().contains("WIDTH is given twice"), "{e}");
     }
 }

@@ -11,6 +11,15 @@
 //! whose time (each axis at its limits, the slowest axis decides) is reported apart. The
 //! corners at the path poses are taken as rounded by a small zone (no second derivative across
 //! them), as painting programs run them.
+//!
+//! With a run-up, each stroke is extended by that length before its first pose and after its
+//! last (straight on, the pose's orientation kept, the gun off), so that the gun can reach its
+//! speed before it paints; an extension the arm cannot reach is cut where IK loses it.
+//!
+//! The figures describe one basis, the painted length at speed: the painted length less its
+//! ramps (from a stroke's first pose until the speed first reaches what the limits allow, and
+//! after it last does). The ramps are reported apart, with their length and time. A path that
+//! never reaches speed is all ramp; its figures then describe the whole painted length.
 
 use std::ops::Range;
 
@@ -24,23 +33,29 @@ use crate::track::Track;
 pub struct SpeedProfile {
     /// The programmed speed, mm/s.
     pub programmed_mm_s: f64,
-    /// Painted length over painting time, mm/s.
+    /// Painted length at speed over its time, mm/s.
     pub mean_mm_s: f64,
-    /// Time-weighted standard deviation of the speed, mm/s.
+    /// Time-weighted standard deviation of the speed at speed, mm/s.
     pub std_mm_s: f64,
-    /// Smallest speed away from the strokes' start and stop ramps (from rest until the speed
-    /// first reaches what the limits allow there, and after it last does), mm/s.
+    /// Smallest speed at speed, mm/s.
     pub min_mm_s: f64,
-    /// Share of the painted length below 95 % of the programmed speed (ramps included).
+    /// Share of the painted length at speed below 95 % of the programmed speed.
     pub slow_share: f64,
-    /// Painting time (strokes only, ramps included), s.
+    /// Painted length in the strokes' start and stop ramps, mm.
+    pub ramp_mm: f64,
+    /// Time in those ramps, s.
+    pub ramp_s: f64,
+    /// Painting time (the painted length, ramps included), s.
     pub time_s: f64,
+    /// Time of the run-ups before and after the strokes, s.
+    pub run_up_s: f64,
     /// Time of the transitions between strokes, s.
     pub transition_s: f64,
     /// The axis (1-based) that slows the gun most (by time below 95 % of the programmed
-    /// speed, ramps excluded); `None` when the programmed speed is kept.
+    /// speed, at speed); `None` when the programmed speed is kept.
     pub limiting_axis: Option<usize>,
-    /// Time at each path pose from the first, s (transitions included).
+    /// Time at each path pose from the first stroke's start, s (run-ups and transitions
+    /// included).
     pub pose_times_s: Vec<f64>,
     /// The speed along the painted length: `[length painted so far, speed]` per sampled
     /// interval (mm, mm/s), strokes one after another.
@@ -59,37 +74,98 @@ pub struct Sample {
     pub q: Joints,
 }
 
-/// The sampled path that the parameterisation of one stroke runs on, and the index of each
-/// path pose's sample: for cross-checks with other TOPP implementations (`tools/`).
+/// The samples of one stroke: arc length (from the stroke's first pose, negative in the
+/// run-up before it) and joints, the sample of each path pose, and the painted samples'
+/// range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrokeSamples {
+    /// The samples in order.
+    pub samples: Vec<Sample>,
+    /// Index of each path pose's sample.
+    pub at_pose: Vec<usize>,
+}
+
+/// The sampled path that the parameterisation of one stroke runs on (without run-up), and the
+/// index of each path pose's sample: for cross-checks with other TOPP implementations
+/// (`tools/`).
 pub fn stroke_samples(
     model: &Model,
     track: &Track,
     stroke: &Range<usize>,
 ) -> (Vec<Sample>, Vec<usize>) {
-    sample_stroke(model, track, stroke, &mut Data::default())
+    let s = sample_stroke(model, track, stroke, 0.0, &mut Data::default());
+    (s.samples, s.at_pose)
+}
+
+/// Sample count of a straight move of `length_mm`.
+fn sample_count(length_mm: f64) -> usize {
+    ((length_mm / SAMPLE_MM).ceil() as usize).clamp(2, 16)
+}
+
+/// The run-up of `run_up_mm` straight on from the TCP pose of `q` along `direction`, tracked
+/// by IK from `q`: samples at distances `1/m .. 1` of it, cut where IK loses the line.
+fn run_up(
+    model: &Model,
+    q: &Joints,
+    direction: &nalgebra::Vector3<f64>,
+    run_up_mm: f64,
+    data: &mut Data,
+) -> Vec<(f64, Joints)> {
+    let tool_inv = model.tool().inverse();
+    let start = model.tcp(q);
+    let m = sample_count(run_up_mm);
+    let mut out = Vec::with_capacity(m);
+    let mut prev = *q;
+    for k in 1..=m {
+        let d = run_up_mm * k as f64 / m as f64;
+        let tcp = Pose::from_parts(
+            (start.translation.vector + direction * d).into(),
+            start.rotation,
+        );
+        match model.ik_track(&(tcp * tool_inv), &prev, data) {
+            Some(next) if model.admissible(&next) && (next - prev).amax() < 0.5 => {
+                out.push((d, next));
+                prev = next;
+            }
+            _ => break,
+        }
+    }
+    out
 }
 
 /// The samples of one stroke of `track` (poses `stroke`): the TCP between two poses moves on
 /// the straight line and slerp between their FK poses (the base only translates, so the
-/// joints alone decide the motion), tracked by IK.
+/// joints alone decide the motion), tracked by IK; with `run_up_mm`, the run-ups before and
+/// after it.
 fn sample_stroke(
     model: &Model,
     track: &Track,
     stroke: &Range<usize>,
+    run_up_mm: f64,
     data: &mut Data,
-) -> (Vec<Sample>, Vec<usize>) {
+) -> StrokeSamples {
     let tool_inv = model.tool().inverse();
-    let mut samples = vec![Sample {
+    let (first, last) = (track.joints[stroke.start], track.joints[stroke.end - 1]);
+    let tcp = |q: &Joints| model.tcp(q).translation.vector;
+    let direction = |a: &Joints, b: &Joints| (tcp(b) - tcp(a)).try_normalize(1e-9);
+    let mut samples = Vec::new();
+    let runs_up = run_up_mm > 0.0 && stroke.len() > 1;
+    if runs_up && let Some(d) = direction(&track.joints[stroke.start + 1], &first) {
+        for (s, q) in run_up(model, &first, &d, run_up_mm, data).into_iter().rev() {
+            samples.push(Sample { s_mm: -s, q });
+        }
+    }
+    samples.push(Sample {
         s_mm: 0.0,
-        q: track.joints[stroke.start],
-    }];
+        q: first,
+    });
     // Index of each pose's sample.
-    let mut at_pose = vec![0];
+    let mut at_pose = vec![samples.len() - 1];
     for i in stroke.start..stroke.end - 1 {
         let (qa, qb) = (track.joints[i], track.joints[i + 1]);
         let (a, b) = (model.tcp(&qa), model.tcp(&qb));
         let length = (b.translation.vector - a.translation.vector).norm();
-        let m = ((length / SAMPLE_MM).ceil() as usize).clamp(2, 16);
+        let m = sample_count(length);
         let (ra, rb) = (
             UnitQuaternion::from_rotation_matrix(&a.rotation),
             UnitQuaternion::from_rotation_matrix(&b.rotation),
@@ -118,7 +194,13 @@ fn sample_stroke(
         }
         at_pose.push(samples.len() - 1);
     }
-    (samples, at_pose)
+    if runs_up && let Some(d) = direction(&track.joints[stroke.end - 2], &last) {
+        let end = samples.last().expect("a sample").s_mm;
+        for (s, q) in run_up(model, &last, &d, run_up_mm, data) {
+            samples.push(Sample { s_mm: end + s, q });
+        }
+    }
+    StrokeSamples { samples, at_pose }
 }
 
 /// The speed and acceleration bounds at one sample.
@@ -186,102 +268,111 @@ pub fn joint_move_s(axes: &AxisLimits, a: &Joints, b: &Joints) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The gun's speed along `track` (of a segment with `strokes`) at programmed speed
-/// `programmed_mm_s`; `None` when the robot file gives no axis limits.
-pub fn simulate(
-    model: &Model,
-    strokes: &[Range<usize>],
-    track: &Track,
-    programmed_mm_s: f64,
-) -> Option<SpeedProfile> {
-    let axes = model.axes()?;
-    let v2 = programmed_mm_s * programmed_mm_s;
-    let mut data = Data::default();
-    let (mut length, mut time, mut slow_length) = (0.0, 0.0, 0.0);
-    // Interval speeds and durations (for the mean and deviation), and the interior minimum.
-    let mut intervals: Vec<(f64, f64)> = Vec::new();
-    let mut min_speed = f64::INFINITY;
-    let mut slow_time = [0.0f64; 6];
-    let mut pose_times = vec![0.0; track.joints.len()];
-    let mut clock = 0.0;
-    let mut transition = 0.0;
-    let mut trace = Vec::new();
-    for (k, stroke) in strokes.iter().enumerate() {
-        if k > 0 {
-            let t = joint_move_s(
-                axes,
-                &track.joints[stroke.start - 1],
-                &track.joints[stroke.start],
-            );
-            transition += t;
-            clock += t;
-        }
-        pose_times[stroke.start] = clock;
-        if stroke.len() < 2 {
-            continue;
-        }
-        let (samples, at_pose) = sample_stroke(model, track, stroke, &mut data);
-        let n = samples.len();
-        // Derivatives by arc length (central differences on the uneven grid).
-        let ds = |a: usize, b: usize| (samples[b].s_mm - samples[a].s_mm).max(1e-9);
-        let bounds: Vec<Bounds> = (0..n)
-            .map(|i| {
-                let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-                let d1 = (samples[b].q - samples[a].q) / ds(a, b);
-                // At a path pose the straight steps meet at a corner, which the program rounds
-                // with a zone (z1): no second derivative is taken across it.
-                let d2 = if i == 0 || i == n - 1 || at_pose.binary_search(&i).is_ok() {
-                    Joints::zeros()
-                } else {
-                    let (h1, h2) = (ds(i - 1, i), ds(i, i + 1));
-                    ((samples[i + 1].q - samples[i].q) / h2
-                        - (samples[i].q - samples[i - 1].q) / h1)
-                        * (2.0 / (h1 + h2))
-                };
-                let mut x_max = v2;
-                for j in 0..6 {
-                    if d1[j].abs() > 1e-12 {
-                        x_max = x_max.min((axes.speed_rad_s[j] / d1[j].abs()).powi(2));
-                    }
+/// The speed and acceleration bounds at every sample of a stroke.
+fn stroke_bounds(st: &StrokeSamples, axes: &AxisLimits, v2: f64) -> Vec<Bounds> {
+    let (samples, n) = (&st.samples, st.samples.len());
+    // Derivatives by arc length (central differences on the uneven grid).
+    let ds = |a: usize, b: usize| (samples[b].s_mm - samples[a].s_mm).max(1e-9);
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let d1 = (samples[b].q - samples[a].q) / ds(a, b);
+            // At a path pose the straight steps meet at a corner, which the program rounds
+            // with a zone (z1): no second derivative is taken across it.
+            let d2 = if i == 0 || i == n - 1 || st.at_pose.binary_search(&i).is_ok() {
+                Joints::zeros()
+            } else {
+                let (h1, h2) = (ds(i - 1, i), ds(i, i + 1));
+                ((samples[i + 1].q - samples[i].q) / h2 - (samples[i].q - samples[i - 1].q) / h1)
+                    * (2.0 / (h1 + h2))
+            };
+            let mut x_max = v2;
+            for j in 0..6 {
+                if d1[j].abs() > 1e-12 {
+                    x_max = x_max.min((axes.speed_rad_s[j] / d1[j].abs()).powi(2));
                 }
-                let mut b = Bounds { d1, d2, x_max };
-                // Lower x until some acceleration is admissible there (the set is an interval
-                // [0, x*] since each bound is linear in x).
-                let (lo, hi) = accel_interval(&b, axes, b.x_max);
-                if lo > hi {
-                    let (mut ok, mut bad) = (0.0, b.x_max);
-                    for _ in 0..60 {
-                        let mid = 0.5 * (ok + bad);
-                        let (l, h) = accel_interval(&b, axes, mid);
-                        if l <= h { ok = mid } else { bad = mid }
-                    }
-                    b.x_max = ok;
+            }
+            let mut b = Bounds { d1, d2, x_max };
+            // Lower x until some acceleration is admissible there (the set is an interval
+            // [0, x*] since each bound is linear in x).
+            let (lo, hi) = accel_interval(&b, axes, b.x_max);
+            if lo > hi {
+                let (mut ok, mut bad) = (0.0, b.x_max);
+                for _ in 0..60 {
+                    let mid = 0.5 * (ok + bad);
+                    let (l, h) = accel_interval(&b, axes, mid);
+                    if l <= h { ok = mid } else { bad = mid }
                 }
-                b
-            })
-            .collect();
-        // Forward pass from rest at the largest acceleration, backward from rest at the largest
-        // deceleration.
-        let mut x = vec![0.0; n];
-        for i in 0..n - 1 {
-            let (_, hi) = accel_interval(&bounds[i], axes, x[i]);
-            let h = samples[i + 1].s_mm - samples[i].s_mm;
-            x[i + 1] = (x[i] + 2.0 * h * hi.max(0.0)).min(bounds[i + 1].x_max);
-        }
-        x[n - 1] = 0.0;
-        for i in (0..n - 1).rev() {
-            let (lo, _) = accel_interval(&bounds[i + 1], axes, x[i + 1]);
-            let h = samples[i + 1].s_mm - samples[i].s_mm;
-            x[i] = x[i].min(x[i + 1] - 2.0 * h * lo.min(0.0));
-        }
-        // The ramps: from rest until the speed first reaches its limit curve, and after it last
-        // does, to the stop.
+                b.x_max = ok;
+            }
+            b
+        })
+        .collect()
+}
+
+/// x = (ds/dt)^2 at each sample: a forward pass from rest at the largest acceleration, a
+/// backward pass from rest at the largest deceleration.
+fn phase_plane(samples: &[Sample], bounds: &[Bounds], axes: &AxisLimits) -> Vec<f64> {
+    let n = samples.len();
+    let mut x = vec![0.0; n];
+    for i in 0..n - 1 {
+        let (_, hi) = accel_interval(&bounds[i], axes, x[i]);
+        let h = samples[i + 1].s_mm - samples[i].s_mm;
+        x[i + 1] = (x[i] + 2.0 * h * hi.max(0.0)).min(bounds[i + 1].x_max);
+    }
+    x[n - 1] = 0.0;
+    for i in (0..n - 1).rev() {
+        let (lo, _) = accel_interval(&bounds[i + 1], axes, x[i + 1]);
+        let h = samples[i + 1].s_mm - samples[i].s_mm;
+        x[i] = x[i].min(x[i + 1] - 2.0 * h * lo.min(0.0));
+    }
+    x
+}
+
+/// A sum that is +0 when empty (an empty `f64` sum is -0, which prints as "-0").
+fn total(values: impl Iterator<Item = f64>) -> f64 {
+    values.fold(0.0, |a, b| a + b)
+}
+
+/// One sampled interval of the painted length.
+#[derive(Debug, Clone, Copy)]
+struct Interval {
+    length_mm: f64,
+    dt_s: f64,
+    /// Within the speed ramps of its stroke.
+    ramp: bool,
+    /// The joint that bounds it most (by speed or acceleration).
+    limiting: usize,
+}
+
+/// The sums over a whole track's strokes.
+#[derive(Default)]
+struct Totals {
+    intervals: Vec<Interval>,
+    trace: Vec<[f64; 2]>,
+    painted_mm: f64,
+    run_up_s: f64,
+}
+
+impl Totals {
+    /// Adds one parameterised stroke (its samples, bounds and x); returns the time of each
+    /// sample from `clock`.
+    fn add_stroke(
+        &mut self,
+        st: &StrokeSamples,
+        bounds: &[Bounds],
+        x: &[f64],
+        axes: &AxisLimits,
+        clock: f64,
+    ) -> Vec<f64> {
+        let n = st.samples.len();
+        let (p0, p1) = (st.at_pose[0], *st.at_pose.last().expect("a pose"));
         let at_limit = |i: usize| x[i] >= bounds[i].x_max * (1.0 - 1e-9) && x[i] > 0.0;
         let first = (0..n).find(|&i| at_limit(i));
         let last = (0..n).rev().find(|&i| at_limit(i));
         let mut t_at = vec![clock; n];
         for i in 0..n - 1 {
-            let h = samples[i + 1].s_mm - samples[i].s_mm;
+            let h = st.samples[i + 1].s_mm - st.samples[i].s_mm;
             let (va, vb) = (x[i].max(0.0).sqrt(), x[i + 1].max(0.0).sqrt());
             let dt = if va + vb > 0.0 {
                 2.0 * h / (va + vb)
@@ -289,60 +380,118 @@ pub fn simulate(
                 0.0
             };
             t_at[i + 1] = t_at[i] + dt;
+            if i < p0 || i >= p1 {
+                self.run_up_s += dt;
+                continue;
+            }
             if dt > 0.0 {
-                let v = h / dt;
-                intervals.push((v, dt));
-                length += h;
-                trace.push([length, v]);
-                time += dt;
-                if v < 0.95 * programmed_mm_s {
-                    slow_length += h;
-                }
-                let interior = first.zip(last).is_some_and(|(f, l)| i >= f && i < l);
-                if interior {
-                    min_speed = min_speed.min(v);
-                    if v < 0.95 * programmed_mm_s {
-                        slow_time[limiting_joint(&bounds[i + 1], axes)] += dt;
-                    }
-                }
+                self.painted_mm += h;
+                self.trace.push([self.painted_mm, h / dt]);
+                let at_speed = first.zip(last).is_some_and(|(f, l)| i >= f && i < l);
+                self.intervals.push(Interval {
+                    length_mm: h,
+                    dt_s: dt,
+                    ramp: !at_speed,
+                    limiting: limiting_joint(&bounds[i + 1], axes),
+                });
             }
         }
-        clock = t_at[n - 1];
-        for (p, &si) in at_pose.iter().enumerate() {
+        t_at
+    }
+
+    /// The profile's figures over the painted length at speed (all of it when nothing is at
+    /// speed), and the ramps.
+    fn profile(
+        self,
+        programmed_mm_s: f64,
+        transition_s: f64,
+        pose_times_s: Vec<f64>,
+    ) -> SpeedProfile {
+        let ramps = self.intervals.iter().filter(|i| i.ramp);
+        let (ramp_mm, ramp_s) = ramps.fold((0.0, 0.0), |(l, t), i| (l + i.length_mm, t + i.dt_s));
+        let at_speed: Vec<&Interval> = self.intervals.iter().filter(|i| !i.ramp).collect();
+        let basis: Vec<&Interval> = if at_speed.is_empty() {
+            self.intervals.iter().collect()
+        } else {
+            at_speed
+        };
+        let length = total(basis.iter().map(|i| i.length_mm));
+        let time = total(basis.iter().map(|i| i.dt_s));
+        let speed = |i: &Interval| i.length_mm / i.dt_s;
+        let mean = if time > 0.0 { length / time } else { 0.0 };
+        let var =
+            total(basis.iter().map(|i| (speed(i) - mean).powi(2) * i.dt_s)) / time.max(1e-300);
+        let slow = |i: &&&Interval| speed(i) < 0.95 * programmed_mm_s;
+        let slow_length = total(basis.iter().filter(slow).map(|i| i.length_mm));
+        let mut slow_time = [0.0f64; 6];
+        for i in basis.iter().filter(slow) {
+            slow_time[i.limiting] += i.dt_s;
+        }
+        let (axis, slowest) = slow_time
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .expect("six axes");
+        let min = basis.iter().map(|i| speed(i)).fold(f64::INFINITY, f64::min);
+        SpeedProfile {
+            programmed_mm_s,
+            mean_mm_s: mean,
+            std_mm_s: var.sqrt(),
+            min_mm_s: if min.is_finite() { min } else { mean },
+            slow_share: if length > 0.0 {
+                slow_length / length
+            } else {
+                0.0
+            },
+            ramp_mm,
+            ramp_s,
+            time_s: total(self.intervals.iter().map(|i| i.dt_s)),
+            run_up_s: self.run_up_s,
+            transition_s,
+            limiting_axis: (*slowest > 0.0).then_some(axis + 1),
+            pose_times_s,
+            trace: self.trace,
+        }
+    }
+}
+
+/// The gun's speed along `track` (of a segment with `strokes`) at programmed speed
+/// `programmed_mm_s`, with a run-up of `run_up_mm` before and after each stroke; `None` when
+/// the robot file gives no axis limits.
+pub fn simulate(
+    model: &Model,
+    strokes: &[Range<usize>],
+    track: &Track,
+    programmed_mm_s: f64,
+    run_up_mm: f64,
+) -> Option<SpeedProfile> {
+    let axes = model.axes()?;
+    let v2 = programmed_mm_s * programmed_mm_s;
+    let mut data = Data::default();
+    let mut totals = Totals::default();
+    let mut pose_times = vec![0.0; track.joints.len()];
+    let (mut clock, mut transition) = (0.0, 0.0);
+    for (k, stroke) in strokes.iter().enumerate() {
+        if k > 0 {
+            let (a, b) = (&track.joints[stroke.start - 1], &track.joints[stroke.start]);
+            let t = joint_move_s(axes, a, b);
+            transition += t;
+            clock += t;
+        }
+        pose_times[stroke.start] = clock;
+        if stroke.len() < 2 {
+            continue;
+        }
+        let st = sample_stroke(model, track, stroke, run_up_mm, &mut data);
+        let bounds = stroke_bounds(&st, axes, v2);
+        let x = phase_plane(&st.samples, &bounds, axes);
+        let t_at = totals.add_stroke(&st, &bounds, &x, axes, clock);
+        clock = *t_at.last().expect("samples");
+        for (p, &si) in st.at_pose.iter().enumerate() {
             pose_times[stroke.start + p] = t_at[si];
         }
     }
-    let mean = if time > 0.0 { length / time } else { 0.0 };
-    let var = intervals
-        .iter()
-        .map(|(v, dt)| (v - mean).powi(2) * dt)
-        .sum::<f64>()
-        / time.max(1e-300);
-    let (axis, slow) = slow_time
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .expect("six axes");
-    Some(SpeedProfile {
-        programmed_mm_s,
-        mean_mm_s: mean,
-        std_mm_s: var.sqrt(),
-        min_mm_s: if min_speed.is_finite() {
-            min_speed
-        } else {
-            mean
-        },
-        slow_share: if length > 0.0 {
-            slow_length / length
-        } else {
-            0.0
-        },
-        time_s: time,
-        transition_s: transition,
-        limiting_axis: (*slow > 0.0).then_some(axis + 1),
-        pose_times_s: pose_times,
-        trace,
-    })
+    Some(totals.profile(programmed_mm_s, transition, pose_times))
 }
 
 #[cfg(test)]
@@ -382,7 +531,7 @@ mod tests {
         let strokes = std::slice::from_ref(&whole);
         let omega = axes.speed_rad_s[0];
         for programmed in [200.0, 3000.0, 20_000.0] {
-            let s = simulate(&model, strokes, &track, programmed).unwrap();
+            let s = simulate(&model, strokes, &track, programmed, 0.0).unwrap();
             let expected = programmed.min(r * omega);
             // Away from the ends (where it accelerates and stops), the speed is the expected one.
             assert!(
@@ -400,11 +549,30 @@ mod tests {
     fn a_slow_programmed_speed_is_never_reduced() {
         let model = Model::irb5500();
         let (track, _) = circle(&model, 31, 60.0);
-        let s = simulate(&model, std::slice::from_ref(&(0..31)), &track, 50.0).unwrap();
+        let s = simulate(&model, std::slice::from_ref(&(0..31)), &track, 50.0, 0.0).unwrap();
         assert!((s.min_mm_s - 50.0).abs() < 1e-6, "{}", s.min_mm_s);
         assert_eq!(s.limiting_axis, None);
         assert!(s.mean_mm_s <= 50.0 + 1e-9);
         assert!(s.pose_times_s.windows(2).all(|w| w[1] > w[0]));
+    }
+
+    #[test]
+    fn ramps_are_apart_and_a_run_up_takes_them_off_the_painted_length() {
+        let model = Model::irb5500();
+        let (track, _) = circle(&model, 31, 60.0);
+        let one = std::slice::from_ref(&(0..31));
+        let plain = simulate(&model, one, &track, 500.0, 0.0).unwrap();
+        // From rest: some painted length is ramp, and the four figures leave it out.
+        assert!(plain.ramp_mm > 1.0 && plain.ramp_s > 0.0, "{plain:?}");
+        assert!(plain.min_mm_s >= 0.95 * 500.0 - 1e-6 || plain.slow_share > 0.0);
+        assert_eq!(plain.run_up_s, 0.0);
+        let run = simulate(&model, one, &track, 500.0, 300.0).unwrap();
+        // The run-up reaches the speed before the first pose: no ramp on the painted length.
+        assert!(run.ramp_mm < 1e-9, "{}", run.ramp_mm);
+        assert!(run.run_up_s > 0.0);
+        assert!((run.min_mm_s - 500.0).abs() < 1e-6, "{}", run.min_mm_s);
+        assert_eq!(run.slow_share, 0.0);
+        assert!(run.time_s < plain.time_s);
     }
 
     #[test]

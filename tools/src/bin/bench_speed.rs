@@ -30,7 +30,7 @@ fn main() {
         let mut times: Vec<f64> = (0..51)
             .map(|_| {
                 let t = Instant::now();
-                let s = simulate(&model, &strokes, track, 500.0).expect("axis limits");
+                let s = simulate(&model, &strokes, track, 500.0, 0.0).expect("axis limits");
                 std::hint::black_box(s);
                 t.elapsed().as_secs_f64() * 1e3
             })

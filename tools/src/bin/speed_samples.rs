@@ -34,7 +34,7 @@ fn main() -> ExitCode {
     };
     let axes = model.axes().expect("the bundled robot has axis limits");
     let strokes = strokes_of(&points);
-    let profile = simulate(&model, &strokes, track, speed).expect("axis limits");
+    let profile = simulate(&model, &strokes, track, speed, 0.0).expect("axis limits");
     let join = |v: &[f64]| {
         v.iter()
             .map(|x| x.to_string())

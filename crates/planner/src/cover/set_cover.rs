@@ -48,117 +48,106 @@ fn spread(points: &[SurfacePoint], k: usize) -> Vec<usize> {
     chosen
 }
 
-pub(super) fn cover_targets(
-    model: &Model,
-    points: &[SurfacePoint],
-    segment: &SearchSpace,
-    settings: &PlanSettings,
-    prefilter: Option<&dyn Prefilter>,
-) -> Found {
-    let n = points.len();
-    let aims = &segment.aims;
-    // The pool: the cone grids around spread targets, on the platform.
-    let mut pool: Vec<Candidate> = Vec::new();
-    for s in spread(points, 16) {
-        let one = [points[s]];
-        pool.extend(
-            ConeGrid::new(&one, settings.standoff_mm, settings.grid)
-                .candidates
-                .into_iter()
-                .filter(|c| settings.on_platform(&c.position_mm)),
-        );
+/// A set of targets as bits, one word per 64 targets.
+type Bits = Vec<u64>;
+
+/// The bits of the targets in `set`, for `n` targets.
+fn bits(n: usize, set: &[usize]) -> Bits {
+    let mut b = vec![0u64; n.div_ceil(64)];
+    for &i in set {
+        b[i / 64] |= 1 << (i % 64);
     }
-    let words = n.div_ceil(64);
-    let bits = |set: &[usize]| {
-        let mut b = vec![0u64; words];
-        for &i in set {
-            b[i / 64] |= 1 << (i % 64);
-        }
-        b
-    };
-    let count = |b: &[u64]| b.iter().map(|w| w.count_ones() as usize).sum::<usize>();
-    // Map sets (upper bounds of the exact sets).
-    let map_sets: Vec<Vec<u64>> = pool
-        .par_iter()
-        .map(|c| {
-            let allowed: Vec<usize> = (0..n)
-                .filter(|&i| prefilter.is_none_or(|f| !aims.rejected(f, i, &c.position_mm)))
-                .collect();
-            bits(&allowed)
-        })
-        .collect();
-    // The exact set of a pool base over the targets in `within`: those with an admissible
-    // solution from it. Small instances take whole sets (for the exact search); large ones only
-    // the uncovered targets, which is all the greedy's gains ever need (they only shrink).
-    let small = n <= EXACT_COVER_TARGETS;
-    let exact = |k: usize, within: &[u64]| -> Vec<u64> {
+    b
+}
+
+fn count(b: &[u64]) -> usize {
+    b.iter().map(|w| w.count_ones() as usize).sum()
+}
+
+fn has(b: &[u64], i: usize) -> bool {
+    b[i / 64] >> (i % 64) & 1 == 1
+}
+
+/// The set cover of one target set: its pool of bases, their map sets (upper bounds of what
+/// each reaches) and the exact sets found so far (by IK).
+struct TargetCover<'a> {
+    model: &'a Model,
+    segment: &'a SearchSpace,
+    pool: Vec<Candidate>,
+    map_sets: Vec<Bits>,
+    exact_sets: HashMap<usize, Bits>,
+    n: usize,
+}
+
+impl TargetCover<'_> {
+    /// The exact set of pool base `k` over the targets in `within`: those with an admissible
+    /// solution from it (only those its map set allows).
+    fn exact(&self, k: usize, within: &[u64]) -> Bits {
         let mut data = Data::default();
-        let c = &pool[k];
-        let reached: Vec<usize> = (0..n)
-            .filter(|&i| (map_sets[k][i / 64] & within[i / 64]) >> (i % 64) & 1 == 1)
+        let (aims, c) = (&self.segment.aims, &self.pool[k]);
+        let reached: Vec<usize> = (0..self.n)
+            .filter(|&i| has(&self.map_sets[k], i) && has(within, i))
             .filter(|&i| {
-                aims.solutions(model, i, &c.position_mm, &mut data)
+                aims.solutions(self.model, i, &c.position_mm, &mut data)
                     .iter()
-                    .any(|s| admissible_target(model, &s.joints))
+                    .any(|s| admissible_target(self.model, &s.joints))
             })
             .collect();
-        bits(&reached)
-    };
-    let all = {
-        let mut u = vec![u64::MAX; words];
-        if !n.is_multiple_of(64) {
-            u[words - 1] = (1u64 << (n % 64)) - 1;
-        }
-        u
-    };
-    // Lazy greedy on exact gains, with the map sets as upper bounds, evaluated in parallel
-    // batches of the best bounds.
-    let mut uncovered = all.clone();
-    let gain = |set: &[u64], unc: &[u64]| {
-        set.iter()
-            .zip(unc)
-            .map(|(a, b)| (a & b).count_ones() as usize)
-            .sum::<usize>()
-    };
-    let mut bound: Vec<usize> = map_sets.iter().map(|s| count(s)).collect();
-    let mut exact_sets: HashMap<usize, Vec<u64>> = HashMap::new();
-    let mut chosen: Vec<usize> = Vec::new();
-    while count(&uncovered) > 0 {
-        let mut order: Vec<usize> = (0..pool.len()).filter(|&k| bound[k] > 0).collect();
-        order.sort_by(|&a, &b| bound[b].cmp(&bound[a]).then(a.cmp(&b)));
-        let mut pick: Option<(usize, usize)> = None;
-        for batch in order.chunks(GREEDY_BATCH) {
-            if pick.is_some_and(|(_, g)| g >= bound[batch[0]]) {
-                break;
-            }
-            let within = if small { &all } else { &uncovered };
-            let fresh: Vec<(usize, Vec<u64>)> = batch
-                .par_iter()
-                .filter(|k| !exact_sets.contains_key(k))
-                .map(|&k| (k, exact(k, within)))
-                .collect();
-            exact_sets.extend(fresh);
-            for &k in batch {
-                let g = gain(&exact_sets[&k], &uncovered);
-                bound[k] = g;
-                if pick.is_none_or(|(_, best)| g > best || g == best && k < pick.expect("some").0) {
-                    pick = Some((k, g));
-                }
-            }
-        }
-        match pick {
-            Some((k, g)) if g > 0 => {
-                for (u, s) in uncovered.iter_mut().zip(&exact_sets[&k]) {
-                    *u &= !s;
-                }
-                chosen.push(k);
-            }
-            _ => break,
-        }
+        bits(self.n, &reached)
     }
-    // Small instances: branch and bound over the exact sets found, for a smaller count.
-    if chosen.len() > 1 && small {
-        let sets: Vec<(usize, Vec<u64>)> = exact_sets
+
+    /// Lazy greedy on exact gains, with the map sets as upper bounds, evaluated in parallel
+    /// batches of the best bounds. Small instances take whole exact sets (for the exact
+    /// search); large ones only the uncovered targets, which is all the gains ever need.
+    fn greedy(&mut self, all: &[u64]) -> Vec<usize> {
+        let small = self.n <= EXACT_COVER_TARGETS;
+        let mut uncovered = all.to_vec();
+        let gain = |set: &[u64], unc: &[u64]| {
+            count(&set.iter().zip(unc).map(|(a, b)| a & b).collect::<Vec<_>>())
+        };
+        let mut bound: Vec<usize> = self.map_sets.iter().map(|s| count(s)).collect();
+        let mut chosen = Vec::new();
+        while count(&uncovered) > 0 {
+            let mut order: Vec<usize> = (0..self.pool.len()).filter(|&k| bound[k] > 0).collect();
+            order.sort_by(|&a, &b| bound[b].cmp(&bound[a]).then(a.cmp(&b)));
+            let mut pick: Option<(usize, usize)> = None;
+            for batch in order.chunks(GREEDY_BATCH) {
+                if pick.is_some_and(|(_, g)| g >= bound[batch[0]]) {
+                    break;
+                }
+                let within = if small { all } else { &uncovered };
+                let fresh: Vec<(usize, Bits)> = batch
+                    .par_iter()
+                    .filter(|k| !self.exact_sets.contains_key(k))
+                    .map(|&k| (k, self.exact(k, within)))
+                    .collect();
+                self.exact_sets.extend(fresh);
+                for &k in batch {
+                    let g = gain(&self.exact_sets[&k], &uncovered);
+                    bound[k] = g;
+                    if pick.is_none_or(|(best_k, best)| g > best || g == best && k < best_k) {
+                        pick = Some((k, g));
+                    }
+                }
+            }
+            match pick {
+                Some((k, g)) if g > 0 => {
+                    for (u, s) in uncovered.iter_mut().zip(&self.exact_sets[&k]) {
+                        *u &= !s;
+                    }
+                    chosen.push(k);
+                }
+                _ => break,
+            }
+        }
+        chosen
+    }
+
+    /// Branch and bound over the exact sets found, for a smaller count than `chosen`.
+    fn exact_cover(&self, chosen: Vec<usize>) -> Vec<usize> {
+        let words = self.n.div_ceil(64);
+        let sets: Vec<(usize, Bits)> = self
+            .exact_sets
             .iter()
             .filter(|(_, s)| count(s) > 0)
             .map(|(k, s)| (*k, s.clone()))
@@ -180,45 +169,102 @@ pub(super) fn cover_targets(
             &mut nodes,
         );
         if best.len() < chosen.len() {
-            chosen = best;
+            best
+        } else {
+            chosen
         }
+    }
+}
+
+/// The pool: the cone grids around up to 16 spread targets, on the platform.
+fn target_pool(points: &[SurfacePoint], settings: &PlanSettings) -> Vec<Candidate> {
+    let mut pool = Vec::new();
+    for s in spread(points, 16) {
+        let one = [points[s]];
+        pool.extend(
+            ConeGrid::new(&one, settings.standoff_mm, settings.grid)
+                .candidates
+                .into_iter()
+                .filter(|c| settings.on_platform(&c.position_mm)),
+        );
+    }
+    pool
+}
+
+pub(super) fn cover_targets(
+    model: &Model,
+    points: &[SurfacePoint],
+    segment: &SearchSpace,
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+) -> Found {
+    let n = points.len();
+    let aims = &segment.aims;
+    let pool = target_pool(points, settings);
+    let map_sets: Vec<Bits> = pool
+        .par_iter()
+        .map(|c| {
+            let allowed: Vec<usize> = (0..n)
+                .filter(|&i| prefilter.is_none_or(|f| !aims.rejected(f, i, &c.position_mm)))
+                .collect();
+            bits(n, &allowed)
+        })
+        .collect();
+    let mut tc = TargetCover {
+        model,
+        segment,
+        pool,
+        map_sets,
+        exact_sets: HashMap::new(),
+        n,
+    };
+    let all = bits(n, &(0..n).collect::<Vec<_>>());
+    let mut chosen = tc.greedy(&all);
+    if chosen.len() > 1 && n <= EXACT_COVER_TARGETS {
+        chosen = tc.exact_cover(chosen);
     }
     chosen.sort_unstable();
     // Each target goes to the first chosen base that reaches it.
-    let mut owner = vec![usize::MAX; n];
-    for (s, &k) in chosen.iter().enumerate() {
-        let set = &exact_sets[&k];
-        for (i, o) in owner.iter_mut().enumerate() {
-            if *o == usize::MAX && set[i / 64] >> (i % 64) & 1 == 1 {
-                *o = s;
-            }
-        }
+    let owner: Vec<Option<usize>> = (0..n)
+        .map(|i| chosen.iter().position(|k| has(&tc.exact_sets[k], i)))
+        .collect();
+    let stations = chosen
+        .iter()
+        .enumerate()
+        .filter_map(|(s, &k)| {
+            let poses: Vec<usize> = (0..n).filter(|&i| owner[i] == Some(s)).collect();
+            station(model, points, settings, prefilter, poses, tc.pool[k])
+        })
+        .collect();
+    let uncovered: Vec<usize> = (0..n).filter(|&i| owner[i].is_none()).collect();
+    (stations, uncovered, tc.pool)
+}
+
+/// A station of `poses` with its own plan, so that `basepos plan` on its targets answers the
+/// same; its base is the plan's best, or the pool base `pool_base` (without xi*) where that
+/// plan finds none.
+fn station(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+    poses: Vec<usize>,
+    pool_base: Candidate,
+) -> Option<Station> {
+    let clipped = clip(points, &poses);
+    let own = plan(model, &clipped, settings, prefilter);
+    if own.best().is_some() {
+        return Station::planned(poses, clipped, own);
     }
-    // Each station's base: the best of its own plan, so that `basepos plan` on the station's
-    // targets answers the same; the pool base (without xi*) where that plan finds none.
-    let mut stations = Vec::new();
-    for (s, &k) in chosen.iter().enumerate() {
-        let poses: Vec<usize> = (0..n).filter(|&i| owner[i] == s).collect();
-        let clipped = clip(points, &poses);
-        let own = plan(model, &clipped, settings, prefilter);
-        let station = if own.best().is_some() {
-            Station::planned(poses, clipped, own)
-        } else {
-            let base = pool[k];
-            let track = evaluate_base(model, &clipped, settings, &base.position_mm, None);
-            Some(Station {
-                poses,
-                points: clipped,
-                plan: own,
-                base,
-                track: track.track.ok(),
-                xi_star: None,
-            })
-        };
-        stations.extend(station);
-    }
-    let uncovered: Vec<usize> = (0..n).filter(|&i| owner[i] == usize::MAX).collect();
-    (stations, uncovered, pool)
+    let track = evaluate_base(model, &clipped, settings, &pool_base.position_mm, None);
+    Some(Station {
+        poses,
+        points: clipped,
+        plan: own,
+        base: pool_base,
+        track: track.track.ok(),
+        xi_star: None,
+    })
 }
 
 /// Exact set cover by branch and bound: the fewest of `sets` whose union is `target`, better

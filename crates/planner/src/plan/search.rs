@@ -186,7 +186,14 @@ pub(crate) fn speed_of(
     if settings.track.order == Order::Targets {
         return None;
     }
-    simulate(model, &space.strokes, track, settings.speed.programmed_mm_s)
+    let sp = &settings.speed;
+    simulate(
+        model,
+        &space.strokes,
+        track,
+        sp.programmed_mm_s,
+        sp.run_up_mm,
+    )
 }
 
 /// Profiles the gun speed of the bases the settings ask for (the best few by xi*, or every

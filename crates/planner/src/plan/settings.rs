@@ -41,6 +41,9 @@ impl<F: Fn(&Pose) -> bool + Sync> Prefilter for F {
 pub struct SpeedSettings {
     /// The programmed gun speed, mm/s.
     pub programmed_mm_s: f64,
+    /// The run-up before and after each stroke (the gun off), mm: the gun reaches its speed
+    /// before it paints, as paint programs do.
+    pub run_up_mm: f64,
     /// How the feasible bases are ranked.
     pub rank_by: RankBy,
     /// How many of the best bases get a speed profile when ranking by xi* (every feasible one
@@ -52,6 +55,7 @@ impl Default for SpeedSettings {
     fn default() -> Self {
         SpeedSettings {
             programmed_mm_s: DEFAULT_GUN_SPEED_MM_S,
+            run_up_mm: 0.0,
             rank_by: RankBy::Xi,
             profiled: DEFAULT_PROFILED,
         }
