@@ -192,3 +192,64 @@ fn plan_all_is_the_same_for_any_thread_count() {
         assert!(untimed(threads) == one, "{threads} threads differ from one");
     }
 }
+
+/// The bundled robot file with its first `a_mm = 1300.0` (row 3, the upper arm) replaced.
+fn robot_with_upper_arm(a_mm: &str) -> String {
+    let text = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    assert!(text.contains("a_mm = 1300.0"));
+    let text = text.replacen("a_mm = 1300.0", &format!("a_mm = {a_mm}"), 1);
+    tmp(&format!("robot_{a_mm}.toml"), &text)
+}
+
+/// Rows 3 and 4: absurd link lengths panicked ("capacity overflow") or aborted on allocations
+/// of up to 3.9 TB; the robot file now refuses links over 100 m, and the map build refuses a
+/// grid over its memory bound, before anything is allocated.
+#[test]
+fn absurd_link_lengths_are_refused_before_any_allocation() {
+    let out = test_dir().join("absurd.bpmap");
+    let out = out.to_str().unwrap();
+    for a_mm in ["1e308", "1e6", "1e9"] {
+        let robot = robot_with_upper_arm(a_mm);
+        let o = basepos(&["map", "build", "--robot", &robot, "--out", out]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{a_mm}: {err}");
+        assert!(err.contains("dh[2].a_mm") && err.contains("100 m"), "{err}");
+        let o = basepos(&[
+            "robot", "fk", "0", "0", "0", "0", "0", "0", "--robot", &robot,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{a_mm}");
+    }
+    let robot = robot_with_upper_arm("20000");
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    for args in [
+        vec!["map", "build", "--robot", &robot, "--out", out],
+        vec!["plan", &scenario, "--robot", &robot],
+    ] {
+        let o = basepos(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("GB") && err.contains("--cell-mm"), "{err}");
+    }
+    assert!(!std::path::Path::new(out).exists());
+}
+
+/// Row 5: `--grid 1000,1000,1000` (inside the range each number may take) aborted after
+/// 6.35 GB; it is refused before any work, with the memory it would need.
+#[test]
+fn a_huge_grid_is_refused_with_its_memory() {
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let o = basepos(&["plan", &scenario, "--no-map", "--grid", "1000,1000,1000"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("1001001001 distinct candidates") && err.contains("GB"),
+        "{err}"
+    );
+    // Row 16: absurd finite values.
+    for bad in [["--standoff", "1e308"], ["--radii", "0,1e308"]] {
+        let o = basepos(&["plan", &scenario, "--no-map", bad[0], bad[1]]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+    }
+    let o = basepos(&["plan", &scenario, "--no-map", "--platform=0,1e308,0,1,0,1"]);
+    assert_eq!(o.status.code(), Some(2));
+}

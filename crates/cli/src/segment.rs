@@ -9,7 +9,8 @@ use basepos_collision::{Cell, MeshFormat, MeshUnits, Object, Role, Scene, read_m
 use basepos_kinematics::Model;
 use basepos_kinematics::pose::rotation_from_ypr;
 use basepos_planner::pcd::{looks_like_pcd, read_pcd};
-use basepos_planner::plan::{DEFAULT_GUN_SPEED_MM_S, SpeedSettings};
+use basepos_planner::plan::{DEFAULT_GUN_SPEED_MM_S, DEFAULT_STANDOFF_MM, SpeedSettings};
+use basepos_planner::track::DEFAULT_MAX_JOINT_STEP_DEG;
 use basepos_planner::{
     ConeGridSpec, Order, PathFile, PlanSettings, PlatformBox, Spray, SurfacePoint, TrackSettings,
     Units, read_path,
@@ -110,7 +111,7 @@ pub struct SegmentArgs {
     /// Gun standoff d_gun, mm.
     #[arg(
         long,
-        default_value_t = 250.0,
+        default_value_t = DEFAULT_STANDOFF_MM,
         value_name = "MM",
         allow_negative_numbers = true
     )]
@@ -118,14 +119,9 @@ pub struct SegmentArgs {
     /// Cone grid K,L,Q (default 10,20,20).
     #[arg(long, value_name = "K,L,Q", allow_hyphen_values = true)]
     pub grid: Option<String>,
-    /// Cone radii MIN,MAX, mm.
-    #[arg(
-        long,
-        default_value = "600,3000",
-        value_name = "MIN,MAX",
-        allow_hyphen_values = true
-    )]
-    pub radii: String,
+    /// Cone radii MIN,MAX, mm (default 600,3000).
+    #[arg(long, value_name = "MIN,MAX", allow_hyphen_values = true)]
+    pub radii: Option<String>,
     /// Platform motion range in F0, mm.
     #[arg(
         long,
@@ -139,7 +135,7 @@ pub struct SegmentArgs {
     /// Largest joint change between consecutive poses, degrees.
     #[arg(
         long,
-        default_value_t = 30.0,
+        default_value_t = DEFAULT_MAX_JOINT_STEP_DEG,
         value_name = "DEG",
         allow_negative_numbers = true
     )]
@@ -201,13 +197,6 @@ pub fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {
     Ok(out)
 }
 
-impl SegmentArgs {
-    /// The grid as given, or the default 10,20,20.
-    pub fn grid_text(&self) -> &str {
-        self.grid.as_deref().unwrap_or("10,20,20")
-    }
-}
-
 /// Everything a segment command needs: robot, path points and planner settings.
 pub struct Segment {
     /// The robot with the asked mount.
@@ -222,66 +211,90 @@ pub struct Segment {
     pub csv_text: Option<String>,
 }
 
-/// Reads and checks the options and files of a segment command.
-pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
-    let grid = a.grid_text();
-    let [k, l, q] = numbers::<3>(grid, "grid")?;
-    if [k, l, q]
-        .iter()
-        .any(|v| v.fract() != 0.0 || *v < 0.0 || *v > 1000.0)
-        || l < 1.0
-        || k < 1.0
-    {
-        bail!("--grid {grid}: K and L must be whole numbers from 1 to 1000, Q from 0 to 1000");
-    }
-    let [r_min, r_max] = numbers::<2>(&a.radii, "radii")?;
-    if r_min < 0.0 || r_max < r_min {
-        bail!("--radii {}: need 0 <= MIN <= MAX", a.radii);
-    }
-    let platform = match &a.platform {
-        None => None,
-        Some(text) => {
-            let v = numbers::<6>(text, "platform")?;
-            if v[0] > v[1] || v[2] > v[3] || v[4] > v[5] {
-                bail!("--platform {text}: each minimum must not exceed its maximum");
-            }
-            Some(PlatformBox {
-                min_mm: Vector3::new(v[0], v[2], v[4]),
-                max_mm: Vector3::new(v[1], v[3], v[5]),
-            })
+/// Most distinct candidates a grid may hold; each costs about [`CANDIDATE_BYTES`] while it
+/// is planned (docs/limits.md).
+pub const MAX_CANDIDATES: usize = 2_000_000;
+
+/// Memory per candidate while a plan runs, bytes (its result and a share of the search).
+pub const CANDIDATE_BYTES: usize = 256;
+
+/// Largest standoff, cone radius or platform coordinate taken, mm (1 km).
+const ABSURD_MM: f64 = 1e6;
+
+/// `--grid` and `--radii`, checked: whole counts, at most [`MAX_CANDIDATES`] candidates.
+fn grid_spec(a: &SegmentArgs) -> Result<ConeGridSpec> {
+    let mut spec = ConeGridSpec::default();
+    if let Some(grid) = &a.grid {
+        let [k, l, q] = numbers::<3>(grid, "grid")?;
+        if [k, l, q]
+            .iter()
+            .any(|v| v.fract() != 0.0 || *v < 0.0 || *v > 1000.0)
+            || l < 1.0
+            || k < 1.0
+        {
+            bail!("--grid {grid}: K and L must be whole numbers from 1 to 1000, Q from 0 to 1000");
         }
-    };
-    if !a.standoff.is_finite() || a.standoff < 0.0 {
+        (spec.k, spec.l, spec.q) = (k as usize, l as usize, q as usize);
+    }
+    if let Some(radii) = &a.radii {
+        let [r_min, r_max] = numbers::<2>(radii, "radii")?;
+        if r_min < 0.0 || r_max < r_min || r_max > ABSURD_MM {
+            bail!("--radii {radii}: need 0 <= MIN <= MAX <= {ABSURD_MM} mm");
+        }
+        (spec.r_min_mm, spec.r_max_mm) = (r_min, r_max);
+    }
+    let n = spec.distinct();
+    if n > MAX_CANDIDATES {
         bail!(
-            "--standoff {}: must be a non-negative number of mm",
-            a.standoff
+            "--grid {},{},{}: {n} distinct candidates would need about {:.1} GB; at most \
+             {MAX_CANDIDATES} are planned (docs/limits.md)",
+            spec.k,
+            spec.l,
+            spec.q,
+            (n as f64) * CANDIDATE_BYTES as f64 / 1e9
         );
     }
-    if !(a.max_joint_step > 0.0 && a.max_joint_step <= 360.0) {
-        bail!(
-            "--max-joint-step {}: must be in (0, 360] degrees",
-            a.max_joint_step
-        );
-    }
-    let mut model = load_robot(a.robot.as_deref())?;
-    if let Some(m) = a.mount {
-        let roll = if m == Mount::Inverted {
-            std::f64::consts::PI
-        } else {
-            0.0
-        };
-        model = model.with_mount(rotation_from_ypr(0.0, 0.0, roll));
-    }
-    let SegmentFile {
-        file,
-        is_pcd,
-        csv_text,
-    } = read_segment_file(&a.path, a.units)?;
-    let spray = match a.spray {
-        SprayArg::Fixed => Spray::Fixed,
-        SprayArg::Symmetric => Spray::Symmetric,
-        SprayArg::Round => Spray::Round,
+    Ok(spec)
+}
+
+/// `--platform`, checked.
+fn platform_box(a: &SegmentArgs) -> Result<Option<PlatformBox>> {
+    let Some(text) = &a.platform else {
+        return Ok(None);
     };
+    let v = numbers::<6>(text, "platform")?;
+    if v[0] > v[1] || v[2] > v[3] || v[4] > v[5] {
+        bail!("--platform {text}: each minimum must not exceed its maximum");
+    }
+    if v.iter().any(|x| x.abs() > ABSURD_MM) {
+        bail!("--platform {text}: a coordinate beyond +-{ABSURD_MM} mm (1 km): wrong unit?");
+    }
+    Ok(Some(PlatformBox {
+        min_mm: Vector3::new(v[0], v[2], v[4]),
+        max_mm: Vector3::new(v[1], v[3], v[5]),
+    }))
+}
+
+/// The robot of `--robot` with the `--mount` asked.
+fn robot_model(a: &SegmentArgs) -> Result<Model> {
+    let model = load_robot(a.robot.as_deref())?;
+    Ok(match a.mount {
+        None => model,
+        Some(m) => {
+            let roll = if m == Mount::Inverted {
+                std::f64::consts::PI
+            } else {
+                0.0
+            };
+            model.with_mount(rotation_from_ypr(0.0, 0.0, roll))
+        }
+    })
+}
+
+/// The segment file, with its notes said and the spray checked against what it gives.
+fn segment_file(a: &SegmentArgs, spray: Spray) -> Result<SegmentFile> {
+    let read = read_segment_file(&a.path, a.units)?;
+    let file = &read.file;
     if !file.has_axis && spray == Spray::Fixed {
         bail!(
             "{}: the points give no ellipse axis (a normal only), so the spray's long axis is \
@@ -305,36 +318,60 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
             file.largest_angle_deg.unwrap_or(0.0)
         );
     }
-    let points = file.points;
+    Ok(read)
+}
+
+/// Reads and checks the options and files of a segment command.
+pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
+    let grid = grid_spec(a)?;
+    let platform = platform_box(a)?;
+    if !(a.standoff.is_finite() && (0.0..=ABSURD_MM).contains(&a.standoff)) {
+        bail!(
+            "--standoff {}: must be a non-negative number of mm, at most {ABSURD_MM}",
+            a.standoff
+        );
+    }
+    if !(a.max_joint_step > 0.0 && a.max_joint_step <= 360.0) {
+        bail!(
+            "--max-joint-step {}: must be in (0, 360] degrees",
+            a.max_joint_step
+        );
+    }
+    let model = robot_model(a)?;
+    let spray = match a.spray {
+        SprayArg::Fixed => Spray::Fixed,
+        SprayArg::Symmetric => Spray::Symmetric,
+        SprayArg::Round => Spray::Round,
+    };
+    let SegmentFile {
+        file,
+        is_pcd,
+        csv_text,
+    } = segment_file(a, spray)?;
     let t_mesh = std::time::Instant::now();
     let cell = load_cell(a, &model)?;
     let mesh_ms = (!(a.part.is_empty() && a.obstacle.is_empty()))
         .then(|| t_mesh.elapsed().as_secs_f64() * 1e3);
+    let order = if a.targets || is_pcd {
+        Order::Targets
+    } else {
+        Order::Path
+    };
     let settings = PlanSettings {
         standoff_mm: a.standoff,
-        grid: ConeGridSpec {
-            k: k as usize,
-            l: l as usize,
-            q: q as usize,
-            r_min_mm: r_min,
-            r_max_mm: r_max,
-        },
+        grid,
         platform,
         cell,
         speed: Default::default(),
         track: TrackSettings {
             max_joint_step_rad: a.max_joint_step.to_radians(),
             spray,
-            order: if a.targets || is_pcd {
-                Order::Targets
-            } else {
-                Order::Path
-            },
+            order,
         },
     };
     Ok(Segment {
         model,
-        points,
+        points: file.points,
         settings,
         mesh_ms,
         csv_text,

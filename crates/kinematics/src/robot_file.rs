@@ -149,6 +149,12 @@ fn finite(key: &str, values: &[f64]) -> Result<(), RobotFileError> {
 fn transform(key: &str, t: &Transform) -> Result<Pose, RobotFileError> {
     finite(&format!("{key}.translation_mm"), &t.translation_mm)?;
     finite(&format!("{key}.ypr_deg"), &t.ypr_deg)?;
+    if let Some(v) = t.translation_mm.iter().find(|v| v.abs() > MAX_LINK_MM) {
+        return Err(invalid(
+            format!("{key}.translation_mm"),
+            format!("{v:e} mm is beyond +-{MAX_LINK_MM} mm (100 m)"),
+        ));
+    }
     let [x, y, z] = t.translation_mm;
     let [yaw, pitch, roll] = t.ypr_deg.map(f64::to_radians);
     Ok(Pose::from_parts(
@@ -165,54 +171,8 @@ impl Model {
 
     /// Reads and validates a robot file's text.
     pub fn from_toml(text: &str) -> Result<Model, RobotFileError> {
-        let file: RobotFile = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|sp| text[..sp.start.min(text.len())].matches('\n').count() + 1);
-            let mut message = e.message().trim().replace('\n', " ");
-            if let Some(src) = line
-                .and_then(|l| text.lines().nth(l - 1))
-                .map(str::trim)
-                .filter(|t| !t.is_empty())
-            {
-                message.push_str(&format!(" (in `{src}`)"));
-            }
-            RobotFileError::Syntax { line, message }
-        })?;
-        if file.dh.len() != 6 {
-            return Err(invalid(
-                "dh",
-                format!(
-                    "needs the 6 rows 1, 2, 3, 4, 5, 5b in order; found {}",
-                    file.dh.len()
-                ),
-            ));
-        }
-        let mut dh = [DhRow {
-            alpha: 0.0,
-            a_mm: 0.0,
-            d_mm: 0.0,
-            offset: 0.0,
-        }; 6];
-        for (i, (entry, name)) in file.dh.iter().zip(ROW_NAMES).enumerate() {
-            let key = format!("dh[{i}]");
-            if entry.row != name {
-                return Err(invalid(
-                    format!("{key}.row"),
-                    format!("expected row \"{name}\", found \"{}\"", entry.row),
-                ));
-            }
-            finite(
-                &key,
-                &[entry.alpha_deg, entry.a_mm, entry.d_mm, entry.offset_deg],
-            )?;
-            dh[i] = DhRow {
-                alpha: entry.alpha_deg.to_radians(),
-                a_mm: entry.a_mm,
-                d_mm: entry.d_mm,
-                offset: entry.offset_deg.to_radians(),
-            };
-        }
+        let file: RobotFile = toml::from_str(text).map_err(|e| syntax_error(text, &e))?;
+        let dh = dh_rows(&file)?;
         let flange = transform("flange", &file.flange)?;
         let tool = match &file.tool {
             Some(t) => transform("tool", t)?,
@@ -221,48 +181,8 @@ impl Model {
                 Default::default(),
             ),
         };
-        let l = &file.limits;
-        let mut limits = [JointRange { min: 0.0, max: 0.0 }; 6];
-        for (j, pair) in [l.q1, l.q2, l.q3, l.q4, l.q5, l.q6].iter().enumerate() {
-            let key = format!("limits.q{}", j + 1);
-            finite(&key, pair)?;
-            if pair[0] > pair[1] {
-                return Err(invalid(
-                    key,
-                    format!("min {} is greater than max {}", pair[0], pair[1]),
-                ));
-            }
-            if pair[0].abs().max(pair[1].abs()) > MAX_LIMIT_SPAN_DEG {
-                return Err(invalid(
-                    key,
-                    format!("limits beyond +-{MAX_LIMIT_SPAN_DEG} degrees are not supported"),
-                ));
-            }
-            limits[j] = JointRange {
-                min: pair[0].to_radians(),
-                max: pair[1].to_radians(),
-            };
-        }
-        finite("wrist.singular_q5_deg", &file.wrist.singular_q5_deg)?;
-        finite("wrist.margin_deg", &[file.wrist.margin_deg])?;
-        if file.wrist.singular_q5_deg.is_empty() {
-            return Err(invalid("wrist.singular_q5_deg", "lists no singular value"));
-        }
-        if !(0.0..90.0).contains(&file.wrist.margin_deg) {
-            return Err(invalid(
-                "wrist.margin_deg",
-                format!("{} is outside [0, 90)", file.wrist.margin_deg),
-            ));
-        }
-        let wrist = WristRule {
-            singular_q5: file
-                .wrist
-                .singular_q5_deg
-                .iter()
-                .map(|v| v.to_radians())
-                .collect(),
-            margin: file.wrist.margin_deg.to_radians(),
-        };
+        let limits = joint_limits(&file.limits)?;
+        let wrist = wrist_rule(&file.wrist)?;
         let mount = match &file.mount {
             Some(m) => {
                 finite("mount.ypr_deg", &m.ypr_deg)?;
@@ -271,30 +191,142 @@ impl Model {
             }
             None => Default::default(),
         };
-        let axes = match &file.axes {
-            None => None,
-            Some(a) => {
-                for (key, v) in [
-                    ("axes.speed_deg_s", &a.speed_deg_s),
-                    ("axes.accel_deg_s2", &a.accel_deg_s2),
-                ] {
-                    finite(key, v)?;
-                    if let Some(x) = v.iter().find(|x| !(**x > 0.0 && **x < 1e6)) {
-                        return Err(invalid(key, format!("{x} is not in (0, 1e6)")));
-                    }
-                }
-                Some(AxisLimits {
-                    speed_rad_s: a.speed_deg_s.map(f64::to_radians),
-                    accel_rad_s2: a.accel_deg_s2.map(f64::to_radians),
-                    source: a.source.clone(),
-                })
-            }
-        };
+        let axes = file.axes.as_ref().map(axis_limits).transpose()?;
         let solids = solids(&file)?;
         let model = Model::assemble(file.name, dh, flange, limits, wrist, tool, mount)
             .map_err(|p| invalid("dh", p))?;
         Ok(model.with_axes(axes).with_solids(solids))
     }
+}
+
+/// A TOML syntax error with its line and the line's text.
+fn syntax_error(text: &str, e: &toml::de::Error) -> RobotFileError {
+    let line = e
+        .span()
+        .map(|sp| text[..sp.start.min(text.len())].matches('\n').count() + 1);
+    let mut message = e.message().trim().replace('\n', " ");
+    if let Some(src) = line
+        .and_then(|l| text.lines().nth(l - 1))
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+    {
+        message.push_str(&format!(" (in `{src}`)"));
+    }
+    RobotFileError::Syntax { line, message }
+}
+
+/// Longest link length or offset a robot file may give, mm (100 m: no painting robot is
+/// larger, and the map's grid grows with the reach).
+pub const MAX_LINK_MM: f64 = 1e5;
+
+/// The six DH rows, in order and finite, with lengths within [`MAX_LINK_MM`].
+fn dh_rows(file: &RobotFile) -> Result<[DhRow; 6], RobotFileError> {
+    if file.dh.len() != 6 {
+        return Err(invalid(
+            "dh",
+            format!(
+                "needs the 6 rows 1, 2, 3, 4, 5, 5b in order; found {}",
+                file.dh.len()
+            ),
+        ));
+    }
+    let mut dh = [DhRow {
+        alpha: 0.0,
+        a_mm: 0.0,
+        d_mm: 0.0,
+        offset: 0.0,
+    }; 6];
+    for (i, (entry, name)) in file.dh.iter().zip(ROW_NAMES).enumerate() {
+        let key = format!("dh[{i}]");
+        if entry.row != name {
+            return Err(invalid(
+                format!("{key}.row"),
+                format!("expected row \"{name}\", found \"{}\"", entry.row),
+            ));
+        }
+        finite(
+            &key,
+            &[entry.alpha_deg, entry.a_mm, entry.d_mm, entry.offset_deg],
+        )?;
+        for (field, v) in [("a_mm", entry.a_mm), ("d_mm", entry.d_mm)] {
+            if v.abs() > MAX_LINK_MM {
+                return Err(invalid(
+                    format!("{key}.{field}"),
+                    format!("{v:e} mm is beyond +-{MAX_LINK_MM} mm (100 m)"),
+                ));
+            }
+        }
+        dh[i] = DhRow {
+            alpha: entry.alpha_deg.to_radians(),
+            a_mm: entry.a_mm,
+            d_mm: entry.d_mm,
+            offset: entry.offset_deg.to_radians(),
+        };
+    }
+    Ok(dh)
+}
+
+/// The joint limits, each finite, ordered and within the supported span.
+fn joint_limits(l: &Limits) -> Result<[JointRange; 6], RobotFileError> {
+    let mut limits = [JointRange { min: 0.0, max: 0.0 }; 6];
+    for (j, pair) in [l.q1, l.q2, l.q3, l.q4, l.q5, l.q6].iter().enumerate() {
+        let key = format!("limits.q{}", j + 1);
+        finite(&key, pair)?;
+        if pair[0] > pair[1] {
+            return Err(invalid(
+                key,
+                format!("min {} is greater than max {}", pair[0], pair[1]),
+            ));
+        }
+        if pair[0].abs().max(pair[1].abs()) > MAX_LIMIT_SPAN_DEG {
+            return Err(invalid(
+                key,
+                format!("limits beyond +-{MAX_LIMIT_SPAN_DEG} degrees are not supported"),
+            ));
+        }
+        limits[j] = JointRange {
+            min: pair[0].to_radians(),
+            max: pair[1].to_radians(),
+        };
+    }
+    Ok(limits)
+}
+
+/// The wrist rule: singular q5 values and the margin.
+fn wrist_rule(w: &Wrist) -> Result<WristRule, RobotFileError> {
+    finite("wrist.singular_q5_deg", &w.singular_q5_deg)?;
+    finite("wrist.margin_deg", &[w.margin_deg])?;
+    if w.singular_q5_deg.is_empty() {
+        return Err(invalid("wrist.singular_q5_deg", "lists no singular value"));
+    }
+    if !(0.0..90.0).contains(&w.margin_deg) {
+        return Err(invalid(
+            "wrist.margin_deg",
+            format!("{} is outside [0, 90)", w.margin_deg),
+        ));
+    }
+    Ok(WristRule {
+        singular_q5: w.singular_q5_deg.iter().map(|v| v.to_radians()).collect(),
+        margin: w.margin_deg.to_radians(),
+    })
+}
+
+/// The axes' speed and acceleration limits, each in (0, 1e6).
+fn axis_limits(a: &Axes) -> Result<AxisLimits, RobotFileError> {
+    for (key, v) in [
+        ("axes.speed_deg_s", &a.speed_deg_s),
+        ("axes.accel_deg_s2", &a.accel_deg_s2),
+    ] {
+        finite(key, v)?;
+        if let Some(x) = v.iter().find(|x| !(**x > 0.0 && **x < 1e6)) {
+            return Err(invalid(key, format!("{x} is not in (0, 1e6)")));
+        }
+    }
+    Ok(AxisLimits {
+        speed_rad_s: a.speed_deg_s.map(f64::to_radians),
+        accel_rad_s2: a.accel_deg_s2.map(f64::to_radians),
+        source: a.source.clone(),
+    })
 }
 
 /// Largest coordinate and radius of a collision solid, mm.

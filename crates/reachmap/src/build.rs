@@ -181,13 +181,8 @@ fn wrist_transform(model: &Model, q4: f64, q5: f64) -> Pose {
     model.chain_product(3..CHAIN_ROWS, &Joints::new(0.0, 0.0, 0.0, q4, q5, 0.0))
 }
 
-/// Builds the map of `model`. `progress(done, total)` is called as slices of Phi finish.
-pub fn build(
-    model: &Model,
-    settings: &BuildSettings,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<MapData, BuildError> {
-    let s = settings;
+/// The build settings, checked against their documented ranges.
+fn check_settings(s: &BuildSettings) -> Result<(), BuildError> {
     if !(s.cell_mm >= 1.0 && s.cell_mm <= 1000.0) {
         return Err(BuildError::Settings(format!(
             "cell size {} mm is outside [1, 1000]",
@@ -209,88 +204,130 @@ pub fn build(
             "steps must be in [0.01, 10] (arm) and [0.01, 20] (wrist) degrees".into(),
         ));
     }
-    let t0 = Instant::now();
-    let l = model.links();
-    let lim = model.limits();
-    let tn: Vec<f64> = l
-        .iter()
-        .map(|k| k.fixed.translation.vector.norm())
-        .collect();
-    let after = |i: usize| tn[i + 1..].iter().sum::<f64>();
-    let (l_q2, l_phi, l_q4, l_q5) = (tn[2], after(2), after(3), after(4) + after(5));
+    Ok(())
+}
 
-    // Phi (row angle theta2 + theta3) grid, q2 grid inside each slice, q4 and q5 grids.
-    let (off2, off3) = (l[1].offset, l[2].offset);
-    let (phi_lo, phi_hi) = (lim[1].min + lim[2].min, lim[1].max + lim[2].max);
-    let arm = s.arm_step_deg.to_radians();
-    let wrist = s.wrist_step_deg.to_radians();
-    let (n_phi, d_phi) = closed_grid(phi_lo, phi_hi, arm);
-    let q4_values: Vec<f64> = if lim[3].span() >= TAU {
-        let n = (TAU / wrist).ceil() as usize;
-        (0..n).map(|i| -PI + TAU * i as f64 / n as f64).collect()
-    } else {
-        let (n, d) = closed_grid(lim[3].min, lim[3].max, wrist);
-        (0..n).map(|i| lim[3].min + d * i as f64).collect()
-    };
-    let d_q4 = if q4_values.len() > 1 {
-        q4_values[1] - q4_values[0]
-    } else {
-        0.0
-    };
-    let mut q5_values = Vec::new();
-    let mut d_q5: f64 = 0.0;
-    for [lo, hi] in q5_intervals(model) {
-        let (n, d) = closed_grid(lo, hi, wrist);
-        d_q5 = d_q5.max(d);
-        q5_values.extend((0..n).map(|i| lo + d * i as f64));
+/// The joint samples of a build: the Phi (q2 + q3) grid, the q4 and q5 values, their steps,
+/// and the dilation bounds they imply.
+struct Sampling {
+    phi_lo: f64,
+    n_phi: usize,
+    d_phi: f64,
+    arm: f64,
+    q4_values: Vec<f64>,
+    q5_values: Vec<f64>,
+    /// Dilation bound of positions, mm.
+    eps_p: f64,
+    /// Dilation bound of directions (chord).
+    eps_a0: f64,
+    /// The arm's reach from the shoulder plus `eps_p`, mm.
+    reach: f64,
+}
+
+impl Sampling {
+    fn new(model: &Model, s: &BuildSettings) -> Sampling {
+        let (l, lim) = (model.links(), model.limits());
+        let tn: Vec<f64> = l
+            .iter()
+            .map(|k| k.fixed.translation.vector.norm())
+            .collect();
+        let after = |i: usize| tn[i + 1..].iter().sum::<f64>();
+        let (l_q2, l_phi, l_q4, l_q5) = (tn[2], after(2), after(3), after(4) + after(5));
+        let (phi_lo, phi_hi) = (lim[1].min + lim[2].min, lim[1].max + lim[2].max);
+        let arm = s.arm_step_deg.to_radians();
+        let wrist = s.wrist_step_deg.to_radians();
+        let (n_phi, d_phi) = closed_grid(phi_lo, phi_hi, arm);
+        let q4_values: Vec<f64> = if lim[3].span() >= TAU {
+            let n = (TAU / wrist).ceil() as usize;
+            (0..n).map(|i| -PI + TAU * i as f64 / n as f64).collect()
+        } else {
+            let (n, d) = closed_grid(lim[3].min, lim[3].max, wrist);
+            (0..n).map(|i| lim[3].min + d * i as f64).collect()
+        };
+        let d_q4 = if q4_values.len() > 1 {
+            q4_values[1] - q4_values[0]
+        } else {
+            0.0
+        };
+        let mut q5_values = Vec::new();
+        let mut d_q5: f64 = 0.0;
+        for [lo, hi] in q5_intervals(model) {
+            let (n, d) = closed_grid(lo, hi, wrist);
+            d_q5 = d_q5.max(d);
+            q5_values.extend((0..n).map(|i| lo + d * i as f64));
+        }
+        // Joint 5 turns row 5 by +q5 and row 5b by -q5: its angular velocity is z5 - z5b,
+        // whose length follows from the twist between the two axes.
+        let w5 = model.joint5_turn_rate();
+        let eps_p = 0.5 * (l_phi * d_phi + l_q2 * arm + l_q4 * d_q4 + l_q5 * d_q5);
+        Sampling {
+            phi_lo,
+            n_phi,
+            d_phi,
+            arm,
+            q4_values,
+            q5_values,
+            eps_p,
+            eps_a0: 0.5 * (d_phi + d_q4 + w5 * d_q5),
+            reach: tn[1..].iter().sum::<f64>() + eps_p,
+        }
     }
-    // Joint 5 turns row 5 by +q5 and row 5b by -q5: its angular velocity is z5 - z5b, whose
-    // length follows from the twist between the two axes.
-    let w5 = model.joint5_turn_rate();
-    let eps_p = 0.5 * (l_phi * d_phi + l_q2 * arm + l_q4 * d_q4 + l_q5 * d_q5);
-    let eps_a0 = 0.5 * (d_phi + d_q4 + w5 * d_q5);
 
-    let reach = tn[1..].iter().sum::<f64>() + eps_p;
-    let cell = s.cell_mm;
-    let z0 = l[0].fixed.translation.vector.z;
-    let n_r = (reach / cell).ceil() as usize + 2;
-    let z_min = z0 - reach - 2.0 * cell;
-    let n_z = ((2.0 * reach + 4.0 * cell) / cell).ceil() as usize;
-    let grid = Grid {
-        cell_mm: cell,
-        n_r,
-        n_z,
-        z_min_mm: z_min,
-        n_d: s.direction_cells,
-    };
+    /// The map's grid around the shoulder for cells of `cell` mm.
+    fn grid(&self, model: &Model, s: &BuildSettings) -> Grid {
+        let cell = s.cell_mm;
+        let z0 = model.links()[0].fixed.translation.vector.z;
+        Grid {
+            cell_mm: cell,
+            n_r: (self.reach / cell).ceil() as usize + 2,
+            n_z: ((2.0 * self.reach + 4.0 * cell) / cell).ceil() as usize,
+            z_min_mm: z0 - self.reach - 2.0 * cell,
+            n_d: s.direction_cells,
+        }
+    }
+}
 
+/// Most direction bits a map may hold (256 MB, about a robot reaching 9 m at the default
+/// resolution; the build holds a few copies at once), checked before anything is allocated.
+pub const MAX_MAP_BITS: f64 = 2.048e9;
+
+/// Marks every sampled configuration's flange pose in an accumulator (in parallel over
+/// chunks of Phi slices, one accumulator each: an accumulator is the whole map).
+fn sample(
+    model: &Model,
+    sm: &Sampling,
+    grid: &Grid,
+    layout: &SphereLayout,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Acc {
+    let (l, lim) = (model.links(), model.limits());
+    let (off2, off3) = (l[1].offset, l[2].offset);
     let base = shoulder_frame(model);
     let br = *base.rotation.matrix();
     let bt = base.translation.vector;
     let t2 = l[2].fixed.translation.vector;
-    let wrists: Vec<Pose> = q4_values
+    let wrists: Vec<Pose> = sm
+        .q4_values
         .iter()
-        .flat_map(|&q4| q5_values.iter().map(move |&q5| (q4, q5)))
+        .flat_map(|&q4| sm.q5_values.iter().map(move |&q5| (q4, q5)))
         .map(|(q4, q5)| wrist_transform(model, q4, q5))
         .collect();
-    let layout = SphereLayout::new(&grid);
-    let geometry = Geometry::new(&grid, eps_p);
+    let geometry = Geometry::new(grid, sm.eps_p);
     let done = std::sync::atomic::AtomicUsize::new(0);
-
-    // A few large chunks of Phi slices, one accumulator each (an accumulator is the whole map).
+    let (n_phi, d_phi) = (sm.n_phi, sm.d_phi);
     let chunk = n_phi.div_ceil(2 * rayon::current_num_threads());
-    let acc = (0..n_phi.div_ceil(chunk))
+    (0..n_phi.div_ceil(chunk))
         .into_par_iter()
         .map(|ci| {
-            let mut acc = Acc::new(&grid, &layout);
+            let mut acc = Acc::new(grid, layout);
             for ip in ci * chunk..((ci + 1) * chunk).min(n_phi) {
-                let phi_joint = phi_lo + d_phi * ip as f64; // q2 + q3
+                let phi_joint = sm.phi_lo + d_phi * ip as f64; // q2 + q3
                 let phi_row = phi_joint + off2 + off3;
                 // The slice's q2 interval, widened by half a Phi step so that every admissible
                 // (Phi, q2) lies within half a q2 step of a sample of the nearest slice.
                 let q2_lo = lim[1].min.max(phi_joint - lim[2].max) - 0.5 * d_phi;
                 let q2_hi = lim[1].max.min(phi_joint - lim[2].min) + 0.5 * d_phi;
-                let (n_q2, d_q2) = closed_grid(q2_lo, q2_hi.max(q2_lo), arm);
+                let (n_q2, d_q2) = closed_grid(q2_lo, q2_hi.max(q2_lo), sm.arm);
                 let rp = br * rot_z(phi_row);
                 // Wrist contributions of this slice, then q2 outermost: for one q2 the flange
                 // stays within the wrist's reach, so the cells touched stay in cache.
@@ -307,7 +344,7 @@ pub fn build(
                             u,
                         };
                         locate(&geometry, &batch, &mut located);
-                        mark(&grid, &layout, &mut acc, &located, n);
+                        mark(grid, layout, &mut acc, &located, n);
                     }
                 }
                 acc.samples += (n_q2 * slice.len()) as u64;
@@ -316,10 +353,38 @@ pub fn build(
             }
             acc
         })
-        .reduce(|| Acc::new(&grid, &layout), Acc::merge);
+        .reduce(|| Acc::new(grid, layout), Acc::merge)
+}
 
-    let (bits, azimuth, azimuth_cells) = dilate(&grid, &layout, &acc, eps_p, eps_a0);
+/// Builds the map of `model`. `progress(done, total)` is called as slices of Phi finish.
+pub fn build(
+    model: &Model,
+    settings: &BuildSettings,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<MapData, BuildError> {
+    check_settings(settings)?;
+    let t0 = Instant::now();
+    let sm = Sampling::new(model, settings);
+    let grid = sm.grid(model, settings);
+    let bits = grid.n_r as f64 * grid.n_z as f64 * (grid.n_d as f64).powi(3);
+    if bits.is_nan() || bits > MAX_MAP_BITS {
+        return Err(BuildError::Settings(format!(
+            "the robot reaches {:.0} mm: a map of {}x{} cells of {} mm with {}^3 directions \
+             would need {:.2} GB (at most 0.26 GB); check the link lengths, or build with a \
+             larger --cell-mm",
+            sm.reach,
+            grid.n_r,
+            grid.n_z,
+            grid.cell_mm,
+            grid.n_d,
+            bits / 8e9
+        )));
+    }
+    let layout = SphereLayout::new(&grid);
+    let acc = sample(model, &sm, &grid, &layout, progress);
+    let (bits, azimuth, azimuth_cells) = dilate(&grid, &layout, &acc, sm.eps_p, sm.eps_a0);
     let set_bits = bits.iter().map(|w| u64::from(w.count_ones())).sum();
+    let lim = model.limits();
     Ok(MapData {
         grid,
         bits,
@@ -332,8 +397,8 @@ pub fn build(
             samples: acc.samples,
             seconds: t0.elapsed().as_secs_f64(),
             set_bits,
-            eps_position_mm: eps_p,
-            eps_direction: eps_a0,
+            eps_position_mm: sm.eps_p,
+            eps_direction: sm.eps_a0,
         },
     })
 }
