@@ -275,16 +275,18 @@ pub(crate) fn dispatch_on<K: LaneKernel>(isa: Isa, kernel: K) -> K::Output {
     }
 }
 
-/// Proof that this processor has AVX2: only [`Avx2::detect`] makes one.
+/// Proof that this processor has AVX2: only [`Avx2::detect`] makes one. The lane kernels
+/// here and the map build's auto-vectorised loops dispatch on it, so that one detection
+/// decides every AVX2 path.
 #[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Avx2(());
+pub struct Avx2(());
 
 #[cfg(target_arch = "x86_64")]
 impl Avx2 {
     /// The token, if this processor has AVX2.
     #[inline(always)]
-    pub(crate) fn detect() -> Option<Avx2> {
+    pub fn detect() -> Option<Avx2> {
         std::arch::is_x86_feature_detected!("avx2").then_some(Avx2(()))
     }
 

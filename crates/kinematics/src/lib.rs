@@ -22,6 +22,8 @@ pub mod trig;
 pub use chain::Topology;
 pub use fk::{Data, RowAxis};
 pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution, Solutions};
+#[cfg(target_arch = "x86_64")]
+pub use lanes::Avx2;
 pub use model::{
     AxisLimits, CHAIN_ROWS, DhRow, JointRange, Joints, Link, Model, WristRule, matrix_from_rows,
     wrap_angle,

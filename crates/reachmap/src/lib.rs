@@ -4,6 +4,7 @@
 //! cone grid with it (as the planner's prefilter) leaves the feasible set and ranking unchanged.
 
 pub mod build;
+mod dilate;
 pub mod file;
 pub mod grid;
 
