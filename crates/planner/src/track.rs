@@ -283,6 +283,129 @@ pub fn best_track(
     }
 }
 
+/// A track whose partial criteria already exceed the best one's sum is dropped: the sums of
+/// its xi1^4 and xi2^2 terms so far, against that bound.
+struct Prefix {
+    bound: f64,
+    s1: f64,
+    s2: f64,
+}
+
+/// How following one start branch ended.
+enum Followed {
+    /// Every pose reached: the joints.
+    Track(Vec<Joints>),
+    /// A rule broken at a pose.
+    Failed(usize, Reason),
+    /// It can no longer beat the best track.
+    Dropped,
+}
+
+/// One base's search over the start branches of a path.
+struct PathSearch<'a> {
+    model: &'a Model,
+    poses: &'a Poses<'a>,
+    base_mm: &'a Vector3<f64>,
+    settings: &'a TrackSettings,
+    hm: [(f64, f64); 3],
+    /// Steps within strokes in all.
+    steps: usize,
+    /// The solutions at the first pose of each later stroke, found once per base when needed.
+    stroke_starts: Vec<Option<Vec<Solution>>>,
+}
+
+impl PathSearch<'_> {
+    /// The next pose `i` of a stroke from `prev` (and, where the last step was small, from
+    /// the linear extrapolation of the last two poses: fewer Newton steps, kept only when it
+    /// lies within PREDICTED_RAD of the prediction), checked against the rules.
+    fn step(
+        &self,
+        i: usize,
+        joints: &[Joints],
+        first: usize,
+        data: &mut Data,
+    ) -> Result<Joints, Reason> {
+        let (aims, prev) = (self.poses.aims, joints[joints.len() - 1]);
+        let predicted = (i >= first + 2)
+            .then(|| prev - joints[i - 2])
+            .filter(|step| step.amax() < PREDICT_BELOW_RAD)
+            .and_then(|step| {
+                let seed = prev + step;
+                aims.follow(self.model, i, self.base_mm, &seed, data)
+                    .filter(|q| (q - seed).amax() < PREDICTED_RAD)
+            });
+        let q = predicted
+            .or_else(|| aims.follow(self.model, i, self.base_mm, &prev, data))
+            .ok_or(Reason::Reach)?;
+        let step = (q - prev).abs();
+        if step.amax() > self.settings.max_joint_step_rad {
+            return Err(Reason::JointStep(step.imax()));
+        }
+        match pose_fault(self.model, &q) {
+            Some(reason) => Err(reason),
+            None => Ok(q),
+        }
+    }
+
+    /// Follows the track from `start` through every stroke (in the start's configuration
+    /// across transitions), dropping it once `prefix` proves it cannot win.
+    fn follow(
+        &mut self,
+        start: &Solution,
+        mut prefix: Option<Prefix>,
+        data: &mut Data,
+    ) -> Followed {
+        let (model, aims, n) = (self.model, self.poses.aims, self.poses.aims.len());
+        let mut joints = Vec::with_capacity(n);
+        joints.push(start.joints);
+        if let Some(p) = &mut prefix {
+            p.s1 = JointLimits::pose_term(&self.hm, &start.joints);
+        }
+        for (k, stroke) in self.poses.strokes.iter().enumerate() {
+            if k > 0 {
+                let base = self.base_mm;
+                let sols = self.stroke_starts[k]
+                    .get_or_insert_with(|| aims.solutions(model, stroke.start, base, data));
+                let ok = |q: &Joints| pose_fault(model, q).is_none();
+                let prev = joints[joints.len() - 1];
+                let Some(q) = nearest_in_branch(sols, start.branch, &prev, ok) else {
+                    return Followed::Failed(stroke.start, Reason::Configuration);
+                };
+                joints.push(q);
+            }
+            // The stroke's first pose is placed (the track's start, or by the branch above).
+            for i in stroke.start + 1..stroke.end {
+                let q = match self.step(i, &joints, stroke.start, data) {
+                    Ok(q) => q,
+                    Err(reason) => return Followed::Failed(i, reason),
+                };
+                if let Some(p) = &mut prefix {
+                    p.s1 += JointLimits::pose_term(&self.hm, &q);
+                    p.s2 += JointMotion::step_term(&self.hm, &joints[i - 1], &q);
+                    if i % 32 == 0 && prefix_bound(p.s1, p.s2, n, self.steps) > p.bound {
+                        return Followed::Dropped;
+                    }
+                }
+                joints.push(q);
+            }
+            if let (true, Some(p)) = (k > 0, &mut prefix) {
+                // The stroke's first pose counts toward xi1 (its step from the last one does not).
+                p.s1 += JointLimits::pose_term(&self.hm, &joints[stroke.start]);
+            }
+        }
+        if aims.q6_free() {
+            unwind_q6(model, &mut joints);
+        }
+        // Each stroke takes its own whole turns of q4 and q6: the transitions are free moves.
+        for stroke in self.poses.strokes {
+            if let Err(joint) = choose_turns(model, &mut joints[stroke.clone()]) {
+                return Followed::Failed(stroke.end - 1, Reason::JointLimit(joint));
+            }
+        }
+        Followed::Track(joints)
+    }
+}
+
 fn best_path_track(
     model: &Model,
     poses: &Poses,
@@ -290,13 +413,20 @@ fn best_path_track(
     settings: &TrackSettings,
     data: &mut Data,
 ) -> Result<Track, Failure> {
-    let aims = poses.aims;
-    let n = aims.len();
-    let starts = aims.solutions(model, 0, base_mm, data);
-    // The solutions at the first pose of each later stroke, found once per base when needed.
-    let mut stroke_starts: Vec<Option<Vec<Solution>>> = vec![None; poses.strokes.len()];
+    let n = poses.aims.len();
+    let starts = poses.aims.solutions(model, 0, base_mm, data);
+    let mut search = PathSearch {
+        model,
+        poses,
+        base_mm,
+        settings,
+        hm: half_ranges(model),
+        steps: n - poses.strokes.len(),
+        stroke_starts: vec![None; poses.strokes.len()],
+    };
     let mut best: Option<Track> = None;
     let mut furthest: Option<Failure> = None;
+    // A complete track that collides counts as further than any IK failure.
     let reach = |f: &Failure| match f.reason {
         Reason::Collision(_) => n + f.pose,
         _ => f.pose,
@@ -307,91 +437,27 @@ fn best_path_track(
             furthest = Some(new);
         }
     };
-    let hm = half_ranges(model);
-    let steps = n - poses.strokes.len();
-    'start: for start in &starts {
+    for start in &starts {
         if let Some(reason) = pose_fault(model, &start.joints) {
             fail(0, reason);
             continue;
         }
-        let mut joints = Vec::with_capacity(n);
-        joints.push(start.joints);
-        let mut prev = start.joints;
-        // Partial sums of xi1^4 and xi2^2 terms: a lower bound of the final xi1 + xi2 + xi3, so
-        // that a track which can no longer beat the best one found is dropped (the answer is
-        // the same: only a strictly smaller sum wins).
-        // Only a track after the first feasible one can be dropped: the first pays nothing.
-        let bound = best.as_ref().map(|b| b.xi_sum() * (1.0 + 1e-12));
-        let (mut s1, mut s2) = (0.0, 0.0);
-        if bound.is_some() {
-            s1 = JointLimits::pose_term(&hm, &start.joints);
-        }
-        for (k, stroke) in poses.strokes.iter().enumerate() {
-            if k > 0 {
-                let sols = stroke_starts[k]
-                    .get_or_insert_with(|| aims.solutions(model, stroke.start, base_mm, data));
-                let ok = |q: &Joints| pose_fault(model, q).is_none();
-                let Some(q) = nearest_in_branch(sols, start.branch, &prev, ok) else {
-                    fail(stroke.start, Reason::Configuration);
-                    continue 'start;
-                };
-                joints.push(q);
-                prev = q;
+        // Partial sums bound the final sum from below, so that a track which can no longer
+        // beat the best one found is dropped (the answer is the same: only a strictly smaller
+        // sum wins). Only a track after the first feasible one can be dropped.
+        let prefix = best.as_ref().map(|b| Prefix {
+            bound: b.xi_sum() * (1.0 + 1e-12),
+            s1: 0.0,
+            s2: 0.0,
+        });
+        let joints = match search.follow(start, prefix, data) {
+            Followed::Track(joints) => joints,
+            Followed::Failed(pose, reason) => {
+                fail(pose, reason);
+                continue;
             }
-            // The stroke's first pose is placed (the track's start, or by the branch above).
-            for i in stroke.start + 1..stroke.end {
-                // Within a stroke the joints move smoothly: where the last step was small the
-                // tracking starts from the linear extrapolation of the last two poses (fewer
-                // Newton steps than from the last pose), and keeps that answer only when it lies
-                // within PREDICTED_RAD of the prediction; otherwise it starts again from the last
-                // pose, as without it.
-                let predicted = (i >= stroke.start + 2)
-                    .then(|| prev - joints[i - 2])
-                    .filter(|step| step.amax() < PREDICT_BELOW_RAD)
-                    .and_then(|step| {
-                        let seed = prev + step;
-                        aims.follow(model, i, base_mm, &seed, data)
-                            .filter(|q| (q - seed).amax() < PREDICTED_RAD)
-                    });
-                let Some(q) = predicted.or_else(|| aims.follow(model, i, base_mm, &prev, data))
-                else {
-                    fail(i, Reason::Reach);
-                    continue 'start;
-                };
-                let step = (q - prev).abs();
-                if step.amax() > settings.max_joint_step_rad {
-                    fail(i, Reason::JointStep(step.imax()));
-                    continue 'start;
-                }
-                if let Some(reason) = pose_fault(model, &q) {
-                    fail(i, reason);
-                    continue 'start;
-                }
-                if let Some(b) = bound {
-                    s1 += JointLimits::pose_term(&hm, &q);
-                    s2 += JointMotion::step_term(&hm, &prev, &q);
-                    if i % 32 == 0 && prefix_bound(s1, s2, n, steps) > b {
-                        continue 'start;
-                    }
-                }
-                joints.push(q);
-                prev = q;
-            }
-            if k > 0 && bound.is_some() {
-                // The stroke's first pose counts toward xi1 (its step from the last one does not).
-                s1 += JointLimits::pose_term(&hm, &joints[stroke.start]);
-            }
-        }
-        if aims.q6_free() {
-            unwind_q6(model, &mut joints);
-        }
-        // Each stroke takes its own whole turns of q4 and q6: the transitions are free moves.
-        for stroke in poses.strokes {
-            if let Err(joint) = choose_turns(model, &mut joints[stroke.clone()]) {
-                fail(stroke.end - 1, Reason::JointLimit(joint));
-                continue 'start;
-            }
-        }
+            Followed::Dropped => continue,
+        };
         let track = Track::new(model, joints, poses.strokes);
         if best.as_ref().is_none_or(|b| track.xi_sum() < b.xi_sum()) {
             // Only a track that would win is checked for collisions.
