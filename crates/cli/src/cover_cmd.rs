@@ -288,7 +288,7 @@ impl<'a> Rows<'a> {
         let Some(text) = &seg.csv_text else {
             return Rows::Cloud;
         };
-        let lines: Vec<&str> = text.lines().collect();
+        let lines = basepos_planner::path::text_lines(text);
         let header = lines
             .iter()
             .map(|l| l.trim().trim_start_matches('\u{feff}'))

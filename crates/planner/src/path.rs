@@ -189,14 +189,143 @@ pub fn parse_poses(text: &str) -> Result<Vec<SurfacePoint>, PathError> {
 }
 
 /// The rows of a CSV path, in `units`.
+/// The lines of `text`, ended by `\n`, `\r\n` or a lone `\r` (as old spreadsheets write).
+pub fn text_lines(text: &str) -> Vec<&str> {
+    let bytes = text.as_bytes();
+    let (mut lines, mut start, mut i) = (Vec::new(), 0, 0);
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\n' | b'\r' => {
+                lines.push(&text[start..i]);
+                i += if bytes[i] == b'\r' && bytes.get(i + 1) == Some(&b'\n') {
+                    2
+                } else {
+                    1
+                };
+                start = i;
+            }
+            _ => i += 1,
+        }
+    }
+    if start < bytes.len() {
+        lines.push(&text[start..]);
+    }
+    lines
+}
+
+/// Largest |yaw|, |pitch| or |roll| taken, degrees.
+const ABSURD_ANGLE_DEG: f64 = 1e4;
+
+/// A row's numbers, each finite.
+fn row_values(fields: &[&str], line: usize) -> Result<[f64; 17], PathError> {
+    let mut values = [0.0f64; 17];
+    for (k, f) in fields.iter().enumerate() {
+        let v: f64 = f
+            .parse()
+            .map_err(|_| err(line, format!("`{f}` is not a number")))?;
+        if !v.is_finite() {
+            return Err(err(line, format!("`{f}` is not a finite number")));
+        }
+        values[k] = v;
+    }
+    Ok(values)
+}
+
+/// A row's rotation in its layout's form; raises `largest_angle` for the angle form.
+fn row_rotation(
+    orientation: &Orientation,
+    values: &[f64; 17],
+    line: usize,
+    largest_angle: &mut Option<f64>,
+) -> Result<Rotation3<f64>, PathError> {
+    let pick = |idx: &[usize]| idx.iter().map(|&k| values[k]).collect::<Vec<f64>>();
+    Ok(match orientation {
+        Orientation::Ypr(idx) => {
+            let v = pick(idx);
+            let most = v[0].abs().max(v[1].abs()).max(v[2].abs());
+            if most > ABSURD_ANGLE_DEG {
+                return Err(err(
+                    line,
+                    format!("angle {most} degrees is beyond +-{ABSURD_ANGLE_DEG}: wrong unit?"),
+                ));
+            }
+            *largest_angle = Some(largest_angle.map_or(most, |m| m.max(most)));
+            rotation_from_ypr(v[0].to_radians(), v[1].to_radians(), v[2].to_radians())
+        }
+        Orientation::Quat(idx) => {
+            let v = pick(idx);
+            let q = Quaternion::new(v[0], v[1], v[2], v[3]);
+            let n = q.norm();
+            if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+                return Err(err(line, format!("quaternion norm is {n:.6}, not 1")));
+            }
+            UnitQuaternion::from_quaternion(q).to_rotation_matrix()
+        }
+        Orientation::Normal(n_idx, a_idx) => {
+            let n = Vector3::from_vec(pick(n_idx));
+            let a = a_idx.map(|a| Vector3::from_vec(pick(&a)));
+            frame_from_normal(&n, a.as_ref()).map_err(|m| err(line, m))?
+        }
+    })
+}
+
+/// Stroke ids met so far, each with its first line: each stroke's poses must be consecutive.
+#[derive(Default)]
+struct StrokeIds(Vec<(i64, usize)>);
+
+impl StrokeIds {
+    /// The stroke number (0, 1, ... in path order) of id `v` (the text `field`) on `line`.
+    fn number(&mut self, v: f64, field: &str, line: usize) -> Result<usize, PathError> {
+        if v.fract() != 0.0 || v.abs() > 1e15 {
+            return Err(err(line, format!("stroke `{field}` is not a whole number")));
+        }
+        let id = v as i64;
+        match self.0.last() {
+            Some(&(last, _)) if last == id => {}
+            _ => {
+                if let Some(&(_, first)) = self.0.iter().find(|(s, _)| *s == id) {
+                    return Err(err(
+                        line,
+                        format!(
+                            "stroke {id} appears again after another stroke (it began on \
+                             line {first}): the poses of one stroke must be consecutive"
+                        ),
+                    ));
+                }
+                self.0.push((id, line));
+            }
+        }
+        Ok(self.0.len() - 1)
+    }
+}
+
+/// A row's position in mm, within the absurd-coordinate bound.
+fn row_position(
+    idx: &[usize; 3],
+    values: &[f64; 17],
+    units: Units,
+    line: usize,
+) -> Result<Translation3<f64>, PathError> {
+    let pos = idx.map(|k| values[k] * units.mm());
+    if let Some(c) = pos.iter().find(|c| c.abs() > ABSURD_COORDINATE_MM) {
+        return Err(err(
+            line,
+            format!(
+                "coordinate {c} mm is more than {} km from the origin: wrong unit?",
+                ABSURD_COORDINATE_MM / 1e6
+            ),
+        ));
+    }
+    Ok(Translation3::new(pos[0], pos[1], pos[2]))
+}
+
 fn parse_rows(text: &str, units: Units) -> Result<PathFile, PathError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut largest_angle: Option<f64> = None;
     let mut found: Option<(Layout, usize)> = None;
     let mut points = Vec::new();
-    // The latest stroke id and its line, to require each stroke's poses to be consecutive.
-    let mut strokes: Vec<(i64, usize)> = Vec::new();
-    for (i, raw) in text.lines().enumerate() {
+    let mut strokes = StrokeIds::default();
+    for (i, raw) in text_lines(text).into_iter().enumerate() {
         let line = i + 1;
         let content = raw.trim();
         if content.is_empty() || content.starts_with('#') {
@@ -216,82 +345,15 @@ fn parse_rows(text: &str, units: Units) -> Result<PathFile, PathError> {
                 ),
             ));
         }
-        let mut values = [0.0f64; 17];
-        for (k, f) in fields.iter().enumerate() {
-            let v: f64 = f
-                .parse()
-                .map_err(|_| err(line, format!("`{f}` is not a number")))?;
-            if !v.is_finite() {
-                return Err(err(line, format!("`{f}` is not a finite number")));
-            }
-            values[k] = v;
-        }
-        let pick = |idx: &[usize]| idx.iter().map(|&k| values[k]).collect::<Vec<f64>>();
-        let rotation = match layout.orientation {
-            Orientation::Ypr(idx) => {
-                let v = pick(&idx);
-                let most = v[0].abs().max(v[1].abs()).max(v[2].abs());
-                largest_angle = Some(largest_angle.map_or(most, |m| m.max(most)));
-                rotation_from_ypr(v[0].to_radians(), v[1].to_radians(), v[2].to_radians())
-            }
-            Orientation::Quat(idx) => {
-                let v = pick(&idx);
-                let q = Quaternion::new(v[0], v[1], v[2], v[3]);
-                let n = q.norm();
-                if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
-                    return Err(err(line, format!("quaternion norm is {n:.6}, not 1")));
-                }
-                UnitQuaternion::from_quaternion(q).to_rotation_matrix()
-            }
-            Orientation::Normal(n_idx, a_idx) => {
-                let n = Vector3::from_vec(pick(&n_idx));
-                let a = a_idx.map(|a| Vector3::from_vec(pick(&a)));
-                frame_from_normal(&n, a.as_ref()).map_err(|m| err(line, m))?
-            }
-        };
+        let values = row_values(&fields, line)?;
+        let rotation = row_rotation(&layout.orientation, &values, line, &mut largest_angle)?;
         let stroke = match layout.stroke {
             None => 0,
-            Some(k) => {
-                let v = values[k];
-                if v.fract() != 0.0 || v.abs() > 1e15 {
-                    return Err(err(
-                        line,
-                        format!("stroke `{}` is not a whole number", fields[k]),
-                    ));
-                }
-                let id = v as i64;
-                match strokes.last() {
-                    Some(&(last, _)) if last == id => {}
-                    _ => {
-                        if let Some(&(_, first)) = strokes.iter().find(|(s, _)| *s == id) {
-                            return Err(err(
-                                line,
-                                format!(
-                                    "stroke {id} appears again after another stroke (it began on \
-                                     line {first}): the poses of one stroke must be consecutive"
-                                ),
-                            ));
-                        }
-                        strokes.push((id, line));
-                    }
-                }
-                strokes.len() - 1
-            }
+            Some(k) => strokes.number(values[k], fields[k], line)?,
         };
-        let pos = pick(&layout.position).into_iter().map(|c| c * units.mm());
-        let pos: Vec<f64> = pos.collect();
-        if let Some(c) = pos.iter().find(|c| c.abs() > ABSURD_COORDINATE_MM) {
-            return Err(err(
-                line,
-                format!(
-                    "coordinate {c} mm is more than {} km from the origin: wrong unit?",
-                    ABSURD_COORDINATE_MM / 1e6
-                ),
-            ));
-        }
-        let frame = Pose::from_parts(Translation3::new(pos[0], pos[1], pos[2]), rotation);
+        let position = row_position(&layout.position, &values, units, line)?;
         points.push(SurfacePoint {
-            frame,
+            frame: Pose::from_parts(position, rotation),
             line,
             stroke,
         });
@@ -494,5 +556,24 @@ mod tests {
             assert_eq!(e.line, line, "{text}: {e}");
             assert!(e.message.contains(msg), "{text}: {e}");
         }
+    }
+
+    #[test]
+    fn lone_cr_line_ends_read_as_lines_and_absurd_angles_are_refused() {
+        let lf = "x,y,z,yaw,pitch,roll\n0,0,0,0,0,0\n100,0,0,0,0,0\n";
+        let cr = lf.replace('\n', "\r");
+        let crlf = lf.replace('\n', "\r\n");
+        for text in [lf.to_string(), cr, crlf] {
+            let p = read_path(&text, Units::Millimetres).unwrap();
+            assert_eq!(p.points.len(), 2, "{text:?}");
+            assert_eq!(p.points[1].line, 3);
+        }
+        let e = read_path(
+            "x,y,z,yaw,pitch,roll\n0,0,0,1e308,0,0\n",
+            Units::Millimetres,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("beyond"), "{e}");
+        assert_eq!(text_lines("a\r\rb"), ["a", "", "b"]);
     }
 }
