@@ -459,39 +459,11 @@ impl Cell {
             return None;
         }
         let sweep = Sweep::new(self, model, base_mm, joints);
-        let mut best: Option<Clearance> = None;
-        let solids = &self.solids.solids;
-        // The distance to `o` of `capsule` when below `cap`, which then updates the best.
-        let consider = |best: &mut Option<Clearance>,
-                        s: usize,
-                        o: usize,
-                        capsule: &WorldCapsule,
-                        near: usize,
-                        cap: f64| {
-            let d = self.scene.objects[o].distance_below(capsule, cap)?;
-            if best.is_none_or(|b| d < b.distance_mm) {
-                *best = Some(Clearance {
-                    distance_mm: d,
-                    pose: near,
-                    solid: s,
-                    object: o,
-                });
-            }
-            Some(d)
-        };
-        // The poses first (a static solid has only one), so that the bound is low early.
-        for (s, solid) in solids.iter().enumerate() {
-            let poses = if solid.is_static() { 1 } else { joints.len() };
-            for o in 0..self.scene.objects.len() {
-                for (i, caps) in sweep.at_pose.iter().take(poses).enumerate() {
-                    let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
-                    consider(&mut best, s, o, &caps[s], i, floor);
-                }
-            }
-        }
+        let start = self.pose_clearance(&sweep, joints.len());
         if !swept {
-            return best;
+            return start;
         }
+        let solids = &self.solids.solids;
         let pairs: Vec<(usize, usize)> = (0..solids.len())
             .filter(|&s| !solids[s].is_static())
             .flat_map(|s| (0..self.scene.objects.len()).map(move |o| (s, o)))
@@ -503,40 +475,9 @@ impl Cell {
             .step_by(CLEARANCE_PIECE_POSES)
             .map(|i| Span::Poses(i, (i + CLEARANCE_PIECE_POSES).min(last)))
             .collect();
-        let start = best;
-        let found = pieces
+        pieces
             .into_par_iter()
-            .map(|piece| {
-                let mut best = start;
-                let mut stack = vec![(piece, pairs.clone())];
-                while let Some((span, open)) = stack.pop() {
-                    let node = sweep.node(span);
-                    let mut still = Vec::new();
-                    for &(s, o) in &open {
-                        let moving = node.grow[s];
-                        let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
-                        // Only a distance below `floor + moving - tolerance` can matter: above
-                        // it, no configuration of the stretch beats the best by more than the
-                        // tolerance.
-                        let tolerance = clearance_tolerance_mm(floor.min(1e9));
-                        let cap = floor + (moving - tolerance).max(0.0);
-                        let capsule = &node.capsules[s];
-                        let Some(d) = consider(&mut best, s, o, capsule, node.near, cap) else {
-                            continue;
-                        };
-                        let floor = best.map_or(d, |b| b.distance_mm);
-                        let tolerance = clearance_tolerance_mm(floor);
-                        let settled = matches!(span, Span::Step(..)) && moving <= tolerance;
-                        if d - moving < floor - tolerance && !settled {
-                            still.push((s, o));
-                        }
-                    }
-                    if !still.is_empty() {
-                        sweep.split(span, |part| stack.push((part, still.clone())));
-                    }
-                }
-                best
-            })
+            .map(|piece| self.piece_clearance(&sweep, piece, &pairs, start))
             .reduce(
                 || start,
                 |a, b| match (a, b) {
@@ -544,8 +485,84 @@ impl Cell {
                     (None, y) => y,
                     (x, _) => x,
                 },
-            );
-        best = found;
+            )
+    }
+
+    /// The distance to object `o` of solid `s`'s `capsule` when below `cap`, which then
+    /// updates `best` (near pose `near`).
+    fn consider(
+        &self,
+        best: &mut Option<Clearance>,
+        (s, o): (usize, usize),
+        capsule: &WorldCapsule,
+        near: usize,
+        cap: f64,
+    ) -> Option<f64> {
+        let d = self.scene.objects[o].distance_below(capsule, cap)?;
+        if best.is_none_or(|b| d < b.distance_mm) {
+            *best = Some(Clearance {
+                distance_mm: d,
+                pose: near,
+                solid: s,
+                object: o,
+            });
+        }
+        Some(d)
+    }
+
+    /// The smallest clearance at the `poses` poses themselves (a static solid has only one):
+    /// the bound the sweep starts from.
+    fn pose_clearance(&self, sweep: &Sweep, poses: usize) -> Option<Clearance> {
+        let mut best: Option<Clearance> = None;
+        for (s, solid) in self.solids.solids.iter().enumerate() {
+            let poses = if solid.is_static() { 1 } else { poses };
+            for o in 0..self.scene.objects.len() {
+                for (i, caps) in sweep.at_pose.iter().take(poses).enumerate() {
+                    let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
+                    self.consider(&mut best, (s, o), &caps[s], i, floor);
+                }
+            }
+        }
+        best
+    }
+
+    /// The smallest clearance along one piece of the track, by branch and bound over its
+    /// stretches from `start`: a stretch is split only while some pair of `pairs` could still
+    /// beat the best by more than the tolerance.
+    fn piece_clearance(
+        &self,
+        sweep: &Sweep,
+        piece: Span,
+        pairs: &[(usize, usize)],
+        start: Option<Clearance>,
+    ) -> Option<Clearance> {
+        let mut best = start;
+        let mut stack = vec![(piece, pairs.to_vec())];
+        while let Some((span, open)) = stack.pop() {
+            let node = sweep.node(span);
+            let mut still = Vec::new();
+            for &(s, o) in &open {
+                let moving = node.grow[s];
+                let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
+                // Only a distance below `floor + moving - tolerance` can matter: above it, no
+                // configuration of the stretch beats the best by more than the tolerance.
+                let tolerance = clearance_tolerance_mm(floor.min(1e9));
+                let cap = floor + (moving - tolerance).max(0.0);
+                let capsule = &node.capsules[s];
+                let Some(d) = self.consider(&mut best, (s, o), capsule, node.near, cap) else {
+                    continue;
+                };
+                let floor = best.map_or(d, |b| b.distance_mm);
+                let tolerance = clearance_tolerance_mm(floor);
+                let settled = matches!(span, Span::Step(..)) && moving <= tolerance;
+                if d - moving < floor - tolerance && !settled {
+                    still.push((s, o));
+                }
+            }
+            if !still.is_empty() {
+                sweep.split(span, |part| stack.push((part, still.clone())));
+            }
+        }
         best
     }
 }

@@ -37,33 +37,10 @@ pub fn joints(model: &Model, poses: usize, tracks: &[StationView]) -> String {
          against the pose number), with their limits (dashed) and for q5 the wrist margin (shaded)</text>\n"
     );
     let x = scale(0.0, poses.saturating_sub(1).max(1) as f64, left, W - right);
-    let limits = model.limits();
-    let wrist = model.wrist();
-    for j in 0..6 {
+    for (j, limit) in model.limits().iter().enumerate() {
         let top = 20.0 + j as f64 * (ph + gap);
-        let values: Vec<f64> = tracks
-            .iter()
-            .filter_map(|t| t.track.as_ref())
-            .flat_map(|t| t.joints.iter().map(move |q| q[j].to_degrees()))
-            .collect();
-        let (lim_lo, lim_hi) = (limits[j].min.to_degrees(), limits[j].max.to_degrees());
-        let (mut lo, mut hi) = values
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
-        if !lo.is_finite() {
-            (lo, hi) = (lim_lo, lim_hi);
-        }
-        // Limits within 90 degrees of the data are shown on scale; farther ones are named.
-        if lim_lo >= lo - 90.0 {
-            lo = lo.min(lim_lo);
-        }
-        if lim_hi <= hi + 90.0 {
-            hi = hi.max(lim_hi);
-        }
-        let pad = 0.05 * (hi - lo).max(1.0);
-        let (lo, hi) = (lo - pad, hi + pad);
+        let (lim_lo, lim_hi) = (limit.min.to_degrees(), limit.max.to_degrees());
+        let (lo, hi) = joint_range(tracks, j, lim_lo, lim_hi);
         let y = scale(lo, hi, top + ph, top);
         s.push_str(&format!(
             "<g class=\"joint-panel\" data-joint=\"{0}\">\n<rect x=\"{left}\" y=\"{top}\" width=\"{1}\" \
@@ -78,25 +55,7 @@ pub fn joints(model: &Model, poses: usize, tracks: &[StationView]) -> String {
             top + ph
         ));
         if j == 4 {
-            for sv in &wrist.singular_q5 {
-                let base = sv.to_degrees();
-                let m = wrist.margin.to_degrees();
-                let mut k = ((lo - base) / 360.0).floor() - 1.0;
-                while base + 360.0 * k - m <= hi {
-                    let (a, b) = (base + 360.0 * k - m, base + 360.0 * k + m);
-                    let (a, b) = (a.max(lo), b.min(hi));
-                    if b > a {
-                        s.push_str(&format!(
-                            "<rect class=\"wrist-margin\" x=\"{left}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"/>\n",
-                            y(b),
-                            W - left - right,
-                            y(a) - y(b),
-                            PALETTE.wrist_margin
-                        ));
-                    }
-                    k += 1.0;
-                }
-            }
+            s.push_str(&wrist_bands(model, lo, hi, &y, left, right));
         }
         for (v, name) in [(lim_lo, "min"), (lim_hi, "max")] {
             if v >= lo && v <= hi {
@@ -112,30 +71,97 @@ pub fn joints(model: &Model, poses: usize, tracks: &[StationView]) -> String {
                 ));
             }
         }
-        for (k, t) in tracks.iter().enumerate() {
-            let Some(track) = &t.track else { continue };
-            // One curve per station, broken where its poses are not consecutive (a station's
-            // patch may take several pieces of the path).
-            let mut d = String::new();
-            for (n, (&i, q)) in t.poses.iter().zip(&track.joints).enumerate() {
-                let jump = n == 0 || t.poses[n - 1] + 1 != i;
-                d.push_str(&format!(
-                    "{}{:.1},{:.1} ",
-                    if jump { "M" } else { "L" },
-                    x(i as f64),
-                    y(q[j].to_degrees())
-                ));
-            }
-            s.push_str(&format!(
-                "<path class=\"joint\" data-joint=\"{}\" data-station=\"{k}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" d=\"{}\"/>\n",
-                j + 1,
-                PALETTE.series[k % PALETTE.series.len()],
-                d.trim_end()
-            ));
-        }
+        s.push_str(&joint_curves(tracks, j, &x, &y));
         s.push_str("</g>\n");
     }
     s.push_str("</svg>\n");
+    s
+}
+
+/// The degrees a joint's panel shows: its values, padded, with the limits within 90 degrees
+/// of them (farther ones are named instead).
+fn joint_range(tracks: &[StationView], j: usize, lim_lo: f64, lim_hi: f64) -> (f64, f64) {
+    let values = tracks
+        .iter()
+        .filter_map(|t| t.track.as_ref())
+        .flat_map(|t| t.joints.iter().map(move |q| q[j].to_degrees()));
+    let (mut lo, mut hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if !lo.is_finite() {
+        (lo, hi) = (lim_lo, lim_hi);
+    }
+    if lim_lo >= lo - 90.0 {
+        lo = lo.min(lim_lo);
+    }
+    if lim_hi <= hi + 90.0 {
+        hi = hi.max(lim_hi);
+    }
+    let pad = 0.05 * (hi - lo).max(1.0);
+    (lo - pad, hi + pad)
+}
+
+/// The wrist-margin bands of q5 within `[lo, hi]` degrees.
+fn wrist_bands(
+    model: &Model,
+    lo: f64,
+    hi: f64,
+    y: &impl Fn(f64) -> f64,
+    left: f64,
+    right: f64,
+) -> String {
+    let wrist = model.wrist();
+    let mut s = String::new();
+    for sv in &wrist.singular_q5 {
+        let base = sv.to_degrees();
+        let m = wrist.margin.to_degrees();
+        let mut k = ((lo - base) / 360.0).floor() - 1.0;
+        while base + 360.0 * k - m <= hi {
+            let (a, b) = (base + 360.0 * k - m, base + 360.0 * k + m);
+            let (a, b) = (a.max(lo), b.min(hi));
+            if b > a {
+                s.push_str(&format!(
+                    "<rect class=\"wrist-margin\" x=\"{left}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"/>\n",
+                    y(b),
+                    W - left - right,
+                    y(a) - y(b),
+                    PALETTE.wrist_margin
+                ));
+            }
+            k += 1.0;
+        }
+    }
+    s
+}
+
+/// One curve of joint `j` per station, broken where its poses are not consecutive (a
+/// station's patch may take several pieces of the path).
+fn joint_curves(
+    tracks: &[StationView],
+    j: usize,
+    x: &impl Fn(f64) -> f64,
+    y: &impl Fn(f64) -> f64,
+) -> String {
+    let mut s = String::new();
+    for (k, t) in tracks.iter().enumerate() {
+        let Some(track) = &t.track else { continue };
+        let mut d = String::new();
+        for (n, (&i, q)) in t.poses.iter().zip(&track.joints).enumerate() {
+            let jump = n == 0 || t.poses[n - 1] + 1 != i;
+            d.push_str(&format!(
+                "{}{:.1},{:.1} ",
+                if jump { "M" } else { "L" },
+                x(i as f64),
+                y(q[j].to_degrees())
+            ));
+        }
+        s.push_str(&format!(
+            "<path class=\"joint\" data-joint=\"{}\" data-station=\"{k}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" d=\"{}\"/>\n",
+            j + 1,
+            PALETTE.series[k % PALETTE.series.len()],
+            d.trim_end()
+        ));
+    }
     s
 }
 

@@ -178,6 +178,43 @@ impl IkGeometry {
         Matrix3::from_fn(|r, c| dot5(&self.wrist_rotation_series[3 * r + c], &h))
     }
 
+    /// The wrist's row angles (theta4, q5, theta6) that turn the arm's frame 3 (row angles
+    /// theta1 and theta2 + theta3 `t23`) to the target rotation `rt`, on the q5 branch asked.
+    /// R03 = Rz(t1) RotX(-90) Rz(t2 + t3) and w = RotX(-90)^T R03^T R_target (frame 4's
+    /// rotation to the target, up to Rz(theta4)) in closed form: the twists of rows 1 to 4 are
+    /// 0, -90, 0 and -90 (checked when the model was built).
+    #[inline]
+    fn wrist(
+        &self,
+        t1: Rot2,
+        t23: Rot2,
+        rt: &Matrix3<f64>,
+        q5_positive: bool,
+    ) -> Option<(Rot2, Rot2, Rot2)> {
+        let (c1, s1, c, s) = (t1.c, t1.s, t23.c, t23.s);
+        let r03 = Matrix3::new(c1 * c, -c1 * s, -s1, s1 * c, -s1 * s, c1, -s, -c, 0.0);
+        let m = r03.transpose() * rt;
+        let w = Matrix3::from_rows(&[m.row(0).into_owned(), -m.row(2), m.row(1).into_owned()]);
+        let q5 = self.q5_rot(w[(2, 2)], q5_positive)?;
+        let gm = self.wrist_rotation_at(q5);
+        // At the singular bend (axes 4 and 6 collinear) only theta4 + theta6 matters.
+        let off_axis = |x: f64, y: f64| x * x + y * y > 1e-18;
+        let bent = off_axis(gm[(0, 2)], gm[(1, 2)]) && off_axis(w[(0, 2)], w[(1, 2)]);
+        let t4 = if bent {
+            Rot2::of(w[(0, 2)], w[(1, 2)]).then(Rot2::of(gm[(0, 2)], gm[(1, 2)]).inv())
+        } else {
+            Rot2::ZERO
+        };
+        // theta6 from the first column of (Rz(theta4) G)^T w.
+        let x = [
+            t4.c * w[(0, 0)] + t4.s * w[(1, 0)],
+            t4.c * w[(1, 0)] - t4.s * w[(0, 0)],
+            w[(2, 0)],
+        ];
+        let m6 = |i: usize| gm[(0, i)] * x[0] + gm[(1, i)] * x[1] + gm[(2, i)] * x[2];
+        Some((t4, q5, Rot2::of(m6(0), m6(1))))
+    }
+
     /// q5 on the asked side with g33(q5) = `bend_cos`: in closed form when g33 is a quadratic
     /// in cos q5, else by [`IkGeometry::q5`].
     fn q5_rot(&self, bend_cos: f64, positive: bool) -> Option<Rot2> {
@@ -319,32 +356,8 @@ impl Model {
                     g.arm_in_plane(&p4, t1, big_x, branch.elbow_up)?
                 }
             };
-            // R03 = Rz(t1) RotX(-90) Rz(t2 + t3) and w = RotX(-90)^T R03^T R_target (frame 4's
-            // rotation to the target, up to Rz(theta4)) in closed form: the twists of rows 1 to
-            // 4 are 0, -90, 0 and -90 (checked when the model was built).
-            let t23 = t2.then(t3);
-            let (c1, s1, c, s) = (t1.c, t1.s, t23.c, t23.s);
-            let r03 = Matrix3::new(c1 * c, -c1 * s, -s1, s1 * c, -s1 * s, c1, -s, -c, 0.0);
-            let m = r03.transpose() * rt;
-            let w = Matrix3::from_rows(&[m.row(0).into_owned(), -m.row(2), m.row(1).into_owned()]);
-            let q5 = g.q5_rot(w[(2, 2)], branch.q5_positive)?;
-            let gm = g.wrist_rotation_at(q5);
-            // At the singular bend (axes 4 and 6 collinear) only theta4 + theta6 matters.
-            let off_axis = |x: f64, y: f64| x * x + y * y > 1e-18;
-            let bent = off_axis(gm[(0, 2)], gm[(1, 2)]) && off_axis(w[(0, 2)], w[(1, 2)]);
-            let t4 = if bent {
-                Rot2::of(w[(0, 2)], w[(1, 2)]).then(Rot2::of(gm[(0, 2)], gm[(1, 2)]).inv())
-            } else {
-                Rot2::ZERO
-            };
-            // theta6 from the first column of (Rz(theta4) G)^T w.
-            let x = [
-                t4.c * w[(0, 0)] + t4.s * w[(1, 0)],
-                t4.c * w[(1, 0)] - t4.s * w[(0, 0)],
-                w[(2, 0)],
-            ];
-            let m6 = |i: usize| gm[(0, i)] * x[0] + gm[(1, i)] * x[1] + gm[(2, i)] * x[2];
-            t6 = Rot2::of(m6(0), m6(1));
+            let (t4, q5, t6_now) = g.wrist(t1, t2.then(t3), rt, branch.q5_positive)?;
+            t6 = t6_now;
             angles = [t1, t2, t3, t4, q5];
             // Far from axis 1 the iteration contracts fast: a branch that is still far out of
             // the arm's limits after three steps stays there.
