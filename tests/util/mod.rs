@@ -76,3 +76,16 @@ pub fn tmp(name: &str, text: &str) -> String {
     std::fs::write(&p, text).unwrap();
     p.to_string_lossy().into_owned()
 }
+
+/// The default map's cache location (`basepos map path`), seeded with the small map so that
+/// the README's first command runs as it does once its map is cached.
+pub fn seed_default_map() {
+    static SEEDED: std::sync::OnceLock<()> = std::sync::OnceLock::new();
+    SEEDED.get_or_init(|| {
+        let out = basepos(&["map", "path"]);
+        assert!(out.status.success());
+        let path = PathBuf::from(String::from_utf8(out.stdout).unwrap().trim());
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::copy(small_map(), &path).unwrap();
+    });
+}

@@ -1,0 +1,129 @@
+//! End-to-end tests of `basepos cover`: stations of paths and target sets, and their files.
+
+mod util;
+use util::*;
+
+/// `cover`: the 3.2 m x 2.4 m panel in 2 stations (minimal by the lower bound), scenario 4 in
+/// at most 4; every written patch file, planned again, is feasible with the base cover
+/// reported; with --overlap 0 the patches cover every pose exactly once.
+#[test]
+fn cover_cuts_into_few_stations_whose_files_plan_alike() {
+    let map = small_map();
+    for (file, most) in [
+        ("data/paths/panel_3200x2400.csv", 2),
+        ("data/paths/scenario4_flat_3500.csv", 4),
+    ] {
+        let dir = test_dir().join(format!("cover_{most}"));
+        let _ = std::fs::remove_dir_all(&dir);
+        let out = basepos(&[
+            "cover",
+            &repo(file),
+            "--map",
+            &map,
+            "--format",
+            "json",
+            "--out-dir",
+            dir.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let stations = v["stations"].as_array().unwrap();
+        assert!(stations.len() <= most && stations.len() >= 2, "{file}: {v}");
+        assert_eq!(v["count"].as_u64().unwrap() as usize, stations.len());
+        let lb = v["lower_bound"].as_u64().unwrap() as usize;
+        assert!(lb >= 1 && lb <= stations.len());
+        assert_eq!(v["minimal"], lb == stations.len());
+        assert!(v["uncovered"].as_array().unwrap().is_empty());
+        let mut seen: Vec<u64> = stations
+            .iter()
+            .flat_map(|s| {
+                s["poses"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|p| p.as_u64().unwrap())
+            })
+            .collect();
+        seen.sort_unstable();
+        let n = seen.len() as u64;
+        assert_eq!(
+            seen,
+            (0..n).collect::<Vec<_>>(),
+            "{file}: each pose exactly once"
+        );
+        for s in stations {
+            let path = s["path_file"].as_str().unwrap();
+            let again = json(&basepos(&["plan", path, "--map", &map, "--format", "json"]));
+            assert_eq!(again["best"]["index"], s["base"]["index"], "{path}");
+            assert_eq!(
+                again["best"]["position_mm"], s["base"]["position_mm"],
+                "{path}"
+            );
+            assert!(std::path::Path::new(&path.replace(".csv", ".plan.json")).exists());
+            let module = std::fs::read_to_string(path.replace(".csv", ".mod")).unwrap();
+            assert!(module.starts_with("MODULE Station") && module.contains("MoveL p0002"));
+        }
+    }
+    // With an overlap, poses near a cut belong to both sides.
+    let out = basepos(&[
+        "cover",
+        &repo("data/paths/panel_3200x2400.csv"),
+        "--map",
+        &map,
+        "--format",
+        "json",
+        "--overlap",
+        "100",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let total: usize = v["stations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["poses"].as_array().unwrap().len())
+        .sum();
+    assert!(total > 330, "{v}");
+    let out = basepos(&[
+        "cover",
+        &repo("data/paths/panel_3200x2400.csv"),
+        "--overlap",
+        "-1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+/// `cover` of a target set: the two-face blade is covered; its count is compared with the
+/// lower bound.
+#[test]
+fn cover_of_a_target_set() {
+    let map = small_map();
+    let out = basepos(&[
+        "cover",
+        &repo("data/paths/blade_two_faces.pcd"),
+        "--spray",
+        "round",
+        "--map",
+        &map,
+        "--format",
+        "json",
+        "--grid",
+        "5,10,8",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["uncovered"].as_array().unwrap().is_empty(), "{v}");
+    let count = v["count"].as_u64().unwrap();
+    assert!(count >= v["lower_bound"].as_u64().unwrap());
+    assert_eq!(v["minimal"], count == v["lower_bound"].as_u64().unwrap());
+    let poses: usize = v["stations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["poses"].as_array().unwrap().len())
+        .sum();
+    assert_eq!(poses, 144);
+}

@@ -1,0 +1,130 @@
+//! End-to-end tests of the outputs: a closed standard output, and the track file written safely.
+
+use std::process::Command;
+
+mod util;
+use util::*;
+
+/// A reader that stops early (`| head`) ends the output quietly, not with an internal error.
+#[test]
+fn closed_stdout_is_not_an_error() {
+    use std::io::{BufRead, BufReader};
+    let map = small_map();
+    let rows: String = (0..20_000)
+        .map(|i| format!("{},0,1000,0,90,0\n", 1000 + i % 500))
+        .collect();
+    let poses = tmp("many_poses.csv", &format!("x,y,z,yaw,pitch,roll\n{rows}"));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_basepos"))
+        .args(["map", "query", &map, "--poses", &poses])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first == "0\n" || first == "1\n");
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Files we write: through a link to its target, never over a device, a directory or a
+/// read-only file, errors naming the path typed, `-` for standard output.
+#[test]
+fn joints_out_is_written_safely() {
+    use std::os::unix::fs::{PermissionsExt, symlink};
+    let map = small_map();
+    let path = repo("data/paths/scenario1_flat_1800.csv");
+    let plan_to = |out: &str| {
+        basepos(&[
+            "plan",
+            &path,
+            "--grid",
+            "4,6,5",
+            "--map",
+            &map,
+            "--format",
+            "json",
+            "--joints-out",
+            out,
+        ])
+    };
+    let dir = test_dir().join("joints_out");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let target = dir.join("track.csv");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.join("link.csv");
+    symlink(&target, &link).unwrap();
+    assert!(plan_to(link.to_str().unwrap()).status.success());
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let written = std::fs::read_to_string(&target).unwrap();
+    assert!(
+        written.starts_with("t_s,pose,q1,q2,q3,q4,q5,q6\n0.0000,0,"),
+        "{written}"
+    );
+
+    let ro = dir.join("ro.csv");
+    std::fs::write(&ro, "keep").unwrap();
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o444)).unwrap();
+    for (out, msg) in [
+        (ro.to_str().unwrap(), "is read-only; not replaced"),
+        ("/dev/null", "is not a regular file"),
+        (dir.to_str().unwrap(), "is a directory"),
+    ] {
+        let o = plan_to(out);
+        assert_eq!(o.status.code(), Some(2), "{out}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.starts_with(&format!("error: --joints-out {out}: {msg}")) && !err.contains(".tmp"),
+            "{err}"
+        );
+    }
+    assert_eq!(std::fs::read_to_string(&ro).unwrap(), "keep");
+    assert_eq!(
+        std::fs::metadata(&ro).unwrap().permissions().mode() & 0o777,
+        0o444
+    );
+    let under_a_file = target.join("x.csv");
+    let o = plan_to(under_a_file.to_str().unwrap());
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.starts_with(&format!("error: --joints-out {}", under_a_file.display())),
+        "{err}"
+    );
+
+    // `-` is standard output: the JSON line, then the track.
+    let o = basepos(&[
+        "plan",
+        &path,
+        "--grid",
+        "4,6,5",
+        "--map",
+        &map,
+        "--joints-out",
+        "-",
+        "--top",
+        "1",
+    ]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.starts_with("t_s,pose,q1,q2,q3,q4,q5,q6\n"), "{text}");
+    assert!(!std::path::Path::new("-").exists());
+}

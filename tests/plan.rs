@@ -1,0 +1,315 @@
+//! End-to-end tests of `basepos plan` on the bundled scenarios: JSON and text answers, `--all`, a given base, the map's first use.
+
+use std::process::{Command, Output};
+
+mod util;
+use util::*;
+
+/// The README's first command, with the map cached.
+#[test]
+fn plan_scenario_one_json() {
+    seed_default_map();
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--format",
+        "json",
+        "--top",
+        "3",
+    ]);
+    let v = json(&out);
+    assert_eq!(v["counts"]["candidates"], 4620);
+    assert!(v["counts"]["feasible"].as_u64().unwrap() > 0);
+    assert_eq!(v["best"]["joints_deg"].as_array().unwrap().len(), 66);
+    assert_eq!(v["ranking"].as_array().unwrap().len(), 3);
+    assert_eq!(v["ranking"][0]["index"], v["best"]["index"]);
+    let w: f64 = v["weights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .sum();
+    assert!((w - 1.0).abs() < 1e-9);
+    assert!(v["timing_ms"]["ik"].as_f64().is_some());
+}
+
+#[test]
+fn plan_scenario_four_has_no_best_and_exits_zero() {
+    let map = small_map();
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario4_flat_3500.csv"),
+        "--format",
+        "json",
+        "--grid",
+        "5,8,8",
+        "--map",
+        &map,
+    ]);
+    let v = json(&out);
+    assert!(v["best"].is_null());
+    assert_eq!(v["counts"]["feasible"], 0);
+}
+
+#[test]
+fn plan_all_and_joints_out() {
+    let joints = tmp("joints.csv", "");
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario3_left_1800.csv"),
+        "--format",
+        "json",
+        "--all",
+        "--grid",
+        "10,10,10",
+        "--platform=-5000,5000,-5000,5000,-5000,5000",
+        "--joints-out",
+        &joints,
+        "--no-map",
+    ]);
+    let v = json(&out);
+    let all = v["candidates"].as_array().unwrap();
+    assert_eq!(all.len(), 10 * 10 * 11 + 11);
+    assert!(all.iter().all(|c| {
+        ["outside_platform", "pruned", "infeasible", "feasible"]
+            .contains(&c["status"].as_str().unwrap())
+    }));
+    assert!(!v["best"].is_null());
+    let csv = std::fs::read_to_string(&joints).unwrap();
+    assert_eq!(csv.lines().count(), 67);
+}
+
+#[test]
+fn plan_with_the_map_agrees_with_the_plain_search() {
+    let map = small_map();
+    let f = repo("data/paths/scenario2_right_1800.csv");
+    let with = json(&basepos(&["plan", &f, "--format", "json", "--map", &map]));
+    let without = json(&basepos(&["plan", &f, "--format", "json", "--no-map"]));
+    assert_eq!(with["ranking"], without["ranking"]);
+    assert_eq!(with["weights"], without["weights"]);
+    assert!(with["counts"]["pruned_by_map"].as_u64().unwrap() > 0);
+    assert_eq!(without["counts"]["pruned_by_map"], 0);
+}
+
+/// `--all` in text lists every distinct candidate with its status and the first reason it
+/// failed: the pose and the rule (map, reach, joint limit with the joint, wrist margin, step).
+#[test]
+fn plan_all_in_text_says_why_each_candidate_failed() {
+    let map = small_map();
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--all",
+        "--grid",
+        "4,6,5",
+        "--map",
+        &map,
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("  [")).collect();
+    assert_eq!(rows.len(), 4 * 6 * 6 + 6, "{text}");
+    let pruned: Vec<&&str> = rows.iter().filter(|r| r.contains(" pruned ")).collect();
+    assert!(!pruned.is_empty());
+    assert!(pruned.iter().all(|r| r.contains(": rejected by the map")));
+    let infeasible: Vec<&&str> = rows.iter().filter(|r| r.contains(" infeasible ")).collect();
+    assert!(infeasible.iter().all(|r| {
+        r.contains("pose ")
+            && ["no IK solution", "limit", "wrist margin", "step"]
+                .iter()
+                .any(|w| r.contains(w))
+    }));
+    assert!(
+        rows.iter()
+            .filter(|r| r.contains(" feasible "))
+            .all(|r| r.contains("xi* "))
+    );
+    // The JSON gives the same reasons, with the joint 1-based.
+    let v = json(&basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--all",
+        "--grid",
+        "4,6,5",
+        "--map",
+        &map,
+        "--format",
+        "json",
+    ]));
+    for c in v["candidates"].as_array().unwrap() {
+        let f = &c["failure"];
+        match c["status"].as_str().unwrap() {
+            "pruned" => assert_eq!(f["reason"], "map"),
+            "infeasible" => {
+                let r = f["reason"].as_str().unwrap();
+                assert!(["reach", "joint_limit", "wrist_margin", "joint_step"].contains(&r));
+                assert_eq!(f["joint"].is_null(), !r.starts_with("joint"), "{c}");
+                assert!(f["pose"].as_u64().unwrap() < 66);
+            }
+            _ => assert!(f.is_null()),
+        }
+    }
+}
+
+/// With nothing feasible there are no weights (null) and no track file.
+#[test]
+fn nothing_feasible_has_no_weights_and_writes_no_track() {
+    let map = small_map();
+    let joints = test_dir().join("none.csv");
+    let _ = std::fs::remove_file(&joints);
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario4_flat_3500.csv"),
+        "--format",
+        "json",
+        "--grid",
+        "3,6,6",
+        "--map",
+        &map,
+        "--joints-out",
+        joints.to_str().unwrap(),
+    ]);
+    let v = json(&out);
+    assert!(v["best"].is_null() && v["weights"].is_null());
+    assert!(!joints.exists());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nothing written"));
+    let text = basepos(&[
+        "plan",
+        &repo("data/paths/scenario4_flat_3500.csv"),
+        "--grid",
+        "3,6,6",
+        "--map",
+        &map,
+    ]);
+    let text = String::from_utf8(text.stdout).unwrap();
+    assert!(text.contains("weights  none"), "{text}");
+}
+
+/// A path whose angles all lie within +-2 pi draws a warning, and still plans.
+#[test]
+fn radian_paths_draw_a_warning() {
+    let map = small_map();
+    let degrees = std::fs::read_to_string(repo("data/paths/scenario1_flat_1800.csv")).unwrap();
+    let mut lines = degrees.lines();
+    let mut radians = String::new();
+    for l in lines.by_ref() {
+        radians.push_str(l);
+        radians.push('\n');
+        if l.starts_with("x,") {
+            break;
+        }
+    }
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let r: Vec<String> = v[3..].iter().map(|d| d.to_radians().to_string()).collect();
+        radians.push_str(&format!("{},{},{},{}\n", v[0], v[1], v[2], r.join(",")));
+    }
+    let f = tmp("radians.csv", &radians);
+    let out = basepos(&["plan", &f, "--grid", "3,6,4", "--map", &map]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("radians?"));
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--grid",
+        "3,6,4",
+        "--map",
+        &map,
+    ]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("radians?"));
+}
+
+/// `plan --base X,Y,Z` scores one given base with the same rules: the grid's best base, given
+/// back with `--grid`, has the best's xi* and no better candidate; without `--grid` there is no
+/// xi*; an unreachable base says why.
+#[test]
+fn plan_scores_a_given_base() {
+    let map = small_map();
+    let f = repo("data/paths/scenario1_flat_1800.csv");
+    let grid = json(&basepos(&[
+        "plan", &f, "--map", &map, "--format", "json", "--grid", "10,20,20",
+    ]));
+    let p = grid["best"]["position_mm"].as_array().unwrap();
+    let base = format!("--base={},{},{}", p[0], p[1], p[2]);
+    let v = json(&basepos(&[
+        "plan", &f, &base, "--map", &map, "--format", "json", "--grid", "10,20,20",
+    ]));
+    assert_eq!(v["feasible"], true);
+    let close = |a: &serde_json::Value, b: &serde_json::Value| {
+        let (a, b) = (a.as_array().unwrap(), b.as_array().unwrap());
+        a.iter()
+            .zip(b)
+            .all(|(x, y)| (x.as_f64().unwrap() - y.as_f64().unwrap()).abs() < 1e-12)
+    };
+    assert!(close(&v["xi"], &grid["best"]["xi"]));
+    assert!(
+        (v["xi_star"].as_f64().unwrap() - grid["best"]["xi_star"].as_f64().unwrap()).abs() < 1e-12
+    );
+    assert_eq!(v["better_candidates"], 0);
+    assert_eq!(v["weights"], grid["weights"]);
+    let raw = json(&basepos(&["plan", &f, &base, "--format", "json"]));
+    assert!(raw["xi_star"].is_null() && close(&raw["xi"], &grid["best"]["xi"]));
+    let text = basepos(&["plan", &f, &base]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("give --grid"));
+    let far = json(&basepos(&[
+        "plan", &f, "--base", "0,0,0", "--format", "json",
+    ]));
+    assert_eq!(far["feasible"], false);
+    assert_eq!(far["failure"]["reason"], "reach");
+    let slow = basepos(&["plan", &f, "--base", "0,0,0", "--speed", "-5"]);
+    assert!(String::from_utf8_lossy(&slow.stderr).contains("--speed -5: must be a positive"));
+    let bad = basepos(&["plan", &f, "--base", "1,2"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--base 1,2: expected 3"));
+}
+
+/// The cached map is built on first use and reused after (a robot with narrow joint ranges has
+/// a map that builds in a moment).
+#[test]
+fn plan_builds_and_caches_the_map_on_first_use() {
+    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    let narrow = robot
+        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
+        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
+    assert_ne!(narrow, robot);
+    let robot_file = tmp("narrow.toml", &narrow);
+    let cache = test_dir().join("first_use_cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let run = || {
+        Command::new(env!("CARGO_BIN_EXE_basepos"))
+            .args([
+                "plan",
+                &repo("data/paths/scenario1_flat_1800.csv"),
+                "--robot",
+                &robot_file,
+                "--grid",
+                "2,4,3",
+            ])
+            .env("BASEPOS_MAP_DIR", &cache)
+            .output()
+            .unwrap()
+    };
+    let first = run();
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    assert!(String::from_utf8_lossy(&first.stderr).contains("building it once"));
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
+    let second = run();
+    assert!(second.status.success());
+    assert!(
+        second.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&second.stderr)
+    );
+    let answer = |o: &Output| {
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        text.lines()
+            .filter(|l| !l.starts_with("timing"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(answer(&first), answer(&second));
+}

@@ -1,0 +1,104 @@
+//! End-to-end tests of the gun speed and the RAPID module.
+
+mod util;
+use util::*;
+
+/// Gun speed in `plan`: the best base's, the top entries' and the naive base's (when
+/// feasible), `--rank-by speed`, the `t_s` column, and a RAPID module against its golden file.
+#[test]
+fn plan_reports_gun_speed_and_writes_rapid() {
+    let dir = test_dir().join("speed");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let joints = dir.join("j.csv");
+    let module = dir.join("p.mod");
+    let f = "../../data/paths/raster_strokes_along.csv";
+    let v = json(&basepos(&[
+        "plan",
+        f,
+        "--no-map",
+        "--format",
+        "json",
+        "--top",
+        "3",
+        "--speed",
+        "800",
+        "--joints-out",
+        joints.to_str().unwrap(),
+        "--rapid",
+        module.to_str().unwrap(),
+    ]));
+    let s = &v["best"]["speed"];
+    assert_eq!(s["programmed_mm_s"], 800.0);
+    let (mean, min) = (
+        s["mean_mm_s"].as_f64().unwrap(),
+        s["min_mm_s"].as_f64().unwrap(),
+    );
+    assert!(
+        mean > 0.0 && mean <= 800.0 + 1e-9 && min <= 800.0 + 1e-9,
+        "{s}"
+    );
+    assert!(
+        s["transition_s"].as_f64().unwrap() > 0.0,
+        "8 strokes have 7 transitions"
+    );
+    assert!(v["axis_limits"].as_str().unwrap().starts_with("stand-in"));
+    for r in v["ranking"].as_array().unwrap() {
+        assert!(r["speed"]["std_mm_s"].as_f64().is_some());
+    }
+    let csv = std::fs::read_to_string(&joints).unwrap();
+    let times: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(times.len(), 184);
+    assert!(times.windows(2).all(|w| w[1] > w[0]));
+    let by_speed = json(&basepos(&[
+        "plan",
+        f,
+        "--no-map",
+        "--grid",
+        "4,8,6",
+        "--format",
+        "json",
+        "--top",
+        "50",
+        "--rank-by",
+        "speed",
+        "--speed",
+        "800",
+    ]));
+    let stds: Vec<f64> = by_speed["ranking"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["speed"]["std_mm_s"].as_f64().unwrap())
+        .collect();
+    assert!(stds.windows(2).all(|w| w[0] <= w[1]), "{stds:?}");
+    // The module against its golden file (BASEPOS_BLESS=1 writes it afresh).
+    let text = std::fs::read_to_string(&module).unwrap();
+    // The header names the command as typed, temporary paths included: checked here, and kept
+    // out of the golden file.
+    let (head, text) = text.split_once('\n').unwrap();
+    let (written_by, rest) = text.split_once('\n').unwrap();
+    assert!(written_by.starts_with(
+        "  ! Written by: basepos plan ../../data/paths/raster_strokes_along.csv --no-map"
+    ));
+    assert!(written_by.ends_with(&format!("--rapid {}", module.display())));
+    let text = format!("{head}\n{rest}");
+    let golden = repo("tests/golden/raster_strokes_along.mod");
+    if std::env::var_os("BASEPOS_BLESS").is_some() {
+        std::fs::write(&golden, &text).unwrap();
+    }
+    assert_eq!(
+        text,
+        std::fs::read_to_string(&golden).unwrap(),
+        "the RAPID module changed"
+    );
+    // Each stroke starts where the arm stands (jStart, or the joint move to its first pose):
+    // no zero-length move to it.
+    assert_eq!(text.matches("MoveL ").count(), 184 - 8);
+    assert_eq!(text.matches("MoveJ ").count(), 7);
+    assert!(text.starts_with("MODULE BasePos\n") && text.ends_with("ENDMODULE\n"));
+}
