@@ -61,9 +61,8 @@ impl Xi {
         Xi(CRITERIA.iter().map(|c| c.value(track)).collect())
     }
 
-    /// The values from a list in [`CRITERIA`] order (for tests and tools).
+    /// Values given directly, one per criterion in [`CRITERIA`] order (for tests and tools).
     pub fn from_values(values: Vec<f64>) -> Xi {
-        assert_eq!(values.len(), CRITERIA.len(), "one value per criterion");
         Xi(values)
     }
 

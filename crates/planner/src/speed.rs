@@ -516,7 +516,7 @@ mod tests {
         (
             Track {
                 joints,
-                xi: crate::criteria::Xi::from_values(vec![0.0; 3]),
+                xi: crate::criteria::Xi::from_values(vec![0.0; crate::CRITERIA.len()]),
             },
             r,
         )
