@@ -17,7 +17,7 @@ use std::ops::Range;
 use basepos_kinematics::{Joints, Model};
 use serde::Serialize;
 
-use crate::track::Order;
+use crate::path::Order;
 
 /// A joint track as the criteria see it.
 #[derive(Debug, Clone, Copy)]

@@ -5,7 +5,9 @@ use crate::criteria::Xi;
 
 /// Largest value of each criterion over the feasible set (0 for an empty set).
 pub fn maxima(xis: &[&Xi]) -> Vec<f64> {
-    let n = xis.first().map_or(crate::criteria::CRITERIA.len(), |x| x.values().len());
+    let n = xis
+        .first()
+        .map_or(crate::criteria::CRITERIA.len(), |x| x.values().len());
     let mut m = vec![0.0f64; n];
     for x in xis {
         for (t, m) in m.iter_mut().enumerate() {

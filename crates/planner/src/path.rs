@@ -11,6 +11,17 @@ use basepos_kinematics::pose::rotation_from_ypr;
 use nalgebra::{Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
 use thiserror::Error;
 
+/// Whether the poses are a path (in order, continuous within strokes) or a target set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Order {
+    /// A path: one continuous joint track per stroke (method section 6).
+    #[default]
+    Path,
+    /// A target set (a point cloud): no order and no continuity; each target is reached on its
+    /// own by any admissible configuration.
+    Targets,
+}
+
 /// A surface path point: frame F'_i in F0, z along the outward normal, x along the spray
 /// ellipse's long axis.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::criteria::{JointLimits, JointMotion, TrackView, WindUp, Xi, half_ranges, prefix_bound};
 use crate::gun::{Aims, Spray, nearest_in_branch};
+pub use crate::path::Order;
 
 /// A feasible joint track over consecutive path poses and its criteria.
 #[derive(Debug, Clone, PartialEq)]
@@ -200,17 +201,6 @@ fn pose_fault(model: &Model, q: &Joints) -> Option<Reason> {
     l[4].fit_turn(q[4])
         .is_none()
         .then_some(Reason::JointLimit(4))
-}
-
-/// Whether the poses are a path (in order, continuous within strokes) or a target set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Order {
-    /// A path: one continuous joint track per stroke (method section 6).
-    #[default]
-    Path,
-    /// A target set (a point cloud): no order and no continuity; each target is reached on its
-    /// own by any admissible configuration.
-    Targets,
 }
 
 /// Whether a solution of one target (within the joint limits, as `ik_all` gives them) is

@@ -24,6 +24,7 @@ use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+use crate::acc::Acc;
 use crate::grid::{AZIMUTH_CELLS, Grid, MAX_DIRECTION_CELLS, SphereLayout};
 
 /// Resolution of a map build.
@@ -125,45 +126,6 @@ pub fn q5_intervals(model: &Model) -> Vec<[f64; 2]> {
         .filter(|c| c[1] > c[0] && w.ok(0.5 * (c[0] + c[1])))
         .map(|c| [c[0], c[1]])
         .collect()
-}
-
-/// What the sampling collects: the packed direction bits ([`SphereLayout`]) per block and the
-/// range of `sin psi0` of the samples per block and azimuth cell (of each sample's own
-/// direction; queries look at the cells within the direction bound), in f32.
-/// Small, so that the blocks one sweep of q2 touches stay in cache.
-pub(crate) struct Acc {
-    pub(crate) bits: Vec<u64>,
-    pub(crate) umin: Vec<f32>,
-    pub(crate) umax: Vec<f32>,
-    pub(crate) samples: u64,
-}
-
-impl Acc {
-    fn new(grid: &Grid, layout: &SphereLayout) -> Acc {
-        Acc {
-            bits: vec![0; grid.blocks() * layout.words()],
-            umin: vec![f32::INFINITY; grid.blocks() * AZIMUTH_CELLS],
-            umax: vec![f32::NEG_INFINITY; grid.blocks() * AZIMUTH_CELLS],
-            samples: 0,
-        }
-    }
-
-    fn merge(mut self, other: Acc) -> Acc {
-        self.bits
-            .iter_mut()
-            .zip(&other.bits)
-            .for_each(|(a, b)| *a |= b);
-        self.umin
-            .iter_mut()
-            .zip(&other.umin)
-            .for_each(|(a, b)| *a = a.min(*b));
-        self.umax
-            .iter_mut()
-            .zip(&other.umax)
-            .for_each(|(a, b)| *a = a.max(*b));
-        self.samples += other.samples;
-        self
-    }
 }
 
 /// The map's decomposition of the chain (method section 8): the flange pose is

@@ -6,7 +6,7 @@ use std::f64::consts::{PI, TAU};
 
 use rayon::prelude::*;
 
-use crate::build::Acc;
+use crate::acc::Acc;
 use crate::grid::{
     AZIMUTH_CELLS, Grid, SphereLayout, box_dilated, direction_bound, encode_offsets,
 };

@@ -3,6 +3,7 @@
 //! the wrist margin?". It never rejects a reachable pose ([`build`] says why), so pruning the
 //! cone grid with it (as the planner's prefilter) leaves the feasible set and ranking unchanged.
 
+mod acc;
 pub mod build;
 mod dilate;
 pub mod file;

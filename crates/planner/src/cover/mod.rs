@@ -22,9 +22,11 @@
 mod bound;
 mod patches;
 mod route;
+mod search;
 mod set_cover;
-mod stations;
+mod station;
 
 pub use patches::plane_coordinates;
 pub use route::route;
-pub use stations::{Cover, CoverSettings, Station, clip, cover};
+pub use search::{Cover, CoverSettings, cover};
+pub use station::{Station, clip};

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use basepos_kinematics::Model;
 use nalgebra::Vector3;
 
-use super::stations::{CoverSettings, Found, Station, clip};
+use super::station::{Found, Station, clip};
 use crate::check::first_feasible;
 use crate::cone::{Candidate, ConeGrid};
 use crate::path::SurfacePoint;
@@ -229,7 +229,7 @@ pub(super) fn cover_path(
     points: &[SurfacePoint],
     segment: &SearchSpace,
     settings: &PlanSettings,
-    cover: &CoverSettings,
+    overlap_mm: f64,
     prefilter: Option<&dyn Prefilter>,
 ) -> Found {
     let uv = plane_coordinates(points, &segment.grid);
@@ -247,7 +247,7 @@ pub(super) fn cover_path(
         uv,
         settings,
         prefilter,
-        overlap: cover.overlap_mm.max(0.0),
+        overlap: overlap_mm.max(0.0),
         verdicts: HashMap::new(),
         found: HashMap::new(),
     };

@@ -7,7 +7,7 @@ use basepos_kinematics::{Data, Model};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-use super::stations::{Found, Station, clip};
+use super::station::{Found, Station, clip};
 use crate::cone::{Candidate, ConeGrid};
 use crate::path::SurfacePoint;
 use crate::plan::{PlanSettings, Prefilter, SearchSpace, evaluate_base, plan};

@@ -1,18 +1,9 @@
-//! The stations of a cover and how they are found: the path's patches or the target set's
-//! chosen bases, a lower bound, and the least-travel visiting order.
+//! One station of a cover: the poses it paints as a path of their own, their plan, and the
+//! base they are painted from.
 
-use std::time::Instant;
-
-use basepos_kinematics::Model;
-
-use super::bound::pool_lower_bound;
-use super::patches::cover_path;
-use super::route::route;
-use super::set_cover::cover_targets;
 use crate::cone::Candidate;
 use crate::path::SurfacePoint;
-use crate::plan::{Plan, PlanSettings, Prefilter, SearchSpace};
-use crate::track::Order;
+use crate::plan::Plan;
 use crate::track::Track;
 
 /// One station: a base and the poses it paints, with the plan of those poses.
@@ -55,28 +46,6 @@ impl Station {
     }
 }
 
-/// The answer of `cover`.
-#[derive(Debug, Clone)]
-pub struct Cover {
-    /// Stations in visiting order.
-    pub stations: Vec<Station>,
-    /// Poses no station paints (reachable from no candidate of their own grid).
-    pub uncovered: Vec<usize>,
-    /// A lower bound on the number of stations (over the pool of candidate bases).
-    pub lower_bound: usize,
-    /// Platform travel through the stations in order, mm.
-    pub travel_mm: f64,
-    /// Wall time, milliseconds.
-    pub timing_ms: f64,
-}
-
-/// Settings of `cover` beyond the plan's.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CoverSettings {
-    /// Poses within this distance of a cut (mm, in the segment's plane) belong to both sides.
-    pub overlap_mm: f64,
-}
-
 /// The poses `indices` of `points` as a path of their own: input order kept, a new stroke
 /// wherever the input skips poses or changes stroke.
 pub fn clip(points: &[SurfacePoint], indices: &[usize]) -> Vec<SurfacePoint> {
@@ -99,37 +68,6 @@ pub fn clip(points: &[SurfacePoint], indices: &[usize]) -> Vec<SurfacePoint> {
 
 /// Stations, uncovered poses and the pool of candidate bases they were drawn from.
 pub(super) type Found = (Vec<Station>, Vec<usize>, Vec<Candidate>);
-
-/// Covers `points` with the fewest stations found (see the module).
-pub fn cover(
-    model: &Model,
-    points: &[SurfacePoint],
-    settings: &PlanSettings,
-    cover: &CoverSettings,
-    prefilter: Option<&dyn Prefilter>,
-) -> Cover {
-    let t0 = Instant::now();
-    let segment = SearchSpace::new(model, points, settings);
-    let (stations, uncovered, pool) = match settings.track.order {
-        Order::Path => cover_path(model, points, &segment, settings, cover, prefilter),
-        Order::Targets => cover_targets(model, points, &segment, settings, prefilter),
-    };
-    let lower_bound = pool_lower_bound(&segment, &pool, prefilter).min(stations.len().max(1));
-    let (order, travel_mm) = route(
-        &stations
-            .iter()
-            .map(|s| s.base.position_mm)
-            .collect::<Vec<_>>(),
-    );
-    let ordered: Vec<Station> = order.iter().map(|&i| stations[i].clone()).collect();
-    Cover {
-        stations: ordered,
-        uncovered,
-        lower_bound,
-        travel_mm,
-        timing_ms: t0.elapsed().as_secs_f64() * 1e3,
-    }
-}
 
 #[cfg(test)]
 mod tests {
