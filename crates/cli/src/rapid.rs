@@ -43,6 +43,22 @@ fn num(v: f64, decimals: usize) -> String {
     }
 }
 
+/// A RAPID `pose` `[[x,y,z],[q1,q2,q3,q4]]`: mm to 3 decimals, the unit quaternion (w first)
+/// to 7.
+fn pose_text(p: &Vector3<f64>, r: &nalgebra::Rotation3<f64>) -> String {
+    let q = quaternion_wxyz(r);
+    format!(
+        "[[{},{},{}],[{},{},{},{}]]",
+        num(p.x, 3),
+        num(p.y, 3),
+        num(p.z, 3),
+        num(q[0], 7),
+        num(q[1], 7),
+        num(q[2], 7),
+        num(q[3], 7)
+    )
+}
+
 /// ABB's quarter-turn number of an axis angle: floor(q / 90 deg).
 fn quadrant(q: f64) -> i64 {
     (q.to_degrees() / 90.0).floor() as i64
@@ -93,17 +109,10 @@ impl Program<'_> {
             let other = (base * m.tcp(&self.joints[toward])).translation.vector;
             p += (p - other).try_normalize(1e-9).unwrap_or_default() * along_mm;
         }
-        let r = quaternion_wxyz(&tcp.rotation);
         let c = confdata(m, q);
         format!(
-            "  CONST robtarget {name} := [[{},{},{}],[{},{},{},{}],[{},{},{},{}],{}];",
-            num(p.x, 3),
-            num(p.y, 3),
-            num(p.z, 3),
-            num(r[0], 7),
-            num(r[1], 7),
-            num(r[2], 7),
-            num(r[3], 7),
+            "  CONST robtarget {name} := [{},[{},{},{},{}],{}];",
+            pose_text(&p, &tcp.rotation),
             c[0],
             c[1],
             c[2],
@@ -182,8 +191,6 @@ impl Program<'_> {
         let m = self.model;
         let base = Pose::from_parts(Translation3::from(self.base_mm), *m.mount());
         let tool = m.tool();
-        let tq = quaternion_wxyz(&tool.rotation);
-        let tt = tool.translation.vector;
         let mut out = String::new();
         let w = &mut out;
         let _ = writeln!(w, "MODULE {}", self.name);
@@ -202,14 +209,8 @@ impl Program<'_> {
         }
         let _ = writeln!(
             w,
-            "  PERS tooldata tGun := [TRUE,[[{},{},{}],[{},{},{},{}]],[5,[0,0,100],[1,0,0,0],0,0,0]];",
-            num(tt.x, 3),
-            num(tt.y, 3),
-            num(tt.z, 3),
-            num(tq[0], 7),
-            num(tq[1], 7),
-            num(tq[2], 7),
-            num(tq[3], 7)
+            "  PERS tooldata tGun := [TRUE,{},[5,[0,0,100],[1,0,0,0],0,0,0]];",
+            pose_text(&tool.translation.vector, &tool.rotation)
         );
         let _ = writeln!(
             w,
