@@ -43,12 +43,12 @@ fn num(v: f64, decimals: usize) -> String {
     }
 }
 
-/// A RAPID `pose` `[[x,y,z],[q1,q2,q3,q4]]`: mm to 3 decimals, the unit quaternion (w first)
-/// to 7.
+/// The two parts of a RAPID `pose`, `[x,y,z],[q1,q2,q3,q4]`: mm to 3 decimals, the unit
+/// quaternion (w first) to 7.
 fn pose_text(p: &Vector3<f64>, r: &nalgebra::Rotation3<f64>) -> String {
     let q = quaternion_wxyz(r);
     format!(
-        "[[{},{},{}],[{},{},{},{}]]",
+        "[{},{},{}],[{},{},{},{}]",
         num(p.x, 3),
         num(p.y, 3),
         num(p.z, 3),
@@ -209,7 +209,7 @@ impl Program<'_> {
         }
         let _ = writeln!(
             w,
-            "  PERS tooldata tGun := [TRUE,{},[5,[0,0,100],[1,0,0,0],0,0,0]];",
+            "  PERS tooldata tGun := [TRUE,[{}],[5,[0,0,100],[1,0,0,0],0,0,0]];",
             pose_text(&tool.translation.vector, &tool.rotation)
         );
         let _ = writeln!(
