@@ -253,3 +253,150 @@ fn a_huge_grid_is_refused_with_its_memory() {
     let o = basepos(&["plan", &scenario, "--no-map", "--platform=0,1e308,0,1,0,1"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Row 9: four first runs at once on an empty cache each built the map; now one builds under
+/// a lock, and the others wait for it and use its map.
+#[test]
+fn first_runs_at_once_build_the_map_once() {
+    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    let narrow = robot
+        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
+        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
+    let robot_file = tmp("narrow_at_once.toml", &narrow);
+    let cache = test_dir().join("at_once_cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let runs: Vec<_> = (0..4)
+        .map(|_| {
+            std::process::Command::new(env!("CARGO_BIN_EXE_basepos"))
+                .args(["plan", &scenario, "--robot", &robot_file, "--grid", "2,4,3"])
+                .env("BASEPOS_MAP_DIR", &cache)
+                .stderr(std::process::Stdio::piped())
+                .stdout(std::process::Stdio::null())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    let errs: Vec<String> = runs
+        .into_iter()
+        .map(|c| {
+            let o = c.wait_with_output().unwrap();
+            assert!(o.status.success());
+            String::from_utf8_lossy(&o.stderr).into_owned()
+        })
+        .collect();
+    let builders = errs
+        .iter()
+        .filter(|e| e.contains("building it once"))
+        .count();
+    assert_eq!(builders, 1, "{errs:?}");
+    let names: Vec<_> = std::fs::read_dir(&cache)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(names.len(), 1, "no lock or temporary left: {names:?}");
+}
+
+/// Row 8: a map build killed while it wrote left its hidden temporary forever; the next write
+/// of the same file removes the temporaries of processes that are gone (and Ctrl-C removes
+/// its own: `basepos_outfile::remove_pending`).
+#[test]
+fn a_dead_writers_temporary_is_removed_by_the_next_build() {
+    let dir = test_dir().join("stale_tmp");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let stale = dir.join(".m.bpmap.4294967295.tmp");
+    std::fs::write(&stale, vec![0u8; 1 << 20]).unwrap();
+    let other = dir.join(".other.bpmap.4294967295.tmp");
+    std::fs::write(&other, b"not ours").unwrap();
+    let out = dir.join("m.bpmap");
+    let o = basepos(&[
+        "map",
+        "build",
+        "--out",
+        out.to_str().unwrap(),
+        "--cell-mm",
+        "80",
+        "--direction-cells",
+        "16",
+        "--arm-step-deg",
+        "2",
+        "--wrist-step-deg",
+        "4",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!stale.exists() && out.exists());
+    assert!(other.exists(), "another file's temporary is left alone");
+}
+
+/// Rows 6, 7 and 11: `cover --out-dir` wrote five files before it met a read-only one, left
+/// the stale files of an earlier, larger cover, and found a regular file in the way only after
+/// the whole computation. Now every target is checked first, stale station files that cover
+/// wrote are removed (others never), and a file as the folder is refused before any work.
+#[test]
+fn cover_out_dir_is_all_or_nothing() {
+    let map = small_map();
+    let panel = repo("data/paths/panel_3200x2400.csv");
+    let dir = test_dir().join("all_or_nothing");
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let cover = |extra: &[&str]| {
+        let mut args = vec![
+            "cover",
+            panel.as_str(),
+            "--map",
+            map.as_str(),
+            "--out-dir",
+            d,
+        ];
+        args.extend(extra);
+        basepos(&args)
+    };
+    assert_eq!(cover(&[]).status.code(), Some(1));
+    let first = std::fs::read_dir(&dir).unwrap().count();
+    assert!(first >= 6, "{first}");
+    // An earlier cover's extra station, and a file of someone else with such a name.
+    std::fs::write(dir.join("station_07.csv"), "# Station 7 of 7, old\n").unwrap();
+    std::fs::write(dir.join("station_08.csv"), "my notes\n").unwrap();
+    let o = cover(&[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(!dir.join("station_07.csv").exists());
+    assert!(dir.join("station_08.csv").exists(), "not ours: kept");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("station_07.csv"));
+    // A read-only station file: refused before anything is written.
+    let module = dir.join("station_02.mod");
+    let before = std::fs::read(dir.join("station_01.csv")).unwrap();
+    std::fs::write(
+        dir.join("station_01.csv"),
+        b"# Station 1 of 2, to be replaced\n",
+    )
+    .unwrap();
+    let mut perms = std::fs::metadata(&module).unwrap().permissions();
+    perms.set_readonly(true);
+    std::fs::set_permissions(&module, perms).unwrap();
+    let o = cover(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("station_02.mod: is read-only"));
+    let untouched = std::fs::read(dir.join("station_01.csv")).unwrap();
+    assert_eq!(untouched, b"# Station 1 of 2, to be replaced\n");
+    assert_ne!(untouched, before);
+    // A regular file as the folder: refused before the work, with the reason.
+    let file = tmp("not_a_folder", "x");
+    let o = basepos(&["cover", &panel, "--map", &map, "--out-dir", &file]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is a file, not a folder"));
+    // Row 16: a missing folder for an output file is refused, not made.
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let missing = test_dir().join("nodir").join("x.csv");
+    let o = basepos(&[
+        "plan",
+        &scenario,
+        "--map",
+        &map,
+        "--joints-out",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("does not exist; create it first"));
+}

@@ -192,6 +192,9 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
     }
     let mut seg = load_segment(&a.segment)?;
     seg.settings.speed = a.speed.settings(seg.settings.speed)?;
+    if let Some(dir) = &a.out_dir {
+        prepare_out_dir(dir)?;
+    }
     let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
     let settings = CoverSettings {
         overlap_mm: a.overlap,
@@ -357,25 +360,71 @@ fn station_csv(s: &Station, rows: &Rows, comments: &str) -> String {
     csv
 }
 
-/// Writes `station_NN.csv` (the station's path, which `plan` reads with the same options),
-/// `station_NN.plan.json` (its plan) and, for a path, `station_NN.mod` for each station;
-/// returns the path files.
-fn write_stations(
+/// The `--out-dir` folder, checked before any work: made when missing (its parent must
+/// exist), refused when it is something else, and a station file in it checked writable.
+fn prepare_out_dir(dir: &Path) -> Result<()> {
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => bail!("--out-dir {}: is a file, not a folder", dir.display()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => std::fs::create_dir(dir)
+            .map_err(|e| anyhow::anyhow!("--out-dir {}: cannot be made: {e}", dir.display()))?,
+        Err(e) => bail!("--out-dir {}: {e}", dir.display()),
+    }
+    basepos_outfile::check_writable(&dir.join("station_01.csv"))
+        .map_err(|e| anyhow::anyhow!("--out-dir {e}"))
+}
+
+/// Whether `file` (a `station_NN.*` name) holds what `cover` writes there: a station path, a
+/// station plan or a station module.
+fn written_by_cover(file: &Path) -> bool {
+    let Ok(bytes) = std::fs::read(file) else {
+        return false;
+    };
+    let head = String::from_utf8_lossy(&bytes[..bytes.len().min(64)]);
+    head.starts_with("# Station ")
+        || head.starts_with("{\"best\":")
+        || head.starts_with("MODULE Station")
+}
+
+/// The station files of an earlier cover with more stations than `count`, which this cover
+/// replaces: only names `station_NN.csv`, `.plan.json` and `.mod` whose contents `cover`
+/// wrote.
+fn stale_station_files(dir: &Path, count: usize) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut stale: Vec<PathBuf> = entries
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            let number = name
+                .strip_prefix("station_")
+                .and_then(|r| r.split_once('.'))
+                .filter(|(_, ext)| matches!(*ext, "csv" | "plan.json" | "mod"))
+                .and_then(|(n, _)| n.parse::<usize>().ok());
+            number.is_some_and(|n| n > count) && written_by_cover(p)
+        })
+        .collect();
+    stale.sort();
+    stale
+}
+
+/// The files of each station: `station_NN.csv` (the station's path, which `plan` reads with
+/// the same options), `station_NN.plan.json` (its plan) and, for a path, `station_NN.mod`;
+/// with the path files.
+fn station_files(
     dir: &Path,
     a: &CoverArgs,
     seg: &Segment,
     stations: &[Station],
-) -> Result<Vec<PathBuf>> {
+) -> (Vec<(PathBuf, String)>, Vec<PathBuf>) {
     let options = plan_options(&a.segment, seg);
     let rows = Rows::of(seg);
     let command = crate::command_line();
     let source = seg.model.axes().map(|x| x.source.as_str());
     let cell = seg.settings.cell.as_deref();
-    let write = |file: &Path, text: &str| {
-        basepos_outfile::write_bytes(file, text.as_bytes())
-            .map_err(|e| anyhow::anyhow!("--out-dir {e}"))
-    };
-    let mut files = Vec::new();
+    let (mut out, mut paths) = (Vec::new(), Vec::new());
     for (k, s) in stations.iter().enumerate() {
         let name = |ext: &str| dir.join(format!("station_{:02}.{ext}", k + 1));
         let file = name("csv");
@@ -386,9 +435,9 @@ fn write_stations(
             s.poses.len(),
             shell_word(file.as_os_str()),
         );
-        write(&file, &station_csv(s, &rows, &comments))?;
+        out.push((file.clone(), station_csv(s, &rows, &comments)));
         let json = to_json(&PlanOut::new(&s.plan, 10, false, source, cell)) + "\n";
-        write(&name("plan.json"), &json)?;
+        out.push((name("plan.json"), json));
         // A path station's robot program (a target set has no order to program).
         if let (Some(track), Order::Path) = (&s.track, seg.settings.track.order) {
             let strokes = strokes_of(&s.points);
@@ -403,9 +452,46 @@ fn write_stations(
                 speed: &seg.settings.speed,
             }
             .module();
-            write(&name("mod"), &module)?;
+            out.push((name("mod"), module));
         }
-        files.push(file);
+        paths.push(file);
     }
-    Ok(files)
+    (out, paths)
+}
+
+/// Writes every station's files, all or nothing: each target is checked before the first is
+/// written, and a failure part-way removes the new files this run made. Then removes the
+/// stale station files of an earlier, larger cover (saying so). Returns the path files.
+fn write_stations(
+    dir: &Path,
+    a: &CoverArgs,
+    seg: &Segment,
+    stations: &[Station],
+) -> Result<Vec<PathBuf>> {
+    let (files, paths) = station_files(dir, a, seg, stations);
+    for (file, _) in &files {
+        basepos_outfile::check_writable(file).map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
+    }
+    let mut made = Vec::new();
+    for (file, text) in &files {
+        let existed = file.exists();
+        if let Err(e) = basepos_outfile::write_bytes(file, text.as_bytes()) {
+            for m in &made {
+                let _ = std::fs::remove_file(m);
+            }
+            bail!("--out-dir {e}; the station files this run made are removed");
+        }
+        if !existed {
+            made.push(file.clone());
+        }
+    }
+    for stale in stale_station_files(dir, stations.len()) {
+        if std::fs::remove_file(&stale).is_ok() {
+            note!(
+                "note: removed {}, left by an earlier cover with more stations",
+                stale.display()
+            );
+        }
+    }
+    Ok(paths)
 }

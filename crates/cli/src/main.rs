@@ -104,8 +104,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
     }
 }
 
+/// Exit status after Ctrl-C (128 + SIGINT), as shells report it.
+const EXIT_INTERRUPTED: i32 = 130;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Ctrl-C leaves the old files or nothing: the temporaries being written go first.
+    let _ = ctrlc::set_handler(|| {
+        basepos_outfile::remove_pending();
+        std::process::exit(EXIT_INTERRUPTED);
+    });
     std::panic::set_hook(Box::new(|info| {
         note!("error: internal error (please report it): {info}")
     }));

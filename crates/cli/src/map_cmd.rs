@@ -133,25 +133,50 @@ pub fn map_for(model: &Model, explicit: Option<&Path>) -> Result<ReachMap> {
         return Ok(ReachMap::open(p, model)?);
     }
     let path = default_map_path(model);
-    match ReachMap::open(&path, model) {
-        Ok(m) => Ok(m),
-        Err(e) => {
-            basepos_outfile::check_writable(&path).with_context(|| {
-                "the map cache cannot be written, so the map cannot be built there: set \
-                 BASEPOS_MAP_DIR to a writable folder, or build one with `basepos map build \
-                 --out FILE` and pass `--map FILE`, or plan with `--no-map`"
-            })?;
-            if path.exists() {
-                note!("note: {e}; rebuilding it");
-            } else {
-                note!(
-                    "note: no reachability map for this robot yet; building it once at {}",
-                    path.display()
-                );
-            }
-            build_with_progress(model, &BuildSettings::default(), &path)
+    loop {
+        let e = match ReachMap::open(&path, model) {
+            Ok(m) => return Ok(m),
+            Err(e) => e,
+        };
+        prepare_cache(&path)?;
+        // Programs started at once build the map once: one builds under the lock, the others
+        // wait for it and then open what it wrote.
+        let lock = basepos_outfile::lock::lock_or_wait(&path, |pid| {
+            note!("note: another basepos (process {pid}) is building the map; waiting for it")
+        })
+        .with_context(|| format!("{}: the map cache's lock", path.display()))?;
+        let basepos_outfile::lock::Locked::Held(lock) = lock else {
+            continue;
+        };
+        if let Ok(m) = ReachMap::open(&path, model) {
+            return Ok(m);
         }
+        if path.exists() {
+            note!("note: {e}; rebuilding it");
+        } else {
+            note!(
+                "note: no reachability map for this robot yet; building it once at {}",
+                path.display()
+            );
+        }
+        let map = build_with_progress(model, &BuildSettings::default(), &path);
+        drop(lock);
+        return map;
     }
+}
+
+/// The cache folder made, and the map's place in it checked writable, before any build.
+fn prepare_cache(path: &Path) -> Result<()> {
+    let hint = "the map cache cannot be written, so the map cannot be built there: set \
+                BASEPOS_MAP_DIR to a writable folder, or build one with `basepos map build \
+                --out FILE` and pass `--map FILE`, or plan with `--no-map`";
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}", dir.display()))
+            .context(hint)?;
+    }
+    basepos_outfile::check_writable(path).context(hint)?;
+    Ok(())
 }
 
 /// The reachability map as the planner's prefilter.
@@ -214,10 +239,17 @@ fn run_build(out: Option<PathBuf>, r: &Resolution, robot: &RobotOption) -> Resul
         arm_step_deg: r.arm_step_deg,
         wrist_step_deg: r.wrist_step_deg,
     };
-    let out = out.unwrap_or_else(|| default_map_path(&model));
-    if out.as_os_str() == "-" {
+    if out.as_ref().is_some_and(|o| o.as_os_str() == "-") {
         bail!("--out -: the map is a binary file; give a file name");
     }
+    let out = match out {
+        Some(out) => out,
+        None => {
+            let cached = default_map_path(&model);
+            prepare_cache(&cached)?;
+            cached
+        }
+    };
     basepos_outfile::check_writable(&out).context("--out")?;
     let map = build_with_progress(&model, &settings, &out)?;
     let s = map.stats();

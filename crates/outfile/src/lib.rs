@@ -8,13 +8,86 @@
 //!   write permission (even for root, who could otherwise replace it).
 //! - An existing file keeps its mode; a new one gets the process's default.
 //! - Errors name the path as the user typed it, never the temporary file.
+//! - Missing folders are not created: a target in a folder that does not exist is refused
+//!   with the folder named (a caller that makes its own folder, as the map cache and
+//!   `cover --out-dir` do, creates it first).
+//! - A temporary file in progress is registered, so that an interrupted program can remove it
+//!   ([`remove_pending`], called on Ctrl-C); one left by a process that died (killed) is removed
+//!   by the next write of the same target.
 #![forbid(unsafe_code)]
+
+pub mod lock;
 
 pub mod escape;
 
 use std::fs::{self, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Temporary files being written now (and lock files held), for [`remove_pending`].
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Registers `path` as in progress.
+pub(crate) fn register(path: &Path) {
+    if let Ok(mut p) = PENDING.lock() {
+        p.push(path.to_path_buf());
+    }
+}
+
+/// Forgets `path` (written or removed).
+pub(crate) fn unregister(path: &Path) {
+    if let Ok(mut p) = PENDING.lock() {
+        p.retain(|q| q != path);
+    }
+}
+
+/// Removes every temporary file being written and every lock held, for a program that is
+/// being interrupted: what it leaves is then the old files or nothing.
+pub fn remove_pending() {
+    if let Ok(mut p) = PENDING.lock() {
+        for path in p.drain(..) {
+            let _ = fs::remove_file(path);
+        }
+    }
+}
+
+/// Whether process `pid` is alive (on Linux, by `/proc`; elsewhere always assumed so).
+pub(crate) fn process_alive(pid: u32) -> bool {
+    if cfg!(target_os = "linux") {
+        Path::new(&format!("/proc/{pid}")).exists()
+    } else {
+        true
+    }
+}
+
+/// Removes the temporaries `.NAME.PID.tmp` of `target` left by processes that died.
+fn remove_stale_temporaries(target: &Path, name: &str) {
+    let Some(dir) = target.parent() else { return };
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    let prefix = format!(".{name}.");
+    for e in entries.flatten() {
+        let file = e.file_name();
+        let Some(pid) = file
+            .to_str()
+            .and_then(|f| f.strip_prefix(&prefix))
+            .and_then(|f| f.strip_suffix(".tmp"))
+            .and_then(|p| p.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if pid != std::process::id() && !process_alive(pid) {
+            let _ = fs::remove_file(e.path());
+        }
+    }
+}
 
 /// Why a file could not be written; the path is the one the caller was given.
 #[derive(Debug, thiserror::Error)]
@@ -32,6 +105,14 @@ pub enum OutFileError {
     ReadOnly {
         /// The path as given.
         path: PathBuf,
+    },
+    /// The target's folder does not exist.
+    #[error("{path}: the folder {folder} does not exist; create it first")]
+    NoFolder {
+        /// The path as given.
+        path: PathBuf,
+        /// The missing folder.
+        folder: PathBuf,
     },
     /// The link chain does not end (a loop, or more than 40 links).
     #[error("{path}: too many levels of symbolic links")]
@@ -111,23 +192,29 @@ fn io_error(path: &Path) -> impl Fn(io::Error) -> OutFileError + '_ {
 }
 
 /// The file to replace, its mode to keep if it exists, and a fresh temporary file's path
-/// beside it, with the target's folders created.
+/// beside it; the target's folder must exist.
 fn prepare(path: &Path) -> Result<(PathBuf, Option<fs::Permissions>, PathBuf), OutFileError> {
     let (target, mode) = writable_target(path)?;
-    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
-        fs::create_dir_all(dir).map_err(io_error(path))?;
+    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty())
+        && !dir.is_dir()
+    {
+        return Err(OutFileError::NoFolder {
+            path: path.to_path_buf(),
+            folder: dir.to_path_buf(),
+        });
     }
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
+    remove_stale_temporaries(&target, &name);
     let tmp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
     Ok((target, mode, tmp))
 }
 
-/// Whether a file at `path` could be written now (folders created, links followed, the same
-/// refusals as [`write_atomically`]), found by creating and removing a temporary file beside
-/// it: the check to run before a long computation whose result goes there.
+/// Whether a file at `path` could be written now (links followed, the same refusals as
+/// [`write_atomically`]), found by creating and removing a temporary file beside it: the
+/// check to run before a long computation whose result goes there.
 pub fn check_writable(path: &Path) -> Result<(), OutFileError> {
     let (_, _, probe) = prepare(path)?;
     OpenOptions::new()
@@ -139,13 +226,13 @@ pub fn check_writable(path: &Path) -> Result<(), OutFileError> {
 }
 
 /// Writes the file at `path` atomically: `fill` writes the contents into a temporary file
-/// beside the target, which then replaces it (see the crate's rules). Missing folders are
-/// created.
+/// beside the target, which then replaces it (see the crate's rules).
 pub fn write_atomically(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), OutFileError> {
     let (target, mode, tmp) = prepare(path)?;
+    register(&tmp);
     let result = (|| {
         let mut file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
         {
@@ -159,6 +246,7 @@ pub fn write_atomically(
         file.sync_all()?;
         fs::rename(&tmp, &target)
     })();
+    unregister(&tmp);
     if let Err(e) = result {
         let _ = fs::remove_file(&tmp);
         return Err(io_error(path)(e));
@@ -187,6 +275,11 @@ mod tests {
     fn writes_new_files_and_replaces_old_ones_keeping_the_mode() {
         let d = dir("plain");
         let p = d.join("sub/out.csv");
+        // A missing folder is refused, by name, and not made.
+        let e = write_bytes(&p, b"one").unwrap_err().to_string();
+        assert!(e.contains("sub does not exist; create it first"), "{e}");
+        assert!(!d.join("sub").exists());
+        fs::create_dir(d.join("sub")).unwrap();
         write_bytes(&p, b"one").unwrap();
         assert_eq!(fs::read(&p).unwrap(), b"one");
         fs::set_permissions(&p, fs::Permissions::from_mode(0o640)).unwrap();
@@ -257,9 +350,24 @@ mod tests {
     }
 
     #[test]
+    fn pending_temporaries_are_removed_on_interrupt_and_dead_ones_on_the_next_write() {
+        let d = dir("pending");
+        let tmp = d.join(".x.csv.1.tmp");
+        fs::write(&tmp, "partial").unwrap();
+        register(&tmp);
+        remove_pending();
+        assert!(!tmp.exists());
+        let dead = d.join(".x.csv.4294967295.tmp");
+        fs::write(&dead, "partial").unwrap();
+        write_bytes(&d.join("x.csv"), b"whole").unwrap();
+        assert!(!dead.exists());
+    }
+
+    #[test]
     fn check_writable_finds_an_unwritable_folder_before_any_work() {
         let d = dir("check");
-        check_writable(&d.join("cache/map.bpmap")).unwrap();
+        check_writable(&d.join("map.bpmap")).unwrap();
+        assert!(check_writable(&d.join("cache/map.bpmap")).is_err());
         let file = d.join("file");
         fs::write(&file, "").unwrap();
         let e = check_writable(&file.join("map.bpmap"))

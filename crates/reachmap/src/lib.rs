@@ -259,6 +259,7 @@ mod tests {
         let model = Model::irb5500();
         let data = build(&model, &coarse(), &|_, _| {}).unwrap();
         let dir = std::env::temp_dir().join(format!("basepos-map-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("m.bpmap");
         write_map(&data, &path).unwrap();
         let map = ReachMap::open(&path, &model).unwrap();
