@@ -99,6 +99,14 @@ pub enum MeshError {
         /// The reader's message.
         reason: String,
     },
+    /// A line of a text mesh (OBJ) is wrong.
+    #[error("line {line}: {problem}")]
+    Line {
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        problem: String,
+    },
     /// No triangles.
     #[error("the mesh has no triangles")]
     Empty,
@@ -106,7 +114,9 @@ pub enum MeshError {
     #[error("{0} triangles is more than the {MAX_TRIANGLES} supported")]
     TooManyTriangles(usize),
     /// A coordinate is NaN or infinite.
-    #[error("vertex {vertex} has a coordinate that is not a finite number ({value})")]
+    #[error(
+        "vertex {vertex} has a coordinate that is not a finite number of a plausible size ({value:e}; at most 1e9)"
+    )]
     NotFinite {
         /// 0-based vertex index.
         vertex: usize,
@@ -225,7 +235,69 @@ fn read_stl(bytes: &[u8]) -> Result<Raw, MeshError> {
     Ok((vertices, triangles))
 }
 
+/// Largest coordinate magnitude a mesh file may hold (1e9: a million km in mm): beyond it the
+/// geometry's arithmetic overflows long before a check could say why.
+const ABSURD_COORDINATE: f64 = 1e9;
+
+/// The OBJ lines the reader relies on, checked with their line numbers: each vertex three
+/// finite numbers of a sane size, each face's vertex numbers defined before it (1-based, or
+/// negative counting back).
+fn scan_obj(text: &str) -> Result<(), MeshError> {
+    let mut vertices = 0usize;
+    for (i, raw) in text.lines().enumerate() {
+        let bad = |problem: String| MeshError::Line {
+            line: i + 1,
+            problem,
+        };
+        let mut words = raw.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let values: Vec<&str> = words.take(3).collect();
+                if values.len() < 3 {
+                    return Err(bad("a vertex needs three coordinates".into()));
+                }
+                for w in values {
+                    let v: f64 = w
+                        .parse()
+                        .map_err(|_| bad(format!("`{w}` is not a number")))?;
+                    if !v.is_finite() {
+                        return Err(bad(format!("vertex coordinate {w} is not a finite number")));
+                    }
+                    if v.abs() > ABSURD_COORDINATE {
+                        return Err(bad(format!(
+                            "vertex coordinate {w} is beyond +-{ABSURD_COORDINATE:e}: not a plausible size"
+                        )));
+                    }
+                }
+                vertices += 1;
+            }
+            Some("f") => {
+                for w in words {
+                    let first = w.split('/').next().unwrap_or("");
+                    let k: i64 = first
+                        .parse()
+                        .map_err(|_| bad(format!("face vertex `{w}` is not a vertex number")))?;
+                    let index = if k < 0 { vertices as i64 + k + 1 } else { k };
+                    if index < 1 || index > vertices as i64 {
+                        return Err(bad(format!(
+                            "face refers to vertex {k}, but {vertices} are defined before it"
+                        )));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 fn read_obj(bytes: &[u8]) -> Result<Raw, MeshError> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let text = std::str::from_utf8(bytes).map_err(|_| MeshError::Unreadable {
+        format: "OBJ",
+        reason: "not UTF-8 text".into(),
+    })?;
+    scan_obj(text)?;
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: false,
@@ -281,7 +353,7 @@ fn checked(
         HashMap::with_capacity_and_hasher(vertices.len(), Default::default());
     let mut remap = Vec::with_capacity(vertices.len());
     for (i, v) in vertices.iter().enumerate() {
-        if let Some(&value) = v.iter().find(|x| !x.is_finite()) {
+        if let Some(&value) = v.iter().find(|x| x.is_nan() || x.abs() > ABSURD_COORDINATE) {
             return Err(MeshError::NotFinite { vertex: i, value });
         }
         let p = v.map(|x| x * s + 0.0);
@@ -545,7 +617,7 @@ mod tests {
         ));
         assert!(matches!(
             err(b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", MeshFormat::Obj),
-            MeshError::NotFinite { vertex: 1, .. } | MeshError::Unreadable { .. }
+            MeshError::Line { line: 2, .. }
         ));
         // A zero-area triangle among others is left out (and kept for the topology); a mesh
         // of nothing else has no surface.
@@ -586,5 +658,28 @@ mod tests {
             err(&nan, MeshFormat::Stl),
             MeshError::NotFinite { .. }
         ));
+    }
+
+    #[test]
+    fn obj_errors_name_the_line_and_the_cause() {
+        let read = |t: &str| read_mesh(t.as_bytes(), MeshFormat::Obj, MeshUnits::Millimetres);
+        let square = "v 0 0 0\nv 100 0 0\nv 0 100 0\nf 1 2 3\n";
+        assert!(read(square).is_ok());
+        assert!(
+            read(&format!("\u{feff}{square}")).is_ok(),
+            "a byte-order mark is read"
+        );
+        let e = read("v 0 0 0\nv 100 0 0\nv 0 100 0\nf 1 2 4\n").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 4: face refers to vertex 4, but 3 are defined before it"
+        );
+        let e = read("v 0 0 0\nv 1e308 0 0\nv 0 100 0\nf 1 2 3\n").unwrap_err();
+        assert!(
+            e.to_string().starts_with("line 2: vertex coordinate 1e308"),
+            "{e}"
+        );
+        let e = read("v 0 0 zero\n").unwrap_err();
+        assert_eq!(e.to_string(), "line 1: `zero` is not a number");
     }
 }
