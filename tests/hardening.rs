@@ -400,3 +400,21 @@ fn cover_out_dir_is_all_or_nothing() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("does not exist; create it first"));
 }
+
+/// Row 15: a 10 M-line CSV was read whole, memory growing without bound; more than
+/// `MAX_POSES` poses are refused as they are read, with the line.
+#[test]
+fn more_poses_than_the_limit_are_refused_with_the_line() {
+    let mut csv = String::from("x,y,z,nx,ny,nz\n");
+    for i in 0..200_001 {
+        csv.push_str(&format!("{},{},0,0,0,1\n", i % 1000, i / 1000));
+    }
+    let file = tmp("too_many.csv", &csv);
+    let o = basepos(&["plan", &file, "--no-map", "--spray", "round"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("too_many.csv:200002: more than 200000 poses"),
+        "{err}"
+    );
+}

@@ -218,6 +218,9 @@ pub const MAX_CANDIDATES: usize = 2_000_000;
 /// Memory per candidate while a plan runs, bytes (its result and a share of the search).
 pub const CANDIDATE_BYTES: usize = 256;
 
+/// Largest mesh file read, bytes (a binary STL of the most triangles is 250 MB).
+const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
+
 /// Largest standoff, cone radius or platform coordinate taken, mm (1 km).
 const ABSURD_MM: f64 = 1e6;
 
@@ -418,6 +421,12 @@ fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
         .and_then(|e| e.to_str())
         .and_then(MeshFormat::from_extension)
         .ok_or_else(|| anyhow::anyhow!("unknown mesh format: name it .stl or .obj"))?;
+    let size = std::fs::metadata(file)?.len();
+    if size > MAX_MESH_FILE_BYTES {
+        bail!(
+            "{size} bytes is more than a mesh file may hold ({MAX_MESH_FILE_BYTES}; docs/limits.md)"
+        );
+    }
     let bytes = std::fs::read(file)?;
     let mesh = read_mesh(&bytes, format, units)?;
     if let Some((first, _)) = mesh.slivers.first() {
@@ -446,6 +455,16 @@ struct SegmentFile {
 /// Reads a path file: a PCD point cloud (by its `.pcd` name or its first line) or a CSV path,
 /// in the asked unit or the format's default.
 fn read_segment_file(path: &Path, units: Option<UnitsArg>) -> Result<SegmentFile> {
+    let size = std::fs::metadata(path)
+        .with_context(|| path.display().to_string())?
+        .len();
+    let limit = basepos_planner::path::MAX_PATH_FILE_BYTES;
+    if size > limit {
+        bail!(
+            "{}: {size} bytes is more than a path file may hold ({limit}; docs/limits.md)",
+            path.display()
+        );
+    }
     let bytes = std::fs::read(path).with_context(|| path.display().to_string())?;
     let named_pcd = path
         .extension()

@@ -224,6 +224,13 @@ pub fn text_lines(text: &str) -> Vec<&str> {
     lines
 }
 
+/// Most poses a path file or point cloud may hold (docs/limits.md): past it the plan's tracks
+/// (6 joints per pose for every feasible base) outgrow the machine.
+pub const MAX_POSES: usize = 200_000;
+
+/// Largest path file read, bytes (a CSV row of 17 columns at full precision is under 400).
+pub const MAX_PATH_FILE_BYTES: u64 = 256 << 20;
+
 /// Largest |yaw|, |pitch| or |roll| taken, degrees.
 const ABSURD_ANGLE_DEG: f64 = 1e4;
 
@@ -363,6 +370,12 @@ fn parse_rows(text: &str, units: Units) -> Result<PathFile, PathError> {
             Some(k) => strokes.number(values[k], fields[k], line)?,
         };
         let position = row_position(&layout.position, &values, units, line)?;
+        if points.len() == MAX_POSES {
+            return Err(err(
+                line,
+                format!("more than {MAX_POSES} poses: split the path (docs/limits.md)"),
+            ));
+        }
         points.push(SurfacePoint {
             frame: Pose::from_parts(position, rotation),
             line,

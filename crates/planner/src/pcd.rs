@@ -13,8 +13,8 @@ use crate::path::{
 };
 use basepos_kinematics::Pose;
 
-/// More points than this is taken for a damaged header.
-pub const MAX_POINTS: usize = 10_000_000;
+/// Most points a cloud may hold: a path's limit (docs/limits.md).
+pub const MAX_POINTS: usize = crate::path::MAX_POSES;
 
 /// Whether `bytes` start like a PCD file (a `# .PCD` comment or a `VERSION`/`FIELDS` line).
 pub fn looks_like_pcd(bytes: &[u8]) -> bool {
@@ -160,7 +160,9 @@ impl RawHeader {
         if n > MAX_POINTS {
             return Err(err(
                 0,
-                format!("{n} points is more than {MAX_POINTS}: a damaged header?"),
+                format!(
+                    "{n} points is more than {MAX_POINTS} (docs/limits.md), or a damaged header"
+                ),
             ));
         }
         Ok(n)
