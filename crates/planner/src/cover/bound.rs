@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+use super::station::farthest_points;
 use crate::cone::Candidate;
 use crate::plan::{Prefilter, RejectionHint, SearchSpace, prefilter_rejection};
 
@@ -22,22 +23,7 @@ pub(super) fn pool_lower_bound(
     let n = aims.len();
     // Farthest-point samples of the flange targets' positions (base at the origin).
     let at = |i: usize| aims.flange.at(i, &Vector3::zeros()).translation.vector;
-    let mut samples = vec![0usize];
-    let mut dist: Vec<f64> = (0..n).map(|i| (at(i) - at(0)).norm()).collect();
-    while samples.len() < 48.min(n) {
-        let (far, d) = dist
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .expect("poses");
-        if *d <= 0.0 {
-            break;
-        }
-        samples.push(far);
-        for (i, d) in dist.iter_mut().enumerate() {
-            *d = d.min((at(i) - at(far)).norm());
-        }
-    }
+    let samples = farthest_points(n, 48, |i, j| (at(i) - at(j)).norm());
     // The pool bases each sample allows, as bit sets.
     let words = pool.len().div_ceil(64);
     let sets: Vec<Vec<u64>> = samples

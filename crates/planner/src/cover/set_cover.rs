@@ -7,7 +7,7 @@ use basepos_kinematics::{Data, Model};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-use super::station::{Found, Station, clip};
+use super::station::{Found, Station, clip, farthest_points};
 use crate::cone::{Candidate, ConeGrid};
 use crate::path::SurfacePoint;
 use crate::plan::{PlanSettings, Prefilter, SearchSpace, evaluate_base, plan};
@@ -29,23 +29,7 @@ fn spread(points: &[SurfacePoint], k: usize) -> Vec<usize> {
         let ((pa, na), (pb, nb)) = (key(a), key(b));
         ((pa - pb).norm_squared() + (na - nb).norm_squared()).sqrt()
     };
-    let mut chosen = vec![0];
-    let mut dist: Vec<f64> = points.iter().map(|p| d(p, &points[0])).collect();
-    while chosen.len() < k.min(points.len()) {
-        let (far, dd) = dist
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .expect("points");
-        if *dd <= 0.0 {
-            break;
-        }
-        chosen.push(far);
-        for (i, p) in points.iter().enumerate() {
-            dist[i] = dist[i].min(d(p, &points[far]));
-        }
-    }
-    chosen
+    farthest_points(points.len(), k, |i, j| d(&points[i], &points[j]))
 }
 
 /// A set of targets as bits, one word per 64 targets.

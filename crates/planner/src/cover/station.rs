@@ -69,6 +69,30 @@ pub fn clip(points: &[SurfacePoint], indices: &[usize]) -> Vec<SurfacePoint> {
 /// Stations, uncovered poses and the pool of candidate bases they were drawn from.
 pub(super) type Found = (Vec<Station>, Vec<usize>, Vec<Candidate>);
 
+/// Up to `k` of `n` items spread by farthest-point sampling from item 0 under the distance
+/// `d`: each next item is the one farthest from those chosen (the first on a tie); stops when
+/// every item coincides with a chosen one.
+pub(super) fn farthest_points(n: usize, k: usize, d: impl Fn(usize, usize) -> f64) -> Vec<usize> {
+    if n == 0 {
+        return Vec::new();
+    }
+    let mut chosen = vec![0];
+    let mut dist: Vec<f64> = (0..n).map(|i| d(i, 0)).collect();
+    while chosen.len() < k.min(n) {
+        let Some((far, &dd)) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)) else {
+            break;
+        };
+        if dd <= 0.0 {
+            break;
+        }
+        chosen.push(far);
+        for (i, di) in dist.iter_mut().enumerate() {
+            *di = di.min(d(i, far));
+        }
+    }
+    chosen
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
