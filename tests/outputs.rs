@@ -128,3 +128,21 @@ fn joints_out_is_written_safely() {
     assert!(text.starts_with("t_s,pose,q1,q2,q3,q4,q5,q6\n"), "{text}");
     assert!(!std::path::Path::new("-").exists());
 }
+
+/// `--joints-out -` puts the track on standard output and the answer on standard error, so
+/// that each stream holds one output (issue 27).
+#[test]
+fn joints_to_standard_output_move_the_answer_to_standard_error() {
+    let map = small_map();
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let o = basepos(&["plan", &scenario, "--map", &map, "--joints-out", "-"]);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some("t_s,pose,q1,q2,q3,q4,q5,q6"));
+    assert!(
+        lines.all(|l| l.split(',').all(|v| v.parse::<f64>().is_ok())),
+        "{out}"
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("best base position"));
+}

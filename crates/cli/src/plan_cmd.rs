@@ -112,11 +112,23 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         Format::Json => {
             let source = seg.model.axes().map(|a| a.source.as_str());
             let out = PlanOut::new(&p, a.top, a.all, source, cell).with_mesh_time(seg.mesh_ms);
-            say!("{}", to_json(&out))
+            summary(&a, &(to_json(&out) + "\n"));
         }
-        Format::Text => crate::emit(&text),
+        Format::Text => summary(&a, &text),
     }
     Ok(Outcome::Done)
+}
+
+/// The answer on standard output, or on standard error when a file goes to standard output
+/// (`-`), so that each stream holds one output.
+fn summary(a: &PlanArgs, text: &str) {
+    let dash = Path::new("-");
+    let files = [&a.joints_out, &a.rapid, &a.segment.report];
+    if files.iter().any(|f| f.as_deref() == Some(dash)) {
+        eprint!("{text}");
+    } else {
+        crate::emit(text);
+    }
 }
 
 /// `basepos plan --base`: one given base, scored against the grid when `--grid` is given.
