@@ -244,3 +244,15 @@ fn negative_numbers_get_our_messages() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cell size -3 mm"));
 }
+
+/// `--base -1165 -250 1546` (the values as separate words) got clap's "use -- -2" tip, which
+/// the docs say never appears; it gets our message with the `=` form of the user's values.
+#[test]
+fn negative_values_as_separate_words_get_the_equals_form() {
+    let path = repo("data/paths/scenario1_flat_1800.csv");
+    let o = basepos(&["plan", &path, "--no-map", "--base", "-1165", "-250", "1546"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("-- -"), "{err}");
+    assert!(err.contains("as --base=-1165,-250,1546"), "{err}");
+}

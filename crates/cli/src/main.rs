@@ -107,8 +107,43 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
 /// Exit status after Ctrl-C (128 + SIGINT), as shells report it.
 const EXIT_INTERRUPTED: i32 = 130;
 
+/// The arguments parsed, or clap's error; a negative number given as a separate word (which
+/// clap takes for an option and answers with a `-- -2` tip) gets our own message instead.
+fn parse() -> Cli {
+    let words: Vec<String> = std::env::args().collect();
+    Cli::try_parse_from(&words).unwrap_or_else(|e| {
+        let number = |w: &String| w.parse::<f64>().is_ok();
+        let negative = |k: usize| {
+            let w = &words[k];
+            w.len() > 1 && w.starts_with('-') && number(w) && !words[k - 1].starts_with("--")
+        };
+        let unknown = e.kind() == clap::error::ErrorKind::UnknownArgument;
+        if let (true, Some(k)) = (unknown, (2..words.len()).find(|&k| negative(k))) {
+            let at = (0..k)
+                .rev()
+                .find(|&i| words[i].starts_with("--"))
+                .unwrap_or(k - 1);
+            let values: Vec<&str> = words[at + 1..]
+                .iter()
+                .take_while(|w| number(w))
+                .map(String::as_str)
+                .collect();
+            note!(
+                "error: `{}` is a negative number given as a separate word after `{}`: give \
+                 the option's values as one word with `=`, as {}={}",
+                words[k],
+                words[at],
+                words[at],
+                values.join(",")
+            );
+            std::process::exit(i32::from(EXIT_INPUT));
+        }
+        e.exit()
+    })
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = parse();
     // Ctrl-C leaves the old files or nothing: the temporaries being written go first.
     let _ = ctrlc::set_handler(|| {
         basepos_outfile::remove_pending();
