@@ -66,7 +66,7 @@ fn cover_cuts_into_few_stations_whose_files_plan_alike() {
             );
             assert!(std::path::Path::new(&path.replace(".csv", ".plan.json")).exists());
             let module = std::fs::read_to_string(path.replace(".csv", ".mod")).unwrap();
-            assert!(module.starts_with("MODULE Station") && module.contains("MoveL p0002"));
+            assert!(module.starts_with("MODULE Station") && module.contains("MoveL p0001"));
         }
     }
     // With an overlap, poses near a cut belong to both sides.

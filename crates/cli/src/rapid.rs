@@ -128,12 +128,12 @@ impl Program<'_> {
         }
         vec![
             (
-                format!("pRunIn{:02}", k + 1),
+                format!("pRunIn{k:02}"),
                 stroke.start,
                 stroke.start + 1,
             ),
             (
-                format!("pRunOut{:02}", k + 1),
+                format!("pRunOut{k:02}"),
                 stroke.end - 1,
                 stroke.end - 2,
             ),
@@ -146,10 +146,9 @@ impl Program<'_> {
         let mut w = String::new();
         let _ = writeln!(
             w,
-            "    ! Stroke {}: poses {} to {}",
-            k + 1,
-            stroke.start + 1,
-            stroke.end
+            "    ! Stroke {k}: poses {} to {}",
+            stroke.start,
+            stroke.end - 1
         );
         let run_ups = self.run_ups(k, stroke);
         // Where the arm stands before the stroke's first painting move: jStart is pose 0.
@@ -161,8 +160,7 @@ impl Program<'_> {
             None if k > 0 => {
                 let _ = writeln!(
                     w,
-                    "    MoveJ p{:04}, v1000, z50, tGun\\WObj:=wCell;",
-                    first + 1
+                    "    MoveJ p{first:04}, v1000, z50, tGun\\WObj:=wCell;"
                 );
                 first += 1;
             }
@@ -174,11 +172,7 @@ impl Program<'_> {
             } else {
                 "z1"
             };
-            let _ = writeln!(
-                w,
-                "    MoveL p{:04}, vPaint, {zone}, tGun\\WObj:=wCell;",
-                i + 1
-            );
+            let _ = writeln!(w, "    MoveL p{i:04}, vPaint, {zone}, tGun\\WObj:=wCell;");
         }
         if let Some((name, ..)) = run_ups.get(1) {
             let _ = writeln!(w, "    MoveL {name}, vPaint, fine, tGun\\WObj:=wCell;");
@@ -232,7 +226,7 @@ impl Program<'_> {
             let _ = writeln!(
                 w,
                 "{}",
-                self.robtarget(&format!("p{:04}", i + 1), &base, q, 0.0, 0)
+                self.robtarget(&format!("p{i:04}"), &base, q, 0.0, 0)
             );
         }
         for (k, stroke) in self.strokes.iter().enumerate() {
