@@ -144,5 +144,5 @@ fn joints_to_standard_output_move_the_answer_to_standard_error() {
         lines.all(|l| l.split(',').all(|v| v.parse::<f64>().is_ok())),
         "{out}"
     );
-    assert!(String::from_utf8_lossy(&o.stderr).contains("best base position"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("best base (robot frame origin, F1)"));
 }

@@ -313,3 +313,57 @@ fn plan_builds_and_caches_the_map_on_first_use() {
     };
     assert_eq!(answer(&first), answer(&second));
 }
+
+/// The text reads on its own (issue 27): what the base position is, that a lower xi* is
+/// better, no grid index outside `--all`, `check`'s base is not ranked, the weights after
+/// collisions, a one-pose path without speed figures, and the `--base` sentence whole.
+#[test]
+fn the_text_explains_itself() {
+    let map = small_map();
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let text = |args: &[&str]| {
+        let o = basepos(args);
+        assert!(
+            o.status.code().is_some_and(|c| c < 2),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let plan = text(&["plan", &scenario, "--map", &map]);
+    assert!(
+        plan.starts_with("best base (robot frame origin, F1): "),
+        "{plan}"
+    );
+    assert!(plan.contains("xi* ranks the feasible bases: lower is better"));
+    assert!(!plan.contains("index ["), "{plan}");
+    let check = text(&["check", &scenario, "--map", &map]);
+    assert!(
+        check.contains("not ranked: `basepos plan` gives the best"),
+        "{check}"
+    );
+    let wall = repo("data/parts/booth_wall.stl");
+    let meshed = text(&["plan", &scenario, "--map", &map, "--obstacle", &wall]);
+    assert!(
+        meshed.contains("the CRITIC weights are those of the"),
+        "{meshed}"
+    );
+    let one = tmp(
+        "one_pose.csv",
+        "x,y,z,yaw,pitch,roll\n0,-1500,1000,0,90,0\n",
+    );
+    let single = text(&["plan", &one, "--no-map", "--grid", "2,4,3"]);
+    assert!(
+        single.contains("gun speed: none (no stroke has two poses"),
+        "{single}"
+    );
+    assert!(
+        !single.contains("mean 0 mm/s") && !single.contains("-0.0"),
+        "{single}"
+    );
+    let given = text(&["plan", &scenario, "--no-map", "--base=-1504.5,326.1,1173.6"]);
+    assert!(
+        given.contains("against that cone grid's feasible bases"),
+        "{given}"
+    );
+}

@@ -41,11 +41,10 @@ fn check_text(c: &SegmentCheck, seg: &Segment) -> String {
     match &c.verdict {
         Verdict::Feasible { witness, .. } => put!(
             t,
-            "feasible: base {:.1} {:.1} {:.1} mm (index {:?}) paints the whole segment ({:.1} ms)",
+            "feasible: a base at {:.1} {:.1} {:.1} mm paints the whole segment ({:.1} ms); it is the first found, not ranked: `basepos plan` gives the best",
             witness.position_mm.x,
             witness.position_mm.y,
             witness.position_mm.z,
-            witness.index,
             c.timing_ms.0
         ),
         Verdict::Infeasible { coverage: None, .. } => put!(

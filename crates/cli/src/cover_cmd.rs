@@ -249,13 +249,12 @@ fn cover_text(found: &Cover, files: &[Option<PathBuf>], poses: usize) -> String 
         let p = s.base.position_mm;
         put!(
             t,
-            "  station {:>2}: {:>4} poses  base {:.1} {:.1} {:.1} mm  index {:?}  xi* {}{}",
+            "  station {:>2}: {:>4} poses  base {:.1} {:.1} {:.1} mm  xi* {}{}",
             k + 1,
             s.poses.len(),
             p.x,
             p.y,
             p.z,
-            s.base.index,
             s.xi_star.map_or("-".into(), |x| format!("{x:.4}")),
             f.as_ref()
                 .map_or(String::new(), |f| format!("  {}", f.display()))

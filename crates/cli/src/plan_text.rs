@@ -14,6 +14,16 @@ use crate::segment::Segment;
 pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
     let cell = seg.settings.cell.as_deref();
     let mut s = best_text(p, cell);
+    let moves = basepos_planner::plan::strokes_of(&seg.points)
+        .iter()
+        .any(|r| r.len() > 1);
+    let is_path = seg.settings.track.order == basepos_planner::Order::Path;
+    if let (Some(_), Some(_), true, false) = (p.best(), seg.model.axes(), is_path, moves) {
+        put!(
+            s,
+            "gun speed: none (no stroke has two poses to move between)"
+        );
+    }
     match &p.normalisation {
         Some(n) => put!(s, "weights  {}", numbered("w", &n.weights)),
         None => put!(s, "weights  none (no feasible candidate)"),
@@ -30,16 +40,23 @@ pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
         cell.map_or(String::new(), |_| format!("collision {}, ", c.collision)),
         c.feasible
     );
+    if c.collision > 0 {
+        put!(
+            s,
+            "the collisions took {} candidates: the criteria's maxima and the CRITIC weights are those of the {} that remain",
+            c.collision,
+            c.feasible
+        );
+    }
     for (rank, b) in p.ranked().take(top).enumerate() {
         let pos = b.candidate.position_mm;
         put!(
             s,
-            "  #{:<3} {:>9.1} {:>9.1} {:>9.1} mm  index {:?}  xi* {:.4}",
+            "  #{:<3} {:>9.1} {:>9.1} {:>9.1} mm  xi* {:.4}",
             rank + 1,
             pos.x,
             pos.y,
             pos.z,
-            b.candidate.index,
             b.feasible.xi_star
         );
     }
@@ -71,19 +88,19 @@ fn numbered(prefix: &str, values: &[f64]) -> String {
 fn best_text(p: &Plan, cell: Option<&Cell>) -> String {
     let mut s = String::new();
     let Some(b) = p.best() else {
-        put!(s, "best base position: none feasible");
+        put!(s, "best base (robot frame origin, F1): none feasible");
         return s;
     };
     let pos = b.candidate.position_mm;
     put!(
         s,
-        "best base position: {:.1} {:.1} {:.1} mm  index {:?}  xi* {:.4}",
+        "best base (robot frame origin, F1): {:.1} {:.1} {:.1} mm  xi* {:.4}",
         pos.x,
         pos.y,
         pos.z,
-        b.candidate.index,
         b.feasible.xi_star
     );
+    put!(s, "xi* ranks the feasible bases: lower is better");
     put!(
         s,
         "criteria {}",
@@ -265,7 +282,7 @@ pub fn given_base_text(given: &Assessed, grid: Option<&Plan>, cell: Option<&Cell
         }
         (None, _) if given.track.is_ok() => put!(
             s,
-            "no xi*: it needs a feasible set to normalise against; give --grid K,L,Q to use a cone grid's"
+            "no xi*: xi* compares a base with a feasible set; give --grid K,L,Q to score this base against that cone grid's feasible bases"
         ),
         _ => {}
     }

@@ -127,16 +127,8 @@ impl Program<'_> {
             return Vec::new();
         }
         vec![
-            (
-                format!("pRunIn{k:02}"),
-                stroke.start,
-                stroke.start + 1,
-            ),
-            (
-                format!("pRunOut{k:02}"),
-                stroke.end - 1,
-                stroke.end - 2,
-            ),
+            (format!("pRunIn{k:02}"), stroke.start, stroke.start + 1),
+            (format!("pRunOut{k:02}"), stroke.end - 1, stroke.end - 2),
         ]
     }
 
@@ -158,10 +150,7 @@ impl Program<'_> {
                 let _ = writeln!(w, "    MoveJ {name}, v1000, z10, tGun\\WObj:=wCell;");
             }
             None if k > 0 => {
-                let _ = writeln!(
-                    w,
-                    "    MoveJ p{first:04}, v1000, z50, tGun\\WObj:=wCell;"
-                );
+                let _ = writeln!(w, "    MoveJ p{first:04}, v1000, z50, tGun\\WObj:=wCell;");
                 first += 1;
             }
             None => first += 1,

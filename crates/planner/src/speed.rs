@@ -457,7 +457,7 @@ impl Totals {
 
 /// The gun's speed along `track` (of a segment with `strokes`) at programmed speed
 /// `programmed_mm_s`, with a run-up of `run_up_mm` before and after each stroke; `None` when
-/// the robot file gives no axis limits.
+/// the robot file gives no axis limits, or when no stroke has two poses to move between.
 pub fn simulate(
     model: &Model,
     strokes: &[Range<usize>],
@@ -466,6 +466,9 @@ pub fn simulate(
     run_up_mm: f64,
 ) -> Option<SpeedProfile> {
     let axes = model.axes()?;
+    if strokes.iter().all(|s| s.len() < 2) {
+        return None;
+    }
     let v2 = programmed_mm_s * programmed_mm_s;
     let mut data = Data::default();
     let mut totals = Totals::default();
