@@ -146,3 +146,32 @@ fn joints_to_standard_output_move_the_answer_to_standard_error() {
     );
     assert!(String::from_utf8_lossy(&o.stderr).contains("best base (robot frame origin, F1)"));
 }
+
+/// Every writing option is checked before any work (issue 27): a report, a module or a track
+/// into a folder that does not exist is refused at once, naming the option.
+#[test]
+fn output_targets_are_checked_before_any_work() {
+    let map = small_map();
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let bad = test_dir().join("no_such_folder").join("out");
+    let bad = bad.to_str().unwrap();
+    for (command, option) in [
+        ("plan", "--report"),
+        ("plan", "--rapid"),
+        ("plan", "--joints-out"),
+        ("check", "--report"),
+        ("cover", "--report"),
+    ] {
+        let o = basepos(&[command, &scenario, "--map", &map, option, bad]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{command} {option}: {err}");
+        assert!(
+            err.contains(option) && err.contains("does not exist"),
+            "{err}"
+        );
+        assert!(
+            o.stdout.is_empty(),
+            "{command} {option}: no answer was worked out"
+        );
+    }
+}

@@ -13,6 +13,7 @@ use crate::{Format, Outcome};
 
 /// Runs `basepos check`.
 pub fn run(a: SegmentArgs) -> Result<Outcome> {
+    crate::check_outputs(&[("--report", a.report.as_deref())])?;
     let seg = load_segment(&a)?;
     let prefilter = prefilter_for(&seg.model, a.map.as_deref(), false)?;
     let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);

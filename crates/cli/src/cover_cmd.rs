@@ -190,6 +190,7 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
             a.overlap
         );
     }
+    crate::check_outputs(&[("--report", a.segment.report.as_deref())])?;
     let mut seg = load_segment(&a.segment)?;
     seg.settings.speed = a.speed.settings(seg.settings.speed)?;
     if let Some(dir) = &a.out_dir {

@@ -177,6 +177,18 @@ pub fn emit(text: &str) {
     }
 }
 
+/// Checks, before any work, that each output file the user named (`option`, path) can be
+/// written (`-`, standard output, always can), so that a long computation's answer is not
+/// lost to a bad target found at its end.
+pub fn check_outputs(outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
+    for (option, path) in outputs {
+        if let Some(p) = path.filter(|p| p.as_os_str() != "-") {
+            basepos_outfile::check_writable(p).map_err(|e| anyhow::anyhow!("{option} {e}"))?;
+        }
+    }
+    Ok(())
+}
+
 /// Writes a text output file the user named (`option` FILE): `-` is standard output; any other
 /// path is written atomically by the rules of `basepos_outfile`.
 pub fn write_output(path: &Path, option: &str, text: &str) -> anyhow::Result<()> {

@@ -76,6 +76,11 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     if a.base.is_some() && a.segment.report.is_some() {
         bail!("--report shows a search of the cone grid; it does not go with --base");
     }
+    crate::check_outputs(&[
+        ("--rapid", a.rapid.as_deref()),
+        ("--joints-out", a.joints_out.as_deref()),
+        ("--report", a.segment.report.as_deref()),
+    ])?;
     let seg = plan_segment(&a)?;
     if let Some(text) = &a.base {
         return run_given_base(&a, &seg, text);
