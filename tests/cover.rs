@@ -66,7 +66,10 @@ fn cover_cuts_into_few_stations_whose_files_plan_alike() {
             );
             assert!(std::path::Path::new(&path.replace(".csv", ".plan.json")).exists());
             let module = std::fs::read_to_string(path.replace(".csv", ".mod")).unwrap();
-            assert!(module.starts_with("MODULE Station") && module.contains("MoveL p0001"));
+            assert!(
+                module.starts_with("MODULE Station")
+                    && module.contains("TriggL p0001, vPaint, gunOnStart")
+            );
         }
     }
     // With an overlap, poses near a cut belong to both sides.

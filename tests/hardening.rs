@@ -107,9 +107,12 @@ fn names_with_newlines_reach_no_written_file_raw() {
         "ENDMODULE",
         "PERS ",
         "CONST ",
+        "VAR triggdata ",
         "PROC main()",
         "ENDPROC",
         "Move",
+        "TriggL ",
+        "TriggIO ",
     ];
     for line in text.lines() {
         assert!(

@@ -98,7 +98,12 @@ fn plan_reports_gun_speed_and_writes_rapid() {
     );
     // Each stroke starts where the arm stands (jStart, or the joint move to its first pose):
     // no zero-length move to it.
-    assert_eq!(text.matches("MoveL ").count(), 184 - 8);
+    // 8 strokes of 23 poses: the arm stands at each stroke's first pose; the gun goes on as
+    // the first painting move starts and off at the last pose (two TriggL per stroke).
+    assert_eq!(text.matches("TriggL ").count(), 16);
+    assert_eq!(text.matches("MoveL ").count(), 184 - 8 * 3);
+    assert_eq!(text.matches("gunOnStart, z1").count(), 8);
+    assert_eq!(text.matches("gunOff, fine").count(), 8);
     assert_eq!(text.matches("MoveJ ").count(), 7);
     assert!(text.starts_with("MODULE BasePos\n") && text.ends_with("ENDMODULE\n"));
 }

@@ -17,8 +17,8 @@ pieces = ["\n", "\r", "\r\n", "ENDMODULE", "MODULE evil", "PROC main()", "ENDPRO
           "\\", "!", ";", "\t", "\x1b[2J", "\x7f", "\u2028", "\u2029", "\u0085", "é", " ",
           "MoveL p0001, v1000, fine, tool0;", "$HOME", "`ls`", "*"]
 paths = ["raster_strokes_along.csv", "scenario1_flat_1800.csv", "raster_strokes_travel.csv"]
-code = re.compile(r"^\s*(!|MODULE |ENDMODULE$|PERS |CONST |PROC main\(\)$|ENDPROC$|"
-                  r"MoveAbsJ |MoveJ |MoveL )")
+code = re.compile(r"^\s*(!|MODULE |ENDMODULE$|PERS |CONST |VAR triggdata |PROC main\(\)$|"
+                  r"ENDPROC$|MoveAbsJ |MoveJ |MoveL |TriggL |TriggIO )")
 
 def hostile_name():
     name = "".join(rng.choice(pieces) for _ in range(rng.randint(1, 6)))

@@ -5,6 +5,9 @@ MODULE BasePos
   PERS tooldata tGun := [TRUE,[[0.000,0.000,250.000],[1.0000000,0.0000000,0.0000000,0.0000000]],[5,[0,0,100],[1,0,0,0],0,0,0]];
   PERS wobjdata wCell := [FALSE,TRUE,"",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];
   CONST speeddata vPaint := [800.0,500,5000,1000];
+  VAR triggdata gunOnStart;
+  VAR triggdata gunOn;
+  VAR triggdata gunOff;
   CONST jointtarget jStart := [[-39.6253,17.1868,49.0966,78.7331,18.5854,61.3416],[-1699.70,-112.50,1173.01,9E9,9E9,9E9]];
   CONST robtarget p0000 := [[-904.728,-776.129,1010.214],[0.0227513,0.9996964,0.0002152,0.0094541],[-1,0,0,0],[-1699.70,-112.50,1173.01,9E9,9E9,9E9]];
   CONST robtarget p0001 := [[-827.106,-778.589,1012.447],[0.0178331,0.9996816,0.0003184,0.0178481],[-1,0,0,0],[-1699.70,-112.50,1173.01,9E9,9E9,9E9]];
@@ -192,8 +195,11 @@ MODULE BasePos
   CONST robtarget p0183 := [[-904.728,776.129,1010.214],[0.0227513,-0.9996964,0.0002152,-0.0094541],[0,-4,1,0],[-1699.70,-112.50,1173.01,9E9,9E9,9E9]];
   PROC main()
     MoveAbsJ jStart\NoEOffs, v1000, fine, tGun\WObj:=wCell;
+    TriggIO gunOnStart, 0\Start\DOp:=doGunOn, 1;
+    TriggIO gunOn, 0\DOp:=doGunOn, 1;
+    TriggIO gunOff, 0\DOp:=doGunOn, 0;
     ! Stroke 0: poses 0 to 22
-    MoveL p0001, vPaint, z1, tGun\WObj:=wCell;
+    TriggL p0001, vPaint, gunOnStart, z1, tGun\WObj:=wCell;
     MoveL p0002, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0003, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0004, vPaint, z1, tGun\WObj:=wCell;
@@ -214,10 +220,10 @@ MODULE BasePos
     MoveL p0019, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0020, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0021, vPaint, z1, tGun\WObj:=wCell;
-    MoveL p0022, vPaint, fine, tGun\WObj:=wCell;
+    TriggL p0022, vPaint, gunOff, fine, tGun\WObj:=wCell;
     ! Stroke 1: poses 23 to 45
-    MoveJ p0023, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0024, vPaint, z1, tGun\WObj:=wCell;
+    MoveJ p0023, v1000, fine, tGun\WObj:=wCell;
+    TriggL p0024, vPaint, gunOnStart, z1, tGun\WObj:=wCell;
     MoveL p0025, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0026, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0027, vPaint, z1, tGun\WObj:=wCell;
@@ -238,10 +244,10 @@ MODULE BasePos
     MoveL p0042, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0043, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0044, vPaint, z1, tGun\WObj:=wCell;
-    MoveL p0045, vPaint, fine, tGun\WObj:=wCell;
+    TriggL p0045, vPaint, gunOff, fine, tGun\WObj:=wCell;
     ! Stroke 2: poses 46 to 68
-    MoveJ p0046, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0047, vPaint, z1, tGun\WObj:=wCell;
+    MoveJ p0046, v1000, fine, tGun\WObj:=wCell;
+    TriggL p0047, vPaint, gunOnStart, z1, tGun\WObj:=wCell;
     MoveL p0048, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0049, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0050, vPaint, z1, tGun\WObj:=wCell;
@@ -262,10 +268,10 @@ MODULE BasePos
     MoveL p0065, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0066, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0067, vPaint, z1, tGun\WObj:=wCell;
-    MoveL p0068, vPaint, fine, tGun\WObj:=wCell;
+    TriggL p0068, vPaint, gunOff, fine, tGun\WObj:=wCell;
     ! Stroke 3: poses 69 to 91
-    MoveJ p0069, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0070, vPaint, z1, tGun\WObj:=wCell;
+    MoveJ p0069, v1000, fine, tGun\WObj:=wCell;
+    TriggL p0070, vPaint, gunOnStart, z1, tGun\WObj:=wCell;
     MoveL p0071, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0072, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0073, vPaint, z1, tGun\WObj:=wCell;
@@ -286,10 +292,10 @@ MODULE BasePos
     MoveL p0088, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0089, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0090, vPaint, z1, tGun\WObj:=wCell;
-    MoveL p0091, vPaint, fine, tGun\WObj:=wCell;
+    TriggL p0091, vPaint, gunOff, fine, tGun\WObj:=wCell;
     ! Stroke 4: poses 92 to 114
-    MoveJ p0092, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0093, vPaint, z1, tGun\WObj:=wCell;
+    MoveJ p0092, v1000, fine, tGun\WObj:=wCell;
+    TriggL p0093, vPaint, gunOnStart, z1, tGun\WObj:=wCell;
     MoveL p0094, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0095, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0096, vPaint, z1, tGun\WObj:=wCell;
@@ -310,10 +316,10 @@ MODULE BasePos
     MoveL p0111, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0112, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0113, vPaint, z1, tGun\WObj:=wCell;
-    MoveL p0114, vPaint, fine, tGun\WObj:=wCell;
+    TriggL p0114, vPaint, gunOff, fine, tGun\WObj:=wCell;
     ! Stroke 5: poses 115 to 137
-    MoveJ p0115, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0116, vPaint, z1, tGun\WObj:=wCell;
+    MoveJ p0115, v1000, fine, tGun\WObj:=wCell;
+    TriggL p0116, vPaint, gunOnStart, z1, tGun\WObj:=wCell;
     MoveL p0117, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0118, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0119, vPaint, z1, tGun\WObj:=wCell;
@@ -334,10 +340,10 @@ MODULE BasePos
     MoveL p0134, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0135, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0136, vPaint, z1, tGun\WObj:=wCell;
-    MoveL p0137, vPaint, fine, tGun\WObj:=wCell;
+    TriggL p0137, vPaint, gunOff, fine, tGun\WObj:=wCell;
     ! Stroke 6: poses 138 to 160
-    MoveJ p0138, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0139, vPaint, z1, tGun\WObj:=wCell;
+    MoveJ p0138, v1000, fine, tGun\WObj:=wCell;
+    TriggL p0139, vPaint, gunOnStart, z1, tGun\WObj:=wCell;
     MoveL p0140, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0141, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0142, vPaint, z1, tGun\WObj:=wCell;
@@ -358,10 +364,10 @@ MODULE BasePos
     MoveL p0157, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0158, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0159, vPaint, z1, tGun\WObj:=wCell;
-    MoveL p0160, vPaint, fine, tGun\WObj:=wCell;
+    TriggL p0160, vPaint, gunOff, fine, tGun\WObj:=wCell;
     ! Stroke 7: poses 161 to 183
-    MoveJ p0161, v1000, z50, tGun\WObj:=wCell;
-    MoveL p0162, vPaint, z1, tGun\WObj:=wCell;
+    MoveJ p0161, v1000, fine, tGun\WObj:=wCell;
+    TriggL p0162, vPaint, gunOnStart, z1, tGun\WObj:=wCell;
     MoveL p0163, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0164, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0165, vPaint, z1, tGun\WObj:=wCell;
@@ -382,6 +388,6 @@ MODULE BasePos
     MoveL p0180, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0181, vPaint, z1, tGun\WObj:=wCell;
     MoveL p0182, vPaint, z1, tGun\WObj:=wCell;
-    MoveL p0183, vPaint, fine, tGun\WObj:=wCell;
+    TriggL p0183, vPaint, gunOff, fine, tGun\WObj:=wCell;
   ENDPROC
 ENDMODULE

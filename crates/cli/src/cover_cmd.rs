@@ -39,6 +39,8 @@ pub struct CoverArgs {
     pub out_dir: Option<PathBuf>,
     #[command(flatten)]
     pub speed: SpeedArg,
+    #[command(flatten)]
+    pub rapid_options: crate::rapid::RapidArg,
 }
 
 /// A station's base.
@@ -450,6 +452,7 @@ fn station_files(
                 joints: &track.joints,
                 strokes: &strokes,
                 speed: &seg.settings.speed,
+                gun_signal: &a.rapid_options.gun_signal,
             }
             .module();
             out.push((name("mod"), module));

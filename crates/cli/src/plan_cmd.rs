@@ -32,6 +32,8 @@ pub struct PlanArgs {
     pub all: bool,
     #[command(flatten)]
     pub speed: SpeedArg,
+    #[command(flatten)]
+    pub rapid_options: crate::rapid::RapidArg,
     /// Rank the feasible bases by xi* (the paper's) or by the deviation of the gun speed (then
     /// xi*).
     #[arg(long, value_enum, default_value = "xi")]
@@ -169,7 +171,8 @@ type Planned<'a> = (&'a Vector3<f64>, &'a Track, Option<&'a SpeedProfile>);
 /// `--rapid` and `--joints-out` for the planned base, or a note that there is none.
 fn write_files(a: &PlanArgs, seg: &Segment, planned: Option<Planned>) -> Result<()> {
     if let Some(out) = &a.rapid {
-        write_rapid(out, seg, planned.map(|(b, t, _)| (b, t)))?;
+        let signal = &a.rapid_options.gun_signal;
+        write_rapid(out, seg, signal, planned.map(|(b, t, _)| (b, t)))?;
     }
     if let Some(out) = &a.joints_out {
         match planned {
@@ -195,7 +198,12 @@ fn track_csv(track: &Track, speed: Option<&SpeedProfile>) -> String {
 }
 
 /// Writes the RAPID module of `track` from `base_mm` to `out`, or says why not.
-fn write_rapid(out: &Path, seg: &Segment, planned: Option<(&Vector3<f64>, &Track)>) -> Result<()> {
+fn write_rapid(
+    out: &Path,
+    seg: &Segment,
+    gun_signal: &str,
+    planned: Option<(&Vector3<f64>, &Track)>,
+) -> Result<()> {
     let Some((base_mm, track)) = planned else {
         note!(
             "note: no feasible base, so no program: nothing written to {}",
@@ -216,6 +224,7 @@ fn write_rapid(out: &Path, seg: &Segment, planned: Option<(&Vector3<f64>, &Track
         joints: &track.joints,
         strokes: &strokes,
         speed: &seg.settings.speed,
+        gun_signal,
     }
     .module();
     write_output(out, "--rapid", &module)

@@ -12,6 +12,29 @@ use basepos_outfile::escape::one_line;
 use basepos_planner::plan::SpeedSettings;
 use nalgebra::{Translation3, Vector3};
 
+/// The options of the RAPID modules that `plan --rapid` and `cover --out-dir` write.
+#[derive(clap::Args)]
+pub struct RapidArg {
+    /// The digital output that switches the gun on (1) and off (0), a RAPID identifier.
+    #[arg(long = "rapid-gun-signal", default_value = "doGunOn", value_name = "NAME", value_parser = identifier)]
+    pub gun_signal: String,
+}
+
+/// A RAPID identifier: a letter, then letters, digits or `_`, at most 32 characters.
+fn identifier(text: &str) -> Result<String, String> {
+    let ok = text.len() <= 32
+        && text.starts_with(|c: char| c.is_ascii_alphabetic())
+        && text.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if ok {
+        Ok(text.to_string())
+    } else {
+        Err(format!(
+            "`{}` is not a RAPID identifier (a letter, then letters, digits or _, at most 32)",
+            one_line(text)
+        ))
+    }
+}
+
 /// What a module is written from.
 pub struct Program<'a> {
     /// The module's name (a RAPID identifier).
@@ -28,6 +51,8 @@ pub struct Program<'a> {
     pub strokes: &'a [Range<usize>],
     /// The programmed painting speed and the run-up.
     pub speed: &'a SpeedSettings,
+    /// The digital output that switches the gun (a RAPID identifier).
+    pub gun_signal: &'a str,
 }
 
 /// A RAPID number: fixed decimals without a negative zero.
@@ -133,38 +158,63 @@ impl Program<'_> {
     }
 
     /// The moves of stroke `k`: to its start (a joint move between strokes, the run-in with a
-    /// run-up), through its poses at the painting speed, and out along the run-up.
+    /// run-up), through its poses at the painting speed with the gun switched on at the first
+    /// pose and off at the last (`TriggL` with the `TriggIO` events of `main`), and out along
+    /// the run-up.
     fn stroke_moves(&self, k: usize, stroke: &Range<usize>) -> String {
         let mut w = String::new();
-        let _ = writeln!(
-            w,
-            "    ! Stroke {k}: poses {} to {}",
-            stroke.start,
-            stroke.end - 1
-        );
+        let (start, last) = (stroke.start, stroke.end - 1);
+        let _ = writeln!(w, "    ! Stroke {k}: poses {start} to {last}");
+        let tool = "tGun\\WObj:=wCell";
+        if start == last {
+            let _ = writeln!(w, "    ! one pose: no motion to paint along");
+            return w;
+        }
         let run_ups = self.run_ups(k, stroke);
-        // Where the arm stands before the stroke's first painting move: jStart is pose 0.
-        let mut first = stroke.start;
+        let out_zone = if run_ups.is_empty() { "fine" } else { "z1" };
+        let last_trigg = |w: &mut String| {
+            let _ = writeln!(
+                w,
+                "    TriggL p{last:04}, vPaint, gunOff, {out_zone}, {tool};"
+            );
+        };
         match run_ups.first() {
+            // The run-in with the gun off, then on as the gun reaches the first pose.
             Some((name, ..)) => {
-                let _ = writeln!(w, "    MoveJ {name}, v1000, z10, tGun\\WObj:=wCell;");
+                let _ = writeln!(w, "    MoveJ {name}, v1000, z10, {tool};");
+                let _ = writeln!(w, "    TriggL p{start:04}, vPaint, gunOn, z1, {tool};");
             }
-            None if k > 0 => {
-                let _ = writeln!(w, "    MoveJ p{first:04}, v1000, z50, tGun\\WObj:=wCell;");
-                first += 1;
+            // The arm stands at the first pose (jStart, or a joint move there): the gun goes
+            // on as the first painting move starts.
+            None => {
+                if k > 0 {
+                    let _ = writeln!(w, "    MoveJ p{start:04}, v1000, fine, {tool};");
+                }
+                if start + 1 == last {
+                    let _ = writeln!(
+                        w,
+                        "    TriggL p{last:04}, vPaint, gunOnStart\\T2:=gunOff, {out_zone}, {tool};"
+                    );
+                    return w;
+                }
+                let _ = writeln!(
+                    w,
+                    "    TriggL p{:04}, vPaint, gunOnStart, z1, {tool};",
+                    start + 1
+                );
             }
-            None => first += 1,
         }
-        for i in first..stroke.end {
-            let zone = if i + 1 == stroke.end && run_ups.is_empty() {
-                "fine"
-            } else {
-                "z1"
-            };
-            let _ = writeln!(w, "    MoveL p{i:04}, vPaint, {zone}, tGun\\WObj:=wCell;");
+        let from = if run_ups.is_empty() {
+            start + 2
+        } else {
+            start + 1
+        };
+        for i in from..last {
+            let _ = writeln!(w, "    MoveL p{i:04}, vPaint, z1, {tool};");
         }
+        last_trigg(&mut w);
         if let Some((name, ..)) = run_ups.get(1) {
-            let _ = writeln!(w, "    MoveL {name}, vPaint, fine, tGun\\WObj:=wCell;");
+            let _ = writeln!(w, "    MoveL {name}, vPaint, fine, {tool};");
         }
         w
     }
@@ -201,6 +251,9 @@ impl Program<'_> {
         );
         let v = num(self.speed.programmed_mm_s, 1);
         let _ = writeln!(w, "  CONST speeddata vPaint := [{v},500,5000,1000];");
+        let _ = writeln!(w, "  VAR triggdata gunOnStart;");
+        let _ = writeln!(w, "  VAR triggdata gunOn;");
+        let _ = writeln!(w, "  VAR triggdata gunOff;");
         let q0 = &self.joints[0];
         let _ = writeln!(
             w,
@@ -233,6 +286,12 @@ impl Program<'_> {
             w,
             "    MoveAbsJ jStart\\NoEOffs, v1000, fine, tGun\\WObj:=wCell;"
         );
+        // The spray: on at the start of a move (gunOnStart) or at its end (gunOn, after a
+        // run-in), off at the end of a stroke's last move.
+        let sig = self.gun_signal;
+        let _ = writeln!(w, "    TriggIO gunOnStart, 0\\Start\\DOp:={sig}, 1;");
+        let _ = writeln!(w, "    TriggIO gunOn, 0\\DOp:={sig}, 1;");
+        let _ = writeln!(w, "    TriggIO gunOff, 0\\DOp:={sig}, 0;");
         for (k, stroke) in self.strokes.iter().enumerate() {
             w.push_str(&self.stroke_moves(k, stroke));
         }
