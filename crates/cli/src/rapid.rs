@@ -1,7 +1,8 @@
 //! A robot program for a planned base: an ABB RAPID module (docs/rapid.md). The base position
 //! goes into the rail's three external axes; a `MoveAbsJ` goes to the first pose's joints; each
-//! stroke is a `MoveL` sequence through robtargets (TCP in the cell frame, this model's
-//! configuration as `confdata`), joined by `MoveJ` transitions. Plain text: no crate needed.
+//! stroke is a `TriggL`/`MoveL` sequence through robtargets (TCP in the cell frame, this
+//! model's configuration as `confdata`) that switches the gun on at its first pose and off at
+//! its last, joined by `MoveJ` transitions with the gun off. Plain text: no crate needed.
 
 use std::fmt::Write as _;
 use std::ops::Range;
