@@ -314,20 +314,7 @@ fn a_dead_writers_temporary_is_removed_by_the_next_build() {
     let other = dir.join(".other.bpmap.4294967295.tmp");
     std::fs::write(&other, b"not ours").unwrap();
     let out = dir.join("m.bpmap");
-    let o = basepos(&[
-        "map",
-        "build",
-        "--out",
-        out.to_str().unwrap(),
-        "--cell-mm",
-        "80",
-        "--direction-cells",
-        "16",
-        "--arm-step-deg",
-        "2",
-        "--wrist-step-deg",
-        "4",
-    ]);
+    let o = build_small_map(out.to_str().unwrap());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!stale.exists() && out.exists());
     assert!(other.exists(), "another file's temporary is left alone");

@@ -34,6 +34,24 @@ pub fn basepos_with(args: &[&str], env: &[(&str, &str)]) -> Output {
         .expect("runs")
 }
 
+/// `basepos map build` of a small map (coarse resolution, same guarantee) to `out`.
+pub fn build_small_map(out: &str) -> Output {
+    basepos(&[
+        "map",
+        "build",
+        "--out",
+        out,
+        "--cell-mm",
+        "80",
+        "--direction-cells",
+        "16",
+        "--arm-step-deg",
+        "2",
+        "--wrist-step-deg",
+        "4",
+    ])
+}
+
 /// A small map (coarse resolution, same guarantee), built once per test run.
 pub fn small_map() -> String {
     static MAP: std::sync::OnceLock<String> = std::sync::OnceLock::new();
@@ -42,20 +60,7 @@ pub fn small_map() -> String {
             .join("small.bpmap")
             .to_string_lossy()
             .into_owned();
-        let o = basepos(&[
-            "map",
-            "build",
-            "--out",
-            &out,
-            "--cell-mm",
-            "80",
-            "--direction-cells",
-            "16",
-            "--arm-step-deg",
-            "2",
-            "--wrist-step-deg",
-            "4",
-        ]);
+        let o = build_small_map(&out);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         out
     })
