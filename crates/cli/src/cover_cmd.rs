@@ -453,6 +453,7 @@ fn station_files(
                 strokes: &strokes,
                 speed: &seg.settings.speed,
                 gun_signal: &a.rapid_options.gun_signal,
+                base_in: a.rapid_options.rapid_base,
             }
             .module();
             out.push((name("mod"), module));

@@ -171,8 +171,7 @@ type Planned<'a> = (&'a Vector3<f64>, &'a Track, Option<&'a SpeedProfile>);
 /// `--rapid` and `--joints-out` for the planned base, or a note that there is none.
 fn write_files(a: &PlanArgs, seg: &Segment, planned: Option<Planned>) -> Result<()> {
     if let Some(out) = &a.rapid {
-        let signal = &a.rapid_options.gun_signal;
-        write_rapid(out, seg, signal, planned.map(|(b, t, _)| (b, t)))?;
+        write_rapid(out, seg, &a.rapid_options, planned.map(|(b, t, _)| (b, t)))?;
     }
     if let Some(out) = &a.joints_out {
         match planned {
@@ -201,7 +200,7 @@ fn track_csv(track: &Track, speed: Option<&SpeedProfile>) -> String {
 fn write_rapid(
     out: &Path,
     seg: &Segment,
-    gun_signal: &str,
+    options: &crate::rapid::RapidArg,
     planned: Option<(&Vector3<f64>, &Track)>,
 ) -> Result<()> {
     let Some((base_mm, track)) = planned else {
@@ -224,7 +223,8 @@ fn write_rapid(
         joints: &track.joints,
         strokes: &strokes,
         speed: &seg.settings.speed,
-        gun_signal,
+        gun_signal: &options.gun_signal,
+        base_in: options.rapid_base,
     }
     .module();
     write_output(out, "--rapid", &module)

@@ -19,6 +19,19 @@ pub struct RapidArg {
     /// The digital output that switches the gun on (1) and off (0), a RAPID identifier.
     #[arg(long = "rapid-gun-signal", default_value = "doGunOn", value_name = "NAME", value_parser = identifier)]
     pub gun_signal: String,
+    /// Where the base position goes: the rail's coordinated external axes (`track`), or the
+    /// work object's user frame (`wobj`: a fixed robot or a vehicle).
+    #[arg(long = "rapid-base", value_enum, default_value = "track")]
+    pub rapid_base: RapidBase,
+}
+
+/// `--rapid-base`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
+pub enum RapidBase {
+    /// The base in the external axes eax_a..eax_c (a 3-axis rail coordinated with the robot).
+    Track,
+    /// The base in the work object's user frame; no external axes.
+    Wobj,
 }
 
 /// A RAPID identifier: a letter, then letters, digits or `_`, at most 32 characters.
@@ -54,6 +67,8 @@ pub struct Program<'a> {
     pub speed: &'a SpeedSettings,
     /// The digital output that switches the gun (a RAPID identifier).
     pub gun_signal: &'a str,
+    /// Where the base position goes.
+    pub base_in: RapidBase,
 }
 
 /// A RAPID number: fixed decimals without a negative zero.
@@ -107,8 +122,12 @@ pub fn confdata(model: &Model, q: &Joints) -> [i64; 4] {
 }
 
 impl Program<'_> {
-    /// The external axes: the base's x, y, z on the rail, 9E9 for the three unused.
+    /// The external axes: the base's x, y, z on the rail, 9E9 for the three unused (all 9E9
+    /// when the base is in the work object).
     fn eax(&self) -> String {
+        if self.base_in == RapidBase::Wobj {
+            return "[9E9,9E9,9E9,9E9,9E9,9E9]".into();
+        }
         let b = self.base_mm;
         format!(
             "[{},{},{},9E9,9E9,9E9]",
@@ -220,6 +239,33 @@ impl Program<'_> {
         w
     }
 
+    /// The header comments after the command: the base position, the joint convention, the
+    /// axis limits.
+    fn header(&self, w: &mut String) {
+        let b = self.base_mm;
+        let _ = match self.base_in {
+            RapidBase::Track => writeln!(
+                w,
+                "  ! Base position (robot frame origin F1 in the cell frame F0, mm) in the rail axes eax_a..eax_c: {}",
+                self.eax()
+            ),
+            RapidBase::Wobj => writeln!(
+                w,
+                "  ! Base position (robot frame origin F1 in the cell frame F0, mm): [{},{},{}], in the user frame of wCell",
+                num(b.x, 2),
+                num(b.y, 2),
+                num(b.z, 2)
+            ),
+        };
+        let _ = writeln!(
+            w,
+            "  ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes."
+        );
+        if let Some(a) = self.model.axes() {
+            let _ = writeln!(w, "  ! Axis limits used to plan: {}", one_line(&a.source));
+        }
+    }
+
     /// The module's text.
     pub fn module(&self) -> String {
         let m = self.model;
@@ -229,26 +275,21 @@ impl Program<'_> {
         let w = &mut out;
         let _ = writeln!(w, "MODULE {}", self.name);
         let _ = writeln!(w, "  ! Written by: {}", one_line(self.origin));
-        let _ = writeln!(
-            w,
-            "  ! Base position (rail axes eax_a..eax_c, mm): {}",
-            self.eax()
-        );
-        let _ = writeln!(
-            w,
-            "  ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes."
-        );
-        if let Some(a) = m.axes() {
-            let _ = writeln!(w, "  ! Axis limits used to plan: {}", one_line(&a.source));
-        }
+        self.header(w);
         let _ = writeln!(
             w,
             "  PERS tooldata tGun := [TRUE,[{}],[5,[0,0,100],[1,0,0,0],0,0,0]];",
             pose_text(&tool.translation.vector, &tool.rotation)
         );
+        // The cell frame F0 seen from the robot: itself with a rail, the base's inverse without.
+        let cell = match self.base_in {
+            RapidBase::Track => Pose::identity(),
+            RapidBase::Wobj => base.inverse(),
+        };
         let _ = writeln!(
             w,
-            "  PERS wobjdata wCell := [FALSE,TRUE,\"\",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];"
+            "  PERS wobjdata wCell := [FALSE,TRUE,\"\",[{}],[[0,0,0],[1,0,0,0]]];",
+            pose_text(&cell.translation.vector, &cell.rotation)
         );
         let v = num(self.speed.programmed_mm_s, 1);
         let _ = writeln!(w, "  CONST speeddata vPaint := [{v},500,5000,1000];");
@@ -327,5 +368,39 @@ mod tests {
             assert!(seen.insert(c[3]), "two branches share cfx {}", c[3]);
         }
         assert_eq!(confdata(&model, &q)[..3], [0, 1, -2]);
+    }
+
+    #[test]
+    fn a_base_in_the_work_object_puts_the_cell_frame_there_and_no_rail_axes() {
+        let model = Model::irb5500();
+        let q = Joints::new(0.3, 0.2, -0.1, 2.0, 0.8, -1.7);
+        let joints = [q, q + Joints::new(0.01, 0.0, 0.0, 0.0, 0.0, 0.0)];
+        let stroke = 0..2;
+        let strokes = std::slice::from_ref(&stroke);
+        let speed = SpeedSettings::default();
+        let module = |base_in| {
+            Program {
+                name: "T",
+                origin: "test",
+                model: &model,
+                base_mm: Vector3::new(1000.0, -2000.0, 500.0),
+                joints: &joints,
+                strokes,
+                speed: &speed,
+                gun_signal: "doGunOn",
+                base_in,
+            }
+            .module()
+        };
+        let wobj = module(RapidBase::Wobj);
+        assert!(wobj.contains("wCell := [FALSE,TRUE,\"\",[[-1000.000,2000.000,-500.000],[1.0000000,0.0000000,0.0000000,0.0000000]]"), "{wobj}");
+        assert_eq!(
+            wobj.matches("[9E9,9E9,9E9,9E9,9E9,9E9]").count(),
+            3,
+            "jStart and both targets"
+        );
+        let track = module(RapidBase::Track);
+        assert!(track.contains("[1000.00,-2000.00,500.00,9E9,9E9,9E9]"));
+        assert!(track.contains("wCell := [FALSE,TRUE,\"\",[[0.000,0.000,0.000],[1.0000000,"));
     }
 }
