@@ -32,22 +32,20 @@ fn lock_path(target: &Path) -> PathBuf {
 }
 
 /// Takes the lock of `target`, or waits while another live process holds it (calling
-/// `waiting` once with its id). A lock of a dead process is removed and taken.
+/// `waiting` once with its id) and returns [`Locked::Released`] when it lets go. A lock of a
+/// dead process is removed and taken. Whoever holds the lock checks again whether the file is
+/// there before building it: another process may have built it just before.
 pub fn lock_or_wait(target: &Path, waiting: impl FnOnce(u32)) -> io::Result<Locked> {
     let path = lock_path(target);
     let mut waiting = Some(waiting);
-    let mut waited = false;
     loop {
         match OpenOptions::new().write(true).create_new(true).open(&path) {
             Ok(mut f) => {
                 register(&path);
+                // Held from here: a failed write below removes the lock with it.
+                let lock = FileLock { path };
                 write!(f, "{}", std::process::id())?;
-                return Ok(if waited {
-                    drop(FileLock { path });
-                    Locked::Released
-                } else {
-                    Locked::Held(FileLock { path })
-                });
+                return Ok(Locked::Held(lock));
             }
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
                 let owner = fs::read_to_string(&path)
@@ -58,7 +56,6 @@ pub fn lock_or_wait(target: &Path, waiting: impl FnOnce(u32)) -> io::Result<Lock
                         if let Some(w) = waiting.take() {
                             w(pid);
                         }
-                        waited = true;
                         std::thread::sleep(Duration::from_millis(200));
                         if !path.exists() {
                             return Ok(Locked::Released);
