@@ -379,10 +379,13 @@ fn prepare_out_dir(dir: &Path) -> Result<()> {
 /// Whether `file` (a `station_NN.*` name) holds what `cover` writes there: a station path, a
 /// station plan or a station module.
 fn written_by_cover(file: &Path) -> bool {
-    let Ok(bytes) = std::fs::read(file) else {
+    use std::io::Read;
+    let mut bytes = Vec::with_capacity(64);
+    let read = std::fs::File::open(file).and_then(|f| f.take(64).read_to_end(&mut bytes));
+    if read.is_err() {
         return false;
-    };
-    let head = String::from_utf8_lossy(&bytes[..bytes.len().min(64)]);
+    }
+    let head = String::from_utf8_lossy(&bytes);
     head.starts_with("# Station ")
         || head.starts_with("{\"best\":")
         || head.starts_with("MODULE Station")
