@@ -5,26 +5,25 @@ use util::*;
 
 /// `cover`: the 3.2 m x 2.4 m panel in 2 stations (minimal by the lower bound), scenario 4 in
 /// at most 4; every written patch file, planned again, is feasible with the base cover
-/// reported; with --overlap 0 the patches cover every pose exactly once.
+/// reported; with --overlap 0 the patches cover every pose exactly once. Station programs
+/// are written when the tool load is known, and said not to be otherwise.
 #[test]
 fn cover_cuts_into_few_stations_whose_files_plan_alike() {
     let map = small_map();
-    for (file, most) in [
-        ("data/paths/panel_3200x2400.csv", 2),
-        ("data/paths/scenario4_flat_3500.csv", 4),
+    for (file, most, load) in [
+        ("data/paths/panel_3200x2400.csv", 2, Some("6.5")),
+        ("data/paths/scenario4_flat_3500.csv", 4, None),
     ] {
         let dir = test_dir().join(format!("cover_{most}"));
         let _ = std::fs::remove_dir_all(&dir);
-        let out = basepos(&[
-            "cover",
-            &repo(file),
-            "--map",
-            &map,
-            "--format",
-            "json",
-            "--out-dir",
-            dir.to_str().unwrap(),
-        ]);
+        let dir_text = dir.to_str().unwrap();
+        let file = repo(file);
+        let mut args = vec!["cover", &file, "--map", &map, "--format", "json"];
+        args.extend(["--out-dir", dir_text]);
+        args.extend(load.iter().flat_map(|l| ["--rapid-tool-load", l]));
+        let out = basepos(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(load.is_none(), err.contains("no station programs"), "{err}");
         assert_eq!(
             out.status.code(),
             Some(1),
@@ -65,10 +64,17 @@ fn cover_cuts_into_few_stations_whose_files_plan_alike() {
                 "{path}"
             );
             assert!(std::path::Path::new(&path.replace(".csv", ".plan.json")).exists());
-            let module = std::fs::read_to_string(path.replace(".csv", ".mod")).unwrap();
+            let module = std::fs::read_to_string(path.replace(".csv", ".mod"));
+            let Some(load) = load else {
+                assert!(module.is_err(), "no load, no program");
+                continue;
+            };
+            let module = module.unwrap();
             assert!(
                 module.starts_with("MODULE Station")
                     && module.contains("TriggL p0001, vPaint, gunOnStart")
+                    && module.contains(&format!("[{load}00,[0.0,0.0,0.0]")),
+                "{module}"
             );
         }
     }

@@ -85,6 +85,8 @@ fn names_with_newlines_reach_no_written_file_raw() {
         "--no-map",
         "--rapid",
         module.to_str().unwrap(),
+        "--rapid-tool-load",
+        "5",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&module).unwrap();
@@ -131,6 +133,8 @@ fn names_with_newlines_reach_no_written_file_raw() {
         &map,
         "--out-dir",
         out_dir.to_str().unwrap(),
+        "--rapid-tool-load",
+        "5",
     ]);
     assert_eq!(
         o.status.code(),
@@ -339,6 +343,8 @@ fn cover_out_dir_is_all_or_nothing() {
             map.as_str(),
             "--out-dir",
             d,
+            "--rapid-tool-load",
+            "5",
         ];
         args.extend(extra);
         basepos(&args)

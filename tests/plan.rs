@@ -185,7 +185,9 @@ fn nothing_feasible_has_no_weights_and_writes_no_track() {
     assert!(text.contains("weights  none"), "{text}");
 }
 
-/// A path whose angles all lie within +-2 pi draws a warning, and still plans.
+/// A path whose angles all lie within +-2 pi, and read as radians still describe a gentle
+/// surface, draws a warning, and still plans; a gently curved part in degrees (all its angles
+/// under 6.1 degrees) does not.
 #[test]
 fn radian_paths_draw_a_warning() {
     let map = small_map();
@@ -216,6 +218,9 @@ fn radian_paths_draw_a_warning() {
         "--map",
         &map,
     ]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("radians?"));
+    let small = repo("data/paths/raster_strokes_along.csv");
+    let out = basepos(&["plan", &small, "--grid", "3,6,4", "--map", &map]);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("radians?"));
 }
 

@@ -4,7 +4,8 @@ mod util;
 use util::*;
 
 /// Gun speed in `plan`: the best base's, the top entries' and the naive base's (when
-/// feasible), `--rank-by speed`, the `t_s` column, and a RAPID module against its golden file.
+/// feasible), `--rank-by speed`, the `t_s` column, and the RAPID module of a stroke raster planned
+/// with its part and the booth wall against its golden file.
 #[test]
 fn plan_reports_gun_speed_and_writes_rapid() {
     let dir = test_dir().join("speed");
@@ -27,6 +28,12 @@ fn plan_reports_gun_speed_and_writes_rapid() {
         joints.to_str().unwrap(),
         "--rapid",
         module.to_str().unwrap(),
+        "--rapid-tool-load",
+        "7.5,0,0,120",
+        "--part",
+        "../../data/parts/scenario1_plate.stl",
+        "--obstacle",
+        "../../data/parts/booth_wall.stl",
     ]));
     let s = &v["best"]["speed"];
     assert_eq!(s["programmed_mm_s"], 800.0);
@@ -85,7 +92,10 @@ fn plan_reports_gun_speed_and_writes_rapid() {
     assert!(written_by.starts_with(
         "  ! Written by: basepos plan ../../data/paths/raster_strokes_along.csv --no-map"
     ));
-    assert!(written_by.ends_with(&format!("--rapid {}", module.display())));
+    assert!(written_by.ends_with(&format!(
+        "--rapid {} --rapid-tool-load 7.5,0,0,120 --part ../../data/parts/scenario1_plate.stl --obstacle ../../data/parts/booth_wall.stl",
+        module.display()
+    )));
     let text = format!("{head}\n{rest}");
     let golden = repo("tests/golden/raster_strokes_along.mod");
     if std::env::var_os("BASEPOS_BLESS").is_some() {
@@ -106,4 +116,63 @@ fn plan_reports_gun_speed_and_writes_rapid() {
     assert_eq!(text.matches("gunOff, fine").count(), 8);
     assert_eq!(text.matches("MoveJ ").count(), 7);
     assert!(text.starts_with("MODULE BasePos\n") && text.ends_with("ENDMODULE\n"));
+}
+
+/// A program declares the tool's load: `--rapid` without one (the bundled robot file gives
+/// none) is refused before any work, saying how to give it; the robot file's `[tool]
+/// load_kg`/`cog_mm` are used when given, and `--rapid-tool-load` overrides them.
+#[test]
+fn the_tool_load_is_declared_never_guessed() {
+    let path = repo("data/paths/raster_strokes_along.csv");
+    let dir = test_dir().join("tool_load");
+    std::fs::create_dir_all(&dir).unwrap();
+    let module = dir.join("m.mod");
+    let module = module.to_str().unwrap();
+    let o = basepos(&["plan", &path, "--no-map", "--rapid", module]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("load_kg") && err.contains("--rapid-tool-load"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty(), "refused before any work");
+    let bundled = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    let tcp = "translation_mm = [0.0, 0.0, 250.0]";
+    let robot = dir.join("gun.toml");
+    let loaded = bundled.replacen(
+        tcp,
+        &format!("{tcp}\nload_kg = 8.25\ncog_mm = [0.0, 10.0, 90.0]"),
+        1,
+    );
+    std::fs::write(&robot, loaded).unwrap();
+    let robot = robot.to_str().unwrap();
+    let plan = [
+        "plan", &path, "--no-map", "--robot", robot, "--rapid", module,
+    ];
+    assert!(basepos(&plan).status.success());
+    let text = std::fs::read_to_string(module).unwrap();
+    assert!(
+        text.contains("[8.250,[0.0,10.0,90.0],[1,0,0,0],0,0,0]];"),
+        "{text}"
+    );
+    assert!(text.contains("! Tool load from the robot file's [tool]: 8.250 kg"));
+    let mut over = plan.to_vec();
+    over.extend(["--rapid-tool-load", "4"]);
+    assert!(basepos(&over).status.success());
+    let text = std::fs::read_to_string(module).unwrap();
+    assert!(
+        text.contains("[4.000,[0.0,0.0,0.0],[1,0,0,0],0,0,0]];"),
+        "{text}"
+    );
+    let o = basepos(&[
+        "plan",
+        &path,
+        "--no-map",
+        "--rapid",
+        module,
+        "--rapid-tool-load",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not in (0, 1000] kg"));
 }

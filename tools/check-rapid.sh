@@ -12,10 +12,10 @@ $env/bin/pip install -q rapidchecker==0.1.5
 out=target/rapid
 mkdir -p $out
 for f in scenario1_flat_1800 raster_strokes_along raster_strokes_travel; do
-  target/release/basepos plan data/paths/$f.csv --rapid $out/$f.mod --spray symmetric >/dev/null
+  target/release/basepos plan data/paths/$f.csv --rapid $out/$f.mod --spray symmetric --rapid-tool-load 7.5,0,0,120 >/dev/null
 done
-target/release/basepos plan data/paths/scenario1_flat_1800.csv --base=-1504.5,326.1,1173.6 --rapid $out/given_base.mod >/dev/null
-target/release/basepos cover data/paths/panel_3200x2400.csv --out-dir $out/cover >/dev/null || true
+target/release/basepos plan data/paths/scenario1_flat_1800.csv --base=-1504.5,326.1,1173.6 --rapid $out/given_base.mod --rapid-tool-load 7.5 --rapid-base wobj >/dev/null
+target/release/basepos cover data/paths/panel_3200x2400.csv --out-dir $out/cover --rapid-tool-load 7.5 --rapid-track-axes a,-,c >/dev/null || true
 # rapidchecker checks the files it is given (a folder: only its *.sys); it prints the errors and
 # exits 1 on any. A deliberately broken copy must fail, so that a silent pass means something.
 $env/bin/python -m rapidchecker $out/*.mod $out/cover/*.mod tests/golden/*.mod

@@ -48,11 +48,11 @@ for k in range(cases):
     common = [name, "--speed", speed, "--run-up", run_up, "--spray", spray]
     if k % 3 == 2:
         out = os.path.join(d, hostile_name()[:-4])
-        subprocess.run([binary, "cover", *common, "--out-dir", out], capture_output=True)
+        subprocess.run([binary, "cover", *common, "--out-dir", out, "--rapid-tool-load", "6.5,0,0,100"], capture_output=True)
         found = [os.path.join(out, f) for f in os.listdir(out) if f.endswith(".mod")] if os.path.isdir(out) else []
     else:
         mod = os.path.join(d, "p.mod")
-        r = subprocess.run([binary, "plan", *common, "--no-map", "--rapid", mod], capture_output=True)
+        r = subprocess.run([binary, "plan", *common, "--no-map", "--rapid", mod, "--rapid-tool-load", "6.5"], capture_output=True)
         if r.returncode != 0:
             raise SystemExit(f"plan failed: {r.stderr.decode(errors='replace')}")
         found = [mod] if os.path.exists(mod) else []

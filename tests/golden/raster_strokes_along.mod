@@ -1,8 +1,9 @@
 MODULE BasePos
-  ! Base position (robot frame origin F1 in the cell frame F0, mm) in the rail axes eax_a..eax_c: [-1699.70,-112.50,1173.01,9E9,9E9,9E9]
+  ! Base position (robot frame origin F1 in the cell frame F0, mm): [-1699.70,-112.50,1173.01], x y z in the rail axes eax_a eax_b eax_c
   ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes.
   ! Axis limits used to plan: stand-in: IRB 5400 speeds (ROS-Industrial abb_irb5400_support), accelerations assumed (full speed in 0.25 s)
-  PERS tooldata tGun := [TRUE,[[0.000,0.000,250.000],[1.0000000,0.0000000,0.0000000,0.0000000]],[5,[0,0,100],[1,0,0,0],0,0,0]];
+  ! Tool load from --rapid-tool-load: 7.500 kg, centre of gravity [0.0,0.0,120.0] mm in the flange frame
+  PERS tooldata tGun := [TRUE,[[0.000,0.000,250.000],[1.0000000,0.0000000,0.0000000,0.0000000]],[7.500,[0.0,0.0,120.0],[1,0,0,0],0,0,0]];
   PERS wobjdata wCell := [FALSE,TRUE,"",[[0.000,0.000,0.000],[1.0000000,0.0000000,0.0000000,0.0000000]],[[0,0,0],[1,0,0,0]]];
   CONST speeddata vPaint := [800.0,500,5000,1000];
   VAR triggdata gunOnStart;

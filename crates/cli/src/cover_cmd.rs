@@ -197,6 +197,10 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
     seg.settings.speed = a.speed.settings(seg.settings.speed)?;
     if let Some(dir) = &a.out_dir {
         prepare_out_dir(dir)?;
+        let path = seg.settings.track.order == Order::Path;
+        if let (true, Err(e)) = (path, a.rapid_options.load_for(&seg.model)) {
+            note!("note: no station programs (station_NN.mod) will be written: {e}");
+        }
     }
     let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
     let settings = CoverSettings {
@@ -391,10 +395,9 @@ fn written_by_cover(file: &Path) -> bool {
         || head.starts_with("MODULE Station")
 }
 
-/// The station files of an earlier cover with more stations than `count`, which this cover
-/// replaces: only names `station_NN.csv`, `.plan.json` and `.mod` whose contents `cover`
-/// wrote.
-fn stale_station_files(dir: &Path, count: usize) -> Vec<PathBuf> {
+/// The station files of an earlier cover that this cover did not write (`written`): only
+/// names `station_NN.csv`, `.plan.json` and `.mod` whose contents `cover` wrote.
+fn stale_station_files(dir: &Path, written: &[(PathBuf, String)]) -> Vec<PathBuf> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Vec::new();
     };
@@ -408,7 +411,8 @@ fn stale_station_files(dir: &Path, count: usize) -> Vec<PathBuf> {
                 .and_then(|r| r.split_once('.'))
                 .filter(|(_, ext)| matches!(*ext, "csv" | "plan.json" | "mod"))
                 .and_then(|(n, _)| n.parse::<usize>().ok());
-            number.is_some_and(|n| n > count) && written_by_cover(p)
+            let ours = written.iter().any(|(f, _)| f.file_name() == p.file_name());
+            number.is_some() && !ours && written_by_cover(p)
         })
         .collect();
     stale.sort();
@@ -443,8 +447,12 @@ fn station_files(
         out.push((file.clone(), station_csv(s, &rows, &comments)));
         let json = to_json(&PlanOut::new(&s.plan, 10, false, source, cell)) + "\n";
         out.push((name("plan.json"), json));
-        // A path station's robot program (a target set has no order to program).
-        if let (Some(track), Order::Path) = (&s.track, seg.settings.track.order) {
+        // A path station's robot program (a target set has no order to program), when the
+        // tool's load is known.
+        let load = a.rapid_options.load_for(&seg.model).ok();
+        if let (Some(track), Order::Path, Some(tool_load)) =
+            (&s.track, seg.settings.track.order, load)
+        {
             let strokes = strokes_of(&s.points);
             let origin = format!("{command}, station {}", k + 1);
             let module = crate::rapid::Program {
@@ -457,6 +465,8 @@ fn station_files(
                 speed: &seg.settings.speed,
                 gun_signal: &a.rapid_options.gun_signal,
                 base_in: a.rapid_options.rapid_base,
+                track_axes: a.rapid_options.track_axes,
+                tool_load,
             }
             .module();
             out.push((name("mod"), module));
@@ -468,7 +478,7 @@ fn station_files(
 
 /// Writes every station's files, all or nothing: each target is checked before the first is
 /// written, and a failure part-way removes the new files this run made. Then removes the
-/// stale station files of an earlier, larger cover (saying so). Returns the path files.
+/// stale station files of an earlier cover (saying so). Returns the path files.
 fn write_stations(
     dir: &Path,
     a: &CoverArgs,
@@ -492,10 +502,10 @@ fn write_stations(
             made.push(file.clone());
         }
     }
-    for stale in stale_station_files(dir, stations.len()) {
+    for stale in stale_station_files(dir, &files) {
         if std::fs::remove_file(&stale).is_ok() {
             note!(
-                "note: removed {}, left by an earlier cover with more stations",
+                "note: removed {}, left by an earlier cover",
                 stale.display()
             );
         }

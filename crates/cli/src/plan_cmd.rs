@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use basepos_planner::plan::{Assessed, Plan, RankBy, SpeedSettings, evaluate_base, strokes_of};
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{Order, Prefilter, Track, plan};
@@ -84,6 +84,9 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         ("--report", a.segment.report.as_deref()),
     ])?;
     let seg = plan_segment(&a)?;
+    if a.rapid.is_some() {
+        a.rapid_options.load_for(&seg.model).context("--rapid")?;
+    }
     if let Some(text) = &a.base {
         return run_given_base(&a, &seg, text);
     }
@@ -225,6 +228,8 @@ fn write_rapid(
         speed: &seg.settings.speed,
         gun_signal: &options.gun_signal,
         base_in: options.rapid_base,
+        track_axes: options.track_axes,
+        tool_load: options.load_for(&seg.model)?,
     }
     .module();
     write_output(out, "--rapid", &module)

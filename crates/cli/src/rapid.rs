@@ -7,8 +7,9 @@
 use std::fmt::Write as _;
 use std::ops::Range;
 
+use anyhow::{Result, bail};
 use basepos_kinematics::pose::quaternion_wxyz;
-use basepos_kinematics::{Joints, Model, Pose};
+use basepos_kinematics::{Joints, Model, Pose, ToolLoad};
 use basepos_outfile::escape::one_line;
 use basepos_planner::plan::SpeedSettings;
 use nalgebra::{Translation3, Vector3};
@@ -23,6 +24,79 @@ pub struct RapidArg {
     /// work object's user frame (`wobj`: a fixed robot or a vehicle).
     #[arg(long = "rapid-base", value_enum, default_value = "track")]
     pub rapid_base: RapidBase,
+    /// With `--rapid-base track`: the external axes that carry the base's x, y and z, each a
+    /// letter a..f, or `-` for a coordinate no axis moves (fixed by the installation).
+    #[arg(long = "rapid-track-axes", default_value = "a,b,c", value_name = "X,Y,Z", value_parser = track_axes)]
+    pub track_axes: TrackAxes,
+    /// The tool's load for the module's `tooldata`: mass in kg, then optionally its centre of
+    /// gravity in the flange frame, mm. Overrides the robot file's `[tool] load_kg`/`cog_mm`.
+    #[arg(long = "rapid-tool-load", value_name = "KG[,X,Y,Z]", value_parser = tool_load)]
+    pub tool_load: Option<ToolLoad>,
+}
+
+impl RapidArg {
+    /// The tool load for `model`'s modules: `--rapid-tool-load`, else the robot file's, and
+    /// where it comes from; an error when neither gives one (a program declares it).
+    pub fn load_for(&self, model: &Model) -> Result<(ToolLoad, &'static str)> {
+        match (self.tool_load, model.tool_load()) {
+            (Some(l), _) => Ok((l, "--rapid-tool-load")),
+            (None, Some(l)) => Ok((*l, "the robot file's [tool]")),
+            (None, None) => bail!(
+                "a robot program declares the tool's load, and none is known: give the gun's mass \
+                 as `load_kg` (and `cog_mm`) in the robot file's [tool], or `--rapid-tool-load KG[,X,Y,Z]`"
+            ),
+        }
+    }
+}
+
+/// The external axis (0 = eax_a .. 5 = eax_f) carrying each base coordinate x, y, z, if any.
+pub type TrackAxes = [Option<usize>; 3];
+
+/// `--rapid-track-axes`: three of `a`..`f` or `-`, no letter twice.
+fn track_axes(text: &str) -> Result<TrackAxes, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let wrong = || {
+        format!(
+            "`{}`: give three of a..f or - (e.g. a,b,c or a,-,-), no letter twice",
+            one_line(text)
+        )
+    };
+    let [x, y, z] = parts[..] else {
+        return Err(wrong());
+    };
+    let mut out = [None; 3];
+    for (o, p) in out.iter_mut().zip([x, y, z]) {
+        *o = match p {
+            "-" => None,
+            _ => Some(
+                "abcdef"
+                    .find(p)
+                    .filter(|_| p.len() == 1)
+                    .ok_or_else(wrong)?,
+            ),
+        };
+    }
+    let used: Vec<usize> = out.iter().flatten().copied().collect();
+    if (1..used.len()).any(|i| used[..i].contains(&used[i])) {
+        return Err(wrong());
+    }
+    Ok(out)
+}
+
+/// `--rapid-tool-load KG[,X,Y,Z]`.
+fn tool_load(text: &str) -> Result<ToolLoad, String> {
+    let parts: Result<Vec<f64>, _> = text.split(',').map(|p| p.trim().parse::<f64>()).collect();
+    let wrong = |why: &str| format!("`{}`: {why}", one_line(text));
+    match parts.map_err(|_| wrong("not numbers"))?[..] {
+        [kg] => ToolLoad::new(kg, [0.0; 3]),
+        [kg, x, y, z] => ToolLoad::new(kg, [x, y, z]),
+        _ => {
+            return Err(wrong(
+                "give the mass in kg, or the mass and the centre of gravity KG,X,Y,Z",
+            ));
+        }
+    }
+    .map_err(|e| wrong(&e))
 }
 
 /// `--rapid-base`.
@@ -69,6 +143,10 @@ pub struct Program<'a> {
     pub gun_signal: &'a str,
     /// Where the base position goes.
     pub base_in: RapidBase,
+    /// With a rail: the axes that carry x, y, z.
+    pub track_axes: TrackAxes,
+    /// The tool's load, and where it comes from (named in the header).
+    pub tool_load: (ToolLoad, &'a str),
 }
 
 /// A RAPID number: fixed decimals without a negative zero.
@@ -125,16 +203,22 @@ impl Program<'_> {
     /// The external axes: the base's x, y, z on the rail, 9E9 for the three unused (all 9E9
     /// when the base is in the work object).
     fn eax(&self) -> String {
-        if self.base_in == RapidBase::Wobj {
-            return "[9E9,9E9,9E9,9E9,9E9,9E9]".into();
+        let mut eax = [
+            "9E9".to_string(),
+            "9E9".into(),
+            "9E9".into(),
+            "9E9".into(),
+            "9E9".into(),
+            "9E9".into(),
+        ];
+        if self.base_in == RapidBase::Track {
+            for (c, axis) in self.track_axes.iter().enumerate() {
+                if let Some(a) = axis {
+                    eax[*a] = num(self.base_mm[c], 2);
+                }
+            }
         }
-        let b = self.base_mm;
-        format!(
-            "[{},{},{},9E9,9E9,9E9]",
-            num(b.x, 2),
-            num(b.y, 2),
-            num(b.z, 2)
-        )
+        format!("[{}]", eax.join(","))
     }
 
     /// A `CONST robtarget` named `name`: the TCP of joints `q` from `base`, moved `along_mm`
@@ -246,8 +330,16 @@ impl Program<'_> {
         let _ = match self.base_in {
             RapidBase::Track => writeln!(
                 w,
-                "  ! Base position (robot frame origin F1 in the cell frame F0, mm) in the rail axes eax_a..eax_c: {}",
-                self.eax()
+                "  ! Base position (robot frame origin F1 in the cell frame F0, mm): [{},{},{}], x y z in the rail axes {}",
+                num(b.x, 2),
+                num(b.y, 2),
+                num(b.z, 2),
+                self.track_axes
+                    .map(|a| a.map_or("(fixed)".to_string(), |a| format!(
+                        "eax_{}",
+                        &"abcdef"[a..=a]
+                    )))
+                    .join(" ")
             ),
             RapidBase::Wobj => writeln!(
                 w,
@@ -276,10 +368,18 @@ impl Program<'_> {
         let _ = writeln!(w, "MODULE {}", self.name);
         let _ = writeln!(w, "  ! Written by: {}", one_line(self.origin));
         self.header(w);
+        let (load, load_from) = self.tool_load;
+        let [cx, cy, cz] = load.cog_mm.map(|v| num(v, 1));
         let _ = writeln!(
             w,
-            "  PERS tooldata tGun := [TRUE,[{}],[5,[0,0,100],[1,0,0,0],0,0,0]];",
-            pose_text(&tool.translation.vector, &tool.rotation)
+            "  ! Tool load from {load_from}: {} kg, centre of gravity [{cx},{cy},{cz}] mm in the flange frame",
+            num(load.mass_kg, 3)
+        );
+        let _ = writeln!(
+            w,
+            "  PERS tooldata tGun := [TRUE,[{}],[{},[{cx},{cy},{cz}],[1,0,0,0],0,0,0]];",
+            pose_text(&tool.translation.vector, &tool.rotation),
+            num(load.mass_kg, 3)
         );
         // The cell frame F0 seen from the robot: itself with a rail, the base's inverse without.
         let cell = match self.base_in {
@@ -389,6 +489,8 @@ mod tests {
                 speed: &speed,
                 gun_signal: "doGunOn",
                 base_in,
+                track_axes: [Some(0), Some(1), Some(2)],
+                tool_load: (ToolLoad::new(7.5, [0.0, 0.0, 120.0]).unwrap(), "test"),
             }
             .module()
         };
@@ -402,5 +504,26 @@ mod tests {
         let track = module(RapidBase::Track);
         assert!(track.contains("[1000.00,-2000.00,500.00,9E9,9E9,9E9]"));
         assert!(track.contains("wCell := [FALSE,TRUE,\"\",[[0.000,0.000,0.000],[1.0000000,"));
+        assert!(
+            track.contains("[7.500,[0.0,0.0,120.0],[1,0,0,0],0,0,0]];"),
+            "{track}"
+        );
+    }
+
+    #[test]
+    fn track_axes_and_tool_loads_are_parsed_or_refused() {
+        assert_eq!(track_axes("a,b,c"), Ok([Some(0), Some(1), Some(2)]));
+        assert_eq!(track_axes("b, -, f"), Ok([Some(1), None, Some(5)]));
+        for bad in ["a,a,b", "a,b", "a,b,g", "ab,c,d", "a,b,c,d", ""] {
+            assert!(track_axes(bad).is_err(), "{bad}");
+        }
+        assert_eq!(
+            tool_load("7.5").unwrap(),
+            ToolLoad::new(7.5, [0.0; 3]).unwrap()
+        );
+        assert_eq!(tool_load("7.5,0,0,120").unwrap().cog_mm, [0.0, 0.0, 120.0]);
+        for bad in ["0", "-1", "nan", "5,1", "x", "5,0,0,1e9"] {
+            assert!(tool_load(bad).is_err(), "{bad}");
+        }
     }
 }

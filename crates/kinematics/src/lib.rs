@@ -25,8 +25,8 @@ pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution,
 #[cfg(target_arch = "x86_64")]
 pub use lanes::Avx2;
 pub use model::{
-    AxisLimits, CHAIN_ROWS, DhRow, JointRange, Joints, Link, Model, WristRule, matrix_from_rows,
-    wrap_angle,
+    AxisLimits, CHAIN_ROWS, DhRow, JointRange, Joints, Link, Model, ToolLoad, WristRule,
+    matrix_from_rows, wrap_angle,
 };
 pub use pose::Pose;
 pub use robot_file::{IRB5500_TOML, RobotFileError};

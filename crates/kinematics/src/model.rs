@@ -227,6 +227,40 @@ pub struct AxisLimits {
     pub source: String,
 }
 
+/// The tool's load as a controller wants it (ABB `loaddata`): its mass and centre of gravity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToolLoad {
+    /// Mass of the tool (gun, hoses carried by the flange), kg; positive.
+    pub mass_kg: f64,
+    /// Centre of gravity in the flange frame, mm.
+    pub cog_mm: [f64; 3],
+}
+
+impl ToolLoad {
+    /// Largest mass accepted, kg (a sanity bound, far above any painting robot's payload).
+    pub const MAX_MASS_KG: f64 = 1000.0;
+
+    /// A load from its mass and centre of gravity, or what is wrong with them.
+    pub fn new(mass_kg: f64, cog_mm: [f64; 3]) -> Result<ToolLoad, String> {
+        if !(mass_kg > 0.0 && mass_kg <= Self::MAX_MASS_KG) {
+            return Err(format!(
+                "tool mass {mass_kg} kg is not in (0, {}] kg",
+                Self::MAX_MASS_KG
+            ));
+        }
+        if let Some(v) = cog_mm
+            .iter()
+            .find(|v| !(v.abs() <= crate::robot_file::MAX_LINK_MM))
+        {
+            return Err(format!(
+                "centre of gravity coordinate {v} mm is not within +-{} mm",
+                crate::robot_file::MAX_LINK_MM
+            ));
+        }
+        Ok(ToolLoad { mass_kg, cog_mm })
+    }
+}
+
 /// The robot: chain, limits, wrist rule, tool and mount. Immutable once built; see [`crate::Data`]
 /// for the scratch space that hot loops reuse.
 #[derive(Debug, Clone)]
@@ -246,6 +280,8 @@ pub struct Model {
     /// Axis speed and acceleration limits, when the robot file gives them (not part of the
     /// kinematic hash: the map does not depend on them).
     pub(crate) axes: Option<AxisLimits>,
+    /// The tool's load, when the robot file gives it (not part of the kinematic hash).
+    pub(crate) tool_load: Option<ToolLoad>,
     /// Collision solids, when the robot file gives them (not part of the kinematic hash).
     pub(crate) solids: Option<Solids>,
     /// Row 5b's angle from row 5's (both driven by joint 5), as an [`angle_map`].
@@ -288,6 +324,7 @@ impl Model {
             topology,
             ik,
             axes: None,
+            tool_load: None,
             solids: None,
         })
     }
@@ -342,6 +379,19 @@ impl Model {
             axes,
             ..self.clone()
         }
+    }
+
+    /// A copy of this model with this tool load.
+    pub fn with_tool_load(&self, tool_load: Option<ToolLoad>) -> Model {
+        Model {
+            tool_load,
+            ..self.clone()
+        }
+    }
+
+    /// The tool's load, if the robot file gives it.
+    pub fn tool_load(&self) -> Option<&ToolLoad> {
+        self.tool_load.as_ref()
     }
 
     /// The axis speed and acceleration limits, if the robot file gives them.

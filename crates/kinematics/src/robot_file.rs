@@ -7,7 +7,7 @@ use nalgebra::{Translation3, Vector3};
 use serde::Deserialize;
 use thiserror::Error;
 
-use crate::model::{AxisLimits, DhRow, JointRange, Model, WristRule};
+use crate::model::{AxisLimits, DhRow, JointRange, Model, ToolLoad, WristRule};
 use crate::pose::{Pose, rotation_from_ypr};
 use crate::solids::{FRAME_NAMES, Solid, Solids};
 
@@ -58,7 +58,7 @@ struct RobotFile {
     name: String,
     dh: Vec<DhEntry>,
     flange: Transform,
-    tool: Option<Transform>,
+    tool: Option<ToolEntry>,
     limits: Limits,
     wrist: Wrist,
     mount: Option<Mount>,
@@ -108,6 +108,36 @@ struct DhEntry {
 struct Transform {
     translation_mm: [f64; 3],
     ypr_deg: [f64; 3],
+}
+
+/// `[tool]`: the TCP, and the load that a robot program declares.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ToolEntry {
+    translation_mm: [f64; 3],
+    ypr_deg: [f64; 3],
+    load_kg: Option<f64>,
+    cog_mm: Option<[f64; 3]>,
+}
+
+impl ToolEntry {
+    fn transform(&self) -> Transform {
+        Transform {
+            translation_mm: self.translation_mm,
+            ypr_deg: self.ypr_deg,
+        }
+    }
+
+    /// The declared load; a centre of gravity needs a mass.
+    fn load(&self) -> Result<Option<ToolLoad>, RobotFileError> {
+        match (self.load_kg, self.cog_mm) {
+            (None, None) => Ok(None),
+            (None, Some(_)) => Err(invalid("tool.cog_mm", "given without tool.load_kg")),
+            (Some(kg), cog) => ToolLoad::new(kg, cog.unwrap_or_default())
+                .map(Some)
+                .map_err(|p| invalid("tool.load_kg", p)),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -175,7 +205,7 @@ impl Model {
         let dh = dh_rows(&file)?;
         let flange = transform("flange", &file.flange)?;
         let tool = match &file.tool {
-            Some(t) => transform("tool", t)?,
+            Some(t) => transform("tool", &t.transform())?,
             None => Pose::from_parts(
                 Translation3::from(Vector3::new(0.0, 0.0, 250.0)),
                 Default::default(),
@@ -193,9 +223,18 @@ impl Model {
         };
         let axes = file.axes.as_ref().map(axis_limits).transpose()?;
         let solids = solids(&file)?;
+        let tool_load = file
+            .tool
+            .as_ref()
+            .map(ToolEntry::load)
+            .transpose()?
+            .flatten();
         let model = Model::assemble(file.name, dh, flange, limits, wrist, tool, mount)
             .map_err(|p| invalid("dh", p))?;
-        Ok(model.with_axes(axes).with_solids(solids))
+        Ok(model
+            .with_axes(axes)
+            .with_solids(solids)
+            .with_tool_load(tool_load))
     }
 }
 
@@ -454,5 +493,30 @@ mod tests {
             wrong_type.starts_with("28: ") && wrong_type.contains("a_mm"),
             "{wrong_type}"
         );
+    }
+
+    #[test]
+    fn tool_load_is_read_and_checked() {
+        let tcp = "translation_mm = [0.0, 0.0, 250.0]";
+        assert!(Model::irb5500().tool_load().is_none());
+        let text = IRB5500_TOML.replacen(
+            tcp,
+            &format!("{tcp}\nload_kg = 7.5\ncog_mm = [0.0, 0.0, 120.0]"),
+            1,
+        );
+        let load = *Model::from_toml(&text).unwrap().tool_load().unwrap();
+        assert_eq!(load, ToolLoad::new(7.5, [0.0, 0.0, 120.0]).unwrap());
+        let no_cog = IRB5500_TOML.replacen(tcp, &format!("{tcp}\nload_kg = 3"), 1);
+        assert_eq!(
+            Model::from_toml(&no_cog)
+                .unwrap()
+                .tool_load()
+                .unwrap()
+                .cog_mm,
+            [0.0; 3]
+        );
+        assert!(broken(tcp, &format!("{tcp}\nload_kg = 0.0")).contains("tool.load_kg"));
+        assert!(broken(tcp, &format!("{tcp}\nload_kg = nan")).contains("tool.load_kg"));
+        assert!(broken(tcp, &format!("{tcp}\ncog_mm = [0.0, 0.0, 1.0]")).contains("tool.cog_mm"));
     }
 }

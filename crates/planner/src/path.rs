@@ -396,6 +396,10 @@ fn parse_rows(text: &str, units: Units) -> Result<PathFile, PathError> {
     })
 }
 
+/// The tightest median radius (mm) of a surface that a file's angles, read as radians, may
+/// describe for the file to be suspected of radians (docs/path-format.md).
+pub const RADIANS_PLAUSIBLE_RADIUS_MM: f64 = 300.0;
+
 /// A path file as read: its points, and what a reader should know of it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathFile {
@@ -410,10 +414,37 @@ pub struct PathFile {
 }
 
 impl PathFile {
-    /// Whether the angles look like radians: all within +-2 pi and not all zero.
+    /// Whether the angles look like radians: all within +-2 pi, not all zero, and, read as
+    /// radians, the surface would still bend gently (its normal turning at a radius of at least
+    /// [`RADIANS_PLAUSIBLE_RADIUS_MM`] between neighbouring points, on the median). A gently
+    /// curved part written in degrees has small angles too, but as radians it would curl
+    /// tighter than any painted surface.
     pub fn radians_suspected(&self) -> bool {
-        self.largest_angle_deg
-            .is_some_and(|a| a > 0.0 && a <= std::f64::consts::TAU)
+        let small = self
+            .largest_angle_deg
+            .is_some_and(|a| a > 0.0 && a <= std::f64::consts::TAU);
+        small && self.radius_if_radians_mm() >= RADIANS_PLAUSIBLE_RADIUS_MM
+    }
+
+    /// The median radius at which the normal turns between neighbouring points of a stroke
+    /// if the angles were radians: with angles this small, the turn scales by 180/pi.
+    fn radius_if_radians_mm(&self) -> f64 {
+        let mut radii: Vec<f64> = self
+            .points
+            .windows(2)
+            .filter(|w| w[0].stroke == w[1].stroke)
+            .filter_map(|w| {
+                let (a, b) = (&w[0].frame, &w[1].frame);
+                let d = (b.translation.vector - a.translation.vector).norm();
+                let turn = (a.rotation * Vector3::z()).angle(&(b.rotation * Vector3::z()));
+                (d > 0.0).then(|| d / (turn * 180.0 / std::f64::consts::PI))
+            })
+            .collect();
+        if radii.is_empty() {
+            return f64::INFINITY;
+        }
+        radii.sort_by(f64::total_cmp);
+        radii[radii.len() / 2]
     }
 
     /// The number of strokes.
