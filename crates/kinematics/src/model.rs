@@ -250,7 +250,7 @@ impl ToolLoad {
         }
         if let Some(v) = cog_mm
             .iter()
-            .find(|v| !(v.abs() <= crate::robot_file::MAX_LINK_MM))
+            .find(|v| !v.is_finite() || v.abs() > crate::robot_file::MAX_LINK_MM)
         {
             return Err(format!(
                 "centre of gravity coordinate {v} mm is not within +-{} mm",
