@@ -142,6 +142,7 @@ fn cover_and_check_reports_hold_their_stations() {
     assert_eq!(data["stations"].as_array().unwrap().len(), n);
     assert_eq!(data["route"].as_array().unwrap().len(), n);
     assert_eq!(html.matches("<tr class=\"station\">").count(), n);
+    assert!(html.contains("Each station's gun positions and ring share a colour"));
     // One curve per joint and station.
     assert_eq!(html.matches("class=\"joint\"").count(), 6 * n);
     let file = test_dir().join("check-report.html");
@@ -165,4 +166,75 @@ fn cover_and_check_reports_hold_their_stations() {
     );
     let bad = basepos(&["plan", &path, "--base", "0,0,0", "--report", "x.html"]);
     assert_eq!(bad.status.code(), Some(2));
+}
+
+/// Issue 27: the default 3-D view of a vertical door panel with its part and a booth wall
+/// looks at the painted face (along the spray, +y for a face toward -y), is fitted to the
+/// path, the bases and the robot rather than the 10 m wall, shows the feasible candidates only
+/// (the rest behind an unticked box), has a legend of its own command, and every plot has
+/// a labelled scale.
+#[test]
+fn the_default_view_shows_the_painted_face_the_part_and_the_best_base() {
+    let file = test_dir().join("door-report.html");
+    let out = basepos(&[
+        "plan",
+        &repo("data/paths/door_panel_1200x800.csv"),
+        "--part",
+        &repo("data/parts/door_panel.stl"),
+        "--obstacle",
+        &repo("data/parts/door_booth_wall.stl"),
+        "--grid",
+        "4,8,6",
+        "--no-map",
+        "--report",
+        file.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(&file).unwrap();
+    let data = report_data(&html);
+    assert_eq!(data["kind"], "plan");
+    let look: Vec<f64> = data["view"]["look"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!(
+        look[1] > 0.99,
+        "looks along the spray, at the face: {look:?}"
+    );
+    let extent = data["view"]["extent_mm"].as_f64().unwrap();
+    assert!(
+        extent < 4000.0,
+        "fitted to the answer, not the 10 m wall: {extent}"
+    );
+    let best = &data["bases"].as_array().unwrap()[0];
+    assert_eq!(best["kind"], "best");
+    let centre = &data["view"]["centre"];
+    for k in 0..3 {
+        let d = best["at"][k].as_f64().unwrap() - centre[k].as_f64().unwrap();
+        assert!(d.abs() <= extent / 2.0 + 1e-6, "the best base is in view");
+    }
+    assert!(
+        html.contains("data-show=\"candidates\" checked=\"checked\"/> feasible candidates (30)")
+    );
+    assert!(
+        html.contains("<input type=\"checkbox\" data-show=\"others\"/> other candidates (201)")
+    );
+    let hint = html.split("<p class=\"hint\">").nth(1).unwrap();
+    let hint = hint.split("</p>").next().unwrap();
+    assert!(
+        hint.contains("Blue ring: the best base") && !hint.contains("station"),
+        "{hint}"
+    );
+    for class in ["plot joints", "plot speed", "plot criteria"] {
+        let start = html.find(&format!("class=\"{class}\"")).unwrap();
+        let end = html[start..].find("</svg>").unwrap() + start;
+        let ticks = html[start..end].matches("class=\"tick\"").count();
+        assert!(ticks >= 3, "{class}: {ticks} ticks");
+    }
 }

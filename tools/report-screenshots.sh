@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Renders `--report` files in headless Chromium (installed from Debian by this script when
 # missing) and writes PNG screenshots of the 3-D view and of the plots into docs/:
+#   docs/report-door-view.png, docs/report-door-plots.png   (plan of a vertical panel, part, wall)
 #   docs/report-scenario1-view.png, docs/report-scenario1-plots.png   (plan with meshes)
 #   docs/report-scenario4-cover-view.png, docs/report-scenario4-cover-plots.png
 # Usage: tools/report-screenshots.sh   (from the repository root)
@@ -11,6 +12,8 @@ fi
 cargo build --release -q -p basepos
 bin=target/release/basepos
 out=$(mktemp -d)
+$bin plan data/paths/door_panel_1200x800.csv --part data/parts/door_panel.stl \
+    --obstacle data/parts/door_booth_wall.stl --report "$out/door.html" >/dev/null
 $bin plan data/paths/scenario1_flat_1800.csv --part data/parts/scenario1_plate.stl \
     --part data/parts/car_body_box.stl --obstacle data/parts/booth_wall.stl \
     --report "$out/scenario1.html" >/dev/null
@@ -22,7 +25,7 @@ shoot() { # html fragment png height
         --screenshot="$3" "file://$1$2" >/dev/null 2>&1
     echo "wrote $3"
 }
-for name in scenario1 scenario4-cover; do
+for name in door scenario1 scenario4-cover; do
     shoot "$out/$name.html" "#only-view-section" "docs/report-$name-view.png" 840
-    shoot "$out/$name.html" "#only-plots" "docs/report-$name-plots.png" 1750
+    shoot "$out/$name.html" "#only-plots" "docs/report-$name-plots.png" 1850
 done

@@ -11,8 +11,10 @@
 pub mod names;
 mod palette;
 mod plot;
+mod view;
 
 pub use palette::{PALETTE, Palette};
+use view::{DefaultView, view_section};
 
 use basepos_collision::{Cell, Scene};
 use basepos_kinematics::solids::segment_in;
@@ -59,6 +61,15 @@ pub enum Answer<'a> {
 }
 
 impl Answer<'_> {
+    /// The command's name.
+    fn kind(&self) -> &'static str {
+        match self {
+            Answer::Plan { .. } => "plan",
+            Answer::Check(_) => "check",
+            Answer::Cover(_) => "cover",
+        }
+    }
+
     /// The bases of the answer with their tracks: the best, the check's base or runs, the
     /// cover's stations; `n` poses in the segment.
     fn stations(&self, n: usize) -> Vec<StationView> {
@@ -132,26 +143,30 @@ pub struct Report<'a> {
 }
 
 #[derive(Serialize)]
-struct Drawn {
+pub(crate) struct Drawn {
+    /// `plan`, `check` or `cover`.
+    pub(crate) kind: &'static str,
+    /// The default camera.
+    pub(crate) view: DefaultView,
     palette: &'static Palette,
     poses: Vec<[f64; 6]>,
     standoff: f64,
     strokes: Vec<[usize; 2]>,
-    meshes: Vec<DrawnMesh>,
+    pub(crate) meshes: Vec<DrawnMesh>,
     statuses: Vec<Status>,
-    candidates: Option<Vec<[f64; 5]>>,
-    bases: Vec<DrawnBase>,
+    pub(crate) candidates: Option<Vec<[f64; 5]>>,
+    pub(crate) bases: Vec<DrawnBase>,
     stations: Vec<DrawnStation>,
     route: Vec<[f64; 3]>,
     tracks: Vec<DrawnTrack>,
 }
 
 #[derive(Serialize)]
-struct DrawnMesh {
-    name: String,
+pub(crate) struct DrawnMesh {
+    pub(crate) name: String,
     role: &'static str,
-    triangles: usize,
-    drawn: usize,
+    pub(crate) triangles: usize,
+    pub(crate) drawn: usize,
     tri: Vec<f32>,
 }
 
@@ -268,6 +283,25 @@ fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack
     })
 }
 
+/// A plan's candidates as `[x, y, z, status, xi* over the largest (-1 if not feasible)]`.
+fn drawn_candidates(plan: &Plan) -> Vec<[f64; 5]> {
+    let max = plan
+        .ranked()
+        .map(|b| b.feasible.xi_star)
+        .fold(0.0f64, f64::max)
+        .max(1e-12);
+    plan.results
+        .iter()
+        .map(|c| {
+            let p = c.candidate.position_mm;
+            let st = c.outcome.status();
+            let s = Status::ALL.iter().position(|s| *s == st).unwrap_or(0);
+            let x = c.outcome.feasible().map_or(-1.0, |f| f.xi_star / max);
+            [p.x, p.y, p.z, s as f64, x]
+        })
+        .collect()
+}
+
 fn scene_of(r: &Report) -> Drawn {
     let guns = gun_poses(r.points, r.standoff_mm);
     let poses = guns
@@ -279,6 +313,8 @@ fn scene_of(r: &Report) -> Drawn {
         })
         .collect();
     let mut d = Drawn {
+        kind: r.answer.kind(),
+        view: DefaultView::fit(&[], &[], &[]),
         palette: &PALETTE,
         poses,
         standoff: r.standoff_mm,
@@ -294,23 +330,7 @@ fn scene_of(r: &Report) -> Drawn {
     let stations = r.answer.stations(r.points.len());
     match &r.answer {
         Answer::Plan { plan, .. } => {
-            let max = plan
-                .ranked()
-                .map(|b| b.feasible.xi_star)
-                .fold(0.0f64, f64::max)
-                .max(1e-12);
-            d.candidates = Some(
-                plan.results
-                    .iter()
-                    .map(|c| {
-                        let p = c.candidate.position_mm;
-                        let st = c.outcome.status();
-                        let s = Status::ALL.iter().position(|s| *s == st).unwrap_or(0);
-                        let x = c.outcome.feasible().map_or(-1.0, |f| f.xi_star / max);
-                        [p.x, p.y, p.z, s as f64, x]
-                    })
-                    .collect(),
-            );
+            d.candidates = Some(drawn_candidates(plan));
             for s in &stations {
                 d.bases.push(DrawnBase {
                     at: xyz(&s.base_mm),
@@ -345,6 +365,17 @@ fn scene_of(r: &Report) -> Drawn {
             }
         }
     }
+    let bases: Vec<[f64; 3]> = d.bases.iter().map(|b| b.at).collect();
+    let robot: Vec<[f64; 3]> =
+        d.tracks
+            .first()
+            .and_then(|t| t.chain.first())
+            .map_or(Vec::new(), |c| {
+                c.chunks(3)
+                    .map(|p| [p[0], p[1], p[2]].map(f64::from))
+                    .collect()
+            });
+    d.view = DefaultView::fit(&d.poses, &bases, &robot);
     d
 }
 
@@ -362,11 +393,7 @@ const VIEW_JS: &str = include_str!("view.js");
 
 /// The HTML text of the report.
 pub fn render(r: &Report) -> String {
-    let kind = match r.answer {
-        Answer::Plan { .. } => "plan",
-        Answer::Check(_) => "check",
-        Answer::Cover(_) => "cover",
-    };
+    let kind = r.answer.kind();
     let scene = scene_of(r);
     let mut body = String::new();
     body.push_str(&format!(
@@ -402,57 +429,6 @@ pub fn render(r: &Report) -> String {
         escape(&r.command),
         script_safe_json(&scene),
     )
-}
-
-fn view_section(scene: &Drawn) -> String {
-    let mut s = String::from(
-        "<section id=\"view-section\">\n<h2>3-D view</h2>\n<div class=\"controls\">\
-         <button data-view=\"front\">front</button> <button data-view=\"side\">side</button> \
-         <button data-view=\"top\">top</button> <button data-view=\"iso\">iso</button> \
-         <label><input type=\"checkbox\" data-show=\"meshes\" checked=\"checked\"/> meshes</label> \
-         <label><input type=\"checkbox\" data-show=\"candidates\" checked=\"checked\"/> candidates</label> \
-         <label><input type=\"checkbox\" data-show=\"robot\" checked=\"checked\"/> robot</label> \
-         <select id=\"track\"></select> \
-         <input type=\"range\" id=\"pose\" min=\"0\" max=\"0\" value=\"0\"/> <span id=\"pose-label\"></span>\
-         </div>\n<canvas id=\"view\" width=\"1100\" height=\"700\"></canvas>\n\
-         <p class=\"hint\">Drag to orbit, shift-drag or right-drag to pan, wheel to zoom. \
-         The path: the stroke order (black) through the gun positions, the gun axes to the \
-         surface points (coloured by station). ",
-    );
-    if scene.candidates.is_some() {
-        s.push_str("Candidates: ");
-    }
-    let st = &PALETTE.statuses;
-    for (name, colour) in [
-        ("pruned by the map", st.pruned),
-        ("outside the platform", st.outside_platform),
-        ("infeasible", st.infeasible),
-        ("collision", st.collision),
-        ("feasible (green: small xi*, yellow: large)", st.feasible),
-    ] {
-        if scene.candidates.is_some() {
-            s.push_str(&format!(
-                "<span class=\"swatch\" style=\"background:{colour}\"></span> {name} "
-            ));
-        }
-    }
-    s.push_str(if scene.candidates.is_some() {
-        "; blue ring: best base, grey ring: the paper's naive base; orange: the robot's solids."
-    } else {
-        "Rings: the bases (dashed: the platform's route between stations); orange: the robot's solids."
-    });
-    for m in &scene.meshes {
-        if m.drawn < m.triangles {
-            s.push_str(&format!(
-                " {} is drawn with {} of its {} triangles.",
-                escape(&m.name),
-                m.drawn,
-                m.triangles
-            ));
-        }
-    }
-    s.push_str("</p>\n</section>\n");
-    s
 }
 
 fn answer_tables(r: &Report) -> String {

@@ -8,8 +8,8 @@ use basepos_planner::speed::SpeedProfile;
 
 use basepos_planner::CRITERIA;
 
+use crate::StationView;
 use crate::palette::PALETTE;
-use crate::{StationView, escape};
 
 const W: f64 = 1100.0;
 
@@ -17,6 +17,80 @@ const W: f64 = 1100.0;
 fn scale(lo: f64, hi: f64, a: f64, b: f64) -> impl Fn(f64) -> f64 {
     let span = if hi > lo { hi - lo } else { 1.0 };
     move |v| a + (v - lo) / span * (b - a)
+}
+
+/// Round tick values covering `[lo, hi]`: steps of 1, 2 or 5 times a power of ten, about
+/// `n` of them.
+fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    if hi <= lo || !lo.is_finite() || !hi.is_finite() {
+        return vec![lo];
+    }
+    let raw = (hi - lo) / n.max(1) as f64;
+    let power = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * power)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * power);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// A tick's label: as many decimals as its step needs.
+fn tick_label(v: f64, step: f64) -> String {
+    let decimals = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10().floor()) as usize
+    };
+    let text = format!("{v:.decimals$}");
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        text.trim_start_matches('-').to_string()
+    } else {
+        text
+    }
+}
+
+/// A vertical scale on the left edge `left` of a plot spanning `[left, right_x]`: labelled
+/// ticks from `lo` to `hi` with light grid lines.
+fn y_scale(lo: f64, hi: f64, y: &impl Fn(f64) -> f64, left: f64, right_x: f64) -> String {
+    let t = ticks(lo, hi, 5);
+    let step = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
+    t.iter()
+        .map(|&v| {
+            let yv = y(v);
+            format!(
+                "<line class=\"grid\" x1=\"{left}\" x2=\"{right_x:.1}\" y1=\"{yv:.1}\" y2=\"{yv:.1}\" stroke=\"#e4e4e4\"/>\
+                 <text class=\"tick\" x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>\n",
+                left - 4.0,
+                yv + 4.0,
+                tick_label(v, step)
+            )
+        })
+        .collect()
+}
+
+/// A horizontal scale under a plot at `bottom`: labelled ticks from `lo` to `hi`.
+fn x_scale(lo: f64, hi: f64, x: &impl Fn(f64) -> f64, bottom: f64) -> String {
+    let t = ticks(lo, hi, 8);
+    let step = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
+    t.iter()
+        .map(|&v| {
+            let xv = x(v);
+            format!(
+                "<line x1=\"{xv:.1}\" x2=\"{xv:.1}\" y1=\"{bottom:.1}\" y2=\"{:.1}\" stroke=\"#999\"/>\
+                 <text class=\"tick\" x=\"{xv:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n",
+                bottom + 4.0,
+                bottom + 15.0,
+                tick_label(v, step)
+            )
+        })
+        .collect()
 }
 
 fn points(xy: impl Iterator<Item = (f64, f64)>) -> String {
@@ -30,7 +104,7 @@ fn points(xy: impl Iterator<Item = (f64, f64)>) -> String {
 /// values.
 pub fn joints(model: &Model, poses: usize, tracks: &[StationView]) -> String {
     let (ph, gap, left, right) = (120.0, 26.0, 60.0, 20.0);
-    let h = 6.0 * (ph + gap) + 20.0;
+    let h = 6.0 * (ph + gap) + 30.0;
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot joints\" width=\"{W}\" height=\"{h}\" \
          viewBox=\"0 0 {W} {h}\">\n<text x=\"{left}\" y=\"12\">Joints along the path (degrees, \
@@ -44,16 +118,15 @@ pub fn joints(model: &Model, poses: usize, tracks: &[StationView]) -> String {
         let y = scale(lo, hi, top + ph, top);
         s.push_str(&format!(
             "<g class=\"joint-panel\" data-joint=\"{0}\">\n<rect x=\"{left}\" y=\"{top}\" width=\"{1}\" \
-             height=\"{ph}\" fill=\"none\" stroke=\"#999\"/>\n<text x=\"4\" y=\"{2}\">q{0}</text>\n\
-             <text x=\"{3}\" y=\"{4}\" text-anchor=\"end\">{hi:.0}</text><text x=\"{3}\" y=\"{5}\" \
-             text-anchor=\"end\">{lo:.0}</text>\n",
+             height=\"{ph}\" fill=\"none\" stroke=\"#999\"/>\n<text x=\"4\" y=\"{2}\">q{0}</text>\n",
             j + 1,
             W - left - right,
             top + ph / 2.0,
-            left - 4.0,
-            top + 10.0,
-            top + ph
         ));
+        s.push_str(&y_scale(lo, hi, &y, left, W - right));
+        if j == 5 {
+            s.push_str(&x_scale(0.0, poses.saturating_sub(1) as f64, &x, top + ph));
+        }
         if j == 4 {
             s.push_str(&wrist_bands(model, lo, hi, &y, left, right));
         }
@@ -176,7 +249,7 @@ pub fn speed(
         return "<p class=\"no-speed\">No gun speed: no feasible base, or the robot file has no axis limits.</p>\n"
             .into();
     };
-    let (h, left, right, top, bottom) = (300.0, 60.0, 20.0, 24.0, 30.0);
+    let (h, left, right, top, bottom) = (300.0, 60.0, 20.0, 24.0, 34.0);
     let curves: Vec<(&str, &str, &SpeedProfile)> = [
         ("best", PALETTE.best, Some(b)),
         ("naive", PALETTE.naive, naive),
@@ -203,22 +276,15 @@ pub fn speed(
         "; the naive base is infeasible"
     };
     let (programmed, x2, yp) = (b.programmed_mm_s, W - right, y(b.programmed_mm_s));
-    let (pw, phh, lx, ty, by, rx, bty) = (
-        W - left - right,
-        h - top - bottom,
-        left - 4.0,
-        top + 10.0,
-        h - bottom,
-        W - right,
-        h - 10.0,
-    );
+    let (pw, phh, rx, bty) = (W - left - right, h - top - bottom, W - right, h - 2.0);
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot speed\" width=\"{W}\" height=\"{h}\" viewBox=\"0 0 {W} {h}\">\n\
          <text x=\"{left}\" y=\"14\">Gun speed (mm/s) along the painted length (mm): best base (blue){naive_note}, programmed {programmed:.0} mm/s (dashed)</text>\n\
          <rect x=\"{left}\" y=\"{top}\" width=\"{pw}\" height=\"{phh}\" fill=\"none\" stroke=\"#999\"/>\n\
          <line class=\"programmed\" x1=\"{left}\" x2=\"{x2:.1}\" y1=\"{yp:.1}\" y2=\"{yp:.1}\" stroke=\"#c00\" stroke-dasharray=\"5,4\"/>\n\
-         <text x=\"{lx:.1}\" y=\"{ty:.1}\" text-anchor=\"end\">{vmax:.0}</text><text x=\"{lx:.1}\" y=\"{by:.1}\" text-anchor=\"end\">0</text>\n\
-         <text x=\"{rx:.1}\" y=\"{bty:.1}\" text-anchor=\"end\">{length:.0} mm</text>\n"
+         {}{}<text x=\"{rx:.1}\" y=\"{bty:.1}\" text-anchor=\"end\">mm</text>\n",
+        y_scale(0.0, vmax, &y, left, W - right),
+        x_scale(0.0, length, &x, h - bottom),
     );
     for (name, colour, p) in curves {
         s.push_str(&format!(
@@ -250,12 +316,13 @@ pub fn criteria(plan: &Plan, top: usize) -> String {
         .collect();
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot criteria\" width=\"{W}\" height=\"{h}\" viewBox=\"0 0 {W} {h}\">\n\
-         <text x=\"{left}\" y=\"14\">The {} best candidates: {} (each over the feasible set's largest) and xi*; \
-         CRITIC weights {}</text>\n",
+         <text x=\"{left}\" y=\"14\">The {} best candidates (#1 is the best base): {} (each over the feasible set's largest) and xi*, \
+         lower is better; CRITIC weights {}</text>\n",
         ranked.len(),
         names[..names.len() - 1].join(", "),
         weights.join(", ")
     );
+    s.push_str(&y_scale(0.0, 1.0, &y, left, W - 20.0));
     for (g, r) in ranked.iter().enumerate() {
         let xi = &r.feasible.track.xi;
         let values = (0..CRITERIA.len())
@@ -274,11 +341,10 @@ pub fn criteria(plan: &Plan, top: usize) -> String {
             ));
         }
         s.push_str(&format!(
-            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">#{} {}</text>\n",
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">#{}</text>\n",
             left + g as f64 * group + names.len() as f64 * bar / 2.0,
             h - bottom + 14.0,
             g + 1,
-            escape(&format!("{:?}", r.candidate.index))
         ));
     }
     let legend: Vec<String> = names
@@ -300,5 +366,28 @@ fn criterion_colour(k: usize, n: usize) -> &'static str {
         PALETTE.ink
     } else {
         PALETTE.series[k % PALETTE.series.len()]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        assert_eq!(
+            ticks(0.0, 1.0, 5),
+            vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
+        );
+        assert_eq!(ticks(0.0, 1.0, 4), vec![0.0, 0.5, 1.0]);
+        assert_eq!(
+            ticks(-104.0, 104.0, 5),
+            vec![-100.0, -50.0, 0.0, 50.0, 100.0]
+        );
+        assert_eq!(ticks(0.0, 183.0, 8), vec![0.0, 50.0, 100.0, 150.0]);
+        assert_eq!(ticks(5.0, 5.0, 4), vec![5.0]);
+        assert_eq!(tick_label(0.6000000000000001, 0.2), "0.6");
+        assert_eq!(tick_label(-0.0, 0.5), "0.0");
+        assert_eq!(tick_label(150.0, 50.0), "150");
     }
 }

@@ -15,30 +15,39 @@
   const slider = document.getElementById("pose");
   const trackSel = document.getElementById("track");
   const poseLabel = document.getElementById("pose-label");
-  const show = { meshes: true, candidates: true, robot: true };
+  // Feasible candidates are shown; the others (most of a grid) only on request.
+  const show = { meshes: true, candidates: true, others: false, robot: true };
   // The palette comes with the data, from the report's Rust (palette.rs).
   const STATUS_COLOURS = D.palette.statuses;
   const STATION_COLOURS = D.palette.series;
 
-  // Bounds of everything drawn, for the initial camera.
-  const all = [];
-  D.poses.forEach((p) => all.push(p.slice(0, 3)));
-  D.bases.forEach((b) => all.push(b.at));
-  (D.candidates || []).forEach((c) => all.push(c.slice(0, 3)));
-  let lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-  all.forEach((p) => { for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], p[k]); hi[k] = Math.max(hi[k], p[k]); } });
-  const centre = [0, 1, 2].map((k) => 0.5 * (lo[k] + hi[k]));
-  const extent = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1000);
-  const cam = { yaw: -0.6, pitch: 0.45, dist: 1.7 * extent, target: centre.slice() };
+  // The default camera (crates/report/src/lib.rs, DefaultView): along the mean spray
+  // direction, so that the painted side faces the viewer, turned a little and looking a little
+  // down for depth; fitted to the path, the bases and the robot.
+  const V = D.view;
+  const centre = V.centre;
+  const painted = (() => {
+    const f = V.look;
+    // forward = (-sin(yaw) cos(pitch), cos(yaw) cos(pitch), -sin(pitch))
+    const pitch = Math.asin(Math.max(-1, Math.min(1, -f[2])));
+    // Sprayed from above or below, the heading is the first base's, looking at the path.
+    let h = [f[0], f[1]];
+    if (Math.hypot(h[0], h[1]) < 0.3 && D.bases.length) {
+      h = [centre[0] - D.bases[0].at[0], centre[1] - D.bases[0].at[1]];
+    }
+    const yaw = Math.hypot(h[0], h[1]) > 1e-9 ? Math.atan2(-h[0], h[1]) : 0;
+    return [yaw - 0.45, Math.max(-0.9, Math.min(0.9, pitch + 0.3))];
+  })();
+  const cam = { yaw: painted[0], pitch: painted[1], dist: 2.0 * V.extent_mm, target: centre.slice() };
   const PRESETS = {
-    front: [0, 0], side: [Math.PI / 2, 0], top: [0, Math.PI / 2 - 1e-3], iso: [-0.6, 0.45],
+    painted: painted, front: [0, 0], side: [Math.PI / 2, 0], top: [0, Math.PI / 2 - 1e-3],
   };
 
   function basis() {
     const cy = Math.cos(cam.yaw), sy = Math.sin(cam.yaw);
     const cp = Math.cos(cam.pitch), sp = Math.sin(cam.pitch);
-    // right, forward (into the screen), up
-    return { r: [cy, sy, 0], f: [-sy * cp, cy * cp, sp], u: [sy * sp, -cy * sp, cp] };
+    // right, forward (into the screen), up; a positive pitch looks down
+    return { r: [cy, sy, 0], f: [-sy * cp, cy * cp, -sp], u: [-sy * sp, cy * sp, cp] };
   }
   function project(p, b) {
     const d = [p[0] - cam.target[0], p[1] - cam.target[1], p[2] - cam.target[2]];
@@ -71,8 +80,9 @@
       D.meshes.forEach((m) => {
         const t = m.tri;
         const base = m.role === "part" ? [120, 150, 200] : [170, 160, 140];
-        // Obstacles are see-through: walls are large and the painter's order coarse.
-        const alpha = m.role === "part" ? 0.7 : 0.3;
+        // Obstacles are see-through: walls are large, may stand between the camera and the
+        // part, and the painter's order is coarse.
+        const alpha = m.role === "part" ? 0.85 : 0.12;
         for (let i = 0; i + 8 < t.length; i += 9) {
           const a = [t[i], t[i + 1], t[i + 2]], c = [t[i + 3], t[i + 4], t[i + 5]], e = [t[i + 6], t[i + 7], t[i + 8]];
           const u = [c[0] - a[0], c[1] - a[1], c[2] - a[2]], v = [e[0] - a[0], e[1] - a[1], e[2] - a[2]];
@@ -80,6 +90,9 @@
           const nl = Math.hypot(n[0], n[1], n[2]) || 1;
           const shade = 0.45 + 0.55 * Math.abs((n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) / nl);
           const pa = project(a, b), pc = project(c, b), pe = project(e, b);
+          // An obstacle's triangle that reaches in front of the fitted answer (between it and
+          // the camera) is not drawn: it would only veil it. Orbit, and it comes back.
+          if (m.role !== "part" && Math.min(pa[2], pc[2], pe[2]) < cam.dist - 0.5 * V.extent_mm) continue;
           const col = `rgba(${Math.round(base[0] * shade)},${Math.round(base[1] * shade)},${Math.round(base[2] * shade)},${alpha})`;
           items.push([(pa[2] + pc[2] + pe[2]) / 3, () => {
             ctx.fillStyle = col; ctx.beginPath(); ctx.moveTo(pa[0], pa[1]); ctx.lineTo(pc[0], pc[1]);
@@ -88,32 +101,34 @@
         }
       });
     }
-    if (show.candidates && D.candidates) {
+    if (D.candidates) {
       D.candidates.forEach((c) => {
-        const p = project(c, b);
         const status = D.statuses[c[3]];
+        if (!(status === "feasible" ? show.candidates : show.others)) return;
+        const p = project(c, b);
         const col = status === "feasible" ? xiColour(c[4]) : STATUS_COLOURS[status];
         const size = status === "feasible" ? 5 : 2.5;
         items.push([p[2], () => { ctx.fillStyle = col; ctx.fillRect(p[0] - size / 2, p[1] - size / 2, size, size); }]);
       });
     }
-    // The path: surface points (coloured by station), gun axes, stroke order.
+    // The path: gun positions (a cover's or check's in their station's colour), gun axes,
+    // stroke order.
     D.poses.forEach((q, i) => {
       const tcp = project(q, b), tip = project([q[0] + q[3] * D.standoff, q[1] + q[4] * D.standoff, q[2] + q[5] * D.standoff], b);
       const s = poseStation[i];
       const col = s >= 0 ? STATION_COLOURS[s % STATION_COLOURS.length] : "#333333";
       // The surface point lies on the part's face: drawn a little nearer than it, not under it.
       items.push([Math.min(tcp[2], tip[2]) - 60, () => {
-        ctx.strokeStyle = "rgba(60,60,60,0.5)"; ctx.lineWidth = 1; ctx.beginPath();
+        ctx.strokeStyle = "rgba(90,90,90,0.35)"; ctx.lineWidth = 0.7; ctx.beginPath();
         ctx.moveTo(tcp[0], tcp[1]); ctx.lineTo(tip[0], tip[1]); ctx.stroke();
-        ctx.fillStyle = col; ctx.beginPath(); ctx.arc(tip[0], tip[1], 3.5, 0, 2 * Math.PI); ctx.fill();
+        ctx.fillStyle = col; ctx.beginPath(); ctx.arc(tcp[0], tcp[1], 2, 0, 2 * Math.PI); ctx.fill();
       }]);
     });
     D.strokes.forEach(([s, e]) => {
       for (let i = s; i + 1 < e; i++) {
         const a = project(D.poses[i], b), c = project(D.poses[i + 1], b);
         items.push([(a[2] + c[2]) / 2 - 1, () => {
-          ctx.strokeStyle = "#222222"; ctx.lineWidth = 1.5; ctx.beginPath();
+          ctx.strokeStyle = "rgba(20,20,20,0.75)"; ctx.lineWidth = 0.8; ctx.beginPath();
           ctx.moveTo(a[0], a[1]); ctx.lineTo(c[0], c[1]); ctx.stroke();
         }]);
       }
