@@ -23,6 +23,7 @@ macro_rules! put {
     };
 }
 
+mod candidates_arg;
 mod check_cmd;
 mod cover_cmd;
 mod map_cmd;

@@ -21,13 +21,16 @@ fn xyz(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// A candidate base position of the cone grid.
+/// A candidate base: F1's origin in F0 and its yaw.
 #[derive(Serialize)]
 #[cfg_attr(test, derive(JsonSchema))]
 pub struct Base {
-    /// Base position in F0, mm.
+    /// Base position in F0, mm: the robot frame F1's origin.
     pub position_mm: [f64; 3],
-    /// Cone-grid index [k, l, q] (method section 5).
+    /// Base yaw about F0's z axis, degrees (the base frame is Trans(p) Rz(yaw) M).
+    pub yaw_deg: f64,
+    /// Index within the candidate set (method section 14): cone [k, l, q], box [i, j, k],
+    /// rail [i, 0, 0], a file's 0-based row [row, 0, 0]; every yaw of a position shares it.
     pub index: [usize; 3],
 }
 
@@ -35,6 +38,7 @@ impl From<&Candidate> for Base {
     fn from(c: &Candidate) -> Base {
         Base {
             position_mm: xyz(&c.position_mm),
+            yaw_deg: c.yaw_deg,
             index: c.index,
         }
     }
@@ -400,12 +404,14 @@ impl PlanOut {
     }
 }
 
-/// `basepos plan --base X,Y,Z --format json`: one given base, scored with the same rules.
+/// `basepos plan --base X,Y,Z[,YAW] --format json`: one given base, scored with the same rules.
 #[derive(Serialize)]
 #[cfg_attr(test, derive(JsonSchema))]
 pub struct GivenBaseOut {
     /// The base position in F0, mm.
     pub position_mm: [f64; 3],
+    /// The base yaw about F0's z axis, degrees.
+    pub yaw_deg: f64,
     /// Whether it has a feasible track.
     pub feasible: bool,
     /// Why not, when it has none.
@@ -428,10 +434,16 @@ pub struct GivenBaseOut {
 
 impl GivenBaseOut {
     /// The answer for a given base, scored against `grid` when it was planned.
-    pub fn new(base: &Assessed, grid: Option<&Plan>, cell: Option<&Cell>) -> GivenBaseOut {
+    pub fn new(
+        base: &Assessed,
+        yaw_deg: f64,
+        grid: Option<&Plan>,
+        cell: Option<&Cell>,
+    ) -> GivenBaseOut {
         let t = base.track.as_ref().ok();
         GivenBaseOut {
             position_mm: xyz(&base.position_mm),
+            yaw_deg,
             feasible: t.is_some(),
             failure: base.track.as_ref().err().map(|f| FailureOut::new(f, cell)),
             xi: t.map(|t| t.xi.clone()),

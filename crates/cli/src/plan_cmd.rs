@@ -73,6 +73,16 @@ fn plan_segment(a: &PlanArgs) -> Result<Segment> {
     Ok(seg)
 }
 
+/// Whether the settings may turn a base (a yaw rule other than 0, or a listed yaw).
+fn turns(settings: &basepos_planner::PlanSettings) -> bool {
+    use basepos_planner::candidates::{CandidateSet, YawRule};
+    let listed = match &settings.candidates {
+        CandidateSet::Listed(rows) => rows.iter().any(|r| r.yaw_deg.is_some_and(|y| y != 0.0)),
+        _ => false,
+    };
+    listed || settings.yaw != YawRule::default()
+}
+
 /// Runs `basepos plan`.
 pub fn run(a: PlanArgs) -> Result<Outcome> {
     if a.base.is_some() && a.segment.report.is_some() {
@@ -86,6 +96,13 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     let seg = plan_segment(&a)?;
     if a.rapid.is_some() {
         a.rapid_options.load_for(&seg.model).context("--rapid")?;
+        let yawed =
+            turns(&seg.settings) || a.base.as_deref().is_some_and(|b| b.split(',').count() == 4);
+        if yawed && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track {
+            bail!(
+                "--rapid: a turned base (--yaw, a yaw column, or --base X,Y,Z,YAW) cannot be set by a rail's linear axes: give --rapid-base wobj"
+            );
+        }
     }
     if let Some(text) = &a.base {
         return run_given_base(&a, &seg, text);
@@ -104,6 +121,7 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         best.map(|b| {
             (
                 &b.candidate.position_mm,
+                b.candidate.yaw_deg,
                 &b.feasible.track,
                 b.feasible.speed.as_ref(),
             )
@@ -143,8 +161,7 @@ fn summary(a: &PlanArgs, text: &str) {
 
 /// `basepos plan --base`: one given base, scored against the grid when `--grid` is given.
 fn run_given_base(a: &PlanArgs, seg: &Segment, text: &str) -> Result<Outcome> {
-    let [x, y, z] = numbers::<3>(text, "base")?;
-    let base = Vector3::new(x, y, z);
+    let (base, yaw_deg) = base_and_yaw(text)?;
     let grid: Option<Plan> = match &a.segment.grid {
         None => None,
         Some(_) => {
@@ -153,32 +170,56 @@ fn run_given_base(a: &PlanArgs, seg: &Segment, text: &str) -> Result<Outcome> {
             Some(plan(&seg.model, &seg.points, &seg.settings, f))
         }
     };
-    let given: Assessed =
-        evaluate_base(&seg.model, &seg.points, &seg.settings, &base, grid.as_ref());
+    let turned = seg.model.with_base_yaw(yaw_deg);
+    let given: Assessed = evaluate_base(&turned, &seg.points, &seg.settings, &base, grid.as_ref());
     let track = given.track.as_ref().ok();
-    write_files(a, seg, track.map(|t| (&base, t, given.speed.as_ref())))?;
+    write_files(
+        a,
+        seg,
+        track.map(|t| (&base, yaw_deg, t, given.speed.as_ref())),
+    )?;
     let cell = seg.settings.cell.as_deref();
     match a.segment.format {
         Format::Json => say!(
             "{}",
-            to_json(&GivenBaseOut::new(&given, grid.as_ref(), cell))
+            to_json(&GivenBaseOut::new(&given, yaw_deg, grid.as_ref(), cell))
         ),
-        Format::Text => crate::emit(&given_base_text(&given, grid.as_ref(), cell)),
+        Format::Text => crate::emit(&given_base_text(&given, yaw_deg, grid.as_ref(), cell)),
     }
     Ok(Outcome::Done)
 }
 
-/// The planned base, its track and gun speed, when one is feasible.
-type Planned<'a> = (&'a Vector3<f64>, &'a Track, Option<&'a SpeedProfile>);
+/// `--base X,Y,Z[,YAW]`: a position in mm and a yaw in degrees (0 when not given).
+fn base_and_yaw(text: &str) -> Result<(Vector3<f64>, f64)> {
+    if text.split(',').count() == 4 {
+        let [x, y, z, yaw] = numbers::<4>(text, "base")?;
+        if yaw.abs() > 360.0 {
+            bail!("--base {text}: yaw {yaw} deg is beyond +-360");
+        }
+        return Ok((Vector3::new(x, y, z), yaw));
+    }
+    let [x, y, z] = numbers::<3>(text, "base")?;
+    Ok((Vector3::new(x, y, z), 0.0))
+}
+
+/// The planned base (position, yaw in degrees), its track and gun speed, when one is feasible.
+type Planned<'a> = (&'a Vector3<f64>, f64, &'a Track, Option<&'a SpeedProfile>);
 
 /// `--rapid` and `--joints-out` for the planned base, or a note that there is none.
 fn write_files(a: &PlanArgs, seg: &Segment, planned: Option<Planned>) -> Result<()> {
     if let Some(out) = &a.rapid {
-        write_rapid(out, seg, &a.rapid_options, planned.map(|(b, t, _)| (b, t)))?;
+        write_rapid(
+            out,
+            seg,
+            &a.rapid_options,
+            planned.map(|(b, yaw, t, _)| (b, yaw, t)),
+        )?;
     }
     if let Some(out) = &a.joints_out {
         match planned {
-            Some((_, track, speed)) => write_output(out, "--joints-out", &track_csv(track, speed))?,
+            Some((_, _, track, speed)) => {
+                write_output(out, "--joints-out", &track_csv(track, speed))?
+            }
             None => note!(
                 "note: no feasible base, so no track: nothing written to {}",
                 out.display()
@@ -204,9 +245,9 @@ fn write_rapid(
     out: &Path,
     seg: &Segment,
     options: &crate::rapid::RapidArg,
-    planned: Option<(&Vector3<f64>, &Track)>,
+    planned: Option<(&Vector3<f64>, f64, &Track)>,
 ) -> Result<()> {
-    let Some((base_mm, track)) = planned else {
+    let Some((base_mm, yaw_deg, track)) = planned else {
         note!(
             "note: no feasible base, so no program: nothing written to {}",
             out.display()
@@ -218,10 +259,11 @@ fn write_rapid(
     }
     let origin = crate::command_line();
     let strokes = strokes_of(&seg.points);
+    let turned = seg.model.with_base_yaw(yaw_deg);
     let module = crate::rapid::Program {
         name: "BasePos",
         origin: &origin,
-        model: &seg.model,
+        model: &turned,
         base_mm: *base_mm,
         joints: &track.joints,
         strokes: &strokes,

@@ -52,11 +52,12 @@ pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
         let pos = b.candidate.position_mm;
         put!(
             s,
-            "  #{:<3} {:>9.1} {:>9.1} {:>9.1} mm  xi* {:.4}",
+            "  #{:<3} {:>9.1} {:>9.1} {:>9.1} mm{}  xi* {:.4}",
             rank + 1,
             pos.x,
             pos.y,
             pos.z,
+            yaw_text(b.candidate.yaw_deg),
             b.feasible.xi_star
         );
     }
@@ -84,6 +85,15 @@ fn numbered(prefix: &str, values: &[f64]) -> String {
         .join("  ")
 }
 
+/// `  yaw 180 deg` for a turned base, nothing at yaw 0.
+pub fn yaw_text(yaw_deg: f64) -> String {
+    if yaw_deg == 0.0 {
+        String::new()
+    } else {
+        format!("  yaw {yaw_deg} deg")
+    }
+}
+
 /// The best base, its criteria, gun speed and clearance.
 fn best_text(p: &Plan, cell: Option<&Cell>) -> String {
     let mut s = String::new();
@@ -94,10 +104,11 @@ fn best_text(p: &Plan, cell: Option<&Cell>) -> String {
     let pos = b.candidate.position_mm;
     put!(
         s,
-        "best base (robot frame origin, F1): {:.1} {:.1} {:.1} mm  xi* {:.4}",
+        "best base (robot frame origin, F1): {:.1} {:.1} {:.1} mm{}  xi* {:.4}",
         pos.x,
         pos.y,
         pos.z,
+        yaw_text(b.candidate.yaw_deg),
         b.feasible.xi_star
     );
     put!(s, "xi* ranks the feasible bases: lower is better");
@@ -189,10 +200,11 @@ fn candidate_line(r: &CandidateResult, cell: Option<&Cell>) -> String {
         (None, None) => String::new(),
     };
     format!(
-        "  [{k:>2},{l:>2},{q:>2}] {:>9.1} {:>9.1} {:>9.1}  {:<16} {why}\n",
+        "  [{k:>2},{l:>2},{q:>2}] {:>9.1} {:>9.1} {:>9.1}{}  {:<16} {why}\n",
         pos.x,
         pos.y,
         pos.z,
+        yaw_text(r.candidate.yaw_deg),
         name_of(&r.outcome.status())
     )
 }
@@ -245,13 +257,19 @@ pub fn speed_text(s: &SpeedProfile) -> String {
 }
 
 /// `plan --base`'s text: feasible or why not, and its xi* against the grid.
-pub fn given_base_text(given: &Assessed, grid: Option<&Plan>, cell: Option<&Cell>) -> String {
+pub fn given_base_text(
+    given: &Assessed,
+    yaw_deg: f64,
+    grid: Option<&Plan>,
+    cell: Option<&Cell>,
+) -> String {
     let mut s = String::new();
     let p = given.position_mm;
+    let yaw = yaw_text(yaw_deg);
     match &given.track {
         Ok(t) => put!(
             s,
-            "base {:.1} {:.1} {:.1} mm: feasible; criteria {}",
+            "base {:.1} {:.1} {:.1} mm{yaw}: feasible; criteria {}",
             p.x,
             p.y,
             p.z,
@@ -259,7 +277,7 @@ pub fn given_base_text(given: &Assessed, grid: Option<&Plan>, cell: Option<&Cell
         ),
         Err(f) => put!(
             s,
-            "base {:.1} {:.1} {:.1} mm: infeasible ({})",
+            "base {:.1} {:.1} {:.1} mm{yaw}: infeasible ({})",
             p.x,
             p.y,
             p.z,

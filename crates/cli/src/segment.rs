@@ -122,6 +122,21 @@ pub struct SegmentArgs {
     /// Cone radii MIN,MAX, mm (default 600,3000).
     #[arg(long, value_name = "MIN,MAX", allow_hyphen_values = true)]
     pub radii: Option<String>,
+    /// Where the robot may stand (docs/method.md section 14): `cone` (the paper's grid,
+    /// `--grid`), `box:STEP_MM` (a lattice filling `--platform`),
+    /// `rail:X1,Y1,Z1,X2,Y2,Z2,STEP_MM` (points along a straight rail), or a CSV file of
+    /// `x,y,z[,yaw_deg]` rows.
+    #[arg(
+        long,
+        value_name = "SET",
+        default_value = "cone",
+        allow_hyphen_values = true
+    )]
+    pub candidates: String,
+    /// Base yaw about F0's z axis, degrees: `MIN,MAX,STEP` (every candidate at each), one
+    /// angle, or `face` (each candidate's x axis toward the surface's centre). Default 0.
+    #[arg(long, value_name = "MIN,MAX,STEP|DEG|face", allow_hyphen_values = true)]
+    pub yaw: Option<String>,
     /// Platform motion range in F0, mm.
     #[arg(
         long,
@@ -328,6 +343,9 @@ fn segment_file(a: &SegmentArgs, spray: Spray) -> Result<SegmentFile> {
 pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
     let grid = grid_spec(a)?;
     let platform = platform_box(a)?;
+    let candidates = crate::candidates_arg::candidate_set(&a.candidates, platform.as_ref())?;
+    let yaw = crate::candidates_arg::yaw_rule(a.yaw.as_deref())?;
+    crate::candidates_arg::check_count(&candidates, &yaw, grid.distinct())?;
     if !(a.standoff.is_finite() && (0.0..=ABSURD_MM).contains(&a.standoff)) {
         bail!(
             "--standoff {}: must be a non-negative number of mm, at most {ABSURD_MM}",
@@ -363,6 +381,8 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
     let settings = PlanSettings {
         standoff_mm: a.standoff,
         grid,
+        candidates,
+        yaw,
         platform,
         cell,
         speed: Default::default(),

@@ -399,6 +399,16 @@ impl Model {
         self.axes.as_ref()
     }
 
+    /// A copy of this model standing turned by `yaw_deg` about F0's z axis: its mount becomes
+    /// `Rz(yaw) M`, so that the base frame is `Trans(b) Rz(yaw) M`.
+    pub fn with_base_yaw(&self, yaw_deg: f64) -> Model {
+        if yaw_deg == 0.0 {
+            return self.clone();
+        }
+        let turn = Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw_deg.to_radians());
+        self.with_mount(turn * self.mount)
+    }
+
     /// A copy of this model with another mount rotation.
     pub fn with_mount(&self, mount: Rotation3<f64>) -> Model {
         Model {

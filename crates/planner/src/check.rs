@@ -132,17 +132,16 @@ struct Search {
 /// shoulder, where the examples' feasible bases cluster): the verdict is the same in any
 /// order, only found sooner.
 fn survivors<'a>(
-    model: &Model,
     segment: &'a SearchSpace,
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Vec<&'a Candidate> {
-    let (grid, aims) = (&segment.grid, &segment.aims);
-    let n = aims.len();
-    let survivors: Vec<&Candidate> = grid
+    let survivors: Vec<&Candidate> = segment
+        .grid
         .candidates
         .par_iter()
         .map_init(RejectionHint::default, |hint, c| {
+            let aims = &segment.at_yaw(c.yaw_deg).aims;
             (settings.on_platform(&c.position_mm)
                 && prefilter
                     .is_none_or(|f| prefilter_rejection(f, aims, &c.position_mm, hint).is_none()))
@@ -150,32 +149,38 @@ fn survivors<'a>(
         })
         .flatten()
         .collect();
-    let comfortable = 0.58 * model.arm_reach_mm();
-    let shoulder = nalgebra::Vector3::new(0.0, 0.0, model.shoulder_height_mm());
     let mean_offset = |c: &Candidate| {
+        let y = segment.at_yaw(c.yaw_deg);
+        let comfortable = 0.58 * y.model.arm_reach_mm();
+        let shoulder = nalgebra::Vector3::new(0.0, 0.0, y.model.shoulder_height_mm());
+        let n = y.aims.len();
         let sum: nalgebra::Vector3<f64> = (0..n)
-            .map(|i| aims.flange.at(i, &c.position_mm).translation.vector)
+            .map(|i| y.aims.flange.at(i, &c.position_mm).translation.vector)
             .sum();
         ((sum / n as f64 - shoulder).norm() - comfortable).abs()
     };
     let mut keyed: Vec<(f64, &Candidate)> =
         survivors.into_iter().map(|c| (mean_offset(c), c)).collect();
-    keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.index.cmp(&b.1.index)));
+    keyed.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then(a.1.index.cmp(&b.1.index))
+            .then(a.1.yaw_deg.total_cmp(&b.1.yaw_deg))
+    });
     keyed.into_iter().map(|(_, c)| c).collect()
 }
 
 fn search(
-    model: &Model,
     segment: &SearchSpace,
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Search {
-    let survivors = survivors(model, segment, settings, prefilter);
+    let survivors = survivors(segment, settings, prefilter);
     let witness = survivors.par_iter().find_map_first(|c| {
         let mut data = Data::default();
+        let y = segment.at_yaw(c.yaw_deg);
         best_track(
-            model,
-            &segment.poses(),
+            &y.model,
+            &segment.poses_with(&y.aims),
             &c.position_mm,
             &settings.track,
             &mut data,
@@ -198,27 +203,25 @@ pub fn first_feasible(
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Candidate> {
     let space = SearchSpace::new(model, points, settings);
-    search(model, &space, settings, prefilter)
-        .witness
-        .map(|(c, _)| c)
+    search(&space, settings, prefilter).witness.map(|(c, _)| c)
 }
 
 fn coverage(
-    model: &Model,
     segment: &SearchSpace,
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Coverage> {
-    let (grid, aims) = (&segment.grid, &segment.aims);
-    let n = aims.len();
+    let n = segment.aims.len();
     let allowed = |c: &Candidate| {
+        let aims = &segment.at_yaw(c.yaw_deg).aims;
         prefilter.map_or(n, |f| {
             (0..n)
                 .filter(|&i| !aims.rejected(f, i, &c.position_mm))
                 .count()
         })
     };
-    let inside: Vec<&Candidate> = grid
+    let inside: Vec<&Candidate> = segment
+        .grid
         .candidates
         .iter()
         .filter(|c| settings.on_platform(&c.position_mm))
@@ -229,12 +232,14 @@ fn coverage(
         .enumerate()
         .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(&a.0)))?;
     let candidate = *inside[best_i];
+    let y = segment.at_yaw(candidate.yaw_deg);
     let mut data = Data::default();
     let reached = (0..n)
         .filter(|&i| {
-            aims.solutions(model, i, &candidate.position_mm, &mut data)
+            y.aims
+                .solutions(&y.model, i, &candidate.position_mm, &mut data)
                 .iter()
-                .any(|s| model.admissible(&s.joints))
+                .any(|s| y.model.admissible(&s.joints))
         })
         .count();
     Some(Coverage {
@@ -253,7 +258,7 @@ pub fn check(
 ) -> SegmentCheck {
     let t0 = Instant::now();
     let segment = SearchSpace::new(model, points, settings);
-    let s = search(model, &segment, settings, prefilter);
+    let s = search(&segment, settings, prefilter);
     let t_verdict = t0.elapsed().as_secs_f64() * 1e3;
     if let Some((witness, track)) = s.witness {
         return SegmentCheck {
@@ -269,7 +274,7 @@ pub fn check(
     SegmentCheck {
         verdict: Verdict::Infeasible {
             certain_by_prefilter: prefilter.is_some() && s.survivors == 0,
-            coverage: coverage(model, &segment, settings, prefilter),
+            coverage: coverage(&segment, settings, prefilter),
             cut,
         },
         timing_ms: (t_verdict, t1.elapsed().as_secs_f64() * 1e3),
@@ -361,10 +366,12 @@ fn run(
     let p = plan(model, &points[poses], settings, prefilter);
     let ends_because = (last + 1 < points.len())
         .then(|| {
-            let longer = SearchSpace::new(model, &points[start..=last + 1], settings);
+            let turned = model.with_base_yaw(base.yaw_deg);
+            let longer =
+                SearchSpace::new(&turned, &points[start..=last + 1], &settings.for_one_base());
             let mut data = Data::default();
             best_track(
-                model,
+                &turned,
                 &longer.poses(),
                 &base.position_mm,
                 &settings.track,

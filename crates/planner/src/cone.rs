@@ -61,6 +61,8 @@ pub struct Candidate {
     pub index: [usize; 3],
     /// Base position in F0, mm.
     pub position_mm: Vector3<f64>,
+    /// Base yaw about F0's z axis, degrees: the base frame is `Trans(p) Rz(yaw) M`.
+    pub yaw_deg: f64,
 }
 
 /// The cone grid of one path: apex, axes and its distinct candidates.
@@ -121,6 +123,7 @@ impl ConeGrid {
                     candidates.push(Candidate {
                         index: [k, l, q],
                         position_mm: apex + u * r,
+                        yaw_deg: 0.0,
                     });
                 }
             }

@@ -7,6 +7,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod candidates;
 pub mod check;
 pub mod cone;
 pub mod cover;

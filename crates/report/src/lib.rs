@@ -38,6 +38,8 @@ pub(crate) struct StationView {
     pub poses: Vec<usize>,
     /// The base position in F0, mm.
     pub base_mm: Vector3<f64>,
+    /// The base yaw about F0's z axis, degrees.
+    pub yaw_deg: f64,
     /// Its track over `poses`, when known.
     pub track: Option<Track>,
     /// Its xi* within its own plan.
@@ -80,6 +82,7 @@ impl Answer<'_> {
                     label: "best".into(),
                     poses: (0..n).collect(),
                     base_mm: b.candidate.position_mm,
+                    yaw_deg: b.candidate.yaw_deg,
                     track: Some(b.feasible.track.clone()),
                     xi_star: Some(b.feasible.xi_star),
                 })
@@ -90,6 +93,7 @@ impl Answer<'_> {
                     label: "the base".into(),
                     poses: (0..n).collect(),
                     base_mm: witness.position_mm,
+                    yaw_deg: witness.yaw_deg,
                     track: Some(track.clone()),
                     xi_star: None,
                 }],
@@ -101,6 +105,7 @@ impl Answer<'_> {
                         label: format!("run {}", k + 1),
                         poses: (r.first..=r.last).collect(),
                         base_mm: r.best.position_mm,
+                        yaw_deg: r.best.yaw_deg,
                         track: Some(r.track.clone()),
                         xi_star: Some(r.xi_star),
                     })
@@ -114,6 +119,7 @@ impl Answer<'_> {
                     label: format!("station {}", k + 1),
                     poses: s.poses.clone(),
                     base_mm: s.base.position_mm,
+                    yaw_deg: s.base.yaw_deg,
                     track: s.track.clone(),
                     xi_star: s.xi_star,
                 })
@@ -254,6 +260,7 @@ fn meshes(scene: Option<&Scene>) -> Vec<DrawnMesh> {
 
 fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack> {
     let track = s.track.as_ref()?;
+    let model = &model.with_base_yaw(s.yaw_deg);
     let base = Pose::from_parts(Translation3::from(s.base_mm), *model.mount());
     let mut chain = Vec::with_capacity(track.joints.len());
     let mut capsules = Vec::with_capacity(track.joints.len());

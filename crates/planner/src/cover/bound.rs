@@ -31,7 +31,11 @@ pub(super) fn pool_lower_bound(
         .map(|&i| {
             let mut bits = vec![0u64; words];
             for (k, c) in pool.iter().enumerate() {
-                if !aims.rejected(f, i, &c.position_mm) {
+                if !segment
+                    .at_yaw(c.yaw_deg)
+                    .aims
+                    .rejected(f, i, &c.position_mm)
+                {
                     bits[k / 64] |= 1 << (k % 64);
                 }
             }
@@ -57,6 +61,7 @@ pub(super) fn pool_lower_bound(
     }
     // No pool base allowed at every pose: one station cannot do.
     let one_can = pool.par_iter().any(|c| {
+        let aims = &segment.at_yaw(c.yaw_deg).aims;
         prefilter_rejection(f, aims, &c.position_mm, &mut RejectionHint::default()).is_none()
     });
     clique.len().max(if one_can { 1 } else { 2 })

@@ -45,7 +45,7 @@ pub fn cover(
     prefilter: Option<&dyn Prefilter>,
 ) -> Cover {
     let t0 = Instant::now();
-    let segment = SearchSpace::new(model, points, settings);
+    let mut segment = SearchSpace::new(model, points, settings);
     let (stations, uncovered, pool) = match settings.track.order {
         Order::Path => cover_path(
             model,
@@ -57,6 +57,7 @@ pub fn cover(
         ),
         Order::Targets => cover_targets(model, points, &segment, settings, prefilter),
     };
+    segment.ensure_yaws(model, pool.iter().map(|c| c.yaw_deg));
     let lower_bound = pool_lower_bound(&segment, &pool, prefilter).min(stations.len().max(1));
     let (order, travel_mm) = route(
         &stations

@@ -55,7 +55,6 @@ fn has(b: &[u64], i: usize) -> bool {
 /// The set cover of one target set: its pool of bases, their map sets (upper bounds of what
 /// each reaches) and the exact sets found so far (by IK).
 struct TargetCover<'a> {
-    model: &'a Model,
     segment: &'a SearchSpace,
     pool: Vec<Candidate>,
     map_sets: Vec<Bits>,
@@ -68,13 +67,15 @@ impl TargetCover<'_> {
     /// solution from it (only those its map set allows).
     fn exact(&self, k: usize, within: &[u64]) -> Bits {
         let mut data = Data::default();
-        let (aims, c) = (&self.segment.aims, &self.pool[k]);
+        let c = &self.pool[k];
+        let y = self.segment.at_yaw(c.yaw_deg);
         let reached: Vec<usize> = (0..self.n)
             .filter(|&i| has(&self.map_sets[k], i) && has(within, i))
             .filter(|&i| {
-                aims.solutions(self.model, i, &c.position_mm, &mut data)
+                y.aims
+                    .solutions(&y.model, i, &c.position_mm, &mut data)
                     .iter()
-                    .any(|s| admissible_target(self.model, &s.joints))
+                    .any(|s| admissible_target(&y.model, &s.joints))
             })
             .collect();
         bits(self.n, &reached)
@@ -160,8 +161,25 @@ impl TargetCover<'_> {
     }
 }
 
-/// The pool: the cone grids around up to 16 spread targets, on the platform.
-fn target_pool(points: &[SurfacePoint], settings: &PlanSettings) -> Vec<Candidate> {
+/// The pool: with the default candidates (the cone grid at yaw 0), the cone grids around up to
+/// 16 spread targets; with any other set or yaw rule, the set's candidates (the platform's
+/// region for a box grid or a rail); on the platform in either case.
+fn target_pool(
+    points: &[SurfacePoint],
+    segment: &SearchSpace,
+    settings: &PlanSettings,
+) -> Vec<Candidate> {
+    let default = settings.candidates == crate::candidates::CandidateSet::Cone
+        && settings.yaw == crate::candidates::YawRule::default();
+    if !default {
+        return segment
+            .grid
+            .candidates
+            .iter()
+            .filter(|c| settings.on_platform(&c.position_mm))
+            .copied()
+            .collect();
+    }
     let mut pool = Vec::new();
     for s in spread(points, 16) {
         let one = [points[s]];
@@ -183,11 +201,11 @@ pub(super) fn cover_targets(
     prefilter: Option<&dyn Prefilter>,
 ) -> Found {
     let n = points.len();
-    let aims = &segment.aims;
-    let pool = target_pool(points, settings);
+    let pool = target_pool(points, segment, settings);
     let map_sets: Vec<Bits> = pool
         .par_iter()
         .map(|c| {
+            let aims = &segment.at_yaw(c.yaw_deg).aims;
             let allowed: Vec<usize> = (0..n)
                 .filter(|&i| prefilter.is_none_or(|f| !aims.rejected(f, i, &c.position_mm)))
                 .collect();
@@ -195,7 +213,6 @@ pub(super) fn cover_targets(
         })
         .collect();
     let mut tc = TargetCover {
-        model,
         segment,
         pool,
         map_sets,
@@ -240,7 +257,8 @@ fn station(
     if own.best().is_some() {
         return Station::planned(poses, clipped, own);
     }
-    let track = evaluate_base(model, &clipped, settings, &pool_base.position_mm, None);
+    let turned = model.with_base_yaw(pool_base.yaw_deg);
+    let track = evaluate_base(&turned, &clipped, settings, &pool_base.position_mm, None);
     Some(Station {
         poses,
         points: clipped,

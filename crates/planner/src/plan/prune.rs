@@ -51,7 +51,6 @@ pub(crate) fn prune(
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Vec<Option<Outcome>> {
-    let aims = &space.aims;
     space
         .grid
         .candidates
@@ -62,6 +61,7 @@ pub(crate) fn prune(
                 if !settings.on_platform(&c.position_mm) {
                     return Some(Outcome::OutsidePlatform);
                 }
+                let aims = &space.at_yaw(c.yaw_deg).aims;
                 let pose = prefilter
                     .and_then(|f| prefilter_rejection(f, aims, &c.position_mm, &mut hint))?;
                 Some(Outcome::Pruned { pose })

@@ -127,23 +127,24 @@ fn ms(a: Instant, b: Instant) -> f64 {
     (b - a).as_secs_f64() * 1e3
 }
 
-/// The best track of every candidate that the prune left undecided.
+/// The best track of every candidate that the prune left undecided, each by the robot turned
+/// to its yaw.
 fn track_undecided(
-    model: &Model,
     space: &SearchSpace,
     settings: &PlanSettings,
     decided: &[Option<Outcome>],
 ) -> Vec<Option<Result<Track, Failure>>> {
-    let poses = space.poses();
     space
         .grid
         .candidates
         .par_iter()
         .zip(decided)
         .map_init(Data::default, |data, (c, decided)| {
-            decided
-                .is_none()
-                .then(|| best_track(model, &poses, &c.position_mm, &settings.track, data))
+            decided.is_none().then(|| {
+                let y = space.at_yaw(c.yaw_deg);
+                let poses = space.poses_with(&y.aims);
+                best_track(&y.model, &poses, &c.position_mm, &settings.track, data)
+            })
         })
         .collect()
 }
@@ -260,7 +261,7 @@ pub fn plan(
     let t_setup = Instant::now();
     let decided = prune(&space, settings, prefilter);
     let t_prune = Instant::now();
-    let tracks = track_undecided(model, &space, settings, &decided);
+    let tracks = track_undecided(&space, settings, &decided);
     let t_ik = Instant::now();
     let (mut results, normalisation) = outcomes(&space, settings.track.order, decided, tracks);
     let by_xi = Ranking::of(&results, RankBy::Xi);
@@ -275,10 +276,11 @@ pub fn plan(
         let best = &results[ranking.first()?];
         let joints = &best.outcome.feasible()?.track.joints;
         let swept = settings.track.order == Order::Path;
-        cell.track_clearance(model, &best.candidate.position_mm, joints, swept)
+        let turned = &space.at_yaw(best.candidate.yaw_deg).model;
+        cell.track_clearance(turned, &best.candidate.position_mm, joints, swept)
     });
     let t_clearance = Instant::now();
-    let counts = Counts::of(&results, space.grid.paper_count());
+    let counts = Counts::of(&results, space.paper_count);
     let naive_mm = points[space.grid.center_point].frame.translation.vector
         + space.grid.normal * NAIVE_DISTANCE_MM;
     let mut p = Plan {
@@ -304,7 +306,8 @@ pub fn plan(
     p
 }
 
-/// One given base position (F0, mm) for `points`, with the same rules as every candidate's:
+/// One given base position (F0, mm) for `points`, with the same rules as every candidate's
+/// (turned by `model`'s mount: give `model.with_base_yaw(yaw)` for a yawed base):
 /// its track or why it has none, its gun speed, and with `against` its xi* against that
 /// plan's feasible set (`basepos plan --base`).
 pub fn evaluate_base(
@@ -314,6 +317,6 @@ pub fn evaluate_base(
     base_mm: &Vector3<f64>,
     against: Option<&Plan>,
 ) -> Assessed {
-    let space = SearchSpace::new(model, points, settings);
+    let space = SearchSpace::new(model, points, &settings.for_one_base());
     assess(model, &space, settings, *base_mm, against)
 }

@@ -8,6 +8,7 @@ use basepos_kinematics::{Model, Pose};
 use nalgebra::Vector3;
 
 use super::ranking::RankBy;
+use crate::candidates::{CandidateSet, YawRule, candidates};
 use crate::cone::{ConeGrid, ConeGridSpec, PlatformBox};
 use crate::gun::{Aims, gun_poses};
 use crate::path::SurfacePoint;
@@ -67,8 +68,12 @@ impl Default for SpeedSettings {
 pub struct PlanSettings {
     /// Gun standoff d_gun, mm.
     pub standoff_mm: f64,
-    /// Cone grid size.
+    /// Cone grid size (the cone set, and the naive base's normal).
     pub grid: ConeGridSpec,
+    /// Where the candidates come from.
+    pub candidates: CandidateSet,
+    /// How each candidate is turned about F0's z axis.
+    pub yaw: YawRule,
     /// Platform motion range; `None` for unlimited.
     pub platform: Option<PlatformBox>,
     /// Track feasibility settings.
@@ -80,6 +85,16 @@ pub struct PlanSettings {
 }
 
 impl PlanSettings {
+    /// These settings with the cone set alone at yaw 0: for a search space whose only use is
+    /// its targets and strokes (one given base), so that no other set is built for it.
+    pub fn for_one_base(&self) -> PlanSettings {
+        PlanSettings {
+            candidates: CandidateSet::Cone,
+            yaw: YawRule::default(),
+            ..self.clone()
+        }
+    }
+
     /// Whether a base position lies within the platform's motion range (always, without one).
     pub fn on_platform(&self, base_mm: &Vector3<f64>) -> bool {
         self.platform.is_none_or(|b| b.contains(base_mm))
@@ -91,6 +106,8 @@ impl Default for PlanSettings {
         PlanSettings {
             standoff_mm: DEFAULT_STANDOFF_MM,
             grid: ConeGridSpec::default(),
+            candidates: CandidateSet::default(),
+            yaw: YawRule::default(),
             platform: None,
             track: TrackSettings::default(),
             cell: None,
@@ -112,29 +129,124 @@ pub fn strokes_of(points: &[SurfacePoint]) -> Vec<std::ops::Range<usize>> {
     strokes
 }
 
-/// The search space of one segment: the IK targets of its gun poses, its strokes and its cone
-/// grid.
+/// The robot turned to one base yaw, with the IK targets of the segment's poses for it.
+#[derive(Debug, Clone)]
+pub struct Yawed {
+    /// The yaw, degrees.
+    pub yaw_deg: f64,
+    /// The robot with its mount turned by the yaw.
+    pub model: Model,
+    /// IK targets in that robot's F1.
+    pub aims: Aims,
+}
+
+/// The search space of one segment: the IK targets of its gun poses, its strokes and its
+/// candidates (a cone grid's, or another set's at each yaw).
 #[derive(Debug, Clone)]
 pub struct SearchSpace {
-    /// IK targets in F1, one per pose, for the spray's freedom.
+    /// IK targets in F1 at yaw 0, one per pose, for the spray's freedom.
     pub aims: Aims,
+    /// The robot and the targets at each yaw the candidates take (ascending).
+    pub yawed: Vec<Yawed>,
     /// Strokes: consecutive ranges of poses (one stroke without a `stroke` column).
     pub strokes: Vec<std::ops::Range<usize>>,
-    /// The cone grid of candidate bases.
+    /// The cone grid (its apex and normal place the naive base); its candidates are the
+    /// set's, at every yaw.
     pub grid: ConeGrid,
+    /// How many candidates the set names in the paper's counting (the cone grid's (K+1) L (Q+1)).
+    pub paper_count: usize,
     /// The cell checked for collisions, if any.
     pub cell: Option<Arc<Cell>>,
+    /// The gun poses and the spray, to aim at further yaws.
+    guns: Vec<crate::gun::GunPose>,
+    spray: crate::gun::Spray,
 }
 
 impl SearchSpace {
-    /// Gun poses, IK targets, strokes and cone grid of `points`.
+    /// Adds the robot `model` turned to each of `yaws` not yet held, so that [`Self::at_yaw`]
+    /// answers for them (bases from elsewhere, such as a cover's pool).
+    pub fn ensure_yaws(&mut self, model: &Model, yaws: impl IntoIterator<Item = f64>) {
+        for yaw_deg in yaws {
+            if let Err(i) = self
+                .yawed
+                .binary_search_by(|y| y.yaw_deg.total_cmp(&yaw_deg))
+            {
+                let turned = model.with_base_yaw(yaw_deg);
+                let aims = Aims::new(&turned, &self.guns, self.spray);
+                self.yawed.insert(
+                    i,
+                    Yawed {
+                        yaw_deg,
+                        model: turned,
+                        aims,
+                    },
+                );
+            }
+        }
+    }
+
+    /// Gun poses, IK targets, strokes and candidates of `points`.
     pub fn new(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) -> SearchSpace {
         let guns = gun_poses(points, settings.standoff_mm);
+        let mut grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
+        let (cone_paper, cone_distinct) = (grid.paper_count(), grid.candidates.len());
+        let centre = points[grid.center_point].frame.translation.vector;
+        let x = model.mount() * Vector3::x();
+        grid.candidates = candidates(
+            &settings.candidates,
+            &settings.yaw,
+            &grid,
+            &centre,
+            x.y.atan2(x.x),
+        );
+        let mut yaws: Vec<f64> = grid.candidates.iter().map(|c| c.yaw_deg).collect();
+        yaws.sort_by(f64::total_cmp);
+        yaws.dedup();
+        let yawed = yaws
+            .into_iter()
+            .map(|yaw_deg| {
+                let model = model.with_base_yaw(yaw_deg);
+                let aims = Aims::new(&model, &guns, settings.track.spray);
+                Yawed {
+                    yaw_deg,
+                    model,
+                    aims,
+                }
+            })
+            .collect();
+        // The paper's count of the cone grid at each yaw; any other set's own count.
+        let paper_count = match settings.candidates {
+            CandidateSet::Cone => cone_paper * (grid.candidates.len() / cone_distinct.max(1)),
+            _ => grid.candidates.len(),
+        };
         SearchSpace {
             aims: Aims::new(model, &guns, settings.track.spray),
+            yawed,
             strokes: strokes_of(points),
-            grid: ConeGrid::new(points, settings.standoff_mm, settings.grid),
+            grid,
+            paper_count,
             cell: settings.cell.clone(),
+            guns,
+            spray: settings.track.spray,
+        }
+    }
+
+    /// The robot and the targets at `yaw_deg`: one of the candidates' yaws, or one added by
+    /// [`Self::ensure_yaws`] (asking for another is a bug, caught in debug builds).
+    pub fn at_yaw(&self, yaw_deg: f64) -> &Yawed {
+        let found = self
+            .yawed
+            .binary_search_by(|y| y.yaw_deg.total_cmp(&yaw_deg));
+        debug_assert!(found.is_ok(), "yaw {yaw_deg} was not prepared");
+        &self.yawed[found.unwrap_or_else(|i| i.min(self.yawed.len().saturating_sub(1)))]
+    }
+
+    /// The poses as the track search sees them at the targets `aims`.
+    pub fn poses_with<'a>(&'a self, aims: &'a Aims) -> Poses<'a> {
+        Poses {
+            aims,
+            strokes: &self.strokes,
+            cell: self.cell.as_deref(),
         }
     }
 
