@@ -368,7 +368,7 @@ fn the_text_explains_itself() {
     );
     let given = text(&["plan", &scenario, "--no-map", "--base=-1504.5,326.1,1173.6"]);
     assert!(
-        given.contains("against that cone grid's feasible bases"),
+        given.contains("--candidates SET to score this base against that set's feasible bases"),
         "{given}"
     );
 }

@@ -122,6 +122,16 @@ pub fn check_count(set: &CandidateSet, yaw: &YawRule, cone_distinct: usize) -> R
     Ok(())
 }
 
+/// Whether the settings may turn a base (a yaw rule other than 0, or a listed yaw).
+pub fn turns(settings: &basepos_planner::PlanSettings) -> bool {
+    use basepos_planner::candidates::{CandidateSet, YawRule};
+    let listed = match &settings.candidates {
+        CandidateSet::Listed(rows) => rows.iter().any(|r| r.yaw_deg.is_some_and(|y| y != 0.0)),
+        _ => false,
+    };
+    listed || settings.yaw != YawRule::default()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

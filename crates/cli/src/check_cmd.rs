@@ -42,18 +42,19 @@ fn check_text(c: &SegmentCheck, seg: &Segment) -> String {
     match &c.verdict {
         Verdict::Feasible { witness, .. } => put!(
             t,
-            "feasible: a base at {:.1} {:.1} {:.1} mm paints the whole segment ({:.1} ms); it is the first found, not ranked: `basepos plan` gives the best",
+            "feasible: a base at {:.1} {:.1} {:.1} mm{} paints the whole segment ({:.1} ms); it is the first found, not ranked: `basepos plan` gives the best",
             witness.position_mm.x,
             witness.position_mm.y,
             witness.position_mm.z,
+            crate::plan_text::yaw_text(witness.yaw_deg),
             c.timing_ms.0
         ),
         Verdict::Infeasible { coverage: None, .. } => put!(
             t,
-            "infeasible: no candidate of the cone grid lies in the platform ({} distinct, all \
-             outside it); widen the platform box (a floor range z = 0 needs bases off the floor \
-             too), or score a base you choose with `basepos plan --base X,Y,Z`",
-            seg.settings.grid.distinct()
+            "infeasible: no candidate of {} lies in the platform (all outside it); widen the \
+             platform box, give floor bases (`--candidates box:STEP_MM`, a rail or a file, \
+             docs/method.md section 14), or score a base you choose with `basepos plan --base X,Y,Z`",
+            seg.settings.candidates.describe()
         ),
         Verdict::Infeasible {
             certain_by_prefilter,

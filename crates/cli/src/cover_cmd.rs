@@ -7,13 +7,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{Result, bail};
 use basepos_outfile::escape::shell_word;
 use basepos_planner::cover::{Cover, CoverSettings, Station, cover};
-use basepos_planner::plan::strokes_of;
+use basepos_planner::plan::{evaluate_base, strokes_of};
 use basepos_planner::{Order, Prefilter, SurfacePoint};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
 use crate::map_cmd::prefilter_for;
-use crate::output::{Base, PlanOut, to_json};
+use crate::output::{Base, GivenBaseOut, PlanOut, to_json};
 use crate::segment::{Segment, SegmentArgs, SpeedArg, load_segment};
 use crate::{Format, Outcome};
 
@@ -152,6 +152,12 @@ fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
             lo.x, hi.x, lo.y, hi.y, lo.z, hi.z
         ));
     }
+    if a.candidates != "cone" {
+        word(format!("--candidates={}", a.candidates));
+    }
+    if let Some(y) = &a.yaw {
+        word(format!("--yaw={y}"));
+    }
     if let Some(m) = a.mount {
         word(format!("--mount={}", option_name(&m)));
     }
@@ -200,6 +206,13 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
         let path = seg.settings.track.order == Order::Path;
         if let (true, Err(e)) = (path, a.rapid_options.load_for(&seg.model)) {
             note!("note: no station programs (station_NN.mod) will be written: {e}");
+        } else if path
+            && crate::candidates_arg::turns(&seg.settings)
+            && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track
+        {
+            note!(
+                "note: stations at a yaw get no program (station_NN.mod): a rail's linear axes cannot turn the robot; give --rapid-base wobj"
+            );
         }
     }
     let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
@@ -256,12 +269,13 @@ fn cover_text(found: &Cover, files: &[Option<PathBuf>], poses: usize) -> String 
         let p = s.base.position_mm;
         put!(
             t,
-            "  station {:>2}: {:>4} poses  base {:.1} {:.1} {:.1} mm  xi* {}{}",
+            "  station {:>2}: {:>4} poses  base {:.1} {:.1} {:.1} mm{}  xi* {}{}",
             k + 1,
             s.poses.len(),
             p.x,
             p.y,
             p.z,
+            crate::plan_text::yaw_text(s.base.yaw_deg),
             s.xi_star.map_or("-".into(), |x| format!("{x:.4}")),
             f.as_ref()
                 .map_or(String::new(), |f| format!("  {}", f.display()))
@@ -437,19 +451,42 @@ fn station_files(
     for (k, s) in stations.iter().enumerate() {
         let name = |ext: &str| dir.join(format!("station_{:02}.{ext}", k + 1));
         let file = name("csv");
+        // A station whose base its own plan finds is planned again by `plan`; one whose base
+        // came from the cover's pool is scored again at that base (`--base`).
+        let pool_base = s.xi_star.is_none().then(|| {
+            let b = &s.base;
+            let p = b.position_mm;
+            format!(" --base={},{},{},{}", p.x, p.y, p.z, b.yaw_deg)
+        });
         let comments = format!(
-            "# Station {} of {}, {} poses of the input, written by: {command}\n# Plan it with: basepos plan {} {options}\n",
+            "# Station {} of {}, {} poses of the input, written by: {command}\n# Plan it with: basepos plan {}{} {options}\n",
             k + 1,
             stations.len(),
             s.poses.len(),
             shell_word(file.as_os_str()),
+            pool_base.as_deref().unwrap_or(""),
         );
         out.push((file.clone(), station_csv(s, &rows, &comments)));
-        let json = to_json(&PlanOut::new(&s.plan, 10, false, source, cell)) + "\n";
+        let json = match &pool_base {
+            None => to_json(&PlanOut::new(&s.plan, 10, false, source, cell)),
+            Some(_) => {
+                let turned = seg.model.with_base_yaw(s.base.yaw_deg);
+                let given =
+                    evaluate_base(&turned, &s.points, &seg.settings, &s.base.position_mm, None);
+                to_json(&GivenBaseOut::new(&given, s.base.yaw_deg, None, cell))
+            }
+        } + "\n";
         out.push((name("plan.json"), json));
         // A path station's robot program (a target set has no order to program), when the
         // tool's load is known.
-        let load = a.rapid_options.load_for(&seg.model).ok();
+        let track_cannot_turn =
+            s.base.yaw_deg != 0.0 && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track;
+        let load = a
+            .rapid_options
+            .load_for(&seg.model)
+            .ok()
+            .filter(|_| !track_cannot_turn);
+        let turned = seg.model.with_base_yaw(s.base.yaw_deg);
         if let (Some(track), Order::Path, Some(tool_load)) =
             (&s.track, seg.settings.track.order, load)
         {
@@ -458,7 +495,7 @@ fn station_files(
             let module = crate::rapid::Program {
                 name: &format!("Station{:02}", k + 1),
                 origin: &origin,
-                model: &seg.model,
+                model: &turned,
                 base_mm: s.base.position_mm,
                 joints: &track.joints,
                 strokes: &strokes,

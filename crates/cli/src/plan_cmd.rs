@@ -73,16 +73,6 @@ fn plan_segment(a: &PlanArgs) -> Result<Segment> {
     Ok(seg)
 }
 
-/// Whether the settings may turn a base (a yaw rule other than 0, or a listed yaw).
-fn turns(settings: &basepos_planner::PlanSettings) -> bool {
-    use basepos_planner::candidates::{CandidateSet, YawRule};
-    let listed = match &settings.candidates {
-        CandidateSet::Listed(rows) => rows.iter().any(|r| r.yaw_deg.is_some_and(|y| y != 0.0)),
-        _ => false,
-    };
-    listed || settings.yaw != YawRule::default()
-}
-
 /// Runs `basepos plan`.
 pub fn run(a: PlanArgs) -> Result<Outcome> {
     if a.base.is_some() && a.segment.report.is_some() {
@@ -96,8 +86,8 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     let seg = plan_segment(&a)?;
     if a.rapid.is_some() {
         a.rapid_options.load_for(&seg.model).context("--rapid")?;
-        let yawed =
-            turns(&seg.settings) || a.base.as_deref().is_some_and(|b| b.split(',').count() == 4);
+        let yawed = crate::candidates_arg::turns(&seg.settings)
+            || a.base.as_deref().is_some_and(|b| b.split(',').count() == 4);
         if yawed && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track {
             bail!(
                 "--rapid: a turned base (--yaw, a yaw column, or --base X,Y,Z,YAW) cannot be set by a rail's linear axes: give --rapid-base wobj"
@@ -162,9 +152,11 @@ fn summary(a: &PlanArgs, text: &str) {
 /// `basepos plan --base`: one given base, scored against the grid when `--grid` is given.
 fn run_given_base(a: &PlanArgs, seg: &Segment, text: &str) -> Result<Outcome> {
     let (base, yaw_deg) = base_and_yaw(text)?;
-    let grid: Option<Plan> = match &a.segment.grid {
-        None => None,
-        Some(_) => {
+    let searched =
+        a.segment.grid.is_some() || a.segment.candidates != "cone" || a.segment.yaw.is_some();
+    let grid: Option<Plan> = match searched {
+        false => None,
+        true => {
             let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), a.no_map)?;
             let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
             Some(plan(&seg.model, &seg.points, &seg.settings, f))

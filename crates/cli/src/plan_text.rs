@@ -13,7 +13,16 @@ use crate::segment::Segment;
 /// `plan`'s whole text answer.
 pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
     let cell = seg.settings.cell.as_deref();
-    let mut s = best_text(p, cell);
+    let mut s = best_text(p, cell, &seg.settings.candidates.describe());
+    if p.best().is_none() && p.counts.outside_platform == p.counts.distinct {
+        put!(
+            s,
+            "every candidate of {} lies outside the platform: a floor platform needs floor bases, \
+             `--candidates box:STEP_MM` (a lattice filling --platform) or a rail or file of bases \
+             (docs/method.md section 14); or score a base you choose with --base X,Y,Z[,YAW]",
+            seg.settings.candidates.describe()
+        );
+    }
     let moves = basepos_planner::plan::strokes_of(&seg.points)
         .iter()
         .any(|r| r.len() > 1);
@@ -95,10 +104,14 @@ pub fn yaw_text(yaw_deg: f64) -> String {
 }
 
 /// The best base, its criteria, gun speed and clearance.
-fn best_text(p: &Plan, cell: Option<&Cell>) -> String {
+fn best_text(p: &Plan, cell: Option<&Cell>, set: &str) -> String {
     let mut s = String::new();
     let Some(b) = p.best() else {
-        put!(s, "best base (robot frame origin, F1): none feasible");
+        put!(
+            s,
+            "best base (robot frame origin, F1): none feasible among the {} candidates of {set}",
+            p.counts.distinct
+        );
         return s;
     };
     let pos = b.candidate.position_mm;
@@ -300,7 +313,7 @@ pub fn given_base_text(
         }
         (None, _) if given.track.is_ok() => put!(
             s,
-            "no xi*: xi* compares a base with a feasible set; give --grid K,L,Q to score this base against that cone grid's feasible bases"
+            "no xi*: xi* compares a base with a feasible set; give --grid K,L,Q or --candidates SET to score this base against that set's feasible bases"
         ),
         _ => {}
     }

@@ -10,6 +10,7 @@ use super::patches::cover_path;
 use super::route::route;
 use super::set_cover::cover_targets;
 use super::station::Station;
+use crate::candidates::CandidateSet;
 use crate::path::SurfacePoint;
 use crate::plan::{PlanSettings, Prefilter, SearchSpace};
 use crate::track::Order;
@@ -27,6 +28,23 @@ pub struct Cover {
     pub travel_mm: f64,
     /// Wall time, milliseconds.
     pub timing_ms: f64,
+}
+
+/// The order of `bases` along the rail from `from_mm` toward `to_mm`, and the travel.
+fn along(
+    bases: &[nalgebra::Vector3<f64>],
+    from_mm: &nalgebra::Vector3<f64>,
+    to_mm: &nalgebra::Vector3<f64>,
+) -> (Vec<usize>, f64) {
+    let dir = (to_mm - from_mm).try_normalize(1e-9).unwrap_or_default();
+    let at = |i: usize| (bases[i] - from_mm).dot(&dir);
+    let mut order: Vec<usize> = (0..bases.len()).collect();
+    order.sort_by(|&a, &b| at(a).total_cmp(&at(b)).then(a.cmp(&b)));
+    let travel = order
+        .windows(2)
+        .map(|w| (bases[w[1]] - bases[w[0]]).norm())
+        .sum();
+    (order, travel)
 }
 
 /// Settings of `cover` beyond the plan's.
@@ -59,12 +77,12 @@ pub fn cover(
     };
     segment.ensure_yaws(model, pool.iter().map(|c| c.yaw_deg));
     let lower_bound = pool_lower_bound(&segment, &pool, prefilter).min(stations.len().max(1));
-    let (order, travel_mm) = route(
-        &stations
-            .iter()
-            .map(|s| s.base.position_mm)
-            .collect::<Vec<_>>(),
-    );
+    let bases: Vec<_> = stations.iter().map(|s| s.base.position_mm).collect();
+    let (order, travel_mm) = match &settings.candidates {
+        // On a rail the stations follow it from its first end.
+        CandidateSet::Rail { from_mm, to_mm, .. } => along(&bases, from_mm, to_mm),
+        _ => route(&bases),
+    };
     let ordered: Vec<Station> = order.iter().map(|&i| stations[i].clone()).collect();
     Cover {
         stations: ordered,
