@@ -325,3 +325,40 @@ fn listed_bases_and_bad_sets() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--rapid-base wobj"));
 }
+
+/// `--refine` on scenario 1: the refined xi* is at most the grid best's, and `plan --base` at
+/// the refined base, scored against the same grid, finds it feasible with the same criteria
+/// and the same xi*.
+#[test]
+fn a_refined_base_scores_again_the_same() {
+    let map = small_map();
+    let s1 = repo("data/paths/scenario1_flat_1800.csv");
+    let v = json(&basepos(&[
+        "plan", &s1, "--map", &map, "--refine", "--format", "json",
+    ]));
+    let r = &v["refined"];
+    let (refined, best) = (
+        r["xi_star"].as_f64().unwrap(),
+        v["best"]["xi_star"].as_f64().unwrap(),
+    );
+    assert!(refined <= best, "{refined} > {best}");
+    assert!(r["evaluations"].as_u64().unwrap() > 0);
+    let p = &r["position_mm"];
+    let base = format!("--base={},{},{},{}", p[0], p[1], p[2], r["yaw_deg"]);
+    let again = json(&basepos(&[
+        "plan", &s1, "--map", &map, &base, "--grid", "10,20,20", "--format", "json",
+    ]));
+    assert_eq!(again["feasible"], true);
+    assert!(
+        (again["xi_star"].as_f64().unwrap() - refined).abs() < 1e-9,
+        "{again}"
+    );
+    assert_eq!(again["weights"], v["weights"]);
+    for k in 0..3 {
+        let (a, b) = (
+            again["xi"][k].as_f64().unwrap(),
+            r["xi"][k].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 1e-9);
+    }
+}

@@ -90,7 +90,7 @@ pub fn yaw_rule(text: Option<&str>) -> Result<YawRule> {
     if min.abs() > 360.0 || max.abs() > 360.0 || max < min {
         bail!("--yaw {text}: need -360 <= MIN <= MAX <= 360 degrees");
     }
-    if !(step > 0.0) {
+    if step.is_nan() || step <= 0.0 {
         bail!("--yaw {text}: STEP must be a positive number of degrees");
     }
     let count = ((max - min) / step + 1e-9).floor() as usize + 1;

@@ -352,9 +352,60 @@ pub struct PlanOut {
     /// With `--all`: every distinct candidate in index order.
     #[serde(skip_serializing_if = "Option::is_none")]
     candidates: Option<Vec<CandidateOut>>,
+    /// With `--refine`: the refined base (`null` when nothing is feasible).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    refined: Option<Option<RefinedOut>>,
+}
+
+/// The base `--refine` found between the candidates (method section 14).
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct RefinedOut {
+    /// Base position in F0, mm.
+    pub position_mm: [f64; 3],
+    /// Base yaw, degrees.
+    pub yaw_deg: f64,
+    /// Criteria [xi1, xi2, xi3] of its track (raw).
+    #[cfg_attr(test, schemars(with = "Vec<f64>"))]
+    pub xi: Xi,
+    /// Its xi* against the grid's normalisation (the feasible set's maxima and CRITIC
+    /// weights): at most the best candidate's.
+    pub xi_star: f64,
+    /// The set index of the candidate it started from.
+    pub from_index: [usize; 3],
+    /// That candidate's yaw, degrees.
+    pub from_yaw_deg: f64,
+    /// Bases evaluated.
+    pub evaluations: usize,
+    /// Wall time of the refinement, ms (not in `timing_ms.total`).
+    pub time_ms: f64,
+    /// Its track, one row per pose, degrees.
+    pub joints_deg: Vec<[f64; 6]>,
+}
+
+impl RefinedOut {
+    /// The JSON of a refinement that took `time_ms`.
+    pub fn new(r: &basepos_planner::plan::Refined, time_ms: f64) -> RefinedOut {
+        RefinedOut {
+            position_mm: xyz(&r.position_mm),
+            yaw_deg: r.yaw_deg,
+            xi: r.xi.clone(),
+            xi_star: r.xi_star,
+            from_index: r.from_index,
+            from_yaw_deg: r.from_yaw_deg,
+            evaluations: r.evaluations,
+            time_ms,
+            joints_deg: joints_deg(&r.track),
+        }
+    }
 }
 
 impl PlanOut {
+    /// The same answer, with `--refine`'s result.
+    pub fn with_refined(self, refined: Option<Option<RefinedOut>>) -> PlanOut {
+        PlanOut { refined, ..self }
+    }
+
     /// The JSON answer of a plan, with the `top` best and, with `all`, every candidate;
     /// `axis_limits` says where the speed limits come from.
     pub fn new(
@@ -392,6 +443,7 @@ impl PlanOut {
                     .map(|r| CandidateOut::new(r, cell))
                     .collect()
             }),
+            refined: None,
         }
     }
 

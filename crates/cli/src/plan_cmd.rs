@@ -4,15 +4,17 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use basepos_planner::plan::{Assessed, Plan, RankBy, SpeedSettings, evaluate_base, strokes_of};
+use basepos_planner::plan::{
+    Assessed, Plan, RankBy, SpeedSettings, evaluate_base, refine, strokes_of,
+};
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{Order, Prefilter, Track, plan};
 use clap::Args;
 use nalgebra::Vector3;
 
 use crate::map_cmd::prefilter_for;
-use crate::output::{GivenBaseOut, PlanOut, joints_deg, to_json};
-use crate::plan_text::{given_base_text, plan_text};
+use crate::output::{GivenBaseOut, PlanOut, RefinedOut, joints_deg, to_json};
+use crate::plan_text::{given_base_text, plan_text, refined_text};
 use crate::segment::{Segment, SegmentArgs, SpeedArg, load_segment, numbers};
 use crate::{Format, Outcome, count, write_output};
 
@@ -48,6 +50,12 @@ pub struct PlanArgs {
     /// Write the best track here (CSV, one row per pose, degrees; `-` for standard output).
     #[arg(long, value_name = "FILE")]
     pub joints_out: Option<PathBuf>,
+    /// Refine the best base between the candidates: a local search from the best few over the
+    /// position (and the yaw, with a yaw range or `face`), scored against the grid's
+    /// normalisation (docs/method.md section 14). The track, module and report stay the best
+    /// candidate's; the refined base is reported beside it.
+    #[arg(long, conflicts_with = "base")]
+    pub refine: bool,
 }
 
 /// `--rank-by`.
@@ -126,13 +134,27 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         };
         crate::report::write(path, &seg, text.clone(), answer)?;
     }
+    let refined = a.refine.then(|| {
+        let t = std::time::Instant::now();
+        let r = refine(&seg.model, &seg.points, &seg.settings, &p);
+        (r, t.elapsed().as_secs_f64() * 1e3)
+    });
     match a.segment.format {
         Format::Json => {
             let source = seg.model.axes().map(|a| a.source.as_str());
-            let out = PlanOut::new(&p, a.top, a.all, source, cell).with_mesh_time(seg.mesh_ms);
+            let out = PlanOut::new(&p, a.top, a.all, source, cell)
+                .with_mesh_time(seg.mesh_ms)
+                .with_refined(
+                    refined
+                        .as_ref()
+                        .map(|(r, ms)| r.as_ref().map(|r| RefinedOut::new(r, *ms))),
+                );
             summary(&a, &(to_json(&out) + "\n"));
         }
-        Format::Text => summary(&a, &text),
+        Format::Text => {
+            let extra = refined.map_or(String::new(), |(r, ms)| refined_text(&p, r.as_ref(), ms));
+            summary(&a, &(text + &extra))
+        }
     }
     Ok(Outcome::Done)
 }

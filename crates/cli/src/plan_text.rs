@@ -94,6 +94,36 @@ fn numbered(prefix: &str, values: &[f64]) -> String {
         .join("  ")
 }
 
+/// `--refine`'s line: the refined base against the grid's best, or why there is none.
+pub fn refined_text(p: &Plan, r: Option<&basepos_planner::plan::Refined>, ms: f64) -> String {
+    let mut s = String::new();
+    let (Some(r), Some(best)) = (r, p.best()) else {
+        put!(
+            s,
+            "refined base: none (no feasible candidate to start from, or a listed set)"
+        );
+        return s;
+    };
+    let q = r.position_mm;
+    put!(
+        s,
+        "refined base: {:.1} {:.1} {:.1} mm{}  xi* {:.4} (the grid's best {:.4}, {:.2} % lower), from [{},{},{}], {} evaluations, {ms:.1} ms",
+        q.x,
+        q.y,
+        q.z,
+        yaw_text(r.yaw_deg),
+        r.xi_star,
+        best.feasible.xi_star,
+        100.0 * (best.feasible.xi_star - r.xi_star) / best.feasible.xi_star.abs().max(1e-12),
+        r.from_index[0],
+        r.from_index[1],
+        r.from_index[2],
+        r.evaluations
+    );
+    put!(s, "refined criteria {}", numbered("xi", r.xi.values()));
+    s
+}
+
 /// `  yaw 180 deg` for a turned base, nothing at yaw 0.
 pub fn yaw_text(yaw_deg: f64) -> String {
     if yaw_deg == 0.0 {

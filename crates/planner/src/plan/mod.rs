@@ -6,12 +6,14 @@
 pub mod outcome;
 pub mod prune;
 pub mod ranking;
+pub mod refine;
 pub mod search;
 pub mod settings;
 
 pub use outcome::{CandidateResult, Counts, Feasible, Outcome, Status};
 pub use prune::{RejectionHint, prefilter_rejection};
 pub use ranking::{Normalisation, RankBy, Ranking};
+pub use refine::{Refined, refine};
 pub use search::{
     Assessed, NAIVE_DISTANCE_MM, Plan, RankedBase, Score, Timing, evaluate_base, plan,
 };

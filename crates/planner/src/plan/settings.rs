@@ -91,6 +91,13 @@ impl PlanSettings {
         PlanSettings {
             candidates: CandidateSet::Cone,
             yaw: YawRule::default(),
+            // The smallest cone grid: only its apex and normal are used.
+            grid: ConeGridSpec {
+                k: 1,
+                l: 1,
+                q: 0,
+                ..self.grid
+            },
             ..self.clone()
         }
     }
