@@ -324,6 +324,32 @@ fn listed_bases_and_bad_sets() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--rapid-base wobj"));
+    // In the work object, the turned base's frame: the user frame is its inverse.
+    let o = basepos(&[
+        "plan",
+        &wall,
+        "--no-map",
+        "--candidates",
+        &bases,
+        "--rapid",
+        m.to_str().unwrap(),
+        "--rapid-tool-load",
+        "5",
+        "--rapid-base",
+        "wobj",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let module = std::fs::read_to_string(&m).unwrap();
+    assert!(
+        module.contains("F1's x axis heading 180.000 deg"),
+        "{module}"
+    );
+    assert!(
+        module.contains(
+            "wCell := [FALSE,TRUE,\"\",[[2739.000,0.000,-705.800],[0.0000000,0.0000000,0.0000000,"
+        ),
+        "{module}"
+    );
 }
 
 /// `--refine` on scenario 1: the refined xi* is at most the grid best's, and `plan --base` at

@@ -15,6 +15,7 @@ for f in scenario1_flat_1800 raster_strokes_along raster_strokes_travel; do
   target/release/basepos plan data/paths/$f.csv --rapid $out/$f.mod --spray symmetric --rapid-tool-load 7.5,0,0,120 >/dev/null
 done
 target/release/basepos plan data/paths/scenario1_flat_1800.csv --base=-1504.5,326.1,1173.6 --rapid $out/given_base.mod --rapid-tool-load 7.5 --rapid-base wobj >/dev/null
+target/release/basepos plan data/paths/wall_facing_x_1200x1000.csv --yaw face --rapid $out/vehicle.mod --rapid-base wobj --rapid-tool-load 7.5 >/dev/null
 target/release/basepos cover data/paths/panel_3200x2400.csv --out-dir $out/cover --rapid-tool-load 7.5 --rapid-track-axes a,-,c >/dev/null || true
 # rapidchecker checks the files it is given (a folder: only its *.sys); it prints the errors and
 # exits 1 on any. A deliberately broken copy must fail, so that a silent pass means something.

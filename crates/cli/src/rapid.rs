@@ -341,13 +341,17 @@ impl Program<'_> {
                     )))
                     .join(" ")
             ),
-            RapidBase::Wobj => writeln!(
-                w,
-                "  ! Base position (robot frame origin F1 in the cell frame F0, mm): [{},{},{}], in the user frame of wCell",
-                num(b.x, 2),
-                num(b.y, 2),
-                num(b.z, 2)
-            ),
+            RapidBase::Wobj => {
+                let x = self.model.mount() * Vector3::x();
+                writeln!(
+                    w,
+                    "  ! Base position (robot frame origin F1 in the cell frame F0, mm): [{},{},{}], F1's x axis heading {} deg about z; in the user frame of wCell",
+                    num(b.x, 2),
+                    num(b.y, 2),
+                    num(b.z, 2),
+                    num(x.y.atan2(x.x).to_degrees(), 3)
+                )
+            }
         };
         let _ = writeln!(
             w,

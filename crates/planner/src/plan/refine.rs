@@ -183,11 +183,7 @@ fn wrap_deg(a: f64) -> f64 {
 
 /// A compass search from `start`: try every direction at the current steps (in parallel),
 /// move to the best improvement, halve the steps when none improves.
-fn compass(
-    start: Point,
-    settings: &PlanSettings,
-    score: &Scorer,
-) -> (Point, usize) {
+fn compass(start: Point, settings: &PlanSettings, score: &Scorer) -> (Point, usize) {
     let (axes, turn) = directions(settings);
     let (mut step_mm, mut step_deg) = first_steps(settings);
     let mut here = start;
