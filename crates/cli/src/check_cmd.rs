@@ -124,12 +124,13 @@ fn cut_text(cut: &Cut, seg: &Segment, ms: f64) -> String {
         });
         put!(
             t,
-            "  poses {:>3}..={:<3} base {:.1} {:.1} {:.1} mm  xi* {:.4}{ends}",
+            "  poses {:>3}..={:<3} base {:.1} {:.1} {:.1} mm{}  xi* {:.4}{ends}",
             r.first,
             r.last,
             p.x,
             p.y,
             p.z,
+            crate::plan_text::yaw_text(r.best.yaw_deg),
             r.xi_star
         );
     }

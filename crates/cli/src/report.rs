@@ -21,6 +21,7 @@ pub fn write(path: &Path, seg: &Segment, summary: String, answer: Answer) -> Res
         standoff_mm: seg.settings.standoff_mm,
         strokes: &strokes,
         cell: seg.settings.cell.as_deref(),
+        candidates: seg.settings.candidates.clone(),
         answer,
     });
     write_output(path, "--report", &html)

@@ -19,6 +19,7 @@ use view::{DefaultView, view_section};
 use basepos_collision::{Cell, Scene};
 use basepos_kinematics::solids::segment_in;
 use basepos_kinematics::{Model, Pose};
+use basepos_planner::candidates::CandidateSet;
 use basepos_planner::check::{SegmentCheck, Verdict};
 use basepos_planner::cover::Cover;
 use basepos_planner::plan::{Plan, Status};
@@ -144,6 +145,8 @@ pub struct Report<'a> {
     pub strokes: &'a [std::ops::Range<usize>],
     /// The cell, when meshes were given.
     pub cell: Option<&'a Cell>,
+    /// Where the candidates came from (its region is drawn).
+    pub candidates: CandidateSet,
     /// The answer.
     pub answer: Answer<'a>,
 }
@@ -164,6 +167,8 @@ pub(crate) struct Drawn {
     pub(crate) bases: Vec<DrawnBase>,
     stations: Vec<DrawnStation>,
     route: Vec<[f64; 3]>,
+    /// The candidate region's edges (a box grid's box, a rail), as pairs of points.
+    region: Vec<[[f64; 3]; 2]>,
     tracks: Vec<DrawnTrack>,
 }
 
@@ -290,6 +295,24 @@ fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack
     })
 }
 
+/// The edges of a candidate set's region: a box grid's twelve box edges, a rail's one line;
+/// none for the cone grid and a file.
+fn region_edges(set: &CandidateSet) -> Vec<[[f64; 3]; 2]> {
+    match set {
+        CandidateSet::Lattice { region, .. } => {
+            let (lo, hi) = (region.min_mm, region.max_mm);
+            let corner = |m: usize| [0, 1, 2].map(|k| if m >> k & 1 == 1 { hi[k] } else { lo[k] });
+            (0..8usize)
+                .flat_map(|m| (0..3).map(move |k| (m, m | 1 << k)))
+                .filter(|(a, b)| a != b)
+                .map(|(a, b)| [corner(a), corner(b)])
+                .collect()
+        }
+        CandidateSet::Rail { from_mm, to_mm, .. } => vec![[xyz(from_mm), xyz(to_mm)]],
+        CandidateSet::Cone | CandidateSet::Listed(_) => Vec::new(),
+    }
+}
+
 /// A plan's candidates as `[x, y, z, status, xi* over the largest (-1 if not feasible)]`.
 fn drawn_candidates(plan: &Plan) -> Vec<[f64; 5]> {
     let max = plan
@@ -333,6 +356,7 @@ fn scene_of(r: &Report) -> Drawn {
         stations: Vec::new(),
         route: Vec::new(),
         tracks: Vec::new(),
+        region: region_edges(&r.candidates),
     };
     let stations = r.answer.stations(r.points.len());
     match &r.answer {

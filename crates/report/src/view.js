@@ -159,6 +159,15 @@
     }
     items.sort((x, y) => y[0] - x[0]);
     items.forEach((it) => it[1]());
+    // The candidate region (a box grid's box, a rail), dotted.
+    if (D.region.length) {
+      ctx.setLineDash([2, 4]); ctx.strokeStyle = "#7a5a9a"; ctx.lineWidth = 1.5;
+      D.region.forEach(([a, c]) => {
+        const p = project(a, b), q = project(c, b);
+        ctx.beginPath(); ctx.moveTo(p[0], p[1]); ctx.lineTo(q[0], q[1]); ctx.stroke();
+      });
+      ctx.setLineDash([]);
+    }
     // Bases and the route on top.
     if (D.route.length > 1) {
       ctx.setLineDash([6, 4]); ctx.strokeStyle = "#555555"; ctx.lineWidth = 1.5; ctx.beginPath();

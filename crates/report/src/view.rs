@@ -94,7 +94,9 @@ pub(crate) fn view_section(scene: &Drawn) -> String {
 fn legend(scene: &Drawn) -> String {
     let path = "The path: gun positions (dots) in stroke order (thin black lines), with the gun \
                 axes to the surface (grey). The part is blue, obstacles see-through brown. \
-                A ring marks a base: the robot frame's origin F1 (docs/method.md).";
+                A ring marks a base: the robot frame's origin F1 (docs/method.md); a turned \
+                base's robot is drawn turned. Dotted purple: the candidates' region (a box \
+                grid's box, a rail).";
     let mut s = String::from(path);
     match scene.kind {
         "plan" => {
