@@ -96,3 +96,18 @@ fn mesh_reader_inputs() {
         }
     }
 }
+
+#[test]
+fn bases_file_inputs() {
+    for (path, bytes) in inputs("bases_file") {
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            let r = basepos_planner::candidates::read_bases(text);
+            assert!(
+                r.as_ref().is_ok_and(|rows| !rows.is_empty())
+                    || r.is_err_and(|e| e.starts_with("line ") || e.starts_with("no base")),
+                "{}",
+                path.display()
+            );
+        }
+    }
+}
