@@ -192,7 +192,7 @@ fn every_station_command_gives_its_base() {
     let map = small_map();
     let mut text = String::from("x,y,z,nx,ny,nz\n");
     // 80 targets spread over a 3 m x 2 m plane (a fixed pseudo-random sequence).
-    let mut r: u64 = 7;
+    let mut r: u64 = 1;
     let mut next = || {
         r = r
             .wrapping_mul(6364136223846793005)

@@ -19,6 +19,11 @@ const EXACT_COVER_TARGETS: usize = 64;
 /// Pool bases whose exact sets the greedy evaluates at once (in parallel).
 const GREEDY_BATCH: usize = 16;
 
+/// Batches of the best map bounds a greedy round evaluates at most, once it has a pick: the
+/// map's bounds are loose (often by a quarter), so a round that insisted on a proven best
+/// gain would confirm almost the whole pool by IK. Each pick's targets are still confirmed.
+const GREEDY_BATCHES: usize = 32;
+
 /// Up to `k` targets spread by farthest-point sampling of position (mm) and normal (x 1000).
 fn spread(points: &[SurfacePoint], k: usize) -> Vec<usize> {
     let key = |p: &SurfacePoint| {
@@ -96,8 +101,8 @@ impl TargetCover<'_> {
             let mut order: Vec<usize> = (0..self.pool.len()).filter(|&k| bound[k] > 0).collect();
             order.sort_by(|&a, &b| bound[b].cmp(&bound[a]).then(a.cmp(&b)));
             let mut pick: Option<(usize, usize)> = None;
-            for batch in order.chunks(GREEDY_BATCH) {
-                if pick.is_some_and(|(_, g)| g >= bound[batch[0]]) {
+            for (b, batch) in order.chunks(GREEDY_BATCH).enumerate() {
+                if pick.is_some_and(|(_, g)| g >= bound[batch[0]] || b >= GREEDY_BATCHES) {
                     break;
                 }
                 let within = if small { all } else { &uncovered };
