@@ -14,7 +14,7 @@ use crate::{Format, Outcome};
 /// Runs `basepos check`.
 pub fn run(a: SegmentArgs) -> Result<Outcome> {
     crate::check_outputs(&[("--report", a.report.as_deref())])?;
-    let seg = load_segment(&a)?;
+    let seg = load_segment(&a, &a.path)?;
     let prefilter = prefilter_for(&seg.model, a.map.as_deref(), false)?;
     let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
     let c = check(&seg.model, &seg.points, &seg.settings, f);
@@ -23,7 +23,7 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
         crate::report::write(path, &seg, text.clone(), basepos_report::Answer::Check(&c))?;
     }
     match a.format {
-        Format::Json => say!(
+        Format::Json | Format::Jsonl => say!(
             "{}",
             to_json(&CheckOut::new(&c, seg.settings.cell.as_deref()))
         ),

@@ -199,7 +199,7 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
         );
     }
     crate::check_outputs(&[("--report", a.segment.report.as_deref())])?;
-    let mut seg = load_segment(&a.segment)?;
+    let mut seg = load_segment(&a.segment, &a.segment.path)?;
     seg.settings.speed = a.speed.settings(seg.settings.speed)?;
     if let Some(dir) = &a.out_dir {
         prepare_out_dir(dir)?;
@@ -238,7 +238,7 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
         )?;
     }
     match a.segment.format {
-        Format::Json => say!("{}", to_json(&CoverOut::new(&found, &files))),
+        Format::Json | Format::Jsonl => say!("{}", to_json(&CoverOut::new(&found, &files))),
         Format::Text => crate::emit(&text),
     }
     Ok(if found.stations.len() == 1 && found.uncovered.is_empty() {

@@ -23,6 +23,7 @@ macro_rules! put {
     };
 }
 
+mod batch;
 mod candidates_arg;
 mod check_cmd;
 mod cover_cmd;
@@ -83,8 +84,10 @@ enum Command {
 pub enum Format {
     /// A short, readable summary.
     Text,
-    /// One JSON object.
+    /// One JSON object (with several paths, one per line: JSON Lines).
     Json,
+    /// JSON Lines: the same as `json`, one object per line.
+    Jsonl,
 }
 
 /// What a command reports back to `main`.
@@ -93,6 +96,8 @@ pub enum Outcome {
     Done,
     /// The command answered "infeasible".
     Infeasible,
+    /// Some of a batch's inputs were bad (their errors are in the answer).
+    BadInput,
 }
 
 fn run(cli: Cli) -> anyhow::Result<Outcome> {
@@ -157,6 +162,7 @@ fn main() -> ExitCode {
         Err(_) => ExitCode::from(EXIT_INTERNAL),
         Ok(Ok(Outcome::Done)) => ExitCode::from(EXIT_OK),
         Ok(Ok(Outcome::Infeasible)) => ExitCode::from(EXIT_INFEASIBLE),
+        Ok(Ok(Outcome::BadInput)) => ExitCode::from(EXIT_INPUT),
         Ok(Err(e)) => {
             note!("error: {}", error_chain(&e));
             ExitCode::from(EXIT_INPUT)

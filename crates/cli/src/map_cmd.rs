@@ -297,7 +297,7 @@ fn run_info(file: &Path, robot: &RobotOption, format: Format) -> Result<()> {
         },
     };
     match format {
-        Format::Json => say!("{}", to_json(&v)),
+        Format::Json | Format::Jsonl => say!("{}", to_json(&v)),
         Format::Text => crate::emit(&info_text(&f, matches)),
     }
     Ok(())
@@ -364,7 +364,7 @@ fn run_validate(
     let misses = count_misses(&map, &model, samples, seed);
     let ms = t.elapsed().as_secs_f64() * 1e3;
     match format {
-        Format::Json => say!(
+        Format::Json | Format::Jsonl => say!(
             "{}",
             to_json(&ValidateOut {
                 samples,

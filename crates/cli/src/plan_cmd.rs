@@ -23,6 +23,11 @@ use crate::{Format, Outcome, count, write_output};
 pub struct PlanArgs {
     #[command(flatten)]
     pub segment: SegmentArgs,
+    /// More path files or folders (their .csv and .pcd files): a batch, planned in one process
+    /// with the robot, meshes and map loaded once; one answer per segment (with `--format
+    /// json`, one JSON line each).
+    #[arg(value_name = "MORE")]
+    pub more: Vec<PathBuf>,
     /// Plain search without the reachability map.
     #[arg(long, conflicts_with = "map")]
     pub no_map: bool,
@@ -67,9 +72,9 @@ pub enum RankByArg {
     Speed,
 }
 
-/// The segment of `a` with the plan's speed and ranking settings.
-fn plan_segment(a: &PlanArgs) -> Result<Segment> {
-    let mut seg = load_segment(&a.segment)?;
+/// The segment of `a` read from `path`, with the plan's speed and ranking settings.
+pub fn plan_segment(a: &PlanArgs, path: &Path) -> Result<Segment> {
+    let mut seg = load_segment(&a.segment, path)?;
     seg.settings.speed = a.speed.settings(SpeedSettings {
         profiled: a.top,
         rank_by: match a.rank_by {
@@ -91,7 +96,10 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         ("--joints-out", a.joints_out.as_deref()),
         ("--report", a.segment.report.as_deref()),
     ])?;
-    let seg = plan_segment(&a)?;
+    if crate::batch::is_batch(&a) {
+        return crate::batch::run(&a);
+    }
+    let seg = plan_segment(&a, &a.segment.path)?;
     if a.rapid.is_some() {
         a.rapid_options.load_for(&seg.model).context("--rapid")?;
         let yawed = crate::candidates_arg::turns(&seg.settings)
@@ -140,7 +148,7 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         (r, t.elapsed().as_secs_f64() * 1e3)
     });
     match a.segment.format {
-        Format::Json => {
+        Format::Json | Format::Jsonl => {
             let source = seg.model.axes().map(|a| a.source.as_str());
             let out = PlanOut::new(&p, a.top, a.all, source, cell)
                 .with_mesh_time(seg.mesh_ms)
@@ -194,7 +202,7 @@ fn run_given_base(a: &PlanArgs, seg: &Segment, text: &str) -> Result<Outcome> {
     )?;
     let cell = seg.settings.cell.as_deref();
     match a.segment.format {
-        Format::Json => say!(
+        Format::Json | Format::Jsonl => say!(
             "{}",
             to_json(&GivenBaseOut::new(&given, yaw_deg, grid.as_ref(), cell))
         ),

@@ -96,7 +96,7 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
             let flange = model.flange(&q);
             let tcp = model.tcp(&q);
             match common.format {
-                Format::Json => say!(
+                Format::Json | Format::Jsonl => say!(
                     "{}",
                     to_json(&FkOut {
                         flange: PoseOut::from(&flange),
@@ -136,7 +136,7 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
                 })
                 .collect();
             match common.format {
-                Format::Json => say!("{}", to_json(&IkOut { solutions })),
+                Format::Json | Format::Jsonl => say!("{}", to_json(&IkOut { solutions })),
                 Format::Text => {
                     say!("{} solution(s) within the joint limits", solutions.len());
                     for s in &solutions {

@@ -310,21 +310,21 @@ fn robot_model(a: &SegmentArgs) -> Result<Model> {
 }
 
 /// The segment file, with its notes said and the spray checked against what it gives.
-fn segment_file(a: &SegmentArgs, spray: Spray) -> Result<SegmentFile> {
-    let read = read_segment_file(&a.path, a.units)?;
+fn segment_file(a: &SegmentArgs, path: &Path, spray: Spray) -> Result<SegmentFile> {
+    let read = read_segment_file(path, a.units)?;
     let file = &read.file;
     if !file.has_axis && spray == Spray::Fixed {
         bail!(
             "{}: the points give no ellipse axis (a normal only), so the spray's long axis is \
              unknown: use --spray round for a round spray, or --spray symmetric to take the cell's \
              x axis on the surface as the ellipse axis (docs/path-format.md)",
-            a.path.display()
+            path.display()
         );
     }
     if file.skipped > 0 {
         note!(
             "note: {}: {} invalid (NaN) points skipped",
-            a.path.display(),
+            path.display(),
             file.skipped
         );
     }
@@ -332,15 +332,37 @@ fn segment_file(a: &SegmentArgs, spray: Spray) -> Result<SegmentFile> {
         note!(
             "warning: {}: every angle lies within +-2 pi (largest {:.3}): radians? \
              The path file's angles are degrees (docs/path-format.md).",
-            a.path.display(),
+            path.display(),
             file.largest_angle_deg.unwrap_or(0.0)
         );
     }
     Ok(read)
 }
 
+impl Segment {
+    /// Another path file planned with this segment's robot and settings: the meshes and the
+    /// options are not read again (a batch, `plan A.csv B.csv ...`).
+    pub fn with_path(&self, a: &SegmentArgs, path: &Path) -> Result<Segment> {
+        let read = segment_file(a, path, self.settings.track.spray)?;
+        let order = if a.targets || read.is_pcd {
+            Order::Targets
+        } else {
+            Order::Path
+        };
+        let mut settings = self.settings.clone();
+        settings.track.order = order;
+        Ok(Segment {
+            model: self.model.clone(),
+            points: read.file.points,
+            settings,
+            mesh_ms: None,
+            csv_text: read.csv_text,
+        })
+    }
+}
+
 /// Reads and checks the options and files of a segment command.
-pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
+pub fn load_segment(a: &SegmentArgs, path: &Path) -> Result<Segment> {
     let grid = grid_spec(a)?;
     let platform = platform_box(a)?;
     let candidates = crate::candidates_arg::candidate_set(&a.candidates, platform.as_ref())?;
@@ -368,7 +390,7 @@ pub fn load_segment(a: &SegmentArgs) -> Result<Segment> {
         file,
         is_pcd,
         csv_text,
-    } = segment_file(a, spray)?;
+    } = segment_file(a, path, spray)?;
     let t_mesh = std::time::Instant::now();
     let cell = load_cell(a, &model)?;
     let mesh_ms = (!(a.part.is_empty() && a.obstacle.is_empty()))
