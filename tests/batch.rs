@@ -61,3 +61,30 @@ fn a_batch_answers_each_segment_as_plan_alone_would() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("one path at a time"));
 }
+
+/// Progress (issue 24): on a terminal (here a pseudo-terminal made by `script`), a long stage
+/// shows its bar on standard error (with the delay set to 0 for the test); nothing when
+/// standard error is not a terminal, and nothing with `--quiet`.
+#[test]
+fn a_bar_on_a_terminal_only() {
+    let door = repo("data/paths/door_panel_1200x800.csv");
+    let bin = env!("CARGO_BIN_EXE_basepos");
+    let plan = format!("{bin} plan {door} --grid 4,8,6 --no-map");
+    let in_terminal = |extra: &str| {
+        let o = std::process::Command::new("script")
+            .args(["-qec", &format!("{plan}{extra}"), "/dev/null"])
+            .env("BASEPOS_PROGRESS_AFTER_MS", "0")
+            .output()
+            .expect("`script` (util-linux) makes a terminal");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    assert!(in_terminal("").contains("IK tracks of the candidates"));
+    assert!(!in_terminal(" --quiet").contains("IK tracks"));
+    let piped = basepos_with(
+        &["plan", &door, "--grid", "4,8,6", "--no-map"],
+        &[("BASEPOS_PROGRESS_AFTER_MS", "0")],
+    );
+    assert!(piped.status.success());
+    assert!(!String::from_utf8_lossy(&piped.stderr).contains("IK tracks"));
+}

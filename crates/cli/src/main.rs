@@ -31,6 +31,7 @@ mod map_cmd;
 mod output;
 mod plan_cmd;
 mod plan_text;
+mod progress;
 mod rapid;
 mod report;
 mod robot_cmd;

@@ -186,6 +186,9 @@ pub struct SegmentArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
+    /// No progress bar (one appears on a terminal when a plan, check or cover runs past 2 s).
+    #[arg(long)]
+    pub quiet: bool,
     /// Also write a self-contained HTML report here: 3-D view, joint and speed plots,
     /// criteria and the text summary (docs/report.md; `-` for standard output).
     #[arg(long, value_name = "FILE.html")]
@@ -408,6 +411,13 @@ pub fn load_segment(a: &SegmentArgs, path: &Path) -> Result<Segment> {
         platform,
         cell,
         speed: Default::default(),
+        progress: if a.quiet {
+            Default::default()
+        } else {
+            basepos_planner::progress::ProgressHook::new(Arc::new(
+                crate::progress::TerminalBar::new(),
+            ))
+        },
         track: TrackSettings {
             max_joint_step_rad: a.max_joint_step.to_radians(),
             spray,

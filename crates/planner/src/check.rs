@@ -288,8 +288,11 @@ fn cut(
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Cut {
+    let quiet = settings.quietly();
+    settings.progress.begin("check: runs tried", 0);
     let witness = |first: usize, last: usize| {
-        first_feasible(model, &points[first..=last], settings, prefilter)
+        settings.progress.advance(1);
+        first_feasible(model, &points[first..=last], &quiet, prefilter)
     };
     let n = points.len();
     let mut runs = Vec::new();
@@ -305,7 +308,7 @@ fn cut(
             return Cut::Impossible;
         };
         let (last, base) = longest_run(start, n, base, &witness);
-        runs.push(run(model, points, settings, prefilter, start..=last, &base));
+        runs.push(run(model, points, &quiet, prefilter, start..=last, &base));
         start = last + 1;
     }
     Cut::Runs {

@@ -17,6 +17,7 @@ pub mod gun;
 pub mod path;
 pub mod pcd;
 pub mod plan;
+pub mod progress;
 pub mod speed;
 pub mod track;
 

@@ -80,6 +80,7 @@ struct PatchSearch<'a> {
     points: &'a [SurfacePoint],
     uv: Vec<[f64; 2]>,
     settings: &'a PlanSettings,
+    progress: &'a crate::progress::ProgressHook,
     prefilter: Option<&'a dyn Prefilter>,
     overlap: f64,
     verdicts: HashMap<Vec<usize>, bool>,
@@ -116,6 +117,7 @@ impl PatchSearch<'_> {
         }
         let clipped = clip(self.points, poses);
         let v = first_feasible(self.model, &clipped, self.settings, self.prefilter).is_some();
+        self.progress.advance(1);
         self.verdicts.insert(poses.to_vec(), v);
         v
     }
@@ -241,11 +243,15 @@ pub(super) fn cover_path(
             hi[a] = hi[a].max(p[a]);
         }
     }
+    // The inner checks and plans are quiet; this search says how far it is, one step each.
+    let quiet = settings.quietly();
+    settings.progress.begin("cover: patches checked", 0);
     let mut search = PatchSearch {
         model,
         points,
         uv,
-        settings,
+        settings: &quiet,
+        progress: &settings.progress,
         prefilter,
         overlap: overlap_mm.max(0.0),
         verdicts: HashMap::new(),
@@ -258,7 +264,8 @@ pub(super) fn cover_path(
     for r in regions {
         let poses = search.poses(&r);
         let clipped = clip(points, &poses);
-        let p = plan(model, &clipped, settings, prefilter);
+        let p = plan(model, &clipped, &quiet, prefilter);
+        settings.progress.advance(1);
         pool.extend(p.grid.candidates.iter().copied());
         match Station::planned(poses, clipped, p) {
             Some(station) => stations.push(station),

@@ -60,6 +60,7 @@ fn has(b: &[u64], i: usize) -> bool {
 /// The set cover of one target set: its pool of bases, their map sets (upper bounds of what
 /// each reaches) and the exact sets found so far (by IK).
 struct TargetCover<'a> {
+    progress: &'a crate::progress::ProgressHook,
     segment: &'a SearchSpace,
     pool: Vec<Candidate>,
     map_sets: Vec<Bits>,
@@ -111,6 +112,7 @@ impl TargetCover<'_> {
                     .filter(|k| !self.exact_sets.contains_key(k))
                     .map(|&k| (k, self.exact(k, within)))
                     .collect();
+                self.progress.advance(fresh.len() as u64);
                 self.exact_sets.extend(fresh);
                 for &k in batch {
                     let g = gain(&self.exact_sets[&k], &uncovered);
@@ -207,9 +209,13 @@ pub(super) fn cover_targets(
 ) -> Found {
     let n = points.len();
     let pool = target_pool(points, segment, settings);
+    settings
+        .progress
+        .begin("cover: map sets of the pool's bases", pool.len() as u64);
     let map_sets: Vec<Bits> = pool
         .par_iter()
         .map(|c| {
+            settings.progress.advance(1);
             let aims = &segment.at_yaw(c.yaw_deg).aims;
             let allowed: Vec<usize> = (0..n)
                 .filter(|&i| prefilter.is_none_or(|f| !aims.rejected(f, i, &c.position_mm)))
@@ -217,7 +223,9 @@ pub(super) fn cover_targets(
             bits(n, &allowed)
         })
         .collect();
+    settings.progress.begin("cover: bases confirmed by IK", 0);
     let mut tc = TargetCover {
+        progress: &settings.progress,
         segment,
         pool,
         map_sets,
@@ -258,7 +266,7 @@ fn station(
     pool_base: Candidate,
 ) -> Option<Station> {
     let clipped = clip(points, &poses);
-    let own = plan(model, &clipped, settings, prefilter);
+    let own = plan(model, &clipped, &settings.quietly(), prefilter);
     if own.best().is_some() {
         return Station::planned(poses, clipped, own);
     }

@@ -143,7 +143,9 @@ fn track_undecided(
             decided.is_none().then(|| {
                 let y = space.at_yaw(c.yaw_deg);
                 let poses = space.poses_with(&y.aims);
-                best_track(&y.model, &poses, &c.position_mm, &settings.track, data)
+                let t = best_track(&y.model, &poses, &c.position_mm, &settings.track, data);
+                settings.progress.advance(1);
+                t
             })
         })
         .collect()
@@ -261,6 +263,10 @@ pub fn plan(
     let t_setup = Instant::now();
     let decided = prune(&space, settings, prefilter);
     let t_prune = Instant::now();
+    let undecided = decided.iter().filter(|d| d.is_none()).count();
+    settings
+        .progress
+        .begin("IK tracks of the candidates", undecided as u64);
     let tracks = track_undecided(&space, settings, &decided);
     let t_ik = Instant::now();
     let (mut results, normalisation) = outcomes(&space, settings.track.order, decided, tracks);

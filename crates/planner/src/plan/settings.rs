@@ -82,13 +82,24 @@ pub struct PlanSettings {
     pub cell: Option<Arc<Cell>>,
     /// Gun speed and ranking.
     pub speed: SpeedSettings,
+    /// Where long stages say how far they are (silent by default).
+    pub progress: crate::progress::ProgressHook,
 }
 
 impl PlanSettings {
+    /// These settings without progress: for the inner plans of a computation that says its own.
+    pub fn quietly(&self) -> PlanSettings {
+        PlanSettings {
+            progress: Default::default(),
+            ..self.clone()
+        }
+    }
+
     /// These settings with the cone set alone at yaw 0: for a search space whose only use is
     /// its targets and strokes (one given base), so that no other set is built for it.
     pub fn for_one_base(&self) -> PlanSettings {
         PlanSettings {
+            progress: Default::default(),
             candidates: CandidateSet::Cone,
             yaw: YawRule::default(),
             // The smallest cone grid: only its apex and normal are used.
@@ -119,6 +130,7 @@ impl Default for PlanSettings {
             track: TrackSettings::default(),
             cell: None,
             speed: SpeedSettings::default(),
+            progress: Default::default(),
         }
     }
 }
