@@ -69,22 +69,88 @@ struct TargetCover<'a> {
 }
 
 impl TargetCover<'_> {
-    /// The exact set of pool base `k` over the targets in `within`: those with an admissible
-    /// solution from it (only those its map set allows).
-    fn exact(&self, k: usize, within: &[u64]) -> Bits {
+    /// The exact set of pool base `k` over the targets in `within` (those with an admissible
+    /// solution from it; only those its map set allows), unless it cannot reach `beat` of
+    /// them: then the most it could still reach when the IK stopped (less than `beat`).
+    fn exact_unless_below(&self, k: usize, within: &[u64], beat: usize) -> Result<Bits, usize> {
         let mut data = Data::default();
         let c = &self.pool[k];
         let y = self.segment.at_yaw(c.yaw_deg);
-        let reached: Vec<usize> = (0..self.n)
+        let allowed: Vec<usize> = (0..self.n)
             .filter(|&i| has(&self.map_sets[k], i) && has(within, i))
-            .filter(|&i| {
-                y.aims
-                    .solutions(&y.model, i, &c.position_mm, &mut data)
-                    .iter()
-                    .any(|s| admissible_target(&y.model, &s.joints))
-            })
             .collect();
-        bits(self.n, &reached)
+        let mut reached = Vec::with_capacity(allowed.len());
+        for (done, &i) in allowed.iter().enumerate() {
+            let ok = y
+                .aims
+                .solutions(&y.model, i, &c.position_mm, &mut data)
+                .iter()
+                .any(|s| admissible_target(&y.model, &s.joints));
+            if ok {
+                reached.push(i);
+            }
+            let most = reached.len() + allowed.len() - done - 1;
+            if most < beat {
+                return Err(most);
+            }
+        }
+        Ok(bits(self.n, &reached))
+    }
+
+    /// Whether pool base `k` reaches every target of `needed` (by its map set, then by IK,
+    /// stopping at the first miss).
+    fn covers(&self, k: usize, needed: &[u64]) -> bool {
+        if needed.iter().zip(&self.map_sets[k]).any(|(n, m)| n & !m != 0) {
+            return false;
+        }
+        let mut data = Data::default();
+        let c = &self.pool[k];
+        let y = self.segment.at_yaw(c.yaw_deg);
+        (0..self.n).filter(|&i| has(needed, i)).all(|i| {
+            y.aims
+                .solutions(&y.model, i, &c.position_mm, &mut data)
+                .iter()
+                .any(|s| admissible_target(&y.model, &s.joints))
+        })
+    }
+
+    /// Merges chosen stations two at a time while one pool base reaches every target that
+    /// only the two of them cover: the greedy's picks are confirmed among the best map bounds
+    /// only, and a pair it split can often be one station. Returns the chosen bases.
+    fn merge_pairs(&mut self, mut chosen: Vec<usize>) -> Vec<usize> {
+        'again: while chosen.len() > 1 {
+            let mut pairs: Vec<(usize, usize, Bits)> = Vec::new();
+            for a in 0..chosen.len() {
+                for b in a + 1..chosen.len() {
+                    let others = chosen
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| *i != a && *i != b)
+                        .fold(vec![0u64; self.n.div_ceil(64)], |acc, (_, k)| {
+                            acc.iter().zip(&self.exact_sets[k]).map(|(x, y)| x | y).collect()
+                        });
+                    let (sa, sb) = (&self.exact_sets[&chosen[a]], &self.exact_sets[&chosen[b]]);
+                    let needed: Bits = sa.iter().zip(sb).zip(&others).map(|((x, y), o)| (x | y) & !o).collect();
+                    pairs.push((a, b, needed));
+                }
+            }
+            pairs.sort_by_key(|p| count(&p.2));
+            for (a, b, needed) in pairs {
+                let mut order: Vec<usize> = (0..self.pool.len()).filter(|k| !chosen.contains(k)).collect();
+                order.sort_by(|&x, &y| count(&self.map_sets[y]).cmp(&count(&self.map_sets[x])).then(x.cmp(&y)));
+                let found = order.par_iter().find_first(|&&k| self.covers(k, &needed));
+                self.progress.advance(1);
+                if let Some(&k) = found {
+                    self.exact_sets.insert(k, needed);
+                    chosen.remove(b);
+                    chosen.remove(a);
+                    chosen.push(k);
+                    continue 'again;
+                }
+            }
+            break;
+        }
+        chosen
     }
 
     /// Lazy greedy on exact gains, with the map sets as upper bounds, evaluated in parallel
@@ -103,19 +169,32 @@ impl TargetCover<'_> {
             order.sort_by(|&a, &b| bound[b].cmp(&bound[a]).then(a.cmp(&b)));
             let mut pick: Option<(usize, usize)> = None;
             for (b, batch) in order.chunks(GREEDY_BATCH).enumerate() {
-                if pick.is_some_and(|(_, g)| g >= bound[batch[0]] || b >= GREEDY_BATCHES) {
+                // The first pick takes the most of the cover: its round looks further.
+                let most = if chosen.is_empty() { 4 * GREEDY_BATCHES } else { GREEDY_BATCHES };
+                if pick.is_some_and(|(_, g)| g >= bound[batch[0]] || b >= most) {
                     break;
                 }
                 let within = if small { all } else { &uncovered };
-                let fresh: Vec<(usize, Bits)> = batch
+                // A large instance stops a base's IK once it cannot reach the best gain so far
+                // (its bound is then lowered); a small one needs whole exact sets.
+                let beat = if small { 0 } else { pick.map_or(0, |p| p.1) };
+                let fresh: Vec<(usize, Result<Bits, usize>)> = batch
                     .par_iter()
                     .filter(|k| !self.exact_sets.contains_key(k))
-                    .map(|&k| (k, self.exact(k, within)))
+                    .map(|&k| (k, self.exact_unless_below(k, within, beat)))
                     .collect();
                 self.progress.advance(fresh.len() as u64);
-                self.exact_sets.extend(fresh);
+                for (k, r) in fresh {
+                    match r {
+                        Ok(set) => {
+                            self.exact_sets.insert(k, set);
+                        }
+                        Err(most) => bound[k] = most,
+                    }
+                }
                 for &k in batch {
-                    let g = gain(&self.exact_sets[&k], &uncovered);
+                    let Some(set) = self.exact_sets.get(&k) else { continue };
+                    let g = gain(set, &uncovered);
                     bound[k] = g;
                     if pick.is_none_or(|(best_k, best)| g > best || g == best && k < best_k) {
                         pick = Some((k, g));
@@ -236,6 +315,8 @@ pub(super) fn cover_targets(
     let mut chosen = tc.greedy(&all);
     if chosen.len() > 1 && n <= EXACT_COVER_TARGETS {
         chosen = tc.exact_cover(chosen);
+    } else if chosen.len() > 1 {
+        chosen = tc.merge_pairs(chosen);
     }
     chosen.sort_unstable();
     // Each target goes to the first chosen base that reaches it.
