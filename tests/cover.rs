@@ -136,3 +136,53 @@ fn cover_of_a_target_set() {
         .sum();
     assert_eq!(poses, 144);
 }
+
+/// `--target-spacing` (issue 24): near-duplicate targets are merged only when asked, and the
+/// merge is said: 10 clusters of 4 targets a few mm apart are covered as 10 targets; a path
+/// is refused (its poses are its order).
+#[test]
+fn near_duplicate_targets_merge_when_asked_and_it_is_said() {
+    let map = small_map();
+    let mut text = String::from("x,y,z,nx,ny,nz\n");
+    for c in 0..10 {
+        for d in 0..4 {
+            text.push_str(&format!("{},{},800,0,0,1\n", -900 + 200 * c + d, 100 + d));
+        }
+    }
+    let file = tmp("clusters.csv", &text);
+    let args = [
+        "cover",
+        &file,
+        "--targets",
+        "--spray",
+        "round",
+        "--map",
+        &map,
+        "--format",
+        "json",
+    ];
+    let plain = json(&basepos(&args));
+    let count = |v: &serde_json::Value| -> usize {
+        v["stations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["poses"].as_array().unwrap().len())
+            .sum()
+    };
+    assert_eq!(count(&plain), 40);
+    let mut merged = args.to_vec();
+    merged.extend(["--target-spacing", "20"]);
+    let o = basepos(&merged);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("40 targets of") && err.contains("merged to 10"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(count(&v), 10);
+    let path = repo("data/paths/scenario1_flat_1800.csv");
+    let o = basepos(&["plan", &path, "--no-map", "--target-spacing", "20"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("a path's poses are its order"));
+}

@@ -186,6 +186,10 @@ pub struct SegmentArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
+    /// Merge near-duplicate targets of a target set: keep one of each group within this many
+    /// mm (and 10 degrees of normal), said on standard error (docs/method.md section 11).
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub target_spacing: Option<f64>,
     /// No progress bar (one appears on a terminal when a plan, check or cover runs past 2 s).
     #[arg(long)]
     pub quiet: bool,
@@ -356,7 +360,7 @@ impl Segment {
         settings.track.order = order;
         Ok(Segment {
             model: self.model.clone(),
-            points: read.file.points,
+            points: merged_targets(a, path, read.file.points, order)?,
             settings,
             mesh_ms: None,
             csv_text: read.csv_text,
@@ -403,6 +407,7 @@ pub fn load_segment(a: &SegmentArgs, path: &Path) -> Result<Segment> {
     } else {
         Order::Path
     };
+    let points = merged_targets(a, path, file.points, order)?;
     let settings = PlanSettings {
         standoff_mm: a.standoff,
         grid,
@@ -426,11 +431,40 @@ pub fn load_segment(a: &SegmentArgs, path: &Path) -> Result<Segment> {
     };
     Ok(Segment {
         model,
-        points: file.points,
+        points,
         settings,
         mesh_ms,
         csv_text,
     })
+}
+
+/// `--target-spacing`: the targets kept after merging near-duplicates, said on standard error.
+fn merged_targets(
+    a: &SegmentArgs,
+    path: &Path,
+    points: Vec<SurfacePoint>,
+    order: Order,
+) -> Result<Vec<SurfacePoint>> {
+    let Some(mm) = a.target_spacing else {
+        return Ok(points);
+    };
+    if !(mm.is_finite() && mm > 0.0 && mm <= ABSURD_MM) {
+        bail!("--target-spacing {mm}: must be a positive number of mm");
+    }
+    if order == Order::Path {
+        bail!(
+            "--target-spacing merges the targets of a target set; a path's poses are its order (give --targets, or a .pcd)"
+        );
+    }
+    let kept = basepos_planner::thin::merge_targets(&points, mm);
+    note!(
+        "note: --target-spacing {mm} mm: {} targets of {} merged to {} (each within {mm} mm and {} degrees of a kept one); pose numbers count the kept targets",
+        points.len(),
+        path.display(),
+        kept.len(),
+        basepos_planner::thin::MERGE_ANGLE_DEG
+    );
+    Ok(kept.into_iter().map(|i| points[i]).collect())
 }
 
 /// Reads the `--part` and `--obstacle` meshes and sets up the collision check, when any mesh

@@ -19,6 +19,7 @@ pub mod pcd;
 pub mod plan;
 pub mod progress;
 pub mod speed;
+pub mod thin;
 pub mod track;
 
 pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};

@@ -16,6 +16,10 @@ use crate::track::admissible_target;
 /// Target sets up to this size are also covered exactly (branch and bound over whole sets).
 const EXACT_COVER_TARGETS: usize = 64;
 
+/// Beyond this many targets, the map is asked for this many spread ones to order the pool's
+/// bases (the greedy's bounds are then estimates), and for the rest only during confirmation.
+const SAMPLED_BOUNDS_ABOVE: usize = 2000;
+
 /// Pool bases whose exact sets the greedy evaluates at once (in parallel).
 const GREEDY_BATCH: usize = 16;
 
@@ -62,13 +66,32 @@ fn has(b: &[u64], i: usize) -> bool {
 struct TargetCover<'a> {
     progress: &'a crate::progress::ProgressHook,
     segment: &'a SearchSpace,
+    prefilter: Option<&'a dyn Prefilter>,
     pool: Vec<Candidate>,
-    map_sets: Vec<Bits>,
+    /// Each base's map set, or, for a large target set, nothing (the map is asked as the IK
+    /// goes): `bounds` then come from a sample of the targets.
+    map_sets: Option<Vec<Bits>>,
+    /// How many targets each base may reach by the map (the whole count, or estimated from a
+    /// sample for a large set): the order in which the greedy confirms bases.
+    bounds: Vec<usize>,
     exact_sets: HashMap<usize, Bits>,
     n: usize,
 }
 
 impl TargetCover<'_> {
+    /// Whether the map allows target `i` from pool base `k` (always, without a map).
+    fn map_allows(&self, k: usize, i: usize) -> bool {
+        match &self.map_sets {
+            Some(sets) => has(&sets[k], i),
+            None => {
+                let c = &self.pool[k];
+                let aims = &self.segment.at_yaw(c.yaw_deg).aims;
+                self.prefilter
+                    .is_none_or(|f| !aims.rejected(f, i, &c.position_mm))
+            }
+        }
+    }
+
     /// The exact set of pool base `k` over the targets in `within` (those with an admissible
     /// solution from it; only those its map set allows), unless it cannot reach `beat` of
     /// them: then the most it could still reach when the IK stopped (less than `beat`).
@@ -77,7 +100,7 @@ impl TargetCover<'_> {
         let c = &self.pool[k];
         let y = self.segment.at_yaw(c.yaw_deg);
         let allowed: Vec<usize> = (0..self.n)
-            .filter(|&i| has(&self.map_sets[k], i) && has(within, i))
+            .filter(|&i| has(within, i) && self.map_allows(k, i))
             .collect();
         let mut reached = Vec::with_capacity(allowed.len());
         for (done, &i) in allowed.iter().enumerate() {
@@ -100,7 +123,7 @@ impl TargetCover<'_> {
     /// Whether pool base `k` reaches every target of `needed` (by its map set, then by IK,
     /// stopping at the first miss).
     fn covers(&self, k: usize, needed: &[u64]) -> bool {
-        if needed.iter().zip(&self.map_sets[k]).any(|(n, m)| n & !m != 0) {
+        if (0..self.n).any(|i| has(needed, i) && !self.map_allows(k, i)) {
             return false;
         }
         let mut data = Data::default();
@@ -127,17 +150,27 @@ impl TargetCover<'_> {
                         .enumerate()
                         .filter(|(i, _)| *i != a && *i != b)
                         .fold(vec![0u64; self.n.div_ceil(64)], |acc, (_, k)| {
-                            acc.iter().zip(&self.exact_sets[k]).map(|(x, y)| x | y).collect()
+                            acc.iter()
+                                .zip(&self.exact_sets[k])
+                                .map(|(x, y)| x | y)
+                                .collect()
                         });
                     let (sa, sb) = (&self.exact_sets[&chosen[a]], &self.exact_sets[&chosen[b]]);
-                    let needed: Bits = sa.iter().zip(sb).zip(&others).map(|((x, y), o)| (x | y) & !o).collect();
+                    let needed: Bits = sa
+                        .iter()
+                        .zip(sb)
+                        .zip(&others)
+                        .map(|((x, y), o)| (x | y) & !o)
+                        .collect();
                     pairs.push((a, b, needed));
                 }
             }
             pairs.sort_by_key(|p| count(&p.2));
             for (a, b, needed) in pairs {
-                let mut order: Vec<usize> = (0..self.pool.len()).filter(|k| !chosen.contains(k)).collect();
-                order.sort_by(|&x, &y| count(&self.map_sets[y]).cmp(&count(&self.map_sets[x])).then(x.cmp(&y)));
+                let mut order: Vec<usize> = (0..self.pool.len())
+                    .filter(|k| !chosen.contains(k))
+                    .collect();
+                order.sort_by(|&x, &y| self.bounds[y].cmp(&self.bounds[x]).then(x.cmp(&y)));
                 let found = order.par_iter().find_first(|&&k| self.covers(k, &needed));
                 self.progress.advance(1);
                 if let Some(&k) = found {
@@ -162,7 +195,7 @@ impl TargetCover<'_> {
         let gain = |set: &[u64], unc: &[u64]| {
             count(&set.iter().zip(unc).map(|(a, b)| a & b).collect::<Vec<_>>())
         };
-        let mut bound: Vec<usize> = self.map_sets.iter().map(|s| count(s)).collect();
+        let mut bound: Vec<usize> = self.bounds.clone();
         let mut chosen = Vec::new();
         while count(&uncovered) > 0 {
             let mut order: Vec<usize> = (0..self.pool.len()).filter(|&k| bound[k] > 0).collect();
@@ -170,7 +203,11 @@ impl TargetCover<'_> {
             let mut pick: Option<(usize, usize)> = None;
             for (b, batch) in order.chunks(GREEDY_BATCH).enumerate() {
                 // The first pick takes the most of the cover: its round looks further.
-                let most = if chosen.is_empty() { 4 * GREEDY_BATCHES } else { GREEDY_BATCHES };
+                let most = if chosen.is_empty() {
+                    4 * GREEDY_BATCHES
+                } else {
+                    GREEDY_BATCHES
+                };
                 if pick.is_some_and(|(_, g)| g >= bound[batch[0]] || b >= most) {
                     break;
                 }
@@ -193,7 +230,9 @@ impl TargetCover<'_> {
                     }
                 }
                 for &k in batch {
-                    let Some(set) = self.exact_sets.get(&k) else { continue };
+                    let Some(set) = self.exact_sets.get(&k) else {
+                        continue;
+                    };
                     let g = gain(set, &uncovered);
                     bound[k] = g;
                     if pick.is_none_or(|(best_k, best)| g > best || g == best && k < best_k) {
@@ -291,23 +330,40 @@ pub(super) fn cover_targets(
     settings
         .progress
         .begin("cover: map sets of the pool's bases", pool.len() as u64);
-    let map_sets: Vec<Bits> = pool
+    // A large set: the map is asked for a spread sample of the targets to order the bases,
+    // and for the others only as a base is confirmed.
+    let sample: Vec<usize> = if n > SAMPLED_BOUNDS_ABOVE {
+        spread(points, SAMPLED_BOUNDS_ABOVE)
+    } else {
+        (0..n).collect()
+    };
+    let allowed: Vec<Bits> = pool
         .par_iter()
         .map(|c| {
             settings.progress.advance(1);
             let aims = &segment.at_yaw(c.yaw_deg).aims;
-            let allowed: Vec<usize> = (0..n)
+            let allowed: Vec<usize> = sample
+                .iter()
+                .copied()
                 .filter(|&i| prefilter.is_none_or(|f| !aims.rejected(f, i, &c.position_mm)))
                 .collect();
             bits(n, &allowed)
         })
         .collect();
+    let scale = n as f64 / sample.len().max(1) as f64;
+    let bounds = allowed
+        .iter()
+        .map(|s| ((count(s) as f64 * scale).ceil() as usize).min(n))
+        .collect();
+    let map_sets = (sample.len() == n).then_some(allowed);
     settings.progress.begin("cover: bases confirmed by IK", 0);
     let mut tc = TargetCover {
         progress: &settings.progress,
         segment,
+        prefilter,
         pool,
         map_sets,
+        bounds,
         exact_sets: HashMap::new(),
         n,
     };
