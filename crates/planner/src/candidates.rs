@@ -57,7 +57,7 @@ impl CandidateSet {
     pub fn lattice(region: PlatformBox, step_mm: f64) -> Result<CandidateSet, String> {
         if !(step_mm.is_finite() && step_mm > 0.0) {
             return Err(format!(
-                "box step {step_mm} mm: must be a positive number of mm"
+                "box step {step_mm:?} mm: must be a positive number of mm"
             ));
         }
         let side = |k: usize| points_along(region.max_mm[k] - region.min_mm[k], step_mm);
@@ -67,7 +67,7 @@ impl CandidateSet {
         };
         if count > MAX_SET_CANDIDATES {
             return Err(format!(
-                "a {step_mm} mm box grid over the platform would hold more than {MAX_SET_CANDIDATES} positions: take a larger step"
+                "a {step_mm:?} mm box grid over the platform would hold more than {MAX_SET_CANDIDATES} positions: take a larger step"
             ));
         }
         Ok(CandidateSet::Lattice { region, step_mm })
@@ -81,7 +81,7 @@ impl CandidateSet {
     ) -> Result<CandidateSet, String> {
         if !(step_mm.is_finite() && step_mm > 0.0) {
             return Err(format!(
-                "rail step {step_mm} mm: must be a positive number of mm"
+                "rail step {step_mm:?} mm: must be a positive number of mm"
             ));
         }
         if points_along((to_mm - from_mm).norm(), step_mm).is_none() {
