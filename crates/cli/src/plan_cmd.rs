@@ -45,9 +45,10 @@ pub struct PlanArgs {
     /// xi*).
     #[arg(long, value_enum, default_value = "xi")]
     pub rank_by: RankByArg,
-    /// Evaluate this one base position (F0, mm) instead of the grid: feasible or why not, its
-    /// criteria, and with `--grid` its xi* against the grid's feasible set.
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    /// Evaluate this one base position (F0, mm; optionally turned by YAW degrees about z)
+    /// instead of the grid: feasible or why not, its criteria, and with `--grid` or
+    /// `--candidates` its xi* against that set's feasible bases.
+    #[arg(long, value_name = "X,Y,Z[,YAW]", allow_hyphen_values = true)]
     pub base: Option<String>,
     /// Write an ABB RAPID module for the best base (or `--base`) here (`-` for standard output).
     #[arg(long, value_name = "FILE.mod")]
