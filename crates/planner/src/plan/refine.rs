@@ -23,7 +23,7 @@ use crate::track::Track;
 use crate::track::best_track;
 
 /// How many of the best feasible candidates a refinement starts from.
-pub const REFINE_STARTS: usize = 3;
+pub const REFINE_STARTS: usize = 2;
 
 /// The smallest position step, mm, and yaw step, degrees, before a start stops.
 const SMALLEST_STEP_MM: f64 = 4.0;
