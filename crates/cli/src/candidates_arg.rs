@@ -111,11 +111,11 @@ pub fn check_count(set: &CandidateSet, yaw: &YawRule, cone_distinct: usize) -> R
         YawRule::Each(y) => y.len().max(1),
         YawRule::Face => 1,
     };
-    let n = set.positions(cone_distinct).saturating_mul(per);
+    let positions = set.positions(cone_distinct);
+    let n = positions.saturating_mul(per);
     if n > MAX_SET_CANDIDATES {
         bail!(
-            "{} positions of {} at {per} yaw(s) are {n} candidates; at most {MAX_SET_CANDIDATES} are planned (docs/limits.md)",
-            set.positions(cone_distinct),
+            "{positions} positions of {} at {per} yaw(s) are {n} candidates; at most {MAX_SET_CANDIDATES} are planned (docs/limits.md)",
             set.describe()
         );
     }

@@ -149,10 +149,12 @@ fn survivors<'a>(
         })
         .flatten()
         .collect();
+    // The arm's reach and shoulder height do not depend on how the base is turned.
+    let model = &segment.at_yaw(0.0).model;
+    let comfortable = 0.58 * model.arm_reach_mm();
+    let shoulder = nalgebra::Vector3::new(0.0, 0.0, model.shoulder_height_mm());
     let mean_offset = |c: &Candidate| {
         let y = segment.at_yaw(c.yaw_deg);
-        let comfortable = 0.58 * y.model.arm_reach_mm();
-        let shoulder = nalgebra::Vector3::new(0.0, 0.0, y.model.shoulder_height_mm());
         let n = y.aims.len();
         let sum: nalgebra::Vector3<f64> = (0..n)
             .map(|i| y.aims.flange.at(i, &c.position_mm).translation.vector)
@@ -211,7 +213,7 @@ fn coverage(
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
 ) -> Option<Coverage> {
-    let n = segment.aims.len();
+    let n = segment.aims().len();
     let allowed = |c: &Candidate| {
         let aims = &segment.at_yaw(c.yaw_deg).aims;
         prefilter.map_or(n, |f| {

@@ -49,8 +49,8 @@ fn main() -> ExitCode {
             .filter(|r| r.outcome.status() == Status::Infeasible)
         {
             let mut bad = 0;
-            for i in 0..segment.aims.len() {
-                let target = segment.aims.flange.at(i, &r.candidate.position_mm);
+            for i in 0..segment.aims().len() {
+                let target = segment.aims().flange.at(i, &r.candidate.position_mm);
                 let solutions = model.ik_all(&target, &mut data);
                 if !solutions
                     .as_slice()

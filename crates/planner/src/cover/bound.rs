@@ -19,7 +19,7 @@ pub(super) fn pool_lower_bound(
     let Some(f) = prefilter else {
         return 1;
     };
-    let aims = &segment.aims;
+    let aims = segment.aims();
     let n = aims.len();
     // Farthest-point samples of the flange targets' positions (base at the origin).
     let at = |i: usize| aims.flange.at(i, &Vector3::zeros()).translation.vector;

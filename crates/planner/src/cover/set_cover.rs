@@ -92,24 +92,27 @@ impl TargetCover<'_> {
         }
     }
 
+    /// Whether target `i` has an admissible IK solution from pool base `k`.
+    fn reaches(&self, k: usize, i: usize, data: &mut Data) -> bool {
+        let c = &self.pool[k];
+        let y = self.segment.at_yaw(c.yaw_deg);
+        y.aims
+            .solutions(&y.model, i, &c.position_mm, data)
+            .iter()
+            .any(|s| admissible_target(&y.model, &s.joints))
+    }
+
     /// The exact set of pool base `k` over the targets in `within` (those with an admissible
     /// solution from it; only those its map set allows), unless it cannot reach `beat` of
     /// them: then the most it could still reach when the IK stopped (less than `beat`).
     fn exact_unless_below(&self, k: usize, within: &[u64], beat: usize) -> Result<Bits, usize> {
         let mut data = Data::default();
-        let c = &self.pool[k];
-        let y = self.segment.at_yaw(c.yaw_deg);
         let allowed: Vec<usize> = (0..self.n)
             .filter(|&i| has(within, i) && self.map_allows(k, i))
             .collect();
         let mut reached = Vec::with_capacity(allowed.len());
         for (done, &i) in allowed.iter().enumerate() {
-            let ok = y
-                .aims
-                .solutions(&y.model, i, &c.position_mm, &mut data)
-                .iter()
-                .any(|s| admissible_target(&y.model, &s.joints));
-            if ok {
+            if self.reaches(k, i, &mut data) {
                 reached.push(i);
             }
             let most = reached.len() + allowed.len() - done - 1;
@@ -127,14 +130,9 @@ impl TargetCover<'_> {
             return false;
         }
         let mut data = Data::default();
-        let c = &self.pool[k];
-        let y = self.segment.at_yaw(c.yaw_deg);
-        (0..self.n).filter(|&i| has(needed, i)).all(|i| {
-            y.aims
-                .solutions(&y.model, i, &c.position_mm, &mut data)
-                .iter()
-                .any(|s| admissible_target(&y.model, &s.joints))
-        })
+        (0..self.n)
+            .filter(|&i| has(needed, i))
+            .all(|i| self.reaches(k, i, &mut data))
     }
 
     /// Merges chosen stations two at a time while one pool base reaches every target that

@@ -17,7 +17,7 @@ use super::search::Plan;
 use super::settings::{PlanSettings, SearchSpace, Yawed};
 use crate::candidates::{CandidateSet, YawRule};
 use crate::criteria::Xi;
-use crate::gun::{Aims, GunPose, gun_poses};
+use crate::gun::{GunPose, gun_poses};
 use crate::path::SurfacePoint;
 use crate::track::Track;
 use crate::track::best_track;
@@ -69,12 +69,7 @@ impl YawCache {
         if let Some(y) = held.iter().find(|y| y.yaw_deg == yaw_deg) {
             return y.clone();
         }
-        let turned = model.with_base_yaw(yaw_deg);
-        let y = Arc::new(Yawed {
-            yaw_deg,
-            aims: Aims::new(&turned, guns, settings.track.spray),
-            model: turned,
-        });
+        let y = Arc::new(Yawed::new(model, guns, settings.track.spray, yaw_deg));
         held.push(y.clone());
         y
     }

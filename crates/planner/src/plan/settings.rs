@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use super::ranking::RankBy;
 use crate::candidates::{CandidateSet, YawRule, candidates};
 use crate::cone::{ConeGrid, ConeGridSpec, PlatformBox};
-use crate::gun::{Aims, gun_poses};
+use crate::gun::{Aims, GunPose, Spray, gun_poses};
 use crate::path::SurfacePoint;
 use crate::track::{Poses, TrackSettings};
 
@@ -159,13 +159,24 @@ pub struct Yawed {
     pub aims: Aims,
 }
 
+impl Yawed {
+    /// `model` turned by `yaw_deg`, with the targets of `guns` for `spray`.
+    pub fn new(model: &Model, guns: &[GunPose], spray: Spray, yaw_deg: f64) -> Yawed {
+        let model = model.with_base_yaw(yaw_deg);
+        let aims = Aims::new(&model, guns, spray);
+        Yawed {
+            yaw_deg,
+            model,
+            aims,
+        }
+    }
+}
+
 /// The search space of one segment: the IK targets of its gun poses, its strokes and its
 /// candidates (a cone grid's, or another set's at each yaw).
 #[derive(Debug, Clone)]
 pub struct SearchSpace {
-    /// IK targets in F1 at yaw 0, one per pose, for the spray's freedom.
-    pub aims: Aims,
-    /// The robot and the targets at each yaw the candidates take (ascending).
+    /// The robot and the targets at yaw 0 and at each yaw the candidates take (ascending).
     pub yawed: Vec<Yawed>,
     /// Strokes: consecutive ranges of poses (one stroke without a `stroke` column).
     pub strokes: Vec<std::ops::Range<usize>>,
@@ -177,8 +188,8 @@ pub struct SearchSpace {
     /// The cell checked for collisions, if any.
     pub cell: Option<Arc<Cell>>,
     /// The gun poses and the spray, to aim at further yaws.
-    guns: Vec<crate::gun::GunPose>,
-    spray: crate::gun::Spray,
+    guns: Vec<GunPose>,
+    spray: Spray,
 }
 
 impl SearchSpace {
@@ -190,16 +201,8 @@ impl SearchSpace {
                 .yawed
                 .binary_search_by(|y| y.yaw_deg.total_cmp(&yaw_deg))
             {
-                let turned = model.with_base_yaw(yaw_deg);
-                let aims = Aims::new(&turned, &self.guns, self.spray);
-                self.yawed.insert(
-                    i,
-                    Yawed {
-                        yaw_deg,
-                        model: turned,
-                        aims,
-                    },
-                );
+                let y = Yawed::new(model, &self.guns, self.spray, yaw_deg);
+                self.yawed.insert(i, y);
             }
         }
     }
@@ -218,20 +221,15 @@ impl SearchSpace {
             &centre,
             x.y.atan2(x.x),
         );
+        // Yaw 0 always: the segment's own targets ([`Self::aims`]).
         let mut yaws: Vec<f64> = grid.candidates.iter().map(|c| c.yaw_deg).collect();
+        yaws.push(0.0);
         yaws.sort_by(f64::total_cmp);
         yaws.dedup();
+        let spray = settings.track.spray;
         let yawed = yaws
             .into_iter()
-            .map(|yaw_deg| {
-                let model = model.with_base_yaw(yaw_deg);
-                let aims = Aims::new(&model, &guns, settings.track.spray);
-                Yawed {
-                    yaw_deg,
-                    model,
-                    aims,
-                }
-            })
+            .map(|yaw_deg| Yawed::new(model, &guns, spray, yaw_deg))
             .collect();
         // The paper's count of the cone grid at each yaw; any other set's own count.
         let paper_count = match settings.candidates {
@@ -239,15 +237,19 @@ impl SearchSpace {
             _ => grid.candidates.len(),
         };
         SearchSpace {
-            aims: Aims::new(model, &guns, settings.track.spray),
             yawed,
             strokes: strokes_of(points),
             grid,
             paper_count,
             cell: settings.cell.clone(),
             guns,
-            spray: settings.track.spray,
+            spray,
         }
+    }
+
+    /// The IK targets in F1 at yaw 0, one per pose, for the spray's freedom.
+    pub fn aims(&self) -> &Aims {
+        &self.at_yaw(0.0).aims
     }
 
     /// The robot and the targets at `yaw_deg`: one of the candidates' yaws, or one added by
@@ -272,7 +274,7 @@ impl SearchSpace {
     /// The poses as the track search sees them.
     pub fn poses(&self) -> Poses<'_> {
         Poses {
-            aims: &self.aims,
+            aims: self.aims(),
             strokes: &self.strokes,
             cell: self.cell.as_deref(),
         }
