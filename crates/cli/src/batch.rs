@@ -66,7 +66,7 @@ pub fn is_batch(a: &PlanArgs) -> bool {
 /// segment with no feasible base included), 2 when any file could not be read.
 pub fn run(a: &PlanArgs) -> Result<Outcome> {
     for (given, option) in [
-        (a.base.is_some(), "--base"),
+        (a.plan.base.is_some(), "--base"),
         (a.rapid.is_some(), "--rapid"),
         (a.joints_out.is_some(), "--joints-out"),
         (a.segment.report.is_some(), "--report"),
@@ -86,7 +86,7 @@ pub fn run(a: &PlanArgs) -> Result<Outcome> {
     let mut failed = false;
     for path in &paths {
         let seg = match &first {
-            Some(f) => f.with_path(&a.segment, path),
+            Some(f) => f.with_path(&a.segment, path, &crate::notes),
             None => plan_segment(a, path),
         };
         let seg = match seg {
@@ -101,7 +101,7 @@ pub fn run(a: &PlanArgs) -> Result<Outcome> {
             prefilter = Some(prefilter_for(
                 &seg.model,
                 a.segment.map.as_deref(),
-                a.no_map,
+                a.plan.no_map,
             )?);
         }
         let f = prefilter
@@ -117,7 +117,8 @@ pub fn run(a: &PlanArgs) -> Result<Outcome> {
                     path: path.display().to_string(),
                     error: None,
                     plan: Some(
-                        PlanOut::new(&p, a.top, a.all, source, cell).with_mesh_time(seg.mesh_ms),
+                        PlanOut::new(&p, a.plan.top, a.plan.all, source, cell)
+                            .with_mesh_time(seg.mesh_ms),
                     ),
                 };
                 say!("{}", to_json(&line));
@@ -127,7 +128,7 @@ pub fn run(a: &PlanArgs) -> Result<Outcome> {
                     "== {}",
                     basepos_outfile::escape::one_line(&path.display().to_string())
                 );
-                crate::emit(&plan_text(&p, a.top, a.all, &seg));
+                crate::emit(&plan_text(&p, a.plan.top, a.plan.all, &seg));
             }
         }
         first.get_or_insert(seg);

@@ -5,10 +5,11 @@ use anyhow::Result;
 use basepos_planner::Prefilter;
 use basepos_planner::check::{Coverage, Cut, SegmentCheck, Verdict, check};
 
+use crate::load_segment;
 use crate::map_cmd::prefilter_for;
 use crate::output::{CheckOut, to_json};
 use crate::plan_text::failure_text;
-use crate::segment::{Segment, SegmentArgs, load_segment};
+use crate::segment::{Segment, SegmentArgs};
 use crate::{Format, Outcome};
 
 /// Runs `basepos check`.

@@ -5,122 +5,32 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
+use basepos_commands::answer::{CoverOptions, cover_answer};
 use basepos_outfile::escape::shell_word;
-use basepos_planner::cover::{Cover, CoverSettings, Station, cover};
+use basepos_planner::cover::{Cover, Station};
 use basepos_planner::plan::{evaluate_base, strokes_of};
 use basepos_planner::{Order, Prefilter, SurfacePoint};
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 
+use crate::load_segment;
 use crate::map_cmd::prefilter_for;
-use crate::output::{Base, GivenBaseOut, PlanOut, to_json};
-use crate::segment::{Segment, SegmentArgs, SpeedArg, load_segment};
+use crate::output::{CoverOut, GivenBaseOut, PlanOut, to_json};
+use crate::segment::{Segment, SegmentArgs};
 use crate::{Format, Outcome};
-
-#[cfg(test)]
-use schemars::JsonSchema;
 
 /// `basepos cover` options.
 #[derive(Args)]
 pub struct CoverArgs {
     #[command(flatten)]
     pub segment: SegmentArgs,
-    /// Poses within this distance of a cut (mm) belong to both sides, for spray overlap.
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        value_name = "MM",
-        allow_negative_numbers = true
-    )]
-    pub overlap: f64,
+    #[command(flatten)]
+    pub cover: CoverOptions,
     /// Write each station's path (a CSV that `plan` reads), its `plan` JSON and, for a path, its
     /// RAPID module here.
     #[arg(long, value_name = "DIR")]
     pub out_dir: Option<PathBuf>,
     #[command(flatten)]
-    pub speed: SpeedArg,
-    #[command(flatten)]
     pub rapid_options: crate::rapid::RapidArg,
-}
-
-/// A station's base.
-#[derive(Serialize)]
-#[cfg_attr(test, derive(JsonSchema))]
-pub struct StationBase {
-    #[serde(flatten)]
-    base: Base,
-    /// Its xi* in the station's own plan (`null` for a target-set station whose own plan finds
-    /// no base: the base is then the pool base that reaches its targets).
-    xi_star: Option<f64>,
-}
-
-/// One station of `cover`.
-#[derive(Serialize)]
-#[cfg_attr(test, derive(JsonSchema))]
-pub struct StationOut {
-    /// The poses it paints: 0-based indices into the input, in input order.
-    poses: Vec<usize>,
-    /// Its base.
-    base: StationBase,
-    /// Its path file under `--out-dir` (`null` without).
-    path_file: Option<String>,
-}
-
-/// Wall time of `cover`, milliseconds.
-#[derive(Serialize)]
-#[cfg_attr(test, derive(JsonSchema))]
-pub struct CoverTiming {
-    /// Everything but writing the files.
-    pub total: f64,
-}
-
-/// `basepos cover --format json`.
-#[derive(Serialize)]
-#[cfg_attr(test, derive(JsonSchema))]
-pub struct CoverOut {
-    /// Stations in visiting order (the least platform travel).
-    stations: Vec<StationOut>,
-    /// Number of stations.
-    count: usize,
-    /// A lower bound on the number of stations: poses that no base of the candidate pool
-    /// reaches together, by the map.
-    lower_bound: usize,
-    /// Whether `count` equals `lower_bound` (then it is minimal over the pool).
-    minimal: bool,
-    /// Poses no station paints (0-based).
-    uncovered: Vec<usize>,
-    /// Platform travel through the stations in order, mm.
-    travel_mm: f64,
-    /// Wall time, ms.
-    timing_ms: CoverTiming,
-}
-
-impl CoverOut {
-    fn new(found: &Cover, files: &[Option<PathBuf>]) -> CoverOut {
-        CoverOut {
-            stations: found
-                .stations
-                .iter()
-                .zip(files)
-                .map(|(s, f)| StationOut {
-                    poses: s.poses.clone(),
-                    base: StationBase {
-                        base: Base::from(&s.base),
-                        xi_star: s.xi_star,
-                    },
-                    path_file: f.as_ref().map(|p| p.display().to_string()),
-                })
-                .collect(),
-            count: found.stations.len(),
-            lower_bound: found.lower_bound,
-            minimal: found.lower_bound == found.stations.len(),
-            uncovered: found.uncovered.clone(),
-            travel_mm: found.travel_mm,
-            timing_ms: CoverTiming {
-                total: found.timing_ms,
-            },
-        }
-    }
 }
 
 /// The name of a value of an option's enum, as the option takes it.
@@ -192,15 +102,10 @@ fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
 
 /// Runs `basepos cover`.
 pub fn run(a: CoverArgs) -> Result<Outcome> {
-    if !(a.overlap.is_finite() && a.overlap >= 0.0) {
-        bail!(
-            "--overlap {}: must be a non-negative number of mm",
-            a.overlap
-        );
-    }
+    a.cover.settings()?;
     crate::check_outputs(&[("--report", a.segment.report.as_deref())])?;
     let mut seg = load_segment(&a.segment, &a.segment.path)?;
-    seg.settings.speed = a.speed.settings(seg.settings.speed)?;
+    seg.settings.speed = a.cover.speed.settings(seg.settings.speed)?;
     if let Some(dir) = &a.out_dir {
         prepare_out_dir(dir)?;
         let path = seg.settings.track.order == Order::Path;
@@ -216,11 +121,8 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
         }
     }
     let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
-    let settings = CoverSettings {
-        overlap_mm: a.overlap,
-    };
     let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
-    let found = cover(&seg.model, &seg.points, &seg.settings, &settings, f);
+    let found = cover_answer(&seg, &a.cover, f)?;
     let files = match &a.out_dir {
         None => vec![None; found.stations.len()],
         Some(dir) => write_stations(dir, &a, &seg, &found.stations)?

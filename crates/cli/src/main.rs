@@ -24,23 +24,22 @@ macro_rules! put {
 }
 
 mod batch;
-mod candidates_arg;
 mod check_cmd;
 mod cover_cmd;
 mod map_cmd;
-mod output;
 mod plan_cmd;
 mod plan_text;
 mod progress;
 mod rapid;
 mod report;
 mod robot_cmd;
-mod segment;
 
 use std::path::Path;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use basepos_commands::segment::count;
+use basepos_commands::{Format, candidates_arg, output, segment};
+use clap::{Parser, Subcommand};
 
 /// Exit status of a successful run.
 pub const EXIT_OK: u8 = 0;
@@ -78,17 +77,6 @@ enum Command {
         #[command(subcommand)]
         command: robot_cmd::RobotCommand,
     },
-}
-
-/// Output format shared by all commands.
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-pub enum Format {
-    /// A short, readable summary.
-    Text,
-    /// One JSON object (with several paths, one per line: JSON Lines).
-    Json,
-    /// JSON Lines: the same as `json`, one object per line.
-    Jsonl,
 }
 
 /// What a command reports back to `main`.
@@ -214,11 +202,24 @@ pub fn command_line() -> String {
     basepos_outfile::escape::shell_command(std::iter::once("basepos".into()).chain(words))
 }
 
-/// Parses a count option (a whole number, 0 or more), naming what is wrong.
-pub fn count(text: &str) -> Result<usize, String> {
-    text.trim()
-        .parse()
-        .map_err(|_| format!("`{text}` is not a whole number of 0 or more"))
+/// Where the CLI's notes go: standard error, one line each, control characters escaped.
+pub fn notes(text: &str) {
+    note!("{text}");
+}
+
+/// The progress bar of a segment command: on a terminal unless `--quiet`.
+pub fn progress_hook(quiet: bool) -> basepos_planner::progress::ProgressHook {
+    match quiet {
+        true => Default::default(),
+        false => basepos_planner::progress::ProgressHook::new(std::sync::Arc::new(
+            progress::TerminalBar::new(),
+        )),
+    }
+}
+
+/// A segment command's inputs read, with its notes on standard error and its progress bar.
+pub fn load_segment(a: &segment::SegmentArgs, path: &Path) -> anyhow::Result<segment::Segment> {
+    segment::load_segment(a, path, &notes, progress_hook(a.quiet))
 }
 
 /// Parses a seed option (a whole number from 0 to 2^64 - 1).

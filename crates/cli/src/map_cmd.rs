@@ -3,15 +3,17 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use basepos_kinematics::Model;
 use basepos_kinematics::pose::{pose_from_xyz_ypr, ypr_of};
-use basepos_kinematics::{Model, Pose};
-use basepos_planner::{Prefilter, parse_poses};
+use basepos_planner::parse_poses;
 use basepos_reachmap::{BuildSettings, MapFile, ReachMap, build, count_misses, write_map};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use basepos_commands::map::{MapPrefilter, default_map_path, prepare_cache};
+use basepos_commands::robot::load_robot;
+
 use crate::output::{MapGrid, MapInfoOut, MapStats, MapSteps, ValidateOut, to_json};
-use crate::robot_cmd::load_robot;
 use crate::{Format, Outcome, count, seed};
 
 /// Map subcommands.
@@ -95,28 +97,20 @@ pub struct Resolution {
     pub wrist_step_deg: f64,
 }
 
-/// Where `plan` and `check` keep the map of `model` unless `--map` is given:
-/// `$BASEPOS_MAP_DIR`, else `$XDG_CACHE_HOME/basepos`, else `~/.cache/basepos`.
-pub fn default_map_path(model: &Model) -> PathBuf {
-    let dir = std::env::var_os("BASEPOS_MAP_DIR")
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("XDG_CACHE_HOME").map(|d| PathBuf::from(d).join("basepos")))
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache/basepos")))
-        .unwrap_or_else(|| PathBuf::from(".basepos-cache"));
-    dir.join(format!(
-        "reachmap-{:016x}-v{}.bpmap",
-        model.kinematic_hash(),
-        basepos_reachmap::file::FORMAT_VERSION
-    ))
-}
-
-fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> Result<ReachMap> {
+/// The progress bar of a map build, as wide as the terminal.
+fn map_bar() -> ProgressBar {
     let bar = ProgressBar::new(1);
     bar.set_style(
         // As wide as the terminal, never wider (a fixed bar wrapped at 80 columns).
         ProgressStyle::with_template("building reachability map {wide_bar} {pos}/{len} {elapsed}")
             .expect("valid template"),
     );
+    bar
+}
+
+/// Builds a map with a progress bar and writes it to `out`.
+fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> Result<ReachMap> {
+    let bar = map_bar();
     let data = build(model, settings, &|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
@@ -126,79 +120,22 @@ fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> R
     Ok(ReachMap::from_data(data))
 }
 
-/// The map for a segment command: `--map FILE` (must be valid), or the default location, built
-/// and cached on first use (rebuilt when the cached file is invalid).
-pub fn map_for(model: &Model, explicit: Option<&Path>) -> Result<ReachMap> {
-    if let Some(p) = explicit {
-        return Ok(ReachMap::open(p, model)?);
-    }
-    let path = default_map_path(model);
-    loop {
-        let e = match ReachMap::open(&path, model) {
-            Ok(m) => return Ok(m),
-            Err(e) => e,
-        };
-        prepare_cache(&path)?;
-        // Programs started at once build the map once: one builds under the lock, the others
-        // wait for it and then open what it wrote.
-        let lock = basepos_outfile::lock::lock_or_wait(&path, |pid| {
-            note!("note: another basepos (process {pid}) is building the map; waiting for it")
-        })
-        .with_context(|| format!("{}: the map cache's lock", path.display()))?;
-        let basepos_outfile::lock::Locked::Held(lock) = lock else {
-            continue;
-        };
-        if let Ok(m) = ReachMap::open(&path, model) {
-            return Ok(m);
-        }
-        if path.exists() {
-            note!("note: {e}; rebuilding it");
-        } else {
-            note!(
-                "note: no reachability map for this robot yet; building it once at {}",
-                path.display()
-            );
-        }
-        let map = build_with_progress(model, &BuildSettings::default(), &path);
-        drop(lock);
-        return map;
-    }
-}
-
-/// The cache folder made, and the map's place in it checked writable, before any build.
-fn prepare_cache(path: &Path) -> Result<()> {
-    let hint = "the map cache cannot be written, so the map cannot be built there: set \
-                BASEPOS_MAP_DIR to a writable folder, or build one with `basepos map build \
-                --out FILE` and pass `--map FILE`, or plan with `--no-map`";
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}", dir.display()))
-            .context(hint)?;
-    }
-    basepos_outfile::check_writable(path).context(hint)?;
-    Ok(())
-}
-
-/// The reachability map as the planner's prefilter.
-pub struct MapPrefilter(ReachMap);
-
-impl Prefilter for MapPrefilter {
-    fn allows(&self, flange_in_f1: &Pose) -> bool {
-        self.0.allows(flange_in_f1)
-    }
-}
-
-/// The prefilter of a segment command, built once: the map of `--map FILE` or the cached one
-/// ([`map_for`]), or none with `--no-map`.
+/// The prefilter of a segment command ([`basepos_commands::map::prefilter_for`]), its notes on
+/// standard error and a progress bar while the cached map is built.
 pub fn prefilter_for(
     model: &Model,
     explicit: Option<&Path>,
     no_map: bool,
 ) -> Result<Option<MapPrefilter>> {
-    if no_map {
-        return Ok(None);
-    }
-    Ok(Some(MapPrefilter(map_for(model, explicit)?)))
+    let bar = map_bar();
+    let shown = |done: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let found =
+        basepos_commands::map::prefilter_for(model, explicit, no_map, &crate::notes, &shown);
+    bar.finish_and_clear();
+    found
 }
 
 /// Runs a map subcommand.

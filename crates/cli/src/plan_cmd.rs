@@ -4,19 +4,18 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use basepos_planner::plan::{
-    Assessed, Plan, RankBy, SpeedSettings, evaluate_base, refine, strokes_of,
-};
+use basepos_commands::answer::{PlanAnswer, PlanOptions, Planned, plan_answer};
+use basepos_planner::plan::strokes_of;
 use basepos_planner::speed::SpeedProfile;
-use basepos_planner::{Order, Prefilter, Track, plan};
+use basepos_planner::{Order, Prefilter, Track};
 use clap::Args;
 use nalgebra::Vector3;
 
 use crate::map_cmd::prefilter_for;
-use crate::output::{GivenBaseOut, PlanOut, RefinedOut, joints_deg, to_json};
+use crate::output::joints_deg;
 use crate::plan_text::{given_base_text, plan_text, refined_text};
-use crate::segment::{Segment, SegmentArgs, SpeedArg, load_segment, numbers};
-use crate::{Format, Outcome, count, write_output};
+use crate::segment::{Segment, SegmentArgs};
+use crate::{Format, Outcome, write_output};
 
 /// `basepos plan` options.
 #[derive(Args)]
@@ -28,68 +27,29 @@ pub struct PlanArgs {
     /// json`, one JSON line each).
     #[arg(value_name = "MORE")]
     pub more: Vec<PathBuf>,
-    /// Plain search without the reachability map.
-    #[arg(long, conflicts_with = "map")]
-    pub no_map: bool,
-    /// How many ranked entries to print (each with its gun speed).
-    #[arg(long, default_value = "10", value_parser = count, allow_negative_numbers = true)]
-    pub top: usize,
-    /// Also list every candidate with its status.
-    #[arg(long)]
-    pub all: bool,
     #[command(flatten)]
-    pub speed: SpeedArg,
+    pub plan: PlanOptions,
     #[command(flatten)]
     pub rapid_options: crate::rapid::RapidArg,
-    /// Rank the feasible bases by xi* (the paper's) or by the deviation of the gun speed (then
-    /// xi*).
-    #[arg(long, value_enum, default_value = "xi")]
-    pub rank_by: RankByArg,
-    /// Evaluate this one base position (F0, mm; optionally turned by YAW degrees about z)
-    /// instead of the grid: feasible or why not, its criteria, and with `--grid` or
-    /// `--candidates` its xi* against that set's feasible bases.
-    #[arg(long, value_name = "X,Y,Z[,YAW]", allow_hyphen_values = true)]
-    pub base: Option<String>,
     /// Write an ABB RAPID module for the best base (or `--base`) here (`-` for standard output).
     #[arg(long, value_name = "FILE.mod")]
     pub rapid: Option<PathBuf>,
     /// Write the best track here (CSV, one row per pose, degrees; `-` for standard output).
     #[arg(long, value_name = "FILE")]
     pub joints_out: Option<PathBuf>,
-    /// Refine the best base between the candidates: a local search from the best few over the
-    /// position (and the yaw, with a yaw range or `face`), scored against the grid's
-    /// normalisation (docs/method.md section 14). The track, module and report stay the best
-    /// candidate's; the refined base is reported beside it.
-    #[arg(long, conflicts_with = "base")]
-    pub refine: bool,
-}
-
-/// `--rank-by`.
-#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
-pub enum RankByArg {
-    /// xi*, the paper's ranking.
-    Xi,
-    /// The time-weighted deviation of the gun speed, then xi*.
-    Speed,
 }
 
 /// The segment of `a` read from `path`, with the plan's speed and ranking settings.
 pub fn plan_segment(a: &PlanArgs, path: &Path) -> Result<Segment> {
-    let mut seg = load_segment(&a.segment, path)?;
-    seg.settings.speed = a.speed.settings(SpeedSettings {
-        profiled: a.top,
-        rank_by: match a.rank_by {
-            RankByArg::Xi => RankBy::Xi,
-            RankByArg::Speed => RankBy::Speed,
-        },
-        ..seg.settings.speed
-    })?;
+    let mut seg = crate::load_segment(&a.segment, path)?;
+    seg.settings.speed = a.plan.speed_settings(seg.settings.speed)?;
     Ok(seg)
 }
 
 /// Runs `basepos plan`.
 pub fn run(a: PlanArgs) -> Result<Outcome> {
-    if a.base.is_some() && a.segment.report.is_some() {
+    a.plan.base_and_yaw()?;
+    if a.plan.base.is_some() && a.segment.report.is_some() {
         bail!("--report shows a search of the cone grid; it does not go with --base");
     }
     crate::check_outputs(&[
@@ -104,66 +64,46 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     if a.rapid.is_some() {
         a.rapid_options.load_for(&seg.model).context("--rapid")?;
         let yawed = crate::candidates_arg::turns(&seg.settings)
-            || a.base.as_deref().is_some_and(|b| b.split(',').count() == 4);
+            || a.plan
+                .base
+                .as_deref()
+                .is_some_and(|b| b.split(',').count() == 4);
         if yawed && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track {
             bail!(
                 "--rapid: a turned base (--yaw, a yaw column, or --base X,Y,Z,YAW) cannot be set by a rail's linear axes: give --rapid-base wobj"
             );
         }
     }
-    if let Some(text) = &a.base {
-        return run_given_base(&a, &seg, text);
-    }
-    let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), a.no_map)?;
-    let p = plan(
-        &seg.model,
-        &seg.points,
-        &seg.settings,
-        prefilter.as_ref().map(|f| f as &dyn Prefilter),
-    );
-    let best = p.best();
-    write_files(
-        &a,
-        &seg,
-        best.map(|b| {
-            (
-                &b.candidate.position_mm,
-                b.candidate.yaw_deg,
-                &b.feasible.track,
-                b.feasible.speed.as_ref(),
-            )
-        }),
-    )?;
-    let cell = seg.settings.cell.as_deref();
-    let text = plan_text(&p, a.top, a.all, &seg);
-    if let Some(path) = &a.segment.report {
-        let answer = basepos_report::Answer::Plan {
-            plan: &p,
-            top: a.top,
-        };
-        crate::report::write(path, &seg, text.clone(), answer)?;
-    }
-    let refined = a.refine.then(|| {
-        let t = std::time::Instant::now();
-        let r = refine(&seg.model, &seg.points, &seg.settings, &p);
-        (r, t.elapsed().as_secs_f64() * 1e3)
-    });
+    let prefilter = match a.plan.searches(&a.segment) {
+        true => prefilter_for(&seg.model, a.segment.map.as_deref(), a.plan.no_map)?,
+        false => None,
+    };
+    let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
+    let answer = plan_answer(&a.segment, &seg, &a.plan, f)?;
+    write_files(&a, &seg, answer.planned())?;
+    let text = match &answer {
+        PlanAnswer::Searched { plan, refined } => {
+            let text = plan_text(plan, a.plan.top, a.plan.all, &seg);
+            if let Some(path) = &a.segment.report {
+                let top = a.plan.top;
+                let shown = basepos_report::Answer::Plan { plan, top };
+                crate::report::write(path, &seg, text.clone(), shown)?;
+            }
+            let extra = refined
+                .as_ref()
+                .map_or(String::new(), |(r, ms)| refined_text(plan, r.as_ref(), *ms));
+            text + &extra
+        }
+        PlanAnswer::Given {
+            given,
+            yaw_deg,
+            grid,
+            ..
+        } => given_base_text(given, *yaw_deg, grid.as_ref(), seg.settings.cell.as_deref()),
+    };
     match a.segment.format {
-        Format::Json | Format::Jsonl => {
-            let source = seg.model.axes().map(|a| a.source.as_str());
-            let out = PlanOut::new(&p, a.top, a.all, source, cell)
-                .with_mesh_time(seg.mesh_ms)
-                .with_refined(
-                    refined
-                        .as_ref()
-                        .map(|(r, ms)| r.as_ref().map(|r| RefinedOut::new(r, *ms))),
-                );
-            summary(&a, &(to_json(&out) + "\n"));
-        }
-        Format::Text => {
-            let extra = refined.map_or(String::new(), |(r, ms)| refined_text(&p, r.as_ref(), ms));
-            summary(&a, &(text + &extra))
-        }
+        Format::Json | Format::Jsonl => summary(&a, &(answer.json(&seg, &a.plan) + "\n")),
+        Format::Text => summary(&a, &text),
     }
     Ok(Outcome::Done)
 }
@@ -179,54 +119,6 @@ fn summary(a: &PlanArgs, text: &str) {
         crate::emit(text);
     }
 }
-
-/// `basepos plan --base`: one given base, scored against the grid when `--grid` is given.
-fn run_given_base(a: &PlanArgs, seg: &Segment, text: &str) -> Result<Outcome> {
-    let (base, yaw_deg) = base_and_yaw(text)?;
-    let searched =
-        a.segment.grid.is_some() || a.segment.candidates != "cone" || a.segment.yaw.is_some();
-    let grid: Option<Plan> = match searched {
-        false => None,
-        true => {
-            let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), a.no_map)?;
-            let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
-            Some(plan(&seg.model, &seg.points, &seg.settings, f))
-        }
-    };
-    let turned = seg.model.with_base_yaw(yaw_deg);
-    let given: Assessed = evaluate_base(&turned, &seg.points, &seg.settings, &base, grid.as_ref());
-    let track = given.track.as_ref().ok();
-    write_files(
-        a,
-        seg,
-        track.map(|t| (&base, yaw_deg, t, given.speed.as_ref())),
-    )?;
-    let cell = seg.settings.cell.as_deref();
-    match a.segment.format {
-        Format::Json | Format::Jsonl => say!(
-            "{}",
-            to_json(&GivenBaseOut::new(&given, yaw_deg, grid.as_ref(), cell))
-        ),
-        Format::Text => crate::emit(&given_base_text(&given, yaw_deg, grid.as_ref(), cell)),
-    }
-    Ok(Outcome::Done)
-}
-
-/// `--base X,Y,Z[,YAW]`: a position in mm and a yaw in degrees (0 when not given).
-fn base_and_yaw(text: &str) -> Result<(Vector3<f64>, f64)> {
-    if text.split(',').count() == 4 {
-        let [x, y, z, yaw] = numbers::<4>(text, "base")?;
-        if yaw.abs() > 360.0 {
-            bail!("--base {text}: yaw {yaw} deg is beyond +-360");
-        }
-        return Ok((Vector3::new(x, y, z), yaw));
-    }
-    let [x, y, z] = numbers::<3>(text, "base")?;
-    Ok((Vector3::new(x, y, z), 0.0))
-}
-
-/// The planned base (position, yaw in degrees), its track and gun speed, when one is feasible.
-type Planned<'a> = (&'a Vector3<f64>, f64, &'a Track, Option<&'a SpeedProfile>);
 
 /// `--rapid` and `--joints-out` for the planned base, or a note that there is none.
 fn write_files(a: &PlanArgs, seg: &Segment, planned: Option<Planned>) -> Result<()> {

@@ -1,12 +1,13 @@
 //! `basepos robot fk|ik`: the kinematics of method section 3 from the command line.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use crate::output::{FkOut, IkOut, IkSolution, PoseOut, to_json};
 use crate::{Format, Outcome};
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
+use basepos_commands::robot::load_robot;
 use basepos_kinematics::pose::{pose_from_xyz_ypr, quaternion_wxyz, ypr_of};
-use basepos_kinematics::{Data, Joints, Model, Pose};
+use basepos_kinematics::{Data, Joints, Pose};
 use clap::{Args, Subcommand};
 
 /// Robot subcommands.
@@ -52,21 +53,6 @@ pub struct RobotArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
-}
-
-/// Loads the robot file, or the bundled IRB 5500.
-pub fn load_robot(path: Option<&Path>) -> Result<Model> {
-    match path {
-        None => Ok(Model::irb5500()),
-        Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
-            // `file:line: problem` when the line is known, `file: problem` otherwise.
-            Model::from_toml(&text).map_err(|e| match e.line() {
-                Some(_) => anyhow::anyhow!("{}:{e}", p.display()),
-                None => anyhow::anyhow!("{}: {e}", p.display()),
-            })
-        }
-    }
 }
 
 fn finite_values(values: &[f64], what: &str) -> Result<()> {

@@ -5,7 +5,10 @@
 use basepos_collision::Cell;
 use basepos_kinematics::Pose;
 use basepos_kinematics::pose::{quaternion_wxyz, ypr_of};
+use std::path::PathBuf;
+
 use basepos_planner::check::{Coverage, Cut, Run, SegmentCheck, Verdict};
+use basepos_planner::cover::Cover;
 use basepos_planner::plan::{Assessed, CandidateResult, Counts, Plan, RankedBase, Status, Timing};
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::track::Rule;
@@ -757,6 +760,87 @@ pub struct ValidateOut {
     pub ms: f64,
 }
 
+/// A station's base.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct StationBase {
+    #[serde(flatten)]
+    base: Base,
+    /// Its xi* in the station's own plan (`null` for a target-set station whose own plan finds
+    /// no base: the base is then the pool base that reaches its targets).
+    xi_star: Option<f64>,
+}
+
+/// One station of `cover`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct StationOut {
+    /// The poses it paints: 0-based indices into the input, in input order.
+    poses: Vec<usize>,
+    /// Its base.
+    base: StationBase,
+    /// Its path file under `--out-dir` (`null` without).
+    path_file: Option<String>,
+}
+
+/// Wall time of `cover`, milliseconds.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct CoverTiming {
+    /// Everything but writing the files.
+    pub total: f64,
+}
+
+/// `basepos cover --format json`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct CoverOut {
+    /// Stations in visiting order (the least platform travel).
+    stations: Vec<StationOut>,
+    /// Number of stations.
+    count: usize,
+    /// A lower bound on the number of stations: poses that no base of the candidate pool
+    /// reaches together, by the map.
+    lower_bound: usize,
+    /// Whether `count` equals `lower_bound` (then it is minimal over the pool).
+    minimal: bool,
+    /// Poses no station paints (0-based).
+    uncovered: Vec<usize>,
+    /// Platform travel through the stations in order, mm.
+    travel_mm: f64,
+    /// Wall time, ms.
+    timing_ms: CoverTiming,
+}
+
+impl CoverOut {
+    /// The cover's JSON, with each station's path file under `--out-dir` (`None` without).
+    pub fn new(found: &Cover, files: &[Option<PathBuf>]) -> CoverOut {
+        CoverOut {
+            stations: found
+                .stations
+                .iter()
+                .zip(files)
+                .map(|(s, f)| StationOut {
+                    poses: s.poses.clone(),
+                    base: StationBase {
+                        base: Base::from(&s.base),
+                        xi_star: s.xi_star,
+                    },
+                    path_file: f.as_ref().map(|p| p.display().to_string()),
+                })
+                .collect(),
+            count: found.stations.len(),
+            lower_bound: found.lower_bound,
+            minimal: found.lower_bound == found.stations.len(),
+            uncovered: found.uncovered.clone(),
+            travel_mm: found.travel_mm,
+            timing_ms: CoverTiming {
+                total: found.timing_ms,
+            },
+        }
+    }
+}
+
 /// The JSON name of a unit enum's value (a status, a rule), for text output.
 pub fn name_of<T: Serialize>(value: &T) -> String {
     match serde_json::to_value(value) {
@@ -840,7 +924,7 @@ mod tests {
         let mut text = String::from(
             "# JSON output\n\n\
              Generated from the output types in `crates/cli/src/output.rs` (their doc comments) by\n\
-             `BASEPOS_BLESS=1 cargo test --release -p basepos json_docs`; do not edit by hand.\n\
+             `BASEPOS_BLESS=1 cargo test --release -p basepos-commands json_docs`; do not edit by hand.\n\
              Every command prints one JSON object on one line with `--format json`. Lengths are\n\
              millimetres, angles degrees, positions in F0 unless a field says otherwise; `null`\n\
              stands for \"none\". Objects are listed with their fields in alphabetical order.\n",
@@ -848,7 +932,7 @@ mod tests {
         document::<PlanOut>("basepos plan", &mut text);
         document::<GivenBaseOut>("basepos plan --base", &mut text);
         document::<CheckOut>("basepos check", &mut text);
-        document::<crate::cover_cmd::CoverOut>("basepos cover", &mut text);
+        document::<CoverOut>("basepos cover", &mut text);
         document::<FkOut>("basepos robot fk", &mut text);
         document::<IkOut>("basepos robot ik", &mut text);
         document::<MapInfoOut>("basepos map info", &mut text);
@@ -860,7 +944,7 @@ mod tests {
         let current = std::fs::read_to_string(path).unwrap_or_default();
         assert!(
             current == text,
-            "docs/json.md is out of date: run BASEPOS_BLESS=1 cargo test --release -p basepos json_docs"
+            "docs/json.md is out of date: run BASEPOS_BLESS=1 cargo test --release -p basepos-commands json_docs"
         );
     }
 }

@@ -10,6 +10,7 @@ use basepos_kinematics::Model;
 use basepos_kinematics::pose::rotation_from_ypr;
 use basepos_planner::pcd::{looks_like_pcd, read_pcd};
 use basepos_planner::plan::{DEFAULT_GUN_SPEED_MM_S, DEFAULT_STANDOFF_MM, SpeedSettings};
+use basepos_planner::progress::ProgressHook;
 use basepos_planner::track::DEFAULT_MAX_JOINT_STEP_DEG;
 use basepos_planner::{
     ConeGridSpec, Order, PathFile, PlanSettings, PlatformBox, Spray, SurfacePoint, TrackSettings,
@@ -18,8 +19,8 @@ use basepos_planner::{
 use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
 
-use crate::Format;
-use crate::robot_cmd::load_robot;
+use crate::robot::load_robot;
+use crate::{Format, Notes};
 
 /// `--speed` and `--run-up`: the programmed gun speed (the speed simulation and the RAPID
 /// modules).
@@ -199,6 +200,14 @@ pub struct SegmentArgs {
     pub report: Option<PathBuf>,
 }
 
+/// Parses a count option (a whole number, 0 or more), naming what is wrong.
+pub fn count(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number of 0 or more"))
+}
+
+/// Parses `N` comma-separated finite numbers of option `--option`, naming what is wrong.
 pub fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != N {
@@ -316,9 +325,8 @@ fn robot_model(a: &SegmentArgs) -> Result<Model> {
     })
 }
 
-/// The segment file, with its notes said and the spray checked against what it gives.
-fn segment_file(a: &SegmentArgs, path: &Path, spray: Spray) -> Result<SegmentFile> {
-    let read = read_segment_file(path, a.units)?;
+/// The spray checked against what a path file gives, and the file's notes said.
+fn check_file(read: &SegmentFile, path: &Path, spray: Spray, notes: Notes) -> Result<()> {
     let file = &read.file;
     if !file.has_axis && spray == Spray::Fixed {
         bail!(
@@ -329,28 +337,29 @@ fn segment_file(a: &SegmentArgs, path: &Path, spray: Spray) -> Result<SegmentFil
         );
     }
     if file.skipped > 0 {
-        note!(
+        notes(&format!(
             "note: {}: {} invalid (NaN) points skipped",
             path.display(),
             file.skipped
-        );
+        ));
     }
     if file.radians_suspected() {
-        note!(
+        notes(&format!(
             "warning: {}: every angle lies within +-2 pi (largest {:.3}): radians? \
              The path file's angles are degrees (docs/path-format.md).",
             path.display(),
             file.largest_angle_deg.unwrap_or(0.0)
-        );
+        ));
     }
-    Ok(read)
+    Ok(())
 }
 
 impl Segment {
     /// Another path file planned with this segment's robot and settings: the meshes and the
     /// options are not read again (a batch, `plan A.csv B.csv ...`).
-    pub fn with_path(&self, a: &SegmentArgs, path: &Path) -> Result<Segment> {
-        let read = segment_file(a, path, self.settings.track.spray)?;
+    pub fn with_path(&self, a: &SegmentArgs, path: &Path, notes: Notes) -> Result<Segment> {
+        let read = read_segment_file(path, a.units)?;
+        check_file(&read, path, self.settings.track.spray, notes)?;
         let order = if a.targets || read.is_pcd {
             Order::Targets
         } else {
@@ -360,7 +369,7 @@ impl Segment {
         settings.track.order = order;
         Ok(Segment {
             model: self.model.clone(),
-            points: merged_targets(a, path, read.file.points, order)?,
+            points: merged_targets(a, path, read.file.points, order, notes)?,
             settings,
             mesh_ms: None,
             csv_text: read.csv_text,
@@ -368,8 +377,27 @@ impl Segment {
     }
 }
 
-/// Reads and checks the options and files of a segment command.
-pub fn load_segment(a: &SegmentArgs, path: &Path) -> Result<Segment> {
+/// Reads and checks the options and files of a segment command: the path file `path`, the
+/// robot and the meshes. Notes (skipped points, merged targets, mesh slivers) go to `notes`;
+/// the plan's progress goes to `progress`.
+pub fn load_segment(
+    a: &SegmentArgs,
+    path: &Path,
+    notes: Notes,
+    progress: ProgressHook,
+) -> Result<Segment> {
+    let read = read_segment_file(path, a.units)?;
+    segment_of(a, read, path, notes, progress)
+}
+
+/// [`load_segment`] of a path already read (`name` is what the notes call it).
+pub fn segment_of(
+    a: &SegmentArgs,
+    read: SegmentFile,
+    name: &Path,
+    notes: Notes,
+    progress: ProgressHook,
+) -> Result<Segment> {
     let grid = grid_spec(a)?;
     let platform = platform_box(a)?;
     let candidates = crate::candidates_arg::candidate_set(&a.candidates, platform.as_ref())?;
@@ -393,21 +421,17 @@ pub fn load_segment(a: &SegmentArgs, path: &Path) -> Result<Segment> {
         SprayArg::Symmetric => Spray::Symmetric,
         SprayArg::Round => Spray::Round,
     };
-    let SegmentFile {
-        file,
-        is_pcd,
-        csv_text,
-    } = segment_file(a, path, spray)?;
+    check_file(&read, name, spray, notes)?;
     let t_mesh = std::time::Instant::now();
-    let cell = load_cell(a, &model)?;
+    let cell = load_cell(a, &model, notes)?;
     let mesh_ms = (!(a.part.is_empty() && a.obstacle.is_empty()))
         .then(|| t_mesh.elapsed().as_secs_f64() * 1e3);
-    let order = if a.targets || is_pcd {
+    let order = if a.targets || read.is_pcd {
         Order::Targets
     } else {
         Order::Path
     };
-    let points = merged_targets(a, path, file.points, order)?;
+    let points = merged_targets(a, name, read.file.points, order, notes)?;
     let settings = PlanSettings {
         standoff_mm: a.standoff,
         grid,
@@ -416,13 +440,7 @@ pub fn load_segment(a: &SegmentArgs, path: &Path) -> Result<Segment> {
         platform,
         cell,
         speed: Default::default(),
-        progress: if a.quiet {
-            Default::default()
-        } else {
-            basepos_planner::progress::ProgressHook::new(Arc::new(
-                crate::progress::TerminalBar::new(),
-            ))
-        },
+        progress,
         track: TrackSettings {
             max_joint_step_rad: a.max_joint_step.to_radians(),
             spray,
@@ -434,7 +452,7 @@ pub fn load_segment(a: &SegmentArgs, path: &Path) -> Result<Segment> {
         points,
         settings,
         mesh_ms,
-        csv_text,
+        csv_text: read.csv_text,
     })
 }
 
@@ -444,6 +462,7 @@ fn merged_targets(
     path: &Path,
     points: Vec<SurfacePoint>,
     order: Order,
+    notes: Notes,
 ) -> Result<Vec<SurfacePoint>> {
     let Some(mm) = a.target_spacing else {
         return Ok(points);
@@ -457,19 +476,19 @@ fn merged_targets(
         );
     }
     let kept = basepos_planner::thin::merge_targets(&points, mm);
-    note!(
+    notes(&format!(
         "note: --target-spacing {mm} mm: {} targets of {} merged to {} (each within {mm} mm and {} degrees of a kept one); pose numbers count the kept targets",
         points.len(),
         path.display(),
         kept.len(),
         basepos_planner::thin::MERGE_ANGLE_DEG
-    );
+    ));
     Ok(kept.into_iter().map(|i| points[i]).collect())
 }
 
 /// Reads the `--part` and `--obstacle` meshes and sets up the collision check, when any mesh
 /// or `--self-collision` is given.
-fn load_cell(a: &SegmentArgs, model: &Model) -> Result<Option<Arc<Cell>>> {
+fn load_cell(a: &SegmentArgs, model: &Model, notes: Notes) -> Result<Option<Arc<Cell>>> {
     if !(a.clearance.is_finite() && a.clearance >= 0.0) {
         bail!(
             "--clearance {}: must be a non-negative number of mm",
@@ -486,9 +505,9 @@ fn load_cell(a: &SegmentArgs, model: &Model) -> Result<Option<Arc<Cell>>> {
     let mut scene = Scene::default();
     let files = a.part.iter().map(|f| (f, Role::Part));
     for (file, role) in files.chain(a.obstacle.iter().map(|f| (f, Role::Obstacle))) {
-        scene
-            .objects
-            .push(load_object(file, role, units).with_context(|| file.display().to_string())?);
+        scene.objects.push(
+            load_object(file, role, units, notes).with_context(|| file.display().to_string())?,
+        );
     }
     let robot = a
         .robot
@@ -501,7 +520,7 @@ fn load_cell(a: &SegmentArgs, model: &Model) -> Result<Option<Arc<Cell>>> {
 }
 
 /// One mesh file as a cell object, named by the file's name.
-fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
+fn load_object(file: &Path, role: Role, units: MeshUnits, notes: Notes) -> Result<Object> {
     let format = file
         .extension()
         .and_then(|e| e.to_str())
@@ -516,12 +535,12 @@ fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
     let bytes = std::fs::read(file)?;
     let mesh = read_mesh(&bytes, format, units)?;
     if let Some((first, _)) = mesh.slivers.first() {
-        note!(
+        notes(&format!(
             "note: {}: {} of {} triangles have zero area and are left out (first: triangle {first})",
             file.display(),
             mesh.slivers.len(),
             mesh.slivers.len() + mesh.triangles.len()
-        );
+        ));
     }
     let name = file.file_name().map_or_else(
         || file.display().to_string(),
@@ -532,15 +551,19 @@ fn load_object(file: &Path, role: Role, units: MeshUnits) -> Result<Object> {
 
 /// A segment file as read: its points and, for a CSV path, its text (the station files of
 /// `cover` copy their rows from it).
-struct SegmentFile {
-    file: PathFile,
-    is_pcd: bool,
-    csv_text: Option<String>,
+#[derive(Clone)]
+pub struct SegmentFile {
+    /// The points, and what the file gave of them.
+    pub file: PathFile,
+    /// Whether it is a point cloud (a target set by default).
+    pub is_pcd: bool,
+    /// The text of a CSV path.
+    pub csv_text: Option<String>,
 }
 
 /// Reads a path file: a PCD point cloud (by its `.pcd` name or its first line) or a CSV path,
 /// in the asked unit or the format's default.
-fn read_segment_file(path: &Path, units: Option<UnitsArg>) -> Result<SegmentFile> {
+pub fn read_segment_file(path: &Path, units: Option<UnitsArg>) -> Result<SegmentFile> {
     let size = std::fs::metadata(path)
         .with_context(|| path.display().to_string())?
         .len();

@@ -1,0 +1,248 @@
+//! The answers of `plan` and `cover` for a loaded segment (method sections 2, 4-7, 10, 11 and
+//! 14): the options that shape them beyond the segment's, the planner called once, and the
+//! JSON of `docs/json.md`.
+
+use anyhow::{Result, bail};
+use basepos_planner::cover::{Cover, CoverSettings, cover};
+use basepos_planner::plan::{
+    Assessed, Plan, RankBy, Refined, SpeedSettings, evaluate_base, refine,
+};
+use basepos_planner::speed::SpeedProfile;
+use basepos_planner::{Prefilter, Track, plan};
+use clap::Args;
+use nalgebra::Vector3;
+
+use crate::output::{CoverOut, GivenBaseOut, PlanOut, RefinedOut, to_json};
+use crate::segment::{Segment, SegmentArgs, SpeedArg, count, numbers};
+
+/// The options of `plan` that shape its answer (the CLI adds the files it writes).
+#[derive(Args)]
+pub struct PlanOptions {
+    /// Plain search without the reachability map.
+    #[arg(long, conflicts_with = "map")]
+    pub no_map: bool,
+    /// How many ranked entries to print (each with its gun speed).
+    #[arg(long, default_value = "10", value_parser = count, allow_negative_numbers = true)]
+    pub top: usize,
+    /// Also list every candidate with its status.
+    #[arg(long)]
+    pub all: bool,
+    #[command(flatten)]
+    pub speed: SpeedArg,
+    /// Rank the feasible bases by xi* (the paper's) or by the deviation of the gun speed (then
+    /// xi*).
+    #[arg(long, value_enum, default_value = "xi")]
+    pub rank_by: RankByArg,
+    /// Evaluate this one base position (F0, mm; optionally turned by YAW degrees about z)
+    /// instead of the grid: feasible or why not, its criteria, and with `--grid` or
+    /// `--candidates` its xi* against that set's feasible bases.
+    #[arg(long, value_name = "X,Y,Z[,YAW]", allow_hyphen_values = true)]
+    pub base: Option<String>,
+    /// Refine the best base between the candidates: a local search from the best few over the
+    /// position (and the yaw, with a yaw range or `face`), scored against the grid's
+    /// normalisation (docs/method.md section 14). The track, module and report stay the best
+    /// candidate's; the refined base is reported beside it.
+    #[arg(long, conflicts_with = "base")]
+    pub refine: bool,
+}
+
+/// `--rank-by`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
+pub enum RankByArg {
+    /// xi*, the paper's ranking.
+    Xi,
+    /// The time-weighted deviation of the gun speed, then xi*.
+    Speed,
+}
+
+impl PlanOptions {
+    /// The segment's speed settings with this plan's speed, run-up and ranking.
+    pub fn speed_settings(&self, base: SpeedSettings) -> Result<SpeedSettings> {
+        self.speed.settings(SpeedSettings {
+            profiled: self.top,
+            rank_by: match self.rank_by {
+                RankByArg::Xi => RankBy::Xi,
+                RankByArg::Speed => RankBy::Speed,
+            },
+            ..base
+        })
+    }
+
+    /// Whether the answer searches a candidate set (and so may use the map): always without
+    /// `--base`; with it, when a grid, a candidate set or a yaw is given to score it against.
+    pub fn searches(&self, segment: &SegmentArgs) -> bool {
+        self.base.is_none()
+            || segment.grid.is_some()
+            || segment.candidates != "cone"
+            || segment.yaw.is_some()
+    }
+
+    /// `--base X,Y,Z[,YAW]`: a position in mm and a yaw in degrees (0 when not given).
+    pub fn base_and_yaw(&self) -> Result<Option<(Vector3<f64>, f64)>> {
+        let Some(text) = &self.base else {
+            return Ok(None);
+        };
+        if text.split(',').count() == 4 {
+            let [x, y, z, yaw] = numbers::<4>(text, "base")?;
+            if yaw.abs() > 360.0 {
+                bail!("--base {text}: yaw {yaw} deg is beyond +-360");
+            }
+            return Ok(Some((Vector3::new(x, y, z), yaw)));
+        }
+        let [x, y, z] = numbers::<3>(text, "base")?;
+        Ok(Some((Vector3::new(x, y, z), 0.0)))
+    }
+}
+
+/// What `plan` answered.
+pub enum PlanAnswer {
+    /// The candidate set searched and ranked; with `--refine`, the refined base (none when no
+    /// base is feasible) and the refinement's wall time, ms.
+    Searched {
+        /// The ranked search.
+        plan: Plan,
+        /// The refinement, when asked.
+        refined: Option<(Option<Refined>, f64)>,
+    },
+    /// One given base (`--base`), scored against the set's feasible bases when one is given.
+    Given {
+        /// The base's verdict, track and criteria.
+        given: Assessed,
+        /// Its position in F0, mm.
+        base_mm: Vector3<f64>,
+        /// Its yaw about F0's z axis, degrees.
+        yaw_deg: f64,
+        /// The set it is scored against.
+        grid: Option<Plan>,
+    },
+}
+
+/// The planned base: position (mm), yaw (degrees), track and gun speed.
+pub type Planned<'a> = (&'a Vector3<f64>, f64, &'a Track, Option<&'a SpeedProfile>);
+
+/// Plans `seg` (read with the options `a`) with the options `o`; `prefilter` serves the search
+/// (see [`PlanOptions::searches`]).
+pub fn plan_answer(
+    a: &SegmentArgs,
+    seg: &Segment,
+    o: &PlanOptions,
+    prefilter: Option<&dyn Prefilter>,
+) -> Result<PlanAnswer> {
+    let search = || plan(&seg.model, &seg.points, &seg.settings, prefilter);
+    let Some((base_mm, yaw_deg)) = o.base_and_yaw()? else {
+        let plan = search();
+        let refined = o.refine.then(|| {
+            let t = std::time::Instant::now();
+            let r = refine(&seg.model, &seg.points, &seg.settings, &plan);
+            (r, t.elapsed().as_secs_f64() * 1e3)
+        });
+        return Ok(PlanAnswer::Searched { plan, refined });
+    };
+    let grid = o.searches(a).then(search);
+    let turned = seg.model.with_base_yaw(yaw_deg);
+    let given = evaluate_base(&turned, &seg.points, &seg.settings, &base_mm, grid.as_ref());
+    Ok(PlanAnswer::Given {
+        given,
+        base_mm,
+        yaw_deg,
+        grid,
+    })
+}
+
+impl PlanAnswer {
+    /// The base it plans, when one is feasible: the best candidate, or the given base.
+    pub fn planned(&self) -> Option<Planned<'_>> {
+        match self {
+            PlanAnswer::Searched { plan, .. } => plan.best().map(|b| {
+                let t = &b.feasible.track;
+                let c = &b.candidate;
+                (&c.position_mm, c.yaw_deg, t, b.feasible.speed.as_ref())
+            }),
+            PlanAnswer::Given {
+                given,
+                base_mm,
+                yaw_deg,
+                ..
+            } => given
+                .track
+                .as_ref()
+                .ok()
+                .map(|t| (base_mm, *yaw_deg, t, given.speed.as_ref())),
+        }
+    }
+
+    /// The answer as `basepos plan --format json` prints it (one line, no newline).
+    pub fn json(&self, seg: &Segment, o: &PlanOptions) -> String {
+        let cell = seg.settings.cell.as_deref();
+        match self {
+            PlanAnswer::Searched { plan, refined } => {
+                let source = seg.model.axes().map(|a| a.source.as_str());
+                let out = PlanOut::new(plan, o.top, o.all, source, cell)
+                    .with_mesh_time(seg.mesh_ms)
+                    .with_refined(
+                        refined
+                            .as_ref()
+                            .map(|(r, ms)| r.as_ref().map(|r| RefinedOut::new(r, *ms))),
+                    );
+                to_json(&out)
+            }
+            PlanAnswer::Given {
+                given,
+                yaw_deg,
+                grid,
+                ..
+            } => to_json(&GivenBaseOut::new(given, *yaw_deg, grid.as_ref(), cell)),
+        }
+    }
+}
+
+/// The options of `cover` that shape its answer (the CLI adds the files it writes).
+#[derive(Args)]
+pub struct CoverOptions {
+    /// Poses within this distance of a cut (mm) belong to both sides, for spray overlap.
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "MM",
+        allow_negative_numbers = true
+    )]
+    pub overlap: f64,
+    #[command(flatten)]
+    pub speed: SpeedArg,
+}
+
+impl CoverOptions {
+    /// The cover's settings, checked: a non-negative overlap.
+    pub fn settings(&self) -> Result<CoverSettings> {
+        if !(self.overlap.is_finite() && self.overlap >= 0.0) {
+            bail!(
+                "--overlap {}: must be a non-negative number of mm",
+                self.overlap
+            );
+        }
+        Ok(CoverSettings {
+            overlap_mm: self.overlap,
+        })
+    }
+}
+
+/// Covers `seg` with the fewest stations (`seg`'s speed settings already set from `o`).
+pub fn cover_answer(
+    seg: &Segment,
+    o: &CoverOptions,
+    prefilter: Option<&dyn Prefilter>,
+) -> Result<Cover> {
+    let settings = o.settings()?;
+    Ok(cover(
+        &seg.model,
+        &seg.points,
+        &seg.settings,
+        &settings,
+        prefilter,
+    ))
+}
+
+/// The cover as `basepos cover --format json` prints it without `--out-dir`.
+pub fn cover_json(found: &Cover) -> String {
+    to_json(&CoverOut::new(found, &vec![None; found.stations.len()]))
+}

@@ -1,0 +1,30 @@
+//! The commands `plan`, `check` and `cover` without a terminal: their options (parsed by clap,
+//! so that the CLI and the Python package take the same words), the inputs they read (path
+//! files, robot files, meshes, the cached reachability map) and their answers as the JSON
+//! objects of `docs/json.md`. Nothing here prints or exits: notes go to a [`Notes`] sink that the
+//! caller gives, and errors are returned with the file, line or value they name.
+#![forbid(unsafe_code)]
+
+pub mod answer;
+pub mod candidates_arg;
+pub mod map;
+pub mod output;
+pub mod robot;
+pub mod segment;
+
+use clap::ValueEnum;
+
+/// Where a command's notes and warnings go, one line each ("note: ..." or "warning: ..."):
+/// the CLI writes them to standard error; the Python package gives them to `warnings`.
+pub type Notes<'a> = &'a (dyn Fn(&str) + Sync);
+
+/// Output format shared by all commands.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    /// A short, readable summary.
+    Text,
+    /// One JSON object (with several paths, one per line: JSON Lines).
+    Json,
+    /// JSON Lines: the same as `json`, one object per line.
+    Jsonl,
+}

@@ -1,0 +1,112 @@
+//! `basepos.score_bases`: many given bases scored at once, each as `basepos plan --base` scores
+//! it (method sections 4-6: its track or why it has none, and the raw criteria xi1..xi3), in
+//! parallel in Rust.
+
+use basepos_commands::output::FailureOut;
+use basepos_planner::plan::evaluate_base;
+use nalgebra::Vector3;
+use numpy::ndarray::{Array1, Array2};
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+use crate::arrays::rows;
+use crate::{Input, PlanCall, detached, options};
+
+/// One base's verdict: its criteria when feasible, else the failing pose and rule.
+enum Verdict {
+    /// Feasible, with [xi1, xi2, xi3].
+    Feasible(Vec<f64>),
+    /// Infeasible at this pose (`None`: a pedestal collision, no pose) by this rule.
+    Infeasible(Option<usize>, String),
+}
+
+/// The verdict of `plan --base` as its JSON gives it.
+fn verdict_of(failure: &FailureOut) -> Verdict {
+    let v = serde_json::to_value(failure).unwrap_or_default();
+    let pose = v["pose"].as_u64().map(|p| p as usize);
+    Verdict::Infeasible(pose, v["reason"].as_str().unwrap_or("").to_string())
+}
+
+/// Scores each base of `bases`, an (m, 3) array of positions in F0 (mm) or (m, 4) with a yaw
+/// in degrees, for the path `path`, with the options `plan` takes (but `base` and `refine`).
+/// Returns a dict of arrays: `feasible` (m,) bool; `pose` (m,) int, the failing pose (0-based;
+/// -1 when feasible or when no pose is to blame); `reason` (m,) str, the rule it breaks ("" when
+/// feasible); `xi` (m, 3) float, the raw criteria (NaN when infeasible).
+#[pyfunction]
+#[pyo3(signature = (path, bases, **options))]
+pub fn score_bases<'py>(
+    py: Python<'py>,
+    path: &Bound<'py, PyAny>,
+    bases: &Bound<'py, PyAny>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let bases = rows(bases, "bases", &[3, 4])?;
+    let input = Input::of(path)?;
+    let call: PlanCall = options::parse(&input.words("plan", options)?)?;
+    if call.plan.base.is_some() || call.plan.refine {
+        return Err(PyValueError::new_err(
+            "base, refine: score_bases takes its bases from `bases`; plan() takes these",
+        ));
+    }
+    if let Some(row) =
+        (0..bases.nrows()).find(|&i| bases.ncols() == 4 && bases[[i, 3]].abs() > 360.0)
+    {
+        let msg = format!(
+            "bases: row {row}: yaw {} deg is beyond +-360",
+            bases[[row, 3]]
+        );
+        return Err(PyValueError::new_err(msg));
+    }
+    let verdicts = detached(py, |notes| {
+        let mut seg = input.segment(&call.segment, notes)?;
+        seg.settings.speed = call.plan.speed_settings(seg.settings.speed)?;
+        let cell = seg.settings.cell.as_deref();
+        let one = |i: usize| {
+            let b = bases.row(i);
+            let yaw = if b.len() == 4 { b[3] } else { 0.0 };
+            let turned = seg.model.with_base_yaw(yaw);
+            let base = Vector3::new(b[0], b[1], b[2]);
+            let given = evaluate_base(&turned, &seg.points, &seg.settings, &base, None);
+            match &given.track {
+                Ok(t) => Verdict::Feasible(t.xi.values().to_vec()),
+                Err(f) => verdict_of(&FailureOut::new(f, cell)),
+            }
+        };
+        Ok((0..bases.nrows())
+            .into_par_iter()
+            .map(one)
+            .collect::<Vec<_>>())
+    })?;
+    answer(py, &verdicts)
+}
+
+/// The verdicts as the dict of arrays `score_bases` returns.
+fn answer<'py>(py: Python<'py>, verdicts: &[Verdict]) -> PyResult<Bound<'py, PyDict>> {
+    let m = verdicts.len();
+    let feasible = Array1::from_shape_fn(m, |i| matches!(verdicts[i], Verdict::Feasible(_)));
+    let pose = Array1::from_shape_fn(m, |i| match &verdicts[i] {
+        Verdict::Infeasible(Some(p), _) => *p as i64,
+        _ => -1,
+    });
+    let k = basepos_planner::criteria::CRITERIA.len();
+    let xi = Array2::from_shape_fn((m, k), |(i, j)| match &verdicts[i] {
+        Verdict::Feasible(xi) => xi[j],
+        Verdict::Infeasible(..) => f64::NAN,
+    });
+    let reason: Vec<&str> = verdicts
+        .iter()
+        .map(|v| match v {
+            Verdict::Feasible(_) => "",
+            Verdict::Infeasible(_, r) => r.as_str(),
+        })
+        .collect();
+    let out = PyDict::new(py);
+    out.set_item("feasible", PyArray1::from_owned_array(py, feasible))?;
+    out.set_item("pose", PyArray1::from_owned_array(py, pose))?;
+    out.set_item("reason", reason)?;
+    out.set_item("xi", PyArray2::from_owned_array(py, xi))?;
+    Ok(out)
+}
