@@ -109,8 +109,8 @@ impl Robot {
 
     /// The robot file it was read from (`None` for the bundled IRB 5500).
     #[getter]
-    fn path(&self) -> Option<PathBuf> {
-        self.file.clone()
+    fn path(&self) -> Option<String> {
+        self.file.as_ref().map(|f| f.display().to_string())
     }
 
     fn __repr__(&self) -> String {

@@ -3,14 +3,14 @@
 //! parallel in Rust.
 
 use basepos_commands::output::FailureOut;
-use basepos_planner::plan::evaluate_base;
+use basepos_planner::plan::evaluate_bases;
+use basepos_planner::{Failure, Track};
 use nalgebra::Vector3;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 
 use crate::arrays::rows;
 use crate::{Input, PlanCall, detached, options};
@@ -64,21 +64,17 @@ pub fn score_bases<'py>(
         let mut seg = input.segment(&call.segment, notes)?;
         seg.settings.speed = call.plan.speed_settings(seg.settings.speed)?;
         let cell = seg.settings.cell.as_deref();
-        let one = |i: usize| {
-            let b = bases.row(i);
-            let yaw = if b.len() == 4 { b[3] } else { 0.0 };
-            let turned = seg.model.with_base_yaw(yaw);
-            let base = Vector3::new(b[0], b[1], b[2]);
-            let given = evaluate_base(&turned, &seg.points, &seg.settings, &base, None);
-            match &given.track {
-                Ok(t) => Verdict::Feasible(t.xi.values().to_vec()),
-                Err(f) => verdict_of(&FailureOut::new(f, cell)),
-            }
+        let given: Vec<(Vector3<f64>, f64)> = bases
+            .rows()
+            .into_iter()
+            .map(|b| (Vector3::new(b[0], b[1], b[2]), b.get(3).copied().unwrap_or(0.0)))
+            .collect();
+        let tracks = evaluate_bases(&seg.model, &seg.points, &seg.settings, &given);
+        let verdict = |t: &Result<Track, Failure>| match t {
+            Ok(t) => Verdict::Feasible(t.xi.values().to_vec()),
+            Err(f) => verdict_of(&FailureOut::new(f, cell)),
         };
-        Ok((0..bases.nrows())
-            .into_par_iter()
-            .map(one)
-            .collect::<Vec<_>>())
+        Ok(tracks.iter().map(verdict).collect::<Vec<_>>())
     })?;
     answer(py, &verdicts)
 }

@@ -15,7 +15,8 @@ pub use prune::{RejectionHint, prefilter_rejection};
 pub use ranking::{Normalisation, RankBy, Ranking};
 pub use refine::{Refined, refine};
 pub use search::{
-    Assessed, NAIVE_DISTANCE_MM, Plan, RankedBase, Score, Timing, evaluate_base, plan,
+    Assessed, NAIVE_DISTANCE_MM, Plan, RankedBase, Score, Timing, evaluate_base, evaluate_bases,
+    plan,
 };
 pub use settings::{
     DEFAULT_GUN_SPEED_MM_S, DEFAULT_PROFILED, DEFAULT_STANDOFF_MM, PlanSettings, Prefilter,

@@ -326,3 +326,34 @@ pub fn evaluate_base(
     let space = SearchSpace::new(model, points, &settings.for_one_base());
     assess(model, &space, settings, *base_mm, against)
 }
+
+/// Many given bases, each a position in F0 (mm) and a yaw (degrees), assessed as
+/// [`evaluate_base`] assesses `model.with_base_yaw(yaw)` at that position, without the gun
+/// speed: the track or why it has none, in parallel. The targets are aimed once per yaw.
+pub fn evaluate_bases(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    bases: &[(Vector3<f64>, f64)],
+) -> Vec<Result<Track, Failure>> {
+    let mut yaws: Vec<f64> = bases.iter().map(|b| b.1).collect();
+    yaws.sort_by(f64::total_cmp);
+    yaws.dedup();
+    let one = settings.for_one_base();
+    let spaces: Vec<(Model, SearchSpace)> = yaws
+        .par_iter()
+        .map(|&yaw| {
+            let turned = model.with_base_yaw(yaw);
+            let space = SearchSpace::new(&turned, points, &one);
+            (turned, space)
+        })
+        .collect();
+    bases
+        .par_iter()
+        .map_init(Data::default, |data, (base_mm, yaw)| {
+            let at = yaws.binary_search_by(|y| y.total_cmp(yaw)).unwrap_or(0);
+            let (turned, space) = &spaces[at];
+            best_track(turned, &space.poses(), base_mm, &settings.track, data)
+        })
+        .collect()
+}

@@ -1,0 +1,210 @@
+"""The Python package against the CLI: the same answers for the same input and options, and
+clear errors for bad arrays. Needs the release binary (`cargo build --release -p basepos`, or
+BASEPOS_BIN) and the package installed (README, "From Python")."""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import basepos
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+SCENARIO1 = REPO / "data/paths/scenario1_flat_1800.csv"
+SCENARIO4 = REPO / "data/paths/scenario4_flat_3500.csv"
+BLADE = REPO / "data/paths/blade_two_faces.pcd"
+TIMINGS = {"timing_ms", "mesh_load_ms", "time_ms"}
+
+
+def binary():
+    exe = pathlib.Path(os.environ.get("BASEPOS_BIN", REPO / "target/release/basepos"))
+    assert exe.is_file(), f"{exe}: build it with `cargo build --release -p basepos`"
+    return exe
+
+
+@pytest.fixture(scope="session", autouse=True)
+def cache(tmp_path_factory):
+    """A map cache folder of this run, for the CLI and the package alike."""
+    folder = tmp_path_factory.mktemp("cache")
+    os.environ["BASEPOS_MAP_DIR"] = str(folder)
+    return folder
+
+
+@pytest.fixture(scope="session")
+def small_map(tmp_path_factory, cache):
+    """A coarse map (same guarantee, built in seconds), as the Rust tests build it."""
+    out = tmp_path_factory.mktemp("map") / "small.bpmap"
+    words = ["map", "build", "--out", str(out), "--cell-mm", "80", "--direction-cells", "16",
+             "--arm-step-deg", "2", "--wrist-step-deg", "4"]
+    subprocess.run([binary(), *words], check=True, capture_output=True)
+    return out
+
+
+def cli(*words):
+    """`basepos WORDS --format json`, its answer (exit 0 and 1 both answer)."""
+    done = subprocess.run([binary(), *map(str, words), "--format", "json"],
+                          capture_output=True, text=True)
+    assert done.returncode in (0, 1), done.stderr
+    return json.loads(done.stdout)
+
+
+def untimed(value):
+    """`value` without its wall times, which differ from run to run."""
+    if isinstance(value, dict):
+        return {k: untimed(v) for k, v in value.items() if k not in TIMINGS}
+    if isinstance(value, list):
+        return [untimed(v) for v in value]
+    return value
+
+
+def test_plan_equals_the_cli(small_map):
+    words = ["--grid", "5,10,10", "--map", small_map, "--top", "3", "--all"]
+    want = cli("plan", SCENARIO1, *words)
+    got = basepos.plan(SCENARIO1, grid=(5, 10, 10), map=small_map, top=3, all=True)
+    assert want["best"] is not None
+    assert untimed(got) == untimed(want)
+    # Without the map, with a yaw range and refinement: the same again.
+    want = cli("plan", SCENARIO1, "--grid", "3,5,5", "--no-map", "--yaw=-20,20,20", "--refine")
+    got = basepos.plan(str(SCENARIO1), grid="3,5,5", no_map=True, yaw=(-20, 20, 20), refine=True)
+    assert untimed(got) == untimed(want)
+
+
+def test_plan_returns_the_track_with_joints(small_map):
+    answer, track = basepos.plan(SCENARIO1, joints=True, grid=(5, 10, 10), map=small_map)
+    assert track.shape == (66, 6)
+    np.testing.assert_array_equal(track, np.array(answer["best"]["joints_deg"]))
+    infeasible, none = basepos.plan(SCENARIO1, joints=True, base=(0, 0, 0), no_map=True)
+    assert infeasible["feasible"] is False and none is None
+
+
+def test_check_equals_the_cli(small_map):
+    for path in (SCENARIO1, SCENARIO4):
+        want = cli("check", path, "--map", small_map, "--grid", "5,10,10")
+        got = basepos.check(path, map=small_map, grid=(5, 10, 10))
+        assert untimed(got) == untimed(want)
+    assert got["feasible"] is False and len(got["runs"]) >= 2
+
+
+def test_cover_equals_the_cli(small_map):
+    words = ["--spray", "round", "--map", small_map, "--grid", "5,10,10"]
+    want = cli("cover", BLADE, *words)
+    got = basepos.cover(BLADE, spray="round", map=small_map, grid=(5, 10, 10))
+    assert want["count"] >= 1
+    assert untimed(got) == untimed(want)
+
+
+def test_a_path_read_once_plans_as_its_file(small_map):
+    path = basepos.read_path(SCENARIO1)
+    assert len(path) == 66 and path.points.shape == (66, 3)
+    by_file = basepos.plan(SCENARIO1, map=small_map)
+    assert untimed(basepos.plan(path, map=small_map)) == untimed(by_file)
+    rebuilt = basepos.Path.from_arrays(path.points, path.normals, axes=path.axes,
+                                       strokes=np.array(path.strokes))
+    again = basepos.plan(rebuilt, map=small_map)
+    # Frames rebuilt from normals and axes agree to the last bits, not bit for bit.
+    np.testing.assert_allclose(again["best"]["position_mm"], by_file["best"]["position_mm"],
+                               atol=1e-6)
+    assert again["counts"] == by_file["counts"]
+    metres = basepos.Path.from_arrays(path.points / 1000, path.normals, units="m")
+    np.testing.assert_allclose(metres.points, path.points, atol=1e-9)
+
+
+def test_score_bases_agrees_with_plan_base():
+    best = np.array(basepos.plan(SCENARIO1, no_map=True, grid=(5, 10, 10))["best"]["position_mm"])
+    rng = np.random.default_rng(7)
+    bases = best + rng.uniform(-600, 600, size=(100, 3))
+    scored = basepos.score_bases(SCENARIO1, bases)
+    assert 0 < scored["feasible"].sum() < 100, "a mix of feasible and infeasible bases"
+    for i, b in enumerate(bases):
+        want = cli("plan", SCENARIO1, "--base={},{},{}".format(*b))
+        assert scored["feasible"][i] == want["feasible"]
+        if want["feasible"]:
+            np.testing.assert_array_equal(scored["xi"][i], want["xi"])
+            assert scored["pose"][i] == -1 and scored["reason"][i] == ""
+        else:
+            assert scored["reason"][i] == want["failure"]["reason"]
+            assert scored["pose"][i] == (want["failure"]["pose"] if want["failure"]["pose"] is not None else -1)
+            assert np.isnan(scored["xi"][i]).all()
+
+
+def test_score_bases_with_yaw_agrees_with_plan_base():
+    best = basepos.plan(SCENARIO1, no_map=True, grid=(5, 10, 10))["best"]["position_mm"]
+    bases = np.array([[*best, yaw] for yaw in (-30.0, 0.0, 15.0, 90.0)])
+    scored = basepos.score_bases(SCENARIO1, bases)
+    for i, b in enumerate(bases):
+        want = cli("plan", SCENARIO1, "--base={},{},{},{}".format(*b))
+        assert scored["feasible"][i] == want["feasible"]
+
+
+@pytest.mark.parametrize("bad, words", [
+    (np.zeros((4, 2)), "shape"),
+    (np.array([[0.0, 0.0, np.nan]]), "not a finite number"),
+    (np.array([["a", "b", "c"]]), "real numbers"),
+    ([[1, 2, 3, 4, 5]], "shape"),
+])
+def test_bad_bases_raise_value_error_naming_the_argument(bad, words):
+    with pytest.raises(ValueError, match=f"^bases: .*{words}"):
+        basepos.score_bases(SCENARIO1, bad)
+
+
+def test_bad_arrays_elsewhere_name_their_argument():
+    p = np.zeros((3, 3))
+    with pytest.raises(ValueError, match="^normals: required"):
+        basepos.Path.from_arrays(p)
+    with pytest.raises(ValueError, match=r"^normals: .*not a finite number"):
+        basepos.Path.from_arrays(p, np.full((3, 3), np.nan))
+    with pytest.raises(ValueError, match="^normals: 2 rows for 3 points"):
+        basepos.Path.from_arrays(p, np.ones((2, 3)))
+    with pytest.raises(ValueError, match="^strokes: .*whole numbers"):
+        basepos.Path.from_arrays(p, np.ones((3, 3)), strokes=np.array([0.5, 1, 2]))
+    with pytest.raises(ValueError, match="^points: row 1: .*no direction"):
+        basepos.Path.from_arrays(p, np.array([[0, 0, 1], [0, 0, 0], [0, 0, 1]]))
+    with pytest.raises(ValueError, match="^q_deg: shape"):
+        basepos.Robot().fk([0, 0, 0])
+    with pytest.raises(ValueError, match="^q_deg: .*real numbers"):
+        basepos.Robot().fk(np.array(["0"] * 6))
+    with pytest.raises(ValueError, match="^pose: not a rigid transform"):
+        basepos.Robot().ik(np.ones((4, 4)))
+
+
+def test_bad_options_and_files_raise_with_the_cli_messages(tmp_path):
+    with pytest.raises(ValueError, match="--no-mapp"):
+        basepos.plan(SCENARIO1, no_mapp=True)
+    with pytest.raises(ValueError, match="--grid 3,5: expected 3 comma-separated numbers"):
+        basepos.plan(SCENARIO1, grid=(3, 5))
+    with pytest.raises(ValueError, match="^report: not an option from Python"):
+        basepos.plan(SCENARIO1, report="x.html")
+    with pytest.raises(OSError, match="no-such.csv"):
+        basepos.plan(tmp_path / "no-such.csv")
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x,y,z,yaw,pitch,roll\n1,2,3,0,0\n")
+    with pytest.raises(ValueError, match=f"^{bad}:2: "):
+        basepos.read_path(bad)
+    with pytest.raises(ValueError, match="units: this Path was read already"):
+        basepos.plan(basepos.read_path(SCENARIO1), units="m")
+
+
+def test_notes_are_warnings(small_map):
+    targets = basepos.read_path(BLADE)
+    with pytest.warns(UserWarning, match="--target-spacing 50 mm"):
+        basepos.check(targets, spray="round", target_spacing=50, map=small_map, grid=(2, 3, 3))
+
+
+def test_robot_kinematics_equal_the_cli():
+    robot = basepos.Robot()
+    q = [10.0, 20.0, -15.0, 30.0, 40.0, -50.0]
+    tcp = robot.fk(q)
+    done = subprocess.run([binary(), "robot", "fk", *map(str, q), "--format", "json"],
+                          capture_output=True, text=True, check=True)
+    want = json.loads(done.stdout)["tcp"]
+    np.testing.assert_allclose(tcp[:3, 3], want["position_mm"], atol=1e-9)
+    branches = robot.ik(tcp)
+    assert branches.shape[1] == 6 and len(branches) >= 1
+    assert min(np.abs(b - q).max() for b in branches) < 1e-6
+    for b in branches:
+        np.testing.assert_allclose(robot.fk(b), tcp, atol=1e-6)
+    robot_file = REPO / "data/robots/irb5500.toml"
+    assert basepos.Robot(robot_file).path == str(robot_file)
