@@ -7,9 +7,10 @@ use basepos_planner::check::{Coverage, Cut, SegmentCheck, Verdict, check};
 
 use crate::load_segment;
 use crate::map_cmd::prefilter_for;
+use crate::options::SegmentArgs;
 use crate::output::{CheckOut, to_json};
 use crate::plan_text::failure_text;
-use crate::segment::{Segment, SegmentArgs};
+use crate::segment::Segment;
 use crate::{Format, Outcome};
 
 /// Runs `basepos check`.

@@ -14,8 +14,9 @@ use clap::{Args, ValueEnum};
 
 use crate::load_segment;
 use crate::map_cmd::prefilter_for;
+use crate::options::SegmentArgs;
 use crate::output::{CoverOut, GivenBaseOut, PlanOut, to_json};
-use crate::segment::{Segment, SegmentArgs};
+use crate::segment::Segment;
 use crate::{Format, Outcome};
 
 /// `basepos cover` options.

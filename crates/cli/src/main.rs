@@ -37,8 +37,8 @@ mod robot_cmd;
 use std::path::Path;
 use std::process::ExitCode;
 
-use basepos_commands::segment::count;
-use basepos_commands::{Format, candidates_arg, output, segment};
+use basepos_commands::options::count;
+use basepos_commands::{Format, candidates_arg, options, output, segment};
 use clap::{Parser, Subcommand};
 
 /// Exit status of a successful run.
@@ -63,7 +63,7 @@ enum Command {
     /// The best base position for a path segment.
     Plan(plan_cmd::PlanArgs),
     /// Whether a segment fits one base position, and how to cut it (exit 0 feasible, 1 not).
-    Check(segment::SegmentArgs),
+    Check(options::SegmentArgs),
     /// The fewest base stations for a surface too large for one base, with a path for each
     /// (exit 0 one station, 1 more).
     Cover(cover_cmd::CoverArgs),
@@ -218,7 +218,7 @@ pub fn progress_hook(quiet: bool) -> basepos_planner::progress::ProgressHook {
 }
 
 /// A segment command's inputs read, with its notes on standard error and its progress bar.
-pub fn load_segment(a: &segment::SegmentArgs, path: &Path) -> anyhow::Result<segment::Segment> {
+pub fn load_segment(a: &options::SegmentArgs, path: &Path) -> anyhow::Result<segment::Segment> {
     segment::load_segment(a, path, &notes, progress_hook(a.quiet))
 }
 

@@ -12,9 +12,10 @@ use clap::Args;
 use nalgebra::Vector3;
 
 use crate::map_cmd::prefilter_for;
+use crate::options::SegmentArgs;
 use crate::output::joints_deg;
 use crate::plan_text::{given_base_text, plan_text, refined_text};
-use crate::segment::{Segment, SegmentArgs};
+use crate::segment::Segment;
 use crate::{Format, Outcome, write_output};
 
 /// `basepos plan` options.

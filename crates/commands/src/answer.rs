@@ -12,8 +12,9 @@ use basepos_planner::{Prefilter, Track, plan};
 use clap::Args;
 use nalgebra::Vector3;
 
+use crate::options::{SegmentArgs, SpeedArg, count, numbers};
 use crate::output::{CoverOut, GivenBaseOut, PlanOut, RefinedOut, to_json};
-use crate::segment::{Segment, SegmentArgs, SpeedArg, count, numbers};
+use crate::segment::Segment;
 
 /// The options of `plan` that shape its answer (the CLI adds the files it writes).
 #[derive(Args)]

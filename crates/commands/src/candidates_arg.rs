@@ -9,7 +9,7 @@ use basepos_planner::PlatformBox;
 use basepos_planner::candidates::{CandidateSet, MAX_SET_CANDIDATES, YawRule, read_bases};
 use nalgebra::Vector3;
 
-use crate::segment::numbers;
+use crate::options::numbers;
 
 /// Largest file of bases read, bytes.
 const MAX_BASES_FILE_BYTES: u64 = 256 << 20;

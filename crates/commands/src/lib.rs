@@ -8,6 +8,7 @@
 pub mod answer;
 pub mod candidates_arg;
 pub mod map;
+pub mod options;
 pub mod output;
 pub mod robot;
 pub mod segment;

@@ -14,8 +14,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use basepos_commands::answer::{CoverOptions, PlanOptions, cover_answer, cover_json, plan_answer};
+use basepos_commands::options::SegmentArgs;
 use basepos_commands::output::{CheckOut, joints_deg, to_json};
-use basepos_commands::segment::{Segment, SegmentArgs, SegmentFile, load_segment, segment_of};
+use basepos_commands::segment::{Segment, SegmentFile, load_segment, segment_of};
 use basepos_planner::Prefilter;
 use clap::Parser;
 use numpy::PyArray2;

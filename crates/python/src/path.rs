@@ -4,7 +4,8 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use basepos_commands::segment::{SegmentFile, UnitsArg, read_segment_file};
+use basepos_commands::options::UnitsArg;
+use basepos_commands::segment::{SegmentFile, read_segment_file};
 use basepos_planner::{Units, read_path as parse_path_text};
 use clap::ValueEnum;
 use numpy::PyArray2;

@@ -67,7 +67,12 @@ pub fn score_bases<'py>(
         let given: Vec<(Vector3<f64>, f64)> = bases
             .rows()
             .into_iter()
-            .map(|b| (Vector3::new(b[0], b[1], b[2]), b.get(3).copied().unwrap_or(0.0)))
+            .map(|b| {
+                (
+                    Vector3::new(b[0], b[1], b[2]),
+                    b.get(3).copied().unwrap_or(0.0),
+                )
+            })
             .collect();
         let tracks = evaluate_bases(&seg.model, &seg.points, &seg.settings, &given);
         let verdict = |t: &Result<Track, Failure>| match t {

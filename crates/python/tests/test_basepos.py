@@ -6,6 +6,7 @@ import json
 import os
 import pathlib
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -208,3 +209,18 @@ def test_robot_kinematics_equal_the_cli():
         np.testing.assert_allclose(robot.fk(b), tcp, atol=1e-6)
     robot_file = REPO / "data/robots/irb5500.toml"
     assert basepos.Robot(robot_file).path == str(robot_file)
+
+
+def test_the_readme_example_is_the_script_and_runs():
+    script = REPO / "crates/python/examples/floor_lattice.py"
+    readme = (REPO / "README.md").read_text()
+    assert "```python\n" + script.read_text() + "```" in readme
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    done = subprocess.run([sys.executable, "-c", "import sys; sys.modules['matplotlib'] = None; "
+                           f"exec(open({str(script)!r}).read())"],
+                          cwd=REPO, capture_output=True, text=True, env=env)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0].endswith("of 3721 bases paint the whole path"), lines[0]
+    feasible = int(lines[0].split()[0])
+    assert feasible > 0 and len(lines) == 1 + feasible
