@@ -8,39 +8,42 @@ are ``UserWarning``s. See docs/python.md.
 """
 
 import os
-from typing import Any, Optional, Sequence, Tuple, Union
+from typing import Any, Optional, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
+__all__ = ["__version__", "Path", "Robot", "check", "cover", "plan", "read_path", "score_bases"]
 __version__: str
 
-ArrayLike = npt.ArrayLike
-PathLike = Union[str, "os.PathLike[str]"]
+_ArrayLike = npt.ArrayLike
+_PathLike = Union[str, "os.PathLike[str]"]
 
+@final
 class Robot:
     """A robot: the bundled IRB 5500 (``path=None``) or a robot file (TOML)."""
 
-    def __init__(self, path: Optional[PathLike] = None) -> None: ...
+    def __new__(cls, path: Optional[_PathLike] = None) -> "Robot": ...
     @property
     def path(self) -> Optional[str]:
         """The robot file it was read from (None for the bundled IRB 5500)."""
-    def fk(self, q_deg: ArrayLike, flange: bool = False) -> npt.NDArray[np.float64]:
+    def fk(self, q_deg: _ArrayLike, flange: bool = False) -> npt.NDArray[np.float64]:
         """The TCP pose (the flange's with ``flange=True``) in F1 for six joint values in
         degrees: a 4x4 array, mm."""
-    def ik(self, pose: ArrayLike, flange: bool = False) -> npt.NDArray[np.float64]:
+    def ik(self, pose: _ArrayLike, flange: bool = False) -> npt.NDArray[np.float64]:
         """Every IK branch within the joint limits for a 4x4 TCP pose (flange pose with
         ``flange=True``) in F1, mm: an (n, 6) array of joint values, degrees."""
 
+@final
 class Path:
     """A path segment or target set: surface points in the cell frame F0, mm."""
 
     @staticmethod
     def from_arrays(
-        points: ArrayLike,
-        normals: Optional[ArrayLike] = None,
-        axes: Optional[ArrayLike] = None,
-        strokes: Optional[ArrayLike] = None,
+        points: _ArrayLike,
+        normals: Optional[_ArrayLike] = None,
+        axes: Optional[_ArrayLike] = None,
+        strokes: Optional[_ArrayLike] = None,
         units: str = "mm",
     ) -> "Path":
         """A path from (n, 3) positions and (n, 3) outward normals (or (n, 6) x,y,z,nx,ny,nz
@@ -63,24 +66,24 @@ class Path:
         """The file it was read from, or ``<arrays>``."""
     def __len__(self) -> int: ...
 
-def read_path(file: PathLike, units: Optional[str] = None) -> Path:
+def read_path(file: _PathLike, units: Optional[str] = None) -> Path:
     """Reads a CSV path or a PCL .pcd cloud (default units: mm for CSV, m for .pcd)."""
 
 def plan(
-    path: Union[Path, PathLike], *, joints: bool = False, **options: Any
+    path: Union[Path, _PathLike], *, joints: bool = False, **options: Any
 ) -> Union[dict[str, Any], Tuple[dict[str, Any], Optional[npt.NDArray[np.float64]]]]:
     """The best base, as ``basepos plan --format json``; with ``joints=True`` a pair
     (answer, the best track as an (n, 6) array in degrees, or None)."""
 
-def check(path: Union[Path, PathLike], **options: Any) -> dict[str, Any]:
+def check(path: Union[Path, _PathLike], **options: Any) -> dict[str, Any]:
     """Whether the segment fits one base and how to cut it, as ``basepos check --format
     json``."""
 
-def cover(path: Union[Path, PathLike], **options: Any) -> dict[str, Any]:
+def cover(path: Union[Path, _PathLike], **options: Any) -> dict[str, Any]:
     """The fewest stations, as ``basepos cover --format json`` (no files written)."""
 
 def score_bases(
-    path: Union[Path, PathLike], bases: ArrayLike, **options: Any
+    path: Union[Path, _PathLike], bases: _ArrayLike, **options: Any
 ) -> dict[str, Any]:
     """Scores each base of an (m, 3) array of F0 positions in mm, or (m, 4) with a yaw in
     degrees, as ``plan --base`` does, in parallel. Returns ``feasible`` (m,) bool, ``pose``

@@ -15,9 +15,10 @@ except ImportError:
     for (x, y, z), xi in zip(bases[ok], scored["xi"][ok]):
         print(f"  base {x:7.0f} {y:7.0f} {z:5.0f} mm  xi {np.round(xi, 3)}")
 else:
-    plt.scatter(*bases[~ok, :2].T, s=2, c="lightgrey", label="infeasible")
-    dots = plt.scatter(*bases[ok, :2].T, s=12, c=scored["xi"][ok].sum(axis=1), label="feasible")
-    plt.scatter(*path.points[:, :2].T, s=4, c="k", label="path")
+    plt.scatter(bases[~ok, 0], bases[~ok, 1], s=2, c="lightgrey", label="infeasible")
+    xi_sum = scored["xi"][ok].sum(axis=1)
+    dots = plt.scatter(bases[ok, 0], bases[ok, 1], s=12, c=xi_sum, label="feasible")
+    plt.scatter(path.points[:, 0], path.points[:, 1], s=4, c="k", label="path")
     plt.colorbar(dots, label="xi1 + xi2 + xi3 (smaller is better)")
     plt.axis("equal"), plt.legend(), plt.xlabel("x, mm"), plt.ylabel("y, mm")
     plt.savefig("floor_lattice.png")

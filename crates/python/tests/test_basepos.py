@@ -224,3 +224,16 @@ def test_the_readme_example_is_the_script_and_runs():
     assert lines[0].endswith("of 3721 bases paint the whole path"), lines[0]
     feasible = int(lines[0].split()[0])
     assert feasible > 0 and len(lines) == 1 + feasible
+
+
+def test_the_gil_is_released_while_rust_computes():
+    import threading
+    xs, ys = np.meshgrid(np.linspace(-3000, 3000, 150), np.linspace(-3000, 3000, 150))
+    bases = np.column_stack([xs.ravel(), ys.ravel(), np.full(xs.size, 600.0)])
+    worker = threading.Thread(target=basepos.score_bases, args=(SCENARIO1, bases))
+    worker.start()
+    spins = 0
+    while worker.is_alive():
+        spins += 1
+    # Holding the GIL for the whole call would leave this loop a handful of turns.
+    assert spins > 10_000
