@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Medians of `basepos plan` on scenario 1 without meshes, with its 5,472-triangle plate, and
-with a 101,120-triangle plate (written by `gen-paths --fine 100000` to the temporary folder):
+with a 101,120-triangle plate (written by `gen-paths --fine 100000` to the temporary folder);
+and of the door panel raster (402 poses, about 740 feasible bases) without a mesh and with its
+panel as a closed 30,000-triangle part (`gen-paths --fine 30000`; issue 24's collision case):
 the plan's own time (`timing_ms.total`, which excludes reading the meshes), its IK stage (where
 the swept collision check runs), the best track's clearance branch and bound, the mesh loading
 time (`mesh_load_ms`) and the whole process. Runs are interleaved.
@@ -18,12 +20,17 @@ import time
 runs = int(sys.argv[1]) if len(sys.argv) > 1 else 11
 subprocess.run(["cargo", "build", "--release", "-q", "-p", "basepos", "-p", "basepos-tools"], check=True)
 subprocess.run(["target/release/gen-paths", "--fine", "100000"], check=True, stdout=subprocess.DEVNULL)
-fine = os.path.join(tempfile.gettempdir(), "scenario1_plate_101120.stl")
+subprocess.run(["target/release/gen-paths", "--fine", "30000"], check=True, stdout=subprocess.DEVNULL)
+tmp = tempfile.gettempdir()
+fine = os.path.join(tmp, "scenario1_plate_101120.stl")
 path = "data/paths/scenario1_flat_1800.csv"
+door = "data/paths/door_panel_1200x800.csv"
 cases = {
-    "no mesh": [],
-    "plate, 5,472 triangles": ["--part", "data/parts/scenario1_plate.stl"],
-    "plate, 101,120 triangles": ["--part", fine],
+    "no mesh": [path],
+    "plate, 5,472 triangles": [path, "--part", "data/parts/scenario1_plate.stl"],
+    "plate, 101,120 triangles": [path, "--part", fine],
+    "door, no mesh": [door],
+    "door, 30,000 triangles": [door, "--part", os.path.join(tmp, "door_panel_30000.stl")],
 }
 subprocess.run(["target/release/basepos", "plan", path], check=True, stdout=subprocess.DEVNULL)
 rows = {name: [] for name in cases}
@@ -31,7 +38,7 @@ for _ in range(runs):
     for name, extra in cases.items():
         t0 = time.perf_counter()
         out = subprocess.run(
-            ["target/release/basepos", "plan", path, "--format", "json", *extra],
+            ["target/release/basepos", "plan", *extra, "--format", "json"],
             check=True, capture_output=True, text=True,
         ).stdout
         wall = (time.perf_counter() - t0) * 1e3

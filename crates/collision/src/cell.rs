@@ -22,6 +22,8 @@ use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose, Solids};
 use nalgebra::{Point3, Translation3, Vector3};
 use rayon::prelude::*;
 
+use crate::proven::{Proven, boxes_apart, object_step, self_step, step_box};
+use crate::proximity::segment_box_distance;
 use crate::scene::{Scene, WorldCapsule};
 
 /// How far any point of a solid may move within the smallest stretch tested, mm: the
@@ -98,6 +100,8 @@ pub struct Cell {
     solids: Solids,
     /// Per solid and row, its lever arm, mm.
     arms: Vec<[f64; CHAIN_ROWS]>,
+    /// Per solid and row, the lever arm of its segment's ends ([`Solids::end_arms_mm`]), mm.
+    end_arms: Vec<[f64; CHAIN_ROWS]>,
     rows: [(usize, f64); CHAIN_ROWS],
     mount: nalgebra::Rotation3<f64>,
     scene: Scene,
@@ -122,7 +126,7 @@ impl Test {
 
 /// A stretch of a track: poses `i..=j`, or the fractions `lo..hi` of step `i` (to pose i + 1).
 #[derive(Debug, Clone, Copy)]
-enum Span {
+pub(crate) enum Span {
     Poses(usize, usize),
     Step(usize, f64, f64),
 }
@@ -137,6 +141,13 @@ struct Sweep<'a> {
     at_pose: Vec<Vec<WorldCapsule>>,
     chord: Vec<Vec<f64>>,
     accel: Vec<Vec<f64>>,
+    /// Per step, how far each chain row turns along it, rad.
+    turns: Vec<[f64; CHAIN_ROWS]>,
+    /// Per step and solid, how far its ends move at most from the nearer pose, mm.
+    moves: Vec<Vec<f64>>,
+    /// Per step and solid, how far its ends leave the box of their positions at the two
+    /// poses, mm: the chord's sag `A / 8`, or the motion from the nearer pose.
+    sags: Vec<Vec<f64>>,
 }
 
 /// One stretch seen from its middle: the capsules there, the pose nearest, and per solid how
@@ -145,6 +156,9 @@ struct Node<'a> {
     capsules: std::borrow::Cow<'a, [WorldCapsule]>,
     near: usize,
     grow: Vec<f64>,
+    /// Within a step, a second bound on the same motion ([`Cell::turn_bound`]), tighter for
+    /// large turns; it only proves tests (`grow` alone decides what is split and settled).
+    turned: Option<Vec<f64>>,
 }
 
 /// The larger displacement of a capsule's two ends.
@@ -160,8 +174,9 @@ impl<'a> Sweep<'a> {
         let at_pose: Vec<Vec<WorldCapsule>> =
             joints.iter().map(|q| cell.posed(model, &base, q)).collect();
         let n_solids = cell.solids.solids.len();
-        let mut chord = Vec::with_capacity(joints.len());
-        let mut accel = Vec::with_capacity(joints.len());
+        let mut chord: Vec<Vec<f64>> = Vec::with_capacity(joints.len());
+        let mut accel: Vec<Vec<f64>> = Vec::with_capacity(joints.len());
+        let mut turns = Vec::with_capacity(joints.len());
         for l in 0..joints.len().saturating_sub(1) {
             let dq = joints[l + 1] - joints[l];
             let turn: [f64; CHAIN_ROWS] = std::array::from_fn(|r| {
@@ -174,6 +189,22 @@ impl<'a> Sweep<'a> {
                     .collect(),
             );
             accel.push((0..n_solids).map(|s| cell.accel_bound(s, &turn)).collect());
+            turns.push(turn);
+        }
+        let (mut moves, mut sags) = (
+            Vec::with_capacity(chord.len()),
+            Vec::with_capacity(chord.len()),
+        );
+        for ((c, a), turn) in chord.iter().zip(&accel).zip(&turns) {
+            let arcs: Vec<f64> = (0..n_solids)
+                .map(|s| cell.turn_bound(s, turn, 0.5))
+                .collect();
+            moves.push(
+                (0..n_solids)
+                    .map(|s| (0.5 * c[s] + a[s] / 8.0).min(arcs[s]))
+                    .collect(),
+            );
+            sags.push((0..n_solids).map(|s| (a[s] / 8.0).min(arcs[s])).collect());
         }
         Sweep {
             cell,
@@ -183,6 +214,9 @@ impl<'a> Sweep<'a> {
             at_pose,
             chord,
             accel,
+            turns,
+            moves,
+            sags,
         }
     }
 
@@ -197,6 +231,7 @@ impl<'a> Sweep<'a> {
                 capsules: (&self.at_pose[i][..]).into(),
                 near: i,
                 grow: vec![0.0; n_solids],
+                turned: None,
             },
             Span::Poses(i, j) => {
                 let m = (i + j) / 2;
@@ -213,6 +248,7 @@ impl<'a> Sweep<'a> {
                     capsules: (&self.at_pose[m][..]).into(),
                     near: m,
                     grow,
+                    turned: None,
                 }
             }
             Span::Step(i, lo, hi) => {
@@ -230,9 +266,61 @@ impl<'a> Sweep<'a> {
                             (0.5 * w * (c + a)).min(0.5 * w * c + 0.25 * a)
                         })
                         .collect(),
+                    turned: Some(
+                        (0..n_solids)
+                            .map(|s| self.cell.turn_bound(s, &self.turns[i], 0.5 * w))
+                            .collect(),
+                    ),
                 }
             }
         }
+    }
+
+    /// Which steps of test `t` hold by bounds alone ([`crate::proven`]).
+    fn proven(&self, t: &Test) -> Proven {
+        match t.other {
+            Other::Object(o) => self.proven_clear(t.solid, o),
+            Other::Solid(b) => self.proven_apart(t.solid, b),
+        }
+    }
+
+    /// The steps on which solid `s` keeps the clearance from object `o`: its step box is
+    /// farther than the clearance from the object's box, or, failing that, its capsule at both
+    /// poses is farther than the clearance plus its motion (the exact segment-box distance,
+    /// each pose's computed once).
+    fn proven_clear(&self, s: usize, o: usize) -> Proven {
+        let (at, cell) = (&self.at_pose, self.cell);
+        let [lo, hi] = cell.scene.objects[o].bounds_mm();
+        let object = [Vector3::from(lo), Vector3::from(hi)];
+        let clearance = cell.clearance_mm;
+        let mut apart: Vec<Option<f64>> = vec![None; at.len()];
+        let mut gap = |i: usize| {
+            *apart[i].get_or_insert_with(|| {
+                let c = &at[i][s];
+                segment_box_distance(&c.ends, &object[0], &object[1]) - c.radius_mm - clearance
+            })
+        };
+        Proven::from_steps((0..self.moves.len()).map(|l| {
+            let (a, b) = (&at[l][s], &at[l + 1][s]);
+            object_step(a, b, self.sags[l][s], &object, clearance)
+                || self_step(gap(l), gap(l + 1), self.moves[l][s])
+        }))
+    }
+
+    /// The steps on which solids `a` and `b` stay apart: their step boxes do not meet, or,
+    /// failing that, their capsules at both poses are farther apart than both motions.
+    fn proven_apart(&self, a: usize, b: usize) -> Proven {
+        let at = &self.at_pose;
+        let mut apart: Vec<Option<f64>> = vec![None; at.len()];
+        let mut gap = |i: usize| *apart[i].get_or_insert_with(|| at[i][a].distance_to(&at[i][b]));
+        Proven::from_steps((0..self.moves.len()).map(|l| {
+            let boxes = |s: usize| {
+                let grow = at[l][s].radius_mm + self.sags[l][s];
+                step_box(&at[l][s], &at[l + 1][s], grow)
+            };
+            let moving = self.moves[l][a] + self.moves[l][b];
+            boxes_apart(&boxes(a), &boxes(b)) || self_step(gap(l), gap(l + 1), moving)
+        }))
     }
 
     /// Hands the parts of a stretch to `push`, last first: a range of poses in halves, a
@@ -268,6 +356,7 @@ impl Cell {
         }
         Ok(Cell {
             arms: solids.lever_arms_mm(model),
+            end_arms: solids.end_arms_mm(model),
             solids,
             rows,
             mount: *model.mount(),
@@ -288,6 +377,17 @@ impl Cell {
             before += turn[k];
         }
         total
+    }
+
+    /// How far solid `s`'s segment ends move at most when the rows turn by `fraction` of
+    /// `turn` (rad), mm: each row moves them along an arc about its axis, no longer than its
+    /// angle times the ends' lever arm and no farther than the arc's diameter (method section
+    /// 13).
+    fn turn_bound(&self, s: usize, turn: &[f64; CHAIN_ROWS], fraction: f64) -> f64 {
+        let arms = &self.end_arms[s];
+        (0..CHAIN_ROWS)
+            .map(|r| (arms[r] * turn[r] * fraction).min(2.0 * arms[r]))
+            .sum()
     }
 
     /// The robot's solids.
@@ -374,11 +474,11 @@ impl Cell {
         tests
     }
 
-    /// How far test `t`'s two sides move towards each other at most in `node`.
-    fn closing(t: &Test, node: &Node) -> f64 {
+    /// How far test `t`'s two sides move towards each other at most, each solid by `grow`.
+    fn closing(t: &Test, grow: &[f64]) -> f64 {
         match t.other {
-            Other::Object(_) => node.grow[t.solid],
-            Other::Solid(b) => node.grow[t.solid] + node.grow[b],
+            Other::Object(_) => grow[t.solid],
+            Other::Solid(b) => grow[t.solid] + grow[b],
         }
     }
 
@@ -417,16 +517,29 @@ impl Cell {
             return None;
         }
         // Each stretch carries the tests still open on it, so that its middle is computed
-        // once for all of them.
+        // once for all of them; a test proven on the stretch by bounds alone is left out.
         let sweep = Sweep::new(self, model, base_mm, joints);
-        let mut stack: Vec<(Span, Vec<Test>)> = vec![(sweep.root(), tests)];
-        while let Some((span, open)) = stack.pop() {
+        let proven: Vec<Proven> = tests.iter().map(|t| sweep.proven(t)).collect();
+        let mut stack: Vec<(Span, Vec<usize>)> = vec![(sweep.root(), (0..tests.len()).collect())];
+        while let Some((span, mut open)) = stack.pop() {
+            open.retain(|&k| !proven[k].covers(span));
+            if open.is_empty() {
+                continue;
+            }
             let node = sweep.node(span);
             let mut still = Vec::new();
-            for t in open {
-                let closing = Self::closing(&t, &node);
+            for k in open {
+                let t = tests[k];
+                let closing = Self::closing(&t, &node.grow);
                 if !self.touches(&t, &node.capsules, closing) {
                     continue;
+                }
+                // Proven by the turns' bound: no configuration here touches.
+                if let Some(turned) = &node.turned {
+                    let bound = Self::closing(&t, turned);
+                    if bound < closing && !self.touches(&t, &node.capsules, bound) {
+                        continue;
+                    }
                 }
                 // The grown capsules touch: the plain ones here may already.
                 if closing == 0.0 || self.touches(&t, &node.capsules, 0.0) {
@@ -434,7 +547,7 @@ impl Cell {
                 }
                 // Within the tolerance of a configuration that keeps the rule, or still open.
                 if !matches!(span, Span::Step(..)) || closing > SWEEP_TOLERANCE_MM {
-                    still.push(t);
+                    still.push(k);
                 }
             }
             if !still.is_empty() {
@@ -577,6 +690,38 @@ mod tests {
     /// Distance from `p` to the box `[lo, hi]` (0 inside).
     fn box_distance(p: &nalgebra::Point3<f64>, lo: [f64; 3], hi: [f64; 3]) -> f64 {
         Vector3::from_fn(|k, _| (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0)).norm()
+    }
+
+    #[test]
+    fn bounds_prove_a_far_track_and_leave_a_near_one_to_the_search() {
+        let model = Model::irb5500();
+        let cell_at = |x: f64| {
+            let (lo, hi) = ([x, -400.0, 0.0], [x + 600.0, 400.0, 1500.0]);
+            let object = Object::new("box".into(), Role::Obstacle, Mesh::cuboid(lo, hi)).unwrap();
+            let scene = Scene {
+                objects: vec![object],
+            };
+            Cell::new(&model, scene, 20.0).unwrap()
+        };
+        let joints: Vec<Joints> = (0..5)
+            .map(|i| Joints::new(0.1 * i as f64, 0.2, 0.1, 0.3 * i as f64, 0.5, -0.2))
+            .collect();
+        let base = Vector3::zeros();
+        let open = |cell: &Cell| {
+            let sweep = Sweep::new(cell, &model, &base, &joints);
+            let tests = cell.tests();
+            let objects = tests.iter().filter(|t| matches!(t.other, Other::Object(_)));
+            objects
+                .filter(|t| !sweep.proven(t).covers(sweep.root()))
+                .count()
+        };
+        // Ten metres away every object test is proven at once; next to the arm some are not,
+        // and the search then finds the contact.
+        let (far, near) = (cell_at(10_000.0), cell_at(900.0));
+        assert_eq!(open(&far), 0);
+        assert!(far.track_contact(&model, &base, &joints, true).is_none());
+        assert!(open(&near) > 0);
+        assert!(near.track_contact(&model, &base, &joints, true).is_some());
     }
 
     proptest! {

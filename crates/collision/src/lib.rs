@@ -9,6 +9,7 @@
 
 pub mod cell;
 pub mod mesh;
+mod proven;
 pub mod proximity;
 pub mod scene;
 

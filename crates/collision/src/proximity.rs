@@ -157,6 +157,54 @@ pub fn segment_box_gap(s: &[Point3<f64>; 2], lo: &Vector3<f64>, hi: &Vector3<f64
         .max(point_segment(&centre, s) - 0.5 * (hi - lo).norm())
 }
 
+/// The distance from segment `s` to the box `[lo, hi]` (0 when they meet). The squared
+/// distance along the segment is a convex piecewise quadratic in its parameter, with pieces
+/// where a coordinate crosses a face's plane: each piece's minimum is found exactly.
+pub fn segment_box_distance(s: &[Point3<f64>; 2], lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
+    let d = s[1] - s[0];
+    let mut cuts = [0.0; 8];
+    let mut n = 2;
+    cuts[1] = 1.0;
+    for k in 0..3 {
+        for plane in [lo[k], hi[k]] {
+            let t = (plane - s[0][k]) / d[k];
+            if t.is_finite() && t > 0.0 && t < 1.0 {
+                cuts[n] = t;
+                n += 1;
+            }
+        }
+    }
+    let cuts = &mut cuts[..n];
+    cuts.sort_unstable_by(f64::total_cmp);
+    let outside = |t: f64| {
+        let x = s[0] + d * t;
+        Vector3::from_fn(|k, _| (lo[k] - x[k]).max(x[k] - hi[k]).max(0.0))
+    };
+    let mut best = outside(0.0).norm().min(outside(1.0).norm());
+    for w in cuts.windows(2) {
+        // On this piece each coordinate is below, inside or above the box throughout: the
+        // squared distance is sum_k (x_k(t) - face_k)^2 over the outside coordinates.
+        let mid = outside(0.5 * (w[0] + w[1]));
+        let (mut a, mut b) = (0.0, 0.0);
+        for k in (0..3).filter(|&k| mid[k] > 0.0) {
+            let face = if s[0][k] + d[k] * 0.5 * (w[0] + w[1]) < lo[k] {
+                lo[k]
+            } else {
+                hi[k]
+            };
+            a += d[k] * d[k];
+            b += d[k] * (s[0][k] - face);
+        }
+        let t = if a > 0.0 {
+            (-b / a).clamp(w[0], w[1])
+        } else {
+            w[0]
+        };
+        best = best.min(outside(t).norm());
+    }
+    best
+}
+
 /// A lower bound of the distance from segment `s` to triangle `t`: from its centroid, less the
 /// centroid's largest distance to a vertex. Cheaper than [`segment_triangle`].
 pub fn segment_triangle_bound(s: &[Point3<f64>; 2], t: &[Point3<f64>; 3]) -> f64 {
@@ -219,6 +267,10 @@ mod tests {
                 Vector3::from_fn(|k, _| (lo[k] - x[k]).max(x[k] - hi[k]).max(0.0)).norm()
             }).fold(f64::INFINITY, f64::min);
             prop_assert!(segment_box_gap(&s, &lo, &hi) <= d + 1e-9);
+            // The exact distance: never above the sampled one, below it by at most a sample's
+            // spacing times the slope.
+            let exact = segment_box_distance(&s, &lo, &hi);
+            prop_assert!(exact <= d + 1e-9 && exact >= d - (s[1] - s[0]).norm() / 1000.0 - 1e-9);
             let t = [p(c[0], c[2], c[4]), p(c[1], c[3], c[5]), p(r, -r, 2.0 * r)];
             prop_assert!(segment_triangle_bound(&s, &t) <= segment_triangle(&s, &t) + 1e-9);
             if d <= r {

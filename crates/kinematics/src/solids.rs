@@ -53,6 +53,33 @@ impl Solids {
     /// of that row (0 for rows that do not move it). The bound adds the lengths of the fixed
     /// transforms between the row and the solid's frame to the solid's extent in its frame.
     pub fn lever_arms_mm(&self, model: &Model) -> Vec<[f64; CHAIN_ROWS]> {
+        self.arms(
+            model,
+            |s| s.a_mm.norm().max(s.b_mm.norm()) + s.radius_mm,
+            |_| None,
+        )
+    }
+
+    /// The same bound for the two ends of each solid's segment alone (no radius), and for the
+    /// row that turns the solid's own frame (about that frame's z axis) their exact distance
+    /// from its axis: 0 for a segment on the axis, which that row only spins in place.
+    pub fn end_arms_mm(&self, model: &Model) -> Vec<[f64; CHAIN_ROWS]> {
+        let off_axis = |v: &Vector3<f64>| v.x.hypot(v.y);
+        self.arms(
+            model,
+            |s| s.a_mm.norm().max(s.b_mm.norm()),
+            |s| Some(off_axis(&s.a_mm).max(off_axis(&s.b_mm))),
+        )
+    }
+
+    /// Lever arms: `extent` of a solid in its frame; `own`, when known, its arm about the row
+    /// that turns its frame.
+    fn arms(
+        &self,
+        model: &Model,
+        extent: impl Fn(&Solid) -> f64,
+        own: impl Fn(&Solid) -> Option<f64>,
+    ) -> Vec<[f64; CHAIN_ROWS]> {
         let lengths: Vec<f64> = model
             .links()
             .iter()
@@ -61,12 +88,14 @@ impl Solids {
         self.solids
             .iter()
             .map(|s| {
-                let extent = s.a_mm.norm().max(s.b_mm.norm()) + s.radius_mm;
                 let mut arms = [0.0; CHAIN_ROWS];
                 // Row k (0-based) turns frames k+1 and later about its axis, through the origin
                 // of frame k+1; the solid's frame f lies `lengths[k+1..f]` further on.
                 for (k, arm) in arms.iter_mut().enumerate().take(s.frame) {
-                    *arm = lengths[k + 1..s.frame].iter().sum::<f64>() + extent;
+                    *arm = lengths[k + 1..s.frame].iter().sum::<f64>() + extent(s);
+                }
+                if let (Some(last), Some(own)) = (s.frame.checked_sub(1), own(s)) {
+                    arms[last] = own;
                 }
                 arms
             })
@@ -117,6 +146,40 @@ mod tests {
         let (d, a) = crate::pose::pose_distance(&f[CHAIN_ROWS], &m.flange_reference(&q));
         assert!(d < 1e-9 && a < 1e-12);
         assert_eq!(f[0], Pose::identity());
+    }
+
+    #[test]
+    fn end_arms_bound_the_motion_of_the_segments_ends() {
+        // Turning any one row (the flange's included) by a small angle moves no end of a
+        // solid's segment by more than its end arm times the angle; the gun on the flange's
+        // axis does not move when the flange turns.
+        let m = Model::irb5500();
+        let solids = m.solids().expect("bundled solids");
+        let arms = solids.end_arms_mm(&m);
+        let q = Joints::new(0.2, -0.3, 0.4, 1.0, 0.8, -0.5);
+        let h = 1e-4;
+        for (k, link) in m.links().iter().enumerate() {
+            let mut q2 = q;
+            q2[link.joint] += h / link.coefficient;
+            let (f1, f2) = (m.frames(&q), m.frames(&q2));
+            for (s, solid) in solids.solids.iter().enumerate() {
+                for (p1, p2) in segment_in(&f1, solid).iter().zip(segment_in(&f2, solid)) {
+                    // Rows sharing a joint (5 and 5b) both turn: bound by their sum.
+                    let bound: f64 = (0..CHAIN_ROWS)
+                        .filter(|&r| m.links()[r].joint == link.joint)
+                        .map(|r| arms[s][r])
+                        .sum();
+                    let moved = (p2 - p1).norm();
+                    assert!(moved <= bound * h * 1.0001 + 1e-9, "{} row {k}", solid.name);
+                }
+            }
+        }
+        let gun = solids
+            .solids
+            .iter()
+            .position(|s| s.name == "gun")
+            .expect("a gun");
+        assert_eq!(arms[gun][CHAIN_ROWS - 1], 0.0);
     }
 
     #[test]
