@@ -1,4 +1,7 @@
-//! What the tools share: reading a path file the way the tools report errors.
+//! What the tools share: reading a path file the way the tools report errors, and benchmark
+//! solids.
+
+pub mod solids;
 
 use basepos_planner::{SurfacePoint, parse_path};
 

@@ -22,9 +22,9 @@ use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose, Solids};
 use nalgebra::{Point3, Translation3, Vector3};
 use rayon::prelude::*;
 
-use crate::proven::{Proven, boxes_apart, object_step, self_step, step_box};
-use crate::proximity::segment_box_distance;
+use crate::proven::Proven;
 use crate::scene::{Scene, WorldCapsule};
+use crate::sweep::{Span, Sweep};
 
 /// How far any point of a solid may move within the smallest stretch tested, mm: the
 /// clearance is guaranteed to within this.
@@ -97,22 +97,24 @@ pub enum CellError {
 /// needs. Immutable; shared by every candidate.
 #[derive(Debug)]
 pub struct Cell {
-    solids: Solids,
+    pub(crate) solids: Solids,
     /// Per solid and row, its lever arm, mm.
-    arms: Vec<[f64; CHAIN_ROWS]>,
+    pub(crate) arms: Vec<[f64; CHAIN_ROWS]>,
     /// Per solid and row, the lever arm of its segment's ends ([`Solids::end_arms_mm`]), mm.
-    end_arms: Vec<[f64; CHAIN_ROWS]>,
-    rows: [(usize, f64); CHAIN_ROWS],
-    mount: nalgebra::Rotation3<f64>,
-    scene: Scene,
-    clearance_mm: f64,
+    pub(crate) end_arms: Vec<[f64; CHAIN_ROWS]>,
+    pub(crate) rows: [(usize, f64); CHAIN_ROWS],
+    pub(crate) mount: nalgebra::Rotation3<f64>,
+    pub(crate) scene: Scene,
+    pub(crate) clearance_mm: f64,
 }
 
 /// One test of the sweep: a moving solid against an object or a self pair.
 #[derive(Debug, Clone, Copy)]
-struct Test {
-    solid: usize,
-    other: Other,
+pub(crate) struct Test {
+    /// The moving solid.
+    pub(crate) solid: usize,
+    /// What it must keep clear of.
+    pub(crate) other: Other,
 }
 
 impl Test {
@@ -120,225 +122,6 @@ impl Test {
         Contact {
             solid: self.solid,
             other: self.other,
-        }
-    }
-}
-
-/// A stretch of a track: poses `i..=j`, or the fractions `lo..hi` of step `i` (to pose i + 1).
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Span {
-    Poses(usize, usize),
-    Step(usize, f64, f64),
-}
-
-/// A track prepared for sweeping: the capsules at every pose, and per step and solid the
-/// chord of the ends and the bound `A` on their second derivative.
-struct Sweep<'a> {
-    cell: &'a Cell,
-    model: &'a Model,
-    base: Pose,
-    joints: &'a [Joints],
-    at_pose: Vec<Vec<WorldCapsule>>,
-    chord: Vec<Vec<f64>>,
-    accel: Vec<Vec<f64>>,
-    /// Per step, how far each chain row turns along it, rad.
-    turns: Vec<[f64; CHAIN_ROWS]>,
-    /// Per step and solid, how far its ends move at most from the nearer pose, mm.
-    moves: Vec<Vec<f64>>,
-    /// Per step and solid, how far its ends leave the box of their positions at the two
-    /// poses, mm: the chord's sag `A / 8`, or the motion from the nearer pose.
-    sags: Vec<Vec<f64>>,
-}
-
-/// One stretch seen from its middle: the capsules there, the pose nearest, and per solid how
-/// far its ends move at most within the stretch.
-struct Node<'a> {
-    capsules: std::borrow::Cow<'a, [WorldCapsule]>,
-    near: usize,
-    grow: Vec<f64>,
-    /// Within a step, a second bound on the same motion ([`Cell::turn_bound`]), tighter for
-    /// large turns; it only proves tests (`grow` alone decides what is split and settled).
-    turned: Option<Vec<f64>>,
-}
-
-/// The larger displacement of a capsule's two ends.
-fn moved(a: &WorldCapsule, b: &WorldCapsule) -> f64 {
-    (a.ends[0] - b.ends[0])
-        .norm()
-        .max((a.ends[1] - b.ends[1]).norm())
-}
-
-impl<'a> Sweep<'a> {
-    fn new(cell: &'a Cell, model: &'a Model, base_mm: &Vector3<f64>, joints: &'a [Joints]) -> Self {
-        let base = cell.base_pose(base_mm);
-        let at_pose: Vec<Vec<WorldCapsule>> =
-            joints.iter().map(|q| cell.posed(model, &base, q)).collect();
-        let n_solids = cell.solids.solids.len();
-        let mut chord: Vec<Vec<f64>> = Vec::with_capacity(joints.len());
-        let mut accel: Vec<Vec<f64>> = Vec::with_capacity(joints.len());
-        let mut turns = Vec::with_capacity(joints.len());
-        for l in 0..joints.len().saturating_sub(1) {
-            let dq = joints[l + 1] - joints[l];
-            let turn: [f64; CHAIN_ROWS] = std::array::from_fn(|r| {
-                let (j, k) = cell.rows[r];
-                (k * dq[j]).abs()
-            });
-            chord.push(
-                (0..n_solids)
-                    .map(|s| moved(&at_pose[l][s], &at_pose[l + 1][s]))
-                    .collect(),
-            );
-            accel.push((0..n_solids).map(|s| cell.accel_bound(s, &turn)).collect());
-            turns.push(turn);
-        }
-        let (mut moves, mut sags) = (
-            Vec::with_capacity(chord.len()),
-            Vec::with_capacity(chord.len()),
-        );
-        for ((c, a), turn) in chord.iter().zip(&accel).zip(&turns) {
-            let arcs: Vec<f64> = (0..n_solids)
-                .map(|s| cell.turn_bound(s, turn, 0.5))
-                .collect();
-            moves.push(
-                (0..n_solids)
-                    .map(|s| (0.5 * c[s] + a[s] / 8.0).min(arcs[s]))
-                    .collect(),
-            );
-            sags.push((0..n_solids).map(|s| (a[s] / 8.0).min(arcs[s])).collect());
-        }
-        Sweep {
-            cell,
-            model,
-            base,
-            joints,
-            at_pose,
-            chord,
-            accel,
-            turns,
-            moves,
-            sags,
-        }
-    }
-
-    fn root(&self) -> Span {
-        Span::Poses(0, self.joints.len() - 1)
-    }
-
-    fn node(&self, span: Span) -> Node<'_> {
-        let n_solids = self.cell.solids.solids.len();
-        match span {
-            Span::Poses(i, j) if i == j => Node {
-                capsules: (&self.at_pose[i][..]).into(),
-                near: i,
-                grow: vec![0.0; n_solids],
-                turned: None,
-            },
-            Span::Poses(i, j) => {
-                let m = (i + j) / 2;
-                let grow = (0..n_solids)
-                    .map(|s| {
-                        let far = (i..=j)
-                            .map(|l| moved(&self.at_pose[l][s], &self.at_pose[m][s]))
-                            .fold(0.0, f64::max);
-                        let sag = (i..j).map(|l| self.accel[l][s] / 8.0).fold(0.0, f64::max);
-                        far + sag
-                    })
-                    .collect();
-                Node {
-                    capsules: (&self.at_pose[m][..]).into(),
-                    near: m,
-                    grow,
-                    turned: None,
-                }
-            }
-            Span::Step(i, lo, hi) => {
-                let mid = 0.5 * (lo + hi);
-                let q = self.joints[i] + (self.joints[i + 1] - self.joints[i]) * mid;
-                let w = hi - lo;
-                Node {
-                    capsules: self.cell.posed(self.model, &self.base, &q).into(),
-                    near: if mid < 0.5 { i } else { i + 1 },
-                    // From the middle, along the chord plus twice the curve's distance from it,
-                    // or the speed bound |chord| + A over half the width.
-                    grow: (0..n_solids)
-                        .map(|s| {
-                            let (c, a) = (self.chord[i][s], self.accel[i][s]);
-                            (0.5 * w * (c + a)).min(0.5 * w * c + 0.25 * a)
-                        })
-                        .collect(),
-                    turned: Some(
-                        (0..n_solids)
-                            .map(|s| self.cell.turn_bound(s, &self.turns[i], 0.5 * w))
-                            .collect(),
-                    ),
-                }
-            }
-        }
-    }
-
-    /// Which steps of test `t` hold by bounds alone ([`crate::proven`]).
-    fn proven(&self, t: &Test) -> Proven {
-        match t.other {
-            Other::Object(o) => self.proven_clear(t.solid, o),
-            Other::Solid(b) => self.proven_apart(t.solid, b),
-        }
-    }
-
-    /// The steps on which solid `s` keeps the clearance from object `o`: its step box is
-    /// farther than the clearance from the object's box, or, failing that, its capsule at both
-    /// poses is farther than the clearance plus its motion (the exact segment-box distance,
-    /// each pose's computed once).
-    fn proven_clear(&self, s: usize, o: usize) -> Proven {
-        let (at, cell) = (&self.at_pose, self.cell);
-        let [lo, hi] = cell.scene.objects[o].bounds_mm();
-        let object = [Vector3::from(lo), Vector3::from(hi)];
-        let clearance = cell.clearance_mm;
-        let mut apart: Vec<Option<f64>> = vec![None; at.len()];
-        let mut gap = |i: usize| {
-            *apart[i].get_or_insert_with(|| {
-                let c = &at[i][s];
-                segment_box_distance(&c.ends, &object[0], &object[1]) - c.radius_mm - clearance
-            })
-        };
-        Proven::from_steps((0..self.moves.len()).map(|l| {
-            let (a, b) = (&at[l][s], &at[l + 1][s]);
-            object_step(a, b, self.sags[l][s], &object, clearance)
-                || self_step(gap(l), gap(l + 1), self.moves[l][s])
-        }))
-    }
-
-    /// The steps on which solids `a` and `b` stay apart: their step boxes do not meet, or,
-    /// failing that, their capsules at both poses are farther apart than both motions.
-    fn proven_apart(&self, a: usize, b: usize) -> Proven {
-        let at = &self.at_pose;
-        let mut apart: Vec<Option<f64>> = vec![None; at.len()];
-        let mut gap = |i: usize| *apart[i].get_or_insert_with(|| at[i][a].distance_to(&at[i][b]));
-        Proven::from_steps((0..self.moves.len()).map(|l| {
-            let boxes = |s: usize| {
-                let grow = at[l][s].radius_mm + self.sags[l][s];
-                step_box(&at[l][s], &at[l + 1][s], grow)
-            };
-            let moving = self.moves[l][a] + self.moves[l][b];
-            boxes_apart(&boxes(a), &boxes(b)) || self_step(gap(l), gap(l + 1), moving)
-        }))
-    }
-
-    /// Hands the parts of a stretch to `push`, last first: a range of poses in halves, a
-    /// range of one step as that step, a step in halves; one pose has none.
-    fn split(&self, span: Span, mut push: impl FnMut(Span)) {
-        match span {
-            Span::Poses(i, j) if i == j => {}
-            Span::Poses(i, j) if j == i + 1 => push(Span::Step(i, 0.0, 1.0)),
-            Span::Poses(i, j) => {
-                let m = (i + j) / 2;
-                push(Span::Poses(m, j));
-                push(Span::Poses(i, m));
-            }
-            Span::Step(i, lo, hi) => {
-                let mid = 0.5 * (lo + hi);
-                push(Span::Step(i, mid, hi));
-                push(Span::Step(i, lo, mid));
-            }
         }
     }
 }
@@ -367,7 +150,7 @@ impl Cell {
 
     /// The bound `A` on the second derivative of solid `s`'s points along a joint-linear step
     /// that turns the rows by `turn` (rad), mm.
-    fn accel_bound(&self, s: usize, turn: &[f64; CHAIN_ROWS]) -> f64 {
+    pub(crate) fn accel_bound(&self, s: usize, turn: &[f64; CHAIN_ROWS]) -> f64 {
         let arms = &self.arms[s];
         let mut before = 0.0;
         let mut total = 0.0;
@@ -383,7 +166,7 @@ impl Cell {
     /// `turn` (rad), mm: each row moves them along an arc about its axis, no longer than its
     /// angle times the ends' lever arm and no farther than the arc's diameter (method section
     /// 13).
-    fn turn_bound(&self, s: usize, turn: &[f64; CHAIN_ROWS], fraction: f64) -> f64 {
+    pub(crate) fn turn_bound(&self, s: usize, turn: &[f64; CHAIN_ROWS], fraction: f64) -> f64 {
         let arms = &self.end_arms[s];
         (0..CHAIN_ROWS)
             .map(|r| (arms[r] * turn[r] * fraction).min(2.0 * arms[r]))
@@ -405,11 +188,11 @@ impl Cell {
         self.clearance_mm
     }
 
-    fn base_pose(&self, base_mm: &Vector3<f64>) -> Pose {
+    pub(crate) fn base_pose(&self, base_mm: &Vector3<f64>) -> Pose {
         Pose::from_parts(Translation3::from(*base_mm), self.mount)
     }
 
-    fn posed(&self, model: &Model, base: &Pose, q: &Joints) -> Vec<WorldCapsule> {
+    pub(crate) fn posed(&self, model: &Model, base: &Pose, q: &Joints) -> Vec<WorldCapsule> {
         let frames = model.frames(q).map(|f| base * f);
         self.solids
             .solids

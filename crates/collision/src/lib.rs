@@ -12,6 +12,7 @@ pub mod mesh;
 mod proven;
 pub mod proximity;
 pub mod scene;
+mod sweep;
 
 pub use cell::{
     Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM, clearance_tolerance_mm,

@@ -52,10 +52,10 @@ impl Proven {
     }
 
     /// Whether the stretch `span` of the track is proven.
-    pub(crate) fn covers(&self, span: crate::cell::Span) -> bool {
+    pub(crate) fn covers(&self, span: crate::sweep::Span) -> bool {
         match span {
-            crate::cell::Span::Poses(i, j) => self.poses(i, j),
-            crate::cell::Span::Step(l, ..) => self.step(l),
+            crate::sweep::Span::Poses(i, j) => self.poses(i, j),
+            crate::sweep::Span::Step(l, ..) => self.step(l),
         }
     }
 
