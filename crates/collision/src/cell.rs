@@ -188,20 +188,31 @@ impl Cell {
         self.clearance_mm
     }
 
+    /// F1 in F0 for a base at `base_mm`: the translation and the mount.
     pub(crate) fn base_pose(&self, base_mm: &Vector3<f64>) -> Pose {
         Pose::from_parts(Translation3::from(*base_mm), self.mount)
     }
 
+    /// Every solid's capsule in F0 at joints `q`, F1 at `base`.
     pub(crate) fn posed(&self, model: &Model, base: &Pose, q: &Joints) -> Vec<WorldCapsule> {
+        let mut out = Vec::with_capacity(self.solids.solids.len());
+        self.posed_into(model, base, q, &mut out);
+        out
+    }
+
+    /// [`Self::posed`], appended to `out`.
+    pub(crate) fn posed_into(
+        &self,
+        model: &Model,
+        base: &Pose,
+        q: &Joints,
+        out: &mut Vec<WorldCapsule>,
+    ) {
         let frames = model.frames(q).map(|f| base * f);
-        self.solids
-            .solids
-            .iter()
-            .map(|s| WorldCapsule {
-                ends: segment_in(&frames, s),
-                radius_mm: s.radius_mm,
-            })
-            .collect()
+        out.extend(self.solids.solids.iter().map(|s| WorldCapsule {
+            ends: segment_in(&frames, s),
+            radius_mm: s.radius_mm,
+        }));
     }
 
     /// Every solid's capsule in F0 at joints `q` of the robot standing at `base_mm`.
@@ -413,7 +424,7 @@ impl Cell {
         for (s, solid) in self.solids.solids.iter().enumerate() {
             let poses = if solid.is_static() { 1 } else { poses };
             for o in 0..self.scene.objects.len() {
-                for (i, caps) in sweep.at_pose.iter().take(poses).enumerate() {
+                for (i, caps) in sweep.at_pose.rows().take(poses).enumerate() {
                     let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
                     self.consider(&mut best, (s, o), &caps[s], i, floor);
                 }

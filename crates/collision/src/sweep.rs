@@ -19,6 +19,33 @@ pub(crate) enum Span {
     Step(usize, f64, f64),
 }
 
+/// Values per pose (or step) and solid in one allocation: `table[l][s]`.
+pub(crate) struct Table<T> {
+    solids: usize,
+    cells: Vec<T>,
+}
+
+impl<T> Table<T> {
+    fn with_rows(solids: usize, rows: usize) -> Table<T> {
+        Table {
+            solids,
+            cells: Vec::with_capacity(solids * rows),
+        }
+    }
+
+    /// Each row in order.
+    pub(crate) fn rows(&self) -> std::slice::ChunksExact<'_, T> {
+        self.cells.chunks_exact(self.solids.max(1))
+    }
+}
+
+impl<T> std::ops::Index<usize> for Table<T> {
+    type Output = [T];
+    fn index(&self, l: usize) -> &[T] {
+        &self.cells[l * self.solids..(l + 1) * self.solids]
+    }
+}
+
 /// A track prepared for sweeping: the capsules at every pose, and per step and solid the
 /// chord of the ends and the bound `A` on their second derivative.
 pub(crate) struct Sweep<'a> {
@@ -26,16 +53,16 @@ pub(crate) struct Sweep<'a> {
     pub(crate) model: &'a Model,
     pub(crate) base: Pose,
     pub(crate) joints: &'a [Joints],
-    pub(crate) at_pose: Vec<Vec<WorldCapsule>>,
-    pub(crate) chord: Vec<Vec<f64>>,
-    pub(crate) accel: Vec<Vec<f64>>,
+    pub(crate) at_pose: Table<WorldCapsule>,
+    pub(crate) chord: Table<f64>,
+    pub(crate) accel: Table<f64>,
     /// Per step, how far each chain row turns along it, rad.
     pub(crate) turns: Vec<[f64; CHAIN_ROWS]>,
     /// Per step and solid, how far its ends move at most from the nearer pose, mm.
-    pub(crate) moves: Vec<Vec<f64>>,
+    pub(crate) moves: Table<f64>,
     /// Per step and solid, how far its ends leave the box of their positions at the two
     /// poses, mm: the chord's sag `A / 8`, or the motion from the nearer pose.
-    pub(crate) sags: Vec<Vec<f64>>,
+    pub(crate) sags: Table<f64>,
 }
 
 /// One stretch seen from its middle: the capsules there, the pose nearest, and per solid how
@@ -64,40 +91,31 @@ impl<'a> Sweep<'a> {
         joints: &'a [Joints],
     ) -> Self {
         let base = cell.base_pose(base_mm);
-        let at_pose: Vec<Vec<WorldCapsule>> =
-            joints.iter().map(|q| cell.posed(model, &base, q)).collect();
-        let n_solids = cell.solids.solids.len();
-        let mut chord: Vec<Vec<f64>> = Vec::with_capacity(joints.len());
-        let mut accel: Vec<Vec<f64>> = Vec::with_capacity(joints.len());
-        let mut turns = Vec::with_capacity(joints.len());
-        for l in 0..joints.len().saturating_sub(1) {
+        let n = cell.solids.solids.len();
+        let steps = joints.len().saturating_sub(1);
+        let mut at_pose = Table::with_rows(n, joints.len());
+        for q in joints {
+            cell.posed_into(model, &base, q, &mut at_pose.cells);
+        }
+        let [mut chord, mut accel, mut moves, mut sags] =
+            [(); 4].map(|_| Table::with_rows(n, steps));
+        let mut turns = Vec::with_capacity(steps);
+        for l in 0..steps {
             let dq = joints[l + 1] - joints[l];
             let turn: [f64; CHAIN_ROWS] = std::array::from_fn(|r| {
                 let (j, k) = cell.rows[r];
                 (k * dq[j]).abs()
             });
-            chord.push(
-                (0..n_solids)
-                    .map(|s| moved(&at_pose[l][s], &at_pose[l + 1][s]))
-                    .collect(),
-            );
-            accel.push((0..n_solids).map(|s| cell.accel_bound(s, &turn)).collect());
+            for s in 0..n {
+                let c = moved(&at_pose[l][s], &at_pose[l + 1][s]);
+                let a = cell.accel_bound(s, &turn);
+                let arc = cell.turn_bound(s, &turn, 0.5);
+                chord.cells.push(c);
+                accel.cells.push(a);
+                moves.cells.push((0.5 * c + a / 8.0).min(arc));
+                sags.cells.push((a / 8.0).min(arc));
+            }
             turns.push(turn);
-        }
-        let (mut moves, mut sags) = (
-            Vec::with_capacity(chord.len()),
-            Vec::with_capacity(chord.len()),
-        );
-        for ((c, a), turn) in chord.iter().zip(&accel).zip(&turns) {
-            let arcs: Vec<f64> = (0..n_solids)
-                .map(|s| cell.turn_bound(s, turn, 0.5))
-                .collect();
-            moves.push(
-                (0..n_solids)
-                    .map(|s| (0.5 * c[s] + a[s] / 8.0).min(arcs[s]))
-                    .collect(),
-            );
-            sags.push((0..n_solids).map(|s| (a[s] / 8.0).min(arcs[s])).collect());
         }
         Sweep {
             cell,
@@ -186,14 +204,14 @@ impl<'a> Sweep<'a> {
         let [lo, hi] = cell.scene.objects[o].bounds_mm();
         let object = [Vector3::from(lo), Vector3::from(hi)];
         let clearance = cell.clearance_mm;
-        let mut apart: Vec<Option<f64>> = vec![None; at.len()];
+        let mut apart: Vec<Option<f64>> = vec![None; self.joints.len()];
         let mut gap = |i: usize| {
             *apart[i].get_or_insert_with(|| {
                 let c = &at[i][s];
                 segment_box_distance(&c.ends, &object[0], &object[1]) - c.radius_mm - clearance
             })
         };
-        Proven::from_steps((0..self.moves.len()).map(|l| {
+        Proven::from_steps((0..self.turns.len()).map(|l| {
             let (a, b) = (&at[l][s], &at[l + 1][s]);
             object_step(a, b, self.sags[l][s], &object, clearance)
                 || self_step(gap(l), gap(l + 1), self.moves[l][s])
@@ -204,9 +222,9 @@ impl<'a> Sweep<'a> {
     /// failing that, their capsules at both poses are farther apart than both motions.
     fn proven_apart(&self, a: usize, b: usize) -> Proven {
         let at = &self.at_pose;
-        let mut apart: Vec<Option<f64>> = vec![None; at.len()];
+        let mut apart: Vec<Option<f64>> = vec![None; self.joints.len()];
         let mut gap = |i: usize| *apart[i].get_or_insert_with(|| at[i][a].distance_to(&at[i][b]));
-        Proven::from_steps((0..self.moves.len()).map(|l| {
+        Proven::from_steps((0..self.turns.len()).map(|l| {
             let boxes = |s: usize| {
                 let grow = at[l][s].radius_mm + self.sags[l][s];
                 step_box(&at[l][s], &at[l + 1][s], grow)
