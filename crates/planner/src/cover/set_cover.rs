@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use basepos_kinematics::{Data, Model};
+use basepos_kinematics::{Data, Joints, Model};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -92,14 +92,33 @@ impl TargetCover<'_> {
         }
     }
 
-    /// Whether target `i` has an admissible IK solution from pool base `k`.
-    fn reaches(&self, k: usize, i: usize, data: &mut Data) -> bool {
+    /// Whether target `i` has an admissible IK solution from pool base `k`: first by tracking
+    /// IK from `seed` (the solution of the target before, when there is one), which proves it
+    /// when it lands on an admissible solution; else by every branch. A found solution is the
+    /// next seed.
+    fn reaches(&self, k: usize, i: usize, seed: &mut Option<Joints>, data: &mut Data) -> bool {
         let c = &self.pool[k];
         let y = self.segment.at_yaw(c.yaw_deg);
-        y.aims
-            .solutions(&y.model, i, &c.position_mm, data)
-            .iter()
-            .any(|s| admissible_target(&y.model, &s.joints))
+        let admissible = |q: Joints| {
+            let l = y.model.limits();
+            let mut q = q;
+            q[3] = l[3].fit_turn(q[3])?;
+            q[5] = l[5].fit_turn(q[5])?;
+            admissible_target(&y.model, &q).then_some(q)
+        };
+        let tracked = seed
+            .and_then(|s| y.aims.follow(&y.model, i, &c.position_mm, &s, data))
+            .and_then(admissible);
+        let found = tracked.or_else(|| {
+            let all = y.aims.solutions(&y.model, i, &c.position_mm, data);
+            all.iter()
+                .map(|s| s.joints)
+                .find(|q| admissible_target(&y.model, q))
+        });
+        if found.is_some() {
+            *seed = found;
+        }
+        found.is_some()
     }
 
     /// The exact set of pool base `k` over the targets in `within` (those with an admissible
@@ -111,8 +130,9 @@ impl TargetCover<'_> {
             .filter(|&i| has(within, i) && self.map_allows(k, i))
             .collect();
         let mut reached = Vec::with_capacity(allowed.len());
+        let mut seed = None;
         for (done, &i) in allowed.iter().enumerate() {
-            if self.reaches(k, i, &mut data) {
+            if self.reaches(k, i, &mut seed, &mut data) {
                 reached.push(i);
             }
             let most = reached.len() + allowed.len() - done - 1;
@@ -130,9 +150,10 @@ impl TargetCover<'_> {
             return false;
         }
         let mut data = Data::default();
+        let mut seed = None;
         (0..self.n)
             .filter(|&i| has(needed, i))
-            .all(|i| self.reaches(k, i, &mut data))
+            .all(|i| self.reaches(k, i, &mut seed, &mut data))
     }
 
     /// Merges chosen stations two at a time while one pool base reaches every target that
