@@ -61,6 +61,36 @@ fn has(b: &[u64], i: usize) -> bool {
     b[i / 64] >> (i % 64) & 1 == 1
 }
 
+/// Side of the cells that keep IK seeds, mm: targets this close take each other's solution
+/// as a start.
+const SEED_CELL_MM: f64 = 150.0;
+
+/// The last IK solution found in each cell of space, as a start for the targets near it (the
+/// last one found anywhere when its cell has none): targets are taken in their own order, which
+/// may jump across the part.
+#[derive(Default)]
+struct SeedCells {
+    cells: HashMap<[i64; 3], Joints>,
+    last: Option<Joints>,
+}
+
+impl SeedCells {
+    fn cell(&self, p: &Vector3<f64>) -> [i64; 3] {
+        [p.x, p.y, p.z].map(|v| (v / SEED_CELL_MM).floor() as i64)
+    }
+
+    fn near(&self, cell: [i64; 3]) -> Option<Joints> {
+        self.cells.get(&cell).copied().or(self.last)
+    }
+
+    fn keep(&mut self, cell: [i64; 3], q: Option<Joints>) {
+        if let Some(q) = q {
+            self.cells.insert(cell, q);
+            self.last = Some(q);
+        }
+    }
+}
+
 /// The set cover of one target set: its pool of bases, their map sets (upper bounds of what
 /// each reaches) and the exact sets found so far (by IK).
 struct TargetCover<'a> {
@@ -130,10 +160,13 @@ impl TargetCover<'_> {
             .filter(|&i| has(within, i) && self.map_allows(k, i))
             .collect();
         let mut reached = Vec::with_capacity(allowed.len());
-        let mut seed = None;
+        let mut seeds = SeedCells::default();
         for (done, &i) in allowed.iter().enumerate() {
+            let cell = seeds.cell(&self.segment.gun_position_mm(i));
+            let mut seed = seeds.near(cell);
             if self.reaches(k, i, &mut seed, &mut data) {
                 reached.push(i);
+                seeds.keep(cell, seed);
             }
             let most = reached.len() + allowed.len() - done - 1;
             if most < beat {

@@ -247,6 +247,11 @@ impl SearchSpace {
         }
     }
 
+    /// The gun's position at pose `i` in F0, mm.
+    pub fn gun_position_mm(&self, i: usize) -> Vector3<f64> {
+        self.guns[i].0.translation.vector
+    }
+
     /// The IK targets in F1 at yaw 0, one per pose, for the spray's freedom.
     pub fn aims(&self) -> &Aims {
         &self.at_yaw(0.0).aims
