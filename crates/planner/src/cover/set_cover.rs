@@ -151,6 +151,18 @@ impl TargetCover<'_> {
         found.is_some()
     }
 
+    /// [`Self::reaches`] started from the solution kept in target `i`'s cell of `seeds`,
+    /// which keeps the solution found.
+    fn reaches_near(&self, k: usize, i: usize, seeds: &mut SeedCells, data: &mut Data) -> bool {
+        let cell = seeds.cell(&self.segment.gun_position_mm(i));
+        let mut seed = seeds.near(cell);
+        let reached = self.reaches(k, i, &mut seed, data);
+        if reached {
+            seeds.keep(cell, seed);
+        }
+        reached
+    }
+
     /// The exact set of pool base `k` over the targets in `within` (those with an admissible
     /// solution from it; only those its map set allows), unless it cannot reach `beat` of
     /// them: then the most it could still reach when the IK stopped (less than `beat`).
@@ -162,11 +174,8 @@ impl TargetCover<'_> {
         let mut reached = Vec::with_capacity(allowed.len());
         let mut seeds = SeedCells::default();
         for (done, &i) in allowed.iter().enumerate() {
-            let cell = seeds.cell(&self.segment.gun_position_mm(i));
-            let mut seed = seeds.near(cell);
-            if self.reaches(k, i, &mut seed, &mut data) {
+            if self.reaches_near(k, i, &mut seeds, &mut data) {
                 reached.push(i);
-                seeds.keep(cell, seed);
             }
             let most = reached.len() + allowed.len() - done - 1;
             if most < beat {
@@ -182,11 +191,10 @@ impl TargetCover<'_> {
         if (0..self.n).any(|i| has(needed, i) && !self.map_allows(k, i)) {
             return false;
         }
-        let mut data = Data::default();
-        let mut seed = None;
+        let (mut data, mut seeds) = (Data::default(), SeedCells::default());
         (0..self.n)
             .filter(|&i| has(needed, i))
-            .all(|i| self.reaches(k, i, &mut seed, &mut data))
+            .all(|i| self.reaches_near(k, i, &mut seeds, &mut data))
     }
 
     /// Merges chosen stations two at a time while one pool base reaches every target that
