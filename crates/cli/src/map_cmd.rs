@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use basepos_kinematics::Model;
 use basepos_kinematics::pose::{pose_from_xyz_ypr, ypr_of};
 use basepos_planner::parse_poses;
-use basepos_reachmap::{BuildSettings, MapFile, ReachMap, build, count_misses, write_map};
+use basepos_reachmap::{BuildSettings, MapFile, ReachMap, count_misses};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -111,13 +111,17 @@ fn map_bar() -> ProgressBar {
 /// Builds a map with a progress bar and writes it to `out`.
 fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> Result<ReachMap> {
     let bar = map_bar();
-    let data = build(model, settings, &|done, total| {
+    let map = basepos_commands::map::build_and_write(model, settings, out, &shown_on(&bar));
+    bar.finish_and_clear();
+    map
+}
+
+/// A map build's progress, shown on `bar`.
+fn shown_on(bar: &ProgressBar) -> impl Fn(usize, usize) + Sync + '_ {
+    |done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
-    })?;
-    bar.finish_and_clear();
-    write_map(&data, out)?;
-    Ok(ReachMap::from_data(data))
+    }
 }
 
 /// The prefilter of a segment command ([`basepos_commands::map::prefilter_for`]), its notes on

@@ -268,11 +268,12 @@ impl Cell {
         tests
     }
 
-    /// How far test `t`'s two sides move towards each other at most, each solid by `grow`.
-    fn closing(t: &Test, grow: &[f64]) -> f64 {
+    /// How far test `t`'s two sides move towards each other at most, each solid `s` by
+    /// `grow(s)`.
+    fn closing(t: &Test, grow: impl Fn(usize) -> f64) -> f64 {
         match t.other {
-            Other::Object(_) => grow[t.solid],
-            Other::Solid(b) => grow[t.solid] + grow[b],
+            Other::Object(_) => grow(t.solid),
+            Other::Solid(b) => grow(t.solid) + grow(b),
         }
     }
 
@@ -324,16 +325,15 @@ impl Cell {
             let mut still = Vec::new();
             for k in open {
                 let t = tests[k];
-                let closing = Self::closing(&t, &node.grow);
+                let closing = Self::closing(&t, |s| node.grow[s]);
                 if !self.touches(&t, &node.capsules, closing) {
                     continue;
                 }
                 // Proven by the turns' bound: no configuration here touches.
-                if let Some(turned) = &node.turned {
-                    let bound = Self::closing(&t, turned);
-                    if bound < closing && !self.touches(&t, &node.capsules, bound) {
-                        continue;
-                    }
+                let turned = |s| sweep.turned(span, s).unwrap_or(f64::INFINITY);
+                let bound = Self::closing(&t, turned);
+                if bound < closing && !self.touches(&t, &node.capsules, bound) {
+                    continue;
                 }
                 // The grown capsules touch: the plain ones here may already.
                 if closing == 0.0 || self.touches(&t, &node.capsules, 0.0) {

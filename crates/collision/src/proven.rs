@@ -105,20 +105,14 @@ pub(crate) fn object_step(
 /// Whether two sides apart by more than `d0_mm` and `d1_mm` at a step's two poses stay apart
 /// along it, moving towards each other by at most `g_mm` from the nearer pose: a self pair,
 /// or a solid and an object's bounding box (less the clearance).
-pub(crate) fn self_step(d0_mm: f64, d1_mm: f64, g_mm: f64) -> bool {
+pub(crate) fn apart_step(d0_mm: f64, d1_mm: f64, g_mm: f64) -> bool {
     d0_mm.min(d1_mm) - g_mm > PROOF_MARGIN_MM
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn capsule(a: [f64; 3], b: [f64; 3], r: f64) -> WorldCapsule {
-        WorldCapsule {
-            ends: [Point3::from(a), Point3::from(b)],
-            radius_mm: r,
-        }
-    }
+    use crate::scene::capsule;
 
     #[test]
     fn stretches_are_proven_only_when_every_step_is() {
@@ -144,6 +138,6 @@ mod tests {
         assert!(object_step(&a, &b, 0.0, &object, 39.0));
         assert!(!object_step(&a, &b, 0.0, &object, 40.0));
         assert!(!object_step(&a, &b, 2.0, &object, 39.0));
-        assert!(self_step(5.0, 7.0, 4.9) && !self_step(5.0, 7.0, 5.0));
+        assert!(apart_step(5.0, 7.0, 4.9) && !apart_step(5.0, 7.0, 5.0));
     }
 }

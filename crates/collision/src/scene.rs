@@ -213,16 +213,18 @@ pub struct Scene {
     pub objects: Vec<Object>,
 }
 
+/// A capsule from its ends and radius, for the tests.
+#[cfg(test)]
+pub(crate) fn capsule(a: [f64; 3], b: [f64; 3], r: f64) -> WorldCapsule {
+    WorldCapsule {
+        ends: [Point3::from(a), Point3::from(b)],
+        radius_mm: r,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn capsule(a: [f64; 3], b: [f64; 3], r: f64) -> WorldCapsule {
-        WorldCapsule {
-            ends: [Point3::from(a), Point3::from(b)],
-            radius_mm: r,
-        }
-    }
 
     #[test]
     fn a_closed_box_holds_what_is_inside_an_open_one_does_not() {

@@ -6,7 +6,7 @@ use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose};
 use nalgebra::Vector3;
 
 use crate::cell::{Cell, Other, Test};
-use crate::proven::{Proven, boxes_apart, object_step, self_step, step_box};
+use crate::proven::{Proven, apart_step, boxes_apart, object_step, step_box};
 use crate::proximity::segment_box_distance;
 use crate::scene::WorldCapsule;
 
@@ -71,9 +71,6 @@ pub(crate) struct Node<'a> {
     pub(crate) capsules: std::borrow::Cow<'a, [WorldCapsule]>,
     pub(crate) near: usize,
     pub(crate) grow: Vec<f64>,
-    /// Within a step, a second bound on the same motion ([`Cell::turn_bound`]), tighter for
-    /// large turns; it only proves tests (`grow` alone decides what is split and settled).
-    pub(crate) turned: Option<Vec<f64>>,
 }
 
 /// The larger displacement of a capsule's two ends.
@@ -142,7 +139,6 @@ impl<'a> Sweep<'a> {
                 capsules: (&self.at_pose[i][..]).into(),
                 near: i,
                 grow: vec![0.0; n_solids],
-                turned: None,
             },
             Span::Poses(i, j) => {
                 let m = (i + j) / 2;
@@ -159,7 +155,6 @@ impl<'a> Sweep<'a> {
                     capsules: (&self.at_pose[m][..]).into(),
                     near: m,
                     grow,
-                    turned: None,
                 }
             }
             Span::Step(i, lo, hi) => {
@@ -177,13 +172,18 @@ impl<'a> Sweep<'a> {
                             (0.5 * w * (c + a)).min(0.5 * w * c + 0.25 * a)
                         })
                         .collect(),
-                    turned: Some(
-                        (0..n_solids)
-                            .map(|s| self.cell.turn_bound(s, &self.turns[i], 0.5 * w))
-                            .collect(),
-                    ),
                 }
             }
+        }
+    }
+
+    /// Within a step, a second bound on how far solid `s` moves from the middle of `span`
+    /// ([`Cell::turn_bound`]), tighter for large turns; it only proves tests (`Node::grow`
+    /// alone decides what is split and settled). `None` over a range of poses.
+    pub(crate) fn turned(&self, span: Span, s: usize) -> Option<f64> {
+        match span {
+            Span::Step(i, lo, hi) => Some(self.cell.turn_bound(s, &self.turns[i], 0.5 * (hi - lo))),
+            Span::Poses(..) => None,
         }
     }
 
@@ -214,7 +214,7 @@ impl<'a> Sweep<'a> {
         Proven::from_steps((0..self.turns.len()).map(|l| {
             let (a, b) = (&at[l][s], &at[l + 1][s]);
             object_step(a, b, self.sags[l][s], &object, clearance)
-                || self_step(gap(l), gap(l + 1), self.moves[l][s])
+                || apart_step(gap(l), gap(l + 1), self.moves[l][s])
         }))
     }
 
@@ -230,7 +230,7 @@ impl<'a> Sweep<'a> {
                 step_box(&at[l][s], &at[l + 1][s], grow)
             };
             let moving = self.moves[l][a] + self.moves[l][b];
-            boxes_apart(&boxes(a), &boxes(b)) || self_step(gap(l), gap(l + 1), moving)
+            boxes_apart(&boxes(a), &boxes(b)) || apart_step(gap(l), gap(l + 1), moving)
         }))
     }
 

@@ -28,9 +28,14 @@ pub fn default_map_path(model: &Model) -> PathBuf {
     ))
 }
 
-/// Builds the map of `model` with the default settings and writes it to `out`.
-fn build_and_write(model: &Model, out: &Path, progress: BuildProgress) -> Result<ReachMap> {
-    let data = build(model, &BuildSettings::default(), progress)?;
+/// Builds the map of `model` with `settings` and writes it to `out`.
+pub fn build_and_write(
+    model: &Model,
+    settings: &BuildSettings,
+    out: &Path,
+    progress: BuildProgress,
+) -> Result<ReachMap> {
+    let data = build(model, settings, progress)?;
     write_map(&data, out)?;
     Ok(ReachMap::from_data(data))
 }
@@ -75,7 +80,7 @@ pub fn map_for(
                 path.display()
             ));
         }
-        let map = build_and_write(model, &path, progress);
+        let map = build_and_write(model, &BuildSettings::default(), &path, progress);
         drop(lock);
         return map;
     }

@@ -268,18 +268,18 @@ impl From<&Timing> for PlanTiming {
 pub struct FailureOut {
     /// The pose (0-based) at which its furthest-reaching track failed; `null` for a collision
     /// of the pedestal, which does not depend on any pose.
-    pose: Option<usize>,
+    pub pose: Option<usize>,
     /// The rule: `reach`, `joint_limit`, `wrist_margin`, `joint_step`, `configuration` (none in
     /// the track's configuration at a stroke's first pose), `map` or `collision`.
     #[cfg_attr(test, schemars(with = "String"))]
-    reason: Rule,
+    pub reason: Rule,
     /// The joint (1-based) for `joint_limit` and `joint_step`.
-    joint: Option<usize>,
+    pub joint: Option<usize>,
     /// For `collision`: the robot solid (its name in the robot file).
-    solid: Option<String>,
+    pub solid: Option<String>,
     /// For `collision`: what it came too close to, `part NAME`, `obstacle NAME` or `robot
     /// SOLID`.
-    object: Option<String>,
+    pub object: Option<String>,
 }
 
 impl FailureOut {

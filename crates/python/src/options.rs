@@ -65,19 +65,17 @@ fn sequence(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<String>>> {
     if value.is_instance_of::<PyString>() || value.hasattr("__fspath__")? {
         return Ok(None);
     }
-    let listed = value.cast::<pyo3::types::PyList>().is_ok()
-        || value.cast::<pyo3::types::PyTuple>().is_ok()
-        || value.hasattr("tolist")?;
-    if !listed {
+    // A numpy array (or anything with `tolist`) as its Python list.
+    let listed = match value.hasattr("tolist")? {
+        true => value.call_method0("tolist")?,
+        false => value.clone(),
+    };
+    let sequence = listed.cast::<pyo3::types::PyList>().is_ok()
+        || listed.cast::<pyo3::types::PyTuple>().is_ok();
+    if !sequence {
         return Ok(None);
     }
-    let items: Vec<Bound<'_, PyAny>> = match value.hasattr("tolist")? {
-        true => value
-            .call_method0("tolist")?
-            .try_iter()?
-            .collect::<PyResult<_>>()?,
-        false => value.try_iter()?.collect::<PyResult<_>>()?,
-    };
+    let items: Vec<Bound<'_, PyAny>> = listed.try_iter()?.collect::<PyResult<_>>()?;
     Ok(Some(items.iter().map(scalar).collect::<PyResult<_>>()?))
 }
 

@@ -2,7 +2,7 @@
 //! it (method sections 4-6: its track or why it has none, and the raw criteria xi1..xi3), in
 //! parallel in Rust.
 
-use basepos_commands::output::FailureOut;
+use basepos_commands::output::{FailureOut, name_of};
 use basepos_planner::plan::evaluate_bases;
 use basepos_planner::{Failure, Track};
 use nalgebra::Vector3;
@@ -25,9 +25,7 @@ enum Verdict {
 
 /// The verdict of `plan --base` as its JSON gives it.
 fn verdict_of(failure: &FailureOut) -> Verdict {
-    let v = serde_json::to_value(failure).unwrap_or_default();
-    let pose = v["pose"].as_u64().map(|p| p as usize);
-    Verdict::Infeasible(pose, v["reason"].as_str().unwrap_or("").to_string())
+    Verdict::Infeasible(failure.pose, name_of(&failure.reason))
 }
 
 /// Scores each base of `bases`, an (m, 3) array of positions in F0 (mm) or (m, 4) with a yaw

@@ -76,7 +76,7 @@ struct SeedCells {
 }
 
 impl SeedCells {
-    fn cell(&self, p: &Vector3<f64>) -> [i64; 3] {
+    fn cell(p: &Vector3<f64>) -> [i64; 3] {
         [p.x, p.y, p.z].map(|v| (v / SEED_CELL_MM).floor() as i64)
     }
 
@@ -154,7 +154,7 @@ impl TargetCover<'_> {
     /// [`Self::reaches`] started from the solution kept in target `i`'s cell of `seeds`,
     /// which keeps the solution found.
     fn reaches_near(&self, k: usize, i: usize, seeds: &mut SeedCells, data: &mut Data) -> bool {
-        let cell = seeds.cell(&self.segment.gun_position_mm(i));
+        let cell = SeedCells::cell(&self.segment.gun_position_mm(i));
         let mut seed = seeds.near(cell);
         let reached = self.reaches(k, i, &mut seed, data);
         if reached {
