@@ -72,8 +72,8 @@ fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
     if let Some(m) = a.mount {
         word(format!("--mount={}", option_name(&m)));
     }
-    if let Some(r) = &a.robot {
-        word(format!("--robot={}", r.display()));
+    for w in a.robot.words() {
+        word(w);
     }
     if s.track.order == Order::Targets {
         word("--targets".into());

@@ -11,7 +11,7 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use basepos_commands::map::{MapPrefilter, default_map_path, prepare_cache};
-use basepos_commands::robot::load_robot;
+use basepos_commands::robot::{RobotSource, load_robot};
 
 use crate::output::{MapGrid, MapInfoOut, MapStats, MapSteps, ValidateOut, to_json};
 use crate::{Format, Outcome, count, seed};
@@ -27,14 +27,14 @@ pub enum MapCommand {
         #[command(flatten)]
         resolution: Resolution,
         #[command(flatten)]
-        robot: RobotOption,
+        robot: RobotSource,
     },
     /// Print a map file's header: version, robot, resolution, build figures.
     Info {
         /// The map file.
         file: PathBuf,
         #[command(flatten)]
-        robot: RobotOption,
+        robot: RobotSource,
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
@@ -50,7 +50,7 @@ pub enum MapCommand {
         #[arg(long, default_value = "20261213", value_parser = seed, allow_negative_numbers = true)]
         seed: u64,
         #[command(flatten)]
-        robot: RobotOption,
+        robot: RobotSource,
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
@@ -63,21 +63,13 @@ pub enum MapCommand {
         #[arg(long, value_name = "POSES.csv")]
         poses: PathBuf,
         #[command(flatten)]
-        robot: RobotOption,
+        robot: RobotSource,
     },
     /// Print where `plan` and `check` keep the map of the robot (built there on first use).
     Path {
         #[command(flatten)]
-        robot: RobotOption,
+        robot: RobotSource,
     },
-}
-
-/// `--robot FILE`.
-#[derive(Args)]
-pub struct RobotOption {
-    /// Robot file (TOML); the bundled IRB 5500 when omitted.
-    #[arg(long, value_name = "FILE")]
-    pub robot: Option<PathBuf>,
 }
 
 /// Map resolution options.
@@ -164,7 +156,7 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
         } => run_validate(&file, samples, seed, &robot, format)?,
         MapCommand::Query { file, poses, robot } => run_query(&file, &poses, &robot)?,
         MapCommand::Path { robot } => {
-            let model = load_robot(robot.robot.as_deref())?;
+            let model = load_robot(&robot)?;
             say!("{}", default_map_path(&model).display());
         }
     }
@@ -172,8 +164,8 @@ pub fn run(cmd: MapCommand) -> Result<Outcome> {
 }
 
 /// `basepos map build`.
-fn run_build(out: Option<PathBuf>, r: &Resolution, robot: &RobotOption) -> Result<()> {
-    let model = load_robot(robot.robot.as_deref())?;
+fn run_build(out: Option<PathBuf>, r: &Resolution, robot: &RobotSource) -> Result<()> {
+    let model = load_robot(robot)?;
     let settings = BuildSettings {
         cell_mm: r.cell_mm,
         direction_cells: r.direction_cells,
@@ -208,8 +200,8 @@ fn run_build(out: Option<PathBuf>, r: &Resolution, robot: &RobotOption) -> Resul
 }
 
 /// `basepos map info`.
-fn run_info(file: &Path, robot: &RobotOption, format: Format) -> Result<()> {
-    let model = load_robot(robot.robot.as_deref())?;
+fn run_info(file: &Path, robot: &RobotSource, format: Format) -> Result<()> {
+    let model = load_robot(robot)?;
     let f = MapFile::open(file, None)?;
     let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
     let matches = h.robot_hash == model.kinematic_hash();
@@ -296,10 +288,10 @@ fn run_validate(
     file: &Path,
     samples: usize,
     seed: u64,
-    robot: &RobotOption,
+    robot: &RobotSource,
     format: Format,
 ) -> Result<()> {
-    let model = load_robot(robot.robot.as_deref())?;
+    let model = load_robot(robot)?;
     let map = ReachMap::open(file, &model)?;
     let t = std::time::Instant::now();
     let misses = count_misses(&map, &model, samples, seed);
@@ -328,8 +320,8 @@ fn run_validate(
 }
 
 /// `basepos map query`.
-fn run_query(file: &Path, poses: &Path, robot: &RobotOption) -> Result<()> {
-    let model = load_robot(robot.robot.as_deref())?;
+fn run_query(file: &Path, poses: &Path, robot: &RobotSource) -> Result<()> {
+    let model = load_robot(robot)?;
     let map = ReachMap::open(file, &model)?;
     let text = std::fs::read_to_string(poses).with_context(|| poses.display().to_string())?;
     let rows = parse_poses(&text).map_err(|e| crate::segment::path_error(poses, &e))?;

@@ -1,11 +1,11 @@
 //! `basepos robot fk|ik`: the kinematics of method section 3 from the command line.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::output::{FkOut, IkOut, IkSolution, PoseOut, to_json};
 use crate::{Format, Outcome};
-use anyhow::{Result, bail};
-use basepos_commands::robot::load_robot;
+use anyhow::{Context, Result, bail};
+use basepos_commands::robot::{RobotSource, import_urdf, load_robot};
 use basepos_kinematics::pose::{pose_from_xyz_ypr, quaternion_wxyz, ypr_of};
 use basepos_kinematics::{Data, Joints, Pose};
 use clap::{Args, Subcommand};
@@ -42,14 +42,28 @@ pub enum RobotCommand {
         #[command(flatten)]
         common: RobotArgs,
     },
+    /// Imports a URDF as a robot file (docs/urdf.md): DH rows, limits and axis speeds, with
+    /// where each came from in its comments.
+    Import {
+        /// The URDF (xacro must be expanded first).
+        urdf: PathBuf,
+        /// The robot file to write (TOML).
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+        /// A TOML overlay with what the URDF lacks or states wrongly (docs/urdf.md).
+        #[arg(long, value_name = "FILE")]
+        robot_overlay: Option<PathBuf>,
+        /// The flange link (default: the end of the longest chain).
+        #[arg(long, value_name = "LINK")]
+        flange_link: Option<String>,
+    },
 }
 
 /// Options every robot subcommand takes.
 #[derive(Args)]
 pub struct RobotArgs {
-    /// Robot file (TOML); the bundled IRB 5500 when omitted.
-    #[arg(long, value_name = "FILE")]
-    pub robot: Option<PathBuf>,
+    #[command(flatten)]
+    pub robot: RobotSource,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
@@ -72,12 +86,40 @@ fn pose_text(name: &str, p: &Pose) -> String {
     )
 }
 
+/// `basepos robot import`: the robot file, written atomically, and what was checked.
+fn run_import(source: RobotSource, out: &Path) -> Result<()> {
+    basepos_outfile::check_writable(out).context("--out")?;
+    let imported = import_urdf(&source)?;
+    basepos_outfile::write_bytes(out, imported.toml.as_bytes()).context("--out")?;
+    let (mm, rad) = imported.fk_check;
+    say!(
+        "wrote {}: {}; its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
+        out.display(),
+        imported.model.name(),
+        basepos_commands::robot::FK_CHECKS
+    );
+    Ok(())
+}
+
 /// Runs a robot subcommand.
 pub fn run(cmd: RobotCommand) -> Result<Outcome> {
     match cmd {
+        RobotCommand::Import {
+            urdf,
+            out,
+            robot_overlay,
+            flange_link,
+        } => {
+            let source = RobotSource {
+                robot: Some(urdf),
+                robot_overlay,
+                flange_link,
+            };
+            run_import(source, &out)?;
+        }
         RobotCommand::Fk { joints, common } => {
             finite_values(&joints, "joint values")?;
-            let model = load_robot(common.robot.as_deref())?;
+            let model = load_robot(&common.robot)?;
             let q = Joints::from_iterator(joints.iter().map(|d| d.to_radians()));
             let flange = model.flange(&q);
             let tcp = model.tcp(&q);
@@ -101,7 +143,7 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
             common,
         } => {
             finite_values(&pose, "pose values")?;
-            let model = load_robot(common.robot.as_deref())?;
+            let model = load_robot(&common.robot)?;
             let target = pose_from_xyz_ypr(
                 [pose[0], pose[1], pose[2]],
                 [pose[3], pose[4], pose[5]].map(f64::to_radians),

@@ -2,6 +2,7 @@
 //! line (or from Python's keywords): the path segment, the robot, the grid, the meshes and the
 //! feasibility settings (method sections 2, 4-6). `crate::segment` checks and reads them.
 
+use crate::robot::RobotSource;
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
@@ -145,9 +146,8 @@ pub struct SegmentArgs {
         allow_negative_numbers = true
     )]
     pub max_joint_step: f64,
-    /// Robot file (TOML); the bundled IRB 5500 when omitted.
-    #[arg(long, value_name = "FILE")]
-    pub robot: Option<PathBuf>,
+    #[command(flatten)]
+    pub robot: RobotSource,
     /// Reachability map file (default: the cached map of the robot, built on first use).
     #[arg(long, value_name = "FILE")]
     pub map: Option<PathBuf>,

@@ -1,23 +1,104 @@
-//! The robot a command plans for: a robot file (TOML, docs/robot-file.md) or the bundled
-//! IRB 5500.
+//! The robot a command plans for: a robot file (TOML, docs/robot-file.md), a URDF imported on
+//! the fly (docs/urdf.md), or the bundled IRB 5500.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use basepos_kinematics::Model;
+pub use basepos_urdf::FK_CHECKS;
+use basepos_urdf::overlay::Overlay;
+use basepos_urdf::{ImportOptions, Imported};
+use clap::Args;
 
-/// Loads the robot file, or the bundled IRB 5500; errors name the file and, when known, the
-/// line.
-pub fn load_robot(path: Option<&Path>) -> Result<Model> {
-    match path {
-        None => Ok(Model::irb5500()),
-        Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
-            // `file:line: problem` when the line is known, `file: problem` otherwise.
-            Model::from_toml(&text).map_err(|e| match e.line() {
-                Some(_) => anyhow::anyhow!("{}:{e}", p.display()),
-                None => anyhow::anyhow!("{}: {e}", p.display()),
-            })
+/// `--robot FILE` with the options of a URDF robot.
+#[derive(Args, Debug, Clone, Default)]
+pub struct RobotSource {
+    /// Robot file: TOML (docs/robot-file.md) or URDF (docs/urdf.md); the bundled IRB 5500 when
+    /// omitted.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// With a URDF robot: a TOML overlay with what the URDF lacks or states wrongly (limits,
+    /// mimic joints, joint types, the tool; docs/urdf.md).
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    pub robot_overlay: Option<PathBuf>,
+    /// With a URDF robot: the flange link (default: the end of the longest chain).
+    #[arg(long, value_name = "LINK", requires = "robot")]
+    pub flange_link: Option<String>,
+}
+
+impl RobotSource {
+    /// The bundled robot, or the robot file at `path`.
+    pub fn file(path: Option<PathBuf>) -> RobotSource {
+        RobotSource {
+            robot: path,
+            ..RobotSource::default()
         }
     }
+
+    /// The command-line words that give this robot to another run (a cover's station command).
+    pub fn words(&self) -> Vec<String> {
+        let mut words = Vec::new();
+        if let Some(r) = &self.robot {
+            words.push(format!("--robot={}", r.display()));
+        }
+        if let Some(o) = &self.robot_overlay {
+            words.push(format!("--robot-overlay={}", o.display()));
+        }
+        if let Some(f) = &self.flange_link {
+            words.push(format!("--flange-link={f}"));
+        }
+        words
+    }
+}
+
+/// Whether `path` names a URDF (by its extension) rather than a TOML robot file.
+pub fn is_urdf(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf") || e.eq_ignore_ascii_case("xacro"))
+}
+
+/// Imports the URDF at `source.robot` with its overlay and flange link.
+pub fn import_urdf(source: &RobotSource) -> Result<Imported> {
+    let path = source.robot.as_deref().context("no URDF given")?;
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    let overlay = match &source.robot_overlay {
+        Some(o) => {
+            let t = std::fs::read_to_string(o).with_context(|| format!("{}", o.display()))?;
+            Overlay::from_toml(&t).with_context(|| format!("{}", o.display()))?
+        }
+        None => Overlay::default(),
+    };
+    let options = ImportOptions {
+        overlay,
+        flange_link: source.flange_link.clone(),
+        source: path.display().to_string(),
+    };
+    basepos_urdf::import(&text, &options).with_context(|| format!("{}", path.display()))
+}
+
+/// Loads the robot: the bundled IRB 5500, a robot file (errors name the file and, when known,
+/// the line) or a URDF.
+pub fn load_robot(source: &RobotSource) -> Result<Model> {
+    let Some(p) = source.robot.as_deref() else {
+        if source.robot_overlay.is_some() || source.flange_link.is_some() {
+            bail!("--robot-overlay and --flange-link need a URDF --robot");
+        }
+        return Ok(Model::irb5500());
+    };
+    if is_urdf(p) {
+        return Ok(import_urdf(source)?.model);
+    }
+    if source.robot_overlay.is_some() || source.flange_link.is_some() {
+        bail!(
+            "{}: --robot-overlay and --flange-link apply to a URDF robot, not a robot file",
+            p.display()
+        );
+    }
+    let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
+    // `file:line: problem` when the line is known, `file: problem` otherwise.
+    Model::from_toml(&text).map_err(|e| match e.line() {
+        Some(_) => anyhow::anyhow!("{}:{e}", p.display()),
+        None => anyhow::anyhow!("{}: {e}", p.display()),
+    })
 }

@@ -103,7 +103,7 @@ fn platform_box(a: &SegmentArgs) -> Result<Option<PlatformBox>> {
 
 /// The robot of `--robot` with the `--mount` asked.
 fn robot_model(a: &SegmentArgs) -> Result<Model> {
-    let model = load_robot(a.robot.as_deref())?;
+    let model = load_robot(&a.robot)?;
     Ok(match a.mount {
         None => model,
         Some(m) => {
@@ -302,6 +302,7 @@ fn load_cell(a: &SegmentArgs, model: &Model, notes: Notes) -> Result<Option<Arc<
         );
     }
     let robot = a
+        .robot
         .robot
         .as_ref()
         .map_or("the bundled robot file".to_string(), |r| {

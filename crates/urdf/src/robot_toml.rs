@@ -1,0 +1,98 @@
+//! The robot file (docs/robot-file.md) of an imported URDF: the DH rows, the flange, limits,
+//! axis speeds, the wrist rule and the tool, with where each came from in comments.
+
+use std::fmt::Write;
+
+use basepos_kinematics::pose::{Pose, ypr_of};
+
+use crate::dh::DhArm;
+
+/// What goes into the file besides the rows.
+pub struct Sections {
+    /// The robot's name.
+    pub name: String,
+    /// Provenance lines (without the leading `# `).
+    pub header: Vec<String>,
+    /// Limits `[min, max]` per axis, degrees, in our sign convention.
+    pub limits_deg: [[f64; 2]; 6],
+    /// Axis speeds and accelerations (deg/s, deg/s^2) and their source, when known.
+    pub axes: Option<([f64; 6], [f64; 6], String)>,
+    /// Singular q5 values and the margin, degrees, and where they came from.
+    pub wrist: (Vec<f64>, f64, String),
+    /// The tool in the flange frame, when given.
+    pub tool: Option<Pose>,
+    /// F1 relative to the cell frame: the base link's upright orientation.
+    pub mount: Pose,
+}
+
+/// A number rounded to 1e-9, written as TOML reads it back.
+fn num(v: f64) -> String {
+    let r = (v * 1e9).round() / 1e9;
+    let r = if r == 0.0 { 0.0 } else { r };
+    if r.fract() == 0.0 {
+        format!("{r:.1}")
+    } else {
+        format!("{r}")
+    }
+}
+
+fn list(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(|&v| num(v)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn transform(out: &mut String, section: &str, pose: &Pose) {
+    let t = pose.translation.vector;
+    let ypr = ypr_of(&pose.rotation).map(f64::to_degrees);
+    let _ = writeln!(
+        out,
+        "[{section}]\ntranslation_mm = {}\nypr_deg = {}\n",
+        list(t.as_slice()),
+        list(&ypr)
+    );
+}
+
+/// The robot file's text.
+pub fn write(arm: &DhArm, s: &Sections) -> String {
+    let mut out = String::new();
+    for line in &s.header {
+        let _ = writeln!(out, "# {line}");
+    }
+    let _ = writeln!(out, "\nname = {:?}\n", s.name);
+    for (row, name) in arm.rows.iter().zip(["1", "2", "3", "4", "5", "5b"]) {
+        let _ = writeln!(
+            out,
+            "[[dh]]\nrow = \"{name}\"\nalpha_deg = {}\na_mm = {}\nd_mm = {}\noffset_deg = {}\n",
+            num(row.alpha.to_degrees()),
+            num(row.a_mm),
+            num(row.d_mm),
+            num(row.offset.to_degrees())
+        );
+    }
+    transform(&mut out, "flange", &arm.flange);
+    if let Some(tool) = &s.tool {
+        transform(&mut out, "tool", tool);
+    }
+    out.push_str("[limits]\n");
+    for (i, l) in s.limits_deg.iter().enumerate() {
+        let _ = writeln!(out, "q{} = {}", i + 1, list(l));
+    }
+    let (singular, margin, source) = &s.wrist;
+    let _ = writeln!(
+        out,
+        "\n# {source}\n[wrist]\nsingular_q5_deg = {}\nmargin_deg = {}\n",
+        list(singular),
+        num(*margin)
+    );
+    let ypr = ypr_of(&s.mount.rotation).map(f64::to_degrees);
+    let _ = writeln!(out, "[mount]\nypr_deg = {}\n", list(&ypr));
+    if let Some((speed, accel, source)) = &s.axes {
+        let _ = writeln!(
+            out,
+            "[axes]\nspeed_deg_s = {}\naccel_deg_s2 = {}\nsource = {source:?}",
+            list(speed),
+            list(accel)
+        );
+    }
+    out
+}

@@ -1,0 +1,336 @@
+//! A URDF's kinematic tree, checked: every joint joins two declared links, every link but one
+//! has exactly one parent joint, the tree has one root and no loop, every mimic names a joint,
+//! and every number is finite. Lengths are millimetres here (the URDF's metres times 1000),
+//! angles radians.
+
+use std::collections::HashMap;
+
+use basepos_kinematics::pose::{Pose, rotation_from_ypr};
+use nalgebra::{Translation3, Unit, Vector3};
+
+use crate::ImportError;
+
+/// How a joint moves, after the overlay's `[types]` corrections.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    /// Turns about its axis within limits.
+    Revolute,
+    /// Turns about its axis without limits.
+    Continuous,
+    /// Slides along its axis.
+    Prismatic,
+    /// Does not move.
+    Fixed,
+}
+
+impl JointKind {
+    /// Whether the joint moves.
+    pub fn moves(self) -> bool {
+        self != JointKind::Fixed
+    }
+
+    /// The kind named as in a URDF's `type` attribute.
+    pub fn from_name(name: &str) -> Option<JointKind> {
+        match name {
+            "revolute" => Some(JointKind::Revolute),
+            "continuous" => Some(JointKind::Continuous),
+            "prismatic" => Some(JointKind::Prismatic),
+            "fixed" => Some(JointKind::Fixed),
+            _ => None,
+        }
+    }
+}
+
+/// `value = multiplier * leader + offset` (radians, or mm for a prismatic joint).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mimic {
+    /// Index of the joint this one follows.
+    pub leader: usize,
+    /// Gear from the leader's value.
+    pub multiplier: f64,
+    /// Constant added, radians (mm for a prismatic joint).
+    pub offset: f64,
+}
+
+/// One joint of the tree.
+#[derive(Debug, Clone)]
+pub struct Joint {
+    /// Its name in the URDF.
+    pub name: String,
+    /// How it moves.
+    pub kind: JointKind,
+    /// Parent link frame to joint frame at value zero (mm).
+    pub origin: Pose,
+    /// Unit axis in the joint frame.
+    pub axis: Unit<Vector3<f64>>,
+    /// `[lower, upper]` from `<limit>` (radians, or mm), when the URDF gives a usable one.
+    pub limits: Option<[f64; 2]>,
+    /// Largest speed from `<limit velocity>` (rad/s, or mm/s), when positive.
+    pub velocity: Option<f64>,
+    /// Whether it follows another joint.
+    pub mimic: Option<Mimic>,
+    /// Index of the parent link.
+    pub parent: usize,
+    /// Index of the child link.
+    pub child: usize,
+}
+
+impl Joint {
+    /// This joint's transform at `value` (radians, or mm): origin, then the motion.
+    pub fn transform(&self, value: f64) -> Pose {
+        let motion = match self.kind {
+            JointKind::Fixed => Pose::identity(),
+            JointKind::Prismatic => Pose::from_parts(
+                Translation3::from(self.axis.into_inner() * value),
+                Default::default(),
+            ),
+            JointKind::Revolute | JointKind::Continuous => Pose::from_parts(
+                Translation3::identity(),
+                nalgebra::Rotation3::from_axis_angle(&self.axis, value),
+            ),
+        };
+        self.origin * motion
+    }
+}
+
+/// A checked kinematic tree.
+#[derive(Debug, Clone)]
+pub struct Tree {
+    /// The robot's name.
+    pub name: String,
+    /// Link names, by index.
+    pub links: Vec<String>,
+    /// Joints, in the URDF's order.
+    pub joints: Vec<Joint>,
+    /// Index of the root link (no parent joint).
+    pub root: usize,
+    /// For each link, the joint whose child it is (`None` for the root).
+    pub parent_joint: Vec<Option<usize>>,
+}
+
+/// Largest length accepted in a URDF origin, metres (100 m).
+const MAX_ORIGIN_M: f64 = 100.0;
+
+fn finite(joint: &str, what: &str, values: &[f64]) -> Result<(), ImportError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(ImportError::Tree(format!(
+            "joint {joint}: {what} has {v}, not a finite number"
+        ))),
+        None => Ok(()),
+    }
+}
+
+fn kind_of(
+    joint: &urdf_rs::Joint,
+    types: &HashMap<String, JointKind>,
+) -> Result<JointKind, ImportError> {
+    if let Some(k) = types.get(&joint.name) {
+        return Ok(*k);
+    }
+    use urdf_rs::JointType as T;
+    match joint.joint_type {
+        T::Revolute => Ok(JointKind::Revolute),
+        T::Continuous => Ok(JointKind::Continuous),
+        T::Prismatic => Ok(JointKind::Prismatic),
+        T::Fixed => Ok(JointKind::Fixed),
+        ref other => Err(ImportError::Tree(format!(
+            "joint {}: type {other:?} is not a serial arm's joint (revolute, continuous, \
+             prismatic or fixed)",
+            joint.name
+        ))),
+    }
+}
+
+/// One URDF joint, checked and in millimetres; `links` maps link names to indices.
+fn joint_of(
+    j: &urdf_rs::Joint,
+    links: &HashMap<&str, usize>,
+    types: &HashMap<String, JointKind>,
+) -> Result<Joint, ImportError> {
+    let name = &j.name;
+    finite(name, "origin xyz", &j.origin.xyz.0)?;
+    finite(name, "origin rpy", &j.origin.rpy.0)?;
+    finite(name, "axis", &j.axis.xyz.0)?;
+    if let Some(v) = j.origin.xyz.0.iter().find(|v| v.abs() > MAX_ORIGIN_M) {
+        return Err(ImportError::Tree(format!(
+            "joint {name}: origin xyz {v} m is beyond +-{MAX_ORIGIN_M} m"
+        )));
+    }
+    let kind = kind_of(j, types)?;
+    let axis = Unit::try_new(Vector3::from(j.axis.xyz.0), 1e-9)
+        .ok_or_else(|| ImportError::Tree(format!("joint {name}: its axis is the zero vector")))?;
+    let link = |l: &str, role: &str| {
+        links.get(l).copied().ok_or_else(|| {
+            ImportError::Tree(format!(
+                "joint {name}: its {role} link {l:?} is not declared"
+            ))
+        })
+    };
+    let scale = if kind == JointKind::Prismatic {
+        1000.0
+    } else {
+        1.0
+    };
+    let lim = &j.limit;
+    finite(name, "limit", &[lim.lower, lim.upper, lim.velocity])?;
+    let [x, y, z] = j.origin.xyz.0.map(|m| m * 1000.0);
+    let [roll, pitch, yaw] = j.origin.rpy.0;
+    Ok(Joint {
+        name: name.clone(),
+        kind,
+        origin: Pose::from_parts(
+            Translation3::new(x, y, z),
+            rotation_from_ypr(yaw, pitch, roll),
+        ),
+        axis,
+        // A URDF without <limit> reads as 0..0: no usable limits.
+        limits: (lim.upper > lim.lower).then(|| [lim.lower * scale, lim.upper * scale]),
+        velocity: (lim.velocity > 0.0).then(|| lim.velocity * scale),
+        mimic: None,
+        parent: link(&j.parent.link, "parent")?,
+        child: link(&j.child.link, "child")?,
+    })
+}
+
+impl Tree {
+    /// The checked tree of a parsed URDF; `types` overrides joint types by name (the overlay).
+    pub fn new(
+        robot: &urdf_rs::Robot,
+        types: &HashMap<String, JointKind>,
+    ) -> Result<Tree, ImportError> {
+        let mut links = HashMap::new();
+        for (i, l) in robot.links.iter().enumerate() {
+            if links.insert(l.name.as_str(), i).is_some() {
+                return Err(ImportError::Tree(format!(
+                    "link {:?} is declared twice",
+                    l.name
+                )));
+            }
+        }
+        if links.is_empty() {
+            return Err(ImportError::Tree("the robot has no link".into()));
+        }
+        let mut joints = Vec::with_capacity(robot.joints.len());
+        let mut by_name = HashMap::new();
+        for j in &robot.joints {
+            if by_name.insert(j.name.clone(), joints.len()).is_some() {
+                return Err(ImportError::Tree(format!(
+                    "joint {:?} is declared twice",
+                    j.name
+                )));
+            }
+            joints.push(joint_of(j, &links, types)?);
+        }
+        for (i, j) in robot.joints.iter().enumerate() {
+            if let Some(m) = &j.mimic {
+                joints[i].mimic = Some(mimic_of(&j.name, m, &by_name)?);
+            }
+        }
+        if let Some(unknown) = types.keys().find(|k| !by_name.contains_key(*k)) {
+            return Err(ImportError::Overlay(format!(
+                "[types] names joint {unknown:?}, which the URDF does not have"
+            )));
+        }
+        let names = robot.links.iter().map(|l| l.name.clone()).collect();
+        Tree::linked(robot.name.clone(), names, joints)
+    }
+
+    /// Checks parents, the root and loops, and indexes each link's parent joint.
+    fn linked(name: String, links: Vec<String>, joints: Vec<Joint>) -> Result<Tree, ImportError> {
+        let mut parent_joint = vec![None; links.len()];
+        for (i, j) in joints.iter().enumerate() {
+            if let Some(first) = parent_joint[j.child].replace(i) {
+                return Err(ImportError::Tree(format!(
+                    "link {:?} is the child of two joints, {:?} and {:?}: a loop, which a serial \
+                     chain cannot have",
+                    links[j.child], joints[first].name, j.name
+                )));
+            }
+        }
+        let roots: Vec<usize> = (0..links.len())
+            .filter(|&l| parent_joint[l].is_none())
+            .collect();
+        let root = match roots.as_slice() {
+            [root] => *root,
+            [] => {
+                return Err(ImportError::Tree(
+                    "every link has a parent: the joints form a loop".into(),
+                ));
+            }
+            [a, b, ..] => {
+                return Err(ImportError::Tree(format!(
+                    "two roots, links {:?} and {:?}: a robot is one tree",
+                    links[*a], links[*b]
+                )));
+            }
+        };
+        let tree = Tree {
+            name,
+            links,
+            joints,
+            root,
+            parent_joint,
+        };
+        // One root and one parent each: a loop would leave its links unreachable from the root.
+        for l in 0..tree.links.len() {
+            tree.path_to(l)?;
+        }
+        Ok(tree)
+    }
+
+    /// The joints from the root to link `link`, root first.
+    pub fn path_to(&self, link: usize) -> Result<Vec<usize>, ImportError> {
+        let mut path = Vec::new();
+        let mut at = link;
+        while let Some(j) = self.parent_joint[at] {
+            if path.len() > self.joints.len() {
+                return Err(ImportError::Tree(format!(
+                    "link {:?} lies on a loop of joints",
+                    self.links[link]
+                )));
+            }
+            path.push(j);
+            at = self.joints[j].parent;
+        }
+        path.reverse();
+        Ok(path)
+    }
+
+    /// The index of the link named `name`.
+    pub fn link(&self, name: &str) -> Result<usize, ImportError> {
+        self.links
+            .iter()
+            .position(|l| l == name)
+            .ok_or_else(|| ImportError::Chain(format!("the URDF has no link {name:?}")))
+    }
+
+    /// The index of the joint named `name`.
+    pub fn joint(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Makes joint `follower` follow `mimic` (the overlay's `[mimic]`).
+    pub fn set_mimic(&mut self, follower: usize, mimic: Mimic) {
+        self.joints[follower].mimic = Some(mimic);
+    }
+}
+
+fn mimic_of(
+    joint: &str,
+    m: &urdf_rs::Mimic,
+    by_name: &HashMap<String, usize>,
+) -> Result<Mimic, ImportError> {
+    let leader = *by_name.get(&m.joint).ok_or_else(|| {
+        ImportError::Tree(format!(
+            "joint {joint}: it mimics joint {:?}, which the URDF does not have",
+            m.joint
+        ))
+    })?;
+    let (multiplier, offset) = (m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0));
+    finite(joint, "mimic", &[multiplier, offset])?;
+    Ok(Mimic {
+        leader,
+        multiplier,
+        offset,
+    })
+}
