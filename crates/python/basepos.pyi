@@ -21,9 +21,15 @@ _PathLike = Union[str, "os.PathLike[str]"]
 
 @final
 class Robot:
-    """A robot: the bundled IRB 5500 (``path=None``) or a robot file (TOML)."""
+    """A robot: the bundled IRB 5500 (``path=None``), a robot file (TOML) or a URDF with its
+    ``overlay`` file (TOML) and ``flange_link``."""
 
-    def __new__(cls, path: Optional[_PathLike] = None) -> "Robot": ...
+    def __new__(
+        cls,
+        path: Optional[_PathLike] = None,
+        overlay: Optional[_PathLike] = None,
+        flange_link: Optional[str] = None,
+    ) -> "Robot": ...
     @property
     def path(self) -> Optional[str]:
         """The robot file it was read from (None for the bundled IRB 5500)."""

@@ -44,10 +44,13 @@ pub fn words(positional: &[String], options: Option<&Bound<'_, PyDict>>) -> PyRe
             continue;
         }
         if let Ok(robot) = value.cast::<crate::robot::Robot>() {
-            // The bundled robot is the option left out.
-            if let Some(file) = &robot.get().file {
-                out.push(format!("{flag}={}", file.display()));
+            // `robot=Robot(...)`: its file and URDF options; the bundled robot is none.
+            if name != "robot" {
+                return Err(PyValueError::new_err(format!(
+                    "{name}: a Robot is given as robot="
+                )));
             }
+            out.extend(robot.get().source.words());
             continue;
         }
         let items = sequence(&value)?;

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use basepos_commands::robot::{RobotSource, load_robot};
 use basepos_kinematics::{Data, Joints, Model, Pose};
 use nalgebra::{Matrix4, Rotation3, Translation3};
 use numpy::PyArray2;
@@ -12,11 +13,12 @@ use pyo3::prelude::*;
 use crate::arrays::{matrix4, vector};
 use crate::errors::to_py;
 
-/// A robot: the bundled IRB 5500, or a robot file (TOML, docs/robot-file.md).
+/// A robot: the bundled IRB 5500, a robot file (TOML, docs/robot-file.md) or a URDF
+/// (docs/urdf.md).
 #[pyclass(frozen, module = "basepos")]
 pub struct Robot {
-    /// Its file (`None` for the bundled robot).
-    pub file: Option<PathBuf>,
+    /// Its file and URDF options (no file for the bundled robot).
+    pub source: RobotSource,
     /// Its model.
     pub model: Model,
 }
@@ -50,14 +52,23 @@ fn pose_of(m: &Matrix4<f64>, name: &str) -> PyResult<Pose> {
 
 #[pymethods]
 impl Robot {
-    /// The bundled IRB 5500 (`path=None`) or the robot file at `path`.
+    /// The bundled IRB 5500 (`path=None`), the robot file at `path`, or a URDF with its
+    /// `overlay` file and `flange_link`.
     #[new]
-    #[pyo3(signature = (path=None))]
-    fn new(py: Python<'_>, path: Option<PathBuf>) -> PyResult<Robot> {
-        let model = py
-            .detach(|| basepos_commands::robot::load_robot(path.as_deref()))
-            .map_err(to_py)?;
-        Ok(Robot { file: path, model })
+    #[pyo3(signature = (path=None, overlay=None, flange_link=None))]
+    fn new(
+        py: Python<'_>,
+        path: Option<PathBuf>,
+        overlay: Option<PathBuf>,
+        flange_link: Option<String>,
+    ) -> PyResult<Robot> {
+        let source = RobotSource {
+            robot: path,
+            robot_overlay: overlay,
+            flange_link,
+        };
+        let model = py.detach(|| load_robot(&source)).map_err(to_py)?;
+        Ok(Robot { source, model })
     }
 
     /// The TCP pose (or the flange's, with `flange=True`) in the robot frame F1 for joint values
@@ -110,13 +121,20 @@ impl Robot {
     /// The robot file it was read from (`None` for the bundled IRB 5500).
     #[getter]
     fn path(&self) -> Option<String> {
-        self.file.as_ref().map(|f| f.display().to_string())
+        self.source.robot.as_ref().map(|f| f.display().to_string())
     }
 
     fn __repr__(&self) -> String {
-        match &self.file {
-            None => "basepos.Robot()".into(),
-            Some(f) => format!("basepos.Robot({:?})", f.display().to_string()),
+        let mut args = Vec::new();
+        if let Some(f) = &self.source.robot {
+            args.push(format!("{:?}", f.display().to_string()));
         }
+        if let Some(o) = &self.source.robot_overlay {
+            args.push(format!("overlay={:?}", o.display().to_string()));
+        }
+        if let Some(l) = &self.source.flange_link {
+            args.push(format!("flange_link={l:?}"));
+        }
+        format!("basepos.Robot({})", args.join(", "))
     }
 }

@@ -171,8 +171,12 @@ impl DhArm {
         // way, so that the robot still stands upright on F1.
         let s1 = if d(0).dot(&up) < 0.0 { -1.0 } else { 1.0 };
         let s3 = d(1).dot(&d(2)).signum();
-        let signs = [s1, 1.0, s3, 1.0, 1.0, s6];
-        let row_signs = [s1, 1.0, s3, 1.0, 1.0, s5b, s6];
+        // The wrist kernel bends each wrist axis less than a quarter turn from the one before
+        // (axes 4, 5, 5b, 6 at rest). Axis 5b's sign is tied to axis 5's by the mimic.
+        let s5 = (s5b * s6 * d(5).dot(&d(6))).signum();
+        let s4 = d(3).dot(&(d(4) * s5)).signum();
+        let signs = [s1, 1.0, s3, s4, s5, s6];
+        let row_signs = [s1, 1.0, s3, s4, s5, s5 * s5b, s6];
         let z: Vec<Unit<Vector3<f64>>> = (0..7)
             .map(|i| Unit::new_unchecked(d(i) * row_signs[i]))
             .collect();

@@ -293,3 +293,190 @@ fn header(tree: &Tree, chain: &ArmChain, arm: &DhArm, options: &ImportOptions) -
     );
     lines
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use basepos_kinematics::pose::{rotation_from_ypr, ypr_of};
+    use nalgebra::{Rotation3, Vector3};
+    use proptest::prelude::*;
+
+    const IRB5400: &str =
+        include_str!("../../../data/robots/urdf/abb_irb5400_support/urdf/irb5400.urdf");
+    const IRB2400: &str =
+        include_str!("../../../data/robots/urdf/abb_irb2400_support/urdf/irb2400.urdf");
+
+    fn error(text: &str, overlay: &str) -> String {
+        let options = ImportOptions {
+            overlay: Overlay::from_toml(overlay).unwrap(),
+            ..ImportOptions::default()
+        };
+        import(text, &options).expect_err("refused").to_string()
+    }
+
+    fn origin(p: &Pose) -> String {
+        let t = p.translation.vector / 1000.0;
+        let [yaw, pitch, roll] = ypr_of(&p.rotation);
+        format!(
+            "<origin xyz=\"{} {} {}\" rpy=\"{roll} {pitch} {yaw}\"/>",
+            t.x, t.y, t.z
+        )
+    }
+
+    /// The bundled IRB 5500 written as a URDF whose joint frames are its DH frames turned by
+    /// `turns` (yaw, pitch, roll each), with axis `i` flipped where `flips[i]` is -1; the
+    /// flange link is the DH flange. Returns the text.
+    fn bundled_as_urdf(turns: &[[f64; 3]; 7], flips: &[f64; 7]) -> String {
+        let model = Model::irb5500();
+        let links = model.links();
+        let names = ["j1", "j2", "j3", "j4", "j5", "j5b", "j6"];
+        let mut s = String::from("<robot name=\"irb5500\"><link name=\"base\"/>");
+        let mut previous_turn = Rotation3::identity();
+        for (i, link) in links.iter().enumerate() {
+            let turn = rotation_from_ypr(turns[i][0], turns[i][1], turns[i][2]);
+            let at_zero = link.fixed
+                * Pose::from_parts(
+                    Default::default(),
+                    Rotation3::from_matrix_unchecked(basepos_kinematics::pose::rot_z(link.offset)),
+                );
+            let joint_origin = Pose::from_parts(Default::default(), previous_turn.inverse())
+                * at_zero
+                * Pose::from_parts(Default::default(), turn);
+            let axis = turn.inverse() * (Vector3::z() * flips[i]);
+            let mimic = if i == 5 {
+                format!(
+                    "<mimic joint=\"j5\" multiplier=\"{}\"/>",
+                    -flips[4] * flips[5]
+                )
+            } else {
+                String::new()
+            };
+            s += &format!(
+                "<link name=\"l{i}\"/><joint name=\"{}\" type=\"revolute\"><parent link=\"{}\"/>\
+                 <child link=\"l{i}\"/>{}<axis xyz=\"{} {} {}\"/>\
+                 <limit lower=\"-3\" upper=\"3\" velocity=\"2\"/>{mimic}</joint>",
+                names[i],
+                if i == 0 {
+                    "base".to_string()
+                } else {
+                    format!("l{}", i - 1)
+                },
+                origin(&joint_origin),
+                axis.x,
+                axis.y,
+                axis.z
+            );
+            previous_turn = turn;
+        }
+        s += &format!(
+            "<link name=\"tool0\"/><joint name=\"f\" type=\"fixed\"><parent link=\"l6\"/>\
+             <child link=\"tool0\"/>{}</joint></robot>",
+            origin(&Pose::from_parts(
+                Default::default(),
+                previous_turn.inverse()
+            ))
+        );
+        s
+    }
+
+    #[test]
+    fn the_ros_industrial_irb5400_imports_with_its_own_lengths() {
+        let imported = import(IRB5400, &ImportOptions::default()).unwrap();
+        let rows = imported.model.dh_rows();
+        let lengths: Vec<(f64, f64)> = rows.iter().map(|r| (r.a_mm, r.d_mm)).collect();
+        let want = [(0.0, 660.0), (300.0, 0.0), (1200.0, 0.0), (186.0, 1408.3)];
+        for (got, want) in lengths.iter().zip(want) {
+            assert!(
+                (got.0 - want.0).abs() < 1e-6 && (got.1 - want.1).abs() < 1e-6,
+                "{got:?} {want:?}"
+            );
+        }
+        assert!(imported.fk_check.0 < 1e-6);
+        assert!(
+            imported
+                .toml
+                .contains("row 5b = joint5b (mimic of joint5, multiplier -1)")
+        );
+        assert_eq!(imported.model.wrist().singular_q5, vec![0.0]);
+    }
+
+    #[test]
+    fn arms_without_a_kernel_or_limits_say_what_to_do() {
+        assert!(error(IRB2400, "").contains("spherical-wrist kernel"));
+        let seven = IRB5400.replace(
+            "<mimic joint=\"joint5\" multiplier=\"-1.0\" offset=\"0\"/>",
+            "",
+        );
+        assert!(error(&seven, "").contains("7 independent moving joints"));
+        assert!(error(&seven, "").contains("[mimic] joint5b"));
+        let five = IRB5400.replace(
+            "name=\"joint4\" type=\"revolute\"",
+            "name=\"joint4\" type=\"fixed\"",
+        );
+        assert!(error(&five, "").contains("has 5 independent moving joints"));
+        let continuous = IRB5400.replace(
+            "name=\"joint2\" type=\"revolute\"",
+            "name=\"joint2\" type=\"continuous\"",
+        );
+        let e = error(&continuous, "");
+        assert!(
+            e.contains("no joint limits for joint2") && e.contains("[limits] joint2"),
+            "{e}"
+        );
+        let bad = Overlay::from_toml("[limits]\njoint2 = [-1, 2]\nbogus = 3").unwrap_err();
+        assert!(bad.to_string().contains("line 3"), "{bad}");
+        assert!(error("<robot name=\"x\"><xacro:macro/></robot>", "").contains("expand it first"));
+        assert!(error("<robot", "").starts_with("not a URDF robot"));
+        let e = error(IRB5400, "[mimic]\njoint5b = { joint = \"nope\" }");
+        assert!(e.contains("\"nope\""), "{e}");
+    }
+
+    #[test]
+    fn an_overlay_fixes_a_plain_seventh_joint_and_the_limits() {
+        let seven = IRB5400.replace(
+            "<mimic joint=\"joint5\" multiplier=\"-1.0\" offset=\"0\"/>",
+            "",
+        );
+        let overlay = "[mimic]\njoint5b = { joint = \"joint5\", multiplier = -1 }\n[limits]\njoint1 = [-100, 100]";
+        let options = ImportOptions {
+            overlay: Overlay::from_toml(overlay).unwrap(),
+            ..Default::default()
+        };
+        let a = import(&seven, &options).unwrap();
+        let b = import(IRB5400, &ImportOptions::default()).unwrap();
+        assert_eq!(a.model.dh_rows(), b.model.dh_rows());
+        assert_eq!(a.model.limits()[0].max, 100f64.to_radians());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// Whatever frames and axis directions a URDF uses for the IRB 5500, the import finds
+        /// rows whose flange is the bundled robot's.
+        #[test]
+        fn any_frame_convention_imports_to_the_same_arm(
+            turns in proptest::array::uniform7(proptest::array::uniform3(-3.0..3.0f64)),
+            flips in proptest::array::uniform7(prop_oneof![Just(1.0), Just(-1.0)]),
+            q in proptest::array::uniform6(-3.0..3.0f64),
+        ) {
+            let text = bundled_as_urdf(&turns, &flips);
+            let imported = import(&text, &ImportOptions::default()).unwrap();
+            let bundled = Model::irb5500();
+            let axis_flips = [flips[0], flips[1], flips[2], flips[3], flips[4], flips[6]];
+            let q_imported: [f64; 6] = std::array::from_fn(|i| imported_sign(&imported, i) * axis_flips[i] * q[i]);
+            let got = imported.model.flange(&Joints::from(q_imported));
+            let want = bundled.flange(&Joints::from(q));
+            let (mm, rad) = pose_distance(&got, &want);
+            prop_assert!(mm < 1e-6 && rad < 1e-9, "{mm} mm {rad} rad");
+        }
+    }
+
+    /// +1 or -1: the imported axis turns as the URDF joint, or the other way (from the header).
+    fn imported_sign(imported: &Imported, axis: usize) -> f64 {
+        let line = format!("#   q{} = -", axis + 1);
+        if imported.toml.contains(&line) {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+}

@@ -334,3 +334,113 @@ fn mimic_of(
         offset,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A URDF with links `l0..l{n}` and the given joints, each `(name, type, parent, child,
+    /// extra XML)`.
+    pub(crate) fn urdf(links: usize, joints: &[(&str, &str, &str, &str, &str)]) -> String {
+        let mut s = String::from("<robot name=\"t\">\n");
+        for l in 0..links {
+            s += &format!("<link name=\"l{l}\"/>\n");
+        }
+        for (name, kind, parent, child, extra) in joints {
+            s += &format!(
+                "<joint name=\"{name}\" type=\"{kind}\"><parent link=\"{parent}\"/>\
+                 <child link=\"{child}\"/>{extra}</joint>\n"
+            );
+        }
+        s + "</robot>\n"
+    }
+
+    fn tree_error(text: &str) -> String {
+        let robot = urdf_rs::read_from_string(text).expect("valid XML");
+        Tree::new(&robot, &HashMap::new())
+            .expect_err("a broken tree")
+            .to_string()
+    }
+
+    #[test]
+    fn broken_trees_name_what_is_wrong() {
+        let cases = [
+            (
+                urdf(
+                    3,
+                    &[
+                        ("a", "revolute", "l0", "l1", ""),
+                        ("b", "revolute", "l0", "l1", ""),
+                    ],
+                ),
+                "child of two joints",
+            ),
+            (
+                urdf(
+                    2,
+                    &[
+                        ("a", "revolute", "l0", "l1", ""),
+                        ("b", "revolute", "l1", "l0", ""),
+                    ],
+                ),
+                "loop",
+            ),
+            (urdf(3, &[("a", "revolute", "l0", "l1", "")]), "two roots"),
+            (
+                urdf(2, &[("a", "revolute", "l0", "l9", "")]),
+                "\"l9\" is not declared",
+            ),
+            (
+                urdf(2, &[("a", "revolute", "l0", "l1", "<mimic joint=\"zz\"/>")]),
+                "mimics joint \"zz\"",
+            ),
+            (
+                urdf(
+                    2,
+                    &[("a", "revolute", "l0", "l1", "<origin xyz=\"0 NaN 0\"/>")],
+                ),
+                "not a finite number",
+            ),
+            (
+                urdf(2, &[("a", "revolute", "l0", "l1", "<axis xyz=\"0 0 0\"/>")]),
+                "zero vector",
+            ),
+            (
+                urdf(2, &[("a", "floating", "l0", "l1", "")]),
+                "not a serial arm's joint",
+            ),
+            (
+                urdf(
+                    2,
+                    &[("a", "revolute", "l0", "l1", "<origin xyz=\"1e9 0 0\"/>")],
+                ),
+                "beyond",
+            ),
+        ];
+        for (text, want) in cases {
+            let e = tree_error(&text);
+            assert!(e.contains(want), "{e:?} lacks {want:?}");
+        }
+    }
+
+    #[test]
+    fn a_chain_reads_in_millimetres_with_its_limits() {
+        let text = urdf(
+            2,
+            &[(
+                "a",
+                "revolute",
+                "l0",
+                "l1",
+                "<origin xyz=\"0.1 0 0.5\" rpy=\"0 0 1.5\"/>\
+               <axis xyz=\"0 0 2\"/><limit lower=\"-1\" upper=\"2\" velocity=\"3\"/>",
+            )],
+        );
+        let tree = Tree::new(&urdf_rs::read_from_string(&text).unwrap(), &HashMap::new()).unwrap();
+        let j = &tree.joints[0];
+        assert_eq!(j.origin.translation.vector, Vector3::new(100.0, 0.0, 500.0));
+        assert_eq!(j.axis.into_inner(), Vector3::z());
+        assert_eq!((j.limits, j.velocity), (Some([-1.0, 2.0]), Some(3.0)));
+        assert_eq!((tree.root, tree.path_to(1).unwrap()), (0, vec![0]));
+    }
+}
