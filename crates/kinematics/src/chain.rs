@@ -14,24 +14,38 @@ use crate::model::{CHAIN_ROWS, DhRow, Joints, Link, Model, Turn};
 use crate::pose::{Pose, rot_z};
 
 /// The kinds of arm this crate has kernels for, found from the robot file's rows when a model
-/// is assembled. A second kind of arm is one more variant here, with its FK and IK kernels.
+/// is assembled. Both share the arm (rows 1 to 4); their wrists differ in row 5b (the file's
+/// sixth row). A third kind of arm is one more variant here, with its FK and IK kernels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Topology {
     /// The IRB 5500 family: twists 0, -90, 0, -90 degrees on rows 1 to 4 (axes 2 and 3
     /// parallel), then a coupled wrist whose rows 5 and 5b are both driven by joint 5, with
     /// gears 1 and -1, closed by the flange row on joint 6.
     CoupledWrist,
+    /// The common industrial arm (IRB 2400 and most six-axis arms): the same arm, then a
+    /// spherical wrist whose axes 4, 5 and 6 meet in one point. The file's sixth row (named
+    /// "6") is fixed: it places axis 6, about which the flange row turns by joint 6.
+    SphericalWrist,
+}
+
+/// What the robot file's sixth row is, by its name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SixthRow {
+    /// Row "5b": the coupled wrist's second row, turned by -q5.
+    CoupledRow5b,
+    /// Row "6": the fixed row to axis 6 of a spherical wrist.
+    Axis6,
 }
 
 impl Topology {
     /// The topology of these DH rows, or why no kernel fits them.
-    pub fn of(dh: &[DhRow; 6]) -> Result<Topology, String> {
+    pub fn of(dh: &[DhRow; 6], sixth: SixthRow) -> Result<Topology, String> {
         let twists = [(0, 0.0), (3, -90.0), (0, 0.0), (3, -90.0)];
         for (i, (quarters, degrees)) in twists.into_iter().enumerate() {
             if Turn::of(dh[i].alpha) != Turn::Quarters(quarters) {
                 return Err(format!(
-                    "row {} alpha_deg must be {degrees}: the only arm kernel is the IRB 5500's \
-                     (twists 0, -90, 0, -90 on rows 1 to 4)",
+                    "row {} alpha_deg must be {degrees}: the arm kernels are the IRB 5500's and \
+                     the spherical wrist's (twists 0, -90, 0, -90 on rows 1 to 4)",
                     i + 1,
                 ));
             }
@@ -42,15 +56,54 @@ impl Topology {
                     .into(),
             );
         }
-        Ok(Topology::CoupledWrist)
+        Ok(match sixth {
+            SixthRow::CoupledRow5b => Topology::CoupledWrist,
+            SixthRow::Axis6 => Topology::SphericalWrist,
+        })
     }
 
-    /// For each DH row (1, 2, 3, 4, 5, 5b): the joint (0-based) that drives it and its gear.
+    /// For each DH row (1, 2, 3, 4, 5, and 5b or 6): the joint (0-based) that drives it and
+    /// its gear (0: a fixed row).
     pub fn row_joints(self) -> [(usize, f64); 6] {
+        let sixth = match self {
+            Topology::CoupledWrist => (4, -1.0),
+            Topology::SphericalWrist => (4, 0.0),
+        };
+        [(0, 1.0), (1, 1.0), (2, 1.0), (3, 1.0), (4, 1.0), sixth]
+    }
+
+    /// The name of the robot file's sixth row.
+    pub fn sixth_row_name(self) -> &'static str {
         match self {
-            Topology::CoupledWrist => [(0, 1.0), (1, 1.0), (2, 1.0), (3, 1.0), (4, 1.0), (4, -1.0)],
+            Topology::CoupledWrist => "5b",
+            Topology::SphericalWrist => "6",
         }
     }
+}
+
+/// Distance from the wrist centre within which axes 4, 5 and 6 count as meeting, mm.
+const WRIST_CENTRE_MM: f64 = 1e-6;
+
+/// Checks that axes 4, 5 and 6 of `links` (at zero) meet in one point: frame 4's origin lies
+/// on axis 5 and on axis 6.
+pub(crate) fn check_wrist_centre(links: &[Link; CHAIN_ROWS]) -> Result<(), String> {
+    let at = |n: usize| {
+        let angles: Vec<f64> = links[..n].iter().map(|l| l.offset).collect();
+        product_at_angles(&links[..n], &angles)
+    };
+    let centre = at(4).translation.vector;
+    for (name, frame) in [("5", at(5)), ("6", at(6) * links[6].fixed)] {
+        let z = frame.rotation * Vector3::z();
+        let off = centre - frame.translation.vector;
+        let miss = (off - z * z.dot(&off)).norm();
+        if miss > WRIST_CENTRE_MM {
+            return Err(format!(
+                "axis {name} passes {miss:.3} mm from where axes 4 and 5 meet: a spherical \
+                 wrist's axes 4, 5 and 6 meet in one point"
+            ));
+        }
+    }
+    Ok(())
 }
 
 impl Link {
@@ -182,6 +235,10 @@ mod tests {
     fn another_arm_is_refused_with_the_reason() {
         let mut dh = *Model::irb5500().dh_rows();
         dh[1].alpha = 0.0;
-        assert!(Topology::of(&dh).unwrap_err().contains("row 2 alpha_deg"));
+        assert!(
+            Topology::of(&dh, SixthRow::CoupledRow5b)
+                .unwrap_err()
+                .contains("row 2 alpha_deg")
+        );
     }
 }

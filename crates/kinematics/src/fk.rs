@@ -197,7 +197,10 @@ impl Model {
             ],
         );
         let m = &self.row5b_map;
-        let r5b = (m[0] * r5.0 + m[1] * r5.1, m[2] * r5.0 + m[3] * r5.1);
+        let r5b = (
+            m[0] * r5.0 + m[1] * r5.1 + m[4],
+            m[2] * r5.0 + m[3] * r5.1 + m[5],
+        );
         [r1, r2, r3, r4, r5, r5b, r6]
     }
 

@@ -11,7 +11,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector6};
 
-use crate::chain::Topology;
+use crate::chain::{SixthRow, Topology, check_wrist_centre};
 use crate::ik::IkGeometry;
 use crate::pose::{Pose, rot_x};
 use crate::solids::Solids;
@@ -19,7 +19,7 @@ use crate::solids::Solids;
 /// Joint values q1..q6 in radians, in this model's convention (see docs/robot-file.md).
 pub type Joints = Vector6<f64>;
 
-/// Number of rows in the chain: DH rows 1, 2, 3, 4, 5, 5b and the flange row.
+/// Number of rows in the chain: DH rows 1, 2, 3, 4, 5, 5b (or 6) and the flange row.
 pub const CHAIN_ROWS: usize = 7;
 
 /// One modified-DH row as read from the robot file (millimetres, radians).
@@ -95,11 +95,15 @@ impl Turn {
     }
 }
 
-/// The map from the `(sin, cos)` of an angle `x` to those of `offset + k x` (k is 1 or -1):
-/// `sin = m[0] sx + m[1] cx`, `cos = m[2] sx + m[3] cx`; exact for quarter-turn offsets.
-fn angle_map(offset: f64, k: f64) -> [f64; 4] {
+/// The map from the `(sin, cos)` of an angle `x` to those of `offset + k x` (k is 1, -1 or 0):
+/// `sin = m[0] sx + m[1] cx + m[4]`, `cos = m[2] sx + m[3] cx + m[5]`; exact for quarter-turn
+/// offsets. With k = 0 (a fixed row) only the constants remain.
+fn angle_map(offset: f64, k: f64) -> [f64; 6] {
     let (so, co) = Turn::of(offset).sc();
-    [co * k, so, -so * k, co]
+    if k == 0.0 {
+        return [0.0, 0.0, 0.0, 0.0, so, co];
+    }
+    [co * k, so, -so * k, co, 0.0, 0.0]
 }
 
 impl Link {
@@ -284,8 +288,9 @@ pub struct Model {
     pub(crate) tool_load: Option<ToolLoad>,
     /// Collision solids, when the robot file gives them (not part of the kinematic hash).
     pub(crate) solids: Option<Solids>,
-    /// Row 5b's angle from row 5's (both driven by joint 5), as an [`angle_map`].
-    pub(crate) row5b_map: [f64; 4],
+    /// Row 5b's angle from row 5's (both driven by joint 5; constant for a spherical wrist's
+    /// fixed row 6), as an [`angle_map`].
+    pub(crate) row5b_map: [f64; 6],
 }
 
 impl Model {
@@ -298,16 +303,20 @@ impl Model {
         wrist: WristRule,
         tool: Pose,
         mount: Rotation3<f64>,
+        sixth: SixthRow,
     ) -> Result<Model, String> {
-        let topology = Topology::of(&dh)?;
+        let topology = Topology::of(&dh, sixth)?;
         let mut links = [Link::general(Pose::identity(), 5, 1.0, 0.0); CHAIN_ROWS];
         for (i, (joint, gear)) in topology.row_joints().into_iter().enumerate() {
             links[i] = Link::from_dh(&dh[i], joint, gear);
         }
         links[6] = Link::general(flange, 5, 1.0, 0.0);
-        let ik = match topology {
-            Topology::CoupledWrist => IkGeometry::new(&dh, &links)?,
-        };
+        if topology == Topology::SphericalWrist {
+            check_wrist_centre(&links)?;
+        }
+        // One seed kernel serves both wrists: the spherical wrist's offset seen from the flange
+        // is constant, so its seeds are exact at the first fixed-point step.
+        let ik = IkGeometry::new(&dh, &links)?;
         // theta5b = o5b + k5b q5 with q5 = (theta5 - o5) / k5.
         let ratio = links[5].coefficient / links[4].coefficient;
         let row5b_map = angle_map(links[5].offset - ratio * links[4].offset, ratio);
@@ -453,6 +462,11 @@ impl Model {
             h.write_f64(*s);
         }
         h.write_f64(self.wrist.margin);
+        // The coupled wrist's hash is what it was before the spherical wrist existed, so that
+        // cached maps stay valid.
+        if self.topology == Topology::SphericalWrist {
+            h.write_f64(6.0);
+        }
         h.finish()
     }
 }

@@ -7,6 +7,7 @@ use nalgebra::{Translation3, Vector3};
 use serde::Deserialize;
 use thiserror::Error;
 
+use crate::chain::SixthRow;
 use crate::model::{AxisLimits, DhRow, JointRange, Model, ToolLoad, WristRule};
 use crate::pose::{Pose, rotation_from_ypr};
 use crate::solids::{FRAME_NAMES, Solid, Solids};
@@ -164,7 +165,7 @@ struct Mount {
     ypr_deg: [f64; 3],
 }
 
-const ROW_NAMES: [&str; 6] = ["1", "2", "3", "4", "5", "5b"];
+const ROW_NAMES: [&str; 5] = ["1", "2", "3", "4", "5"];
 
 /// Largest joint-limit magnitude and span accepted, degrees (ten turns).
 pub const MAX_LIMIT_SPAN_DEG: f64 = 3600.0;
@@ -202,7 +203,7 @@ impl Model {
     /// Reads and validates a robot file's text.
     pub fn from_toml(text: &str) -> Result<Model, RobotFileError> {
         let file: RobotFile = toml::from_str(text).map_err(|e| syntax_error(text, &e))?;
-        let dh = dh_rows(&file)?;
+        let (dh, sixth) = dh_rows(&file)?;
         let flange = transform("flange", &file.flange)?;
         let tool = match &file.tool {
             Some(t) => transform("tool", &t.transform())?,
@@ -229,7 +230,7 @@ impl Model {
             .map(ToolEntry::load)
             .transpose()?
             .flatten();
-        let model = Model::assemble(file.name, dh, flange, limits, wrist, tool, mount)
+        let model = Model::assemble(file.name, dh, flange, limits, wrist, tool, mount, sixth)
             .map_err(|p| invalid("dh", p))?;
         Ok(model
             .with_axes(axes)
@@ -258,25 +259,40 @@ fn syntax_error(text: &str, e: &toml::de::Error) -> RobotFileError {
 /// larger, and the map's grid grows with the reach).
 pub const MAX_LINK_MM: f64 = 1e5;
 
-/// The six DH rows, in order and finite, with lengths within [`MAX_LINK_MM`].
-fn dh_rows(file: &RobotFile) -> Result<[DhRow; 6], RobotFileError> {
+/// The six DH rows, in order and finite, with lengths within [`MAX_LINK_MM`], and what the
+/// sixth row is (its name: "5b" for a coupled wrist, "6" for a spherical one).
+fn dh_rows(file: &RobotFile) -> Result<([DhRow; 6], SixthRow), RobotFileError> {
     if file.dh.len() != 6 {
         return Err(invalid(
             "dh",
             format!(
-                "needs the 6 rows 1, 2, 3, 4, 5, 5b in order; found {}",
+                "needs the 6 rows 1, 2, 3, 4, 5 and 5b (a coupled wrist) or 6 (a spherical \
+                 wrist) in order; found {}",
                 file.dh.len()
             ),
         ));
     }
+    let sixth = match file.dh[5].row.as_str() {
+        "5b" => SixthRow::CoupledRow5b,
+        "6" => SixthRow::Axis6,
+        other => {
+            return Err(invalid(
+                "dh[5].row",
+                format!(
+                    "expected row \"5b\" (a coupled wrist) or \"6\" (a spherical wrist), found \"{other}\""
+                ),
+            ));
+        }
+    };
     let mut dh = [DhRow {
         alpha: 0.0,
         a_mm: 0.0,
         d_mm: 0.0,
         offset: 0.0,
     }; 6];
-    for (i, (entry, name)) in file.dh.iter().zip(ROW_NAMES).enumerate() {
+    for (i, entry) in file.dh.iter().enumerate() {
         let key = format!("dh[{i}]");
+        let name = ROW_NAMES.get(i).copied().unwrap_or(entry.row.as_str());
         if entry.row != name {
             return Err(invalid(
                 format!("{key}.row"),
@@ -302,7 +318,7 @@ fn dh_rows(file: &RobotFile) -> Result<[DhRow; 6], RobotFileError> {
             offset: entry.offset_deg.to_radians(),
         };
     }
-    Ok(dh)
+    Ok((dh, sixth))
 }
 
 /// The joint limits, each finite, ordered and within the supported span.
@@ -479,7 +495,9 @@ mod tests {
         assert!(broken("q6 = [-720.0, 720.0]", "q6 = [-1e300, 1e300]").contains("not supported"));
         assert!(broken("d_mm = 436.0", "d_mm = nan").contains("dh[0]"));
         assert!(broken("margin_deg = 10.0", "margin_deg = 10.0\nbogus = 1").contains("bogus"));
-        assert!(broken("row = \"5b\"", "row = \"6\"").contains("dh[5].row"));
+        assert!(broken("row = \"5b\"", "row = \"7\"").contains("dh[5].row"));
+        // The IRB 5500's rows are no spherical wrist.
+        assert!(broken("row = \"5b\"", "row = \"6\"").contains("axes 4, 5 and 6 meet"));
         assert!(broken("d_mm = 436.0\n", "").contains("d_mm"));
         assert!(broken("q6 = [-720.0, 720.0]", "q6 = [-720.0]").contains("q6"));
         assert!(broken("frame = \"flange\"", "frame = \"6\"").contains("solid[7].frame"));

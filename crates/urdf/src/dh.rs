@@ -43,6 +43,8 @@ pub struct DhArm {
     /// The robot's base frame F1 in the URDF base link's frame (the identity unless axis 1 is
     /// not the base link's z axis).
     pub base_in_link: Pose,
+    /// Whether the wrist is spherical (the sixth row is "6", fixed) rather than coupled ("5b").
+    pub spherical: bool,
 }
 
 /// Distances below this (mm) count as zero; directions closer than this (rad) as parallel.
@@ -113,33 +115,43 @@ fn frame_on(
     })
 }
 
-/// The wrist's mimic: row 5b must turn by -q5. Returns the sign of axis 5b's z.
-fn row5b_sign(tree: &Tree, chain: &ArmChain) -> Result<f64, ImportError> {
-    let lines_order: Vec<usize> = chain
+/// Which wrist kernel the chain's moving joints fit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Wrist {
+    /// Axes 1 to 5, 5b (a mimic of 5) and 6; `row5b_sign` is the sign of axis 5b's z when
+    /// axis 5 keeps the URDF's direction.
+    Coupled { row5b_sign: f64 },
+    /// Six axes, 4, 5 and 6 meeting in one point (checked when the model is assembled).
+    Spherical,
+}
+
+/// The wrist of `chain`: six plain axes make a spherical wrist; seven with a mimic of axis 5
+/// in sixth place a coupled one, whose row 5b must turn by -q5.
+fn wrist_of(tree: &Tree, chain: &ArmChain) -> Result<Wrist, ImportError> {
+    let moving: Vec<usize> = chain
         .steps
         .iter()
         .copied()
         .filter(|&j| tree.joints[j].kind.moves())
         .collect();
-    let shape_error = || {
-        ImportError::Kernel(format!(
-            "the moving joints {} are not the coupled wrist's axes 1, 2, 3, 4, 5, 5b (a mimic of \
-             5) and 6, the one arm kernel so far (a spherical-wrist kernel is issue 23's open work)",
-            lines_order
+    if moving.len() == 6 && chain.followers.is_empty() {
+        return Ok(Wrist::Spherical);
+    }
+    let f = chain.followers.first();
+    let in_place = f.is_some_and(|f| {
+        moving.len() == 7 && chain.followers.len() == 1 && moving[5] == f.joint && f.axis == 4
+    });
+    let Some(f) = f.filter(|_| in_place) else {
+        return Err(ImportError::Kernel(format!(
+            "the moving joints {} are neither a spherical wrist's six axes nor the coupled \
+             wrist's axes 1, 2, 3, 4, 5, 5b (a mimic of 5) and 6",
+            moving
                 .iter()
                 .map(|&j| tree.joints[j].name.as_str())
                 .collect::<Vec<_>>()
                 .join(", ")
-        ))
+        )));
     };
-    if lines_order.len() != 7 || chain.followers.len() != 1 {
-        return Err(shape_error());
-    }
-    let f = chain.followers[0];
-    let in_place = lines_order[5] == f.joint && f.axis == 4 && lines_order[6] == chain.axes[5];
-    if !in_place {
-        return Err(shape_error());
-    }
     if (f.multiplier.abs() - 1.0).abs() > 1e-12 {
         return Err(ImportError::Kernel(format!(
             "joint {} mimics joint {} with multiplier {}: the coupled wrist's row 5b turns by \
@@ -148,13 +160,82 @@ fn row5b_sign(tree: &Tree, chain: &ArmChain) -> Result<f64, ImportError> {
         )));
     }
     // theta5b = const + s5b * multiplier * q5 (s5 = 1) must be const - q5.
-    Ok(-f.multiplier.signum())
+    Ok(Wrist::Coupled {
+        row5b_sign: -f.multiplier.signum(),
+    })
+}
+
+/// The signs of the axes' z (one per moving joint, in chain order) and of the six joints.
+/// Axis 1 points up (the robot stands on F1), axis 3 along axis 2; the wrist kernel bends
+/// each wrist axis less than a quarter turn from the one before at rest.
+fn axis_signs(lines: &[AxisLine], wrist: Wrist, s6: f64) -> (Vec<f64>, [f64; 6]) {
+    let d = |i: usize| lines[i].direction.into_inner();
+    let s1 = if d(0).dot(&Vector3::z()) < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    let s3 = d(1).dot(&d(2)).signum();
+    match wrist {
+        Wrist::Coupled { row5b_sign } => {
+            // Axis 5b's sign is tied to axis 5's by the mimic.
+            let s5 = (row5b_sign * s6 * d(5).dot(&d(6))).signum();
+            let s4 = d(3).dot(&(d(4) * s5)).signum();
+            (
+                vec![s1, 1.0, s3, s4, s5, s5 * row5b_sign, s6],
+                [s1, 1.0, s3, s4, s5, s6],
+            )
+        }
+        Wrist::Spherical => {
+            let s4 = d(3).dot(&(d(5) * s6)).signum();
+            (vec![s1, 1.0, s3, s4, 1.0, s6], [s1, 1.0, s3, s4, 1.0, s6])
+        }
+    }
+}
+
+/// F1: the base link's frame when axis 1 is its z axis; else on axis 1 level with the base
+/// link's origin, its x the base link's x squared to the axis (row 1 is then a turn and the
+/// shoulder height).
+fn base_frame(axis1: &AxisLine, frame1: &Frame) -> Frame {
+    let d = axis1.direction.into_inner();
+    let p = axis1.point;
+    if d.cross(&Vector3::z()).norm() < EPS && Vector3::new(p.x, p.y, 0.0).norm() < 1e-6 {
+        let o = Point3::origin();
+        return Frame {
+            origin: o,
+            x: Vector3::x_axis(),
+            z: Vector3::z_axis(),
+            next_foot: o,
+        };
+    }
+    let z1 = frame1.z;
+    let squared = |v: Vector3<f64>| Unit::try_new(v - z1.into_inner() * z1.dot(&v), 1e-6);
+    let x = squared(Vector3::x())
+        .or_else(|| squared(Vector3::y()))
+        .unwrap_or(frame1.x);
+    let origin = p - z1.into_inner() * z1.dot(&p.coords);
+    Frame {
+        origin,
+        x,
+        z: z1,
+        next_foot: origin,
+    }
+}
+
+/// The modified-DH row from frame `previous` to frame `f`.
+fn row_between(previous: &Frame, f: &Frame) -> Row {
+    Row {
+        alpha: angle_about(&previous.z, &f.z, &previous.x),
+        a_mm: (previous.next_foot - previous.origin).dot(&previous.x),
+        d_mm: (f.origin - previous.next_foot).dot(&f.z),
+        offset: angle_about(&previous.x, &f.x, &f.z),
+    }
 }
 
 impl DhArm {
-    /// The rows of `chain`, or why it does not fit the coupled-wrist kernel.
+    /// The rows of `chain`, or why it fits no wrist kernel.
     pub fn new(tree: &Tree, chain: &ArmChain) -> Result<DhArm, ImportError> {
-        let s5b = row5b_sign(tree, chain)?;
+        let wrist = wrist_of(tree, chain)?;
         let lines: Vec<AxisLine> = chain
             .axis_lines(tree, &[0.0; 6])
             .into_iter()
@@ -162,27 +243,15 @@ impl DhArm {
             .collect();
         let flange = chain.flange(tree, &[0.0; 6]);
         let kernel = |m: String| ImportError::Kernel(m);
-        let (on_axis, s6) = flange_on_axis6(&lines[6], &flange).map_err(kernel)?;
-        let d = |i: usize| lines[i].direction.into_inner();
-        let up = Vector3::z();
-        let on_base_z = d(0).cross(&up).norm() < EPS
-            && Vector3::new(lines[0].point.x, lines[0].point.y, 0.0).norm() < 1e-6;
-        // Axis 1 turns as the URDF's joint when it points up; a downward axis 1 turns the other
-        // way, so that the robot still stands upright on F1.
-        let s1 = if d(0).dot(&up) < 0.0 { -1.0 } else { 1.0 };
-        let s3 = d(1).dot(&d(2)).signum();
-        // The wrist kernel bends each wrist axis less than a quarter turn from the one before
-        // (axes 4, 5, 5b, 6 at rest). Axis 5b's sign is tied to axis 5's by the mimic.
-        let s5 = (s5b * s6 * d(5).dot(&d(6))).signum();
-        let s4 = d(3).dot(&(d(4) * s5)).signum();
-        let signs = [s1, 1.0, s3, s4, s5, s6];
-        let row_signs = [s1, 1.0, s3, s4, s5, s5 * s5b, s6];
-        let z: Vec<Unit<Vector3<f64>>> = (0..7)
-            .map(|i| Unit::new_unchecked(d(i) * row_signs[i]))
+        let last = lines.len() - 1;
+        let (on_axis, s6) = flange_on_axis6(&lines[last], &flange).map_err(kernel)?;
+        let (row_signs, signs) = axis_signs(&lines, wrist, s6);
+        let z: Vec<Unit<Vector3<f64>>> = (0..lines.len())
+            .map(|i| Unit::new_unchecked(lines[i].direction.into_inner() * row_signs[i]))
             .collect();
         let mut frames = Vec::with_capacity(7);
         let mut arrival = lines[0].point;
-        for i in 0..6 {
+        for i in 0..last {
             let f = frame_on(
                 &lines[i],
                 z[i],
@@ -195,30 +264,17 @@ impl DhArm {
             arrival = f.next_foot;
             frames.push(f);
         }
-        let base = if on_base_z {
-            Frame {
-                origin: Point3::origin(),
-                x: Vector3::x_axis(),
-                z: Vector3::z_axis(),
-                next_foot: Point3::origin(),
-            }
-        } else {
-            // F1 on axis 1 level with the base link's origin, its x the base link's x squared
-            // to the axis: row 1 is then a turn and the shoulder height.
-            let z1 = frames[0].z;
-            let squared = |v: Vector3<f64>| Unit::try_new(v - z1.into_inner() * z1.dot(&v), 1e-6);
-            let x = squared(Vector3::x())
-                .or_else(|| squared(Vector3::y()))
-                .unwrap_or(frames[0].x);
-            let p = lines[0].point;
-            let origin = p - z1.into_inner() * z1.dot(&p.coords);
-            Frame {
-                origin,
+        if wrist == Wrist::Spherical {
+            // Row 6 is fixed: frame 6 on axis 6 where the normal from axis 5 meets it.
+            let x = frames[4].x;
+            frames.push(Frame {
+                origin: arrival,
                 x,
-                z: z1,
-                next_foot: origin,
-            }
-        };
+                z: z[5],
+                next_foot: arrival,
+            });
+        }
+        let base = base_frame(&lines[0], &frames[0]);
         let mut rows = [Row {
             alpha: 0.0,
             a_mm: 0.0,
@@ -227,22 +283,16 @@ impl DhArm {
         }; 6];
         let mut previous = base;
         for (row, f) in rows.iter_mut().zip(&frames) {
-            *row = Row {
-                alpha: angle_about(&previous.z, &f.z, &previous.x),
-                a_mm: (previous.next_foot - previous.origin).dot(&previous.x),
-                d_mm: (f.origin - previous.next_foot).dot(&f.z),
-                offset: angle_about(&previous.x, &f.x, &f.z),
-            };
+            *row = row_between(&previous, f);
             previous = *f;
         }
-        let last = frame_pose(&frames[5]);
-        let base_in_link = frame_pose(&base);
         Ok(DhArm {
             rows,
-            flange: last.inverse() * on_axis,
+            flange: frame_pose(&frames[5]).inverse() * on_axis,
             flange_link: on_axis.inverse() * flange,
             signs,
-            base_in_link,
+            base_in_link: frame_pose(&base),
+            spherical: wrist == Wrist::Spherical,
         })
     }
 

@@ -220,7 +220,7 @@ fn tool(arm: &DhArm, o: &Overlay) -> Option<Pose> {
 /// How far the URDF's flange link lies from axis 6 (mm, degrees), when it is off it.
 fn flange_link_offset(arm: &DhArm) -> Option<(f64, f64)> {
     let (mm, rad) = pose_distance(&arm.flange_link, &Pose::identity());
-    (mm > 1e-9 || rad > 1e-12).then(|| (mm, rad.to_degrees()))
+    (mm > 1e-6 || rad > 1e-9).then(|| (mm, rad.to_degrees()))
 }
 
 /// Axis speeds (URDF `velocity` or the overlay) and accelerations (the overlay, else assumed

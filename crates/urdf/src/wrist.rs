@@ -12,9 +12,12 @@ pub const DEFAULT_MARGIN_DEG: f64 = 10.0;
 
 /// `|z4 x z6|` at q5 (radians): zero where axes 4 and 6 are parallel. Independent of q4, q6.
 fn misalignment(arm: &DhArm, q5: f64) -> f64 {
-    let [.., r5, r5b] = &arm.rows;
-    let t =
-        DhArm::row_pose(r5, r5.offset + q5) * DhArm::row_pose(r5b, r5b.offset - q5) * arm.flange;
+    let [.., r5, r6] = &arm.rows;
+    // Row 5b turns by -q5; a spherical wrist's row 6 is fixed.
+    let gear = if arm.spherical { 0.0 } else { -1.0 };
+    let t = DhArm::row_pose(r5, r5.offset + q5)
+        * DhArm::row_pose(r6, r6.offset + gear * q5)
+        * arm.flange;
     (t.rotation * Vector3::z()).cross(&Vector3::z()).norm()
 }
 
