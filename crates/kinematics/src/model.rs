@@ -297,13 +297,12 @@ impl Model {
     /// Builds a model from its parts; `None` for the IK geometry is computed here.
     pub(crate) fn assemble(
         name: String,
-        dh: [DhRow; 6],
+        (dh, sixth): ([DhRow; 6], SixthRow),
         flange: Pose,
         limits: [JointRange; 6],
         wrist: WristRule,
         tool: Pose,
         mount: Rotation3<f64>,
-        sixth: SixthRow,
     ) -> Result<Model, String> {
         let topology = Topology::of(&dh, sixth)?;
         let mut links = [Link::general(Pose::identity(), 5, 1.0, 0.0); CHAIN_ROWS];

@@ -203,7 +203,7 @@ impl Model {
     /// Reads and validates a robot file's text.
     pub fn from_toml(text: &str) -> Result<Model, RobotFileError> {
         let file: RobotFile = toml::from_str(text).map_err(|e| syntax_error(text, &e))?;
-        let (dh, sixth) = dh_rows(&file)?;
+        let rows = dh_rows(&file)?;
         let flange = transform("flange", &file.flange)?;
         let tool = match &file.tool {
             Some(t) => transform("tool", &t.transform())?,
@@ -230,7 +230,7 @@ impl Model {
             .map(ToolEntry::load)
             .transpose()?
             .flatten();
-        let model = Model::assemble(file.name, dh, flange, limits, wrist, tool, mount, sixth)
+        let model = Model::assemble(file.name, rows, flange, limits, wrist, tool, mount)
             .map_err(|p| invalid("dh", p))?;
         Ok(model
             .with_axes(axes)

@@ -380,6 +380,26 @@ mod tests {
     }
 
     #[test]
+    fn the_ros_industrial_irb2400_imports_as_a_spherical_wrist() {
+        let imported = import(IRB2400, &ImportOptions::default()).unwrap();
+        assert!(imported.toml.contains("row = \"6\""));
+        assert_eq!(
+            imported.model.topology(),
+            basepos_kinematics::Topology::SphericalWrist
+        );
+        let rows = imported.model.dh_rows();
+        let lengths: Vec<(f64, f64)> = rows.iter().map(|r| (r.a_mm, r.d_mm)).collect();
+        assert_eq!(
+            &lengths[..4],
+            &[(0.0, 615.0), (100.0, 0.0), (705.0, 0.0), (135.0, 755.0)]
+        );
+        assert_eq!(
+            imported.model.wrist().singular_q5,
+            vec![(-180f64).to_radians(), 0.0]
+        );
+    }
+
+    #[test]
     fn the_ros_industrial_irb5400_imports_with_its_own_lengths() {
         let imported = import(IRB5400, &ImportOptions::default()).unwrap();
         let rows = imported.model.dh_rows();
@@ -402,7 +422,19 @@ mod tests {
 
     #[test]
     fn arms_without_a_kernel_or_limits_say_what_to_do() {
-        assert!(error(IRB2400, "").contains("spherical-wrist kernel"));
+        // The IRB 2400 with its axis 5 moved off the wrist centre, and with axis 3 turned
+        // across axis 2: no kernel.
+        let offset = IRB2400.replace("xyz=\"0.497 0 0\"", "xyz=\"0.497 0.02 0\"");
+        assert!(error(&offset, "").contains("axes 4, 5 and 6 meet"));
+        let crossed = IRB2400.replace(
+            "<axis xyz=\"0 1 0\"/>\n    <limit effort=\"0\" lower=\"-1.0472\"",
+            "<axis xyz=\"0 0 1\"/>\n    <limit effort=\"0\" lower=\"-1.0472\"",
+        );
+        assert!(
+            error(&crossed, "").contains("row 3 alpha_deg must be 0"),
+            "{}",
+            error(&crossed, "")
+        );
         let seven = IRB5400.replace(
             "<mimic joint=\"joint5\" multiplier=\"-1.0\" offset=\"0\"/>",
             "",

@@ -184,8 +184,8 @@ fn joint_of(
         ),
         axis,
         // A URDF without <limit> reads as 0..0: no usable limits.
-        limits: (lim.upper > lim.lower).then(|| [lim.lower * scale, lim.upper * scale]),
-        velocity: (lim.velocity > 0.0).then(|| lim.velocity * scale),
+        limits: (lim.upper > lim.lower).then_some([lim.lower * scale, lim.upper * scale]),
+        velocity: (lim.velocity > 0.0).then_some(lim.velocity * scale),
         mimic: None,
         parent: link(&j.parent.link, "parent")?,
         child: link(&j.child.link, "child")?,

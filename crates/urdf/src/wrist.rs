@@ -1,5 +1,8 @@
 //! The wrist-singularity rule of an imported arm (method section 4): the values of q5 at which
-//! axis 6 lines up with axis 4, so that the two turn the flange alike, found from the rows.
+//! the wrist's three rotation axes (axis 4, joint 5's effective axis, axis 6) lie in one plane,
+//! so that the wrist loses a direction, found from the rows. A spherical wrist is singular
+//! where axes 4 and 6 line up (q5 = 0 and 180 degrees); a coupled wrist there and where its
+//! bend is largest (q5 = 180 degrees for the IRB 5500's).
 
 use nalgebra::Vector3;
 
@@ -10,19 +13,22 @@ use crate::overlay::Overlay;
 /// IRB 5500's).
 pub const DEFAULT_MARGIN_DEG: f64 = 10.0;
 
-/// `|z4 x z6|` at q5 (radians): zero where axes 4 and 6 are parallel. Independent of q4, q6.
+/// `|det[z4, w5, z6]|` at q5 (radians), in frame 4: zero where the wrist is singular. Joint 5
+/// turns row 5 and, through its gear, row 5b: its effective axis is `w5 = z5 + gear z5b`.
+/// Independent of q4 (which turns all three) and q6 (which turns about z6).
 fn misalignment(arm: &DhArm, q5: f64) -> f64 {
     let [.., r5, r6] = &arm.rows;
     // Row 5b turns by -q5; a spherical wrist's row 6 is fixed.
     let gear = if arm.spherical { 0.0 } else { -1.0 };
-    let t = DhArm::row_pose(r5, r5.offset + q5)
-        * DhArm::row_pose(r6, r6.offset + gear * q5)
-        * arm.flange;
-    (t.rotation * Vector3::z()).cross(&Vector3::z()).norm()
+    let t5 = DhArm::row_pose(r5, r5.offset + q5);
+    let t6 = t5 * DhArm::row_pose(r6, r6.offset + gear * q5);
+    let z = Vector3::z();
+    let w5 = t5.rotation * z + t6.rotation * z * gear;
+    let z6 = (t6 * arm.flange).rotation * z;
+    z.dot(&w5.cross(&z6)).abs()
 }
 
-/// A local minimum of the misalignment below this (the sine of the angle between axes 4 and
-/// 6) is a singular value: URDFs round their angles (the ROS-Industrial IRB 5400 gives its wrist
+/// A local minimum of the misalignment below this is a singular value: URDFs round their angles (the ROS-Industrial IRB 5400 gives its wrist
 /// tilts as 0.6109 and 1.2217 rad, which leave axis 6 off axis 4 by 1e-4 rad at q5 = 0).
 const NEAR_SINGULAR: f64 = 1e-3;
 
@@ -51,12 +57,15 @@ fn singular_q5_deg(arm: &DhArm) -> Vec<f64> {
         }
         let q = 0.5 * (lo + hi);
         let deg = (basepos_kinematics::wrap_angle(q).to_degrees() * 1e6).round() / 1e6;
+        // Half a turn either way is one value: 180.
+        let deg = if deg <= -180.0 + 1e-6 { 180.0 } else { deg };
         if misalignment(arm, q) < NEAR_SINGULAR
             && !found.iter().any(|&d: &f64| (d - deg).abs() < 1e-3)
         {
             found.push(deg);
         }
     }
+    found.sort_by(f64::total_cmp);
     found
 }
 
@@ -73,8 +82,8 @@ pub fn rule(arm: &DhArm, overlay: &Overlay) -> (Vec<f64>, f64, String) {
             singular_q5_deg(arm),
             DEFAULT_MARGIN_DEG,
             format!(
-                "Wrist rule: the q5 values where axes 4 and 6 line up, from the rows; the margin \
-                 is the bundled IRB 5500's {DEFAULT_MARGIN_DEG} degrees."
+                "Wrist rule: the q5 values where the wrist's axes lie in one plane, from the \
+                 rows; the margin is the bundled IRB 5500's {DEFAULT_MARGIN_DEG} degrees."
             ),
         ),
     }

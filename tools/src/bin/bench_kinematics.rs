@@ -1,7 +1,9 @@
 //! Single-thread micro-benchmark of the kinematics (issue: FK, FK + Jacobian, tracking IK from a
-//! seed within 2 degrees per joint, all-branches IK). Prints the median over 21 batches.
+//! seed within 2 degrees per joint, all-branches IK by the closed-form seeds and by 64-start
+//! Newton). Prints the median over 21 batches.
 //!
-//! Run: `cargo run --release -p basepos-tools --bin bench-kinematics`
+//! Run: `cargo run --release -p basepos-tools --bin bench-kinematics [ROBOT.toml]` (default: the
+//! bundled IRB 5500; a URDF is imported to a robot file first with `basepos robot import`).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -24,7 +26,13 @@ fn median_ns(batches: usize, per_batch: usize, mut f: impl FnMut(usize)) -> f64 
 }
 
 fn main() {
-    let model = Model::irb5500();
+    let model = match std::env::args().nth(1) {
+        None => Model::irb5500(),
+        Some(path) => {
+            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+            Model::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+        }
+    };
     let mut rng = SplitMix64(42);
     let n = 4096;
     let configs: Vec<Joints> = (0..n).map(|_| model.random_admissible(&mut rng)).collect();
@@ -61,6 +69,14 @@ fn main() {
             .as_slice()
             .len();
     });
+    let starts = model.spread_starts(64);
+    let mut numeric_solutions = 0usize;
+    let numeric = median_ns(21, 200, |i| {
+        numeric_solutions += model
+            .ik_all_numeric(black_box(&targets[i % n]), &starts, &mut data)
+            .len();
+    });
+    println!("robot: {} ({:?})", model.name(), model.topology());
     println!(
         "machine: {} threads available; single-thread medians of 21 batches",
         std::thread::available_parallelism().map_or(1, |p| p.get())
@@ -77,5 +93,10 @@ fn main() {
         "ik all branches           {:8.2} us   mean solutions {:.2}",
         all / 1000.0,
         total_solutions as f64 / (21.0 * 2000.0)
+    );
+    println!(
+        "ik all, 64-start Newton   {:8.2} us   mean solutions {:.2}",
+        numeric / 1000.0,
+        numeric_solutions as f64 / (21.0 * 200.0)
     );
 }

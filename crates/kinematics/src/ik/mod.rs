@@ -12,6 +12,7 @@
 //! Both return only converged solutions: positions within 1e-5 mm and orientations within
 //! 1e-8 rad, a hundred times inside the tolerances of method section 1.
 
+mod numeric;
 mod roll;
 mod seed;
 

@@ -1,0 +1,311 @@
+//! End-to-end tests of URDF robots (docs/urdf.md): `basepos robot import`, `--robot FILE.urdf`
+//! on the public ROS-Industrial IRB 5400 and IRB 2400, and the errors of broken URDFs.
+
+mod util;
+use nalgebra::{Isometry3, Rotation3, Translation3, Unit, Vector3};
+use util::*;
+
+const IRB5400: &str = "data/robots/urdf/abb_irb5400_support/urdf/irb5400.urdf";
+const IRB2400: &str = "data/robots/urdf/abb_irb2400_support/urdf/irb2400.urdf";
+const SCENARIO1: &str = "data/paths/scenario1_flat_1800.csv";
+
+fn three(s: Option<&str>) -> [f64; 3] {
+    let v: Vec<f64> = s
+        .unwrap_or("0 0 0")
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    [v[0], v[1], v[2]]
+}
+
+/// The URDF's joints on the way to `tool0`, parsed here with roxmltree (none of the planner's
+/// code): origin (mm), axis, and the joint it mimics with its multiplier.
+struct UrdfJoint {
+    origin: Isometry3<f64>,
+    axis: Option<Unit<Vector3<f64>>>,
+    name: String,
+    mimic: Option<(String, f64)>,
+}
+
+fn urdf_chain(text: &str) -> Vec<UrdfJoint> {
+    let doc = roxmltree::Document::parse(text).unwrap();
+    let joints: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("joint"))
+        .collect();
+    let child = |j: &roxmltree::Node| {
+        j.children()
+            .find(|c| c.has_tag_name("child"))
+            .unwrap()
+            .attribute("link")
+            .unwrap()
+            .to_string()
+    };
+    let parent = |j: &roxmltree::Node| {
+        j.children()
+            .find(|c| c.has_tag_name("parent"))
+            .unwrap()
+            .attribute("link")
+            .unwrap()
+            .to_string()
+    };
+    let mut chain = Vec::new();
+    let mut link = "tool0".to_string();
+    while let Some(j) = joints.iter().find(|j| child(j) == link) {
+        let origin = j.children().find(|c| c.has_tag_name("origin"));
+        let [x, y, z] = three(origin.and_then(|o| o.attribute("xyz")));
+        let [r, p, w] = three(origin.and_then(|o| o.attribute("rpy")));
+        let moving = j.attribute("type") != Some("fixed");
+        let axis = j
+            .children()
+            .find(|c| c.has_tag_name("axis"))
+            .map(|a| three(a.attribute("xyz")));
+        let mimic = j.children().find(|c| c.has_tag_name("mimic")).map(|m| {
+            (
+                m.attribute("joint").unwrap().to_string(),
+                m.attribute("multiplier")
+                    .map_or(1.0, |v| v.parse().unwrap()),
+            )
+        });
+        chain.push(UrdfJoint {
+            origin: Isometry3::from_parts(
+                Translation3::new(x * 1000.0, y * 1000.0, z * 1000.0),
+                Rotation3::from_euler_angles(r, p, w).into(),
+            ),
+            axis: moving
+                .then(|| Unit::new_normalize(Vector3::from(axis.unwrap_or([1.0, 0.0, 0.0])))),
+            name: j.attribute("name").unwrap().to_string(),
+            mimic,
+        });
+        link = parent(j);
+    }
+    chain.reverse();
+    chain
+}
+
+/// tool0 in base_link (mm) for the six axes' values `q_deg`, from the URDF's own origins.
+fn urdf_fk(chain: &[UrdfJoint], q_deg: &[f64]) -> Isometry3<f64> {
+    let names: Vec<&str> = chain
+        .iter()
+        .filter(|j| j.axis.is_some() && j.mimic.is_none())
+        .map(|j| j.name.as_str())
+        .collect();
+    let value = |j: &UrdfJoint| match &j.mimic {
+        Some((leader, k)) => {
+            k * q_deg[names.iter().position(|n| n == leader).unwrap()].to_radians()
+        }
+        None => q_deg[names.iter().position(|n| *n == j.name).unwrap()].to_radians(),
+    };
+    chain
+        .iter()
+        .fold(Isometry3::identity(), |t, j| match j.axis {
+            Some(axis) => {
+                t * j.origin
+                    * Isometry3::from_parts(
+                        Translation3::identity(),
+                        Rotation3::from_axis_angle(&axis, value(j)).into(),
+                    )
+            }
+            None => t * j.origin,
+        })
+}
+
+#[test]
+fn the_irb5400_tracks_meet_the_gun_poses_by_the_urdfs_own_kinematics() {
+    let joints = test_dir().join("irb5400_joints.csv");
+    let plan = json(&basepos(&[
+        "plan",
+        &repo(SCENARIO1),
+        "--robot",
+        &repo(IRB5400),
+        "--no-map",
+        "--format",
+        "json",
+        "--joints-out",
+        joints.to_str().unwrap(),
+    ]));
+    let base: Vec<f64> = plan["best"]["position_mm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let base = Isometry3::translation(base[0], base[1], base[2]);
+    let chain = urdf_chain(&std::fs::read_to_string(repo(IRB5400)).unwrap());
+    let track = std::fs::read_to_string(&joints).unwrap();
+    let path = std::fs::read_to_string(repo(SCENARIO1)).unwrap();
+    let poses: Vec<Vec<f64>> = path
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let rows: Vec<Vec<f64>> = track
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), poses.len());
+    for (row, p) in rows.iter().zip(&poses) {
+        // The gun pose of method section 2: 250 mm out along the normal, z turned inward.
+        let surface =
+            Rotation3::from_euler_angles(p[5].to_radians(), p[4].to_radians(), p[3].to_radians());
+        let gun_at = Vector3::new(p[0], p[1], p[2]) + surface * Vector3::z() * 250.0;
+        let gun_rot =
+            surface * Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+        let tcp = base * urdf_fk(&chain, &row[2..8]) * Isometry3::translation(0.0, 0.0, 250.0);
+        assert!(
+            (tcp.translation.vector - gun_at).norm() < 1e-3,
+            "pose {}",
+            row[1]
+        );
+        assert!(
+            (tcp.rotation.to_rotation_matrix().matrix() - gun_rot.matrix()).amax() < 1e-6,
+            "pose {}",
+            row[1]
+        );
+    }
+}
+
+#[test]
+fn an_imported_robot_file_plans_as_its_urdf_does() {
+    let out = test_dir().join("irb5400.toml");
+    let o = basepos(&[
+        "robot",
+        "import",
+        &repo(IRB5400),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let file = std::fs::read_to_string(&out).unwrap();
+    assert!(file.contains("#   q1 = joint1") && file.contains("row 5b = joint5b (mimic of joint5"));
+    let plan = |robot: &str| {
+        let v = json(&basepos(&[
+            "plan",
+            &repo(SCENARIO1),
+            "--robot",
+            robot,
+            "--no-map",
+            "--format",
+            "json",
+        ]));
+        (v["best"].clone(), v["counts"].clone(), v["ranking"].clone())
+    };
+    let (from_file, from_urdf) = (plan(out.to_str().unwrap()), plan(&repo(IRB5400)));
+    assert_eq!(from_file, from_urdf);
+    assert!(from_urdf.1["feasible"].as_u64().unwrap() >= 1);
+}
+
+#[test]
+fn the_irb2400_plans_with_its_spherical_wrist() {
+    let v = json(&basepos(&[
+        "plan",
+        &repo("data/paths/door_panel_1200x800.csv"),
+        "--robot",
+        &repo(IRB2400),
+        "--no-map",
+        "--format",
+        "json",
+    ]));
+    assert!(
+        v["counts"]["feasible"].as_u64().unwrap() > 100,
+        "{}",
+        v["counts"]
+    );
+}
+
+#[test]
+fn broken_urdfs_exit_2_and_say_what_is_wrong() {
+    let good = std::fs::read_to_string(repo(IRB5400)).unwrap();
+    let broken = |name: &str, from: &str, to: &str| {
+        assert!(good.contains(from), "{from}");
+        tmp(name, &good.replacen(from, to, 1))
+    };
+    let cases = [
+        (
+            broken(
+                "loop.urdf",
+                "<child link=\"link_2\"/>",
+                "<child link=\"link_1\"/>",
+            ),
+            "child of two joints",
+        ),
+        (
+            broken(
+                "roots.urdf",
+                "<link name=\"base\"/>",
+                "<link name=\"base\"/><link name=\"stray\"/>",
+            ),
+            "two roots",
+        ),
+        (
+            broken(
+                "missing.urdf",
+                "<child link=\"link_3\"/>",
+                "<child link=\"link_33\"/>",
+            ),
+            "\"link_33\" is not declared",
+        ),
+        (
+            broken(
+                "mimic.urdf",
+                "<mimic joint=\"joint5\"",
+                "<mimic joint=\"joint55\"",
+            ),
+            "mimics joint \"joint55\"",
+        ),
+        (
+            broken(
+                "five.urdf",
+                "name=\"joint2\" type=\"revolute\"",
+                "name=\"joint2\" type=\"fixed\"",
+            ),
+            "5 independent moving joints",
+        ),
+        (
+            broken(
+                "seven.urdf",
+                "<mimic joint=\"joint5\" multiplier=\"-1.0\" offset=\"0\"/>",
+                "",
+            ),
+            "[mimic] joint5b",
+        ),
+        (
+            broken("nan.urdf", "xyz=\"0 0 1.200\"", "xyz=\"0 NaN 1.200\""),
+            "not a finite number",
+        ),
+        (
+            test_dir()
+                .join("absent.urdf")
+                .to_string_lossy()
+                .into_owned(),
+            "absent.urdf",
+        ),
+        (
+            tmp(
+                "macro.urdf",
+                "<robot name=\"r\"><xacro:include filename=\"x\"/></robot>",
+            ),
+            "expand it first",
+        ),
+    ];
+    for (file, want) in cases {
+        let o = basepos(&["plan", &repo(SCENARIO1), "--robot", &file, "--no-map"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{file}: {err}");
+        assert!(err.contains(want) && err.contains(&file), "{file}: {err}");
+    }
+    let o = basepos(&[
+        "robot",
+        "fk",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "--robot-overlay",
+        "x.toml",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
