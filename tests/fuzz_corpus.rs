@@ -62,6 +62,32 @@ fn robot_file_inputs() {
     }
 }
 
+/// A URDF input, optionally followed by a NUL byte and an overlay.
+#[test]
+fn urdf_reader_inputs() {
+    for (path, bytes) in inputs("urdf_reader") {
+        let (urdf, overlay) = match bytes.iter().position(|&b| b == 0) {
+            Some(i) => (&bytes[..i], &bytes[i + 1..]),
+            None => (&bytes[..], &[][..]),
+        };
+        let (Ok(urdf), Ok(overlay)) = (std::str::from_utf8(urdf), std::str::from_utf8(overlay))
+        else {
+            continue;
+        };
+        let Ok(overlay) = basepos_urdf::overlay::Overlay::from_toml(overlay) else {
+            continue;
+        };
+        let options = basepos_urdf::ImportOptions {
+            overlay,
+            ..Default::default()
+        };
+        let r = basepos_urdf::import(urdf, &options);
+        if path.components().any(|c| c.as_os_str() == "seeds") {
+            assert!(r.is_ok(), "{}: {:?}", path.display(), r.err());
+        }
+    }
+}
+
 #[test]
 fn map_open_inputs() {
     for (path, bytes) in inputs("map_open") {

@@ -349,3 +349,30 @@ fn flange_on_axis6(axis6: &AxisLine, flange: &Pose) -> Result<(Pose, f64), Strin
         sign,
     ))
 }
+
+/// The DH lengths of a chain of axis lines that no kernel needs to fit (a CAD export's
+/// partial chain, for comparison): for each pair of consecutive axes, their twist (radians,
+/// unsigned), the length of their common normal (mm), and the distance along the second axis
+/// from this normal's foot to the next normal's (mm; the last is 0). Parallel axes take the
+/// normal through the previous foot.
+pub fn line_lengths(lines: &[AxisLine]) -> Vec<(f64, f64, f64)> {
+    let mut out: Vec<(f64, f64, f64)> = Vec::new();
+    let mut arrival = lines.first().map_or(Point3::origin(), |l| l.point);
+    let mut feet = Vec::new();
+    for pair in lines.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let (on_a, on_b) = normal_feet(a, b).unwrap_or_else(|| {
+            let d = b.direction.into_inner();
+            (arrival, b.point + d * d.dot(&(arrival - b.point)))
+        });
+        let twist = a.direction.dot(&b.direction).clamp(-1.0, 1.0).acos();
+        out.push((twist, (on_b - on_a).norm(), 0.0));
+        feet.push((on_a, on_b));
+        arrival = on_b;
+    }
+    for i in 1..feet.len() {
+        let dir = lines[i].direction.into_inner();
+        out[i - 1].2 = (feet[i].0 - feet[i - 1].1).dot(&dir).abs();
+    }
+    out
+}

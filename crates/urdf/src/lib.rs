@@ -201,20 +201,26 @@ fn sections(
         axes: axes(tree, chain, o),
         wrist: wrist::rule(arm, o),
         tool: tool(arm, o),
+        tool_source: match &o.tool {
+            Some(_) => "Tool from the overlay, on the URDF's flange link.",
+            None => "No tool in the overlay: the default gun, 250 mm along the flange's z axis.",
+        },
         mount: Pose::from_parts(Default::default(), arm.base_in_link.rotation),
     })
 }
 
-/// The TCP in our flange frame: the overlay's tool on the URDF's flange link.
-fn tool(arm: &DhArm, o: &Overlay) -> Option<Pose> {
-    let given = o.tool.as_ref().map(|t| {
-        let [y, p, r] = t.ypr_deg.map(f64::to_radians);
-        pose_from_xyz_ypr(t.translation_mm, [y, p, r])
-    });
-    match (given, flange_link_offset(arm)) {
-        (None, None) => None,
-        (tool, _) => Some(arm.flange_link * tool.unwrap_or_else(Pose::identity)),
-    }
+/// The gun a robot file without `[tool]` carries (docs/robot-file.md): 250 mm along the
+/// flange's z axis.
+const DEFAULT_GUN_MM: f64 = 250.0;
+
+/// The TCP in our flange frame: the overlay's tool (else the default gun) on the URDF's
+/// flange link.
+fn tool(arm: &DhArm, o: &Overlay) -> Pose {
+    let given = match &o.tool {
+        Some(t) => pose_from_xyz_ypr(t.translation_mm, t.ypr_deg.map(f64::to_radians)),
+        None => pose_from_xyz_ypr([0.0, 0.0, DEFAULT_GUN_MM], [0.0; 3]),
+    };
+    arm.flange_link * given
 }
 
 /// How far the URDF's flange link lies from axis 6 (mm, degrees), when it is off it.
@@ -395,7 +401,7 @@ mod tests {
         );
         assert_eq!(
             imported.model.wrist().singular_q5,
-            vec![(-180f64).to_radians(), 0.0]
+            vec![0.0, 180f64.to_radians()]
         );
     }
 
@@ -417,7 +423,11 @@ mod tests {
                 .toml
                 .contains("row 5b = joint5b (mimic of joint5, multiplier -1)")
         );
-        assert_eq!(imported.model.wrist().singular_q5, vec![0.0]);
+        // Aligned axes 4 and 6, and the coupled wrist's largest bend.
+        assert_eq!(
+            imported.model.wrist().singular_q5,
+            vec![0.0, 180f64.to_radians()]
+        );
     }
 
     #[test]

@@ -19,8 +19,10 @@ pub struct Sections {
     pub axes: Option<([f64; 6], [f64; 6], String)>,
     /// Singular q5 values and the margin, degrees, and where they came from.
     pub wrist: (Vec<f64>, f64, String),
-    /// The tool in the flange frame, when given.
-    pub tool: Option<Pose>,
+    /// The tool (TCP) in the flange frame.
+    pub tool: Pose,
+    /// Where the tool came from.
+    pub tool_source: &'static str,
     /// F1 relative to the cell frame: the base link's upright orientation.
     pub mount: Pose,
 }
@@ -71,9 +73,8 @@ pub fn write(arm: &DhArm, s: &Sections) -> String {
         );
     }
     transform(&mut out, "flange", &arm.flange);
-    if let Some(tool) = &s.tool {
-        transform(&mut out, "tool", tool);
-    }
+    let _ = writeln!(out, "# {}", s.tool_source);
+    transform(&mut out, "tool", &s.tool);
     out.push_str("[limits]\n");
     for (i, l) in s.limits_deg.iter().enumerate() {
         let _ = writeln!(out, "q{} = {}", i + 1, list(l));

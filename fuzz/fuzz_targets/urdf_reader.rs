@@ -1,0 +1,25 @@
+//! The URDF importer must reject bad input (XML, tree, chain, overlay) with an error, never
+//! panic; an imported robot must evaluate FK and IK without panicking. The input is a URDF,
+//! optionally followed by a NUL byte and an overlay (TOML).
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let (urdf, overlay) = match data.iter().position(|&b| b == 0) {
+        Some(i) => (&data[..i], &data[i + 1..]),
+        None => (data, &[][..]),
+    };
+    let (Ok(urdf), Ok(overlay)) = (std::str::from_utf8(urdf), std::str::from_utf8(overlay)) else {
+        return;
+    };
+    let Ok(overlay) = basepos_urdf::overlay::Overlay::from_toml(overlay) else {
+        return;
+    };
+    let options = basepos_urdf::ImportOptions { overlay, ..Default::default() };
+    if let Ok(imported) = basepos_urdf::import(urdf, &options) {
+        let q = basepos_kinematics::Joints::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
+        let pose = imported.model.flange(&q);
+        let mut data = basepos_kinematics::Data::default();
+        let _ = imported.model.ik_all(&pose, &mut data);
+    }
+});
