@@ -309,3 +309,135 @@ fn broken_urdfs_exit_2_and_say_what_is_wrong() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn link_meshes_become_capsules_that_plans_among_parts_check() {
+    let out = test_dir().join("irb5400_meshes.toml");
+    let o = basepos(&[
+        "robot",
+        "import",
+        &repo(IRB5400),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let file = std::fs::read_to_string(&out).unwrap();
+    // One capsule per link with collision geometry, in the frame it rides in.
+    for (link, frame) in [
+        ("base_link", "base"),
+        ("link_1", "1"),
+        ("link_3", "3"),
+        ("link_5b", "5b"),
+        ("link_6", "flange"),
+    ] {
+        assert!(
+            file.contains(&format!("name = \"{link}\"\nframe = \"{frame}\"")),
+            "{link}"
+        );
+    }
+    assert!(
+        file.contains("[\"link_1\", \"link_3\"]") && !file.contains("[\"link_1\", \"link_2\"]")
+    );
+    let (path, plate) = (repo(SCENARIO1), repo("data/parts/scenario1_plate.stl"));
+    let plan = |extra: &[&str]| {
+        let mut args = vec![
+            "plan", &path, "--no-map", "--format", "json", "--part", &plate,
+        ];
+        args.extend(extra);
+        json(&basepos(&args))["counts"].clone()
+    };
+    let with_meshes = plan(&["--robot", out.to_str().unwrap()]);
+    assert!(
+        with_meshes["collision"].as_u64().unwrap() > 0,
+        "{with_meshes}"
+    );
+    // Without meshes the robot has no solids, which a plan among parts needs.
+    let o = basepos(&[
+        "plan",
+        &repo(SCENARIO1),
+        "--no-map",
+        "--robot",
+        &repo(IRB5400),
+        "--no-robot-meshes",
+        "--part",
+        &repo("data/parts/scenario1_plate.stl"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no collision solids"));
+}
+
+#[test]
+fn a_missing_or_unreadable_link_mesh_is_an_error_with_the_way_out() {
+    // The URDF copied away from its package folder: package:// resolves nowhere.
+    let lone = tmp(
+        "lone_irb5400.urdf",
+        &std::fs::read_to_string(repo(IRB5400)).unwrap(),
+    );
+    let o = basepos(&[
+        "robot", "fk", "0", "0", "0", "0", "0", "0", "--robot", &lone,
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("link base_link")
+            && err.contains("--urdf-packages")
+            && err.contains("--no-robot-meshes"),
+        "{err}"
+    );
+    // Found again through --urdf-packages, or skipped with --no-robot-meshes.
+    let packages = repo("data/robots/urdf");
+    let o = basepos(&[
+        "robot",
+        "fk",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "--robot",
+        &lone,
+        "--urdf-packages",
+        &packages,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = basepos(&[
+        "robot",
+        "fk",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "--robot",
+        &lone,
+        "--no-robot-meshes",
+    ]);
+    assert!(o.status.success());
+    let dae = tmp(
+        "dae_irb5400.urdf",
+        &std::fs::read_to_string(repo(IRB5400))
+            .unwrap()
+            .replace("collision/base_link.stl", "collision/base_link.dae"),
+    );
+    let o = basepos(&[
+        "robot",
+        "fk",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "--robot",
+        &dae,
+        "--urdf-packages",
+        &packages,
+    ]);
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("only STL and OBJ"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

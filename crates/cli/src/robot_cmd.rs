@@ -56,6 +56,12 @@ pub enum RobotCommand {
         /// The flange link (default: the end of the longest chain).
         #[arg(long, value_name = "LINK")]
         flange_link: Option<String>,
+        /// A folder holding the packages its `package://` meshes name (repeatable).
+        #[arg(long, value_name = "DIR")]
+        urdf_packages: Vec<PathBuf>,
+        /// Read no link meshes: the robot file gets no collision solids.
+        #[arg(long)]
+        no_robot_meshes: bool,
     },
 }
 
@@ -109,11 +115,15 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
             out,
             robot_overlay,
             flange_link,
+            urdf_packages,
+            no_robot_meshes,
         } => {
             let source = RobotSource {
                 robot: Some(urdf),
                 robot_overlay,
                 flange_link,
+                urdf_packages,
+                no_robot_meshes,
             };
             run_import(source, &out)?;
         }

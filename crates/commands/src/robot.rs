@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use basepos_kinematics::Model;
 pub use basepos_urdf::FK_CHECKS;
+use basepos_urdf::link_solids::MeshSearch;
 use basepos_urdf::overlay::Overlay;
 use basepos_urdf::{ImportOptions, Imported};
 use clap::Args;
@@ -24,6 +25,13 @@ pub struct RobotSource {
     /// With a URDF robot: the flange link (default: the end of the longest chain).
     #[arg(long, value_name = "LINK", requires = "robot")]
     pub flange_link: Option<String>,
+    /// With a URDF robot: a folder holding the packages its `package://NAME/...` meshes name
+    /// (repeatable; the URDF's folder and its parents are searched first).
+    #[arg(long, value_name = "DIR", requires = "robot")]
+    pub urdf_packages: Vec<PathBuf>,
+    /// With a URDF robot: read no link meshes (the robot then has no collision solids).
+    #[arg(long, requires = "robot")]
+    pub no_robot_meshes: bool,
 }
 
 impl RobotSource {
@@ -47,6 +55,12 @@ impl RobotSource {
         if let Some(f) = &self.flange_link {
             words.push(format!("--flange-link={f}"));
         }
+        for d in &self.urdf_packages {
+            words.push(format!("--urdf-packages={}", d.display()));
+        }
+        if self.no_robot_meshes {
+            words.push("--no-robot-meshes".into());
+        }
         words
     }
 }
@@ -69,10 +83,15 @@ pub fn import_urdf(source: &RobotSource) -> Result<Imported> {
         }
         None => Overlay::default(),
     };
+    let meshes = (!source.no_robot_meshes).then(|| MeshSearch {
+        urdf_dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+        packages: source.urdf_packages.clone(),
+    });
     let options = ImportOptions {
         overlay,
         flange_link: source.flange_link.clone(),
         source: path.display().to_string(),
+        meshes,
     };
     basepos_urdf::import(&text, &options).with_context(|| format!("{}", path.display()))
 }

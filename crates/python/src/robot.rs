@@ -66,6 +66,7 @@ impl Robot {
             robot: path,
             robot_overlay: overlay,
             flange_link,
+            ..RobotSource::default()
         };
         let model = py.detach(|| load_robot(&source)).map_err(to_py)?;
         Ok(Robot { source, model })

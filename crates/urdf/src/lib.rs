@@ -8,6 +8,7 @@
 
 pub mod chain;
 pub mod dh;
+pub mod link_solids;
 pub mod overlay;
 pub mod robot_toml;
 pub mod tree;
@@ -53,6 +54,9 @@ pub struct ImportOptions {
     pub flange_link: Option<String>,
     /// How to name the source in the robot file's header (its path).
     pub source: String,
+    /// Where the link meshes are looked for; `None` reads no collision geometry
+    /// (`--no-robot-meshes`).
+    pub meshes: Option<link_solids::MeshSearch>,
 }
 
 /// An imported robot: its robot file, the model read back from it, and the FK check.
@@ -104,10 +108,24 @@ pub fn import(text: &str, options: &ImportOptions) -> Result<Imported, ImportErr
         .or(overlay.flange_link.as_deref());
     let chain = ArmChain::new(&tree, overlay.base_link.as_deref(), flange)?;
     let arm = DhArm::new(&tree, &chain)?;
-    let sections = sections(&tree, &chain, &arm, options)?;
-    let toml = robot_toml::write(&arm, &sections);
-    let model = Model::from_toml(&toml)
-        .map_err(|e| ImportError::Kernel(format!("the rows do not make a robot file: {e}")))?;
+    let mut sections = sections(&tree, &chain, &arm, options)?;
+    let read = |toml: &str| {
+        Model::from_toml(toml)
+            .map_err(|e| ImportError::Kernel(format!("the rows do not make a robot file: {e}")))
+    };
+    let mut toml = robot_toml::write(&arm, &sections);
+    let mut model = read(&toml)?;
+    if let Some(search) = &options.meshes {
+        let (capsules, skipped) =
+            link_solids::link_capsules(&robot, &tree, &chain, &arm, &model, search)?;
+        if !capsules.is_empty() {
+            sections.self_pairs = link_solids::self_pairs(&capsules, &model);
+            sections.solids = capsules;
+            sections.skipped_links = skipped;
+            toml = robot_toml::write(&arm, &sections);
+            model = read(&toml)?;
+        }
+    }
     let fk_check = fk_check(&tree, &chain, &arm, &model);
     if fk_check.0 > 1e-6 || fk_check.1 > 1e-9 {
         return Err(ImportError::Kernel(format!(
@@ -200,6 +218,9 @@ fn sections(
         limits_deg,
         axes: axes(tree, chain, o),
         wrist: wrist::rule(arm, o),
+        solids: Vec::new(),
+        self_pairs: Vec::new(),
+        skipped_links: Vec::new(),
         tool: tool(arm, o),
         tool_source: match &o.tool {
             Some(_) => "Tool from the overlay, on the URDF's flange link.",

@@ -6,6 +6,7 @@ use std::fmt::Write;
 use basepos_kinematics::pose::{Pose, ypr_of};
 
 use crate::dh::DhArm;
+use crate::link_solids::LinkCapsule;
 
 /// What goes into the file besides the rows.
 pub struct Sections {
@@ -25,6 +26,12 @@ pub struct Sections {
     pub tool_source: &'static str,
     /// F1 relative to the cell frame: the base link's upright orientation.
     pub mount: Pose,
+    /// Collision capsules fitted to the links' meshes (none: no `[collision]`).
+    pub solids: Vec<LinkCapsule>,
+    /// Pairs of them checked against each other.
+    pub self_pairs: Vec<[String; 2]>,
+    /// Links with collision geometry left out (side branches of their own joints).
+    pub skipped_links: Vec<String>,
 }
 
 /// A number rounded to 1e-9, written as TOML reads it back.
@@ -91,10 +98,53 @@ pub fn write(arm: &DhArm, s: &Sections) -> String {
     if let Some((speed, accel, source)) = &s.axes {
         let _ = writeln!(
             out,
-            "[axes]\nspeed_deg_s = {}\naccel_deg_s2 = {}\nsource = {source:?}",
+            "[axes]\nspeed_deg_s = {}\naccel_deg_s2 = {}\nsource = {source:?}\n",
             list(speed),
             list(accel)
         );
     }
+    solids(&mut out, s);
     out
+}
+
+/// `[collision]` and one `[[solid]]` per fitted capsule, when there are any.
+fn solids(out: &mut String, s: &Sections) {
+    if s.solids.is_empty() {
+        let _ = writeln!(
+            out,
+            "# No collision solids: --no-robot-meshes, or no link has <collision> geometry."
+        );
+        return;
+    }
+    let pairs: Vec<String> = s
+        .self_pairs
+        .iter()
+        .map(|[a, b]| format!("[{a:?}, {b:?}]"))
+        .collect();
+    let mut source =
+        "bounding capsules of the URDF's <collision> geometry, fitted by basepos robot import"
+            .to_string();
+    if !s.skipped_links.is_empty() {
+        source += &format!(
+            " (left out, moved by joints of their own: {})",
+            s.skipped_links.join(", ")
+        );
+    }
+    let _ = writeln!(
+        out,
+        "# Self pairs: links neither in one frame nor in neighbouring ones that keep apart at q = 0.\n\
+         [collision]\nself_pairs = [{}]\nsource = {source:?}\n",
+        pairs.join(", ")
+    );
+    for c in &s.solids {
+        let _ = writeln!(
+            out,
+            "[[solid]]\nname = {:?}\nframe = {:?}\na_mm = {}\nb_mm = {}\nradius_mm = {}\n",
+            c.name,
+            c.frame,
+            list(c.a_mm.coords.as_slice()),
+            list(c.b_mm.coords.as_slice()),
+            num(c.radius_mm.max(1e-3))
+        );
+    }
 }
