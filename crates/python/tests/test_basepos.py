@@ -211,6 +211,22 @@ def test_robot_kinematics_equal_the_cli():
     assert basepos.Robot(robot_file).path == str(robot_file)
 
 
+def test_a_urdf_robot_plans_as_the_cli_does():
+    urdf = REPO / "data/robots/urdf/abb_irb5400_support/urdf/irb5400.urdf"
+    overlay = REPO / "data/robots/urdf/irb5400_overlay.toml"
+    robot = basepos.Robot(urdf, overlay=overlay)
+    assert "overlay=" in repr(robot)
+    done = subprocess.run([binary(), "robot", "fk", "1", "2", "3", "4", "5", "6", "--robot", str(urdf),
+                           "--robot-overlay", str(overlay), "--format", "json"],
+                          capture_output=True, text=True, check=True)
+    want = json.loads(done.stdout)["tcp"]
+    np.testing.assert_allclose(robot.fk([1, 2, 3, 4, 5, 6])[:3, 3], want["position_mm"], atol=1e-9)
+    want = cli("plan", SCENARIO1, "--no-map", "--robot", urdf, "--robot-overlay", overlay)
+    got = basepos.plan(SCENARIO1, no_map=True, robot=robot)
+    assert want["best"] is not None
+    assert untimed(got) == untimed(want)
+
+
 def test_the_readme_example_is_the_script_and_runs():
     script = REPO / "crates/python/examples/floor_lattice.py"
     readme = (REPO / "README.md").read_text()
