@@ -11,6 +11,10 @@
 //!
 //! Run: `cargo run --release -p basepos-tools --bin robot-compare A.toml B.toml`
 //!
+//! `robot-compare A.toml B.toml --solids-out OUT.toml` also writes A's robot file with B's
+//! collision solids carried into A's frames (each of B's frames at its joints' match of A's
+//! zero configuration, the shoulders aligned): A's kinematics with, say, CAD-fitted capsules.
+//!
 //! `robot-compare --urdf-lengths FILE.urdf BASE_LINK TIP_LINK` prints instead the DH lengths of
 //! the six moving joints from BASE_LINK to TIP_LINK as the URDF's axes give them, for a chain
 //! that cannot be imported (the IRB 5500-27 export has no axis 6).
@@ -82,6 +86,58 @@ fn urdf_lengths(path: &str, base: &str, tip: &str) {
     }
 }
 
+/// A's robot file text with B's solids, moved from B's frames into A's at the zero
+/// configuration (`zeros`: B's joint values there; the shoulders aligned).
+fn solids_in(a_text: &str, a: &Model, b: &Model, zeros: &Joints) -> String {
+    let solids = b.solids().expect("B has no collision solids");
+    let (fa, fb) = (a.frames(&Joints::zeros()), b.frames(zeros));
+    let shoulder = |m: &Model| Translation3::new(0.0, 0.0, -m.dh_rows()[0].d_mm);
+    let mount = |m: &Model| Pose::from_parts(Translation3::identity(), *m.mount());
+    // A point of B's frame k seen in A's frame k.
+    let carry = |k: usize, p: &Vector3<f64>| {
+        let world = shoulder(b) * mount(b) * fb[k] * nalgebra::Point3::from(*p);
+        let in_a = (shoulder(a) * mount(a) * fa[k]).inverse() * world;
+        format!("[{:.3}, {:.3}, {:.3}]", in_a.x, in_a.y, in_a.z)
+    };
+    let kept = a_text
+        .split("\n[collision]")
+        .next()
+        .unwrap_or(a_text)
+        .trim_end();
+    let kept = kept
+        .split("\n# Collision solids")
+        .next()
+        .unwrap_or(kept)
+        .trim_end();
+    let pairs: Vec<String> = solids
+        .self_pairs
+        .iter()
+        .map(|[i, j]| {
+            format!(
+                "[{:?}, {:?}]",
+                solids.solids[*i].name, solids.solids[*j].name
+            )
+        })
+        .collect();
+    let mut out = format!(
+        "{kept}\n\n# Solids carried from {} by robot-compare --solids-out.\n[collision]\nself_pairs = [{}]\nsource = {:?}\n",
+        b.name(),
+        pairs.join(", "),
+        format!("{}, carried into this robot's frames", solids.source)
+    );
+    for s in &solids.solids {
+        out += &format!(
+            "\n[[solid]]\nname = {:?}\nframe = {:?}\na_mm = {}\nb_mm = {}\nradius_mm = {:.3}\n",
+            s.name,
+            basepos_kinematics::FRAME_NAMES[s.frame],
+            carry(s.frame, &s.a_mm),
+            carry(s.frame, &s.b_mm),
+            s.radius_mm
+        );
+    }
+    out
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if let [flag, path, base, tip] = args.as_slice()
@@ -89,8 +145,10 @@ fn main() {
     {
         return urdf_lengths(path, base, tip);
     }
-    let [a_path, b_path] = args.as_slice() else {
-        panic!("usage: robot-compare A.toml B.toml");
+    let (a_path, b_path, solids_out) = match args.as_slice() {
+        [a, b] => (a, b, None),
+        [a, b, flag, out] if flag == "--solids-out" => (a, b, Some(out)),
+        _ => panic!("usage: robot-compare A.toml B.toml [--solids-out OUT.toml]"),
     };
     let (a, b) = (load(a_path), load(b_path));
     print_rows("A", &a);
@@ -133,6 +191,12 @@ fn main() {
         .collect();
     println!("zero offsets of B's joints (deg): {}", shown.join(", "));
     let (mm, deg, worst) = compare(&zeros, &configs);
+    if let Some(out) = solids_out {
+        let text = std::fs::read_to_string(a_path).expect("A's file");
+        let b_zero = Joints::from_fn(|i, _| zeros[i]);
+        std::fs::write(out, solids_in(&text, &a, &b, &b_zero)).expect("write --solids-out");
+        println!("wrote {out}: A's robot with B's solids");
+    }
     println!("over 1000 random configurations within A's limits:");
     println!("  largest flange position difference {mm:.3} mm");
     println!("  largest flange z-axis difference   {deg:.4} deg");
