@@ -110,6 +110,19 @@ fn urdf_fk(chain: &[UrdfJoint], q_deg: &[f64]) -> Isometry3<f64> {
         })
 }
 
+/// `basepos robot import URDF --out OUT`, and the file it wrote.
+fn import(urdf: &str, out: &std::path::Path) -> String {
+    let o = basepos(&[
+        "robot",
+        "import",
+        &repo(urdf),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::read_to_string(out).unwrap()
+}
+
 #[test]
 fn the_irb5400_tracks_meet_the_gun_poses_by_the_urdfs_own_kinematics() {
     let joints = test_dir().join("irb5400_joints.csv");
@@ -169,15 +182,7 @@ fn the_irb5400_tracks_meet_the_gun_poses_by_the_urdfs_own_kinematics() {
 #[test]
 fn an_imported_robot_file_plans_as_its_urdf_does() {
     let out = test_dir().join("irb5400.toml");
-    let o = basepos(&[
-        "robot",
-        "import",
-        &repo(IRB5400),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let file = std::fs::read_to_string(&out).unwrap();
+    let file = import(IRB5400, &out);
     assert!(file.contains("#   q1 = joint1") && file.contains("row 5b = joint5b (mimic of joint5"));
     let plan = |robot: &str| {
         let v = json(&basepos(&[
@@ -313,15 +318,7 @@ fn broken_urdfs_exit_2_and_say_what_is_wrong() {
 #[test]
 fn link_meshes_become_capsules_that_plans_among_parts_check() {
     let out = test_dir().join("irb5400_meshes.toml");
-    let o = basepos(&[
-        "robot",
-        "import",
-        &repo(IRB5400),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let file = std::fs::read_to_string(&out).unwrap();
+    let file = import(IRB5400, &out);
     // One capsule per link with collision geometry, in the frame it rides in.
     for (link, frame) in [
         ("base_link", "base"),
@@ -366,78 +363,34 @@ fn link_meshes_become_capsules_that_plans_among_parts_check() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("no collision solids"));
 }
 
+/// `basepos robot fk 0 0 0 0 0 0 --robot URDF EXTRA...`.
+fn fk_zero(urdf: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["robot", "fk", "0", "0", "0", "0", "0", "0", "--robot", urdf];
+    args.extend(extra);
+    basepos(&args)
+}
+
 #[test]
 fn a_missing_or_unreadable_link_mesh_is_an_error_with_the_way_out() {
     // The URDF copied away from its package folder: package:// resolves nowhere.
-    let lone = tmp(
-        "lone_irb5400.urdf",
-        &std::fs::read_to_string(repo(IRB5400)).unwrap(),
-    );
-    let o = basepos(&[
-        "robot", "fk", "0", "0", "0", "0", "0", "0", "--robot", &lone,
-    ]);
+    let text = std::fs::read_to_string(repo(IRB5400)).unwrap();
+    let lone = tmp("lone_irb5400.urdf", &text);
+    let o = fk_zero(&lone, &[]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("link base_link")
-            && err.contains("--urdf-packages")
-            && err.contains("--no-robot-meshes"),
-        "{err}"
-    );
+    for want in ["link base_link", "--urdf-packages", "--no-robot-meshes"] {
+        assert!(err.contains(want), "{err}");
+    }
     // Found again through --urdf-packages, or skipped with --no-robot-meshes.
     let packages = repo("data/robots/urdf");
-    let o = basepos(&[
-        "robot",
-        "fk",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "--robot",
-        &lone,
-        "--urdf-packages",
-        &packages,
-    ]);
+    let o = fk_zero(&lone, &["--urdf-packages", &packages]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let o = basepos(&[
-        "robot",
-        "fk",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "--robot",
-        &lone,
-        "--no-robot-meshes",
-    ]);
-    assert!(o.status.success());
+    assert!(fk_zero(&lone, &["--no-robot-meshes"]).status.success());
     let dae = tmp(
         "dae_irb5400.urdf",
-        &std::fs::read_to_string(repo(IRB5400))
-            .unwrap()
-            .replace("collision/base_link.stl", "collision/base_link.dae"),
+        &text.replace("collision/base_link.stl", "collision/base_link.dae"),
     );
-    let o = basepos(&[
-        "robot",
-        "fk",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "--robot",
-        &dae,
-        "--urdf-packages",
-        &packages,
-    ]);
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("only STL and OBJ"),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let o = fk_zero(&dae, &["--urdf-packages", &packages]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("only STL and OBJ"), "{err}");
 }

@@ -1,6 +1,6 @@
 //! `basepos robot fk|ik`: the kinematics of method section 3 from the command line.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use crate::output::{FkOut, IkOut, IkSolution, PoseOut, to_json};
 use crate::{Format, Outcome};
@@ -42,27 +42,31 @@ pub enum RobotCommand {
         #[command(flatten)]
         common: RobotArgs,
     },
-    /// Imports a URDF as a robot file (docs/urdf.md): DH rows, limits and axis speeds, with
-    /// where each came from in its comments.
-    Import {
-        /// The URDF (xacro must be expanded first).
-        urdf: PathBuf,
-        /// The robot file to write (TOML).
-        #[arg(long, value_name = "FILE")]
-        out: PathBuf,
-        /// A TOML overlay with what the URDF lacks or states wrongly (docs/urdf.md).
-        #[arg(long, value_name = "FILE")]
-        robot_overlay: Option<PathBuf>,
-        /// The flange link (default: the end of the longest chain).
-        #[arg(long, value_name = "LINK")]
-        flange_link: Option<String>,
-        /// A folder holding the packages its `package://` meshes name (repeatable).
-        #[arg(long, value_name = "DIR")]
-        urdf_packages: Vec<PathBuf>,
-        /// Read no link meshes: the robot file gets no collision solids.
-        #[arg(long)]
-        no_robot_meshes: bool,
-    },
+    /// Imports a URDF as a robot file (docs/urdf.md): DH rows, limits, axis speeds and link
+    /// capsules, with where each came from in its comments.
+    Import(ImportArgs),
+}
+
+/// `basepos robot import`'s options.
+#[derive(Args)]
+pub struct ImportArgs {
+    /// The URDF (xacro must be expanded first).
+    urdf: PathBuf,
+    /// The robot file to write (TOML).
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// A TOML overlay with what the URDF lacks or states wrongly (docs/urdf.md).
+    #[arg(long, value_name = "FILE")]
+    robot_overlay: Option<PathBuf>,
+    /// The flange link (default: the end of the longest chain).
+    #[arg(long, value_name = "LINK")]
+    flange_link: Option<String>,
+    /// A folder holding the packages its `package://` meshes name (repeatable).
+    #[arg(long, value_name = "DIR")]
+    urdf_packages: Vec<PathBuf>,
+    /// Read no link meshes: the robot file gets no collision solids.
+    #[arg(long)]
+    no_robot_meshes: bool,
 }
 
 /// Options every robot subcommand takes.
@@ -93,15 +97,24 @@ fn pose_text(name: &str, p: &Pose) -> String {
 }
 
 /// `basepos robot import`: the robot file, written atomically, and what was checked.
-fn run_import(source: RobotSource, out: &Path) -> Result<()> {
+fn run_import(a: ImportArgs) -> Result<()> {
+    let out = a.out.as_path();
+    let source = RobotSource {
+        robot: Some(a.urdf.clone()),
+        robot_overlay: a.robot_overlay,
+        flange_link: a.flange_link,
+        urdf_packages: a.urdf_packages,
+        no_robot_meshes: a.no_robot_meshes,
+    };
     basepos_outfile::check_writable(out).context("--out")?;
     let imported = import_urdf(&source)?;
     basepos_outfile::write_bytes(out, imported.toml.as_bytes()).context("--out")?;
     let (mm, rad) = imported.fk_check;
     say!(
-        "wrote {}: {}; its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
+        "wrote {}: {}, {} link capsules; its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
         out.display(),
         imported.model.name(),
+        imported.model.solids().map_or(0, |s| s.solids.len()),
         basepos_commands::robot::FK_CHECKS
     );
     Ok(())
@@ -110,23 +123,7 @@ fn run_import(source: RobotSource, out: &Path) -> Result<()> {
 /// Runs a robot subcommand.
 pub fn run(cmd: RobotCommand) -> Result<Outcome> {
     match cmd {
-        RobotCommand::Import {
-            urdf,
-            out,
-            robot_overlay,
-            flange_link,
-            urdf_packages,
-            no_robot_meshes,
-        } => {
-            let source = RobotSource {
-                robot: Some(urdf),
-                robot_overlay,
-                flange_link,
-                urdf_packages,
-                no_robot_meshes,
-            };
-            run_import(source, &out)?;
-        }
+        RobotCommand::Import(a) => run_import(a)?,
         RobotCommand::Fk { joints, common } => {
             finite_values(&joints, "joint values")?;
             let model = load_robot(&common.robot)?;

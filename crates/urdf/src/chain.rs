@@ -119,6 +119,15 @@ impl ArmChain {
         })
     }
 
+    /// The chain's moving joints (tree indices), base first.
+    pub fn moving(&self, tree: &Tree) -> Vec<usize> {
+        self.steps
+            .iter()
+            .copied()
+            .filter(|&j| tree.joints[j].kind.moves())
+            .collect()
+    }
+
     /// The value of every joint on the chain (by tree index) for axis values `q`.
     pub fn joint_values(&self, tree: &Tree, q: &[f64; 6]) -> Vec<f64> {
         let mut values = vec![0.0; tree.joints.len()];

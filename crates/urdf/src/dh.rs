@@ -128,12 +128,7 @@ enum Wrist {
 /// The wrist of `chain`: six plain axes make a spherical wrist; seven with a mimic of axis 5
 /// in sixth place a coupled one, whose row 5b must turn by -q5.
 fn wrist_of(tree: &Tree, chain: &ArmChain) -> Result<Wrist, ImportError> {
-    let moving: Vec<usize> = chain
-        .steps
-        .iter()
-        .copied()
-        .filter(|&j| tree.joints[j].kind.moves())
-        .collect();
+    let moving = chain.moving(tree);
     if moving.len() == 6 && chain.followers.is_empty() {
         return Ok(Wrist::Spherical);
     }

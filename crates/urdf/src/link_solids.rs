@@ -197,12 +197,7 @@ fn fit_capsule(points: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>, f64) {
 /// what is fixed to it; `None` for a link on a side branch of its own moving joint, or above the
 /// base link.
 fn frame_of(tree: &Tree, chain: &ArmChain, spherical: bool, link: usize) -> Option<usize> {
-    let moving: Vec<usize> = chain
-        .steps
-        .iter()
-        .copied()
-        .filter(|&j| tree.joints[j].kind.moves())
-        .collect();
+    let moving = chain.moving(tree);
     // Coupled: 1, 2, 3, 4, 5, 5b, 6 -> frames 1..7; spherical: 1..5, 6 -> frames 1..5, 7.
     let frames: &[usize] = if spherical {
         &[1, 2, 3, 4, 5, 7]

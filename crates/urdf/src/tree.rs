@@ -364,6 +364,7 @@ mod tests {
 
     #[test]
     fn broken_trees_name_what_is_wrong() {
+        let one = |kind: &str, extra: &str| urdf(2, &[("a", kind, "l0", "l1", extra)]);
         let cases = [
             (
                 urdf(
@@ -391,31 +392,16 @@ mod tests {
                 "\"l9\" is not declared",
             ),
             (
-                urdf(2, &[("a", "revolute", "l0", "l1", "<mimic joint=\"zz\"/>")]),
+                one("revolute", "<mimic joint=\"zz\"/>"),
                 "mimics joint \"zz\"",
             ),
             (
-                urdf(
-                    2,
-                    &[("a", "revolute", "l0", "l1", "<origin xyz=\"0 NaN 0\"/>")],
-                ),
+                one("revolute", "<origin xyz=\"0 NaN 0\"/>"),
                 "not a finite number",
             ),
-            (
-                urdf(2, &[("a", "revolute", "l0", "l1", "<axis xyz=\"0 0 0\"/>")]),
-                "zero vector",
-            ),
-            (
-                urdf(2, &[("a", "floating", "l0", "l1", "")]),
-                "not a serial arm's joint",
-            ),
-            (
-                urdf(
-                    2,
-                    &[("a", "revolute", "l0", "l1", "<origin xyz=\"1e9 0 0\"/>")],
-                ),
-                "beyond",
-            ),
+            (one("revolute", "<axis xyz=\"0 0 0\"/>"), "zero vector"),
+            (one("floating", ""), "not a serial arm's joint"),
+            (one("revolute", "<origin xyz=\"1e9 0 0\"/>"), "beyond"),
         ];
         for (text, want) in cases {
             let e = tree_error(&text);
