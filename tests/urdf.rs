@@ -394,3 +394,19 @@ fn a_missing_or_unreadable_link_mesh_is_an_error_with_the_way_out() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("only STL and OBJ"), "{err}");
 }
+
+#[test]
+fn a_flange_link_off_the_last_axis_or_short_of_it_is_refused() {
+    let urdf = repo(IRB5400);
+    for (link, want) in [
+        ("link_6", "90.00 degrees from axis 6"),
+        ("link_4", "4 independent moving joints"),
+        ("link_9", "no link \"link_9\""),
+    ] {
+        let o = fk_zero(&urdf, &["--flange-link", link]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(want), "{link}: {err}");
+    }
+    assert!(fk_zero(&urdf, &["--flange-link", "tool0"]).status.success());
+}
