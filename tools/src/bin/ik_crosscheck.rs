@@ -46,11 +46,14 @@ fn main() {
             closed_missed += 1;
             admissible_missed += usize::from(model.admissible(n));
             if show {
+                // How far the wrist (frame 4's origin) lies from axis 1, mm.
+                let wrist = model.frames(n)[4].translation.vector;
                 println!(
-                    "missed {} (pose of {}; closed form found {})",
+                    "missed {} (pose of {}; closed form found {}; wrist {:.0} mm from axis 1)",
                     deg(n),
                     deg(&q),
-                    closed.len()
+                    closed.len(),
+                    wrist.x.hypot(wrist.y)
                 );
             }
         }
