@@ -1,4 +1,4 @@
-//! URDF robots for the planner (docs/urdf.md): a URDF's tree ([`tree`]), the arm's chain in
+//! URDF robots for the planner (docs/urdf.md): a URDF's XML ([`xml`]), its tree ([`tree`]), the arm's chain in
 //! it ([`chain`]), that chain as the coupled-wrist kernel's modified-DH rows (method section
 //! 3, [`dh`]) and a robot file written from them ([`robot_toml`]). An [`overlay`] supplies
 //! what the URDF lacks (limits of continuous joints, a geared joint declared as a plain one).
@@ -13,6 +13,7 @@ pub mod overlay;
 pub mod robot_toml;
 pub mod tree;
 mod wrist;
+pub mod xml;
 
 use basepos_kinematics::pose::{Pose, pose_distance, pose_from_xyz_ypr};
 use basepos_kinematics::{Joints, Model};
@@ -81,7 +82,7 @@ pub fn import(text: &str, options: &ImportOptions) -> Result<Imported, ImportErr
                 .into(),
         ));
     }
-    let robot = urdf_rs::read_from_string(text).map_err(|e| ImportError::Xml(e.to_string()))?;
+    let robot = xml::parse(text)?;
     let overlay = &options.overlay;
     let mut tree = Tree::new(&robot, &overlay.kinds()?)?;
     for (follower, m) in &overlay.mimic {

@@ -15,6 +15,7 @@ use crate::ImportError;
 use crate::chain::ArmChain;
 use crate::dh::DhArm;
 use crate::tree::Tree;
+use crate::xml::{self, Geometry};
 
 /// Where `package://NAME/...` meshes are looked for besides the URDF's folder and its parents.
 #[derive(Debug, Clone, Default)]
@@ -84,9 +85,9 @@ impl MeshSearch {
 }
 
 /// The points (mm, in the link's frame) whose hull holds one `<collision>` element.
-fn element_points(c: &urdf_rs::Collision, search: &MeshSearch) -> Result<Vec<Point3<f64>>, String> {
-    let [x, y, z] = c.origin.xyz.0.map(|m| m * 1000.0);
-    let [roll, pitch, yaw] = c.origin.rpy.0;
+fn element_points(c: &xml::Collision, search: &MeshSearch) -> Result<Vec<Point3<f64>>, String> {
+    let [x, y, z] = c.origin.xyz.map(|m| m * 1000.0);
+    let [roll, pitch, yaw] = c.origin.rpy;
     let origin = Pose::from_parts(
         Translation3::new(x, y, z),
         rotation_from_ypr(yaw, pitch, roll),
@@ -103,20 +104,19 @@ fn element_points(c: &urdf_rs::Collision, search: &MeshSearch) -> Result<Vec<Poi
             .collect()
     };
     let local: Vec<Point3<f64>> = match &c.geometry {
-        urdf_rs::Geometry::Box { size } => corners(size.0.map(|m| m * 500.0)),
-        urdf_rs::Geometry::Sphere { radius } => corners([radius * 1000.0; 3]),
-        urdf_rs::Geometry::Cylinder { radius, length }
-        | urdf_rs::Geometry::Capsule { radius, length } => {
+        Geometry::Box { size } => corners(size.map(|m| m * 500.0)),
+        Geometry::Sphere { radius } => corners([radius * 1000.0; 3]),
+        Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
             // Squares about the circles hold them; a capsule's caps add its radius.
             let r = radius * 1000.0;
-            let cap = if matches!(c.geometry, urdf_rs::Geometry::Capsule { .. }) {
+            let cap = if matches!(c.geometry, Geometry::Capsule { .. }) {
                 r
             } else {
                 0.0
             };
             corners([r, r, length * 500.0 + cap])
         }
-        urdf_rs::Geometry::Mesh { filename, scale } => {
+        Geometry::Mesh { filename, scale } => {
             let lower = filename.to_ascii_lowercase();
             let format = if lower.ends_with(".stl") {
                 MeshFormat::Stl
@@ -131,7 +131,7 @@ fn element_points(c: &urdf_rs::Collision, search: &MeshSearch) -> Result<Vec<Poi
             let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
             // A URDF's meshes are in metres after `scale`: a scale of 0.001 or less marks a
             // file in millimetres (CAD exports), which the mesh reader's size checks then see.
-            let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
+            let scale = scale.unwrap_or([1.0; 3]);
             let in_mm = scale.iter().all(|k| k.abs() <= 0.0011);
             let units = if in_mm {
                 MeshUnits::Millimetres
@@ -238,7 +238,7 @@ fn link_at_zero(tree: &Tree, chain: &ArmChain, link: usize) -> Option<Pose> {
 /// `model` (the robot file the import writes), and the names of links left out (side
 /// branches moved by joints of their own).
 pub fn link_capsules(
-    robot: &urdf_rs::Robot,
+    robot: &xml::Robot,
     tree: &Tree,
     chain: &ArmChain,
     arm: &DhArm,

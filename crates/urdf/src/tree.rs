@@ -9,6 +9,7 @@ use basepos_kinematics::pose::{Pose, rotation_from_ypr};
 use nalgebra::{Translation3, Unit, Vector3};
 
 use crate::ImportError;
+use crate::xml;
 
 /// How a joint moves, after the overlay's `[types]` corrections.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,43 +122,38 @@ fn finite(joint: &str, what: &str, values: &[f64]) -> Result<(), ImportError> {
 }
 
 fn kind_of(
-    joint: &urdf_rs::Joint,
+    joint: &xml::Joint,
     types: &HashMap<String, JointKind>,
 ) -> Result<JointKind, ImportError> {
     if let Some(k) = types.get(&joint.name) {
         return Ok(*k);
     }
-    use urdf_rs::JointType as T;
-    match joint.joint_type {
-        T::Revolute => Ok(JointKind::Revolute),
-        T::Continuous => Ok(JointKind::Continuous),
-        T::Prismatic => Ok(JointKind::Prismatic),
-        T::Fixed => Ok(JointKind::Fixed),
-        ref other => Err(ImportError::Tree(format!(
-            "joint {}: type {other:?} is not a serial arm's joint (revolute, continuous, \
-             prismatic or fixed)",
-            joint.name
-        ))),
-    }
+    JointKind::from_name(&joint.kind).ok_or_else(|| {
+        ImportError::Tree(format!(
+            "joint {}: type {:?} is not a serial arm's joint (revolute, continuous, prismatic or \
+             fixed)",
+            joint.name, joint.kind
+        ))
+    })
 }
 
 /// One URDF joint, checked and in millimetres; `links` maps link names to indices.
 fn joint_of(
-    j: &urdf_rs::Joint,
+    j: &xml::Joint,
     links: &HashMap<&str, usize>,
     types: &HashMap<String, JointKind>,
 ) -> Result<Joint, ImportError> {
     let name = &j.name;
-    finite(name, "origin xyz", &j.origin.xyz.0)?;
-    finite(name, "origin rpy", &j.origin.rpy.0)?;
-    finite(name, "axis", &j.axis.xyz.0)?;
-    if let Some(v) = j.origin.xyz.0.iter().find(|v| v.abs() > MAX_ORIGIN_M) {
+    finite(name, "origin xyz", &j.origin.xyz)?;
+    finite(name, "origin rpy", &j.origin.rpy)?;
+    finite(name, "axis", &j.axis)?;
+    if let Some(v) = j.origin.xyz.iter().find(|v| v.abs() > MAX_ORIGIN_M) {
         return Err(ImportError::Tree(format!(
             "joint {name}: origin xyz {v} m is beyond +-{MAX_ORIGIN_M} m"
         )));
     }
     let kind = kind_of(j, types)?;
-    let axis = Unit::try_new(Vector3::from(j.axis.xyz.0), 1e-9)
+    let axis = Unit::try_new(Vector3::from(j.axis), 1e-9)
         .ok_or_else(|| ImportError::Tree(format!("joint {name}: its axis is the zero vector")))?;
     let link = |l: &str, role: &str| {
         links.get(l).copied().ok_or_else(|| {
@@ -171,10 +167,18 @@ fn joint_of(
     } else {
         1.0
     };
-    let lim = &j.limit;
-    finite(name, "limit", &[lim.lower, lim.upper, lim.velocity])?;
-    let [x, y, z] = j.origin.xyz.0.map(|m| m * 1000.0);
-    let [roll, pitch, yaw] = j.origin.rpy.0;
+    let lim = j.limit.unwrap_or(xml::Limit {
+        lower: 0.0,
+        upper: 0.0,
+        velocity: None,
+    });
+    finite(
+        name,
+        "limit",
+        &[lim.lower, lim.upper, lim.velocity.unwrap_or(0.0)],
+    )?;
+    let [x, y, z] = j.origin.xyz.map(|m| m * 1000.0);
+    let [roll, pitch, yaw] = j.origin.rpy;
     Ok(Joint {
         name: name.clone(),
         kind,
@@ -185,17 +189,17 @@ fn joint_of(
         axis,
         // A URDF without <limit> reads as 0..0: no usable limits.
         limits: (lim.upper > lim.lower).then_some([lim.lower * scale, lim.upper * scale]),
-        velocity: (lim.velocity > 0.0).then_some(lim.velocity * scale),
+        velocity: lim.velocity.filter(|v| *v > 0.0).map(|v| v * scale),
         mimic: None,
-        parent: link(&j.parent.link, "parent")?,
-        child: link(&j.child.link, "child")?,
+        parent: link(&j.parent, "parent")?,
+        child: link(&j.child, "child")?,
     })
 }
 
 impl Tree {
     /// The checked tree of a parsed URDF; `types` overrides joint types by name (the overlay).
     pub fn new(
-        robot: &urdf_rs::Robot,
+        robot: &xml::Robot,
         types: &HashMap<String, JointKind>,
     ) -> Result<Tree, ImportError> {
         let mut links = HashMap::new();
@@ -317,7 +321,7 @@ impl Tree {
 
 fn mimic_of(
     joint: &str,
-    m: &urdf_rs::Mimic,
+    m: &xml::Mimic,
     by_name: &HashMap<String, usize>,
 ) -> Result<Mimic, ImportError> {
     let leader = *by_name.get(&m.joint).ok_or_else(|| {
@@ -326,7 +330,7 @@ fn mimic_of(
             m.joint
         ))
     })?;
-    let (multiplier, offset) = (m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0));
+    let (multiplier, offset) = (m.multiplier, m.offset);
     finite(joint, "mimic", &[multiplier, offset])?;
     Ok(Mimic {
         leader,
@@ -356,7 +360,7 @@ mod tests {
     }
 
     fn tree_error(text: &str) -> String {
-        let robot = urdf_rs::read_from_string(text).expect("valid XML");
+        let robot = xml::parse(text).expect("valid XML");
         Tree::new(&robot, &HashMap::new())
             .expect_err("a broken tree")
             .to_string()
@@ -422,7 +426,7 @@ mod tests {
                <axis xyz=\"0 0 2\"/><limit lower=\"-1\" upper=\"2\" velocity=\"3\"/>",
             )],
         );
-        let tree = Tree::new(&urdf_rs::read_from_string(&text).unwrap(), &HashMap::new()).unwrap();
+        let tree = Tree::new(&xml::parse(&text).unwrap(), &HashMap::new()).unwrap();
         let j = &tree.joints[0];
         assert_eq!(j.origin.translation.vector, Vector3::new(100.0, 0.0, 500.0));
         assert_eq!(j.axis.into_inner(), Vector3::z());

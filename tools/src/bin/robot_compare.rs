@@ -64,7 +64,7 @@ fn print_rows(name: &str, m: &Model) {
 fn urdf_lengths(path: &str, base: &str, tip: &str) {
     use basepos_urdf::{chain::ArmChain, dh::line_lengths, tree::Tree};
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let robot = urdf_rs::read_from_string(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let robot = basepos_urdf::xml::parse(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
     let tree = Tree::new(&robot, &Default::default()).unwrap_or_else(|e| panic!("{path}: {e}"));
     let chain = ArmChain::new(&tree, Some(base), Some(tip)).unwrap_or_else(|e| panic!("{e}"));
     let lines = chain.axis_lines(&tree, &[0.0; 6]);
