@@ -315,10 +315,6 @@ fn header(tree: &Tree, chain: &ArmChain, arm: &DhArm, options: &ImportOptions) -
     lines.push(format!(
         "Checked: this file's flange equals the URDF's at {FK_CHECKS} random configurations."
     ));
-    lines.push(
-        "No collision solids: the link meshes are not read yet (capsules can be added by hand)."
-            .into(),
-    );
     lines
 }
 
