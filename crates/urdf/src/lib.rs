@@ -424,6 +424,36 @@ mod tests {
     }
 
     #[test]
+    fn the_irb5500_22_cad_export_imports_with_the_bundled_robots_lengths() {
+        let urdf = include_str!("../../../data/robots/urdf/IRB5500-22_v1/IRB5500-22.urdf");
+        let overlay =
+            include_str!("../../../data/robots/urdf/IRB5500-22_v1/irb5500-22_overlay.toml");
+        let options = ImportOptions {
+            overlay: Overlay::from_toml(overlay).unwrap(),
+            ..ImportOptions::default()
+        };
+        let imported = import(urdf, &options).unwrap();
+        // The lower arm, the forearm to where axis 5 crosses axis 4, and the wrist rows are
+        // the bundled file's (1300, 1510.5, 79.169 mm, twists 35 and 70 degrees); the flange
+        // link is 0.046 degrees off axis 6 (its rpy 1.57 for a quarter turn).
+        let rows = imported.model.dh_rows();
+        let bundled = Model::irb5500();
+        let ours = bundled.dh_rows();
+        for (got, want) in [
+            (rows[2].a_mm, ours[2].a_mm),
+            (rows[3].d_mm, ours[3].d_mm),
+            (rows[4].d_mm, ours[4].d_mm),
+            (rows[5].d_mm, ours[5].d_mm),
+            (rows[4].alpha.abs(), ours[4].alpha.abs()),
+            (rows[5].alpha.abs(), ours[5].alpha.abs()),
+        ] {
+            assert!((got - want).abs() < 0.01, "{got} {want}");
+        }
+        assert!(imported.toml.contains("0.0456 degrees off axis 6"));
+        assert!(imported.toml.contains("#   q1 = -joint_1"));
+    }
+
+    #[test]
     fn the_ros_industrial_irb5400_imports_with_its_own_lengths() {
         let imported = import(IRB5400, &ImportOptions::default()).unwrap();
         let rows = imported.model.dh_rows();
