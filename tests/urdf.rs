@@ -33,22 +33,17 @@ fn urdf_chain(text: &str) -> Vec<UrdfJoint> {
         .descendants()
         .filter(|n| n.has_tag_name("joint"))
         .collect();
-    let child = |j: &roxmltree::Node| {
+    // The link a joint's <child> or <parent> names.
+    let end = |j: &roxmltree::Node, tag: &str| {
         j.children()
-            .find(|c| c.has_tag_name("child"))
+            .find(|c| c.has_tag_name(tag))
             .unwrap()
             .attribute("link")
             .unwrap()
             .to_string()
     };
-    let parent = |j: &roxmltree::Node| {
-        j.children()
-            .find(|c| c.has_tag_name("parent"))
-            .unwrap()
-            .attribute("link")
-            .unwrap()
-            .to_string()
-    };
+    let child = |j: &roxmltree::Node| end(j, "child");
+    let parent = |j: &roxmltree::Node| end(j, "parent");
     let mut chain = Vec::new();
     let mut link = "tool0".to_string();
     while let Some(j) = joints.iter().find(|j| child(j) == link) {

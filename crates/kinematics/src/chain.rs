@@ -37,6 +37,24 @@ pub enum SixthRow {
     Axis6,
 }
 
+impl SixthRow {
+    /// The row's name in the robot file.
+    pub fn name(self) -> &'static str {
+        match self {
+            SixthRow::CoupledRow5b => "5b",
+            SixthRow::Axis6 => "6",
+        }
+    }
+
+    /// Its gear from q5: -1 for row 5b, 0 for the fixed row 6.
+    pub fn gear(self) -> f64 {
+        match self {
+            SixthRow::CoupledRow5b => -1.0,
+            SixthRow::Axis6 => 0.0,
+        }
+    }
+}
+
 impl Topology {
     /// The topology of these DH rows, or why no kernel fits them.
     pub fn of(dh: &[DhRow; 6], sixth: SixthRow) -> Result<Topology, String> {
@@ -66,18 +84,17 @@ impl Topology {
     /// its gear (0: a fixed row).
     pub fn row_joints(self) -> [(usize, f64); 6] {
         let sixth = match self {
-            Topology::CoupledWrist => (4, -1.0),
-            Topology::SphericalWrist => (4, 0.0),
+            Topology::CoupledWrist => SixthRow::CoupledRow5b,
+            Topology::SphericalWrist => SixthRow::Axis6,
         };
-        [(0, 1.0), (1, 1.0), (2, 1.0), (3, 1.0), (4, 1.0), sixth]
-    }
-
-    /// The name of the robot file's sixth row.
-    pub fn sixth_row_name(self) -> &'static str {
-        match self {
-            Topology::CoupledWrist => "5b",
-            Topology::SphericalWrist => "6",
-        }
+        [
+            (0, 1.0),
+            (1, 1.0),
+            (2, 1.0),
+            (3, 1.0),
+            (4, 1.0),
+            (4, sixth.gear()),
+        ]
     }
 }
 

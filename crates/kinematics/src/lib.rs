@@ -19,7 +19,7 @@ pub mod sample;
 pub mod solids;
 pub mod trig;
 
-pub use chain::Topology;
+pub use chain::{SixthRow, Topology};
 pub use fk::{Data, RowAxis};
 pub use ik::{Branch, CONVERGED_ORIENTATION_RAD, CONVERGED_POSITION_MM, Solution, Solutions};
 #[cfg(target_arch = "x86_64")]

@@ -172,6 +172,15 @@ impl ArmChain {
     }
 }
 
+/// The moving joints among `steps`, in order.
+fn moving_of(tree: &Tree, steps: &[usize]) -> Vec<usize> {
+    steps
+        .iter()
+        .copied()
+        .filter(|&j| tree.joints[j].kind.moves())
+        .collect()
+}
+
 /// The six independent axes on `steps`, and the mimics of them.
 fn axes_of(
     tree: &Tree,
@@ -179,11 +188,7 @@ fn axes_of(
     base: usize,
     flange: usize,
 ) -> Result<([usize; 6], Vec<Follower>), ImportError> {
-    let moving: Vec<usize> = steps
-        .iter()
-        .copied()
-        .filter(|&j| tree.joints[j].kind.moves())
-        .collect();
+    let moving = moving_of(tree, steps);
     let independent: Vec<usize> = moving
         .iter()
         .copied()

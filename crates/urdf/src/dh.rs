@@ -8,31 +8,19 @@
 //! downward axis 1) turns the other way: that joint's values are the negatives of the URDF's,
 //! and [`DhArm::signs`] says so.
 
-use basepos_kinematics::pose::{Pose, rot_x, rot_z};
+use basepos_kinematics::pose::Pose;
+use basepos_kinematics::{DhRow, SixthRow};
 use nalgebra::{Matrix3, Point3, Rotation3, Translation3, Unit, Vector3};
 
 use crate::ImportError;
 use crate::chain::{ArmChain, AxisLine};
 use crate::tree::Tree;
 
-/// One modified-DH row: twist (rad), length (mm), offset along z (mm), angle offset (rad).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Row {
-    /// `alpha_{i-1}`, radians.
-    pub alpha: f64,
-    /// `a_{i-1}`, mm.
-    pub a_mm: f64,
-    /// `d_i`, mm.
-    pub d_mm: f64,
-    /// The row angle at joint value zero, radians.
-    pub offset: f64,
-}
-
 /// The chain as the kernel's rows 1, 2, 3, 4, 5, 5b and the flange.
 #[derive(Debug, Clone)]
 pub struct DhArm {
     /// Rows 1, 2, 3, 4, 5 and 5b.
-    pub rows: [Row; 6],
+    pub rows: [DhRow; 6],
     /// Frame 5b to the flange at q6 = 0; joint 6 turns about its z.
     pub flange: Pose,
     /// The URDF's flange link in that flange frame: the identity when the link lies on axis
@@ -43,8 +31,8 @@ pub struct DhArm {
     /// The robot's base frame F1 in the URDF base link's frame (the identity unless axis 1 is
     /// not the base link's z axis).
     pub base_in_link: Pose,
-    /// Whether the wrist is spherical (the sixth row is "6", fixed) rather than coupled ("5b").
-    pub spherical: bool,
+    /// What the sixth row is: the coupled wrist's row 5b, or a spherical wrist's fixed row 6.
+    pub sixth: SixthRow,
 }
 
 /// Distances below this (mm) count as zero; directions closer than this (rad) as parallel.
@@ -218,8 +206,8 @@ fn base_frame(axis1: &AxisLine, frame1: &Frame) -> Frame {
 }
 
 /// The modified-DH row from frame `previous` to frame `f`.
-fn row_between(previous: &Frame, f: &Frame) -> Row {
-    Row {
+fn row_between(previous: &Frame, f: &Frame) -> DhRow {
+    DhRow {
         alpha: angle_about(&previous.z, &f.z, &previous.x),
         a_mm: (previous.next_foot - previous.origin).dot(&previous.x),
         d_mm: (f.origin - previous.next_foot).dot(&f.z),
@@ -270,7 +258,7 @@ impl DhArm {
             });
         }
         let base = base_frame(&lines[0], &frames[0]);
-        let mut rows = [Row {
+        let mut rows = [DhRow {
             alpha: 0.0,
             a_mm: 0.0,
             d_mm: 0.0,
@@ -287,16 +275,11 @@ impl DhArm {
             flange_link: on_axis.inverse() * flange,
             signs,
             base_in_link: frame_pose(&base),
-            spherical: wrist == Wrist::Spherical,
+            sixth: match wrist {
+                Wrist::Spherical => SixthRow::Axis6,
+                Wrist::Coupled { .. } => SixthRow::CoupledRow5b,
+            },
         })
-    }
-
-    /// Each row as a pose at row angle `theta`: `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)`.
-    pub fn row_pose(row: &Row, theta: f64) -> Pose {
-        let r = rot_x(row.alpha) * rot_z(theta);
-        let t = rot_x(row.alpha) * Vector3::new(row.a_mm, 0.0, 0.0)
-            + r * Vector3::new(0.0, 0.0, row.d_mm);
-        Pose::from_parts(Translation3::from(t), Rotation3::from_matrix_unchecked(r))
     }
 }
 

@@ -16,6 +16,7 @@ mod wrist;
 pub mod xml;
 
 use basepos_kinematics::pose::{Pose, pose_distance, pose_from_xyz_ypr};
+use basepos_kinematics::sample::SplitMix64;
 use basepos_kinematics::{Joints, Model};
 
 use crate::chain::ArmChain;
@@ -144,13 +145,8 @@ pub fn import(text: &str, options: &ImportOptions) -> Result<Imported, ImportErr
 /// Largest flange differences (mm, rad) between `model` and the URDF over [`FK_CHECKS`]
 /// configurations spread over +-180 degrees per axis.
 fn fk_check(tree: &Tree, chain: &ArmChain, arm: &DhArm, model: &Model) -> (f64, f64) {
-    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU - std::f64::consts::PI
-    };
+    let mut rng = SplitMix64(0x9e37_79b9_7f4a_7c15);
+    let mut next = || rng.next_f64() * std::f64::consts::TAU - std::f64::consts::PI;
     let link_to_base = arm.base_in_link.inverse();
     let (mut mm, mut rad) = (0.0_f64, 0.0_f64);
     for _ in 0..FK_CHECKS {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use basepos_collision::{MeshFormat, MeshUnits, read_mesh};
 use basepos_kinematics::pose::{Pose, rotation_from_ypr};
-use basepos_kinematics::{FRAME_NAMES, Joints, Model};
+use basepos_kinematics::{FRAME_NAMES, Joints, Model, SixthRow};
 use nalgebra::{Point3, SymmetricEigen, Translation3, Vector3};
 
 use crate::ImportError;
@@ -196,10 +196,10 @@ fn fit_capsule(points: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>, f64) {
 /// the nearest moving chain joint above it through fixed joints, "base" for the base link and
 /// what is fixed to it; `None` for a link on a side branch of its own moving joint, or above the
 /// base link.
-fn frame_of(tree: &Tree, chain: &ArmChain, spherical: bool, link: usize) -> Option<usize> {
+fn frame_of(tree: &Tree, chain: &ArmChain, sixth: SixthRow, link: usize) -> Option<usize> {
     let moving = chain.moving(tree);
     // Coupled: 1, 2, 3, 4, 5, 5b, 6 -> frames 1..7; spherical: 1..5, 6 -> frames 1..5, 7.
-    let frames: &[usize] = if spherical {
+    let frames: &[usize] = if sixth == SixthRow::Axis6 {
         &[1, 2, 3, 4, 5, 7]
     } else {
         &[1, 2, 3, 4, 5, 6, 7]
@@ -252,7 +252,7 @@ pub fn link_capsules(
             continue;
         }
         let (Some(frame), Some(at_zero)) = (
-            frame_of(tree, chain, arm.spherical, i),
+            frame_of(tree, chain, arm.sixth, i),
             link_at_zero(tree, chain, i),
         ) else {
             skipped.push(link.name.clone());

@@ -68,8 +68,11 @@ pub fn write(arm: &DhArm, s: &Sections) -> String {
         let _ = writeln!(out, "# {line}");
     }
     let _ = writeln!(out, "\nname = {:?}\n", s.name);
-    let sixth = if arm.spherical { "6" } else { "5b" };
-    for (row, name) in arm.rows.iter().zip(["1", "2", "3", "4", "5", sixth]) {
+    for (row, name) in arm
+        .rows
+        .iter()
+        .zip(["1", "2", "3", "4", "5", arm.sixth.name()])
+    {
         let _ = writeln!(
             out,
             "[[dh]]\nrow = \"{name}\"\nalpha_deg = {}\na_mm = {}\nd_mm = {}\noffset_deg = {}\n",

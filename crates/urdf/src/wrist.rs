@@ -4,6 +4,7 @@
 //! where axes 4 and 6 line up (q5 = 0 and 180 degrees); a coupled wrist there and where its
 //! bend is largest (q5 = 180 degrees for the IRB 5500's).
 
+use basepos_kinematics::{DhRow, Link};
 use nalgebra::Vector3;
 
 use crate::dh::DhArm;
@@ -19,9 +20,10 @@ pub const DEFAULT_MARGIN_DEG: f64 = 10.0;
 fn misalignment(arm: &DhArm, q5: f64) -> f64 {
     let [.., r5, r6] = &arm.rows;
     // Row 5b turns by -q5; a spherical wrist's row 6 is fixed.
-    let gear = if arm.spherical { 0.0 } else { -1.0 };
-    let t5 = DhArm::row_pose(r5, r5.offset + q5);
-    let t6 = t5 * DhArm::row_pose(r6, r6.offset + gear * q5);
+    let gear = arm.sixth.gear();
+    let row = |r: &DhRow, theta: f64| Link::from_dh(r, 4, 1.0).at_angle(theta);
+    let t5 = row(r5, r5.offset + q5);
+    let t6 = t5 * row(r6, r6.offset + gear * q5);
     let z = Vector3::z();
     let w5 = t5.rotation * z + t6.rotation * z * gear;
     let z6 = (t6 * arm.flange).rotation * z;
