@@ -10,9 +10,10 @@
 //!   original path clipped to its region: the original order, each pass piece in its direction,
 //!   the pieces joined as strokes. Feasibility is the segment check's (map first, IK to confirm).
 //! * A **target set** is covered by set cover over a pool of candidate bases (the cone grids
-//!   around up to 16 targets spread by farthest-point sampling): the sets come from the map,
-//!   then each chosen base is confirmed with IK (lazy greedy: a base's map set bounds its exact
-//!   set), and small instances are solved exactly by branch and bound over the exact sets.
+//!   around up to 16 targets spread by farthest-point sampling): each greedy round orders the
+//!   pool by map bounds, screens the best by IK on a spread sample of the uncovered targets,
+//!   and confirms the best estimates by IK on every target; small instances are solved
+//!   exactly by branch and bound over the exact sets.
 //! * A **lower bound** on the count: poses that no base of the pool reaches together (by the
 //!   map, which never rejects a reachable pose), taken pairwise, form a clique whose size bounds
 //!   the count of stations drawn from that pool.
@@ -20,6 +21,7 @@
 //!   for up to 12 stations, nearest neighbour and 2-opt beyond.
 
 mod bound;
+mod exact;
 mod patches;
 mod route;
 mod search;

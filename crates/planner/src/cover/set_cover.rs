@@ -7,6 +7,7 @@ use basepos_kinematics::{Data, Joints, Model};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+use super::exact::branch;
 use super::station::{Found, Station, clip, farthest_points};
 use crate::cone::{Candidate, ConeGrid};
 use crate::path::SurfacePoint;
@@ -18,27 +19,43 @@ const EXACT_COVER_TARGETS: usize = 64;
 
 /// Beyond this many targets, the map is asked for this many spread ones to order the pool's
 /// bases (the greedy's bounds are then estimates), and for the rest only during confirmation.
-const SAMPLED_BOUNDS_ABOVE: usize = 2000;
+const SAMPLED_BOUNDS_ABOVE: usize = 256;
 
-/// Pool bases whose exact sets the greedy evaluates at once (in parallel).
-const GREEDY_BATCH: usize = 16;
+/// Pool bases with the best map bounds that a greedy round screens by IK on a sample of the
+/// targets (four times as many in the first round, whose pick takes the most of the cover):
+/// the map's bounds are loose (often by a quarter), so they only choose whom to screen.
+const SCREEN_BASES: usize = 512;
 
-/// Batches of the best map bounds a greedy round evaluates at most, once it has a pick: the
-/// map's bounds are loose (often by a quarter), so a round that insisted on a proven best
-/// gain would confirm almost the whole pool by IK. Each pick's targets are still confirmed.
-const GREEDY_BATCHES: usize = 32;
+/// Targets in a screening sample: the screened bases' shares of it estimate their gains.
+const SCREEN_TARGETS: usize = EXACT_COVER_TARGETS;
+
+/// Screened bases with the best estimates whose exact sets a greedy round finds, to take the
+/// best exact gain among them. Each pick's targets are confirmed by IK.
+const CONFIRM_BASES: usize = 16;
+
+/// Bases screened at once (in parallel) before the screening checks whether it may stop.
+const SCREEN_CHUNK: usize = 64;
 
 /// Up to `k` targets spread by farthest-point sampling of position (mm) and normal (x 1000).
 fn spread(points: &[SurfacePoint], k: usize) -> Vec<usize> {
-    let key = |p: &SurfacePoint| {
+    spread_among(points, &(0..points.len()).collect::<Vec<_>>(), k)
+}
+
+/// Up to `k` of the targets `members` spread as by [`spread`].
+fn spread_among(points: &[SurfacePoint], members: &[usize], k: usize) -> Vec<usize> {
+    let key = |i: usize| {
+        let p = &points[members[i]];
         let n = p.frame.rotation * Vector3::z();
         (p.frame.translation.vector, n * 1000.0)
     };
-    let d = |a: &SurfacePoint, b: &SurfacePoint| {
+    let d = |a: usize, b: usize| {
         let ((pa, na), (pb, nb)) = (key(a), key(b));
         ((pa - pb).norm_squared() + (na - nb).norm_squared()).sqrt()
     };
-    farthest_points(points.len(), k, |i, j| d(&points[i], &points[j]))
+    farthest_points(members.len(), k, d)
+        .into_iter()
+        .map(|i| members[i])
+        .collect()
 }
 
 /// A set of targets as bits, one word per 64 targets.
@@ -55,6 +72,14 @@ fn bits(n: usize, set: &[usize]) -> Bits {
 
 fn count(b: &[u64]) -> usize {
     b.iter().map(|w| w.count_ones() as usize).sum()
+}
+
+/// How many targets of `set` are in `uncovered`.
+fn gain(set: &[u64], uncovered: &[u64]) -> usize {
+    set.iter()
+        .zip(uncovered)
+        .map(|(a, b)| (a & b).count_ones() as usize)
+        .sum()
 }
 
 fn has(b: &[u64], i: usize) -> bool {
@@ -94,6 +119,7 @@ impl SeedCells {
 /// The set cover of one target set: its pool of bases, their map sets (upper bounds of what
 /// each reaches) and the exact sets found so far (by IK).
 struct TargetCover<'a> {
+    points: &'a [SurfacePoint],
     progress: &'a crate::progress::ProgressHook,
     segment: &'a SearchSpace,
     prefilter: Option<&'a dyn Prefilter>,
@@ -246,61 +272,136 @@ impl TargetCover<'_> {
         chosen
     }
 
-    /// Lazy greedy on exact gains, with the map sets as upper bounds, evaluated in parallel
-    /// batches of the best bounds. Small instances take whole exact sets (for the exact
-    /// search); large ones only the uncovered targets, which is all the gains ever need.
+    /// The pool bases worth confirming this round, best estimated gain first: the bases with
+    /// the best map bounds (`bound`, lowered here where IK shows less) are screened by IK on
+    /// up to [`SCREEN_TARGETS`] targets of `within` spread over the part, and their share of
+    /// the sample, scaled to the uncovered targets, is their estimated gain. A sample that is
+    /// all of `within` gives exact sets, which are kept.
+    fn screen(
+        &mut self,
+        bound: &mut [usize],
+        within: &[u64],
+        uncovered: &[u64],
+        first: bool,
+    ) -> Vec<(usize, usize)> {
+        let mut order: Vec<usize> = (0..self.pool.len()).filter(|&k| bound[k] > 0).collect();
+        order.sort_by(|&a, &b| bound[b].cmp(&bound[a]).then(a.cmp(&b)));
+        order.truncate(if first { 4 } else { 1 } * SCREEN_BASES);
+        let open = count(uncovered);
+        let members: Vec<usize> = (0..self.n).filter(|&i| has(within, i)).collect();
+        let sample = spread_among(self.points, &members, SCREEN_TARGETS);
+        let whole = sample.len() == members.len();
+        let sample_bits = bits(self.n, &sample);
+        let to_screen: Vec<usize> = order
+            .iter()
+            .copied()
+            .filter(|k| !self.exact_sets.contains_key(k))
+            .collect();
+        // Screened in chunks, each base only while it can still make the shortlist; the
+        // screening stops once the shortlist's estimates reach the next map bound.
+        let mut fresh: Vec<(usize, Bits)> = Vec::new();
+        let mut hits: Vec<usize> = Vec::new();
+        for chunk in to_screen.chunks(SCREEN_CHUNK) {
+            let beat = if whole || hits.len() < CONFIRM_BASES {
+                0
+            } else {
+                hits[CONFIRM_BASES - 1]
+            };
+            let scale = |h: usize| h as f64 / sample.len().max(1) as f64 * open as f64;
+            if beat > 0 && scale(beat) >= bound[chunk[0]] as f64 {
+                break;
+            }
+            let done: Vec<(usize, Bits)> = chunk
+                .par_iter()
+                .filter_map(|&k| Some((k, self.exact_unless_below(k, &sample_bits, beat).ok()?)))
+                .collect();
+            self.progress.advance(chunk.len() as u64);
+            hits.extend(done.iter().map(|(_, b)| count(b)));
+            hits.sort_unstable_by(|a, b| b.cmp(a));
+            fresh.extend(done);
+        }
+        let mut estimates: Vec<(usize, usize)> = Vec::with_capacity(order.len());
+        for (k, hits) in fresh {
+            let share = count(&hits) as f64 / sample.len().max(1) as f64;
+            if whole {
+                self.exact_sets.insert(k, hits);
+            } else {
+                estimates.push((k, (share * open as f64).round() as usize));
+            }
+        }
+        for &k in &order {
+            if let Some(set) = self.exact_sets.get(&k) {
+                let g = gain(set, uncovered);
+                bound[k] = g;
+                estimates.push((k, g));
+            }
+        }
+        estimates.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+        estimates.truncate(CONFIRM_BASES);
+        estimates
+    }
+
+    /// The best exact gain on `uncovered` among `shortlist` (screened bases, best first): the
+    /// first base's exact set over `within` is found whole, the others' only while they can
+    /// still beat the best gain so far (a base that cannot gets its bound lowered).
+    fn confirm(
+        &mut self,
+        bound: &mut [usize],
+        shortlist: &[(usize, usize)],
+        within: &[u64],
+        uncovered: &[u64],
+        small: bool,
+    ) -> Option<(usize, usize)> {
+        let mut pick: Option<(usize, usize)> = None;
+        for batch in std::iter::once(&shortlist[..shortlist.len().min(1)])
+            .chain(std::iter::once(&shortlist[shortlist.len().min(1)..]))
+        {
+            let beat = if small { 0 } else { pick.map_or(0, |p| p.1) };
+            let fresh: Vec<(usize, Result<Bits, usize>)> = batch
+                .par_iter()
+                .filter(|(k, _)| !self.exact_sets.contains_key(k))
+                .map(|&(k, _)| (k, self.exact_unless_below(k, within, beat)))
+                .collect();
+            self.progress.advance(fresh.len() as u64);
+            for (k, r) in fresh {
+                match r {
+                    Ok(set) => {
+                        self.exact_sets.insert(k, set);
+                    }
+                    Err(most) => bound[k] = most,
+                }
+            }
+            for &(k, _) in batch {
+                let Some(set) = self.exact_sets.get(&k) else {
+                    continue;
+                };
+                let g = gain(set, uncovered);
+                bound[k] = g;
+                if pick.is_none_or(|(best_k, best)| g > best || g == best && k < best_k) {
+                    pick = Some((k, g));
+                }
+            }
+        }
+        pick
+    }
+
+    /// Lazy greedy on exact gains: each round screens the best map bounds by IK on a sample,
+    /// confirms the best estimates by IK on every target, and takes the best exact gain. Small
+    /// instances take whole exact sets (for the exact search); large ones only the uncovered
+    /// targets, which is all the gains ever need.
     fn greedy(&mut self, all: &[u64]) -> Vec<usize> {
         let small = self.n <= EXACT_COVER_TARGETS;
         let mut uncovered = all.to_vec();
-        let gain = |set: &[u64], unc: &[u64]| {
-            count(&set.iter().zip(unc).map(|(a, b)| a & b).collect::<Vec<_>>())
-        };
         let mut bound: Vec<usize> = self.bounds.clone();
         let mut chosen = Vec::new();
         while count(&uncovered) > 0 {
-            let mut order: Vec<usize> = (0..self.pool.len()).filter(|&k| bound[k] > 0).collect();
-            order.sort_by(|&a, &b| bound[b].cmp(&bound[a]).then(a.cmp(&b)));
-            let mut pick: Option<(usize, usize)> = None;
-            for (b, batch) in order.chunks(GREEDY_BATCH).enumerate() {
-                // The first pick takes the most of the cover: its round looks further.
-                let most = if chosen.is_empty() {
-                    4 * GREEDY_BATCHES
-                } else {
-                    GREEDY_BATCHES
-                };
-                if pick.is_some_and(|(_, g)| g >= bound[batch[0]] || b >= most) {
-                    break;
-                }
-                let within = if small { all } else { &uncovered };
-                // A large instance stops a base's IK once it cannot reach the best gain so far
-                // (its bound is then lowered); a small one needs whole exact sets.
-                let beat = if small { 0 } else { pick.map_or(0, |p| p.1) };
-                let fresh: Vec<(usize, Result<Bits, usize>)> = batch
-                    .par_iter()
-                    .filter(|k| !self.exact_sets.contains_key(k))
-                    .map(|&k| (k, self.exact_unless_below(k, within, beat)))
-                    .collect();
-                self.progress.advance(fresh.len() as u64);
-                for (k, r) in fresh {
-                    match r {
-                        Ok(set) => {
-                            self.exact_sets.insert(k, set);
-                        }
-                        Err(most) => bound[k] = most,
-                    }
-                }
-                for &k in batch {
-                    let Some(set) = self.exact_sets.get(&k) else {
-                        continue;
-                    };
-                    let g = gain(set, &uncovered);
-                    bound[k] = g;
-                    if pick.is_none_or(|(best_k, best)| g > best || g == best && k < best_k) {
-                        pick = Some((k, g));
-                    }
-                }
-            }
-            match pick {
+            let within = if small {
+                all.to_vec()
+            } else {
+                uncovered.clone()
+            };
+            let shortlist = self.screen(&mut bound, &within, &uncovered, chosen.is_empty());
+            match self.confirm(&mut bound, &shortlist, &within, &uncovered, small) {
                 Some((k, g)) if g > 0 => {
                     for (u, s) in uncovered.iter_mut().zip(&self.exact_sets[&k]) {
                         *u &= !s;
@@ -418,6 +519,7 @@ pub(super) fn cover_targets(
     let map_sets = (sample.len() == n).then_some(allowed);
     settings.progress.begin("cover: bases confirmed by IK", 0);
     let mut tc = TargetCover {
+        points,
         progress: &settings.progress,
         segment,
         prefilter,
@@ -479,91 +581,22 @@ fn station(
     })
 }
 
-/// Exact set cover by branch and bound: the fewest of `sets` whose union is `target`, better
-/// than `best`; branches on the uncovered element with the fewest covering sets. Stops after
-/// 200,000 nodes (then `best` is the best found).
-fn branch(
-    sets: &[(usize, Vec<u64>)],
-    target: &[u64],
-    covered: &[u64],
-    taken: &mut Vec<usize>,
-    best: &mut Vec<usize>,
-    nodes: &mut usize,
-) {
-    *nodes += 1;
-    if *nodes > 200_000 || taken.len() + 1 >= best.len() && !is_covered(covered, target) {
-        return;
-    }
-    if is_covered(covered, target) {
-        if taken.len() < best.len() {
-            *best = taken.clone();
-        }
-        return;
-    }
-    // The uncovered element with the fewest sets.
-    let mut pick: Option<(usize, usize)> = None;
-    for (w, (t, c)) in target.iter().zip(covered).enumerate() {
-        let mut free = t & !c;
-        while free != 0 {
-            let b = free.trailing_zeros() as usize;
-            free &= free - 1;
-            let e = w * 64 + b;
-            let k = sets.iter().filter(|(_, s)| s[w] >> b & 1 == 1).count();
-            if pick.is_none_or(|(_, best_k)| k < best_k) {
-                pick = Some((e, k));
-            }
-        }
-    }
-    let Some((e, _)) = pick else {
-        return;
-    };
-    let (w, b) = (e / 64, e % 64);
-    let mut options: Vec<&(usize, Vec<u64>)> =
-        sets.iter().filter(|(_, s)| s[w] >> b & 1 == 1).collect();
-    options.sort_by_key(|(_, s)| {
-        std::cmp::Reverse(
-            s.iter()
-                .zip(covered)
-                .map(|(x, c)| (x & !c).count_ones())
-                .sum::<u32>(),
-        )
-    });
-    for (k, s) in options {
-        let next: Vec<u64> = covered.iter().zip(s).map(|(a, b)| a | b).collect();
-        taken.push(*k);
-        branch(sets, target, &next, taken, best, nodes);
-        taken.pop();
-    }
-}
-
-fn is_covered(covered: &[u64], target: &[u64]) -> bool {
-    covered.iter().zip(target).all(|(c, t)| t & !c == 0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn exact_cover_beats_greedy() {
-        // Greedy takes the big middle set first and needs three; two suffice.
-        let mk = |e: &[usize]| {
-            let mut b = vec![0u64; 1];
-            for &i in e {
-                b[0] |= 1 << i;
-            }
-            b
+    fn a_spread_among_members_keeps_to_them_and_spreads() {
+        let at = |x: f64| SurfacePoint {
+            frame: basepos_kinematics::Pose::translation(x, 0.0, 0.0),
+            line: 0,
+            stroke: 0,
         };
-        let sets = vec![
-            (0, mk(&[0, 1, 2, 3])),
-            (1, mk(&[2, 3, 4, 5, 6])),
-            (2, mk(&[4, 5, 6, 7])),
-            (3, mk(&[0, 1, 7])),
-        ];
-        let target = mk(&[0, 1, 2, 3, 4, 5, 6, 7]);
-        let mut best = vec![1, 0, 2];
-        let mut nodes = 0;
-        branch(&sets, &target, &[0], &mut Vec::new(), &mut best, &mut nodes);
-        assert_eq!(best.len(), 2);
+        let points: Vec<SurfacePoint> = (0..10).map(|i| at(i as f64 * 100.0)).collect();
+        let members = [1, 2, 3, 8, 9];
+        let picked = spread_among(&points, &members, 2);
+        // The first member, then the one farthest from it.
+        assert_eq!(picked, vec![1, 9]);
+        assert_eq!(spread_among(&points, &members, 9).len(), members.len());
     }
 }
