@@ -208,7 +208,7 @@ impl Cell {
         q: &Joints,
         out: &mut Vec<WorldCapsule>,
     ) {
-        let frames = model.frames(q).map(|f| base * f);
+        let frames = model.frames_from(base, q);
         out.extend(self.solids.solids.iter().map(|s| WorldCapsule {
             ends: segment_in(&frames, s),
             radius_mm: s.radius_mm,

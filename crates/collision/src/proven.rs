@@ -88,18 +88,15 @@ pub(crate) fn boxes_apart(a: &[Vector3<f64>; 2], b: &[Vector3<f64>; 2]) -> bool 
     box_gap(a, b) > PROOF_MARGIN_MM
 }
 
-/// Whether a solid's step from capsule `a` to `b`, whose ends leave the box of their four
-/// positions by at most `sag_mm`, keeps more than `clearance_mm` from an object inside the box
-/// `object`.
+/// Whether a solid's step whose capsules lie in the box `swept` (its [`step_box`] grown by
+/// the radius and by how far the ends leave it) keeps more than `clearance_mm` from an object
+/// inside the box `object`.
 pub(crate) fn object_step(
-    a: &WorldCapsule,
-    b: &WorldCapsule,
-    sag_mm: f64,
+    swept: &[Vector3<f64>; 2],
     object: &[Vector3<f64>; 2],
     clearance_mm: f64,
 ) -> bool {
-    let swept = step_box(a, b, a.radius_mm + sag_mm);
-    box_gap(&swept, object) > clearance_mm + PROOF_MARGIN_MM
+    box_gap(swept, object) > clearance_mm + PROOF_MARGIN_MM
 }
 
 /// Whether two sides apart by more than `d0_mm` and `d1_mm` at a step's two poses stay apart
@@ -135,9 +132,10 @@ mod tests {
         let a = capsule([0.0, 0.0, 0.0], [10.0, 0.0, 0.0], 40.0);
         let b = capsule([0.0, 20.0, 0.0], [10.0, 20.0, 0.0], 40.0);
         // The box reaches y = 20 + 40 + A/8: 40 mm from the object with A = 0.
-        assert!(object_step(&a, &b, 0.0, &object, 39.0));
-        assert!(!object_step(&a, &b, 0.0, &object, 40.0));
-        assert!(!object_step(&a, &b, 2.0, &object, 39.0));
+        let swept = |sag: f64| step_box(&a, &b, a.radius_mm + sag);
+        assert!(object_step(&swept(0.0), &object, 39.0));
+        assert!(!object_step(&swept(0.0), &object, 40.0));
+        assert!(!object_step(&swept(2.0), &object, 39.0));
         assert!(apart_step(5.0, 7.0, 4.9) && !apart_step(5.0, 7.0, 5.0));
     }
 }

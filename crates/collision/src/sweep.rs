@@ -60,9 +60,10 @@ pub(crate) struct Sweep<'a> {
     pub(crate) turns: Vec<[f64; CHAIN_ROWS]>,
     /// Per step and solid, how far its ends move at most from the nearer pose, mm.
     pub(crate) moves: Table<f64>,
-    /// Per step and solid, how far its ends leave the box of their positions at the two
-    /// poses, mm: the chord's sag `A / 8`, or the motion from the nearer pose.
-    pub(crate) sags: Table<f64>,
+    /// Per step and solid, the box of its capsules along the step: the box of the ends at the
+    /// two poses grown by the radius and how far the ends leave it (the chord's sag `A / 8`,
+    /// or the motion from the nearer pose).
+    pub(crate) boxes: Table<[Vector3<f64>; 2]>,
 }
 
 /// One stretch seen from its middle: the capsules there, the pose nearest, and per solid how
@@ -94,8 +95,8 @@ impl<'a> Sweep<'a> {
         for q in joints {
             cell.posed_into(model, &base, q, &mut at_pose.cells);
         }
-        let [mut chord, mut accel, mut moves, mut sags] =
-            [(); 4].map(|_| Table::with_rows(n, steps));
+        let [mut chord, mut accel, mut moves] = [(); 3].map(|_| Table::with_rows(n, steps));
+        let mut boxes = Table::with_rows(n, steps);
         let mut turns = Vec::with_capacity(steps);
         for l in 0..steps {
             let dq = joints[l + 1] - joints[l];
@@ -110,7 +111,10 @@ impl<'a> Sweep<'a> {
                 chord.cells.push(c);
                 accel.cells.push(a);
                 moves.cells.push((0.5 * c + a / 8.0).min(arc));
-                sags.cells.push((a / 8.0).min(arc));
+                let (from, to) = (&at_pose[l][s], &at_pose[l + 1][s]);
+                boxes
+                    .cells
+                    .push(step_box(from, to, from.radius_mm + (a / 8.0).min(arc)));
             }
             turns.push(turn);
         }
@@ -124,7 +128,7 @@ impl<'a> Sweep<'a> {
             accel,
             turns,
             moves,
-            sags,
+            boxes,
         }
     }
 
@@ -212,8 +216,7 @@ impl<'a> Sweep<'a> {
             })
         };
         Proven::from_steps((0..self.turns.len()).map(|l| {
-            let (a, b) = (&at[l][s], &at[l + 1][s]);
-            object_step(a, b, self.sags[l][s], &object, clearance)
+            object_step(&self.boxes[l][s], &object, clearance)
                 || apart_step(gap(l), gap(l + 1), self.moves[l][s])
         }))
     }
@@ -225,12 +228,9 @@ impl<'a> Sweep<'a> {
         let mut apart: Vec<Option<f64>> = vec![None; self.joints.len()];
         let mut gap = |i: usize| *apart[i].get_or_insert_with(|| at[i][a].distance_to(&at[i][b]));
         Proven::from_steps((0..self.turns.len()).map(|l| {
-            let boxes = |s: usize| {
-                let grow = at[l][s].radius_mm + self.sags[l][s];
-                step_box(&at[l][s], &at[l + 1][s], grow)
-            };
             let moving = self.moves[l][a] + self.moves[l][b];
-            boxes_apart(&boxes(a), &boxes(b)) || apart_step(gap(l), gap(l + 1), moving)
+            boxes_apart(&self.boxes[l][a], &self.boxes[l][b])
+                || apart_step(gap(l), gap(l + 1), moving)
         }))
     }
 

@@ -8,7 +8,7 @@
 
 use std::ops::Range;
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use crate::model::{CHAIN_ROWS, DhRow, Joints, Link, Model, Turn};
 use crate::pose::{Pose, rot_z};
@@ -133,6 +133,17 @@ impl Link {
             )
     }
 
+    /// `parent * self.at_angle(theta)`, with the turn about z applied to the product's first
+    /// two columns only (a third of the multiplications of two pose products).
+    pub fn after(&self, parent: &Pose, theta: f64) -> Pose {
+        let m = parent * self.fixed;
+        let r = m.rotation.matrix();
+        let (s, c) = theta.sin_cos();
+        let (x, y) = (r.column(0), r.column(1));
+        let turned = Matrix3::from_columns(&[x * c + y * s, y * c - x * s, r.column(2).into()]);
+        Pose::from_parts(m.translation, Rotation3::from_matrix_unchecked(turned))
+    }
+
     /// This row's transform at joint values `q`.
     pub fn transform(&self, q: &Joints) -> Pose {
         self.at_angle(self.angle(q))
@@ -220,6 +231,9 @@ mod tests {
             let q = Joints::from_fn(|_, _| 14.0 * (rng.next_f64() - 0.5));
             let reference = model.flange_reference(&q);
             prop_assert!(close(&model.flange(&q), &reference, 1e-9, 1e-12));
+            let base = crate::pose::pose_from_xyz_ypr([900.0, -50.0, 1200.0], [1.0, 0.2, -0.4]);
+            let frames = model.frames_from(&base, &q);
+            prop_assert!(close(&frames[CHAIN_ROWS], &(base * reference), 1e-9, 1e-12));
             prop_assert!(close(&model.tcp(&q), &(reference * model.tool), 1e-9, 1e-12));
             let mut data = Data::default();
             let _ = model.fk_axes(&q, &mut data);

@@ -107,9 +107,14 @@ impl Model {
     /// The frames of the chain in F1 at joints `q`: the base (identity), then after each row
     /// (by the reference chain), the flange last.
     pub fn frames(&self, q: &Joints) -> [Pose; CHAIN_ROWS + 1] {
-        let mut frames = [Pose::identity(); CHAIN_ROWS + 1];
+        self.frames_from(&Pose::identity(), q)
+    }
+
+    /// [`Self::frames`] with the chain standing at `base`: `base * frames(q)[k]` for each.
+    pub fn frames_from(&self, base: &Pose, q: &Joints) -> [Pose; CHAIN_ROWS + 1] {
+        let mut frames = [*base; CHAIN_ROWS + 1];
         for (k, link) in self.links().iter().enumerate() {
-            frames[k + 1] = frames[k] * link.transform(q);
+            frames[k + 1] = link.after(&frames[k], link.angle(q));
         }
         frames
     }

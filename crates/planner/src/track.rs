@@ -396,6 +396,11 @@ impl PathSearch<'_> {
     }
 }
 
+/// The best path track: the tracks are first followed without the swept check, and only the
+/// best of them is checked. Where it collides, the search runs again with each track that
+/// would win checked as it is found, which is the rule itself; the first pass only saves the
+/// checks of tracks that a later, better one would have replaced (about half of them on the
+/// door raster), so the answer is the same either way.
 fn best_path_track(
     model: &Model,
     poses: &Poses,
@@ -414,57 +419,79 @@ fn best_path_track(
         steps: n - poses.strokes.len(),
         stroke_starts: vec![None; poses.strokes.len()],
     };
-    let mut best: Option<Track> = None;
-    let mut furthest: Option<Failure> = None;
-    // A complete track that collides counts as further than any IK failure.
-    let reach = |f: &Failure| match f.reason {
-        Reason::Collision(_) => n + f.pose,
-        _ => f.pose,
+    let (best, furthest) = search.tracks(&starts, None, data);
+    let collides = |t: &Track| {
+        poses
+            .cell
+            .is_some_and(|c| c.track_contact(model, base_mm, &t.joints, true).is_some())
     };
-    let mut fail = |pose: usize, reason: Reason| {
-        let new = Failure { pose, reason };
-        if furthest.is_none_or(|f| reach(&new) > reach(&f)) {
-            furthest = Some(new);
-        }
+    let (best, furthest) = match (poses.cell, &best) {
+        (Some(cell), Some(t)) if collides(t) => search.tracks(&starts, Some(cell), data),
+        _ => (best, furthest),
     };
-    for start in &starts {
-        if let Some(reason) = pose_fault(model, &start.joints) {
-            fail(0, reason);
-            continue;
-        }
-        // Partial sums bound the final sum from below, so that a track which can no longer
-        // beat the best one found is dropped (the answer is the same: only a strictly smaller
-        // sum wins). Only a track after the first feasible one can be dropped.
-        let prefix = best.as_ref().map(|b| Prefix {
-            bound: b.xi_sum() * (1.0 + 1e-12),
-            s1: 0.0,
-            s2: 0.0,
-        });
-        let joints = match search.follow(start, prefix, data) {
-            Followed::Track(joints) => joints,
-            Followed::Failed(pose, reason) => {
-                fail(pose, reason);
-                continue;
-            }
-            Followed::Dropped => continue,
-        };
-        let track = Track::new(model, joints, poses.strokes);
-        if best.as_ref().is_none_or(|b| track.xi_sum() < b.xi_sum()) {
-            // Only a track that would win is checked for collisions.
-            if let Some((pose, contact)) = poses
-                .cell
-                .and_then(|c| c.track_contact(model, base_mm, &track.joints, true))
-            {
-                fail(pose, Reason::Collision(contact));
-                continue;
-            }
-            best = Some(track);
-        }
-    }
     best.ok_or(furthest.unwrap_or(Failure {
         pose: 0,
         reason: Reason::Reach,
     }))
+}
+
+impl PathSearch<'_> {
+    /// Every start followed into a track: the best (smallest xi1 + xi2 + xi3, the first on a
+    /// tie) and the failure that got furthest. With `cell`, a track that would win is checked
+    /// for collisions first, and one that collides counts as further than any IK failure.
+    fn tracks(
+        &mut self,
+        starts: &[Solution],
+        cell: Option<&Cell>,
+        data: &mut Data,
+    ) -> (Option<Track>, Option<Failure>) {
+        let (model, n) = (self.model, self.poses.aims.len());
+        let mut best: Option<Track> = None;
+        let mut furthest: Option<Failure> = None;
+        let reach = |f: &Failure| match f.reason {
+            Reason::Collision(_) => n + f.pose,
+            _ => f.pose,
+        };
+        let mut fail = |pose: usize, reason: Reason| {
+            let new = Failure { pose, reason };
+            if furthest.is_none_or(|f| reach(&new) > reach(&f)) {
+                furthest = Some(new);
+            }
+        };
+        for start in starts {
+            if let Some(reason) = pose_fault(model, &start.joints) {
+                fail(0, reason);
+                continue;
+            }
+            // Partial sums bound the final sum from below, so that a track which can no longer
+            // beat the best one found is dropped (the answer is the same: only a strictly
+            // smaller sum wins). Only a track after the first feasible one can be dropped.
+            let prefix = best.as_ref().map(|b| Prefix {
+                bound: b.xi_sum() * (1.0 + 1e-12),
+                s1: 0.0,
+                s2: 0.0,
+            });
+            let joints = match self.follow(start, prefix, data) {
+                Followed::Track(joints) => joints,
+                Followed::Failed(pose, reason) => {
+                    fail(pose, reason);
+                    continue;
+                }
+                Followed::Dropped => continue,
+            };
+            let track = Track::new(model, joints, self.poses.strokes);
+            if best.as_ref().is_none_or(|b| track.xi_sum() < b.xi_sum()) {
+                if let Some((pose, contact)) =
+                    cell.and_then(|c| c.track_contact(model, self.base_mm, &track.joints, true))
+                {
+                    fail(pose, Reason::Collision(contact));
+                    continue;
+                }
+                best = Some(track);
+            }
+        }
+        (best, furthest)
+    }
 }
 
 /// A target set's track: at each target the admissible (and, with a cell, collision-free)

@@ -270,7 +270,7 @@ fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack
     let mut chain = Vec::with_capacity(track.joints.len());
     let mut capsules = Vec::with_capacity(track.joints.len());
     for q in &track.joints {
-        let frames = model.frames(q).map(|f| base * f);
+        let frames = model.frames_from(&base, q);
         chain.push(
             frames
                 .iter()
