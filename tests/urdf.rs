@@ -358,6 +358,72 @@ fn link_meshes_become_capsules_that_plans_among_parts_check() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("no collision solids"));
 }
 
+#[test]
+fn link_meshes_become_hulls_that_the_capsules_bound_and_collide_less() {
+    // By default each link's solid is the convex hull of its meshes, bounded by its capsule;
+    // `--robot-capsules` keeps the capsules alone.
+    let hulls = import(IRB5400, &test_dir().join("irb5400_hulls.toml"));
+    assert!(
+        hulls.matches("hull_mm = [").count() >= 5,
+        "{}",
+        &hulls[..2000]
+    );
+    let o = basepos(&[
+        "robot",
+        "import",
+        &repo(IRB5400),
+        "--robot-capsules",
+        "--out",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let caps_file = test_dir().join("irb5400_capsules.toml");
+    let o = basepos(&[
+        "robot",
+        "import",
+        &repo(IRB5400),
+        "--robot-capsules",
+        "--out",
+        caps_file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        !std::fs::read_to_string(&caps_file)
+            .unwrap()
+            .contains("hull_mm")
+    );
+    // Scenario 1 beside its plate and the booth wall: the hulls keep clear where their
+    // bounding capsules do not (the base link's capsule is much fatter than its hull).
+    let (path, plate, wall, robot) = (
+        repo(SCENARIO1),
+        repo("data/parts/scenario1_plate.stl"),
+        repo("data/parts/booth_wall.stl"),
+        repo(IRB5400),
+    );
+    let collisions = |extra: &[&str]| {
+        let mut args = vec![
+            "plan",
+            &path,
+            "--no-map",
+            "--format",
+            "json",
+            "--part",
+            &plate,
+            "--obstacle",
+            &wall,
+            "--robot",
+            &robot,
+        ];
+        args.extend(extra);
+        let answer = json(&basepos(&args));
+        answer["counts"]["collision"].as_u64().unwrap()
+    };
+    let (hull, capsule) = (collisions(&[]), collisions(&["--robot-capsules"]));
+    assert!(
+        hull > 0 && hull < capsule,
+        "hulls {hull}, capsules {capsule}"
+    );
+}
+
 /// `basepos robot fk 0 0 0 0 0 0 --robot URDF EXTRA...`.
 fn fk_zero(urdf: &str, extra: &[&str]) -> std::process::Output {
     let mut args = vec!["robot", "fk", "0", "0", "0", "0", "0", "0", "--robot", urdf];

@@ -67,6 +67,9 @@ pub struct ImportArgs {
     /// Read no link meshes: the robot file gets no collision solids.
     #[arg(long)]
     no_robot_meshes: bool,
+    /// Each link's meshes as the capsule that bounds them, without their convex hull.
+    #[arg(long, conflicts_with = "no_robot_meshes")]
+    robot_capsules: bool,
 }
 
 /// Options every robot subcommand takes.
@@ -105,16 +108,22 @@ fn run_import(a: ImportArgs) -> Result<()> {
         flange_link: a.flange_link,
         urdf_packages: a.urdf_packages,
         no_robot_meshes: a.no_robot_meshes,
+        robot_capsules: a.robot_capsules,
     };
     basepos_outfile::check_writable(out).context("--out")?;
     let imported = import_urdf(&source)?;
     basepos_outfile::write_bytes(out, imported.toml.as_bytes()).context("--out")?;
     let (mm, rad) = imported.fk_check;
     say!(
-        "wrote {}: {}, {} link capsules; its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
+        "wrote {}: {}, {} link solids ({} of them convex hulls); its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
         out.display(),
         imported.model.name(),
         imported.model.solids().map_or(0, |s| s.solids.len()),
+        imported.model.solids().map_or(0, |s| s
+            .solids
+            .iter()
+            .filter(|s| !s.hull_mm.is_empty())
+            .count()),
         basepos_commands::robot::FK_CHECKS
     );
     Ok(())

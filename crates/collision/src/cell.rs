@@ -22,6 +22,7 @@ use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose, Solids};
 use nalgebra::{Point3, Translation3, Vector3};
 use rayon::prelude::*;
 
+use crate::hull::{Hull, NoHull, Placed};
 use crate::proven::Proven;
 use crate::scene::{Scene, WorldCapsule};
 use crate::sweep::{Span, Sweep};
@@ -91,6 +92,9 @@ pub enum CellError {
     /// The clearance is negative or not a number.
     #[error("clearance {0} mm must be a number of at least 0")]
     Clearance(f64),
+    /// A solid's hull points make no hull.
+    #[error(transparent)]
+    Hull(#[from] NoHull),
 }
 
 /// The robot's solids, the cell's objects and the clearance: everything the collision rule
@@ -106,6 +110,29 @@ pub struct Cell {
     pub(crate) mount: nalgebra::Rotation3<f64>,
     pub(crate) scene: Scene,
     pub(crate) clearance_mm: f64,
+    /// Per solid, its hull where the robot file gives one.
+    pub(crate) hulls: Vec<Option<Hull>>,
+}
+
+/// What the sweep's search makes of one test on one stretch.
+enum Verdict {
+    /// No configuration of the stretch fails it (or, on a sub-step, none by more than the
+    /// tolerance).
+    Clear,
+    /// The plain solids at the middle fail it.
+    Contact,
+    /// Undecided: the stretch is split.
+    Open,
+}
+
+impl Verdict {
+    fn open_unless(settled: bool) -> Verdict {
+        if settled {
+            Verdict::Clear
+        } else {
+            Verdict::Open
+        }
+    }
 }
 
 /// One test of the sweep: a moving solid against an object or a self pair.
@@ -137,7 +164,13 @@ impl Cell {
         for (r, link) in rows.iter_mut().zip(model.links()) {
             *r = (link.joint, link.coefficient);
         }
+        let hulls = solids
+            .solids
+            .iter()
+            .map(Hull::of)
+            .collect::<Result<_, _>>()?;
         Ok(Cell {
+            hulls,
             arms: solids.lever_arms_mm(model),
             end_arms: solids.end_arms_mm(model),
             solids,
@@ -238,10 +271,16 @@ impl Cell {
                     ],
                     radius_mm: solid.radius_mm,
                 };
+                let hull = self.hulls[s].as_ref().map(|h| h.at(&base));
                 self.scene
                     .objects
                     .iter()
-                    .position(|o| o.touches(&capsule, self.clearance_mm))
+                    .position(|o| {
+                        o.touches(&capsule, self.clearance_mm)
+                            && hull
+                                .as_ref()
+                                .is_none_or(|h| o.touches_hull(h, self.clearance_mm))
+                    })
                     .map(|o| Contact {
                         solid: s,
                         other: Other::Object(o),
@@ -287,6 +326,94 @@ impl Cell {
         }
     }
 
+    /// Whether test `t` involves a solid with a hull.
+    fn has_hull(&self, t: &Test) -> bool {
+        let other = match t.other {
+            Other::Object(_) => None,
+            Other::Solid(b) => Some(b),
+        };
+        self.hulls[t.solid].is_some() || other.is_some_and(|b| self.hulls[b].is_some())
+    }
+
+    /// How far solid `s`'s hull points lie from its segment, mm (0 for a capsule).
+    pub(crate) fn hull_offset_mm(&self, s: usize) -> f64 {
+        self.hulls[s].as_ref().map_or(0.0, |h| h.offset_mm)
+    }
+
+    /// Solid `s` as a collision shape: its hull at its frame among `frames`, or its capsule.
+    fn placed<'a>(
+        &'a self,
+        s: usize,
+        caps: &'a [WorldCapsule],
+        frames: &[Pose; CHAIN_ROWS + 1],
+    ) -> Placed<'a> {
+        match &self.hulls[s] {
+            Some(h) => Placed::Hull(h.at(&frames[self.solids.solids[s].frame])),
+            None => Placed::Capsule(&caps[s]),
+        }
+    }
+
+    /// [`Self::touches`] with each solid's hull where it has one (frames `frames`).
+    fn hull_touches(
+        &self,
+        t: &Test,
+        caps: &[WorldCapsule],
+        frames: &[Pose; CHAIN_ROWS + 1],
+        extra_mm: f64,
+    ) -> bool {
+        let a = self.placed(t.solid, caps, frames);
+        match (t.other, &a) {
+            (Other::Object(o), Placed::Hull(h)) => {
+                self.scene.objects[o].touches_hull(h, self.clearance_mm + extra_mm)
+            }
+            (Other::Object(_), Placed::Capsule(_)) => self.touches(t, caps, extra_mm),
+            (Other::Solid(b), _) => a.distance_to(&self.placed(b, caps, frames)) <= extra_mm,
+        }
+    }
+
+    /// What the search does with test `t` on `span` (middle `node`): the grown capsules
+    /// prove it clear, the plain solids fail it, or the span must be split. With a hull, the
+    /// hull decides where the grown capsule touches (`frames`: the middle's, found once).
+    fn verdict(
+        &self,
+        t: &Test,
+        sweep: &Sweep,
+        span: Span,
+        node: &crate::sweep::Node,
+        frames: &mut Option<[Pose; CHAIN_ROWS + 1]>,
+    ) -> Verdict {
+        let closing = Self::closing(t, |s| node.grow[s]);
+        if !self.touches(t, &node.capsules, closing) {
+            return Verdict::Clear;
+        }
+        // Proven by the turns' bound: no configuration here touches.
+        let turned = |s| sweep.turned(span, s).unwrap_or(f64::INFINITY);
+        let bound = Self::closing(t, turned);
+        if bound < closing && !self.touches(t, &node.capsules, bound) {
+            return Verdict::Clear;
+        }
+        let at_step = matches!(span, Span::Step(..));
+        if self.has_hull(t) {
+            let frames =
+                frames.get_or_insert_with(|| sweep.model.frames_from(&sweep.base, &node.q));
+            let hull_grow = |s| node.grow[s] + self.hull_offset_mm(s) * sweep.frame_turn(span, s);
+            let closing = Self::closing(t, hull_grow);
+            if !self.hull_touches(t, &node.capsules, frames, closing) {
+                return Verdict::Clear;
+            }
+            if closing == 0.0 || self.hull_touches(t, &node.capsules, frames, 0.0) {
+                return Verdict::Contact;
+            }
+            return Verdict::open_unless(at_step && closing <= SWEEP_TOLERANCE_MM);
+        }
+        // The grown capsules touch: the plain ones here may already.
+        if closing == 0.0 || self.touches(t, &node.capsules, 0.0) {
+            return Verdict::Contact;
+        }
+        // Within the tolerance of a configuration that keeps the rule, or still open.
+        Verdict::open_unless(at_step && closing <= SWEEP_TOLERANCE_MM)
+    }
+
     /// A configuration of the track at which the plain capsule of some test is too close, or
     /// `None` when the whole track keeps the rule. `joints` are consecutive configurations
     /// joined by joint-linear motion; with `swept` false only the configurations themselves
@@ -303,9 +430,18 @@ impl Cell {
             return None;
         }
         if !swept {
+            let base = self.base_pose(base_mm);
             for (i, q) in joints.iter().enumerate() {
-                let caps = self.capsules(model, base_mm, q);
-                if let Some(t) = tests.iter().find(|t| self.touches(t, &caps, 0.0)) {
+                let caps = self.posed(model, &base, q);
+                let mut frames = None;
+                let mut fails = |t: &Test| {
+                    self.touches(t, &caps, 0.0)
+                        && (!self.has_hull(t) || {
+                            let f = frames.get_or_insert_with(|| model.frames_from(&base, q));
+                            self.hull_touches(t, &caps, f, 0.0)
+                        })
+                };
+                if let Some(t) = tests.iter().find(|t| fails(t)) {
                     return Some((i, t.contact()));
                 }
             }
@@ -322,26 +458,13 @@ impl Cell {
                 continue;
             }
             let node = sweep.node(span);
+            let mut frames = None;
             let mut still = Vec::new();
             for k in open {
-                let t = tests[k];
-                let closing = Self::closing(&t, |s| node.grow[s]);
-                if !self.touches(&t, &node.capsules, closing) {
-                    continue;
-                }
-                // Proven by the turns' bound: no configuration here touches.
-                let turned = |s| sweep.turned(span, s).unwrap_or(f64::INFINITY);
-                let bound = Self::closing(&t, turned);
-                if bound < closing && !self.touches(&t, &node.capsules, bound) {
-                    continue;
-                }
-                // The grown capsules touch: the plain ones here may already.
-                if closing == 0.0 || self.touches(&t, &node.capsules, 0.0) {
-                    return Some((node.near, t.contact()));
-                }
-                // Within the tolerance of a configuration that keeps the rule, or still open.
-                if !matches!(span, Span::Step(..)) || closing > SWEEP_TOLERANCE_MM {
-                    still.push(k);
+                match self.verdict(&tests[k], &sweep, span, &node, &mut frames) {
+                    Verdict::Clear => {}
+                    Verdict::Contact => return Some((node.near, tests[k].contact())),
+                    Verdict::Open => still.push(k),
                 }
             }
             if !still.is_empty() {
@@ -395,17 +518,24 @@ impl Cell {
             )
     }
 
-    /// The distance to object `o` of solid `s`'s `capsule` when below `cap`, which then
-    /// updates `best` (near pose `near`).
+    /// The distance to object `o` of solid `s` (its hull where it has one, at its frame among
+    /// `frames`; else its capsule, `caps[s]`) when below `cap`, which then updates `best`
+    /// (near pose `near`). The capsule's distance comes first: it is never more than the
+    /// hull's.
     fn consider(
         &self,
         best: &mut Option<Clearance>,
         (s, o): (usize, usize),
-        capsule: &WorldCapsule,
+        (caps, frames): (&[WorldCapsule], impl FnOnce() -> [Pose; CHAIN_ROWS + 1]),
         near: usize,
         cap: f64,
     ) -> Option<f64> {
-        let d = self.scene.objects[o].distance_below(capsule, cap)?;
+        let object = &self.scene.objects[o];
+        let mut d = object.distance_below(&caps[s], cap)?;
+        if let Some(h) = &self.hulls[s] {
+            let frame = frames()[self.solids.solids[s].frame];
+            d = object.hull_distance_below(&h.at(&frame), cap)?;
+        }
         if best.is_none_or(|b| d < b.distance_mm) {
             *best = Some(Clearance {
                 distance_mm: d,
@@ -426,7 +556,8 @@ impl Cell {
             for o in 0..self.scene.objects.len() {
                 for (i, caps) in sweep.at_pose.rows().take(poses).enumerate() {
                     let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
-                    self.consider(&mut best, (s, o), &caps[s], i, floor);
+                    let frames = || sweep.model.frames_from(&sweep.base, &sweep.joints[i]);
+                    self.consider(&mut best, (s, o), (caps, frames), i, floor);
                 }
             }
         }
@@ -447,16 +578,25 @@ impl Cell {
         let mut stack = vec![(piece, pairs.to_vec())];
         while let Some((span, open)) = stack.pop() {
             let node = sweep.node(span);
+            let frames = std::cell::OnceCell::new();
             let mut still = Vec::new();
             for &(s, o) in &open {
-                let moving = node.grow[s];
+                let offset = self.hull_offset_mm(s);
+                let turning = if offset > 0.0 {
+                    offset * sweep.frame_turn(span, s)
+                } else {
+                    0.0
+                };
+                let moving = node.grow[s] + turning;
                 let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
                 // Only a distance below `floor + moving - tolerance` can matter: above it, no
                 // configuration of the stretch beats the best by more than the tolerance.
                 let tolerance = clearance_tolerance_mm(floor.min(1e9));
                 let cap = floor + (moving - tolerance).max(0.0);
-                let capsule = &node.capsules[s];
-                let Some(d) = self.consider(&mut best, (s, o), capsule, node.near, cap) else {
+                let at = || *frames.get_or_init(|| sweep.model.frames_from(&sweep.base, &node.q));
+                let Some(d) =
+                    self.consider(&mut best, (s, o), (&node.capsules, at), node.near, cap)
+                else {
                     continue;
                 };
                 let floor = best.map_or(d, |b| b.distance_mm);
@@ -516,6 +656,154 @@ mod tests {
         assert!(far.track_contact(&model, &base, &joints, true).is_none());
         assert!(open(&near) > 0);
         assert!(near.track_contact(&model, &base, &joints, true).is_some());
+    }
+
+    /// The bundled robot with its forearm as a box-shaped hull inside the forearm's capsule
+    /// (the box's corners at `fill` of the radius from the segment), and no self pairs.
+    fn with_forearm_hull(model: &Model, fill: f64) -> Model {
+        let mut solids = model.solids().unwrap().clone();
+        solids.self_pairs.clear();
+        let f = solids
+            .solids
+            .iter_mut()
+            .find(|s| s.name == "forearm")
+            .unwrap();
+        let h = fill * f.radius_mm / 2f64.sqrt();
+        f.hull_mm = [f.a_mm, f.b_mm]
+            .iter()
+            .flat_map(|e| {
+                [(-h, -h), (-h, h), (h, -h), (h, h)].map(|(x, y)| e + Vector3::new(x, y, 0.0))
+            })
+            .collect();
+        model.with_solids(Some(solids))
+    }
+
+    #[test]
+    fn a_hull_inside_its_capsule_decides_where_the_capsule_touches() {
+        let model = Model::irb5500();
+        let q = Joints::new(0.0, 0.3, 0.2, 0.0, 0.4, 0.0);
+        let base = Vector3::zeros();
+        // A box beside the forearm, 30 mm beyond its capsule's surface (clearance 20 mm): the
+        // capsule keeps the clearance; a box 5 mm beyond it does not, but a hull at a tenth of
+        // the radius still does.
+        let forearm = model
+            .solids()
+            .unwrap()
+            .solids
+            .iter()
+            .position(|s| s.name == "forearm")
+            .unwrap();
+        let cell0 = Cell::new(&model, Scene::default(), 20.0).unwrap();
+        let c = cell0.capsules(&model, &base, &q)[forearm];
+        let mid = nalgebra::center(&c.ends[0], &c.ends[1]);
+        // q1 = 0: the arm in the x-z plane, the side along y.
+        let side = (c.ends[1] - c.ends[0]).cross(&Vector3::z()).normalize();
+        assert!(side.y.abs() > 1.0 - 1e-9);
+        let cell_at = |m: &Model, gap: f64| {
+            let centre = mid + side * (c.radius_mm + gap + 100.0);
+            let (lo, hi) = (
+                centre.coords.add_scalar(-100.0),
+                centre.coords.add_scalar(100.0),
+            );
+            let object = Object::new(
+                "box".into(),
+                Role::Obstacle,
+                Mesh::cuboid(lo.into(), hi.into()),
+            );
+            let scene = Scene {
+                objects: vec![object.unwrap()],
+            };
+            Cell::new(m, scene, 20.0).unwrap()
+        };
+        let track = [q, q];
+        let capsules = model.with_solids(model.solids().map(|s| Solids {
+            self_pairs: vec![],
+            ..s.clone()
+        }));
+        let hulled = with_forearm_hull(&model, 0.1);
+        assert!(
+            cell_at(&capsules, 30.0)
+                .track_contact(&capsules, &base, &track, true)
+                .is_none()
+        );
+        let near = cell_at(&capsules, 5.0).track_contact(&capsules, &base, &track, true);
+        assert_eq!(near.map(|(_, c)| c.solid), Some(forearm));
+        assert!(
+            cell_at(&hulled, 5.0)
+                .track_contact(&hulled, &base, &track, true)
+                .is_none()
+        );
+        assert!(
+            cell_at(&hulled, 5.0)
+                .track_contact(&hulled, &base, &track, false)
+                .is_none()
+        );
+        // The clearance reported is the hull's: about 5 + 0.9 r further than the capsule's.
+        let d = |m: &Model| {
+            cell_at(m, 5.0)
+                .track_clearance(m, &base, &track, true)
+                .unwrap()
+        };
+        let (dc, dh) = (d(&capsules).distance_mm, d(&hulled).distance_mm);
+        assert!(dh > dc + 0.8 * c.radius_mm, "{dc} {dh}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// With a hull, the sweep never misses either: the hull's own distance (parry's, at
+        /// sampled configurations of the step) is the truth it is checked against.
+        #[test]
+        fn the_sweep_never_misses_a_hull_contact(
+            a in proptest::collection::vec(-1.0f64..1.0, 6),
+            b in proptest::collection::vec(-1.0f64..1.0, 6),
+            shift in -600.0f64..600.0,
+        ) {
+            let model = with_forearm_hull(&Model::irb5500(), 0.99);
+            let (lo, hi) = ([1200.0, -400.0 + shift, 0.0], [1800.0, 400.0 + shift, 1500.0]);
+            let scene = Scene {
+                objects: vec![Object::new("box".into(), Role::Obstacle, Mesh::cuboid(lo, hi)).unwrap()],
+            };
+            let cell = Cell::new(&model, scene, 20.0).unwrap();
+            let l = model.limits();
+            let q = |v: &[f64]| Joints::from_fn(|j, _| {
+                let (m, h) = (0.5 * (l[j].min + l[j].max), 0.5 * (l[j].max - l[j].min).min(6.0));
+                m + h * v[j]
+            });
+            let (qa, qb) = (q(&a), q(&b) * 0.1 + q(&a) * 0.9);
+            let base = Vector3::zeros();
+            let found = cell.track_contact(&model, &base, &[qa, qb], true);
+            let centre = Vector3::from(lo).lerp(&Vector3::from(hi), 0.5);
+            let half = (Vector3::from(hi) - Vector3::from(lo)) * 0.5;
+            let cuboid = parry3d_f64::shape::Cuboid::new(parry3d_f64::math::Vector::new(half.x, half.y, half.z));
+            let at = crate::hull::parry_pose(&Pose::from_parts(Translation3::from(centre), Default::default()));
+            let mut lowest = f64::INFINITY;
+            for k in 0..=100 {
+                let qk = qa + (qb - qa) * (k as f64 / 100.0);
+                let frames = model.frames_from(&cell.base_pose(&base), &qk);
+                for (s, c) in cell.capsules(&model, &base, &qk).iter().enumerate() {
+                    let solid = &cell.solids().solids[s];
+                    if solid.is_static() {
+                        continue;
+                    }
+                    let d = match &cell.hulls[s] {
+                        Some(h) => h.at(&frames[solid.frame]).distance_to_shape(&at, &cuboid),
+                        None => (0..=20)
+                            .map(|i| {
+                                let p = c.ends[0] + (c.ends[1] - c.ends[0]) * (i as f64 / 20.0);
+                                box_distance(&p, lo, hi) - c.radius_mm
+                            })
+                            .fold(f64::INFINITY, f64::min),
+                    };
+                    lowest = lowest.min(d);
+                }
+            }
+            if found.is_none() {
+                prop_assert!(lowest >= 20.0 - SWEEP_TOLERANCE_MM - 1e-6, "missed: {}", lowest);
+            }
+            if lowest < 20.0 - 1e-6 {
+                prop_assert!(found.is_some(), "a sample at {} mm went unreported", lowest);
+            }
+        }
     }
 
     proptest! {

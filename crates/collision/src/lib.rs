@@ -8,6 +8,7 @@
 #![forbid(unsafe_code)]
 
 pub mod cell;
+pub mod hull;
 pub mod mesh;
 mod proven;
 pub mod proximity;
@@ -17,5 +18,6 @@ mod sweep;
 pub use cell::{
     Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM, clearance_tolerance_mm,
 };
+pub use hull::{NoHull, hull_corners};
 pub use mesh::{Mesh, MeshError, MeshFormat, MeshUnits, read_mesh};
 pub use scene::{Object, Role, Scene, WorldCapsule};

@@ -8,6 +8,7 @@ use parry3d_f64::partitioning::BvhNode;
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
 
+use crate::hull::PlacedHull;
 use crate::mesh::{Mesh, MeshError};
 use crate::proximity::{
     segment_box_gap, segment_near_box, segment_segment, segment_triangle, segment_triangle_bound,
@@ -154,6 +155,38 @@ impl Object {
         hit || (self.closed && self.contains(&capsule.ends[0]))
     }
 
+    /// [`Object::touches`] for a placed hull: its box against the BVH's, then the triangles
+    /// left measured exactly (GJK).
+    pub(crate) fn touches_hull(&self, hull: &PlacedHull, extra_mm: f64) -> bool {
+        let reach = hull.aabb(extra_mm);
+        if !self.aabb.intersects(&reach) {
+            return false;
+        }
+        let hit = self
+            .shape
+            .bvh()
+            .leaves(|n: &BvhNode| n.aabb().intersects(&reach))
+            .any(|i| {
+                let t = self.shape.triangle(i);
+                hull.distance_to_shape(&ParryPose::IDENTITY, &t) <= extra_mm
+            });
+        hit || (self.closed && self.contains(&hull.a_point()))
+    }
+
+    /// [`Object::distance_below`] for a placed hull.
+    pub(crate) fn hull_distance_below(&self, hull: &PlacedHull, cap_mm: f64) -> Option<f64> {
+        if self.closed && self.contains(&hull.a_point()) {
+            return Some(0.0);
+        }
+        let own = hull.aabb(0.0);
+        let best = self.shape.bvh().find_best(
+            cap_mm,
+            |n: &BvhNode, _| box_gap(&n.aabb(), &own),
+            |i, _| Some(hull.distance_to_shape(&ParryPose::IDENTITY, &self.shape.triangle(i))),
+        );
+        best.map(|(_, d)| d)
+    }
+
     fn contains(&self, p: &Point3<f64>) -> bool {
         let (lo, hi) = (self.aabb.mins, self.aabb.maxs);
         let inside_box = (p.x >= lo.x && p.x <= hi.x)
@@ -196,6 +229,14 @@ impl Object {
         let (a, b) = (self.aabb.mins, self.aabb.maxs);
         [[a.x, a.y, a.z], [b.x, b.y, b.z]]
     }
+}
+
+/// The distance between two boxes (0 when they overlap).
+fn box_gap(a: &Aabb, b: &Aabb) -> f64 {
+    let gap = (b.mins - a.maxs)
+        .max(a.mins - b.maxs)
+        .max(ParryVector::ZERO);
+    gap.length()
 }
 
 fn node_box(n: &BvhNode) -> (Vector3<f64>, Vector3<f64>) {

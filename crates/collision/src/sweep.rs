@@ -72,6 +72,8 @@ pub(crate) struct Node<'a> {
     pub(crate) capsules: std::borrow::Cow<'a, [WorldCapsule]>,
     pub(crate) near: usize,
     pub(crate) grow: Vec<f64>,
+    /// The configuration at the middle.
+    pub(crate) q: Joints,
 }
 
 /// The larger displacement of a capsule's two ends.
@@ -143,6 +145,7 @@ impl<'a> Sweep<'a> {
                 capsules: (&self.at_pose[i][..]).into(),
                 near: i,
                 grow: vec![0.0; n_solids],
+                q: self.joints[i],
             },
             Span::Poses(i, j) => {
                 let m = (i + j) / 2;
@@ -159,6 +162,7 @@ impl<'a> Sweep<'a> {
                     capsules: (&self.at_pose[m][..]).into(),
                     near: m,
                     grow,
+                    q: self.joints[m],
                 }
             }
             Span::Step(i, lo, hi) => {
@@ -176,7 +180,33 @@ impl<'a> Sweep<'a> {
                             (0.5 * w * (c + a)).min(0.5 * w * c + 0.25 * a)
                         })
                         .collect(),
+                    q,
                 }
+            }
+        }
+    }
+
+    /// How far solid `s`'s frame turns at most from the middle of `span`, rad: the sum of the
+    /// chain rows' turns before it (a hull's points move that many times their offset from
+    /// the segment beyond the segment's motion; [`crate::hull`]).
+    pub(crate) fn frame_turn(&self, span: Span, s: usize) -> f64 {
+        let rows = &self.cell.rows[..self.cell.solids.solids[s].frame];
+        match span {
+            // Along the steps each joint stays between its values at the poses: per row, the
+            // largest change from the middle pose.
+            Span::Poses(i, j) => {
+                let m = (i + j) / 2;
+                let q = &self.joints[i..=j];
+                rows.iter()
+                    .map(|&(jt, k)| {
+                        let far = q.iter().map(|p| (p[jt] - self.joints[m][jt]).abs());
+                        k.abs() * far.fold(0.0, f64::max)
+                    })
+                    .sum()
+            }
+            Span::Step(i, lo, hi) => {
+                let d = self.joints[i + 1] - self.joints[i];
+                0.5 * (hi - lo) * rows.iter().map(|&(j, k)| (k * d[j]).abs()).sum::<f64>()
             }
         }
     }

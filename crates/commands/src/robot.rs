@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use basepos_kinematics::Model;
 pub use basepos_urdf::FK_CHECKS;
-use basepos_urdf::link_solids::MeshSearch;
+use basepos_urdf::link_solids::{MeshSearch, SolidShape};
 use basepos_urdf::overlay::Overlay;
 use basepos_urdf::{ImportOptions, Imported};
 use clap::Args;
@@ -32,6 +32,10 @@ pub struct RobotSource {
     /// With a URDF robot: read no link meshes (the robot then has no collision solids).
     #[arg(long, requires = "robot")]
     pub no_robot_meshes: bool,
+    /// With a URDF robot: each link's meshes as the capsule that bounds them instead of their
+    /// convex hull (faster, fatter).
+    #[arg(long, requires = "robot", conflicts_with = "no_robot_meshes")]
+    pub robot_capsules: bool,
 }
 
 impl RobotSource {
@@ -61,6 +65,9 @@ impl RobotSource {
         if self.no_robot_meshes {
             words.push("--no-robot-meshes".into());
         }
+        if self.robot_capsules {
+            words.push("--robot-capsules".into());
+        }
         words
     }
 }
@@ -86,6 +93,11 @@ pub fn import_urdf(source: &RobotSource) -> Result<Imported> {
     let meshes = (!source.no_robot_meshes).then(|| MeshSearch {
         urdf_dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
         packages: source.urdf_packages.clone(),
+        shape: if source.robot_capsules {
+            SolidShape::Capsule
+        } else {
+            SolidShape::Hull
+        },
     });
     let options = ImportOptions {
         overlay,

@@ -84,6 +84,8 @@ struct SolidEntry {
     a_mm: [f64; 3],
     b_mm: [f64; 3],
     radius_mm: f64,
+    #[serde(default)]
+    hull_mm: Vec<[f64; 3]>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -387,6 +389,42 @@ fn axis_limits(a: &Axes) -> Result<AxisLimits, RobotFileError> {
 /// Largest coordinate and radius of a collision solid, mm.
 const MAX_SOLID_MM: f64 = 1e5;
 
+/// How far a hull point may lie outside its capsule, mm: the rounding of written numbers.
+const HULL_SLACK_MM: f64 = 1e-6;
+
+/// Most points of one solid's hull.
+const MAX_HULL_POINTS: usize = 4096;
+
+/// A solid's hull: at most [`MAX_HULL_POINTS`] finite points, none outside its capsule (the
+/// capsule must bound the hull for the sweep's proofs to hold).
+fn check_hull(key: &str, solid: &Solid) -> Result<(), RobotFileError> {
+    let key = format!("{key}.hull_mm");
+    if solid.hull_mm.len() > MAX_HULL_POINTS {
+        return Err(invalid(
+            key,
+            format!(
+                "{} points, more than {MAX_HULL_POINTS}",
+                solid.hull_mm.len()
+            ),
+        ));
+    }
+    for (i, p) in solid.hull_mm.iter().enumerate() {
+        finite(&format!("{key}[{i}]"), p.as_slice())?;
+        let d = crate::solids::segment_distance(p, &solid.a_mm, &solid.b_mm);
+        if d > solid.radius_mm + HULL_SLACK_MM {
+            return Err(invalid(
+                format!("{key}[{i}]"),
+                format!(
+                    "lies {d:.3} mm from the segment, outside the capsule's radius {} mm: the \
+                     capsule must hold every point of the hull",
+                    solid.radius_mm
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The `[[solid]]` entries and the `[collision]` section, validated.
 fn solids(file: &RobotFile) -> Result<Option<Solids>, RobotFileError> {
     let Some(c) = &file.collision else {
@@ -438,13 +476,16 @@ fn solids(file: &RobotFile) -> Result<Option<Solids>, RobotFileError> {
                 format!("{} is not in (0, {MAX_SOLID_MM}] mm", e.radius_mm),
             ));
         }
-        solids.push(Solid {
+        let solid = Solid {
             name: e.name.clone(),
             frame,
             a_mm: Vector3::from(e.a_mm),
             b_mm: Vector3::from(e.b_mm),
             radius_mm: e.radius_mm,
-        });
+            hull_mm: e.hull_mm.iter().map(|p| Vector3::from(*p)).collect(),
+        };
+        check_hull(&key, &solid)?;
+        solids.push(solid);
     }
     let mut self_pairs = Vec::with_capacity(c.self_pairs.len());
     for (i, [x, y]) in c.self_pairs.iter().enumerate() {
@@ -511,6 +552,36 @@ mod tests {
             wrong_type.starts_with("28: ") && wrong_type.contains("a_mm"),
             "{wrong_type}"
         );
+    }
+
+    #[test]
+    fn a_hull_is_read_and_must_lie_within_its_capsule() {
+        let capsule = "b_mm = [0.0, 0.0, -60.0]\nradius_mm = 110.0";
+        let with =
+            |hull: &str| IRB5500_TOML.replacen(capsule, &format!("{capsule}\nhull_mm = {hull}"), 1);
+        let m = Model::from_toml(&with(
+            "[[100.0, 0.0, -900.0], [0.0, 50.0, -60.0], [0.0, 0.0, -1760.0]]",
+        ))
+        .unwrap();
+        let forearm = &m.solids().unwrap().solids[4];
+        assert_eq!(
+            (forearm.name.as_str(), forearm.hull_mm.len()),
+            ("forearm", 3)
+        );
+        assert!((forearm.hull_offset_mm() - 100.0).abs() < 1e-12);
+        let outside = Model::from_toml(&with("[[0.0, 0.0, -900.0], [110.1, 0.0, -900.0]]"));
+        let e = outside.unwrap_err().to_string();
+        assert!(
+            e.contains("solid[4].hull_mm[1]") && e.contains("110.100 mm"),
+            "{e}"
+        );
+        let e = Model::from_toml(&with("[[nan, 0.0, 0.0]]"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("solid[4].hull_mm[0]"), "{e}");
+        let many = format!("[{}]", vec!["[0.0, 0.0, -900.0]"; 4097].join(", "));
+        let e = Model::from_toml(&with(&many)).unwrap_err().to_string();
+        assert!(e.contains("4097 points"), "{e}");
     }
 
     #[test]

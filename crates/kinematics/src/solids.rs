@@ -1,4 +1,5 @@
-//! The robot's collision solids: capsules fixed to frames of the chain (method section 13).
+//! The robot's collision solids: capsules fixed to frames of the chain (method section 13),
+//! each optionally holding a convex hull (a link's mesh) that it bounds.
 //!
 //! A capsule is a segment `a`-`b` and a radius, given in the frame it moves with: the base frame
 //! F1, the frame after a chain row, or the flange. Which pairs of solids may not touch each
@@ -26,9 +27,22 @@ pub struct Solid {
     pub b_mm: Vector3<f64>,
     /// Radius, mm.
     pub radius_mm: f64,
+    /// The points whose convex hull the solid is, in its frame, mm (empty: the capsule
+    /// itself). Every point lies within the capsule, which then bounds the hull: the sweep's
+    /// proofs use the capsule, and the hull decides where the capsule would touch.
+    pub hull_mm: Vec<Vector3<f64>>,
 }
 
 impl Solid {
+    /// How far the hull's points lie from the segment at most, mm (0 without a hull): how far
+    /// a turn of the solid's frame by one radian can move them beyond the segment's motion.
+    pub fn hull_offset_mm(&self) -> f64 {
+        self.hull_mm
+            .iter()
+            .map(|p| segment_distance(p, &self.a_mm, &self.b_mm))
+            .fold(0.0, f64::max)
+    }
+
     /// Whether the solid stands still while the joints move (it is fixed to the base frame):
     /// such solids are checked once per base, before any IK.
     pub fn is_static(&self) -> bool {
@@ -131,6 +145,17 @@ impl Model {
             ..self.clone()
         }
     }
+}
+
+/// Distance from `p` to the segment `a`-`b`, mm.
+pub fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let ab = b - a;
+    let t = if ab.norm_squared() > 0.0 {
+        ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + ab * t)).norm()
 }
 
 /// The segment of `solid` in F1 given the chain's frames, mm.

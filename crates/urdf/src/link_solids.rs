@@ -24,6 +24,18 @@ pub struct MeshSearch {
     pub urdf_dir: PathBuf,
     /// `--urdf-packages` folders.
     pub packages: Vec<PathBuf>,
+    /// Hulls (the default) or capsules (`--robot-capsules`).
+    pub shape: SolidShape,
+}
+
+/// What a link's collision geometry becomes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SolidShape {
+    /// Its convex hull, with the fitted capsule bounding it (the default).
+    #[default]
+    Hull,
+    /// The fitted capsule alone: faster, fatter.
+    Capsule,
 }
 
 /// One fitted capsule: the link's name, the frame it rides in (a [`FRAME_NAMES`] entry) and its
@@ -40,6 +52,9 @@ pub struct LinkCapsule {
     pub b_mm: Point3<f64>,
     /// Radius, mm.
     pub radius_mm: f64,
+    /// The corners of the convex hull of the link's geometry, mm (empty: the capsule alone,
+    /// for geometry that spans no volume or when capsules were asked for).
+    pub hull_mm: Vec<Vector3<f64>>,
 }
 
 impl MeshSearch {
@@ -276,12 +291,18 @@ pub fn link_capsules(
             )));
         }
         let (a_mm, b_mm, radius_mm) = fit_capsule(&points);
+        let coords: Vec<Vector3<f64>> = points.iter().map(|p| p.coords).collect();
+        let hull_mm = match search.shape {
+            SolidShape::Hull => basepos_collision::hull_corners(&coords).unwrap_or_default(),
+            SolidShape::Capsule => Vec::new(),
+        };
         out.push(LinkCapsule {
             name: link.name.clone(),
             frame: FRAME_NAMES[frame],
             a_mm,
             b_mm,
             radius_mm,
+            hull_mm,
         });
     }
     Ok((out, skipped))

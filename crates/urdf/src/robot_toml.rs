@@ -142,12 +142,23 @@ fn solids(out: &mut String, s: &Sections) {
     for c in &s.solids {
         let _ = writeln!(
             out,
-            "[[solid]]\nname = {:?}\nframe = {:?}\na_mm = {}\nb_mm = {}\nradius_mm = {}\n",
+            "[[solid]]\nname = {:?}\nframe = {:?}\na_mm = {}\nb_mm = {}\nradius_mm = {}",
             c.name,
             c.frame,
             list(c.a_mm.coords.as_slice()),
             list(c.b_mm.coords.as_slice()),
             num(c.radius_mm.max(1e-3))
         );
+        if !c.hull_mm.is_empty() {
+            let corners: Vec<String> = c.hull_mm.iter().map(|p| list(p.as_slice())).collect();
+            let _ = writeln!(
+                out,
+                "# The convex hull of the link's geometry ({} corners); the capsule bounds it.\n\
+                 hull_mm = [\n  {},\n]",
+                corners.len(),
+                corners.join(",\n  ")
+            );
+        }
+        out.push('\n');
     }
 }

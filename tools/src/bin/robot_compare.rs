@@ -97,7 +97,7 @@ fn solids_in(a_text: &str, a: &Model, b: &Model, zeros: &Joints) -> String {
     let carry = |k: usize, p: &Vector3<f64>| {
         let world = shoulder(b) * mount(b) * fb[k] * nalgebra::Point3::from(*p);
         let in_a = (shoulder(a) * mount(a) * fa[k]).inverse() * world;
-        format!("[{:.3}, {:.3}, {:.3}]", in_a.x, in_a.y, in_a.z)
+        format!("[{}, {}, {}]", in_a.x, in_a.y, in_a.z)
     };
     let kept = a_text
         .split("\n[collision]")
@@ -127,13 +127,17 @@ fn solids_in(a_text: &str, a: &Model, b: &Model, zeros: &Joints) -> String {
     );
     for s in &solids.solids {
         out += &format!(
-            "\n[[solid]]\nname = {:?}\nframe = {:?}\na_mm = {}\nb_mm = {}\nradius_mm = {:.3}\n",
+            "\n[[solid]]\nname = {:?}\nframe = {:?}\na_mm = {}\nb_mm = {}\nradius_mm = {}\n",
             s.name,
             basepos_kinematics::FRAME_NAMES[s.frame],
             carry(s.frame, &s.a_mm),
             carry(s.frame, &s.b_mm),
             s.radius_mm
         );
+        if !s.hull_mm.is_empty() {
+            let corners: Vec<String> = s.hull_mm.iter().map(|p| carry(s.frame, p)).collect();
+            out += &format!("hull_mm = [{}]\n", corners.join(", "));
+        }
     }
     out
 }
