@@ -330,10 +330,10 @@ fn link_meshes_become_capsules_that_plans_among_parts_check() {
     assert!(
         file.contains("[\"link_1\", \"link_3\"]") && !file.contains("[\"link_1\", \"link_2\"]")
     );
-    let (path, plate) = (repo(SCENARIO1), repo("data/parts/scenario1_plate.stl"));
+    let (path, wall) = (repo(SCENARIO1), repo("data/parts/booth_wall.stl"));
     let plan = |extra: &[&str]| {
         let mut args = vec![
-            "plan", &path, "--no-map", "--format", "json", "--part", &plate,
+            "plan", &path, "--no-map", "--format", "json", "--obstacle", &wall,
         ];
         args.extend(extra);
         json(&basepos(&args))["counts"].clone()
