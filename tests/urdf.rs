@@ -333,7 +333,13 @@ fn link_meshes_become_capsules_that_plans_among_parts_check() {
     let (path, wall) = (repo(SCENARIO1), repo("data/parts/booth_wall.stl"));
     let plan = |extra: &[&str]| {
         let mut args = vec![
-            "plan", &path, "--no-map", "--format", "json", "--obstacle", &wall,
+            "plan",
+            &path,
+            "--no-map",
+            "--format",
+            "json",
+            "--obstacle",
+            &wall,
         ];
         args.extend(extra);
         json(&basepos(&args))["counts"].clone()

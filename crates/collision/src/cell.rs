@@ -271,7 +271,7 @@ impl Cell {
                     ],
                     radius_mm: solid.radius_mm,
                 };
-                let hull = self.hulls[s].as_ref().map(|h| h.at(&base));
+                let hull = self.hulls[s].as_ref().map(|h| h.at(&base, &capsule));
                 self.scene
                     .objects
                     .iter()
@@ -348,7 +348,7 @@ impl Cell {
         frames: &[Pose; CHAIN_ROWS + 1],
     ) -> Placed<'a> {
         match &self.hulls[s] {
-            Some(h) => Placed::Hull(h.at(&frames[self.solids.solids[s].frame])),
+            Some(h) => Placed::Hull(h.at(&frames[self.solids.solids[s].frame], &caps[s])),
             None => Placed::Capsule(&caps[s]),
         }
     }
@@ -367,7 +367,7 @@ impl Cell {
                 self.scene.objects[o].touches_hull(h, self.clearance_mm + extra_mm)
             }
             (Other::Object(_), Placed::Capsule(_)) => self.touches(t, caps, extra_mm),
-            (Other::Solid(b), _) => a.distance_to(&self.placed(b, caps, frames)) <= extra_mm,
+            (Other::Solid(b), _) => a.within(&self.placed(b, caps, frames), extra_mm),
         }
     }
 
@@ -534,7 +534,7 @@ impl Cell {
         let mut d = object.distance_below(&caps[s], cap)?;
         if let Some(h) = &self.hulls[s] {
             let frame = frames()[self.solids.solids[s].frame];
-            d = object.hull_distance_below(&h.at(&frame), cap)?;
+            d = object.hull_distance_below(&h.at(&frame, &caps[s]), cap)?;
         }
         if best.is_none_or(|b| d < b.distance_mm) {
             *best = Some(Clearance {
@@ -786,7 +786,7 @@ mod tests {
                         continue;
                     }
                     let d = match &cell.hulls[s] {
-                        Some(h) => h.at(&frames[solid.frame]).distance_to_shape(&at, &cuboid),
+                        Some(h) => h.at(&frames[solid.frame], c).distance_to_shape(&at, &cuboid),
                         None => (0..=20)
                             .map(|i| {
                                 let p = c.ends[0] + (c.ends[1] - c.ends[0]) * (i as f64 / 20.0);

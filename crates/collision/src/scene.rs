@@ -155,34 +155,49 @@ impl Object {
         hit || (self.closed && self.contains(&capsule.ends[0]))
     }
 
-    /// [`Object::touches`] for a placed hull: its box against the BVH's, then the triangles
-    /// left measured exactly (GJK).
+    /// [`Object::touches`] for a placed hull: the BVH's boxes and the triangles are first
+    /// tested against the hull's capsule (which holds it) and box, and the triangles left
+    /// measured exactly (GJK).
     pub(crate) fn touches_hull(&self, hull: &PlacedHull, extra_mm: f64) -> bool {
         let reach = hull.aabb(extra_mm);
         if !self.aabb.intersects(&reach) {
             return false;
         }
-        let hit = self
-            .shape
-            .bvh()
-            .leaves(|n: &BvhNode| n.aabb().intersects(&reach))
-            .any(|i| {
-                let t = self.shape.triangle(i);
-                hull.distance_to_shape(&ParryPose::IDENTITY, &t) <= extra_mm
-            });
+        let (seg, r) = (&hull.capsule.ends, hull.capsule.radius_mm + extra_mm);
+        let near = |n: &BvhNode| {
+            let (lo, hi) = node_box(n);
+            n.aabb().intersects(&reach)
+                && segment_near_box(seg, &lo, &hi, r)
+                && segment_box_gap(seg, &lo, &hi) <= r
+        };
+        let hit = self.shape.bvh().leaves(near).any(|i| {
+            let t = self.triangle(i);
+            segment_triangle_bound(seg, &t) <= r
+                && segment_triangle(seg, &t) <= r
+                && hull.distance_to_shape(&ParryPose::IDENTITY, &self.shape.triangle(i)) <= extra_mm
+        });
         hit || (self.closed && self.contains(&hull.a_point()))
     }
 
-    /// [`Object::distance_below`] for a placed hull.
+    /// [`Object::distance_below`] for a placed hull: the capsule's distances bound the hull's
+    /// from below, and only triangles they cannot rule out are measured by GJK.
     pub(crate) fn hull_distance_below(&self, hull: &PlacedHull, cap_mm: f64) -> Option<f64> {
         if self.closed && self.contains(&hull.a_point()) {
             return Some(0.0);
         }
         let own = hull.aabb(0.0);
+        let (seg, r) = (&hull.capsule.ends, hull.capsule.radius_mm);
         let best = self.shape.bvh().find_best(
             cap_mm,
-            |n: &BvhNode, _| box_gap(&n.aabb(), &own),
-            |i, _| Some(hull.distance_to_shape(&ParryPose::IDENTITY, &self.shape.triangle(i))),
+            |n: &BvhNode, _| {
+                let (lo, hi) = node_box(n);
+                box_gap(&n.aabb(), &own).max(segment_box_gap(seg, &lo, &hi) - r)
+            },
+            |i, best| {
+                let t = self.triangle(i);
+                (segment_triangle_bound(seg, &t) - r < best && segment_triangle(seg, &t) - r < best)
+                    .then(|| hull.distance_to_shape(&ParryPose::IDENTITY, &self.shape.triangle(i)))
+            },
         );
         best.map(|(_, d)| d)
     }
