@@ -58,6 +58,12 @@ fn robot_file_inputs() {
             let q = basepos_kinematics::Joints::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
             let mut data = basepos_kinematics::Data::default();
             let _ = model.ik_all(&model.flange(&q), &mut data);
+            let scene = basepos_collision::Scene::default();
+            if let Ok(cell) = basepos_collision::Cell::new(&model, scene, 20.0) {
+                let track = [basepos_kinematics::Joints::zeros(), q];
+                let base = nalgebra::Vector3::zeros();
+                let _ = cell.track_contact(&model, &base, &track, true);
+            }
         }
     }
 }

@@ -1,5 +1,6 @@
 //! The robot file reader must reject bad text with an error, never panic; an accepted model
-//! must evaluate FK and IK without panicking.
+//! must evaluate FK and IK without panicking, and its solids (capsules and hulls) must make a
+//! collision cell that sweeps a short track without panicking.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 
@@ -10,6 +11,13 @@ fuzz_target!(|data: &[u8]| {
             let pose = model.flange(&q);
             let mut data = basepos_kinematics::Data::default();
             let _ = model.ik_all(&pose, &mut data);
+            let scene = basepos_collision::Scene::default();
+            if let Ok(cell) = basepos_collision::Cell::new(&model, scene, 20.0) {
+                let base = nalgebra::Vector3::zeros();
+                let track = [basepos_kinematics::Joints::zeros(), q];
+                let _ = cell.track_contact(&model, &base, &track, true);
+                let _ = cell.track_contact(&model, &base, &track, false);
+            }
         }
     }
 });
