@@ -73,3 +73,39 @@ fn robot_bad_input_is_one_line_and_non_zero() {
     );
     assert_eq!(msg.lines().count(), 1, "{msg}");
 }
+
+#[test]
+fn numerical_ik_plans_scenario_1_as_the_closed_form_does() {
+    // The bundled robot with `ik = "numeric"`: its IK is the general chain's multi-start, and
+    // the plan finds the same feasible bases, the same best base and the same scores.
+    let text = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    let numeric = test_dir().join("irb5500_numeric.toml");
+    std::fs::write(&numeric, format!("ik = \"numeric\"\n{text}")).unwrap();
+    let path = repo("data/paths/scenario1_flat_1800.csv");
+    let plan = |robot: &str| {
+        json(&basepos(&[
+            "plan", &path, "--robot", robot, "--no-map", "--all", "--format", "json",
+        ]))
+    };
+    let (closed, general) = (
+        plan(&repo("data/robots/irb5500.toml")),
+        plan(numeric.to_str().unwrap()),
+    );
+    let feasible = |p: &serde_json::Value| -> Vec<(String, f64)> {
+        p["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| c["status"] == "feasible")
+            .map(|c| (c["index"].to_string(), c["xi_star"].as_f64().unwrap()))
+            .collect()
+    };
+    let (a, b) = (feasible(&closed), feasible(&general));
+    assert_eq!(a.len(), 12);
+    assert_eq!(a.len(), b.len());
+    for ((ia, xa), (ib, xb)) in a.iter().zip(&b) {
+        assert_eq!(ia, ib);
+        assert!((xa - xb).abs() < 1e-6, "{ia}: {xa} {xb}");
+    }
+    assert_eq!(closed["best"]["index"], general["best"]["index"]);
+}

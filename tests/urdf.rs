@@ -8,6 +8,7 @@ use util::*;
 const IRB5400: &str = "data/robots/urdf/abb_irb5400_support/urdf/irb5400.urdf";
 const IRB2400: &str = "data/robots/urdf/abb_irb2400_support/urdf/irb2400.urdf";
 const SCENARIO1: &str = "data/paths/scenario1_flat_1800.csv";
+const UR5: &str = "data/robots/urdf/ur_description/urdf/ur5.urdf";
 
 fn three(s: Option<&str>) -> [f64; 3] {
     let v: Vec<f64> = s
@@ -31,7 +32,8 @@ fn urdf_chain(text: &str) -> Vec<UrdfJoint> {
     let doc = roxmltree::Document::parse(text).unwrap();
     let joints: Vec<_> = doc
         .descendants()
-        .filter(|n| n.has_tag_name("joint"))
+        // A <transmission> names joints too: only the robot's own children are joints.
+        .filter(|n| n.has_tag_name("joint") && n.parent().is_some_and(|p| p.has_tag_name("robot")))
         .collect();
     // The link a joint's <child> or <parent> names.
     let end = |j: &roxmltree::Node, tag: &str| {
@@ -118,20 +120,24 @@ fn import(urdf: &str, out: &std::path::Path) -> String {
     std::fs::read_to_string(out).unwrap()
 }
 
-#[test]
-fn the_irb5400_tracks_meet_the_gun_poses_by_the_urdfs_own_kinematics() {
-    let joints = test_dir().join("irb5400_joints.csv");
-    let plan = json(&basepos(&[
+/// Plans `path` with the URDF robot `urdf` (and `extra` options), and checks every pose of the
+/// best track against the gun pose by an FK written here from the URDF's own joint origins.
+fn tracks_meet_the_gun_poses(urdf: &str, path: &str, extra: &[&str]) {
+    let joints = test_dir().join(format!("{}_joints.csv", path.replace('/', "_")));
+    let (path_file, robot) = (repo(path), repo(urdf));
+    let mut args = vec![
         "plan",
-        &repo(SCENARIO1),
+        &path_file,
         "--robot",
-        &repo(IRB5400),
+        &robot,
         "--no-map",
         "--format",
         "json",
         "--joints-out",
         joints.to_str().unwrap(),
-    ]));
+    ];
+    args.extend(extra);
+    let plan = json(&basepos(&args));
     let base: Vec<f64> = plan["best"]["position_mm"]
         .as_array()
         .unwrap()
@@ -139,9 +145,9 @@ fn the_irb5400_tracks_meet_the_gun_poses_by_the_urdfs_own_kinematics() {
         .map(|v| v.as_f64().unwrap())
         .collect();
     let base = Isometry3::translation(base[0], base[1], base[2]);
-    let chain = urdf_chain(&std::fs::read_to_string(repo(IRB5400)).unwrap());
+    let chain = urdf_chain(&std::fs::read_to_string(repo(urdf)).unwrap());
     let track = std::fs::read_to_string(&joints).unwrap();
-    let path = std::fs::read_to_string(repo(SCENARIO1)).unwrap();
+    let path = std::fs::read_to_string(path_file).unwrap();
     let poses: Vec<Vec<f64>> = path
         .lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
@@ -172,6 +178,41 @@ fn the_irb5400_tracks_meet_the_gun_poses_by_the_urdfs_own_kinematics() {
             row[1]
         );
     }
+}
+
+#[test]
+fn the_irb5400_tracks_meet_the_gun_poses_by_the_urdfs_own_kinematics() {
+    tracks_meet_the_gun_poses(IRB5400, SCENARIO1, &[]);
+}
+
+#[test]
+fn the_ur5_plans_as_a_general_chain_whose_tracks_meet_the_gun_poses() {
+    // The UR5's wrist is offset (axes 4, 5, 6 do not meet): no closed-form kernel fits, and
+    // every IK branch comes from numerical multi-start.
+    let o = basepos(&[
+        "robot",
+        "fk",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "--robot",
+        &repo(UR5),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let file = import(UR5, &test_dir().join("ur5.toml"));
+    let model = basepos_kinematics::Model::from_toml(&file).unwrap();
+    assert!(matches!(
+        model.topology(),
+        basepos_kinematics::Topology::General(_)
+    ));
+    tracks_meet_the_gun_poses(
+        UR5,
+        "data/paths/small_plate_300x200.csv",
+        &["--radii", "200,900"],
+    );
 }
 
 #[test]

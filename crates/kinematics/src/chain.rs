@@ -14,8 +14,8 @@ use crate::model::{CHAIN_ROWS, DhRow, Joints, Link, Model, Turn};
 use crate::pose::{Pose, rot_z};
 
 /// The kinds of arm this crate has kernels for, found from the robot file's rows when a model
-/// is assembled. Both share the arm (rows 1 to 4); their wrists differ in row 5b (the file's
-/// sixth row). A third kind of arm is one more variant here, with its FK and IK kernels.
+/// is assembled. Both kernels share the arm (rows 1 to 4); their wrists differ in row 5b (the
+/// file's sixth row). Any other chain is [`Topology::General`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Topology {
     /// The IRB 5500 family: twists 0, -90, 0, -90 degrees on rows 1 to 4 (axes 2 and 3
@@ -26,10 +26,14 @@ pub enum Topology {
     /// spherical wrist whose axes 4, 5 and 6 meet in one point. The file's sixth row (named
     /// "6") is fixed: it places axis 6, about which the flange row turns by joint 6.
     SphericalWrist,
+    /// Any other chain of these rows (other twists, an offset wrist), or one whose robot file
+    /// asks for it (`ik = "numeric"`): FK row by row, and every IK branch by numerical
+    /// multi-start ([`crate::ik`]'s `numeric`). The sixth row is as the file names it.
+    General(SixthRow),
 }
 
 /// What the robot file's sixth row is, by its name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SixthRow {
     /// Row "5b": the coupled wrist's second row, turned by -q5.
     CoupledRow5b,
@@ -56,6 +60,20 @@ impl SixthRow {
 }
 
 impl Topology {
+    /// What its sixth row is.
+    pub fn sixth(self) -> SixthRow {
+        match self {
+            Topology::CoupledWrist => SixthRow::CoupledRow5b,
+            Topology::SphericalWrist => SixthRow::Axis6,
+            Topology::General(sixth) => sixth,
+        }
+    }
+
+    /// Whether IK has a closed-form kernel (else numerical multi-start).
+    pub fn has_kernel(self) -> bool {
+        !matches!(self, Topology::General(_))
+    }
+
     /// The topology of these DH rows, or why no kernel fits them.
     pub fn of(dh: &[DhRow; 6], sixth: SixthRow) -> Result<Topology, String> {
         let twists = [(0, 0.0), (3, -90.0), (0, 0.0), (3, -90.0)];
@@ -83,10 +101,7 @@ impl Topology {
     /// For each DH row (1, 2, 3, 4, 5, and 5b or 6): the joint (0-based) that drives it and
     /// its gear (0: a fixed row).
     pub fn row_joints(self) -> [(usize, f64); 6] {
-        let sixth = match self {
-            Topology::CoupledWrist => SixthRow::CoupledRow5b,
-            Topology::SphericalWrist => SixthRow::Axis6,
-        };
+        let sixth = self.sixth();
         [
             (0, 1.0),
             (1, 1.0),
@@ -178,6 +193,11 @@ impl Model {
     /// The arm kind the kernels were chosen for.
     pub fn topology(&self) -> Topology {
         self.topology
+    }
+
+    /// Why the chain has no closed-form IK kernel (for [`Topology::General`]; `None` with one).
+    pub fn general_because(&self) -> Option<&str> {
+        self.general_because.as_deref()
     }
 
     /// Height of the shoulder (the origin of row 2, on axis 2) above the base frame, mm.

@@ -248,6 +248,9 @@ impl Model {
         mut visit: impl FnMut(usize, &Frame<V>),
     ) -> Frame<V> {
         let sc = self.row_sincos::<V>(t, q);
+        if !self.topology.has_kernel() {
+            return self.chain_by_rows(t, &sc, visit);
+        }
         let arm = self.arm_frames(t, &sc);
         for (i, f) in arm.iter().enumerate() {
             visit(i, f);
@@ -263,6 +266,27 @@ impl Model {
         visit(5, &frame);
         frame = frame.then(&l[6], sc[6]);
         visit(6, &frame);
+        frame
+    }
+
+    /// The chain of any rows ([`Topology::General`]), one row after another from F1.
+    #[inline(always)]
+    fn chain_by_rows<V: Lanes3>(
+        &self,
+        t: V::Token,
+        sc: &[(f64, f64); CHAIN_ROWS],
+        mut visit: impl FnMut(usize, &Frame<V>),
+    ) -> Frame<V> {
+        let mut frame = Frame {
+            x: V::new(t, 1.0, 0.0, 0.0),
+            y: V::new(t, 0.0, 1.0, 0.0),
+            z: V::new(t, 0.0, 0.0, 1.0),
+            origin: V::new(t, 0.0, 0.0, 0.0),
+        };
+        for (i, link) in self.links.iter().enumerate() {
+            frame = frame.then(link, sc[i]);
+            visit(i, &frame);
+        }
         frame
     }
 

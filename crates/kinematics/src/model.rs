@@ -280,7 +280,12 @@ pub struct Model {
     pub(crate) tool_translates_only: bool,
     pub(crate) mount: Rotation3<f64>,
     pub(crate) topology: Topology,
-    pub(crate) ik: IkGeometry,
+    /// The closed-form seeds' constants (`None` for [`Topology::General`]).
+    pub(crate) ik: Option<IkGeometry>,
+    /// Why the chain has no closed-form kernel, for [`Topology::General`].
+    pub(crate) general_because: Option<String>,
+    /// The numerical IK's starts, for [`Topology::General`] (empty otherwise).
+    pub(crate) general_starts: Vec<Joints>,
     /// Axis speed and acceleration limits, when the robot file gives them (not part of the
     /// kinematic hash: the map does not depend on them).
     pub(crate) axes: Option<AxisLimits>,
@@ -294,32 +299,47 @@ pub struct Model {
 }
 
 impl Model {
-    /// Builds a model from its parts; `None` for the IK geometry is computed here.
+    /// Builds a model from its parts. The chain gets a closed-form IK kernel where it fits
+    /// one ([`Topology::of`], the wrist centre, the seeds' constants) and `numeric` is false;
+    /// else it is [`Topology::General`], with the reason kept.
     pub(crate) fn assemble(
         name: String,
         (dh, sixth): ([DhRow; 6], SixthRow),
         flange: Pose,
         limits: [JointRange; 6],
-        wrist: WristRule,
+        (wrist, numeric): (WristRule, bool),
         tool: Pose,
         mount: Rotation3<f64>,
     ) -> Result<Model, String> {
-        let topology = Topology::of(&dh, sixth)?;
         let mut links = [Link::general(Pose::identity(), 5, 1.0, 0.0); CHAIN_ROWS];
-        for (i, (joint, gear)) in topology.row_joints().into_iter().enumerate() {
+        for (i, (joint, gear)) in Topology::General(sixth)
+            .row_joints()
+            .into_iter()
+            .enumerate()
+        {
             links[i] = Link::from_dh(&dh[i], joint, gear);
         }
         links[6] = Link::general(flange, 5, 1.0, 0.0);
-        if topology == Topology::SphericalWrist {
-            check_wrist_centre(&links)?;
-        }
         // One seed kernel serves both wrists: the spherical wrist's offset seen from the flange
         // is constant, so its seeds are exact at the first fixed-point step.
-        let ik = IkGeometry::new(&dh, &links)?;
+        let kernel = |links: &[Link; CHAIN_ROWS]| -> Result<(Topology, IkGeometry), String> {
+            if numeric {
+                return Err("the robot file asks for numerical IK (ik = \"numeric\")".into());
+            }
+            let topology = Topology::of(&dh, sixth)?;
+            if topology == Topology::SphericalWrist {
+                check_wrist_centre(links)?;
+            }
+            Ok((topology, IkGeometry::new(&dh, links)?))
+        };
+        let (topology, ik, general_because) = match kernel(&links) {
+            Ok((t, g)) => (t, Some(g), None),
+            Err(why) => (Topology::General(sixth), None, Some(why)),
+        };
         // theta5b = o5b + k5b q5 with q5 = (theta5 - o5) / k5.
         let ratio = links[5].coefficient / links[4].coefficient;
         let row5b_map = angle_map(links[5].offset - ratio * links[4].offset, ratio);
-        Ok(Model {
+        let mut model = Model {
             row5b_map,
             name,
             dh,
@@ -331,10 +351,16 @@ impl Model {
             mount,
             topology,
             ik,
+            general_because,
+            general_starts: Vec::new(),
             axes: None,
             tool_load: None,
             solids: None,
-        })
+        };
+        if !topology.has_kernel() {
+            model.general_starts = model.spread_starts(GENERAL_STARTS);
+        }
+        Ok(model)
     }
 
     /// The robot's name from its file.
@@ -463,12 +489,15 @@ impl Model {
         h.write_f64(self.wrist.margin);
         // The coupled wrist's hash is what it was before the spherical wrist existed, so that
         // cached maps stay valid.
-        if self.topology == Topology::SphericalWrist {
+        if self.topology.sixth() == SixthRow::Axis6 {
             h.write_f64(6.0);
         }
         h.finish()
     }
 }
+
+/// Starts of the numerical IK of a chain without a closed-form kernel ([`Topology::General`]).
+pub(crate) const GENERAL_STARTS: usize = 40;
 
 /// FNV-1a, 64 bit: a small stable hash for model identity.
 struct Fnv64(u64);

@@ -65,6 +65,7 @@ struct RobotFile {
     mount: Option<Mount>,
     axes: Option<Axes>,
     collision: Option<Collision>,
+    ik: Option<String>,
     #[serde(default)]
     solid: Vec<SolidEntry>,
 }
@@ -232,8 +233,28 @@ impl Model {
             .map(ToolEntry::load)
             .transpose()?
             .flatten();
-        let model = Model::assemble(file.name, rows, flange, limits, wrist, tool, mount)
-            .map_err(|p| invalid("dh", p))?;
+        let numeric = match file.ik.as_deref() {
+            None | Some("auto") => false,
+            Some("numeric") => true,
+            Some(other) => {
+                return Err(invalid(
+                    "ik",
+                    format!(
+                        "\"{other}\" is not \"auto\" (a closed form where the chain fits one) or \"numeric\""
+                    ),
+                ));
+            }
+        };
+        let model = Model::assemble(
+            file.name,
+            rows,
+            flange,
+            limits,
+            (wrist, numeric),
+            tool,
+            mount,
+        )
+        .map_err(|p| invalid("dh", p))?;
         Ok(model
             .with_axes(axes)
             .with_solids(solids)
@@ -516,6 +537,7 @@ fn solids(file: &RobotFile) -> Result<Option<Solids>, RobotFileError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::chain::Topology;
 
     fn broken(from: &str, to: &str) -> String {
         assert!(IRB5500_TOML.contains(from), "{from}");
@@ -537,8 +559,21 @@ mod tests {
         assert!(broken("d_mm = 436.0", "d_mm = nan").contains("dh[0]"));
         assert!(broken("margin_deg = 10.0", "margin_deg = 10.0\nbogus = 1").contains("bogus"));
         assert!(broken("row = \"5b\"", "row = \"7\"").contains("dh[5].row"));
-        // The IRB 5500's rows are no spherical wrist.
-        assert!(broken("row = \"5b\"", "row = \"6\"").contains("axes 4, 5 and 6 meet"));
+        // The IRB 5500's rows are no spherical wrist: as row "6" they make a general chain.
+        let text = IRB5500_TOML.replacen("row = \"5b\"", "row = \"6\"", 1);
+        let general = Model::from_toml(&text).unwrap();
+        assert_eq!(general.topology(), Topology::General(SixthRow::Axis6));
+        assert!(
+            general
+                .general_because()
+                .unwrap()
+                .contains("axes 4, 5 and 6 meet")
+        );
+        let ik = broken("name = ", "ik = \"fast\"\nname = ");
+        assert!(
+            ik.contains("key `ik`") && ik.contains("\"numeric\""),
+            "{ik}"
+        );
         assert!(broken("d_mm = 436.0\n", "").contains("d_mm"));
         assert!(broken("q6 = [-720.0, 720.0]", "q6 = [-720.0]").contains("q6"));
         assert!(broken("frame = \"flange\"", "frame = \"6\"").contains("solid[7].frame"));

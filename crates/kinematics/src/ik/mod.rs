@@ -34,7 +34,7 @@ pub const CONVERGED_ORIENTATION_RAD: f64 = 1e-8;
 const MAX_NEWTON_ITERATIONS: usize = 60;
 const MAX_NEWTON_STEP_RAD: f64 = 0.35;
 /// Most solutions one pose can have here: eight branches, some doubled near axis 1.
-const MAX_SOLUTIONS: usize = 16;
+pub(crate) const MAX_SOLUTIONS: usize = 16;
 /// Within this distance of axis 1 (mm) theta1 is scanned.
 const ON_AXIS1_MM: f64 = 200.0;
 /// Steps of the theta1 scan on axis 1.
@@ -101,6 +101,13 @@ impl Solutions {
         &self.items[..self.len]
     }
 
+    /// Sorts the solutions into the order of [`Branch::ALL`] (stable: within a branch, the
+    /// order found).
+    fn sort_by_branch(&mut self) {
+        let rank = |b: &Branch| Branch::ALL.iter().position(|a| a == b).unwrap_or(0);
+        self.items[..self.len].sort_by_key(|s| rank(&s.branch));
+    }
+
     fn push(&mut self, s: Solution) {
         self.items[self.len] = s;
         self.len += 1;
@@ -121,14 +128,31 @@ impl NewtonTarget for Pose {
     }
 }
 
-/// Tracking IK: [`Model::ik_track`] (and [`Model::ik_track_free_roll`]) on any lanes.
-struct TrackIk<'a, T>(&'a Model, &'a T, &'a Joints, &'a mut Data);
+/// How a Newton run goes: its most iterations, and whether a finite step beyond the step
+/// limit is shortened to it (a search from far starts, where such steps are the rule) rather
+/// than replaced by damped least squares (tracking, where they mean a singularity is near).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NewtonRun {
+    pub(crate) iterations: usize,
+    pub(crate) shorten_far_steps: bool,
+}
+
+/// The Newton run of tracking IK.
+pub(crate) const TRACKING: NewtonRun = NewtonRun {
+    iterations: MAX_NEWTON_ITERATIONS,
+    shorten_far_steps: false,
+};
+
+/// Tracking IK: [`Model::ik_track`] (and [`Model::ik_track_free_roll`]) on any lanes, run as
+/// `.4` says.
+struct TrackIk<'a, T>(&'a Model, &'a T, &'a Joints, &'a mut Data, NewtonRun);
 
 impl<T: NewtonTarget> crate::lanes::LaneKernel for TrackIk<'_, T> {
     type Output = Option<Joints>;
     #[inline(always)]
     fn run<V: crate::lanes::Lanes3>(self, t: V::Token) -> Option<Joints> {
-        self.0.ik_track_in::<V, T>(t, self.1, self.2, self.3)
+        self.0
+            .ik_track_in::<V, T>(t, self.1, self.2, self.3, self.4)
     }
 }
 
@@ -141,7 +165,18 @@ impl Model {
     /// Tracking IK: Newton from `seed` to the nearest joint vector whose flange pose is
     /// `target` (F1). `None` when it does not converge. Joint limits are not applied.
     pub fn ik_track(&self, target: &Pose, seed: &Joints, data: &mut Data) -> Option<Joints> {
-        crate::lanes::dispatch(TrackIk(self, target, seed, data))
+        crate::lanes::dispatch(TrackIk(self, target, seed, data, TRACKING))
+    }
+
+    /// [`Model::ik_track`] run as `run` says.
+    pub(crate) fn ik_newton(
+        &self,
+        target: &Pose,
+        seed: &Joints,
+        data: &mut Data,
+        run: NewtonRun,
+    ) -> Option<Joints> {
+        crate::lanes::dispatch(TrackIk(self, target, seed, data, run))
     }
 
     /// [`Model::ik_track`] with FK on lanes `V` (and the rest compiled alike, when inlined into
@@ -153,9 +188,10 @@ impl Model {
         target: &T,
         seed: &Joints,
         data: &mut Data,
+        run: NewtonRun,
     ) -> Option<Joints> {
         let mut q = *seed;
-        for _ in 0..MAX_NEWTON_ITERATIONS {
+        for _ in 0..run.iterations {
             let f = self.fk_axes_in::<V>(t, &q, data);
             let aim = target.flange_for(&f);
             let ep = aim.translation.vector - f.translation.vector;
@@ -169,9 +205,11 @@ impl Model {
             let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
             let mut dq = match solve6(&data.jacobian, &e) {
                 Some(dq)
-                    if dq.iter().all(|v| v.is_finite()) && dq.amax() <= MAX_NEWTON_STEP_RAD =>
+                    if dq.iter().all(|v| v.is_finite())
+                        && (dq.amax() <= MAX_NEWTON_STEP_RAD || run.shorten_far_steps) =>
                 {
-                    if self.newton_step_settles(&dq, &data.axes) {
+                    if dq.amax() <= MAX_NEWTON_STEP_RAD && self.newton_step_settles(&dq, &data.axes)
+                    {
                         return Some(q + dq);
                     }
                     dq
@@ -227,6 +265,10 @@ impl Model {
             }; MAX_SOLUTIONS],
             len: 0,
         };
+        if self.ik.is_none() {
+            self.ik_all_general(target, &mut out, data);
+            return out;
+        }
         for branch in Branch::ALL {
             let side = if branch.q5_positive { 1.0 } else { -1.0 };
             let Some((seed, p4_radius)) =
@@ -397,8 +439,11 @@ mod tests {
             let q = model.random_admissible(&mut rng);
             let seed = q + Joints::from_fn(|_, _| (rng.next_f64() * 2.0 - 1.0) * 5f64.to_radians());
             let target = model.flange(&q);
-            let sse2 = dispatch_on(Isa::Sse2, TrackIk(&model, &target, &seed, &mut a));
-            let best = dispatch_on(Isa::detect(), TrackIk(&model, &target, &seed, &mut b));
+            let sse2 = dispatch_on(Isa::Sse2, TrackIk(&model, &target, &seed, &mut a, TRACKING));
+            let best = dispatch_on(
+                Isa::detect(),
+                TrackIk(&model, &target, &seed, &mut b, TRACKING),
+            );
             assert_eq!(sse2, best);
         }
     }

@@ -4,9 +4,21 @@
 //! shape, so it is the reference the closed-form seeds of [`Model::ik_all`] are checked
 //! against (`tools/src/bin/ik_crosscheck.rs`).
 
+use nalgebra::Vector3;
+
+use super::{Branch, Solution, Solutions};
 use crate::fk::Data;
 use crate::model::{Joints, Model};
 use crate::pose::Pose;
+
+/// The Newton run from each start of [`Model::ik_all`] for a general chain: a start that
+/// converges at all does so within a few steps of the 0.35 rad step limit and quadratically
+/// after, and one that has not within 20 rarely does; far steps are shortened, not damped
+/// (measured on the IRB 5500 with `ik = "numeric"`: docs/robot-file.md).
+const GENERAL_RUN: super::NewtonRun = super::NewtonRun {
+    iterations: 24,
+    shorten_far_steps: true,
+};
 
 /// The first primes: the bases of the Halton sequence, one per joint.
 const HALTON_BASES: [u64; 6] = [2, 3, 5, 7, 11, 13];
@@ -23,6 +35,47 @@ fn halton(mut index: u64, base: u64) -> f64 {
 }
 
 impl Model {
+    /// [`Model::ik_all`] for a chain without a closed-form kernel ([`crate::Topology::General`]):
+    /// Newton from each of the model's spread starts, each distinct solution within the limits
+    /// (canonical turns) kept with the branch its geometry gives ([`Model::branch_of`]), then
+    /// sorted into branch order.
+    pub(super) fn ik_all_general(&self, target: &Pose, out: &mut Solutions, data: &mut Data) {
+        for start in &self.general_starts {
+            if out.as_slice().len() == super::MAX_SOLUTIONS {
+                break;
+            }
+            let Some(q) = self.ik_newton(target, start, data, GENERAL_RUN) else {
+                continue;
+            };
+            let Some(q) = self.canonical_turns(&q) else {
+                continue;
+            };
+            if !out.as_slice().iter().any(|s| (s.joints - q).amax() < 1e-6) {
+                out.push(Solution {
+                    joints: q,
+                    branch: self.branch_of(&q),
+                });
+            }
+        }
+        out.sort_by_branch();
+    }
+
+    /// The configuration `q` is in, by the arm's geometry: the wrist point (frame 4's origin) in
+    /// front of axis 1 along frame 1's x axis or behind it; the elbow bent one way or the other
+    /// about axis 2 (the turn from the upper arm, frame 2 to frame 3, to the forearm, frame 3
+    /// to the wrist point); q5's sign.
+    pub fn branch_of(&self, q: &Joints) -> Branch {
+        let f = self.frames(q);
+        let o = |k: usize| f[k].translation.vector;
+        let (x1, z2) = (f[1].rotation * Vector3::x(), f[2].rotation * Vector3::z());
+        let wrist = o(4);
+        Branch {
+            shoulder_front: (wrist - o(1)).dot(&x1) >= 0.0,
+            elbow_up: (o(3) - o(2)).cross(&(wrist - o(3))).dot(&z2) >= 0.0,
+            q5_positive: q[4] >= 0.0,
+        }
+    }
+
     /// `count` starts spread evenly (a Halton sequence) over the joint box, each joint within
     /// its limits or, when they span more than a turn, within one turn about zero.
     pub fn spread_starts(&self, count: usize) -> Vec<Joints> {
@@ -65,6 +118,68 @@ impl Model {
 mod tests {
     use super::*;
     use crate::sample::SplitMix64;
+
+    /// A chain no kernel fits: a UR5-like arm (twists 0, 90, 0, 0, 90, -90: axes 2, 3 and 4
+    /// parallel, an offset wrist), its sixth row the fixed row to axis 6.
+    fn offset_wrist_arm() -> Model {
+        let text = crate::IRB5500_TOML;
+        let start = text.find("[[dh]]").unwrap();
+        let end = text.find("[flange]").unwrap();
+        let rows = [
+            ("1", 0.0, 0.0, 89.2),
+            ("2", 90.0, 0.0, 0.0),
+            ("3", 0.0, -425.0, 0.0),
+            ("4", 0.0, -392.0, 109.3),
+            ("5", 90.0, 0.0, 94.75),
+            ("6", -90.0, 0.0, 82.5),
+        ];
+        let dh: String = rows
+            .iter()
+            .map(|(r, alpha, a, d)| {
+                format!("[[dh]]\nrow = \"{r}\"\nalpha_deg = {alpha:?}\na_mm = {a:?}\nd_mm = {d:?}\noffset_deg = 0.0\n\n")
+            })
+            .collect();
+        let text = format!("{}{dh}{}", &text[..start], &text[end..])
+            .replace("q4 = [-720.0, 720.0]", "q4 = [-360.0, 360.0]")
+            .replace("q6 = [-720.0, 720.0]", "q6 = [-360.0, 360.0]");
+        let no_solids = text.split("\n[collision]").next().unwrap().to_string();
+        Model::from_toml(&no_solids).unwrap()
+    }
+
+    #[test]
+    fn a_chain_no_kernel_fits_is_general_and_its_ik_finds_the_configuration() {
+        let model = offset_wrist_arm();
+        assert!(matches!(model.topology(), crate::Topology::General(_)));
+        assert!(
+            model.general_because().unwrap().contains("alpha_deg"),
+            "{:?}",
+            model.general_because()
+        );
+        let mut rng = SplitMix64(11);
+        let mut data = Data::default();
+        let (mut found, tries) = (0, 200);
+        for _ in 0..tries {
+            let q = model.random_admissible(&mut rng);
+            let target = model.flange(&q);
+            // FK by rows agrees with the reference chain.
+            let (d, a) = crate::pose::pose_distance(&target, &model.flange_reference(&q));
+            assert!(d < 1e-9 && a < 1e-12);
+            let sols = model.ik_all(&target, &mut data);
+            for s in sols.as_slice() {
+                let (d, a) = crate::pose::pose_distance(&model.flange(&s.joints), &target);
+                assert!(d < 1e-3 && a < 1e-6);
+                assert_eq!(s.branch, model.branch_of(&s.joints));
+            }
+            let same = |s: &Joints| {
+                model
+                    .canonical_turns(&q)
+                    .is_some_and(|c| (s - c).amax() < 1e-5)
+            };
+            found += usize::from(sols.as_slice().iter().any(|s| same(&s.joints)));
+        }
+        // Newton from 40 spread starts: nearly every generating configuration is found.
+        assert!(found * 100 >= tries * 95, "{found} of {tries}");
+    }
 
     #[test]
     fn halton_points_fill_the_unit_interval() {

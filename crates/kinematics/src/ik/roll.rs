@@ -56,7 +56,7 @@ impl Model {
             tool: &self.tool,
             tool_inv: self.tool.inverse(),
         };
-        crate::lanes::dispatch(TrackIk(self, &target, seed, data))
+        crate::lanes::dispatch(TrackIk(self, &target, seed, data, super::TRACKING))
     }
 
     /// Whether turning the TCP about its z axis is turning joint 6 alone: the tool's offset lies

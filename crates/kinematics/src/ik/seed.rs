@@ -298,9 +298,9 @@ impl IkGeometry {
 
 impl Model {
     /// Vector from the flange to p4 (on axis 4), in flange coordinates, for wrist angles q5, q6.
-    fn wrist_offset(&self, q5: f64, q6: f64) -> Vector3<f64> {
+    fn wrist_offset(&self, g: &IkGeometry, q5: f64, q6: f64) -> Vector3<f64> {
         let t6 = row_angle(&self.links[6], Rot2::from_sc(q6.sin_cos()));
-        self.ik.wrist_offset_at(Rot2::from_sc(q5.sin_cos()), t6)
+        g.wrist_offset_at(Rot2::from_sc(q5.sin_cos()), t6)
     }
 
     /// Closed-form seed of one branch, refined by fixed-point iteration on the wrist offset from
@@ -316,11 +316,11 @@ impl Model {
         relax: f64,
         theta1: Option<f64>,
     ) -> Option<(Joints, f64)> {
-        let g = &self.ik;
+        let g = self.ik.as_ref()?;
         let l = &self.links;
         let rt = target.rotation.matrix();
         let pt = target.translation.vector;
-        let mut v = self.wrist_offset(start.0, start.1);
+        let mut v = self.wrist_offset(g, start.0, start.1);
         let mut p4 = pt;
         let theta1 = theta1.map(|t| Rot2::from_sc(t.sin_cos()));
         let mut angles = [Rot2::ZERO; 5];
@@ -388,8 +388,9 @@ impl Model {
     #[cfg(test)]
     pub(crate) fn wrist_series_at(&self, q5: f64, q6: f64) -> (Matrix3<f64>, Vector3<f64>) {
         let t6 = row_angle(&self.links[6], Rot2::from_sc(q6.sin_cos()));
-        let g = self.ik.wrist_rotation_at(Rot2::from_sc(q5.sin_cos()));
+        let ik = self.ik.as_ref().expect("a closed-form kernel");
+        let g = ik.wrist_rotation_at(Rot2::from_sc(q5.sin_cos()));
         let rz = crate::pose::rot_z(t6.angle());
-        (g * rz, self.wrist_offset(q5, q6))
+        (g * rz, self.wrist_offset(ik, q5, q6))
     }
 }
