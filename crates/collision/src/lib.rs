@@ -8,6 +8,7 @@
 #![forbid(unsafe_code)]
 
 pub mod cell;
+mod clearance;
 pub mod hull;
 pub mod mesh;
 mod proven;

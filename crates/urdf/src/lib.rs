@@ -477,18 +477,22 @@ mod tests {
     #[test]
     fn arms_without_a_kernel_or_limits_say_what_to_do() {
         // The IRB 2400 with its axis 5 moved off the wrist centre, and with axis 3 turned
-        // across axis 2: no kernel.
+        // across axis 2: no kernel fits, so they import as general chains, saying why, and
+        // their flanges still match the URDF's.
+        let general = |text: &str| {
+            let imported = import(text, &ImportOptions::default()).unwrap();
+            assert!(imported.fk_check.0 < 1e-6 && imported.fk_check.1 < 1e-9);
+            assert!(!imported.model.topology().has_kernel());
+            imported.model.general_because().unwrap().to_string()
+        };
         let offset = IRB2400.replace("xyz=\"0.497 0 0\"", "xyz=\"0.497 0.02 0\"");
-        assert!(error(&offset, "").contains("axes 4, 5 and 6 meet"));
+        assert!(general(&offset).contains("axes 4, 5 and 6 meet"));
         let crossed = IRB2400.replace(
             "<axis xyz=\"0 1 0\"/>\n    <limit effort=\"0\" lower=\"-1.0472\"",
             "<axis xyz=\"0 0 1\"/>\n    <limit effort=\"0\" lower=\"-1.0472\"",
         );
-        assert!(
-            error(&crossed, "").contains("row 3 alpha_deg must be 0"),
-            "{}",
-            error(&crossed, "")
-        );
+        let why = general(&crossed);
+        assert!(why.contains("row 3 alpha_deg must be 0"), "{why}");
         let seven = IRB5400.replace(
             "<mimic joint=\"joint5\" multiplier=\"-1.0\" offset=\"0\"/>",
             "",
