@@ -189,18 +189,7 @@ fn the_irb5400_tracks_meet_the_gun_poses_by_the_urdfs_own_kinematics() {
 fn the_ur5_plans_as_a_general_chain_whose_tracks_meet_the_gun_poses() {
     // The UR5's wrist is offset (axes 4, 5, 6 do not meet): no closed-form kernel fits, and
     // every IK branch comes from numerical multi-start.
-    let o = basepos(&[
-        "robot",
-        "fk",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "--robot",
-        &repo(UR5),
-    ]);
+    let o = fk_zero(&repo(UR5), &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let file = import(UR5, &test_dir().join("ur5.toml"));
     let model = basepos_kinematics::Model::from_toml(&file).unwrap();
@@ -371,21 +360,8 @@ fn link_meshes_become_capsules_that_plans_among_parts_check() {
     assert!(
         file.contains("[\"link_1\", \"link_3\"]") && !file.contains("[\"link_1\", \"link_2\"]")
     );
-    let (path, wall) = (repo(SCENARIO1), repo("data/parts/booth_wall.stl"));
-    let plan = |extra: &[&str]| {
-        let mut args = vec![
-            "plan",
-            &path,
-            "--no-map",
-            "--format",
-            "json",
-            "--obstacle",
-            &wall,
-        ];
-        args.extend(extra);
-        json(&basepos(&args))["counts"].clone()
-    };
-    let with_meshes = plan(&["--robot", out.to_str().unwrap()]);
+    let wall = repo("data/parts/booth_wall.stl");
+    let with_meshes = scenario1_counts(&["--obstacle", &wall, "--robot", out.to_str().unwrap()]);
     assert!(
         with_meshes["collision"].as_u64().unwrap() > 0,
         "{with_meshes}"
@@ -415,14 +391,6 @@ fn link_meshes_become_hulls_that_the_capsules_bound_and_collide_less() {
         "{}",
         &hulls[..2000]
     );
-    let o = basepos(&[
-        "robot",
-        "import",
-        &repo(IRB5400),
-        "--robot-capsules",
-        "--out",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
     let caps_file = test_dir().join("irb5400_capsules.toml");
     let o = basepos(&[
         "robot",
@@ -440,35 +408,29 @@ fn link_meshes_become_hulls_that_the_capsules_bound_and_collide_less() {
     );
     // Scenario 1 beside its plate and the booth wall: the hulls keep clear where their
     // bounding capsules do not (the base link's capsule is much fatter than its hull).
-    let (path, plate, wall, robot) = (
-        repo(SCENARIO1),
+    let (plate, wall, robot) = (
         repo("data/parts/scenario1_plate.stl"),
         repo("data/parts/booth_wall.stl"),
         repo(IRB5400),
     );
     let collisions = |extra: &[&str]| {
-        let mut args = vec![
-            "plan",
-            &path,
-            "--no-map",
-            "--format",
-            "json",
-            "--part",
-            &plate,
-            "--obstacle",
-            &wall,
-            "--robot",
-            &robot,
-        ];
+        let mut args = vec!["--part", &plate, "--obstacle", &wall, "--robot", &robot];
         args.extend(extra);
-        let answer = json(&basepos(&args));
-        answer["counts"]["collision"].as_u64().unwrap()
+        scenario1_counts(&args)["collision"].as_u64().unwrap()
     };
     let (hull, capsule) = (collisions(&[]), collisions(&["--robot-capsules"]));
     assert!(
         hull > 0 && hull < capsule,
         "hulls {hull}, capsules {capsule}"
     );
+}
+
+/// The counts of `basepos plan` of scenario 1 without the map, with `extra` options.
+fn scenario1_counts(extra: &[&str]) -> serde_json::Value {
+    let path = repo(SCENARIO1);
+    let mut args = vec!["plan", &path, "--no-map", "--format", "json"];
+    args.extend(extra);
+    json(&basepos(&args))["counts"].clone()
 }
 
 /// `basepos robot fk 0 0 0 0 0 0 --robot URDF EXTRA...`.

@@ -518,6 +518,45 @@ mod tests {
         assert!(near.track_contact(&model, &base, &joints, true).is_some());
     }
 
+    /// A 600 x 800 x 1500 mm box 1.2 m in front of the robot, shifted sideways by `shift`, as
+    /// the only object of a cell of `model`'s solids without self pairs (clearance 20 mm);
+    /// with the box's corners.
+    fn box_cell(model: &Model, shift: f64) -> (Cell, [f64; 3], [f64; 3]) {
+        let (lo, hi) = (
+            [1200.0, -400.0 + shift, 0.0],
+            [1800.0, 400.0 + shift, 1500.0],
+        );
+        let object = Object::new("box".into(), Role::Obstacle, Mesh::cuboid(lo, hi)).unwrap();
+        let scene = Scene {
+            objects: vec![object],
+        };
+        let solids = model.solids().map(|s| Solids {
+            self_pairs: vec![],
+            ..s.clone()
+        });
+        (
+            Cell::new(&model.with_solids(solids), scene, 20.0).unwrap(),
+            lo,
+            hi,
+        )
+    }
+
+    /// A step from `a` a tenth of the way to `b`, each joint given in [-1, 1] of its range (at
+    /// most a turn either side of the range's middle).
+    fn random_step(model: &Model, a: &[f64], b: &[f64]) -> [Joints; 2] {
+        let l = model.limits();
+        let q = |v: &[f64]| {
+            Joints::from_fn(|j, _| {
+                let (m, h) = (
+                    0.5 * (l[j].min + l[j].max),
+                    0.5 * (l[j].max - l[j].min).min(6.0),
+                );
+                m + h * v[j]
+            })
+        };
+        [q(a), q(b) * 0.1 + q(a) * 0.9]
+    }
+
     /// The bundled robot with its forearm as a box-shaped hull inside the forearm's capsule
     /// (the box's corners at `fill` of the radius from the segment), and no self pairs.
     fn with_forearm_hull(model: &Model, fill: f64) -> Model {
@@ -619,17 +658,8 @@ mod tests {
             shift in -600.0f64..600.0,
         ) {
             let model = with_forearm_hull(&Model::irb5500(), 0.99);
-            let (lo, hi) = ([1200.0, -400.0 + shift, 0.0], [1800.0, 400.0 + shift, 1500.0]);
-            let scene = Scene {
-                objects: vec![Object::new("box".into(), Role::Obstacle, Mesh::cuboid(lo, hi)).unwrap()],
-            };
-            let cell = Cell::new(&model, scene, 20.0).unwrap();
-            let l = model.limits();
-            let q = |v: &[f64]| Joints::from_fn(|j, _| {
-                let (m, h) = (0.5 * (l[j].min + l[j].max), 0.5 * (l[j].max - l[j].min).min(6.0));
-                m + h * v[j]
-            });
-            let (qa, qb) = (q(&a), q(&b) * 0.1 + q(&a) * 0.9);
+            let (cell, lo, hi) = box_cell(&model, shift);
+            let [qa, qb] = random_step(&model, &a, &b);
             let base = Vector3::zeros();
             let found = cell.track_contact(&model, &base, &[qa, qb], true);
             let centre = Vector3::from(lo).lerp(&Vector3::from(hi), 0.5);
@@ -678,20 +708,8 @@ mod tests {
             shift in -600.0f64..600.0,
         ) {
             let model = Model::irb5500();
-            let (lo, hi) = ([1200.0, -400.0 + shift, 0.0], [1800.0, 400.0 + shift, 1500.0]);
-            let scene = Scene {
-                objects: vec![Object::new("box".into(), Role::Obstacle, Mesh::cuboid(lo, hi)).unwrap()],
-            };
-            let cell = Cell::new(&model.with_solids(model.solids().map(|s| Solids {
-                self_pairs: vec![],
-                ..s.clone()
-            })), scene, 20.0).unwrap();
-            let l = model.limits();
-            let q = |v: &[f64]| Joints::from_fn(|j, _| {
-                let (m, h) = (0.5 * (l[j].min + l[j].max), 0.5 * (l[j].max - l[j].min).min(6.0));
-                m + h * v[j]
-            });
-            let (qa, qb) = (q(&a), q(&b) * 0.1 + q(&a) * 0.9);
+            let (cell, lo, hi) = box_cell(&model, shift);
+            let [qa, qb] = random_step(&model, &a, &b);
             let base = Vector3::zeros();
             let found = cell.track_contact(&model, &base, &[qa, qb], true);
             let mut lowest = f64::INFINITY;
