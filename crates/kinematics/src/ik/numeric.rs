@@ -13,7 +13,7 @@ use crate::pose::Pose;
 
 /// The Newton run from each start of [`Model::ik_all`] for a general chain: a start that
 /// converges at all does so within a few steps of the 0.35 rad step limit and quadratically
-/// after, and one that has not within 20 rarely does; far steps are shortened, not damped
+/// after, and one that has not within 24 rarely does; far steps are shortened, not damped
 /// (measured on the IRB 5500 with `ik = "numeric"`: docs/robot-file.md).
 const GENERAL_RUN: super::NewtonRun = super::NewtonRun {
     iterations: 24,
