@@ -190,6 +190,22 @@ pub fn hull_corners(points: &[nalgebra::Vector3<f64>]) -> Option<Vec<nalgebra::V
     )
 }
 
+/// The distance between the convex hulls of two point sets (mm, in one frame; 0 when they
+/// overlap), or `None` when either makes no hull.
+pub fn hull_distance_mm(a: &[nalgebra::Vector3<f64>], b: &[nalgebra::Vector3<f64>]) -> Option<f64> {
+    let hull = |points: &[nalgebra::Vector3<f64>]| {
+        let points: Vec<ParryVector> = points.iter().map(|p| to_parry(&Point3::from(*p))).collect();
+        Hull::from_points(&points, 0.0)
+    };
+    let (ha, hb) = (hull(a)?, hull(b)?);
+    let d = distance_support_map_support_map(
+        &ParryPose::IDENTITY,
+        &Climber::new(&ha),
+        &Climber::new(&hb),
+    );
+    Some(d.max(0.0))
+}
+
 /// A hull at a pose in F0, with the capsule that holds it there (whose cheaper distances
 /// bound the hull's from below).
 pub(crate) struct PlacedHull<'a> {
@@ -351,6 +367,20 @@ mod tests {
             let scanned = points.iter().map(|p| p.dot(d)).fold(f64::MIN, f64::max);
             assert!((climbed - scanned).abs() < 1e-9, "{climbed} {scanned}");
         }
+    }
+
+    #[test]
+    fn two_cubes_are_their_gap_apart() {
+        let cube = |x: f64| {
+            cube_solid(50.0)
+                .hull_mm
+                .iter()
+                .map(|p| p + nalgebra::Vector3::new(x, 0.0, 0.0))
+                .collect::<Vec<_>>()
+        };
+        let d = hull_distance_mm(&cube(0.0), &cube(130.0)).unwrap();
+        assert!((d - 30.0).abs() < 1e-6, "{d}");
+        assert_eq!(hull_distance_mm(&cube(0.0), &cube(60.0)), Some(0.0));
     }
 
     #[test]

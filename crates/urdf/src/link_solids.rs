@@ -308,23 +308,32 @@ pub fn link_capsules(
     Ok((out, skipped))
 }
 
-/// The self-collision pairs: capsules in frames neither the same nor next to each other along
+/// The self-collision pairs: solids in frames neither the same nor next to each other along
 /// the chain, that keep apart at the zero configuration (links that touch at rest are neighbours
-/// in all but the chain's order, like a wrist's housings).
+/// in all but the chain's order, like a wrist's housings). Two hulls keep apart by their own
+/// distance, else by their capsules'.
 pub fn self_pairs(capsules: &[LinkCapsule], model: &Model) -> Vec<[String; 2]> {
     let rest = model.frames(&Joints::zeros());
     let index = |c: &LinkCapsule| FRAME_NAMES.iter().position(|f| *f == c.frame).unwrap_or(0);
     let world = |c: &LinkCapsule| [rest[index(c)] * c.a_mm, rest[index(c)] * c.b_mm];
+    let corners = |c: &LinkCapsule| -> Vec<Vector3<f64>> {
+        let f = rest[index(c)];
+        c.hull_mm
+            .iter()
+            .map(|p| (f * Point3::from(*p)).coords)
+            .collect()
+    };
     let mut pairs = Vec::new();
     for (i, a) in capsules.iter().enumerate() {
         for b in &capsules[i + 1..] {
             if index(a).abs_diff(index(b)) < 2 {
                 continue;
             }
-            let gap = basepos_collision::proximity::segment_segment(&world(a), &world(b))
+            let capsules_gap = basepos_collision::proximity::segment_segment(&world(a), &world(b))
                 - a.radius_mm
                 - b.radius_mm;
-            if gap > 0.0 {
+            let hulls_gap = basepos_collision::hull_distance_mm(&corners(a), &corners(b));
+            if hulls_gap.unwrap_or(capsules_gap) > 0.0 {
                 pairs.push([a.name.clone(), b.name.clone()]);
             }
         }
