@@ -423,6 +423,27 @@ fn link_meshes_become_hulls_that_the_capsules_bound_and_collide_less() {
         hull > 0 && hull < capsule,
         "hulls {hull}, capsules {capsule}"
     );
+    // The report draws the hulls: their corners once, each solid's frame at every pose.
+    let report = test_dir().join("irb5400_hulls.html");
+    let o = basepos(&[
+        "plan",
+        &repo(SCENARIO1),
+        "--no-map",
+        "--robot",
+        &robot,
+        "--part",
+        &plate,
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(&report).unwrap();
+    let first_corner = |key: &str| {
+        html.find(key)
+            .and_then(|i| html[i + key.len()..].chars().next())
+            .is_some_and(|c| c != ']')
+    };
+    assert!(first_corner("\"hulls\":[[") && first_corner("\"frames\":[["));
 }
 
 /// The counts of `basepos plan` of scenario 1 without the map, with `extra` options.

@@ -170,6 +170,9 @@ pub(crate) struct Drawn {
     /// The candidate region's edges (a box grid's box, a rail), as pairs of points.
     region: Vec<[[f64; 3]; 2]>,
     tracks: Vec<DrawnTrack>,
+    /// The robot's hulls: per solid (in the solids' order), its corners in its frame, flat
+    /// (empty for a capsule).
+    hulls: Vec<Vec<f32>>,
 }
 
 #[derive(Serialize)]
@@ -202,6 +205,9 @@ struct DrawnTrack {
     chain: Vec<Vec<f32>>,
     /// Per pose, the solids as `[ax, ay, az, bx, by, bz, r]`, flat.
     capsules: Vec<Vec<f32>>,
+    /// Per pose, each solid's frame in F0 as its rotation (by columns) and origin, 12 numbers
+    /// a solid, flat: where its hull is drawn.
+    frames: Vec<Vec<f32>>,
 }
 
 /// The JSON name of a status (`feasible`, ...).
@@ -269,6 +275,7 @@ fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack
     let base = Pose::from_parts(Translation3::from(s.base_mm), *model.mount());
     let mut chain = Vec::with_capacity(track.joints.len());
     let mut capsules = Vec::with_capacity(track.joints.len());
+    let mut solid_frames = Vec::with_capacity(track.joints.len());
     for q in &track.joints {
         let frames = model.frames_from(&base, q);
         chain.push(
@@ -280,18 +287,23 @@ fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack
                 })
                 .collect(),
         );
-        let mut c = Vec::new();
+        let (mut c, mut f) = (Vec::new(), Vec::new());
         for solid in model.solids().map_or(&[][..], |s| &s.solids) {
             let [a, b] = segment_in(&frames, solid);
             c.extend([a.x, a.y, a.z, b.x, b.y, b.z, solid.radius_mm].map(|v| v as f32));
+            let frame = &frames[solid.frame];
+            f.extend(frame.rotation.matrix().iter().map(|v| *v as f32));
+            f.extend(frame.translation.vector.iter().map(|v| *v as f32));
         }
         capsules.push(c);
+        solid_frames.push(f);
     }
     Some(DrawnTrack {
         label: label.to_string(),
         poses: s.poses.clone(),
         chain,
         capsules,
+        frames: solid_frames,
     })
 }
 
@@ -357,6 +369,18 @@ fn scene_of(r: &Report) -> Drawn {
         route: Vec::new(),
         tracks: Vec::new(),
         region: region_edges(&r.candidates),
+        hulls: r
+            .model
+            .solids()
+            .map_or(&[][..], |s| &s.solids)
+            .iter()
+            .map(|s| {
+                s.hull_mm
+                    .iter()
+                    .flat_map(|p| [p.x, p.y, p.z].map(|v| v as f32))
+                    .collect()
+            })
+            .collect(),
     };
     let stations = r.answer.stations(r.points.len());
     match &r.answer {

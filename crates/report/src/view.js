@@ -58,6 +58,39 @@
     const s = (0.9 * cv.height * 1.6) / depth;
     return [cv.width / 2 + x * s, cv.height / 2 - z * s, depth, s];
   }
+  // A solid's hull at frame f (rotation by columns, then origin): the projection of a convex
+  // hull is the convex hull of its projected corners (monotone chain), filled.
+  function hullItem(corners, f, b, items) {
+    const pts = [];
+    let depth = 0;
+    for (let i = 0; i + 2 < corners.length; i += 3) {
+      const [x, y, z] = [corners[i], corners[i + 1], corners[i + 2]];
+      const w = [f[0] * x + f[3] * y + f[6] * z + f[9], f[1] * x + f[4] * y + f[7] * z + f[10],
+        f[2] * x + f[5] * y + f[8] * z + f[11]];
+      const p = project(w, b);
+      pts.push([p[0], p[1]]);
+      depth += p[2];
+    }
+    if (pts.length < 3) return;
+    pts.sort((p, q) => p[0] - q[0] || p[1] - q[1]);
+    const cross = (o, a, c) => (a[0] - o[0]) * (c[1] - o[1]) - (a[1] - o[1]) * (c[0] - o[0]);
+    const half = (list) => {
+      const h = [];
+      list.forEach((p) => {
+        while (h.length >= 2 && cross(h[h.length - 2], h[h.length - 1], p) <= 0) h.pop();
+        h.push(p);
+      });
+      h.pop();
+      return h;
+    };
+    const outline = half(pts).concat(half(pts.slice().reverse()));
+    items.push([depth / pts.length - 5, () => {
+      ctx.fillStyle = "rgba(230,120,20,0.55)"; ctx.strokeStyle = "rgba(150,70,10,0.9)";
+      ctx.lineWidth = 1; ctx.beginPath();
+      outline.forEach((p, i) => { if (i === 0) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]); });
+      ctx.closePath(); ctx.fill(); ctx.stroke();
+    }]);
+  }
   function xiColour(x) {
     // feasible: green (best, small xi*) to yellow (large)
     const t = Math.max(0, Math.min(1, x));
@@ -140,6 +173,10 @@
       poseLabel.textContent = `pose ${tr.poses[k]} (${k + 1} of ${tr.poses.length})`;
       const caps = tr.capsules[k];
       for (let i = 0; i + 6 < caps.length; i += 7) {
+        if (D.hulls[i / 7] && D.hulls[i / 7].length) {
+          hullItem(D.hulls[i / 7], tr.frames[k].slice((i / 7) * 12, (i / 7) * 12 + 12), b, items);
+          continue;
+        }
         const a = project(caps.slice(i, i + 3), b), c = project(caps.slice(i + 3, i + 6), b);
         const w = Math.max(2, 2 * caps[i + 6] * Math.min(a[3], c[3]));
         items.push([(a[2] + c[2]) / 2 - 5, () => {
