@@ -206,7 +206,7 @@ struct DrawnTrack {
     /// Per pose, the solids as `[ax, ay, az, bx, by, bz, r]`, flat.
     capsules: Vec<Vec<f32>>,
     /// Per pose, each solid's frame in F0 as its rotation (by columns) and origin, 12 numbers
-    /// a solid, flat: where its hull is drawn.
+    /// a solid, flat: where its hull is drawn (empty when no solid has a hull).
     frames: Vec<Vec<f32>>,
 }
 
@@ -288,12 +288,16 @@ fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack
                 .collect(),
         );
         let (mut c, mut f) = (Vec::new(), Vec::new());
-        for solid in model.solids().map_or(&[][..], |s| &s.solids) {
+        let solids = model.solids().map_or(&[][..], |s| &s.solids);
+        let any_hull = solids.iter().any(|s| !s.hull_mm.is_empty());
+        for solid in solids {
             let [a, b] = segment_in(&frames, solid);
             c.extend([a.x, a.y, a.z, b.x, b.y, b.z, solid.radius_mm].map(|v| v as f32));
-            let frame = &frames[solid.frame];
-            f.extend(frame.rotation.matrix().iter().map(|v| *v as f32));
-            f.extend(frame.translation.vector.iter().map(|v| *v as f32));
+            if any_hull {
+                let frame = &frames[solid.frame];
+                f.extend(frame.rotation.matrix().iter().map(|v| *v as f32));
+                f.extend(frame.translation.vector.iter().map(|v| *v as f32));
+            }
         }
         capsules.push(c);
         solid_frames.push(f);
