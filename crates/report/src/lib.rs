@@ -269,6 +269,20 @@ fn meshes(scene: Option<&Scene>) -> Vec<DrawnMesh> {
         .collect()
 }
 
+/// Each solid's hull corners in its frame, flat (empty for a capsule).
+fn drawn_hulls(model: &Model) -> Vec<Vec<f32>> {
+    let solids = model.solids().map_or(&[][..], |s| &s.solids);
+    solids
+        .iter()
+        .map(|s| {
+            s.hull_mm
+                .iter()
+                .flat_map(|p| [p.x, p.y, p.z].map(|v| v as f32))
+                .collect()
+        })
+        .collect()
+}
+
 fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack> {
     let track = s.track.as_ref()?;
     let model = &model.with_base_yaw(s.yaw_deg);
@@ -373,18 +387,7 @@ fn scene_of(r: &Report) -> Drawn {
         route: Vec::new(),
         tracks: Vec::new(),
         region: region_edges(&r.candidates),
-        hulls: r
-            .model
-            .solids()
-            .map_or(&[][..], |s| &s.solids)
-            .iter()
-            .map(|s| {
-                s.hull_mm
-                    .iter()
-                    .flat_map(|p| [p.x, p.y, p.z].map(|v| v as f32))
-                    .collect()
-            })
-            .collect(),
+        hulls: drawn_hulls(r.model),
     };
     let stations = r.answer.stations(r.points.len());
     match &r.answer {
