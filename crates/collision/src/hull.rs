@@ -107,9 +107,10 @@ impl Hull {
         }
     }
 
-    /// The hull of `points`, or `None` when they make none.
-    fn from_points(points: &[ParryVector], offset_mm: f64) -> Option<Hull> {
-        let (corners, faces) = parry3d_f64::transformation::try_convex_hull(points).ok()?;
+    /// The hull of `points` (mm), or `None` when they make none.
+    fn from_points(points: &[nalgebra::Vector3<f64>], offset_mm: f64) -> Option<Hull> {
+        let points: Vec<ParryVector> = points.iter().map(|p| to_parry(&Point3::from(*p))).collect();
+        let (corners, faces) = parry3d_f64::transformation::try_convex_hull(&points).ok()?;
         if corners.len() < 3 || faces.is_empty() {
             return None;
         }
@@ -157,12 +158,7 @@ impl Hull {
         if solid.hull_mm.is_empty() {
             return Ok(None);
         }
-        let points: Vec<ParryVector> = solid
-            .hull_mm
-            .iter()
-            .map(|p| to_parry(&Point3::from(*p)))
-            .collect();
-        let hull = Hull::from_points(&points, solid.hull_offset_mm())
+        let hull = Hull::from_points(&solid.hull_mm, solid.hull_offset_mm())
             .ok_or_else(|| NoHull(solid.name.clone()))?;
         Ok(Some(hull))
     }
@@ -180,8 +176,7 @@ impl Hull {
 /// The corners of the convex hull of `points` (mm), or `None` when they make none (fewer
 /// than three, or all on one line).
 pub fn hull_corners(points: &[nalgebra::Vector3<f64>]) -> Option<Vec<nalgebra::Vector3<f64>>> {
-    let points: Vec<ParryVector> = points.iter().map(|p| to_parry(&Point3::from(*p))).collect();
-    let hull = Hull::from_points(&points, 0.0)?;
+    let hull = Hull::from_points(points, 0.0)?;
     Some(
         hull.corners
             .iter()
@@ -193,11 +188,7 @@ pub fn hull_corners(points: &[nalgebra::Vector3<f64>]) -> Option<Vec<nalgebra::V
 /// The distance between the convex hulls of two point sets (mm, in one frame; 0 when they
 /// overlap), or `None` when either makes no hull.
 pub fn hull_distance_mm(a: &[nalgebra::Vector3<f64>], b: &[nalgebra::Vector3<f64>]) -> Option<f64> {
-    let hull = |points: &[nalgebra::Vector3<f64>]| {
-        let points: Vec<ParryVector> = points.iter().map(|p| to_parry(&Point3::from(*p))).collect();
-        Hull::from_points(&points, 0.0)
-    };
-    let (ha, hb) = (hull(a)?, hull(b)?);
+    let (ha, hb) = (Hull::from_points(a, 0.0)?, Hull::from_points(b, 0.0)?);
     let d = distance_support_map_support_map(
         &ParryPose::IDENTITY,
         &Climber::new(&ha),
@@ -356,15 +347,18 @@ mod tests {
     fn the_climb_finds_the_farthest_corner() {
         let mut rng = basepos_kinematics::sample::SplitMix64(5);
         let mut r = || 2.0 * rng.next_f64() - 1.0;
-        let points: Vec<ParryVector> = (0..2000)
-            .map(|_| ParryVector::new(300.0 * r(), 100.0 * r(), 50.0 * r()))
+        let points: Vec<nalgebra::Vector3<f64>> = (0..2000)
+            .map(|_| nalgebra::Vector3::new(300.0 * r(), 100.0 * r(), 50.0 * r()))
             .collect();
         let hull = Hull::from_points(&points, 0.0).unwrap();
         assert!(hull.corners.len() > 50, "{}", hull.corners.len());
         for _ in 0..2000 {
             let d = ParryVector::new(r(), r(), r());
             let climbed = hull.local_support_point(d).dot(d);
-            let scanned = points.iter().map(|p| p.dot(d)).fold(f64::MIN, f64::max);
+            let scanned = points
+                .iter()
+                .map(|p| to_parry(&Point3::from(*p)).dot(d))
+                .fold(f64::MIN, f64::max);
             assert!((climbed - scanned).abs() < 1e-9, "{climbed} {scanned}");
         }
     }

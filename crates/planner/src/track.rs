@@ -420,13 +420,14 @@ fn best_path_track(
         stroke_starts: vec![None; poses.strokes.len()],
     };
     let (best, furthest) = search.tracks(&starts, None, data);
-    let collides = |t: &Track| {
-        poses
-            .cell
-            .is_some_and(|c| c.track_contact(model, base_mm, &t.joints, true).is_some())
-    };
     let (best, furthest) = match (poses.cell, &best) {
-        (Some(cell), Some(t)) if collides(t) => search.tracks(&starts, Some(cell), data),
+        (Some(cell), Some(t))
+            if cell
+                .track_contact(model, base_mm, &t.joints, true)
+                .is_some() =>
+        {
+            search.tracks(&starts, Some(cell), data)
+        }
         _ => (best, furthest),
     };
     best.ok_or(furthest.unwrap_or(Failure {

@@ -108,6 +108,11 @@ impl Solutions {
         self.items[..self.len].sort_by_key(|s| rank(&s.branch));
     }
 
+    /// Whether a solution within 1e-6 rad of `q` is already held (the same solution).
+    fn contains(&self, q: &Joints) -> bool {
+        self.as_slice().iter().any(|s| (s.joints - q).amax() < 1e-6)
+    }
+
     fn push(&mut self, s: Solution) {
         self.items[self.len] = s;
         self.len += 1;
@@ -314,15 +319,24 @@ impl Model {
         if out.len == MAX_SOLUTIONS || !self.arm_roughly_within_limits(seed, 0.05) {
             return;
         }
-        let Some(q) = self.ik_track(target, seed, data) else {
+        let Some(q) = self.newton_in_turns(target, seed, TRACKING, data) else {
             return;
         };
-        let Some(q) = self.canonical_turns(&q) else {
-            return;
-        };
-        if !out.as_slice().iter().any(|s| (s.joints - q).amax() < 1e-6) {
+        if !out.contains(&q) {
             out.push(Solution { joints: q, branch });
         }
+    }
+
+    /// Newton from `start` as `run` says, moved into canonical turns; `None` when it does not
+    /// converge or some joint fits no turn within its limits.
+    pub(crate) fn newton_in_turns(
+        &self,
+        target: &Pose,
+        start: &Joints,
+        run: NewtonRun,
+        data: &mut Data,
+    ) -> Option<Joints> {
+        self.canonical_turns(&self.ik_newton(target, start, data, run)?)
     }
 
     /// `q` with every joint moved by whole turns into its limits, closest to zero; `None` when

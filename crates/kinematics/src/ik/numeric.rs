@@ -44,13 +44,10 @@ impl Model {
             if out.as_slice().len() == super::MAX_SOLUTIONS {
                 break;
             }
-            let Some(q) = self.ik_newton(target, start, data, GENERAL_RUN) else {
+            let Some(q) = self.newton_in_turns(target, start, GENERAL_RUN, data) else {
                 continue;
             };
-            let Some(q) = self.canonical_turns(&q) else {
-                continue;
-            };
-            if !out.as_slice().iter().any(|s| (s.joints - q).amax() < 1e-6) {
+            if !out.contains(&q) {
                 out.push(Solution {
                     joints: q,
                     branch: self.branch_of(&q),
@@ -100,10 +97,7 @@ impl Model {
     pub fn ik_all_numeric(&self, target: &Pose, starts: &[Joints], data: &mut Data) -> Vec<Joints> {
         let mut found: Vec<Joints> = Vec::new();
         for start in starts {
-            let Some(q) = self.ik_track(target, start, data) else {
-                continue;
-            };
-            let Some(q) = self.canonical_turns(&q) else {
+            let Some(q) = self.newton_in_turns(target, start, super::TRACKING, data) else {
                 continue;
             };
             if !found.iter().any(|s| (s - q).amax() < 1e-6) {

@@ -299,7 +299,9 @@ impl TargetCover<'_> {
             .collect();
         // Screened in chunks, each base only while it can still make the shortlist; the
         // screening stops once the shortlist's estimates reach the next map bound.
-        let mut fresh: Vec<(usize, Bits)> = Vec::new();
+        // A base's share of the sample, scaled to the uncovered targets: its estimated gain.
+        let scale = |h: usize| h as f64 / sample.len().max(1) as f64 * open as f64;
+        let mut estimates: Vec<(usize, usize)> = Vec::with_capacity(order.len());
         let mut hits: Vec<usize> = Vec::new();
         for chunk in to_screen.chunks(SCREEN_CHUNK) {
             let beat = if whole || hits.len() < CONFIRM_BASES {
@@ -307,7 +309,6 @@ impl TargetCover<'_> {
             } else {
                 hits[CONFIRM_BASES - 1]
             };
-            let scale = |h: usize| h as f64 / sample.len().max(1) as f64 * open as f64;
             if beat > 0 && scale(beat) >= bound[chunk[0]] as f64 {
                 break;
             }
@@ -316,18 +317,17 @@ impl TargetCover<'_> {
                 .filter_map(|&k| Some((k, self.exact_unless_below(k, &sample_bits, beat).ok()?)))
                 .collect();
             self.progress.advance(chunk.len() as u64);
-            hits.extend(done.iter().map(|(_, b)| count(b)));
-            hits.sort_unstable_by(|a, b| b.cmp(a));
-            fresh.extend(done);
-        }
-        let mut estimates: Vec<(usize, usize)> = Vec::with_capacity(order.len());
-        for (k, hits) in fresh {
-            let share = count(&hits) as f64 / sample.len().max(1) as f64;
-            if whole {
-                self.exact_sets.insert(k, hits);
-            } else {
-                estimates.push((k, (share * open as f64).round() as usize));
+            // A sample that is all of `within` gives exact sets; else only the counts matter.
+            for (k, set) in done {
+                let h = count(&set);
+                hits.push(h);
+                if whole {
+                    self.exact_sets.insert(k, set);
+                } else {
+                    estimates.push((k, scale(h).round() as usize));
+                }
             }
+            hits.sort_unstable_by(|a, b| b.cmp(a));
         }
         for &k in &order {
             if let Some(set) = self.exact_sets.get(&k) {
