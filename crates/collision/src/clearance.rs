@@ -2,6 +2,8 @@
 //! branch and bound over the sweep's stretches, with exact distances (the hulls' where solids
 //! have them) and the sweep's motion bounds.
 
+use std::cell::OnceCell;
+
 use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -88,12 +90,18 @@ impl Cell {
     /// the bound the sweep starts from.
     fn pose_clearance(&self, sweep: &Sweep, poses: usize) -> Option<Clearance> {
         let mut best: Option<Clearance> = None;
+        // Each pose's frames, found once when some hull needs them.
+        let at: Vec<OnceCell<[Pose; CHAIN_ROWS + 1]>> =
+            (0..poses).map(|_| OnceCell::new()).collect();
         for (s, solid) in self.solids.solids.iter().enumerate() {
             let poses = if solid.is_static() { 1 } else { poses };
             for o in 0..self.scene.objects.len() {
                 for (i, caps) in sweep.at_pose.rows().take(poses).enumerate() {
                     let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
-                    let frames = || sweep.model.frames_from(&sweep.base, &sweep.joints[i]);
+                    let frames = || {
+                        *at[i]
+                            .get_or_init(|| sweep.model.frames_from(&sweep.base, &sweep.joints[i]))
+                    };
                     self.consider(&mut best, (s, o), (caps, frames), i, floor);
                 }
             }
@@ -115,7 +123,7 @@ impl Cell {
         let mut stack = vec![(piece, pairs.to_vec())];
         while let Some((span, open)) = stack.pop() {
             let node = sweep.node(span);
-            let frames = std::cell::OnceCell::new();
+            let frames = OnceCell::new();
             let mut still = Vec::new();
             for &(s, o) in &open {
                 let offset = self.hull_offset_mm(s);

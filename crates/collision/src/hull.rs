@@ -173,28 +173,30 @@ impl Hull {
     }
 }
 
-/// The corners of the convex hull of `points` (mm), or `None` when they make none (fewer
-/// than three, or all on one line).
-pub fn hull_corners(points: &[nalgebra::Vector3<f64>]) -> Option<Vec<nalgebra::Vector3<f64>>> {
-    let hull = Hull::from_points(points, 0.0)?;
-    Some(
-        hull.corners
-            .iter()
-            .map(|v| nalgebra::Vector3::new(v.x, v.y, v.z))
-            .collect(),
-    )
-}
+/// The convex hull of a set of points in one frame (mm), for what is measured once, outside the
+/// sweep: the importer's corners and self pairs.
+pub struct ConvexHull(Hull);
 
-/// The distance between the convex hulls of two point sets (mm, in one frame; 0 when they
-/// overlap), or `None` when either makes no hull.
-pub fn hull_distance_mm(a: &[nalgebra::Vector3<f64>], b: &[nalgebra::Vector3<f64>]) -> Option<f64> {
-    let (ha, hb) = (Hull::from_points(a, 0.0)?, Hull::from_points(b, 0.0)?);
-    let d = distance_support_map_support_map(
-        &ParryPose::IDENTITY,
-        &Climber::new(&ha),
-        &Climber::new(&hb),
-    );
-    Some(d.max(0.0))
+impl ConvexHull {
+    /// The hull of `points`, or `None` when they make none (fewer than three, or all on one
+    /// line).
+    pub fn new(points: &[nalgebra::Vector3<f64>]) -> Option<ConvexHull> {
+        Hull::from_points(points, 0.0).map(ConvexHull)
+    }
+
+    /// Its corners, mm.
+    pub fn corners(&self) -> Vec<nalgebra::Vector3<f64>> {
+        let c = &self.0.corners;
+        c.iter()
+            .map(|v| nalgebra::Vector3::new(v.x, v.y, v.z))
+            .collect()
+    }
+
+    /// The distance to `other` (0 when they overlap), mm.
+    pub fn distance_mm(&self, other: &ConvexHull) -> f64 {
+        let (a, b) = (Climber::new(&self.0), Climber::new(&other.0));
+        distance_support_map_support_map(&ParryPose::IDENTITY, &a, &b).max(0.0)
+    }
 }
 
 /// A hull at a pose in F0, with the capsule that holds it there (whose cheaper distances
@@ -372,9 +374,11 @@ mod tests {
                 .map(|p| p + nalgebra::Vector3::new(x, 0.0, 0.0))
                 .collect::<Vec<_>>()
         };
-        let d = hull_distance_mm(&cube(0.0), &cube(130.0)).unwrap();
+        let hull = |x: f64| ConvexHull::new(&cube(x)).unwrap();
+        let d = hull(0.0).distance_mm(&hull(130.0));
         assert!((d - 30.0).abs() < 1e-6, "{d}");
-        assert_eq!(hull_distance_mm(&cube(0.0), &cube(60.0)), Some(0.0));
+        assert_eq!(hull(0.0).distance_mm(&hull(60.0)), 0.0);
+        assert_eq!(hull(0.0).corners().len(), 8);
     }
 
     #[test]

@@ -19,6 +19,6 @@ mod sweep;
 pub use cell::{
     Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM, clearance_tolerance_mm,
 };
-pub use hull::{NoHull, hull_corners, hull_distance_mm};
+pub use hull::{ConvexHull, NoHull};
 pub use mesh::{Mesh, MeshError, MeshFormat, MeshUnits, read_mesh};
 pub use scene::{Object, Role, Scene, WorldCapsule};

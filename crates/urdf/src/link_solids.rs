@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use basepos_collision::{MeshFormat, MeshUnits, read_mesh};
+use basepos_collision::{ConvexHull, MeshFormat, MeshUnits, read_mesh};
 use basepos_kinematics::pose::{Pose, rotation_from_ypr};
 use basepos_kinematics::{FRAME_NAMES, Joints, Model, SixthRow};
 use nalgebra::{Point3, SymmetricEigen, Translation3, Vector3};
@@ -293,7 +293,7 @@ pub fn link_capsules(
         let (a_mm, b_mm, radius_mm) = fit_capsule(&points);
         let coords: Vec<Vector3<f64>> = points.iter().map(|p| p.coords).collect();
         let hull_mm = match search.shape {
-            SolidShape::Hull => basepos_collision::hull_corners(&coords).unwrap_or_default(),
+            SolidShape::Hull => ConvexHull::new(&coords).map_or_else(Vec::new, |h| h.corners()),
             SolidShape::Capsule => Vec::new(),
         };
         out.push(LinkCapsule {
@@ -323,17 +323,25 @@ pub fn self_pairs(capsules: &[LinkCapsule], model: &Model) -> Vec<[String; 2]> {
             .map(|p| (f * Point3::from(*p)).coords)
             .collect()
     };
+    let hulls: Vec<Option<ConvexHull>> = capsules
+        .iter()
+        .map(|c| ConvexHull::new(&corners(c)))
+        .collect();
     let mut pairs = Vec::new();
     for (i, a) in capsules.iter().enumerate() {
-        for b in &capsules[i + 1..] {
+        for (j, b) in capsules.iter().enumerate().skip(i + 1) {
             if index(a).abs_diff(index(b)) < 2 {
                 continue;
             }
-            let capsules_gap = basepos_collision::proximity::segment_segment(&world(a), &world(b))
-                - a.radius_mm
-                - b.radius_mm;
-            let hulls_gap = basepos_collision::hull_distance_mm(&corners(a), &corners(b));
-            if hulls_gap.unwrap_or(capsules_gap) > 0.0 {
+            let gap = match (&hulls[i], &hulls[j]) {
+                (Some(x), Some(y)) => x.distance_mm(y),
+                _ => {
+                    basepos_collision::proximity::segment_segment(&world(a), &world(b))
+                        - a.radius_mm
+                        - b.radius_mm
+                }
+            };
+            if gap > 0.0 {
                 pairs.push([a.name.clone(), b.name.clone()]);
             }
         }
