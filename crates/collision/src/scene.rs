@@ -141,18 +141,32 @@ impl Object {
         if !self.aabb.intersects(&capsule.aabb(extra_mm)) {
             return false;
         }
-        let r = capsule.radius_mm + extra_mm;
-        let seg = &capsule.ends;
-        let near = |n: &BvhNode| {
-            let (lo, hi) = node_box(n);
-            segment_near_box(seg, &lo, &hi, r) && segment_box_gap(seg, &lo, &hi) <= r
-        };
-        let hit = self.shape.bvh().leaves(near).any(|i| {
-            let t = self.triangle(i);
-            segment_triangle_bound(seg, &t) <= r && segment_triangle(seg, &t) <= r
-        });
+        let hit = self.any_triangle_near(capsule, extra_mm, |_| true, |_| true);
         // Clear of the surface: entirely inside or entirely outside; one point tells.
         hit || (self.closed && self.contains(&capsule.ends[0]))
+    }
+
+    /// Whether some triangle within `extra_mm` of `capsule`, in BVH boxes that `in_reach`
+    /// accepts, passes `exact` (given its index). The BVH skips every box the grown capsule
+    /// cannot reach; the triangles left are measured against the segment exactly first.
+    fn any_triangle_near(
+        &self,
+        capsule: &WorldCapsule,
+        extra_mm: f64,
+        in_reach: impl Fn(&Aabb) -> bool,
+        mut exact: impl FnMut(u32) -> bool,
+    ) -> bool {
+        let (seg, r) = (&capsule.ends, capsule.radius_mm + extra_mm);
+        let near = |n: &BvhNode| {
+            let (lo, hi) = node_box(n);
+            in_reach(&n.aabb())
+                && segment_near_box(seg, &lo, &hi, r)
+                && segment_box_gap(seg, &lo, &hi) <= r
+        };
+        self.shape.bvh().leaves(near).any(|i| {
+            let t = self.triangle(i);
+            segment_triangle_bound(seg, &t) <= r && segment_triangle(seg, &t) <= r && exact(i)
+        })
     }
 
     /// [`Object::touches`] for a placed hull: the BVH's boxes and the triangles are first
@@ -163,19 +177,9 @@ impl Object {
         if !self.aabb.intersects(&reach) {
             return false;
         }
-        let (seg, r) = (&hull.capsule.ends, hull.capsule.radius_mm + extra_mm);
-        let near = |n: &BvhNode| {
-            let (lo, hi) = node_box(n);
-            n.aabb().intersects(&reach)
-                && segment_near_box(seg, &lo, &hi, r)
-                && segment_box_gap(seg, &lo, &hi) <= r
-        };
-        let hit = self.shape.bvh().leaves(near).any(|i| {
-            let t = self.triangle(i);
-            segment_triangle_bound(seg, &t) <= r
-                && segment_triangle(seg, &t) <= r
-                && hull.distance_to_shape(&ParryPose::IDENTITY, &self.shape.triangle(i)) <= extra_mm
-        });
+        let gjk =
+            |i| hull.distance_to_shape(&ParryPose::IDENTITY, &self.shape.triangle(i)) <= extra_mm;
+        let hit = self.any_triangle_near(hull.capsule, extra_mm, |b| b.intersects(&reach), gjk);
         hit || (self.closed && self.contains(&hull.a_point()))
     }
 
