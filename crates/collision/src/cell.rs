@@ -18,7 +18,7 @@
 //! capsule decides.
 
 use basepos_kinematics::solids::segment_in;
-use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose, Solids};
+use basepos_kinematics::{ArmFrames, Joints, MOTION_ROWS, Model, Pose, Solids};
 use nalgebra::{Point3, Translation3, Vector3};
 
 use crate::hull::{Hull, NoHull, Placed};
@@ -101,11 +101,15 @@ pub enum CellError {
 #[derive(Debug)]
 pub struct Cell {
     pub(crate) solids: Solids,
-    /// Per solid and row, its lever arm, mm.
-    pub(crate) arms: Vec<[f64; CHAIN_ROWS]>,
-    /// Per solid and row, the lever arm of its segment's ends ([`Solids::end_arms_mm`]), mm.
-    pub(crate) end_arms: Vec<[f64; CHAIN_ROWS]>,
-    pub(crate) rows: [(usize, f64); CHAIN_ROWS],
+    /// Per solid and motion row, its lever arm, mm.
+    pub(crate) arms: Vec<[f64; MOTION_ROWS]>,
+    /// Per solid and motion row, the lever arm of its segment's ends
+    /// ([`Solids::end_arms_mm`]), mm.
+    pub(crate) end_arms: Vec<[f64; MOTION_ROWS]>,
+    /// Per solid, the motion rows that move it ([`Solids::moving_rows`]).
+    pub(crate) moving: Vec<[bool; MOTION_ROWS]>,
+    /// Per motion row (the chain's, then the side joints), its joint and gear.
+    pub(crate) rows: [(usize, f64); MOTION_ROWS],
     pub(crate) mount: nalgebra::Rotation3<f64>,
     pub(crate) scene: Scene,
     pub(crate) clearance_mm: f64,
@@ -159,10 +163,6 @@ impl Cell {
         if !(clearance_mm >= 0.0 && clearance_mm.is_finite()) {
             return Err(CellError::Clearance(clearance_mm));
         }
-        let mut rows = [(0, 0.0); CHAIN_ROWS];
-        for (r, link) in rows.iter_mut().zip(model.links()) {
-            *r = (link.joint, link.coefficient);
-        }
         let hulls = solids
             .solids
             .iter()
@@ -172,8 +172,11 @@ impl Cell {
             hulls,
             arms: solids.lever_arms_mm(model),
             end_arms: solids.end_arms_mm(model),
+            moving: (0..solids.solids.len())
+                .map(|s| solids.moving_rows(s))
+                .collect(),
+            rows: solids.motion_rows(model),
             solids,
-            rows,
             mount: *model.mount(),
             scene,
             clearance_mm,
@@ -181,13 +184,15 @@ impl Cell {
     }
 
     /// The bound `A` on the second derivative of solid `s`'s points along a joint-linear step
-    /// that turns the rows by `turn` (rad), mm.
-    pub(crate) fn accel_bound(&self, s: usize, turn: &[f64; CHAIN_ROWS]) -> f64 {
+    /// that turns the rows by `turn` (rad), mm: over the rows that move it, in the order they
+    /// act (the chain's, then its side joints).
+    pub(crate) fn accel_bound(&self, s: usize, turn: &[f64; MOTION_ROWS]) -> f64 {
         let arms = &self.arms[s];
         let mut before = 0.0;
         let mut total = 0.0;
-        for k in 0..CHAIN_ROWS {
-            let after: f64 = (k..CHAIN_ROWS).map(|j| arms[j] * turn[j]).sum();
+        for k in (0..MOTION_ROWS).filter(|&k| self.moving[s][k]) {
+            // Rows that do not move the solid have no arm.
+            let after: f64 = (k..MOTION_ROWS).map(|j| arms[j] * turn[j]).sum();
             total += turn[k] * (2.0 * arms[k] * before + after);
             before += turn[k];
         }
@@ -198,9 +203,9 @@ impl Cell {
     /// `turn` (rad), mm: each row moves them along an arc about its axis, no longer than its
     /// angle times the ends' lever arm and no farther than the arc's diameter (method section
     /// 13).
-    pub(crate) fn turn_bound(&self, s: usize, turn: &[f64; CHAIN_ROWS], fraction: f64) -> f64 {
+    pub(crate) fn turn_bound(&self, s: usize, turn: &[f64; MOTION_ROWS], fraction: f64) -> f64 {
         let arms = &self.end_arms[s];
-        (0..CHAIN_ROWS)
+        (0..MOTION_ROWS)
             .map(|r| (arms[r] * turn[r] * fraction).min(2.0 * arms[r]))
             .sum()
     }
@@ -240,7 +245,7 @@ impl Cell {
         q: &Joints,
         out: &mut Vec<WorldCapsule>,
     ) {
-        let frames = model.frames_from(base, q);
+        let frames = model.solid_frames(base, q);
         out.extend(self.solids.solids.iter().map(|s| WorldCapsule {
             ends: segment_in(&frames, s),
             radius_mm: s.radius_mm,
@@ -340,14 +345,9 @@ impl Cell {
     }
 
     /// Solid `s` as a collision shape: its hull at its frame among `frames`, or its capsule.
-    fn placed<'a>(
-        &'a self,
-        s: usize,
-        caps: &'a [WorldCapsule],
-        frames: &[Pose; CHAIN_ROWS + 1],
-    ) -> Placed<'a> {
+    fn placed<'a>(&'a self, s: usize, caps: &'a [WorldCapsule], frames: &ArmFrames) -> Placed<'a> {
         match &self.hulls[s] {
-            Some(h) => Placed::Hull(h.at(&frames[self.solids.solids[s].frame], &caps[s])),
+            Some(h) => Placed::Hull(h.at(&frames.of(&self.solids.solids[s]), &caps[s])),
             None => Placed::Capsule(&caps[s]),
         }
     }
@@ -357,7 +357,7 @@ impl Cell {
         &self,
         t: &Test,
         caps: &[WorldCapsule],
-        frames: &[Pose; CHAIN_ROWS + 1],
+        frames: &ArmFrames,
         extra_mm: f64,
     ) -> bool {
         let a = self.placed(t.solid, caps, frames);
@@ -379,7 +379,7 @@ impl Cell {
         sweep: &Sweep,
         span: Span,
         node: &crate::sweep::Node,
-        frames: &mut Option<[Pose; CHAIN_ROWS + 1]>,
+        frames: &mut Option<ArmFrames>,
     ) -> Verdict {
         let closing = Self::closing(t, |s| node.grow[s]);
         if !self.touches(t, &node.capsules, closing) {
@@ -394,7 +394,7 @@ impl Cell {
         let at_step = matches!(span, Span::Step(..));
         if self.has_hull(t) {
             let frames =
-                frames.get_or_insert_with(|| sweep.model.frames_from(&sweep.base, &node.q));
+                frames.get_or_insert_with(|| sweep.model.solid_frames(&sweep.base, &node.q));
             let hull_grow = |s| node.grow[s] + self.hull_offset_mm(s) * sweep.frame_turn(span, s);
             let closing = Self::closing(t, hull_grow);
             if !self.hull_touches(t, &node.capsules, frames, closing) {
@@ -436,7 +436,7 @@ impl Cell {
                 let mut fails = |t: &Test| {
                     self.touches(t, &caps, 0.0)
                         && (!self.has_hull(t) || {
-                            let f = frames.get_or_insert_with(|| model.frames_from(&base, q));
+                            let f = frames.get_or_insert_with(|| model.solid_frames(&base, q));
                             self.hull_touches(t, &caps, f, 0.0)
                         })
                 };
@@ -577,6 +577,55 @@ mod tests {
         model.with_solids(Some(solids))
     }
 
+    /// `model` with two more solids, each a bar 800 mm long with a box-shaped hull inside its
+    /// capsule, on side joints: one on frame 2 turned by a quarter of axis 2 backwards (like a
+    /// balancing cylinder), one on frame 3 after two side joints turned by axes 3 and 5.
+    fn with_side_solids(model: &Model) -> Model {
+        use basepos_kinematics::pose::pose_from_xyz_ypr;
+        use basepos_kinematics::{SideJoint, Solid};
+        let side = |xyz, ypr, axis, multiplier| SideJoint {
+            origin: pose_from_xyz_ypr(xyz, ypr),
+            axis,
+            multiplier,
+            offset_rad: 0.2,
+        };
+        let bar = |name: &str, frame, side| {
+            let (r, end) = (90.0, Vector3::new(800.0, 0.0, 0.0));
+            let h = 0.99 * r / 2f64.sqrt();
+            Solid {
+                name: name.into(),
+                frame,
+                side,
+                a_mm: Vector3::zeros(),
+                b_mm: end,
+                radius_mm: r,
+                hull_mm: [Vector3::zeros(), end]
+                    .iter()
+                    .flat_map(|e| {
+                        [(-h, -h), (-h, h), (h, -h), (h, h)]
+                            .map(|(y, z)| e + Vector3::new(0.0, y, z))
+                    })
+                    .collect(),
+            }
+        };
+        let mut solids = model.solids().unwrap().clone();
+        solids.self_pairs.clear();
+        solids.solids.push(bar(
+            "cylinder",
+            2,
+            vec![side([200.0, 100.0, -150.0], [0.3, 0.5, 0.2], 1, -0.25)],
+        ));
+        solids.solids.push(bar(
+            "piston",
+            3,
+            vec![
+                side([100.0, -50.0, 300.0], [0.0, 1.2, 0.0], 2, 1.5),
+                side([300.0, 0.0, 0.0], [0.7, 0.0, 0.4], 4, -1.0),
+            ],
+        ));
+        model.with_solids(Some(solids))
+    }
+
     #[test]
     fn a_hull_inside_its_capsule_decides_where_the_capsule_touches() {
         let model = Model::irb5500();
@@ -656,8 +705,10 @@ mod tests {
             a in proptest::collection::vec(-1.0f64..1.0, 6),
             b in proptest::collection::vec(-1.0f64..1.0, 6),
             shift in -600.0f64..600.0,
+            sides in any::<bool>(),
         ) {
             let model = with_forearm_hull(&Model::irb5500(), 0.99);
+            let model = if sides { with_side_solids(&model) } else { model };
             let (cell, lo, hi) = box_cell(&model, shift);
             let [qa, qb] = random_step(&model, &a, &b);
             let base = Vector3::zeros();
@@ -669,14 +720,14 @@ mod tests {
             let mut lowest = f64::INFINITY;
             for k in 0..=100 {
                 let qk = qa + (qb - qa) * (k as f64 / 100.0);
-                let frames = model.frames_from(&cell.base_pose(&base), &qk);
+                let frames = model.solid_frames(&cell.base_pose(&base), &qk);
                 for (s, c) in cell.capsules(&model, &base, &qk).iter().enumerate() {
                     let solid = &cell.solids().solids[s];
                     if solid.is_static() {
                         continue;
                     }
                     let d = match &cell.hulls[s] {
-                        Some(h) => h.at(&frames[solid.frame], c).distance_to_shape(&at, &cuboid),
+                        Some(h) => h.at(&frames.of(solid), c).distance_to_shape(&at, &cuboid),
                         None => (0..=20)
                             .map(|i| {
                                 let p = c.ends[0] + (c.ends[1] - c.ends[0]) * (i as f64 / 20.0);
@@ -706,8 +757,10 @@ mod tests {
             a in proptest::collection::vec(-1.0f64..1.0, 6),
             b in proptest::collection::vec(-1.0f64..1.0, 6),
             shift in -600.0f64..600.0,
+            sides in any::<bool>(),
         ) {
             let model = Model::irb5500();
+            let model = if sides { with_side_solids(&model) } else { model };
             let (cell, lo, hi) = box_cell(&model, shift);
             let [qa, qb] = random_step(&model, &a, &b);
             let base = Vector3::zeros();

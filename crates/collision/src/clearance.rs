@@ -4,7 +4,7 @@
 
 use std::cell::OnceCell;
 
-use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose};
+use basepos_kinematics::{ArmFrames, Joints, Model};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -65,14 +65,14 @@ impl Cell {
         &self,
         best: &mut Option<Clearance>,
         (s, o): (usize, usize),
-        (caps, frames): (&[WorldCapsule], impl FnOnce() -> [Pose; CHAIN_ROWS + 1]),
+        (caps, frames): (&[WorldCapsule], impl FnOnce() -> ArmFrames),
         near: usize,
         cap: f64,
     ) -> Option<f64> {
         let object = &self.scene.objects[o];
         let mut d = object.distance_below(&caps[s], cap)?;
         if let Some(h) = &self.hulls[s] {
-            let frame = frames()[self.solids.solids[s].frame];
+            let frame = frames().of(&self.solids.solids[s]);
             d = object.hull_distance_below(&h.at(&frame, &caps[s]), cap)?;
         }
         if best.is_none_or(|b| d < b.distance_mm) {
@@ -91,8 +91,7 @@ impl Cell {
     fn pose_clearance(&self, sweep: &Sweep, poses: usize) -> Option<Clearance> {
         let mut best: Option<Clearance> = None;
         // Each pose's frames, found once when some hull needs them.
-        let at: Vec<OnceCell<[Pose; CHAIN_ROWS + 1]>> =
-            (0..poses).map(|_| OnceCell::new()).collect();
+        let at: Vec<OnceCell<ArmFrames>> = (0..poses).map(|_| OnceCell::new()).collect();
         for (s, solid) in self.solids.solids.iter().enumerate() {
             let poses = if solid.is_static() { 1 } else { poses };
             for o in 0..self.scene.objects.len() {
@@ -100,7 +99,7 @@ impl Cell {
                     let floor = best.map_or(f64::INFINITY, |b| b.distance_mm);
                     let frames = || {
                         *at[i]
-                            .get_or_init(|| sweep.model.frames_from(&sweep.base, &sweep.joints[i]))
+                            .get_or_init(|| sweep.model.solid_frames(&sweep.base, &sweep.joints[i]))
                     };
                     self.consider(&mut best, (s, o), (caps, frames), i, floor);
                 }
@@ -138,7 +137,7 @@ impl Cell {
                 // configuration of the stretch beats the best by more than the tolerance.
                 let tolerance = clearance_tolerance_mm(floor.min(1e9));
                 let cap = floor + (moving - tolerance).max(0.0);
-                let at = || *frames.get_or_init(|| sweep.model.frames_from(&sweep.base, &node.q));
+                let at = || *frames.get_or_init(|| sweep.model.solid_frames(&sweep.base, &node.q));
                 let Some(d) =
                     self.consider(&mut best, (s, o), (&node.capsules, at), node.near, cap)
                 else {

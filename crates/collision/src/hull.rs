@@ -309,6 +309,7 @@ mod tests {
         Solid {
             name: "cube".into(),
             frame: 1,
+            side: Vec::new(),
             a_mm: Vector3::new(0.0, 0.0, -half),
             b_mm: Vector3::new(0.0, 0.0, half),
             radius_mm: half * 2f64.sqrt(),

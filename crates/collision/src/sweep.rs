@@ -2,7 +2,7 @@
 //! how far the segment ends can move, the stretches that the search of [`crate::cell`] tests
 //! from the whole track down, and the steps proven clear by bounds alone ([`crate::proven`]).
 
-use basepos_kinematics::{CHAIN_ROWS, Joints, Model, Pose};
+use basepos_kinematics::{Joints, MOTION_ROWS, Model, Pose};
 use nalgebra::Vector3;
 
 use crate::cell::{Cell, Other, Test};
@@ -56,8 +56,9 @@ pub(crate) struct Sweep<'a> {
     pub(crate) at_pose: Table<WorldCapsule>,
     pub(crate) chord: Table<f64>,
     pub(crate) accel: Table<f64>,
-    /// Per step, how far each chain row turns along it, rad.
-    pub(crate) turns: Vec<[f64; CHAIN_ROWS]>,
+    /// Per step, how far each motion row (the chain's, then the side joints) turns along
+    /// it, rad.
+    pub(crate) turns: Vec<[f64; MOTION_ROWS]>,
     /// Per step and solid, how far its ends move at most from the nearer pose, mm.
     pub(crate) moves: Table<f64>,
     /// Per step and solid, the box of its capsules along the step: the box of the ends at the
@@ -102,7 +103,7 @@ impl<'a> Sweep<'a> {
         let mut turns = Vec::with_capacity(steps);
         for l in 0..steps {
             let dq = joints[l + 1] - joints[l];
-            let turn: [f64; CHAIN_ROWS] = std::array::from_fn(|r| {
+            let turn: [f64; MOTION_ROWS] = std::array::from_fn(|r| {
                 let (j, k) = cell.rows[r];
                 (k * dq[j]).abs()
             });
@@ -187,26 +188,31 @@ impl<'a> Sweep<'a> {
     }
 
     /// How far solid `s`'s frame turns at most from the middle of `span`, rad: the sum of the
-    /// chain rows' turns before it (a hull's points move that many times their offset from
+    /// turns of the rows that move it (a hull's points move that many times their offset from
     /// the segment beyond the segment's motion; [`crate::hull`]).
     pub(crate) fn frame_turn(&self, span: Span, s: usize) -> f64 {
-        let rows = &self.cell.rows[..self.cell.solids.solids[s].frame];
+        let moving = &self.cell.moving[s];
+        let rows = self
+            .cell
+            .rows
+            .iter()
+            .zip(moving)
+            .filter_map(|(r, &m)| m.then_some(r));
         match span {
             // Along the steps each joint stays between its values at the poses: per row, the
             // largest change from the middle pose.
             Span::Poses(i, j) => {
                 let m = (i + j) / 2;
                 let q = &self.joints[i..=j];
-                rows.iter()
-                    .map(|&(jt, k)| {
-                        let far = q.iter().map(|p| (p[jt] - self.joints[m][jt]).abs());
-                        k.abs() * far.fold(0.0, f64::max)
-                    })
-                    .sum()
+                rows.map(|&(jt, k)| {
+                    let far = q.iter().map(|p| (p[jt] - self.joints[m][jt]).abs());
+                    k.abs() * far.fold(0.0, f64::max)
+                })
+                .sum()
             }
             Span::Step(i, lo, hi) => {
                 let d = self.joints[i + 1] - self.joints[i];
-                0.5 * (hi - lo) * rows.iter().map(|&(j, k)| (k * d[j]).abs()).sum::<f64>()
+                0.5 * (hi - lo) * rows.map(|&(j, k)| (k * d[j]).abs()).sum::<f64>()
             }
         }
     }

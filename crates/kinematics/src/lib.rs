@@ -16,6 +16,7 @@ pub mod pose;
 mod robot_file;
 mod rot2;
 pub mod sample;
+pub mod side;
 pub mod solids;
 pub mod trig;
 
@@ -30,4 +31,5 @@ pub use model::{
 };
 pub use pose::Pose;
 pub use robot_file::{IRB5500_TOML, RobotFileError};
-pub use solids::{FRAME_NAMES, Solid, Solids};
+pub use side::{MAX_SIDE_JOINTS, MOTION_ROWS, SideJoint};
+pub use solids::{ArmFrames, FRAME_NAMES, Solid, Solids};

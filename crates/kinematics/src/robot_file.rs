@@ -10,6 +10,7 @@ use thiserror::Error;
 use crate::chain::SixthRow;
 use crate::model::{AxisLimits, DhRow, JointRange, Model, ToolLoad, WristRule};
 use crate::pose::{Pose, rotation_from_ypr};
+use crate::side::{MAX_SIDE_JOINTS, MAX_SIDE_MULTIPLIER, SideJoint};
 use crate::solids::{FRAME_NAMES, Solid, Solids};
 
 /// The bundled IRB 5500 robot file, the default when no `--robot` is given.
@@ -87,6 +88,20 @@ struct SolidEntry {
     radius_mm: f64,
     #[serde(default)]
     hull_mm: Vec<[f64; 3]>,
+    #[serde(default)]
+    side: Vec<SideEntry>,
+}
+
+/// One side joint of a solid (docs/robot-file.md, "Side joints").
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SideEntry {
+    translation_mm: [f64; 3],
+    ypr_deg: [f64; 3],
+    axis: usize,
+    multiplier: f64,
+    #[serde(default)]
+    offset_deg: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -446,6 +461,42 @@ fn check_hull(key: &str, solid: &Solid) -> Result<(), RobotFileError> {
     Ok(())
 }
 
+/// A solid's side joints: each a finite transform, an axis 1 to 6, a finite gear of at most
+/// [`MAX_SIDE_MULTIPLIER`].
+fn side_joints(key: &str, entries: &[SideEntry]) -> Result<Vec<SideJoint>, RobotFileError> {
+    let mut out = Vec::with_capacity(entries.len());
+    for (i, e) in entries.iter().enumerate() {
+        let key = format!("{key}.side[{i}]");
+        let origin = transform(
+            &key,
+            &Transform {
+                translation_mm: e.translation_mm,
+                ypr_deg: e.ypr_deg,
+            },
+        )?;
+        if !(1..=6).contains(&e.axis) {
+            return Err(invalid(
+                format!("{key}.axis"),
+                format!("{} is not an axis 1 to 6", e.axis),
+            ));
+        }
+        finite(&format!("{key}.offset_deg"), &[e.offset_deg])?;
+        if !(e.multiplier.abs() <= MAX_SIDE_MULTIPLIER) {
+            return Err(invalid(
+                format!("{key}.multiplier"),
+                format!("{} is not within +-{MAX_SIDE_MULTIPLIER}", e.multiplier),
+            ));
+        }
+        out.push(SideJoint {
+            origin,
+            axis: e.axis - 1,
+            multiplier: e.multiplier,
+            offset_rad: e.offset_deg.to_radians(),
+        });
+    }
+    Ok(out)
+}
+
 /// The `[[solid]]` entries and the `[collision]` section, validated.
 fn solids(file: &RobotFile) -> Result<Option<Solids>, RobotFileError> {
     let Some(c) = &file.collision else {
@@ -500,6 +551,7 @@ fn solids(file: &RobotFile) -> Result<Option<Solids>, RobotFileError> {
         let solid = Solid {
             name: e.name.clone(),
             frame,
+            side: side_joints(&key, &e.side)?,
             a_mm: Vector3::from(e.a_mm),
             b_mm: Vector3::from(e.b_mm),
             radius_mm: e.radius_mm,
@@ -507,6 +559,13 @@ fn solids(file: &RobotFile) -> Result<Option<Solids>, RobotFileError> {
         };
         check_hull(&key, &solid)?;
         solids.push(solid);
+    }
+    let sides: usize = solids.iter().map(|s| s.side.len()).sum();
+    if sides > MAX_SIDE_JOINTS {
+        return Err(invalid(
+            "solid",
+            format!("{sides} side joints in all, more than {MAX_SIDE_JOINTS}"),
+        ));
     }
     let mut self_pairs = Vec::with_capacity(c.self_pairs.len());
     for (i, [x, y]) in c.self_pairs.iter().enumerate() {

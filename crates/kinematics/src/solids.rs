@@ -2,13 +2,15 @@
 //! each optionally holding a convex hull (a link's mesh) that it bounds.
 //!
 //! A capsule is a segment `a`-`b` and a radius, given in the frame it moves with: the base frame
-//! F1, the frame after a chain row, or the flange. Which pairs of solids may not touch each
-//! other (self-collision) is part of the same description.
+//! F1, the frame after a chain row, or the flange, or a frame turned from one of those by side
+//! joints ([`crate::side`]). Which pairs of solids may not touch each other (self-collision) is
+//! part of the same description.
 
 use nalgebra::{Point3, Vector3};
 
 use crate::model::{CHAIN_ROWS, Joints, Model};
 use crate::pose::Pose;
+use crate::side::{MOTION_ROWS, SideJoint, after_side};
 
 /// The frames a solid can be fixed to: the base F1 (index 0), then the frame after each chain
 /// row (index k after row k), the last of them the flange.
@@ -19,9 +21,12 @@ pub const FRAME_NAMES: [&str; CHAIN_ROWS + 1] = ["base", "1", "2", "3", "4", "5"
 pub struct Solid {
     /// Its name, used in reports ("gun", "forearm").
     pub name: String,
-    /// The frame it moves with: an index into [`FRAME_NAMES`].
+    /// The chain frame it moves with: an index into [`FRAME_NAMES`].
     pub frame: usize,
-    /// Segment start in that frame, mm.
+    /// The side joints between that frame and the solid, in order (none for a solid on the
+    /// chain); the solid's own frame is the one after the last.
+    pub side: Vec<SideJoint>,
+    /// Segment start in its own frame, mm.
     pub a_mm: Vector3<f64>,
     /// Segment end in that frame, mm.
     pub b_mm: Vector3<f64>,
@@ -46,7 +51,28 @@ impl Solid {
     /// Whether the solid stands still while the joints move (it is fixed to the base frame):
     /// such solids are checked once per base, before any IK.
     pub fn is_static(&self) -> bool {
-        self.frame == 0
+        self.frame == 0 && self.side.is_empty()
+    }
+}
+
+/// The chain's frames at one configuration, with that configuration: where each solid is.
+#[derive(Debug, Clone, Copy)]
+pub struct ArmFrames {
+    /// The base, the frame after each chain row, the flange last ([`Model::frames_from`]).
+    pub chain: [Pose; CHAIN_ROWS + 1],
+    /// The joints.
+    pub q: Joints,
+}
+
+impl ArmFrames {
+    /// The frame `solid` is given in: its chain frame, turned by its side joints.
+    pub fn of(&self, solid: &Solid) -> Pose {
+        let frame = &self.chain[solid.frame];
+        if solid.side.is_empty() {
+            *frame
+        } else {
+            after_side(frame, &solid.side, &self.q)
+        }
     }
 }
 
@@ -62,11 +88,12 @@ pub struct Solids {
 }
 
 impl Solids {
-    /// For each solid and chain row, a bound (mm) on the distance from the row's joint axis to
-    /// any point of the solid, whatever the joints: how far the solid's points move per radian
-    /// of that row (0 for rows that do not move it). The bound adds the lengths of the fixed
-    /// transforms between the row and the solid's frame to the solid's extent in its frame.
-    pub fn lever_arms_mm(&self, model: &Model) -> Vec<[f64; CHAIN_ROWS]> {
+    /// For each solid and motion row ([`MOTION_ROWS`]: the chain's rows, then the side
+    /// joints), a bound (mm) on the distance from the row's joint axis to any point of the
+    /// solid, whatever the joints: how far the solid's points move per radian of that row (0
+    /// for rows that do not move it). The bound adds the lengths of the fixed transforms
+    /// between the row and the solid's frame to the solid's extent in its frame.
+    pub fn lever_arms_mm(&self, model: &Model) -> Vec<[f64; MOTION_ROWS]> {
         self.arms(
             model,
             |s| s.a_mm.norm().max(s.b_mm.norm()) + s.radius_mm,
@@ -75,9 +102,9 @@ impl Solids {
     }
 
     /// The same bound for the two ends of each solid's segment alone (no radius), and for the
-    /// row that turns the solid's own frame (about that frame's z axis) their exact distance
-    /// from its axis: 0 for a segment on the axis, which that row only spins in place.
-    pub fn end_arms_mm(&self, model: &Model) -> Vec<[f64; CHAIN_ROWS]> {
+    /// row that turns the solid's own frame last (about that frame's z axis) their exact
+    /// distance from its axis: 0 for a segment on the axis, which that row only spins in place.
+    pub fn end_arms_mm(&self, model: &Model) -> Vec<[f64; MOTION_ROWS]> {
         let off_axis = |v: &Vector3<f64>| v.x.hypot(v.y);
         self.arms(
             model,
@@ -86,14 +113,43 @@ impl Solids {
         )
     }
 
+    /// The motion rows of solid `s`'s side joints, in order: after the chain's rows, each
+    /// solid's side joints in turn.
+    pub fn side_rows(&self, s: usize) -> std::ops::Range<usize> {
+        let start = CHAIN_ROWS + self.solids[..s].iter().map(|x| x.side.len()).sum::<usize>();
+        start..start + self.solids[s].side.len()
+    }
+
+    /// Which motion rows move solid `s`: the chain rows before its frame, and its side joints.
+    pub fn moving_rows(&self, s: usize) -> [bool; MOTION_ROWS] {
+        let mut moving = [false; MOTION_ROWS];
+        moving[..self.solids[s].frame].fill(true);
+        moving[self.side_rows(s)].fill(true);
+        moving
+    }
+
+    /// Per motion row, the joint that drives it and its angle per unit of that joint: the
+    /// chain's rows, then the side joints (unused rows turn by nothing).
+    pub fn motion_rows(&self, model: &Model) -> [(usize, f64); MOTION_ROWS] {
+        let mut rows = [(0, 0.0); MOTION_ROWS];
+        for (r, link) in rows.iter_mut().zip(model.links()) {
+            *r = (link.joint, link.coefficient);
+        }
+        let side = self.solids.iter().flat_map(|s| &s.side);
+        for (r, j) in rows[CHAIN_ROWS..].iter_mut().zip(side) {
+            *r = (j.axis, j.multiplier);
+        }
+        rows
+    }
+
     /// Lever arms: `extent` of a solid in its frame; `own`, when known, its arm about the row
-    /// that turns its frame.
+    /// that turns its frame last.
     fn arms(
         &self,
         model: &Model,
         extent: impl Fn(&Solid) -> f64,
         own: impl Fn(&Solid) -> Option<f64>,
-    ) -> Vec<[f64; CHAIN_ROWS]> {
+    ) -> Vec<[f64; MOTION_ROWS]> {
         let lengths: Vec<f64> = model
             .links()
             .iter()
@@ -101,14 +157,24 @@ impl Solids {
             .collect();
         self.solids
             .iter()
-            .map(|s| {
-                let mut arms = [0.0; CHAIN_ROWS];
+            .enumerate()
+            .map(|(i, s)| {
+                let mut arms = [0.0; MOTION_ROWS];
+                // The side joints' origins lie this far on from the solid's chain frame, each
+                // from the one before.
+                let reach: Vec<f64> = s.side.iter().map(SideJoint::reach_mm).collect();
+                let beyond = |n: usize| reach[n..].iter().sum::<f64>() + extent(s);
                 // Row k (0-based) turns frames k+1 and later about its axis, through the origin
                 // of frame k+1; the solid's frame f lies `lengths[k+1..f]` further on.
                 for (k, arm) in arms.iter_mut().enumerate().take(s.frame) {
-                    *arm = lengths[k + 1..s.frame].iter().sum::<f64>() + extent(s);
+                    *arm = lengths[k + 1..s.frame].iter().sum::<f64>() + beyond(0);
                 }
-                if let (Some(last), Some(own)) = (s.frame.checked_sub(1), own(s)) {
+                let rows = self.side_rows(i);
+                for (n, r) in rows.clone().enumerate() {
+                    arms[r] = beyond(n + 1);
+                }
+                let last = rows.last().or(s.frame.checked_sub(1));
+                if let (Some(last), Some(own)) = (last, own(s)) {
                     arms[last] = own;
                 }
                 arms
@@ -131,6 +197,14 @@ impl Model {
             frames[k + 1] = link.after(&frames[k], link.angle(q));
         }
         frames
+    }
+
+    /// [`Self::frames_from`] with the joints: where each solid is ([`ArmFrames::of`]).
+    pub fn solid_frames(&self, base: &Pose, q: &Joints) -> ArmFrames {
+        ArmFrames {
+            chain: self.frames_from(base, q),
+            q: *q,
+        }
     }
 
     /// The robot's collision solids, when the robot file gives them.
@@ -158,9 +232,9 @@ pub fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) ->
     (p - (a + ab * t)).norm()
 }
 
-/// The segment of `solid` in F1 given the chain's frames, mm.
-pub fn segment_in(frames: &[Pose; CHAIN_ROWS + 1], solid: &Solid) -> [Point3<f64>; 2] {
-    let f = &frames[solid.frame];
+/// The segment of `solid` where `frames` put it, mm.
+pub fn segment_in(frames: &ArmFrames, solid: &Solid) -> [Point3<f64>; 2] {
+    let f = frames.of(solid);
     [f * Point3::from(solid.a_mm), f * Point3::from(solid.b_mm)]
 }
 
@@ -191,7 +265,10 @@ mod tests {
         for (k, link) in m.links().iter().enumerate() {
             let mut q2 = q;
             q2[link.joint] += h / link.coefficient;
-            let (f1, f2) = (m.frames(&q), m.frames(&q2));
+            let (f1, f2) = (
+                m.solid_frames(&Pose::identity(), &q),
+                m.solid_frames(&Pose::identity(), &q2),
+            );
             for (s, solid) in solids.solids.iter().enumerate() {
                 for (p1, p2) in segment_in(&f1, solid).iter().zip(segment_in(&f2, solid)) {
                     // Rows sharing a joint (5 and 5b) both turn: bound by their sum.
@@ -225,7 +302,10 @@ mod tests {
         for (k, &(joint, gear)) in rows.iter().enumerate() {
             let mut q2 = q;
             q2[joint] += h / gear;
-            let (f1, f2) = (m.frames(&q), m.frames(&q2));
+            let (f1, f2) = (
+                m.solid_frames(&Pose::identity(), &q),
+                m.solid_frames(&Pose::identity(), &q2),
+            );
             for (s, solid) in solids.solids.iter().enumerate() {
                 for (p1, p2) in segment_in(&f1, solid).iter().zip(segment_in(&f2, solid)) {
                     let moved = (p2 - p1).norm();

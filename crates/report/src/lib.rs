@@ -291,9 +291,10 @@ fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack
     let mut capsules = Vec::with_capacity(track.joints.len());
     let mut solid_frames = Vec::with_capacity(track.joints.len());
     for q in &track.joints {
-        let frames = model.frames_from(&base, q);
+        let frames = model.solid_frames(&base, q);
         chain.push(
             frames
+                .chain
                 .iter()
                 .flat_map(|f| {
                     let t = f.translation.vector;
@@ -308,7 +309,7 @@ fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack
             let [a, b] = segment_in(&frames, solid);
             c.extend([a.x, a.y, a.z, b.x, b.y, b.z, solid.radius_mm].map(|v| v as f32));
             if any_hull {
-                let frame = &frames[solid.frame];
+                let frame = frames.of(solid);
                 f.extend(frame.rotation.matrix().iter().map(|v| *v as f32));
                 f.extend(frame.translation.vector.iter().map(|v| *v as f32));
             }

@@ -11,6 +11,7 @@ pub mod dh;
 pub mod link_solids;
 pub mod overlay;
 pub mod robot_toml;
+pub mod side_branch;
 pub mod tree;
 mod wrist;
 pub mod xml;

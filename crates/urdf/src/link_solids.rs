@@ -8,12 +8,14 @@ use std::path::{Path, PathBuf};
 
 use basepos_collision::{ConvexHull, MeshFormat, MeshUnits, read_mesh};
 use basepos_kinematics::pose::{Pose, rotation_from_ypr};
-use basepos_kinematics::{FRAME_NAMES, Joints, Model, SixthRow};
+use basepos_kinematics::side::after_side;
+use basepos_kinematics::{FRAME_NAMES, Joints, Model, SideJoint, SixthRow};
 use nalgebra::{Point3, SymmetricEigen, Translation3, Vector3};
 
 use crate::ImportError;
 use crate::chain::ArmChain;
 use crate::dh::DhArm;
+use crate::side_branch::side_branch;
 use crate::tree::Tree;
 use crate::xml::{self, Geometry};
 
@@ -44,8 +46,10 @@ pub enum SolidShape {
 pub struct LinkCapsule {
     /// The URDF link.
     pub name: String,
-    /// Its frame's name.
+    /// Its chain frame's name.
     pub frame: &'static str,
+    /// The side joints from that frame to the link's own (none for a link on the chain).
+    pub side: Vec<SideJoint>,
     /// Segment end, mm.
     pub a_mm: Point3<f64>,
     /// Segment end, mm.
@@ -249,9 +253,38 @@ fn link_at_zero(tree: &Tree, chain: &ArmChain, link: usize) -> Option<Pose> {
     }))
 }
 
+/// Where link `i` rides: its chain frame (a [`FRAME_NAMES`] index), the side joints from that
+/// frame to it (none on the chain), and the link's frame in the last of them; or why it rides
+/// nowhere (a side branch of a joint of its own, or above the base link).
+fn placement(
+    tree: &Tree,
+    chain: &ArmChain,
+    arm: &DhArm,
+    rest: &[Pose],
+    i: usize,
+) -> Result<(usize, Vec<SideJoint>, Pose), String> {
+    let frame_of = |l| frame_of(tree, chain, arm.sixth, l);
+    // The link's (or the attach link's) frame in the robot's chain frame.
+    let in_frame = |l, frame: usize| {
+        link_at_zero(tree, chain, l)
+            .map(|at_zero| rest[frame].inverse() * arm.base_in_link.inverse() * at_zero)
+            .ok_or("it hangs above the arm's base link")
+    };
+    if let Some(frame) = frame_of(i) {
+        return Ok((frame, Vec::new(), in_frame(i, frame)?));
+    }
+    let branch = side_branch(tree, chain, arm, i, |l| frame_of(l).is_some())?;
+    let frame = frame_of(branch.attach).ok_or("it hangs above the arm's base link")?;
+    let mut joints = branch.joints;
+    if let Some(first) = joints.first_mut() {
+        first.origin = in_frame(branch.attach, frame)? * first.origin;
+    }
+    Ok((frame, joints, branch.link_in_last))
+}
+
 /// The fitted capsule of every link on the arm that has collision geometry, in the frames of
-/// `model` (the robot file the import writes), and the names of links left out (side
-/// branches moved by joints of their own).
+/// `model` (the robot file the import writes), links on side branches with the side joints
+/// that turn them; and the links left out, each with why.
 pub fn link_capsules(
     robot: &xml::Robot,
     tree: &Tree,
@@ -266,14 +299,13 @@ pub fn link_capsules(
         if link.collision.is_empty() {
             continue;
         }
-        let (Some(frame), Some(at_zero)) = (
-            frame_of(tree, chain, arm.sixth, i),
-            link_at_zero(tree, chain, i),
-        ) else {
-            skipped.push(link.name.clone());
-            continue;
+        let (frame, side, to_frame) = match placement(tree, chain, arm, &rest, i) {
+            Ok(p) => p,
+            Err(why) => {
+                skipped.push(format!("{}: {why}", link.name));
+                continue;
+            }
         };
-        let to_frame = rest[frame].inverse() * arm.base_in_link.inverse() * at_zero;
         let mut points = Vec::new();
         for c in &link.collision {
             let local = element_points(c, search)
@@ -299,6 +331,7 @@ pub fn link_capsules(
         out.push(LinkCapsule {
             name: link.name.clone(),
             frame: FRAME_NAMES[frame],
+            side,
             a_mm,
             b_mm,
             radius_mm,
@@ -313,11 +346,13 @@ pub fn link_capsules(
 /// in all but the chain's order, like a wrist's housings). Two hulls keep apart by their own
 /// distance, else by their capsules'.
 pub fn self_pairs(capsules: &[LinkCapsule], model: &Model) -> Vec<[String; 2]> {
-    let rest = model.frames(&Joints::zeros());
+    let zeros = Joints::zeros();
+    let rest = model.frames(&zeros);
     let index = |c: &LinkCapsule| FRAME_NAMES.iter().position(|f| *f == c.frame).unwrap_or(0);
-    let world = |c: &LinkCapsule| [rest[index(c)] * c.a_mm, rest[index(c)] * c.b_mm];
+    let at_rest = |c: &LinkCapsule| after_side(&rest[index(c)], &c.side, &zeros);
+    let world = |c: &LinkCapsule| [at_rest(c) * c.a_mm, at_rest(c) * c.b_mm];
     let corners = |c: &LinkCapsule| -> Vec<Vector3<f64>> {
-        let f = rest[index(c)];
+        let f = at_rest(c);
         c.hull_mm
             .iter()
             .map(|p| (f * Point3::from(*p)).coords)

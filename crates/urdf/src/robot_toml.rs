@@ -3,6 +3,7 @@
 
 use std::fmt::Write;
 
+use basepos_kinematics::SideJoint;
 use basepos_kinematics::pose::{Pose, ypr_of};
 
 use crate::dh::DhArm;
@@ -30,8 +31,36 @@ pub struct Sections {
     pub solids: Vec<LinkCapsule>,
     /// Pairs of them checked against each other.
     pub self_pairs: Vec<[String; 2]>,
-    /// Links with collision geometry left out (side branches of their own joints).
+    /// Links with collision geometry left out, each with why (`name: why`).
     pub skipped_links: Vec<String>,
+}
+
+/// A solid's side joints, when it has any, with what drives each.
+fn side_joints(out: &mut String, side: &[SideJoint]) {
+    if side.is_empty() {
+        return;
+    }
+    let joints: Vec<String> = side
+        .iter()
+        .map(|j| {
+            let t = j.origin.translation.vector;
+            let ypr = ypr_of(&j.origin.rotation).map(f64::to_degrees);
+            format!(
+                "{{ translation_mm = {}, ypr_deg = {}, axis = {}, multiplier = {}, offset_deg = {} }}",
+                list(t.as_slice()),
+                list(&ypr),
+                j.axis + 1,
+                num(j.multiplier),
+                num(j.offset_rad.to_degrees())
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "# Side joints (the link's <mimic> joints), each turning about its z by multiplier * q[axis] + offset.\n\
+         side = [\n  {},\n]",
+        joints.join(",\n  ")
+    );
 }
 
 /// A number rounded to 1e-9, written as TOML reads it back.
@@ -127,11 +156,11 @@ fn solids(out: &mut String, s: &Sections) {
     let mut source =
         "bounding capsules of the URDF's <collision> geometry, fitted by basepos robot import"
             .to_string();
+    if s.solids.iter().any(|c| !c.side.is_empty()) {
+        source += "; side branches turned by their <mimic> joints";
+    }
     if !s.skipped_links.is_empty() {
-        source += &format!(
-            " (left out, moved by joints of their own: {})",
-            s.skipped_links.join(", ")
-        );
+        source += &format!(" (left out: {})", s.skipped_links.join("; "));
     }
     let _ = writeln!(
         out,
@@ -149,6 +178,7 @@ fn solids(out: &mut String, s: &Sections) {
             list(c.b_mm.coords.as_slice()),
             num(c.radius_mm.max(1e-3))
         );
+        side_joints(out, &c.side);
         if !c.hull_mm.is_empty() {
             let corners: Vec<String> = c.hull_mm.iter().map(|p| list(p.as_slice())).collect();
             let _ = writeln!(

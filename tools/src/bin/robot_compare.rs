@@ -126,6 +126,10 @@ fn solids_in(a_text: &str, a: &Model, b: &Model, zeros: &Joints) -> String {
         format!("{}, carried into this robot's frames", solids.source)
     );
     for s in &solids.solids {
+        if !s.side.is_empty() {
+            eprintln!("{}: on side joints, left out (not carried)", s.name);
+            continue;
+        }
         out += &format!(
             "\n[[solid]]\nname = {:?}\nframe = {:?}\na_mm = {}\nb_mm = {}\nradius_mm = {}\n",
             s.name,
