@@ -649,6 +649,34 @@ mod tests {
     }
 
     #[test]
+    fn side_joints_are_read_and_checked() {
+        let capsule = "b_mm = [0.0, 0.0, -60.0]\nradius_mm = 110.0";
+        let with = |side: &str| {
+            IRB5500_TOML.replacen(capsule, &format!("{capsule}\nside = [{side}]"), 1)
+        };
+        let joint = "{ translation_mm = [10.0, 0.0, 5.0], ypr_deg = [0.0, 90.0, 0.0], axis = 2, \
+                     multiplier = -0.25, offset_deg = 30.0 }";
+        let m = Model::from_toml(&with(joint)).unwrap();
+        let forearm = &m.solids().unwrap().solids[4];
+        assert_eq!(forearm.side.len(), 1);
+        let j = &forearm.side[0];
+        assert_eq!((j.axis, j.multiplier), (1, -0.25));
+        assert!((j.offset_rad - 30f64.to_radians()).abs() < 1e-15);
+        assert!(!forearm.is_static());
+        let bad = |side: &str| Model::from_toml(&with(side)).unwrap_err().to_string();
+        let e = bad(&joint.replace("axis = 2", "axis = 7"));
+        assert!(e.contains("solid[4].side[0].axis"), "{e}");
+        let e = bad(&joint.replace("-0.25", "nan"));
+        assert!(e.contains("solid[4].side[0].multiplier"), "{e}");
+        let e = bad(&joint.replace("[10.0, 0.0, 5.0]", "[1e9, 0.0, 5.0]"));
+        assert!(e.contains("solid[4].side[0].translation_mm"), "{e}");
+        let e = bad(&joint.replace("offset_deg", "offset"));
+        assert!(e.contains("offset"), "{e}");
+        let e = bad(&[joint; 9].join(", "));
+        assert!(e.contains("9 side joints in all, more than 8"), "{e}");
+    }
+
+    #[test]
     fn a_hull_is_read_and_must_lie_within_its_capsule() {
         let capsule = "b_mm = [0.0, 0.0, -60.0]\nradius_mm = 110.0";
         let with =

@@ -289,6 +289,76 @@ mod tests {
         assert_eq!(arms[gun][CHAIN_ROWS - 1], 0.0);
     }
 
+    /// The bundled robot with a solid on two side joints (driven by axes 2 and 5) on frame 3.
+    fn with_side_solid() -> Model {
+        use crate::pose::pose_from_xyz_ypr;
+        let m = Model::irb5500();
+        let mut solids = m.solids().unwrap().clone();
+        let side = |xyz, ypr, axis, multiplier| SideJoint {
+            origin: pose_from_xyz_ypr(xyz, ypr),
+            axis,
+            multiplier,
+            offset_rad: 0.3,
+        };
+        solids.solids.push(Solid {
+            name: "piston".into(),
+            frame: 3,
+            side: vec![
+                side([100.0, -50.0, 300.0], [0.2, 1.2, 0.0], 1, -1.25),
+                side([300.0, 40.0, 0.0], [0.7, 0.0, 0.4], 4, 2.0),
+            ],
+            a_mm: Vector3::new(50.0, 20.0, 0.0),
+            b_mm: Vector3::new(600.0, -30.0, 100.0),
+            radius_mm: 60.0,
+            hull_mm: Vec::new(),
+        });
+        m.with_solids(Some(solids))
+    }
+
+    #[test]
+    fn arms_bound_the_motion_of_solids_on_side_joints() {
+        // Each joint moved by a small step moves no end of any solid by more than the sum, over
+        // the motion rows it drives, of arm times that row's turn.
+        let m = with_side_solid();
+        let solids = m.solids().unwrap();
+        let (arms, ends) = (solids.lever_arms_mm(&m), solids.end_arms_mm(&m));
+        let rows = solids.motion_rows(&m);
+        let h = 1e-4;
+        let at = |q: &Joints| m.solid_frames(&Pose::identity(), q);
+        for q in [
+            Joints::new(0.2, -0.3, 0.4, 1.0, 0.8, -0.5),
+            Joints::new(-1.0, 0.6, -0.2, -2.0, -1.1, 2.5),
+        ] {
+            for joint in 0..6 {
+                let mut q2 = q;
+                q2[joint] += h;
+                for (s, solid) in solids.solids.iter().enumerate() {
+                    let moved = segment_in(&at(&q), solid)
+                        .iter()
+                        .zip(segment_in(&at(&q2), solid))
+                        .map(|(p1, p2)| (p2 - p1).norm())
+                        .fold(0.0, f64::max);
+                    let bound = |arms: &[f64; MOTION_ROWS]| -> f64 {
+                        (0..MOTION_ROWS)
+                            .filter(|&r| rows[r].0 == joint)
+                            .map(|r| arms[r] * (rows[r].1 * h).abs())
+                            .sum()
+                    };
+                    let (b, e) = (bound(&arms[s]), bound(&ends[s]));
+                    assert!(moved <= e * 1.0001 + 1e-9, "{} joint {joint}", solid.name);
+                    assert!(e <= b + 1e-9, "{} joint {joint}", solid.name);
+                }
+            }
+        }
+        // The side solid moves with axes 1 to 3 (the chain) and 2 and 5 (its side joints).
+        let piston = solids.solids.len() - 1;
+        let moving = solids.moving_rows(piston);
+        assert_eq!(solids.side_rows(piston), CHAIN_ROWS..CHAIN_ROWS + 2);
+        assert_eq!(moving.iter().filter(|&&m| m).count(), 5);
+        assert_eq!(rows[CHAIN_ROWS], (1, -1.25));
+        assert!(arms[piston][CHAIN_ROWS + 1] > 0.0);
+    }
+
     #[test]
     fn lever_arms_bound_the_motion_of_every_solid() {
         // Turning one row by a small angle moves no point of a solid by more than its lever arm

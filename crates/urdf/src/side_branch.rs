@@ -119,3 +119,94 @@ pub fn side_branch(
         link_in_last: after,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::link_solids::{MeshSearch, SolidShape};
+    use crate::{ImportOptions, import, xml};
+    use basepos_collision::{MeshUnits, read_mesh};
+    use basepos_kinematics::Joints;
+    use basepos_kinematics::sample::SplitMix64;
+    use nalgebra::Point3;
+
+    const DIR: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/robots/urdf/abb_irb6640_support"
+    );
+
+    /// The URDF value of joint `j` for our axis values `q`, through its `<mimic>`s, written
+    /// here from the tree alone.
+    fn value(tree: &Tree, chain: &ArmChain, arm: &DhArm, q: &Joints, j: usize) -> f64 {
+        if let Some(i) = chain.axes.iter().position(|&a| a == j) {
+            return arm.signs[i] * q[i];
+        }
+        let m = tree.joints[j].mimic.as_ref().expect("a mimic");
+        m.multiplier * value(tree, chain, arm, q, m.leader) + m.offset
+    }
+
+    #[test]
+    fn the_irb6640s_cylinder_and_piston_ride_where_the_urdf_puts_their_meshes() {
+        let path = format!("{DIR}/urdf/irb6640_185_280.urdf");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let options = ImportOptions {
+            meshes: Some(MeshSearch {
+                urdf_dir: format!("{DIR}/urdf").into(),
+                packages: Vec::new(),
+                shape: SolidShape::Hull,
+            }),
+            ..ImportOptions::default()
+        };
+        let imported = import(&text, &options).unwrap();
+        let robot = xml::parse(&text).unwrap();
+        let tree = Tree::new(&robot, &Default::default()).unwrap();
+        let chain = ArmChain::new(&tree, None, None).unwrap();
+        let arm = DhArm::new(&tree, &chain).unwrap();
+        let solids = imported.model.solids().unwrap();
+        let mut rng = SplitMix64(17);
+        let configurations: Vec<Joints> = (0..200)
+            .map(|_| Joints::from_fn(|_, _| rng.next_f64() * 4.0 - 2.0))
+            .collect();
+        for (name, mesh) in [("link_cylinder", "cylinder_link"), ("link_piston", "piston_link")] {
+            let s = solids.solids.iter().find(|s| s.name == name).unwrap();
+            assert_eq!(s.side.len(), 1, "{name}");
+            let link = tree.link(name).unwrap();
+            // The link's frame in F1 by the URDF's joints from the root.
+            let urdf_link = |q: &Joints| {
+                let path = tree.path_to(link).unwrap();
+                let at = path.iter().fold(Pose::identity(), |t, &j| {
+                    t * tree.joints[j].transform(value(&tree, &chain, &arm, q, j))
+                });
+                arm.base_in_link.inverse() * at
+            };
+            let file = format!("{DIR}/meshes/irb6640_185_280/collision/{mesh}.stl");
+            let vertices: Vec<Point3<f64>> =
+                read_mesh(&std::fs::read(file).unwrap(), basepos_collision::MeshFormat::Stl, MeshUnits::Metres)
+                    .unwrap()
+                    .vertices
+                    .iter()
+                    .map(|v| Point3::from(*v))
+                    .collect();
+            let ours = |q: &Joints, c: &Vector3<f64>| {
+                imported.model.solid_frames(&Pose::identity(), q).of(s) * Point3::from(*c)
+            };
+            assert!(s.hull_mm.len() > 8, "{name}");
+            for c in &s.hull_mm {
+                // Each hull corner is a vertex of the link's mesh at rest...
+                let zero = Joints::zeros();
+                let in_link = urdf_link(&zero).inverse() * ours(&zero, c);
+                let v = vertices
+                    .iter()
+                    .min_by(|a, b| (*a - in_link).norm().total_cmp(&(*b - in_link).norm()))
+                    .unwrap();
+                assert!((v - in_link).norm() < 1e-6, "{name}: {}", (v - in_link).norm());
+                // ...and goes where the URDF's joints take that vertex.
+                for q in &configurations {
+                    let d = (urdf_link(q) * v - ours(q, c)).norm();
+                    assert!(d < 1e-6, "{name} at {q:?}: {d} mm");
+                }
+            }
+        }
+        assert!(imported.toml.contains("side branches turned by their <mimic> joints"));
+    }
+}
