@@ -497,7 +497,7 @@ impl Model {
 }
 
 /// Starts of the numerical IK of a chain without a closed-form kernel ([`Topology::General`]).
-pub(crate) const GENERAL_STARTS: usize = 40;
+pub(crate) const GENERAL_STARTS: usize = 36;
 
 /// FNV-1a, 64 bit: a small stable hash for model identity.
 struct Fnv64(u64);

@@ -134,18 +134,22 @@ impl NewtonTarget for Pose {
 }
 
 /// How a Newton run goes: its most iterations, and whether a finite step beyond the step
-/// limit is shortened to it (a search from far starts, where such steps are the rule) rather
-/// than replaced by damped least squares (tracking, where they mean a singularity is near).
+/// limit is shortened to `max_step_rad` (a search from far starts, where such steps are the
+/// rule) rather than replaced by damped least squares (tracking, where they mean a singularity
+/// is near).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct NewtonRun {
     pub(crate) iterations: usize,
     pub(crate) shorten_far_steps: bool,
+    /// The largest step of any joint, rad.
+    pub(crate) max_step_rad: f64,
 }
 
 /// The Newton run of tracking IK.
 pub(crate) const TRACKING: NewtonRun = NewtonRun {
     iterations: MAX_NEWTON_ITERATIONS,
     shorten_far_steps: false,
+    max_step_rad: MAX_NEWTON_STEP_RAD,
 };
 
 /// Tracking IK: [`Model::ik_track`] (and [`Model::ik_track_free_roll`]) on any lanes, run as
@@ -224,8 +228,8 @@ impl Model {
                 _ => damped_step(&data.jacobian, &e)?,
             };
             let largest = dq.amax();
-            if largest > MAX_NEWTON_STEP_RAD {
-                dq *= MAX_NEWTON_STEP_RAD / largest;
+            if largest > run.max_step_rad {
+                dq *= run.max_step_rad / largest;
             }
             q += dq;
         }

@@ -11,13 +11,15 @@ use crate::fk::Data;
 use crate::model::{Joints, Model};
 use crate::pose::Pose;
 
-/// The Newton run from each start of [`Model::ik_all`] for a general chain: a start that
-/// converges at all does so within a few steps of the 0.35 rad step limit and quadratically
-/// after, and one that has not within 24 rarely does; far steps are shortened, not damped
-/// (measured on the IRB 5500 with `ik = "numeric"`: docs/robot-file.md).
+/// The Newton run from each start of [`Model::ik_all`] for a general chain: far steps are
+/// shortened to 1 rad, not damped; a start that converges at all mostly does so within 12
+/// steps, and one that has not within 24 rarely does. Steps of 1 rad instead of tracking's
+/// 0.35 took 39 % fewer iterations from 36 starts than 0.35 rad from 40 and found more
+/// solutions, on the IRB 5500 with `ik = "numeric"` and on the UR5 (docs/robot-file.md).
 const GENERAL_RUN: super::NewtonRun = super::NewtonRun {
     iterations: 24,
     shorten_far_steps: true,
+    max_step_rad: 1.0,
 };
 
 /// The first primes: the bases of the Halton sequence, one per joint.
@@ -171,7 +173,7 @@ mod tests {
             };
             found += usize::from(sols.as_slice().iter().any(|s| same(&s.joints)));
         }
-        // Newton from 40 spread starts: nearly every generating configuration is found.
+        // Newton from 36 spread starts: nearly every generating configuration is found.
         assert!(found * 100 >= tries * 95, "{found} of {tries}");
     }
 
