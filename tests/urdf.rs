@@ -508,11 +508,17 @@ fn the_irb6640s_balancing_cylinder_turns_with_axis_2_and_can_meet_the_booth_wall
     // on a <mimic> of joint_2 off the chain, become solids on side joints.
     let urdf = "data/robots/urdf/abb_irb6640_support/urdf/irb6640_185_280.urdf";
     let toml = import(urdf, &test_dir().join("irb6640.toml"));
-    for (name, frame, multiplier) in [("link_cylinder", "1", "-0.25"), ("link_piston", "2", "-1.25")] {
+    for (name, frame, multiplier) in [
+        ("link_cylinder", "1", "-0.25"),
+        ("link_piston", "2", "-1.25"),
+    ] {
         let at = toml.find(&format!("name = \"{name}\"")).unwrap();
         let solid = &toml[at..at + 600];
         assert!(solid.contains(&format!("frame = \"{frame}\"")), "{solid}");
-        assert!(solid.contains(&format!("axis = 2, multiplier = {multiplier}")), "{solid}");
+        assert!(
+            solid.contains(&format!("axis = 2, multiplier = {multiplier}")),
+            "{solid}"
+        );
     }
     assert!(!toml.contains("left out"), "{toml}");
     // Three bases beside the door, in front of its booth wall: at the first two the cylinder,
@@ -522,13 +528,33 @@ fn the_irb6640s_balancing_cylinder_turns_with_axis_2_and_can_meet_the_booth_wall
         "x,y,z\n0,-2050,1175\n262.80990126758786,-1909.3164121998313,1175\n-1058.0134541264517,-1706.2305898749055,1175\n",
     );
     let (path, robot) = (repo("data/paths/door_panel_1200x800.csv"), repo(urdf));
-    let (part, wall) = (repo("data/parts/door_panel.stl"), repo("data/parts/door_booth_wall.stl"));
+    let (part, wall) = (
+        repo("data/parts/door_panel.stl"),
+        repo("data/parts/door_booth_wall.stl"),
+    );
     let plan = json(&basepos(&[
-        "plan", &path, "--robot", &robot, "--no-map", "--part", &part, "--obstacle", &wall,
-        "--candidates", &bases, "--all", "--format", "json",
+        "plan",
+        &path,
+        "--robot",
+        &robot,
+        "--no-map",
+        "--part",
+        &part,
+        "--obstacle",
+        &wall,
+        "--candidates",
+        &bases,
+        "--all",
+        "--format",
+        "json",
     ]));
     let candidates = plan["candidates"].as_array().unwrap();
-    let solid = |k: usize| candidates[k]["failure"]["solid"].as_str().unwrap_or("").to_string();
+    let solid = |k: usize| {
+        candidates[k]["failure"]["solid"]
+            .as_str()
+            .unwrap_or("")
+            .to_string()
+    };
     assert_eq!(solid(0), "link_cylinder", "{}", candidates[0]);
     assert_eq!(solid(1), "link_cylinder", "{}", candidates[1]);
     assert_eq!(candidates[2]["status"], "feasible", "{}", candidates[2]);

@@ -481,7 +481,7 @@ fn side_joints(key: &str, entries: &[SideEntry]) -> Result<Vec<SideJoint>, Robot
             ));
         }
         finite(&format!("{key}.offset_deg"), &[e.offset_deg])?;
-        if !(e.multiplier.abs() <= MAX_SIDE_MULTIPLIER) {
+        if !e.multiplier.is_finite() || e.multiplier.abs() > MAX_SIDE_MULTIPLIER {
             return Err(invalid(
                 format!("{key}.multiplier"),
                 format!("{} is not within +-{MAX_SIDE_MULTIPLIER}", e.multiplier),
@@ -651,9 +651,8 @@ mod tests {
     #[test]
     fn side_joints_are_read_and_checked() {
         let capsule = "b_mm = [0.0, 0.0, -60.0]\nradius_mm = 110.0";
-        let with = |side: &str| {
-            IRB5500_TOML.replacen(capsule, &format!("{capsule}\nside = [{side}]"), 1)
-        };
+        let with =
+            |side: &str| IRB5500_TOML.replacen(capsule, &format!("{capsule}\nside = [{side}]"), 1);
         let joint = "{ translation_mm = [10.0, 0.0, 5.0], ypr_deg = [0.0, 90.0, 0.0], axis = 2, \
                      multiplier = -0.25, offset_deg = 30.0 }";
         let m = Model::from_toml(&with(joint)).unwrap();

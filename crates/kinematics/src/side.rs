@@ -43,7 +43,7 @@ impl SideJoint {
     /// The frame before to the frame after the joint at joints `q`.
     pub fn at(&self, q: &Joints) -> Pose {
         let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), self.angle(q));
-        self.origin * Pose::from_parts(Translation3::identity(), turn.into())
+        self.origin * Pose::from_parts(Translation3::identity(), turn)
     }
 
     /// How far its origin lies from the frame before's origin, mm.
@@ -73,8 +73,8 @@ mod tests {
         let q = Joints::new(0.0, 0.4, 0.0, 0.0, 0.0, 0.0);
         assert!((s.angle(&q) - 0.0).abs() < 1e-15);
         let q = Joints::new(0.0, 0.8, 0.0, 0.0, 0.0, 0.0);
-        let p =
-            after_side(&Pose::identity(), &[s.clone()], &q) * nalgebra::Point3::new(10.0, 0.0, 0.0);
+        let p = after_side(&Pose::identity(), std::slice::from_ref(&s), &q)
+            * nalgebra::Point3::new(10.0, 0.0, 0.0);
         let a = -0.1_f64;
         assert!(
             (p - nalgebra::Point3::new(100.0 + 10.0 * a.cos(), 10.0 * a.sin(), 0.0)).norm() < 1e-12

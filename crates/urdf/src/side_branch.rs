@@ -104,7 +104,7 @@ pub fn side_branch(
             JointKind::Revolute | JointKind::Continuous => {}
         }
         let (axis, multiplier, offset_rad) = driver(tree, chain, arm, j)?;
-        let align = Pose::from_parts(Translation3::identity(), z_onto(&joint.axis).into());
+        let align = Pose::from_parts(Translation3::identity(), z_onto(&joint.axis));
         joints.push(SideJoint {
             origin: after * align,
             axis,
@@ -167,7 +167,10 @@ mod tests {
         let configurations: Vec<Joints> = (0..200)
             .map(|_| Joints::from_fn(|_, _| rng.next_f64() * 4.0 - 2.0))
             .collect();
-        for (name, mesh) in [("link_cylinder", "cylinder_link"), ("link_piston", "piston_link")] {
+        for (name, mesh) in [
+            ("link_cylinder", "cylinder_link"),
+            ("link_piston", "piston_link"),
+        ] {
             let s = solids.solids.iter().find(|s| s.name == name).unwrap();
             assert_eq!(s.side.len(), 1, "{name}");
             let link = tree.link(name).unwrap();
@@ -180,13 +183,16 @@ mod tests {
                 arm.base_in_link.inverse() * at
             };
             let file = format!("{DIR}/meshes/irb6640_185_280/collision/{mesh}.stl");
-            let vertices: Vec<Point3<f64>> =
-                read_mesh(&std::fs::read(file).unwrap(), basepos_collision::MeshFormat::Stl, MeshUnits::Metres)
-                    .unwrap()
-                    .vertices
-                    .iter()
-                    .map(|v| Point3::from(*v))
-                    .collect();
+            let vertices: Vec<Point3<f64>> = read_mesh(
+                &std::fs::read(file).unwrap(),
+                basepos_collision::MeshFormat::Stl,
+                MeshUnits::Metres,
+            )
+            .unwrap()
+            .vertices
+            .iter()
+            .map(|v| Point3::from(*v))
+            .collect();
             let ours = |q: &Joints, c: &Vector3<f64>| {
                 imported.model.solid_frames(&Pose::identity(), q).of(s) * Point3::from(*c)
             };
@@ -199,7 +205,11 @@ mod tests {
                     .iter()
                     .min_by(|a, b| (*a - in_link).norm().total_cmp(&(*b - in_link).norm()))
                     .unwrap();
-                assert!((v - in_link).norm() < 1e-6, "{name}: {}", (v - in_link).norm());
+                assert!(
+                    (v - in_link).norm() < 1e-6,
+                    "{name}: {}",
+                    (v - in_link).norm()
+                );
                 // ...and goes where the URDF's joints take that vertex.
                 for q in &configurations {
                     let d = (urdf_link(q) * v - ours(q, c)).norm();
@@ -207,6 +217,10 @@ mod tests {
                 }
             }
         }
-        assert!(imported.toml.contains("side branches turned by their <mimic> joints"));
+        assert!(
+            imported
+                .toml
+                .contains("side branches turned by their <mimic> joints")
+        );
     }
 }
