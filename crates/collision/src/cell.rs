@@ -577,10 +577,11 @@ mod tests {
         model.with_solids(Some(solids))
     }
 
-    /// `model` with two more solids, each a bar 800 mm long with a box-shaped hull inside its
-    /// capsule, on side joints: one on frame 2 turned by a quarter of axis 2 backwards (like a
-    /// balancing cylinder), one on frame 3 after two side joints turned by axes 3 and 5.
-    fn with_side_solids(model: &Model) -> Model {
+    /// `model` with two more solids, each a bar 800 mm long (with a box-shaped hull inside its
+    /// capsule when `hulls`), on side joints: one on frame 2 turned by a quarter of axis 2
+    /// backwards (like a balancing cylinder), one on frame 3 after two side joints turned by
+    /// axes 3 and 5.
+    fn with_side_solids(model: &Model, hulls: bool) -> Model {
         use basepos_kinematics::pose::pose_from_xyz_ypr;
         use basepos_kinematics::{SideJoint, Solid};
         let side = |xyz, ypr, axis, multiplier| SideJoint {
@@ -601,6 +602,7 @@ mod tests {
                 radius_mm: r,
                 hull_mm: [Vector3::zeros(), end]
                     .iter()
+                    .filter(|_| hulls)
                     .flat_map(|e| {
                         [(-h, -h), (-h, h), (h, -h), (h, h)]
                             .map(|(y, z)| e + Vector3::new(0.0, y, z))
@@ -698,6 +700,43 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Along a whole joint-linear step, no end of any solid (side-joint solids included)
+        /// leaves the straight line between its ends at the two poses by more than `A / 8`,
+        /// nor moves from the nearer pose by more than the arc bound.
+        #[test]
+        fn the_ends_curve_within_the_sag_and_arc_bounds(
+            a in proptest::collection::vec(-1.0f64..1.0, 6),
+            b in proptest::collection::vec(-1.0f64..1.0, 6),
+        ) {
+            let model = with_side_solids(&Model::irb5500(), false);
+            let (cell, _, _) = box_cell(&model, 0.0);
+            let l = model.limits();
+            let q = |v: &[f64]| Joints::from_fn(|j, _| 0.5 * (l[j].min + l[j].max) + 0.5 * (l[j].max - l[j].min).min(6.0) * v[j]);
+            let (qa, qb) = (q(&a), q(&b));
+            let base = Vector3::zeros();
+            let track = [qa, qb];
+            let sweep = Sweep::new(&cell, &model, &base, &track);
+            let (ca, cb) = (cell.capsules(&model, &base, &qa), cell.capsules(&model, &base, &qb));
+            for k in 0..=200 {
+                let t = k as f64 / 200.0;
+                let at = cell.capsules(&model, &base, &(qa + (qb - qa) * t));
+                for s in 0..at.len() {
+                    for e in 0..2 {
+                        let line = ca[s].ends[e].coords.lerp(&cb[s].ends[e].coords, t);
+                        let sag = (at[s].ends[e].coords - line).norm();
+                        prop_assert!(sag <= sweep.accel[0][s] / 8.0 + 1e-6, "{} sag {sag}", cell.solids.solids[s].name);
+                        let near = if t < 0.5 { &ca[s] } else { &cb[s] };
+                        let from = (at[s].ends[e] - near.ends[e]).norm();
+                        let arc = cell.turn_bound(s, &sweep.turns[0], 0.5);
+                        prop_assert!(from <= arc + 1e-6, "{} moved {from} > {arc}", cell.solids.solids[s].name);
+                    }
+                }
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
         /// With a hull, the sweep never misses either: the hull's own distance (parry's, at
         /// sampled configurations of the step) is the truth it is checked against.
         #[test]
@@ -708,7 +747,7 @@ mod tests {
             sides in any::<bool>(),
         ) {
             let model = with_forearm_hull(&Model::irb5500(), 0.99);
-            let model = if sides { with_side_solids(&model) } else { model };
+            let model = if sides { with_side_solids(&model, true) } else { model };
             let (cell, lo, hi) = box_cell(&model, shift);
             let [qa, qb] = random_step(&model, &a, &b);
             let base = Vector3::zeros();
@@ -760,7 +799,8 @@ mod tests {
             sides in any::<bool>(),
         ) {
             let model = Model::irb5500();
-            let model = if sides { with_side_solids(&model) } else { model };
+            // Capsules alone: the truth here is the capsule's distance.
+            let model = if sides { with_side_solids(&model, false) } else { model };
             let (cell, lo, hi) = box_cell(&model, shift);
             let [qa, qb] = random_step(&model, &a, &b);
             let base = Vector3::zeros();
