@@ -18,7 +18,7 @@
 //! capsule decides.
 
 use basepos_kinematics::solids::segment_in;
-use basepos_kinematics::{ArmFrames, Joints, MOTION_ROWS, Model, Pose, Solids};
+use basepos_kinematics::{ArmFrames, CHAIN_ROWS, Joints, MOTION_ROWS, Model, Pose, Solids};
 use nalgebra::{Point3, Translation3, Vector3};
 
 use crate::hull::{Hull, NoHull, Placed};
@@ -110,6 +110,8 @@ pub struct Cell {
     pub(crate) moving: Vec<[bool; MOTION_ROWS]>,
     /// Per motion row (the chain's, then the side joints), its joint and gear.
     pub(crate) rows: [(usize, f64); MOTION_ROWS],
+    /// How many motion rows the robot uses: the chain's and its side joints.
+    pub(crate) rows_used: usize,
     pub(crate) mount: nalgebra::Rotation3<f64>,
     pub(crate) scene: Scene,
     pub(crate) clearance_mm: f64,
@@ -176,6 +178,7 @@ impl Cell {
                 .map(|s| solids.moving_rows(s))
                 .collect(),
             rows: solids.motion_rows(model),
+            rows_used: CHAIN_ROWS + solids.solids.iter().map(|s| s.side.len()).sum::<usize>(),
             solids,
             mount: *model.mount(),
             scene,
@@ -187,13 +190,18 @@ impl Cell {
     /// that turns the rows by `turn` (rad), mm: over the rows that move it, in the order they
     /// act (the chain's, then its side joints).
     pub(crate) fn accel_bound(&self, s: usize, turn: &[f64; MOTION_ROWS]) -> f64 {
+        let n = self.rows_used;
         let arms = &self.arms[s];
+        // `after[k]`: the sum of arm times turn over rows k and later (rows that do not move
+        // the solid have no arm).
+        let mut after = [0.0; MOTION_ROWS + 1];
+        for k in (0..n).rev() {
+            after[k] = after[k + 1] + arms[k] * turn[k];
+        }
         let mut before = 0.0;
         let mut total = 0.0;
-        for k in (0..MOTION_ROWS).filter(|&k| self.moving[s][k]) {
-            // Rows that do not move the solid have no arm.
-            let after: f64 = (k..MOTION_ROWS).map(|j| arms[j] * turn[j]).sum();
-            total += turn[k] * (2.0 * arms[k] * before + after);
+        for k in (0..n).filter(|&k| self.moving[s][k]) {
+            total += turn[k] * (2.0 * arms[k] * before + after[k]);
             before += turn[k];
         }
         total
@@ -205,7 +213,7 @@ impl Cell {
     /// 13).
     pub(crate) fn turn_bound(&self, s: usize, turn: &[f64; MOTION_ROWS], fraction: f64) -> f64 {
         let arms = &self.end_arms[s];
-        (0..MOTION_ROWS)
+        (0..self.rows_used)
             .map(|r| (arms[r] * turn[r] * fraction).min(2.0 * arms[r]))
             .sum()
     }

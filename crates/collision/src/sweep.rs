@@ -103,10 +103,10 @@ impl<'a> Sweep<'a> {
         let mut turns = Vec::with_capacity(steps);
         for l in 0..steps {
             let dq = joints[l + 1] - joints[l];
-            let turn: [f64; MOTION_ROWS] = std::array::from_fn(|r| {
-                let (j, k) = cell.rows[r];
-                (k * dq[j]).abs()
-            });
+            let mut turn = [0.0; MOTION_ROWS];
+            for (t, &(j, k)) in turn.iter_mut().zip(&cell.rows[..cell.rows_used]) {
+                *t = (k * dq[j]).abs();
+            }
             for s in 0..n {
                 let c = moved(&at_pose[l][s], &at_pose[l + 1][s]);
                 let a = cell.accel_bound(s, &turn);
@@ -191,10 +191,9 @@ impl<'a> Sweep<'a> {
     /// turns of the rows that move it (a hull's points move that many times their offset from
     /// the segment beyond the segment's motion; [`crate::hull`]).
     pub(crate) fn frame_turn(&self, span: Span, s: usize) -> f64 {
-        let moving = &self.cell.moving[s];
-        let rows = self
-            .cell
-            .rows
+        let used = self.cell.rows_used;
+        let moving = &self.cell.moving[s][..used];
+        let rows = self.cell.rows[..used]
             .iter()
             .zip(moving)
             .filter_map(|(r, &m)| m.then_some(r));
