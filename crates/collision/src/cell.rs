@@ -706,6 +706,101 @@ mod tests {
         assert!(dh > dc + 0.8 * c.radius_mm, "{dc} {dh}");
     }
 
+    /// The bundled robot and its two side-joint bars, with hulls for every moving solid (boxes
+    /// at `fill` of the radius about their segments), every two solids that are not in the same
+    /// or next frames and keep apart at the zero configuration a self pair.
+    fn hulled_with_pairs(fill: f64) -> Model {
+        use basepos_kinematics::Solid;
+        let model = with_side_solids(&Model::irb5500(), true);
+        let mut solids = model.solids().unwrap().clone();
+        for s in solids
+            .solids
+            .iter_mut()
+            .filter(|s| s.frame > 0 && s.hull_mm.is_empty())
+        {
+            let h = fill * s.radius_mm / 2f64.sqrt();
+            let axis = (s.b_mm - s.a_mm)
+                .try_normalize(1e-9)
+                .unwrap_or(Vector3::z());
+            let u = axis
+                .cross(&Vector3::x())
+                .try_normalize(1e-9)
+                .unwrap_or(Vector3::y());
+            let v = axis.cross(&u);
+            s.hull_mm = [s.a_mm, s.b_mm]
+                .iter()
+                .flat_map(|e| [(-h, -h), (-h, h), (h, -h), (h, h)].map(|(x, y)| e + u * x + v * y))
+                .collect();
+        }
+        // Every pair of solids two or more frames apart, or one of them on side joints.
+        let n = solids.solids.len();
+        let apart = |x: &Solid, y: &Solid| {
+            x.frame.abs_diff(y.frame) >= 2 || !x.side.is_empty() || !y.side.is_empty()
+        };
+        let pairs: Vec<[usize; 2]> = (0..n)
+            .flat_map(|x| (x + 1..n).map(move |y| [x, y]))
+            .filter(|&[x, y]| apart(&solids.solids[x], &solids.solids[y]))
+            .collect();
+        // Those that keep apart at the zero configuration, as the importer's.
+        solids.self_pairs = pairs.clone();
+        let all = model.with_solids(Some(solids.clone()));
+        let cell = Cell::new(&all, Scene::default(), 20.0).unwrap();
+        let zero = Joints::zeros();
+        let (caps, frames) = (
+            cell.capsules(&all, &Vector3::zeros(), &zero),
+            all.solid_frames(&Pose::identity(), &zero),
+        );
+        solids.self_pairs = pairs
+            .into_iter()
+            .filter(|&[x, y]| {
+                cell.placed(x, &caps, &frames)
+                    .distance_to(&cell.placed(y, &caps, &frames))
+                    > 0.0
+            })
+            .collect();
+        model.with_solids(Some(solids))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Self pairs, hulls and side joints included: when the sweep finds no contact, no
+        /// sampled configuration of a random step has a pair that touches (the pairs' own
+        /// distances: hull to hull where both have one); when a sample touches, it reports a
+        /// contact.
+        #[test]
+        fn the_sweep_never_misses_a_self_contact(
+            a in proptest::collection::vec(-1.0f64..1.0, 6),
+            b in proptest::collection::vec(-1.0f64..1.0, 6),
+            fill in 0.2f64..0.99,
+        ) {
+            let model = hulled_with_pairs(fill);
+            let cell = Cell::new(&model, Scene::default(), 20.0).unwrap();
+            let l = model.limits();
+            let q = |v: &[f64]| Joints::from_fn(|j, _| 0.5 * (l[j].min + l[j].max) + 0.5 * (l[j].max - l[j].min).min(6.0) * v[j]);
+            let (qa, qb) = (q(&a), q(&b) * 0.3 + q(&a) * 0.7);
+            let base = Vector3::zeros();
+            let found = cell.track_contact(&model, &base, &[qa, qb], true);
+            let mut lowest = f64::INFINITY;
+            for k in 0..=100 {
+                let qk = qa + (qb - qa) * (k as f64 / 100.0);
+                let caps = cell.capsules(&model, &base, &qk);
+                let frames = model.solid_frames(&cell.base_pose(&base), &qk);
+                for &[x, y] in &cell.solids().self_pairs {
+                    let d = cell.placed(x, &caps, &frames).distance_to(&cell.placed(y, &caps, &frames));
+                    lowest = lowest.min(d);
+                }
+            }
+            // Distances are 0 for shapes that overlap (GJK): a touching sample must be reported,
+            // and when none is, every sample keeps apart.
+            if found.is_none() {
+                prop_assert!(lowest > 0.0, "missed: {}", lowest);
+            }
+            if lowest <= 0.0 {
+                prop_assert!(found.is_some(), "a touching sample went unreported");
+            }
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
         /// Along a whole joint-linear step, no end of any solid (side-joint solids included)
