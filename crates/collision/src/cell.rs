@@ -389,7 +389,12 @@ impl Cell {
         node: &crate::sweep::Node,
         frames: &mut Option<ArmFrames>,
     ) -> Verdict {
-        let closing = Self::closing(t, |s| node.grow[s]);
+        // A self pair moves together with the arm before it: its relative motion bounds it.
+        let relative = match t.other {
+            Other::Solid(b) => sweep.relative_growth(span, t.solid, b),
+            Other::Object(_) => f64::INFINITY,
+        };
+        let closing = Self::closing(t, |s| node.grow[s]).min(relative);
         if !self.touches(t, &node.capsules, closing) {
             return Verdict::Clear;
         }
@@ -404,7 +409,7 @@ impl Cell {
             let frames =
                 frames.get_or_insert_with(|| sweep.model.solid_frames(&sweep.base, &node.q));
             let hull_grow = |s| node.grow[s] + self.hull_offset_mm(s) * sweep.frame_turn(span, s);
-            let closing = Self::closing(t, hull_grow);
+            let closing = Self::closing(t, hull_grow).min(relative);
             if !self.hull_touches(t, &node.capsules, frames, closing) {
                 return Verdict::Clear;
             }

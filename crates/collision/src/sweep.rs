@@ -59,6 +59,8 @@ pub(crate) struct Sweep<'a> {
     /// Per step, how far each motion row (the chain's, then the side joints) turns along
     /// it, rad.
     pub(crate) turns: Vec<[f64; MOTION_ROWS]>,
+    /// Per pose, the sum of the turns of the steps before it, rad.
+    pub(crate) turned_before: Vec<[f64; MOTION_ROWS]>,
     /// Per step and solid, how far its ends move at most from the nearer pose, mm.
     pub(crate) moves: Table<f64>,
     /// Per step and solid, the box of its capsules along the step: the box of the ends at the
@@ -121,6 +123,10 @@ impl<'a> Sweep<'a> {
             }
             turns.push(turn);
         }
+        let mut turned_before = vec![[0.0; MOTION_ROWS]; joints.len()];
+        for (l, turn) in turns.iter().enumerate() {
+            turned_before[l + 1] = std::array::from_fn(|r| turned_before[l][r] + turn[r]);
+        }
         Sweep {
             cell,
             model,
@@ -130,6 +136,7 @@ impl<'a> Sweep<'a> {
             chord,
             accel,
             turns,
+            turned_before,
             moves,
             boxes,
         }
@@ -214,6 +221,27 @@ impl<'a> Sweep<'a> {
                 0.5 * (hi - lo) * rows.map(|&(j, k)| (k * d[j]).abs()).sum::<f64>()
             }
         }
+    }
+
+    /// How far the solids `a` and `b` of a self pair can move relative to each other from the
+    /// middle of `span`, mm. Seen from the nearer to the base of their chain frames, only the
+    /// rows after it (with the side joints) move them; a point moves no faster than each row's
+    /// turn rate times its lever arm about that row, so no farther than the sum of arm times
+    /// the row's turn along the way. Two links of the wrist move together with the whole arm,
+    /// and this bound, unlike the sum of their own motions, sees only the wrist's turns.
+    pub(crate) fn relative_growth(&self, span: Span, a: usize, b: usize) -> f64 {
+        let cell = self.cell;
+        let from = cell.solids.solids[a].frame.min(cell.solids.solids[b].frame);
+        let turn = |r: usize| match span {
+            Span::Poses(i, j) => {
+                let (before, m) = (&self.turned_before, (i + j) / 2);
+                (before[j][r] - before[m][r]).max(before[m][r] - before[i][r])
+            }
+            Span::Step(i, lo, hi) => 0.5 * (hi - lo) * self.turns[i][r],
+        };
+        (from..cell.rows_used)
+            .map(|r| (cell.arms[a][r] + cell.arms[b][r]) * turn(r))
+            .sum()
     }
 
     /// Within a step, a second bound on how far solid `s` moves from the middle of `span`

@@ -264,8 +264,23 @@ mod tests {
     use super::*;
     use std::os::unix::fs::{FileTypeExt, PermissionsExt, symlink};
 
+    /// One test at a time: `remove_pending` removes every temporary in progress in the
+    /// process, a parallel test's too.
+    fn serial() -> std::sync::MutexGuard<'static, ()> {
+        static SERIAL: Mutex<()> = Mutex::new(());
+        SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// A new folder for one test: the process id alone can repeat across runs, and an earlier
+    /// run's folder may hold read-only parts that cannot be removed.
     fn dir(name: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("basepos-outfile-{name}-{}", std::process::id()));
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |t| t.as_nanos());
+        let d = std::env::temp_dir().join(format!(
+            "basepos-outfile-{name}-{}-{nanos}",
+            std::process::id()
+        ));
         let _ = fs::remove_dir_all(&d);
         fs::create_dir_all(&d).unwrap();
         d
@@ -273,6 +288,7 @@ mod tests {
 
     #[test]
     fn writes_new_files_and_replaces_old_ones_keeping_the_mode() {
+        let _serial = serial();
         let d = dir("plain");
         let p = d.join("sub/out.csv");
         // A missing folder is refused, by name, and not made.
@@ -298,6 +314,7 @@ mod tests {
 
     #[test]
     fn writes_through_a_link_to_its_target() {
+        let _serial = serial();
         let d = dir("link");
         let target = d.join("real.csv");
         fs::write(&target, "old").unwrap();
@@ -326,6 +343,7 @@ mod tests {
 
     #[test]
     fn refuses_directories_devices_and_read_only_files() {
+        let _serial = serial();
         let d = dir("refuse");
         let e = write_bytes(&d, b"x").unwrap_err().to_string();
         assert!(e.contains("is a directory"), "{e}");
@@ -351,6 +369,7 @@ mod tests {
 
     #[test]
     fn pending_temporaries_are_removed_on_interrupt_and_dead_ones_on_the_next_write() {
+        let _serial = serial();
         let d = dir("pending");
         let tmp = d.join(".x.csv.1.tmp");
         fs::write(&tmp, "partial").unwrap();
@@ -365,6 +384,7 @@ mod tests {
 
     #[test]
     fn check_writable_finds_an_unwritable_folder_before_any_work() {
+        let _serial = serial();
         let d = dir("check");
         check_writable(&d.join("map.bpmap")).unwrap();
         assert!(check_writable(&d.join("cache/map.bpmap")).is_err());
