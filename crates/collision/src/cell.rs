@@ -554,9 +554,9 @@ mod tests {
         )
     }
 
-    /// A step from `a` a tenth of the way to `b`, each joint given in [-1, 1] of its range (at
-    /// most a turn either side of the range's middle).
-    fn random_step(model: &Model, a: &[f64], b: &[f64]) -> [Joints; 2] {
+    /// A step from `a` the `share` of the way to `b`, each joint given in [-1, 1] of its range
+    /// (at most a turn either side of the range's middle).
+    fn random_step(model: &Model, a: &[f64], b: &[f64], share: f64) -> [Joints; 2] {
         let l = model.limits();
         let q = |v: &[f64]| {
             Joints::from_fn(|j, _| {
@@ -567,7 +567,7 @@ mod tests {
                 m + h * v[j]
             })
         };
-        [q(a), q(b) * 0.1 + q(a) * 0.9]
+        [q(a), q(b) * share + q(a) * (1.0 - share)]
     }
 
     /// The bundled robot with its forearm as a box-shaped hull inside the forearm's capsule
@@ -780,9 +780,7 @@ mod tests {
         ) {
             let model = hulled_with_pairs(fill);
             let cell = Cell::new(&model, Scene::default(), 20.0).unwrap();
-            let l = model.limits();
-            let q = |v: &[f64]| Joints::from_fn(|j, _| 0.5 * (l[j].min + l[j].max) + 0.5 * (l[j].max - l[j].min).min(6.0) * v[j]);
-            let (qa, qb) = (q(&a), q(&b) * 0.3 + q(&a) * 0.7);
+            let [qa, qb] = random_step(&model, &a, &b, 0.3);
             let base = Vector3::zeros();
             let found = cell.track_contact(&model, &base, &[qa, qb], true);
             let mut lowest = f64::INFINITY;
@@ -818,9 +816,7 @@ mod tests {
         ) {
             let model = with_side_solids(&Model::irb5500(), false);
             let (cell, _, _) = box_cell(&model, 0.0);
-            let l = model.limits();
-            let q = |v: &[f64]| Joints::from_fn(|j, _| 0.5 * (l[j].min + l[j].max) + 0.5 * (l[j].max - l[j].min).min(6.0) * v[j]);
-            let (qa, qb) = (q(&a), q(&b));
+            let [qa, qb] = random_step(&model, &a, &b, 1.0);
             let base = Vector3::zeros();
             let track = [qa, qb];
             let sweep = Sweep::new(&cell, &model, &base, &track);
@@ -857,7 +853,7 @@ mod tests {
             let model = with_forearm_hull(&Model::irb5500(), 0.99);
             let model = if sides { with_side_solids(&model, true) } else { model };
             let (cell, lo, hi) = box_cell(&model, shift);
-            let [qa, qb] = random_step(&model, &a, &b);
+            let [qa, qb] = random_step(&model, &a, &b, 0.1);
             let base = Vector3::zeros();
             let found = cell.track_contact(&model, &base, &[qa, qb], true);
             let centre = Vector3::from(lo).lerp(&Vector3::from(hi), 0.5);
@@ -910,7 +906,7 @@ mod tests {
             // Capsules alone: the truth here is the capsule's distance.
             let model = if sides { with_side_solids(&model, false) } else { model };
             let (cell, lo, hi) = box_cell(&model, shift);
-            let [qa, qb] = random_step(&model, &a, &b);
+            let [qa, qb] = random_step(&model, &a, &b, 0.1);
             let base = Vector3::zeros();
             let found = cell.track_contact(&model, &base, &[qa, qb], true);
             let mut lowest = f64::INFINITY;
