@@ -7,7 +7,7 @@ use crate::{Format, Outcome};
 use anyhow::{Context, Result, bail};
 use basepos_commands::robot::{RobotSource, import_urdf, load_robot};
 use basepos_kinematics::pose::{pose_from_xyz_ypr, quaternion_wxyz, ypr_of};
-use basepos_kinematics::{Data, Joints, Pose};
+use basepos_kinematics::{Data, Joints, Pose, Solid};
 use clap::{Args, Subcommand};
 
 /// Robot subcommands.
@@ -114,16 +114,16 @@ fn run_import(a: ImportArgs) -> Result<()> {
     let imported = import_urdf(&source)?;
     basepos_outfile::write_bytes(out, imported.toml.as_bytes()).context("--out")?;
     let (mm, rad) = imported.fk_check;
+    let solids = imported.model.solids().map_or(&[][..], |s| &s.solids);
+    let count =
+        |keep: fn(&basepos_kinematics::Solid) -> bool| solids.iter().filter(|s| keep(s)).count();
     say!(
-        "wrote {}: {}, {} link solids ({} of them convex hulls); its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
+        "wrote {}: {}, {} link solids ({} of them convex hulls, {} on side joints); its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
         out.display(),
         imported.model.name(),
-        imported.model.solids().map_or(0, |s| s.solids.len()),
-        imported.model.solids().map_or(0, |s| s
-            .solids
-            .iter()
-            .filter(|s| !s.hull_mm.is_empty())
-            .count()),
+        solids.len(),
+        count(|s| !s.hull_mm.is_empty()),
+        count(|s| !s.side.is_empty()),
         basepos_commands::robot::FK_CHECKS
     );
     Ok(())
