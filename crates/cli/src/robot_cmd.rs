@@ -115,8 +115,7 @@ fn run_import(a: ImportArgs) -> Result<()> {
     basepos_outfile::write_bytes(out, imported.toml.as_bytes()).context("--out")?;
     let (mm, rad) = imported.fk_check;
     let solids = imported.model.solids().map_or(&[][..], |s| &s.solids);
-    let count =
-        |keep: fn(&basepos_kinematics::Solid) -> bool| solids.iter().filter(|s| keep(s)).count();
+    let count = |keep: fn(&Solid) -> bool| solids.iter().filter(|s| keep(s)).count();
     say!(
         "wrote {}: {}, {} link solids ({} of them convex hulls, {} on side joints); its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
         out.display(),
