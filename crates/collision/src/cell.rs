@@ -580,14 +580,24 @@ mod tests {
             .iter_mut()
             .find(|s| s.name == "forearm")
             .unwrap();
-        let h = fill * f.radius_mm / 2f64.sqrt();
-        f.hull_mm = [f.a_mm, f.b_mm]
-            .iter()
-            .flat_map(|e| {
-                [(-h, -h), (-h, h), (h, -h), (h, h)].map(|(x, y)| e + Vector3::new(x, y, 0.0))
-            })
-            .collect();
+        f.hull_mm = box_about(&f.a_mm, &f.b_mm, fill * f.radius_mm / 2f64.sqrt());
         model.with_solids(Some(solids))
+    }
+
+    /// The corners of the box about the segment `a`-`b` that reaches `half` to either side of
+    /// it across (a hull inside the segment's capsule when `half` is below radius / sqrt 2).
+    fn box_about(a: &Vector3<f64>, b: &Vector3<f64>, half: f64) -> Vec<Vector3<f64>> {
+        let axis = (b - a).try_normalize(1e-9).unwrap_or(Vector3::z());
+        let u = axis
+            .cross(&Vector3::x())
+            .try_normalize(1e-9)
+            .unwrap_or(Vector3::y());
+        let v = axis.cross(&u);
+        let h = half;
+        [a, b]
+            .iter()
+            .flat_map(|e| [(-h, -h), (-h, h), (h, -h), (h, h)].map(|(x, y)| *e + u * x + v * y))
+            .collect()
     }
 
     /// `model` with two more solids, each a bar 800 mm long (with a box-shaped hull inside its
@@ -605,7 +615,11 @@ mod tests {
         };
         let bar = |name: &str, frame, side| {
             let (r, end) = (90.0, Vector3::new(800.0, 0.0, 0.0));
-            let h = 0.99 * r / 2f64.sqrt();
+            let hull_mm = if hulls {
+                box_about(&Vector3::zeros(), &end, 0.99 * r / 2f64.sqrt())
+            } else {
+                Vec::new()
+            };
             Solid {
                 name: name.into(),
                 frame,
@@ -613,14 +627,7 @@ mod tests {
                 a_mm: Vector3::zeros(),
                 b_mm: end,
                 radius_mm: r,
-                hull_mm: [Vector3::zeros(), end]
-                    .iter()
-                    .filter(|_| hulls)
-                    .flat_map(|e| {
-                        [(-h, -h), (-h, h), (h, -h), (h, h)]
-                            .map(|(y, z)| e + Vector3::new(0.0, y, z))
-                    })
-                    .collect(),
+                hull_mm,
             }
         };
         let mut solids = model.solids().unwrap().clone();
@@ -723,19 +730,7 @@ mod tests {
             .iter_mut()
             .filter(|s| s.frame > 0 && s.hull_mm.is_empty())
         {
-            let h = fill * s.radius_mm / 2f64.sqrt();
-            let axis = (s.b_mm - s.a_mm)
-                .try_normalize(1e-9)
-                .unwrap_or(Vector3::z());
-            let u = axis
-                .cross(&Vector3::x())
-                .try_normalize(1e-9)
-                .unwrap_or(Vector3::y());
-            let v = axis.cross(&u);
-            s.hull_mm = [s.a_mm, s.b_mm]
-                .iter()
-                .flat_map(|e| [(-h, -h), (-h, h), (h, -h), (h, h)].map(|(x, y)| e + u * x + v * y))
-                .collect();
+            s.hull_mm = box_about(&s.a_mm, &s.b_mm, fill * s.radius_mm / 2f64.sqrt());
         }
         // Every pair of solids two or more frames apart, or one of them on side joints.
         let n = solids.solids.len();
