@@ -18,7 +18,7 @@
 //! capsule decides.
 
 use basepos_kinematics::solids::segment_in;
-use basepos_kinematics::{ArmFrames, CHAIN_ROWS, Joints, MOTION_ROWS, Model, Pose, Solids};
+use basepos_kinematics::{ArmFrames, Joints, MOTION_ROWS, Model, Pose, Solids};
 use nalgebra::{Point3, Translation3, Vector3};
 
 use crate::hull::{Hull, NoHull, Placed};
@@ -178,7 +178,7 @@ impl Cell {
                 .map(|s| solids.moving_rows(s))
                 .collect(),
             rows: solids.motion_rows(model),
-            rows_used: CHAIN_ROWS + solids.solids.iter().map(|s| s.side.len()).sum::<usize>(),
+            rows_used: solids.rows_used(),
             solids,
             mount: *model.mount(),
             scene,

@@ -59,7 +59,7 @@ pub(crate) struct Sweep<'a> {
     /// Per step, how far each motion row (the chain's, then the side joints) turns along
     /// it, rad.
     pub(crate) turns: Vec<[f64; MOTION_ROWS]>,
-    /// Per pose, the sum of the turns of the steps before it, rad.
+    /// Per pose, the sum of the turns of the steps before it, rad (empty without self pairs).
     pub(crate) turned_before: Vec<[f64; MOTION_ROWS]>,
     /// Per step and solid, how far its ends move at most from the nearer pose, mm.
     pub(crate) moves: Table<f64>,
@@ -123,9 +123,13 @@ impl<'a> Sweep<'a> {
             }
             turns.push(turn);
         }
-        let mut turned_before = vec![[0.0; MOTION_ROWS]; joints.len()];
-        for (l, turn) in turns.iter().enumerate() {
-            turned_before[l + 1] = std::array::from_fn(|r| turned_before[l][r] + turn[r]);
+        // Only self pairs use them ([`Self::relative_growth`]).
+        let mut turned_before = Vec::new();
+        if !cell.solids.self_pairs.is_empty() {
+            turned_before = vec![[0.0; MOTION_ROWS]; joints.len()];
+            for (l, turn) in turns.iter().enumerate() {
+                turned_before[l + 1] = std::array::from_fn(|r| turned_before[l][r] + turn[r]);
+            }
         }
         Sweep {
             cell,

@@ -113,6 +113,11 @@ impl Solids {
         )
     }
 
+    /// How many motion rows the robot uses: the chain's, then every side joint.
+    pub fn rows_used(&self) -> usize {
+        CHAIN_ROWS + self.solids.iter().map(|s| s.side.len()).sum::<usize>()
+    }
+
     /// The motion rows of solid `s`'s side joints, in order: after the chain's rows, each
     /// solid's side joints in turn.
     pub fn side_rows(&self, s: usize) -> std::ops::Range<usize> {
