@@ -112,7 +112,6 @@ pub struct Cell {
     pub(crate) rows: [(usize, f64); MOTION_ROWS],
     /// How many motion rows the robot uses: the chain's and its side joints.
     pub(crate) rows_used: usize,
-    pub(crate) mount: nalgebra::Rotation3<f64>,
     pub(crate) scene: Scene,
     pub(crate) clearance_mm: f64,
     /// Per solid, its hull where the robot file gives one.
@@ -180,7 +179,6 @@ impl Cell {
             rows: solids.motion_rows(model),
             rows_used: solids.rows_used(),
             solids,
-            mount: *model.mount(),
             scene,
             clearance_mm,
         })
@@ -233,9 +231,11 @@ impl Cell {
         self.clearance_mm
     }
 
-    /// F1 in F0 for a base at `base_mm`: the translation and the mount.
-    pub(crate) fn base_pose(&self, base_mm: &Vector3<f64>) -> Pose {
-        Pose::from_parts(Translation3::from(*base_mm), self.mount)
+    /// F1 in F0 for `model`'s base at `base_mm`: the translation and `model`'s mount, which
+    /// holds the base's yaw ([`Model::with_base_yaw`]). The cell keeps no mount of its own:
+    /// the model whose IK gave the joints is the one whose solids are placed.
+    pub(crate) fn base_pose(model: &Model, base_mm: &Vector3<f64>) -> Pose {
+        Pose::from_parts(Translation3::from(*base_mm), *model.mount())
     }
 
     /// Every solid's capsule in F0 at joints `q`, F1 at `base`.
@@ -262,14 +262,14 @@ impl Cell {
 
     /// Every solid's capsule in F0 at joints `q` of the robot standing at `base_mm`.
     pub fn capsules(&self, model: &Model, base_mm: &Vector3<f64>, q: &Joints) -> Vec<WorldCapsule> {
-        self.posed(model, &self.base_pose(base_mm), q)
+        self.posed(model, &Self::base_pose(model, base_mm), q)
     }
 
     /// The first static solid (on the base frame: the pedestal) that comes within the
-    /// clearance of an object, with the robot at `base_mm`: such a base is refused before IK.
-    /// Needs no FK: these solids sit on the base frame itself.
-    pub fn pedestal_contact(&self, base_mm: &Vector3<f64>) -> Option<Contact> {
-        let base = self.base_pose(base_mm);
+    /// clearance of an object, with `model`'s robot (its mount and yaw) at `base_mm`: such a
+    /// base is refused before IK. Needs no FK: these solids sit on the base frame itself.
+    pub fn pedestal_contact(&self, model: &Model, base_mm: &Vector3<f64>) -> Option<Contact> {
+        let base = Self::base_pose(model, base_mm);
         self.solids
             .solids
             .iter()
@@ -442,7 +442,7 @@ impl Cell {
             return None;
         }
         if !swept {
-            let base = self.base_pose(base_mm);
+            let base = Self::base_pose(model, base_mm);
             for (i, q) in joints.iter().enumerate() {
                 let caps = self.posed(model, &base, q);
                 let mut frames = None;
@@ -782,7 +782,7 @@ mod tests {
             for k in 0..=100 {
                 let qk = qa + (qb - qa) * (k as f64 / 100.0);
                 let caps = cell.capsules(&model, &base, &qk);
-                let frames = model.solid_frames(&cell.base_pose(&base), &qk);
+                let frames = model.solid_frames(&Cell::base_pose(&model, &base), &qk);
                 for &[x, y] in &cell.solids().self_pairs {
                     let d = cell.placed(x, &caps, &frames).distance_to(&cell.placed(y, &caps, &frames));
                     lowest = lowest.min(d);
@@ -858,7 +858,7 @@ mod tests {
             let mut lowest = f64::INFINITY;
             for k in 0..=100 {
                 let qk = qa + (qb - qa) * (k as f64 / 100.0);
-                let frames = model.solid_frames(&cell.base_pose(&base), &qk);
+                let frames = model.solid_frames(&Cell::base_pose(&model, &base), &qk);
                 for (s, c) in cell.capsules(&model, &base, &qk).iter().enumerate() {
                     let solid = &cell.solids().solids[s];
                     if solid.is_static() {

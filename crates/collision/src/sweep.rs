@@ -93,7 +93,7 @@ impl<'a> Sweep<'a> {
         base_mm: &Vector3<f64>,
         joints: &'a [Joints],
     ) -> Self {
-        let base = cell.base_pose(base_mm);
+        let base = Cell::base_pose(model, base_mm);
         let n = cell.solids.solids.len();
         let steps = joints.len().saturating_sub(1);
         let mut at_pose = Table::with_rows(n, joints.len());

@@ -261,7 +261,7 @@ pub fn best_track(
     settings: &TrackSettings,
     data: &mut Data,
 ) -> Result<Track, Failure> {
-    if let Some(contact) = poses.cell.and_then(|c| c.pedestal_contact(base_mm)) {
+    if let Some(contact) = poses.cell.and_then(|c| c.pedestal_contact(model, base_mm)) {
         return Err(Failure {
             pose: 0,
             reason: Reason::Collision(contact),
