@@ -186,3 +186,51 @@ fn near_duplicate_targets_merge_when_asked_and_it_is_said() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("a path's poses are its order"));
 }
+
+/// A carriage moves its robot along the rail; it cannot turn it: with `--yaw face` or a yaw
+/// range every station of a rail cover stands at one yaw, and each station's `track` program
+/// carries that turn as the robot's base frame on the carriage.
+#[test]
+fn a_rail_keeps_its_robots_yaw() {
+    let map = small_map();
+    let rail = "--candidates=rail:-3000,-1500,0,3000,-1500,0,100";
+    for (k, yaw) in ["face", "60,120,30"].iter().enumerate() {
+        let dir = test_dir().join(format!("rail-yaw-{k}"));
+        let out = basepos(&[
+            "cover",
+            &repo("data/paths/car_side_4500x1000.csv"),
+            rail,
+            "--yaw",
+            yaw,
+            "--map",
+            &map,
+            "--out-dir",
+            dir.to_str().unwrap(),
+            "--rapid-tool-load",
+            "7.5",
+            "--format",
+            "json",
+        ]);
+        assert!(out.status.code().is_some_and(|c| c <= 1), "{yaw}");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let stations = v["stations"].as_array().unwrap();
+        assert!(stations.len() >= 2, "{yaw}: {v}");
+        let yaws: Vec<f64> = stations
+            .iter()
+            .map(|s| s["base"]["yaw_deg"].as_f64().unwrap())
+            .collect();
+        assert!(yaws.iter().all(|y| *y == yaws[0]), "{yaw}: {yaws:?}");
+        // The car side faces -y from y = 0: facing it from the rail at y = -1500 is 90 deg.
+        if *yaw == "face" {
+            assert_eq!(yaws[0], 90.0);
+        }
+        for n in 1..=stations.len() {
+            let module = std::fs::read_to_string(dir.join(format!("station_{n:02}.mod"))).unwrap();
+            assert!(module.contains("x y z in the rail axes eax_a eax_b eax_c"));
+            assert!(
+                module.contains(&format!("F1's x axis heading {:.3} deg about z", yaws[0])),
+                "{module}"
+            );
+        }
+    }
+}

@@ -175,3 +175,58 @@ fn output_targets_are_checked_before_any_work() {
         );
     }
 }
+
+/// `plan --refine` writes the base it names: the joints file and the RAPID module hold the
+/// refined base's track, not the grid's best.
+#[test]
+fn refine_writes_the_refined_base() {
+    let map = small_map();
+    let (joints, module) = (
+        test_dir().join("refined.csv"),
+        test_dir().join("refined.mod"),
+    );
+    let v = json(&basepos(&[
+        "plan",
+        &repo("data/paths/wall_facing_x_1200x1000.csv"),
+        "--yaw",
+        "face",
+        "--refine",
+        "--map",
+        &map,
+        "--joints-out",
+        joints.to_str().unwrap(),
+        "--rapid",
+        module.to_str().unwrap(),
+        "--rapid-base",
+        "wobj",
+        "--rapid-tool-load",
+        "7.5",
+        "--format",
+        "json",
+    ]));
+    let refined = &v["refined"];
+    assert_ne!(refined["position_mm"], v["best"]["position_mm"]);
+    let rows = refined["joints_deg"].as_array().unwrap();
+    let csv = std::fs::read_to_string(&joints).unwrap();
+    let lines: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(lines.len(), rows.len());
+    for (line, row) in lines.iter().zip(rows) {
+        let q: Vec<f64> = line
+            .split(',')
+            .skip(2)
+            .map(|f| f.parse().unwrap())
+            .collect();
+        for k in 0..6 {
+            assert!((q[k] - row[k].as_f64().unwrap()).abs() < 1e-5, "{line}");
+        }
+    }
+    let text = std::fs::read_to_string(&module).unwrap();
+    let p: Vec<String> = (0..3)
+        .map(|k| format!("{:.2}", refined["position_mm"][k].as_f64().unwrap()))
+        .collect();
+    assert!(text.contains(&format!("[{}]", p.join(","))), "{text}");
+    let first: Vec<String> = (0..6)
+        .map(|k| format!("{:.4}", rows[0][k].as_f64().unwrap()))
+        .collect();
+    assert!(text.contains(&format!("jStart := [[{}]", first.join(","))));
+}

@@ -17,11 +17,12 @@ done
 target/release/basepos plan data/paths/scenario1_flat_1800.csv --base=-1504.5,326.1,1173.6 --rapid $out/given_base.mod --rapid-tool-load 7.5 --rapid-base wobj >/dev/null
 target/release/basepos plan data/paths/wall_facing_x_1200x1000.csv --yaw face --rapid $out/vehicle.mod --rapid-base wobj --rapid-tool-load 7.5 >/dev/null
 target/release/basepos cover data/paths/panel_3200x2400.csv --out-dir $out/cover --rapid-tool-load 7.5 --rapid-track-axes a,-,c >/dev/null || true
+target/release/basepos cover data/paths/car_side_4500x1000.csv --candidates=rail:-3000,-1500,0,3000,-1500,0,100 --yaw face --out-dir $out/rail --rapid-tool-load 7.5 >/dev/null || true
 # rapidchecker checks the files it is given (a folder: only its *.sys); it prints the errors and
 # exits 1 on any. A deliberately broken copy must fail, so that a silent pass means something.
-$env/bin/python -m rapidchecker $out/*.mod $out/cover/*.mod tests/golden/*.mod
+$env/bin/python -m rapidchecker $out/*.mod $out/cover/*.mod $out/rail/*.mod tests/golden/*.mod
 sed 's/ENDPROC/ENDPRC/' $out/scenario1_flat_1800.mod > $out/broken.txt
 if $env/bin/python -m rapidchecker $out/broken.txt >/dev/null; then
   echo "rapidchecker passed a broken module: the check means nothing" >&2; exit 1
 fi
-echo "rapidchecker: $(ls $out/*.mod $out/cover/*.mod tests/golden/*.mod | wc -l) modules, no error"
+echo "rapidchecker: $(ls $out/*.mod $out/cover/*.mod $out/rail/*.mod tests/golden/*.mod | wc -l) modules, no error"

@@ -112,18 +112,19 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
         let path = seg.settings.track.order == Order::Path;
         if let (true, Err(e)) = (path, a.rapid_options.load_for(&seg.model)) {
             note!("note: no station programs (station_NN.mod) will be written: {e}");
-        } else if path
-            && crate::candidates_arg::turns(&seg.settings)
-            && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track
-        {
-            note!(
-                "note: stations at a yaw get no program (station_NN.mod): a rail's linear axes cannot turn the robot; give --rapid-base wobj"
-            );
         }
     }
     let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
     let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
     let found = cover_answer(&seg, &a.cover, f)?;
+    if a.out_dir.is_some()
+        && yaws_differ(&found.stations)
+        && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track
+    {
+        note!(
+            "note: the stations stand at different yaws, and a robot keeps one turn on its rail's carriage: no station programs (station_NN.mod); give --rapid-base wobj"
+        );
+    }
     let files = match &a.out_dir {
         None => vec![None; found.stations.len()],
         Some(dir) => write_stations(dir, &a, &seg, &found.stations)?
@@ -339,6 +340,14 @@ fn stale_station_files(dir: &Path, written: &[(PathBuf, String)]) -> Vec<PathBuf
 /// The files of each station: `station_NN.csv` (the station's path, which `plan` reads with
 /// the same options), `station_NN.plan.json` (its plan) and, for a path, `station_NN.mod`;
 /// with the path files.
+/// Whether the stations stand at different yaws: a robot on a rail's carriage keeps one turn,
+/// so such stations share no `track` program.
+fn yaws_differ(stations: &[Station]) -> bool {
+    stations
+        .windows(2)
+        .any(|w| w[0].base.yaw_deg != w[1].base.yaw_deg)
+}
+
 fn station_files(
     dir: &Path,
     a: &CoverArgs,
@@ -383,7 +392,7 @@ fn station_files(
         // A path station's robot program (a target set has no order to program), when the
         // tool's load is known.
         let track_cannot_turn =
-            s.base.yaw_deg != 0.0 && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track;
+            yaws_differ(stations) && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track;
         let load = a
             .rapid_options
             .load_for(&seg.model)

@@ -38,7 +38,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use basepos_commands::options::count;
-use basepos_commands::{Format, candidates_arg, options, output, segment};
+use basepos_commands::{Format, options, output, segment};
 use clap::{Parser, Subcommand};
 
 /// Exit status of a successful run.

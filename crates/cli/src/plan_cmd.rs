@@ -64,16 +64,6 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     let seg = plan_segment(&a, &a.segment.path)?;
     if a.rapid.is_some() {
         a.rapid_options.load_for(&seg.model).context("--rapid")?;
-        let yawed = crate::candidates_arg::turns(&seg.settings)
-            || a.plan
-                .base
-                .as_deref()
-                .is_some_and(|b| b.split(',').count() == 4);
-        if yawed && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track {
-            bail!(
-                "--rapid: a turned base (--yaw, a yaw column, or --base X,Y,Z,YAW) cannot be set by a rail's linear axes: give --rapid-base wobj"
-            );
-        }
     }
     let prefilter = match a.plan.searches(&a.segment) {
         true => prefilter_for(&seg.model, a.segment.map.as_deref(), a.plan.no_map)?,
@@ -87,7 +77,8 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
             let text = plan_text(plan, a.plan.top, a.plan.all, &seg);
             if let Some(path) = &a.segment.report {
                 let top = a.plan.top;
-                let shown = basepos_report::Answer::Plan { plan, top };
+                let refined = refined.as_ref().and_then(|(r, _)| r.as_ref());
+                let shown = basepos_report::Answer::Plan { plan, top, refined };
                 crate::report::write(path, &seg, text.clone(), shown)?;
             }
             let extra = refined
@@ -106,7 +97,11 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         Format::Json | Format::Jsonl => summary(&a, &(answer.json(&seg, &a.plan) + "\n")),
         Format::Text => summary(&a, &text),
     }
-    Ok(Outcome::Done)
+    // Nothing feasible is the answer "infeasible", as `check` says it.
+    Ok(match answer.planned() {
+        Some(_) => Outcome::Done,
+        None => Outcome::Infeasible,
+    })
 }
 
 /// The answer on standard output, or on standard error when a file goes to standard output

@@ -2,8 +2,10 @@
 //! counts, the ranking, the naive base, the timings and, with `--all`, every candidate.
 
 use basepos_collision::Cell;
-use basepos_planner::plan::{Assessed, CandidateResult, Plan};
+use basepos_planner::plan::diagnosis::RULES;
+use basepos_planner::plan::{Assessed, CandidateResult, Diagnosis, NextStep, Plan};
 use basepos_planner::speed::SpeedProfile;
+use basepos_planner::track::Rule;
 use basepos_planner::{Failure, Reason};
 use basepos_report::names;
 
@@ -14,14 +16,8 @@ use crate::segment::Segment;
 pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
     let cell = seg.settings.cell.as_deref();
     let mut s = best_text(p, cell, &seg.settings.candidates.describe());
-    if p.best().is_none() && p.counts.outside_platform == p.counts.distinct {
-        put!(
-            s,
-            "every candidate of {} lies outside the platform: a floor platform needs floor bases, \
-             `--candidates box:STEP_MM` (a lattice filling --platform) or a rail or file of bases \
-             (docs/method.md section 14); or score a base you choose with --base X,Y,Z[,YAW]",
-            seg.settings.candidates.describe()
-        );
+    if let Some(d) = Diagnosis::of(&p.results) {
+        s.push_str(&diagnosis_text(&d, &seg.settings.candidates.describe()));
     }
     let moves = basepos_planner::plan::strokes_of(&seg.points)
         .iter()
@@ -84,6 +80,79 @@ pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
     s
 }
 
+/// What a rule is called in the diagnosis.
+fn rule_words(rule: Rule) -> &'static str {
+    match rule {
+        Rule::Reach => "out of reach",
+        Rule::Prefilter => "pruned by the map",
+        Rule::JointLimit => "joint limits",
+        Rule::WristMargin => "wrist margin",
+        Rule::JointStep => "joint step",
+        Rule::Configuration => "configuration change between strokes",
+        Rule::Collision => "collision",
+    }
+}
+
+/// Why nothing is feasible and what to try (`set`: the candidate set's name).
+pub fn diagnosis_text(d: &Diagnosis, set: &str) -> String {
+    let mut s = String::new();
+    let rules: Vec<String> = RULES
+        .iter()
+        .map(|&r| (r, d.count(r)))
+        .filter(|(_, n)| *n > 0)
+        .map(|(r, n)| format!("{} {n}", rule_words(r)))
+        .collect();
+    put!(
+        s,
+        "why none: of the {} candidates of {set}, outside the platform {}{}{}",
+        d.candidates,
+        d.outside_platform,
+        if rules.is_empty() { "" } else { ", " },
+        rules.join(", ")
+    );
+    if let Some((pose, n)) = d.worst_pose {
+        put!(
+            s,
+            "the pose that stopped the most candidates: pose {pose} ({n} of them)"
+        );
+    }
+    for step in &d.next {
+        put!(s, "to try: {}", next_step_words(*step, set));
+    }
+    s
+}
+
+/// A next step in words.
+fn next_step_words(step: NextStep, set: &str) -> String {
+    match step {
+        NextStep::BasesOnThePlatform => format!(
+            "every candidate of {set} lies outside the platform: a floor platform needs floor bases, \
+             `--candidates box:STEP_MM` (a lattice filling --platform) or a rail or file of bases \
+             (docs/method.md section 14); or score a base you choose with --base X,Y,Z[,YAW]"
+        ),
+        NextStep::WiderPlatform => {
+            "part of the set lies outside the platform: a wider --platform, or a set within it"
+                .into()
+        }
+        NextStep::CheckAndCover => {
+            "the segment may be too large for one base: `basepos check` says \
+             whether it is and how to cut it, `basepos cover` gives the fewest stations"
+                .into()
+        }
+        NextStep::MountOrYaw => "the joints' limits and the wrist decide: try `--mount inverted`, \
+             a turned base (`--yaw face` or a range), or `--spray symmetric`"
+            .into(),
+        NextStep::OtherCandidates => "another candidate set: `--candidates box:STEP_MM`, \
+             `rail:...` or a file of bases, or wider `--radii` (docs/method.md section 14)"
+            .into(),
+        NextStep::Collisions => {
+            "the meshes block the bases: `--all` names which solid meets which \
+             object at which pose"
+                .into()
+        }
+    }
+}
+
 /// `xi1 0.1234  xi2 ...`: values with 1-based numbered names.
 fn numbered(prefix: &str, values: &[f64]) -> String {
     values
@@ -121,6 +190,10 @@ pub fn refined_text(p: &Plan, r: Option<&basepos_planner::plan::Refined>, ms: f6
         r.evaluations
     );
     put!(s, "refined criteria {}", numbered("xi", r.xi.values()));
+    put!(
+        s,
+        "the refined base is the one planned: --rapid, --joints-out and --report hold its track"
+    );
     s
 }
 

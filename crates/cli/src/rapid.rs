@@ -327,6 +327,8 @@ impl Program<'_> {
     /// axis limits.
     fn header(&self, w: &mut String) {
         let b = self.base_mm;
+        let x = self.model.mount() * Vector3::x();
+        let heading = num(x.y.atan2(x.x).to_degrees(), 3);
         let _ = match self.base_in {
             RapidBase::Track => writeln!(
                 w,
@@ -340,16 +342,24 @@ impl Program<'_> {
                         &"abcdef"[a..=a]
                     )))
                     .join(" ")
-            ),
+            )
+            .and_then(|_| {
+                // The rail moves the robot; its turn on the carriage is the robot's base frame.
+                let turn = self.model.mount();
+                writeln!(
+                    w,
+                    "  ! The robot on its carriage: F1's x axis heading {heading} deg about z; its base frame relative to the rail's carriage (the controller's system parameters, Motion: Robot, base frame) is [{}]",
+                    pose_text(&Vector3::zeros(), turn)
+                )
+            }),
             RapidBase::Wobj => {
-                let x = self.model.mount() * Vector3::x();
                 writeln!(
                     w,
                     "  ! Base position (robot frame origin F1 in the cell frame F0, mm): [{},{},{}], F1's x axis heading {} deg about z; in the user frame of wCell",
                     num(b.x, 2),
                     num(b.y, 2),
                     num(b.z, 2),
-                    num(x.y.atan2(x.x).to_degrees(), 3)
+                    heading
                 )
             }
         };

@@ -41,8 +41,8 @@ pub struct PlanOptions {
     pub base: Option<String>,
     /// Refine the best base between the candidates: a local search from the best few over the
     /// position (and the yaw, with a yaw range or `face`), scored against the grid's
-    /// normalisation (docs/method.md section 14). The track, module and report stay the best
-    /// candidate's; the refined base is reported beside it.
+    /// normalisation (docs/method.md section 14). The track, module and report are the refined
+    /// base's; the grid's best is reported beside it.
     #[arg(long, conflicts_with = "base")]
     pub refine: bool,
 }
@@ -151,9 +151,15 @@ pub fn plan_answer(
 }
 
 impl PlanAnswer {
-    /// The base it plans, when one is feasible: the best candidate, or the given base.
+    /// The base it plans, when one is feasible: the refined base with `--refine`, else the
+    /// best candidate, or the given base. The files written (`--rapid`, `--joints-out`,
+    /// `--report`) are this base's.
     pub fn planned(&self) -> Option<Planned<'_>> {
         match self {
+            PlanAnswer::Searched {
+                refined: Some((Some(r), _)),
+                ..
+            } => Some((&r.position_mm, r.yaw_deg, &r.track, r.speed.as_ref())),
             PlanAnswer::Searched { plan, .. } => plan.best().map(|b| {
                 let t = &b.feasible.track;
                 let c = &b.candidate;

@@ -358,6 +358,67 @@ pub struct PlanOut {
     /// With `--refine`: the refined base (`null` when nothing is feasible).
     #[serde(skip_serializing_if = "Option::is_none")]
     refined: Option<Option<RefinedOut>>,
+    /// Why no candidate is feasible and what to try; `null` when one is.
+    diagnosis: Option<DiagnosisOut>,
+}
+
+/// Why a plan found no feasible base (docs/json.md): each candidate's first failure counted by
+/// rule, the pose that stopped the most, and the next steps.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct DiagnosisOut {
+    /// Distinct candidates.
+    candidates: usize,
+    /// Those outside the platform.
+    outside_platform: usize,
+    /// Candidates by the rule their first failure broke: `reach`, `map`, `joint_limit`,
+    /// `wrist_margin`, `joint_step`, `configuration`, `collision` (each present).
+    by_rule: std::collections::BTreeMap<String, usize>,
+    /// The pose (0-based) at which the most candidates failed; `null` when none got to a pose.
+    worst_pose: Option<usize>,
+    /// How many candidates failed there.
+    worst_pose_candidates: usize,
+    /// What to try, the likeliest first: `bases_on_the_platform`, `wider_platform`,
+    /// `check_and_cover`, `mount_or_yaw`, `other_candidates`, `collisions`.
+    next: Vec<String>,
+}
+
+impl DiagnosisOut {
+    /// The JSON of `d`.
+    pub fn new(d: &basepos_planner::plan::Diagnosis) -> DiagnosisOut {
+        use basepos_planner::plan::NextStep;
+        let name = |r| {
+            serde_json::to_value(r)
+                .ok()
+                .and_then(|v| v.as_str().map(String::from))
+                .unwrap_or_default()
+        };
+        DiagnosisOut {
+            candidates: d.candidates,
+            outside_platform: d.outside_platform,
+            by_rule: basepos_planner::plan::diagnosis::RULES
+                .iter()
+                .map(|&r| (name(r), d.count(r)))
+                .collect(),
+            worst_pose: d.worst_pose.map(|w| w.0),
+            worst_pose_candidates: d.worst_pose.map_or(0, |w| w.1),
+            next: d
+                .next
+                .iter()
+                .map(|s| {
+                    match s {
+                        NextStep::BasesOnThePlatform => "bases_on_the_platform",
+                        NextStep::WiderPlatform => "wider_platform",
+                        NextStep::CheckAndCover => "check_and_cover",
+                        NextStep::MountOrYaw => "mount_or_yaw",
+                        NextStep::OtherCandidates => "other_candidates",
+                        NextStep::Collisions => "collisions",
+                    }
+                    .to_string()
+                })
+                .collect(),
+        }
+    }
 }
 
 /// The base `--refine` found between the candidates (method section 14).
@@ -440,6 +501,9 @@ impl PlanOut {
             axis_limits: axis_limits.map(String::from),
             timing_ms: PlanTiming::from(&p.timing),
             mesh_load_ms: None,
+            diagnosis: basepos_planner::plan::Diagnosis::of(&p.results)
+                .as_ref()
+                .map(DiagnosisOut::new),
             candidates: all.then(|| {
                 p.results
                     .iter()

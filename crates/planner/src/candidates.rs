@@ -129,7 +129,8 @@ pub enum YawRule {
     /// Each of these yaws, degrees (the default: 0 alone).
     Each(Vec<f64>),
     /// Each candidate's x axis toward the surface's centre, projected on the floor (rounded to
-    /// whole degrees, so that candidates share their flange targets).
+    /// whole degrees, so that candidates share their flange targets). On a rail, one yaw for
+    /// the whole rail ([`rail_facing_yaw_deg`]): a carriage moves its robot, it cannot turn it.
     Face,
 }
 
@@ -193,6 +194,22 @@ fn facing_yaw_deg(p: &Vector3<f64>, centre: &Vector3<f64>, mount_heading_rad: f6
     if wrapped == -180.0 { 180.0 } else { wrapped }
 }
 
+/// The one yaw of `face` on the rail from `from_mm` to `to_mm`: the facing yaw from the rail's
+/// point nearest to `centre` (every station of a rail shares its robot's yaw).
+pub fn rail_facing_yaw_deg(
+    from_mm: &Vector3<f64>,
+    to_mm: &Vector3<f64>,
+    centre: &Vector3<f64>,
+    mount_heading_rad: f64,
+) -> f64 {
+    let d = to_mm - from_mm;
+    let t = match d.norm_squared() {
+        l if l > 0.0 => ((centre - from_mm).dot(&d) / l).clamp(0.0, 1.0),
+        _ => 0.0,
+    };
+    facing_yaw_deg(&(from_mm + d * t), centre, mount_heading_rad)
+}
+
 /// Every candidate of `set` at every yaw of `rule`, the set's order outer and the yaws inner
 /// (a listed yaw overrides the rule). `centre` is the surface's centre, `mount_heading_rad`
 /// the heading of the mount's x axis on the floor. The caller bounds the count
@@ -209,12 +226,22 @@ pub fn candidates(
         YawRule::Each(yaws) => yaws.len().max(1),
         YawRule::Face => 1,
     };
+    let rail_face =
+        match (set, rule) {
+            (CandidateSet::Rail { from_mm, to_mm, .. }, YawRule::Face) => Some(
+                rail_facing_yaw_deg(from_mm, to_mm, centre, mount_heading_rad),
+            ),
+            _ => None,
+        };
     let mut out = Vec::with_capacity(places.len() * per);
     for (index, position_mm, listed) in places {
-        let yaws: Vec<f64> = match (listed, rule) {
-            (Some(y), _) => vec![y],
-            (None, YawRule::Each(yaws)) => yaws.clone(),
-            (None, YawRule::Face) => vec![facing_yaw_deg(&position_mm, centre, mount_heading_rad)],
+        let yaws: Vec<f64> = match (listed, rule, rail_face) {
+            (Some(y), ..) => vec![y],
+            (None, _, Some(y)) => vec![y],
+            (None, YawRule::Each(yaws), _) => yaws.clone(),
+            (None, YawRule::Face, None) => {
+                vec![facing_yaw_deg(&position_mm, centre, mount_heading_rad)]
+            }
         };
         for yaw_deg in yaws {
             out.push(Candidate {

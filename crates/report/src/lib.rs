@@ -22,7 +22,7 @@ use basepos_kinematics::{Model, Pose};
 use basepos_planner::candidates::CandidateSet;
 use basepos_planner::check::{SegmentCheck, Verdict};
 use basepos_planner::cover::Cover;
-use basepos_planner::plan::{Plan, Status};
+use basepos_planner::plan::{Plan, Refined, Status};
 use basepos_planner::{SurfacePoint, Track, gun_poses};
 use nalgebra::{Translation3, Vector3};
 use serde::Serialize;
@@ -56,6 +56,9 @@ pub enum Answer<'a> {
         plan: &'a Plan,
         /// How many ranked candidates the criteria view shows.
         top: usize,
+        /// The refined base (`plan --refine`): shown, plotted and drawn instead of the grid's
+        /// best, as the files written are its.
+        refined: Option<&'a Refined>,
     },
     /// `basepos check`: the verdict and the runs.
     Check(&'a SegmentCheck),
@@ -77,6 +80,16 @@ impl Answer<'_> {
     /// cover's stations; `n` poses in the segment.
     fn stations(&self, n: usize) -> Vec<StationView> {
         match self {
+            Answer::Plan {
+                refined: Some(r), ..
+            } => vec![StationView {
+                label: "refined".into(),
+                poses: (0..n).collect(),
+                base_mm: r.position_mm,
+                yaw_deg: r.yaw_deg,
+                track: Some(r.track.clone()),
+                xi_star: Some(r.xi_star),
+            }],
             Answer::Plan { plan, .. } => plan
                 .best()
                 .map(|b| StationView {
@@ -398,10 +411,11 @@ fn scene_of(r: &Report) -> Drawn {
                 d.bases.push(DrawnBase {
                     at: xyz(&s.base_mm),
                     kind: "best",
-                    label: "best".into(),
+                    label: s.label.clone(),
                     station: 0,
                 });
-                d.tracks.extend(drawn_track(r.model, "best base", s));
+                d.tracks
+                    .extend(drawn_track(r.model, &format!("{} base", s.label), s));
             }
             d.bases.push(DrawnBase {
                 at: xyz(&plan.naive.position_mm),
@@ -471,9 +485,13 @@ pub fn render(r: &Report) -> String {
         body.push_str("<p>No feasible track: nothing to plot.</p>\n");
     }
     body.push_str(&plot::joints(r.model, r.points.len(), &tracks));
-    if let Answer::Plan { plan, top } = &r.answer {
+    if let Answer::Plan { plan, top, refined } = &r.answer {
+        let speed = match refined {
+            Some(r) => r.speed.as_ref(),
+            None => plan.best().and_then(|b| b.feasible.speed.as_ref()),
+        };
         body.push_str(&plot::speed(
-            plan.best().and_then(|b| b.feasible.speed.as_ref()),
+            speed,
             plan.naive.speed.as_ref(),
             plan.naive.track.is_ok(),
         ));

@@ -10,7 +10,7 @@ use super::patches::cover_path;
 use super::route::route;
 use super::set_cover::cover_targets;
 use super::station::Station;
-use crate::candidates::CandidateSet;
+use crate::candidates::{CandidateSet, YawRule};
 use crate::path::SurfacePoint;
 use crate::plan::{PlanSettings, Prefilter, SearchSpace};
 use crate::track::Order;
@@ -54,8 +54,49 @@ pub struct CoverSettings {
     pub overlap_mm: f64,
 }
 
-/// Covers `points` with the fewest stations found (see the module).
+/// Covers `points` with the fewest stations found (see the module). On a rail every station
+/// shares one yaw (a carriage cannot turn its robot): with several yaws, the rail is covered at
+/// each and the cover with the fewest stations wins (then the fewest unpainted poses, then the
+/// least travel, then the first yaw); its lower bound is the smallest of theirs.
 pub fn cover(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    cover: &CoverSettings,
+    prefilter: Option<&dyn Prefilter>,
+) -> Cover {
+    let yaws = match (&settings.candidates, &settings.yaw) {
+        (CandidateSet::Rail { .. }, YawRule::Each(yaws)) if yaws.len() > 1 => yaws.clone(),
+        _ => return cover_at_yaws(model, points, settings, cover, prefilter),
+    };
+    let t0 = Instant::now();
+    let mut best: Option<Cover> = None;
+    let mut lower_bound = usize::MAX;
+    for yaw in yaws {
+        let one = PlanSettings {
+            yaw: YawRule::Each(vec![yaw]),
+            ..settings.clone()
+        };
+        let c = cover_at_yaws(model, points, &one, cover, prefilter);
+        lower_bound = lower_bound.min(c.lower_bound);
+        let key = |c: &Cover| (c.stations.len(), c.uncovered.len());
+        let better = best
+            .as_ref()
+            .is_none_or(|b| key(&c) < key(b) || (key(&c) == key(b) && c.travel_mm < b.travel_mm));
+        if better {
+            best = Some(c);
+        }
+    }
+    let best = best.expect("a rail's yaw rule has yaws");
+    Cover {
+        lower_bound,
+        timing_ms: t0.elapsed().as_secs_f64() * 1e3,
+        ..best
+    }
+}
+
+/// [`cover`] with every yaw of the settings' rule open to every station.
+fn cover_at_yaws(
     model: &Model,
     points: &[SurfacePoint],
     settings: &PlanSettings,

@@ -3,6 +3,7 @@
 //! ([`prune`]), each candidate's outcome ([`outcome`]), the ranking ([`ranking`]) and the plan
 //! that runs them in the method's order ([`search`]).
 
+pub mod diagnosis;
 pub mod outcome;
 pub mod prune;
 pub mod ranking;
@@ -10,6 +11,7 @@ pub mod refine;
 pub mod search;
 pub mod settings;
 
+pub use diagnosis::{Diagnosis, NextStep};
 pub use outcome::{CandidateResult, Counts, Feasible, Outcome, Status};
 pub use prune::{RejectionHint, prefilter_rejection};
 pub use ranking::{Normalisation, RankBy, Ranking};

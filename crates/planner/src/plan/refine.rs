@@ -13,12 +13,13 @@ use std::sync::{Arc, Mutex};
 
 use basepos_kinematics::Data;
 
-use super::search::Plan;
+use super::search::{Plan, speed_of};
 use super::settings::{PlanSettings, SearchSpace, Yawed};
 use crate::candidates::{CandidateSet, YawRule};
 use crate::criteria::Xi;
 use crate::gun::{GunPose, gun_poses};
 use crate::path::SurfacePoint;
+use crate::speed::SpeedProfile;
 use crate::track::Track;
 use crate::track::best_track;
 
@@ -51,6 +52,8 @@ pub struct Refined {
     pub from_yaw_deg: f64,
     /// Bases evaluated, over all starts.
     pub evaluations: usize,
+    /// Its gun speed (a path's; `None` for a target set).
+    pub speed: Option<SpeedProfile>,
 }
 
 /// The robot turned to each yaw the search has tried, with its targets.
@@ -164,10 +167,15 @@ pub fn refine(
                 from_index: s.candidate.index,
                 from_yaw_deg: s.candidate.yaw_deg,
                 evaluations: 0,
+                speed: None,
             });
         }
     }
-    best.map(|b| Refined { evaluations, ..b })
+    best.map(|b| Refined {
+        evaluations,
+        speed: speed_of(model, &space, settings, &b.track),
+        ..b
+    })
 }
 
 /// An angle in degrees wrapped into (-180, 180].
