@@ -123,8 +123,9 @@ fn bad_input_table() {
         &format!("\u{feff}{}", good.replace('\n', "\r\n")),
     );
     let out = basepos(&["plan", &crlf, "--no-map", "--grid", "2,4,2"]);
+    // An answer (exit 1: none of so small a grid is feasible), not an error.
     assert!(
-        out.status.success(),
+        out.status.code().is_some_and(|c| c <= 1),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );

@@ -179,7 +179,7 @@ fn stations_on_a_rail_follow_it() {
         xs.windows(2).all(|w| w[0] < w[1]),
         "ordered along the rail: {xs:?}"
     );
-    let v = json(&basepos(&[
+    let v = json_answer(&basepos(&[
         "plan", &side, rail, "--yaw", "90", "--map", &map, "--format", "json",
     ]));
     assert_eq!(v["counts"]["distinct"], 61);
@@ -309,7 +309,7 @@ fn listed_bases_and_bad_sets() {
     let bad = tmp("bad_bases.csv", "x,y,z\n1,2,3\n4,5\n");
     let o = basepos(&["plan", &wall, "--no-map", "--candidates", &bad]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("line 3: 2 values"));
-    // A rail's linear axes cannot turn the robot: a turned base needs the work object.
+    // A turned base on the track: the yaw is the robot's base frame on its carriage.
     let m = test_dir().join("turned.mod");
     let o = basepos(&[
         "plan",
@@ -322,8 +322,16 @@ fn listed_bases_and_bad_sets() {
         "--rapid-tool-load",
         "5",
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--rapid-base wobj"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let module = std::fs::read_to_string(&m).unwrap();
+    assert!(
+        module.contains("F1's x axis heading 180.000 deg about z; its base frame relative to the rail's carriage"),
+        "{module}"
+    );
+    assert!(
+        module.contains("is [[0.000,0.000,0.000],[0.0000000,0.0000000,0.0000000,1.0000000]]"),
+        "{module}"
+    );
     // In the work object, the turned base's frame: the user frame is its inverse.
     let o = basepos(&[
         "plan",

@@ -288,7 +288,7 @@ fn first_runs_at_once_build_the_map_once() {
         .into_iter()
         .map(|c| {
             let o = c.wait_with_output().unwrap();
-            assert!(o.status.success());
+            assert!(answered(&o));
             String::from_utf8_lossy(&o.stderr).into_owned()
         })
         .collect();

@@ -66,7 +66,7 @@ fn a_base_inside_a_closed_box_is_refused_by_its_pedestal() {
          v -2500 -700 2200\nv -1000 -700 2200\nv -1000 1200 2200\nv -2500 1200 2200\n\
          f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n",
     );
-    let v = json(&basepos(&[
+    let v = json_infeasible(&basepos(&[
         "plan",
         &repo("data/paths/scenario1_flat_1800.csv"),
         "--base",
@@ -208,4 +208,35 @@ fn a_cad_export_with_zero_area_triangles_loads() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--mesh-units m"));
+}
+
+/// A part mesh in metres read as millimetres (1,000 times too small) and a part that lies far
+/// from its path are said not to fit, naming the file and the numbers; the plan goes on. The
+/// bundled plate under its own path gives no warning.
+#[test]
+fn a_part_that_does_not_fit_its_path_is_warned_of() {
+    let path = repo("data/paths/scenario1_flat_1800.csv");
+    let run = |part: &str| {
+        let o = basepos(&["plan", &path, "--no-map", "--grid", "2,4,3", "--part", part]);
+        assert!(answered(&o), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let fits = run(&repo("data/parts/scenario1_plate.stl"));
+    assert!(!fits.contains("warning"), "{fits}");
+    let metres = tmp(
+        "plate_in_m.obj",
+        "v -0.9 -0.6 0\nv 0.9 -0.6 0\nv 0.9 0.6 0\nv -0.9 0.6 0\nf 1 2 3\nf 1 3 4\n",
+    );
+    let err = run(&metres);
+    assert!(
+        err.contains("warning: part plate_in_m.obj")
+            && err.contains("times smaller than the path")
+            && err.contains("--mesh-units m"),
+        "{err}"
+    );
+    let far = run(&repo("data/parts/booth_wall.stl"));
+    assert!(
+        far.contains("warning: part booth_wall.stl: its bounding box is 1200 mm from the path"),
+        "{far}"
+    );
 }

@@ -34,7 +34,7 @@ fn plan_scenario_one_json() {
 }
 
 #[test]
-fn plan_scenario_four_has_no_best_and_exits_zero() {
+fn plan_scenario_four_has_no_best_and_exits_one() {
     let map = small_map();
     let out = basepos(&[
         "plan",
@@ -46,9 +46,94 @@ fn plan_scenario_four_has_no_best_and_exits_zero() {
         "--map",
         &map,
     ]);
-    let v = json(&out);
+    let v = json_infeasible(&out);
     assert!(v["best"].is_null());
     assert_eq!(v["counts"]["feasible"], 0);
+    // Every candidate's first failure, counted by rule.
+    let d = &v["diagnosis"];
+    let by_rule: u64 = d["by_rule"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|n| n.as_u64().unwrap())
+        .sum();
+    assert_eq!(
+        by_rule + d["outside_platform"].as_u64().unwrap(),
+        d["candidates"].as_u64().unwrap()
+    );
+    assert_eq!(d["candidates"], v["counts"]["distinct"]);
+    assert!(d["worst_pose"].is_u64());
+    assert_eq!(d["next"][0], "check_and_cover", "{d}");
+}
+
+/// Why none is feasible, in the three cases a user meets first: a platform far from the part
+/// (none of the set on it), an arm too small for the segment (the IRB 5400 on scenario 4), and
+/// an arm whose joints do not fit (the IRB 6640 upright on scenario 1).
+#[test]
+fn nothing_feasible_says_why_and_what_to_try() {
+    let run = |args: &[&str]| {
+        let out = basepos(args);
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let map = small_map();
+    let far = run(&[
+        "plan",
+        &repo("data/paths/hood_1400x1150.csv"),
+        "--platform=8000,9000,8000,9000,0,600",
+        "--map",
+        &map,
+    ]);
+    assert!(
+        far.contains(
+            "why none: of the 4221 candidates of the cone grid, outside the platform 4221"
+        ),
+        "{far}"
+    );
+    assert!(far.contains("to try: every candidate of the cone grid lies outside the platform"));
+    let irb5400 = run(&[
+        "plan",
+        &repo("data/paths/scenario4_flat_3500.csv"),
+        "--robot",
+        &repo("data/robots/urdf/abb_irb5400_support/urdf/irb5400.urdf"),
+        "--robot-overlay",
+        &repo("data/robots/urdf/irb5400_overlay.toml"),
+        "--no-map",
+        "--grid",
+        "4,8,8",
+    ]);
+    assert!(
+        irb5400.contains("why none: of the 297 candidates"),
+        "{irb5400}"
+    );
+    assert!(irb5400.contains("the pose that stopped the most candidates: pose "));
+    assert!(irb5400.contains("to try: the segment may be too large for one base: `basepos check`"));
+    let irb6640 = run(&[
+        "plan",
+        &repo("data/paths/scenario1_flat_1800.csv"),
+        "--robot",
+        &repo("data/robots/urdf/abb_irb6640_support/urdf/irb6640_185_280.urdf"),
+        "--no-map",
+        "--grid",
+        "4,8,8",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&irb6640).unwrap();
+    let d = &v["diagnosis"];
+    assert!(
+        d["next"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|s| s == "mount_or_yaw"),
+        "{d}"
+    );
 }
 
 #[test]
@@ -169,7 +254,7 @@ fn nothing_feasible_has_no_weights_and_writes_no_track() {
         "--joints-out",
         joints.to_str().unwrap(),
     ]);
-    let v = json(&out);
+    let v = json_infeasible(&out);
     assert!(v["best"].is_null() && v["weights"].is_null());
     assert!(!joints.exists());
     assert!(String::from_utf8_lossy(&out.stderr).contains("nothing written"));
@@ -256,7 +341,7 @@ fn plan_scores_a_given_base() {
     assert!(raw["xi_star"].is_null() && close(&raw["xi"], &grid["best"]["xi"]));
     let text = basepos(&["plan", &f, &base]);
     assert!(String::from_utf8_lossy(&text.stdout).contains("give --grid"));
-    let far = json(&basepos(&[
+    let far = json_infeasible(&basepos(&[
         "plan", &f, "--base", "0,0,0", "--format", "json",
     ]));
     assert_eq!(far["feasible"], false);
@@ -296,14 +381,14 @@ fn plan_builds_and_caches_the_map_on_first_use() {
     };
     let first = run();
     assert!(
-        first.status.success(),
+        answered(&first),
         "{}",
         String::from_utf8_lossy(&first.stderr)
     );
     assert!(String::from_utf8_lossy(&first.stderr).contains("building it once"));
     assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
     let second = run();
-    assert!(second.status.success());
+    assert!(answered(&second));
     assert!(
         second.stderr.is_empty(),
         "{}",
@@ -371,4 +456,79 @@ fn the_text_explains_itself() {
         given.contains("--candidates SET to score this base against that set's feasible bases"),
         "{given}"
     );
+}
+
+/// `margins` in JSON, for the best base and a given one, recomputed from the track's own
+/// joints and the bundled robot's limits ([-104, 104], [-65, 150], [-70, 70], +-720, +-180,
+/// +-720 deg; the wrist singular at q5 = 0 and +-180).
+#[test]
+fn margins_are_the_tracks_own() {
+    let map = small_map();
+    let path = repo("data/paths/scenario1_flat_1800.csv");
+    let plate = repo("data/parts/scenario1_plate.stl");
+    let common = [
+        "--part",
+        plate.as_str(),
+        "--map",
+        map.as_str(),
+        "--format",
+        "json",
+    ];
+    let mut best = vec!["plan", path.as_str()];
+    best.extend_from_slice(&common);
+    let v = json(&basepos(&best));
+    let b = &v["best"];
+    let base = format!(
+        "{},{},{}",
+        b["position_mm"][0], b["position_mm"][1], b["position_mm"][2]
+    );
+    let mut given = vec!["plan", path.as_str(), "--base", base.as_str()];
+    given.extend_from_slice(&common);
+    let g = json(&basepos(&given));
+    let limits = [
+        (-104.0, 104.0),
+        (-65.0, 150.0),
+        (-70.0, 70.0),
+        (-720.0, 720.0),
+        (-180.0, 180.0),
+        (-720.0, 720.0),
+    ];
+    for answer in [b, &g] {
+        let m = &answer["margins"];
+        let rows: Vec<Vec<f64>> = answer["joints_deg"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| (0..6).map(|k| r[k].as_f64().unwrap()).collect())
+            .collect();
+        for (j, (lo, hi)) in limits.iter().enumerate() {
+            let want = rows
+                .iter()
+                .map(|q| (q[j] - lo).min(hi - q[j]))
+                .fold(f64::INFINITY, f64::min);
+            let got = m["joint_limit_deg"][j].as_f64().unwrap();
+            assert!(
+                (got - want).abs() < 1e-6,
+                "q{}: {got} against {want}",
+                j + 1
+            );
+        }
+        let wrist = rows
+            .iter()
+            .map(|q| q[4].abs().min(180.0 - q[4].abs()))
+            .fold(f64::INFINITY, f64::min);
+        assert!((m["wrist_deg"].as_f64().unwrap() - wrist).abs() < 1e-6);
+        assert!(wrist >= m["wrist_margin_deg"].as_f64().unwrap());
+        // Scenario 1 is one stroke: every step counts.
+        let step = rows
+            .windows(2)
+            .flat_map(|w| (0..6).map(move |k| (w[1][k] - w[0][k]).abs()))
+            .fold(0.0, f64::max);
+        assert!((m["max_step_deg"].as_f64().unwrap() - step).abs() < 1e-6);
+        assert!(step <= 30.0);
+        let c = m["clearance_mm"].as_f64().unwrap();
+        assert!(c >= 20.0, "{m}");
+        assert_eq!(m["clearance_at"]["object"], "part scenario1_plate.stl");
+        assert!(m["speed_shortfall_mm_s"].as_f64().unwrap() >= 0.0);
+    }
 }

@@ -65,8 +65,6 @@ fn plan_reports_gun_speed_and_writes_rapid() {
         "plan",
         f,
         "--no-map",
-        "--grid",
-        "4,8,6",
         "--format",
         "json",
         "--top",
@@ -82,6 +80,7 @@ fn plan_reports_gun_speed_and_writes_rapid() {
         .iter()
         .map(|r| r["speed"]["std_mm_s"].as_f64().unwrap())
         .collect();
+    assert!(stds.len() >= 5, "a ranking to order: {stds:?}");
     assert!(stds.windows(2).all(|w| w[0] <= w[1]), "{stds:?}");
     // The module against its golden file (BASEPOS_BLESS=1 writes it afresh).
     let text = std::fs::read_to_string(&module).unwrap();
@@ -175,4 +174,78 @@ fn the_tool_load_is_declared_never_guessed() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("not in (0, 1000] kg"));
+}
+
+/// The bundled hood with a hole across strokes 6-9 (their points 3-15 of 19 removed): each of
+/// those strokes jumps 1,089 mm.
+fn hood_with_a_hole() -> String {
+    let hood = std::fs::read_to_string(repo("data/paths/hood_1400x1150.csv")).unwrap();
+    let kept: Vec<&str> = hood
+        .lines()
+        .filter(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let (Some(x), Some(stroke)) = (
+                f[0].parse::<f64>().ok(),
+                f.get(9).and_then(|s| s.parse::<usize>().ok()),
+            ) else {
+                return true;
+            };
+            let k = ((x + 700.0) / (1400.0 / 18.0)).round() as usize;
+            !((6..=9).contains(&stroke) && (3..=15).contains(&k))
+        })
+        .collect();
+    tmp("hood_hole.csv", &(kept.join("\n") + "\n"))
+}
+
+/// A stroke that jumps across a hole is split there and said so; its RAPID module switches
+/// the gun off before the jump and moves across it without painting. `--max-gap` beyond the
+/// jump keeps the stroke whole.
+#[test]
+fn a_stroke_that_jumps_a_hole_is_split_with_the_gun_off_across_it() {
+    let hood = hood_with_a_hole();
+    let module = test_dir().join("hole.mod");
+    let o = basepos(&[
+        "plan",
+        &hood,
+        "--no-map",
+        "--grid",
+        "4,8,8",
+        "--rapid",
+        module.to_str().unwrap(),
+        "--rapid-tool-load",
+        "5",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    for (stroke, lines) in [(6, "120 and 121"), (9, "138 and 139")] {
+        let want = format!("stroke {stroke} jumps 1089 mm between lines {lines}");
+        assert!(err.contains(&want), "{want}: {err}");
+    }
+    assert!(err.contains("the gun off across the gap"), "{err}");
+    let rapid = std::fs::read_to_string(&module).unwrap();
+    // The first split stroke (file stroke 6) is planned strokes 6 and 7: poses 114-116 and
+    // 117-119. The gun goes off at 116; the joint move across the hole paints nothing.
+    let at = rapid
+        .find("! Stroke 6: poses 114 to 116")
+        .expect("stroke 6 split");
+    let tail = &rapid[at..];
+    let next = tail
+        .find("! Stroke 7: poses 117 to 119")
+        .expect("stroke 7 after it");
+    assert!(
+        tail[..next].contains("TriggL p0116, vPaint, gunOff"),
+        "{rapid}"
+    );
+    assert!(tail[next..].contains("MoveJ p0117"), "{rapid}");
+    let whole = basepos(&[
+        "plan",
+        &hood,
+        "--no-map",
+        "--grid",
+        "4,8,8",
+        "--max-gap",
+        "1200",
+    ]);
+    assert!(answered(&whole));
+    assert!(!String::from_utf8_lossy(&whole.stderr).contains("jumps"));
 }

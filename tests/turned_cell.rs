@@ -287,7 +287,7 @@ fn the_turned_robot_meets_the_wall_between_it_and_the_hood() {
         let [path, part, wall, _] = cell_files(&format!("wall-{deg}"), deg);
         let b = turn([0.0, 1800.0, 500.0], deg);
         let base = format!("{},{},{},{}", b[0], b[1], b[2], -90.0 + deg);
-        let v = json(&basepos(&[
+        let v = json_infeasible(&basepos(&[
             "plan",
             &path,
             "--base",

@@ -451,7 +451,7 @@ fn scenario1_counts(extra: &[&str]) -> serde_json::Value {
     let path = repo(SCENARIO1);
     let mut args = vec!["plan", &path, "--no-map", "--format", "json"];
     args.extend(extra);
-    json(&basepos(&args))["counts"].clone()
+    json_answer(&basepos(&args))["counts"].clone()
 }
 
 /// `basepos robot fk 0 0 0 0 0 0 --robot URDF EXTRA...`.

@@ -1,5 +1,6 @@
 MODULE BasePos
   ! Base position (robot frame origin F1 in the cell frame F0, mm): [-1699.70,-112.50,1173.01], x y z in the rail axes eax_a eax_b eax_c
+  ! The robot on its carriage: F1's x axis heading 0.000 deg about z; its base frame relative to the rail's carriage (the controller's system parameters, Motion: Robot, base frame) is [[0.000,0.000,0.000],[1.0000000,0.0000000,0.0000000,0.0000000]]
   ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes.
   ! Axis limits used to plan: stand-in: IRB 5400 speeds (ROS-Industrial abb_irb5400_support), accelerations assumed (full speed in 0.25 s)
   ! Tool load from --rapid-tool-load: 7.500 kg, centre of gravity [0.0,0.0,120.0] mm in the flange frame

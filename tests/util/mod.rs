@@ -70,6 +70,30 @@ pub fn small_map() -> String {
 pub fn json(out: &Output) -> serde_json::Value {
     assert!(
         out.status.success(),
+        "{}: {}{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr),
+        String::from_utf8_lossy(&out.stdout)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+/// Whether a run answered (feasible, exit 0, or infeasible, exit 1) rather than failed.
+pub fn answered(out: &Output) -> bool {
+    matches!(out.status.code(), Some(0 | 1))
+}
+
+/// The JSON answer of a run that answered, feasible or not (exit 0 or 1).
+pub fn json_answer(out: &Output) -> serde_json::Value {
+    assert!(answered(out), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+/// The JSON answer of a run that answered "infeasible" (exit 1).
+pub fn json_infeasible(out: &Output) -> serde_json::Value {
+    assert_eq!(
+        out.status.code(),
+        Some(1),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );

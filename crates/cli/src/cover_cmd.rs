@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Result, bail};
 use basepos_commands::answer::{CoverOptions, cover_answer};
 use basepos_outfile::escape::shell_word;
-use basepos_planner::cover::{Cover, Station};
+use basepos_planner::cover::{Cover, SearchedBases, Station};
 use basepos_planner::plan::{evaluate_base, strokes_of};
 use basepos_planner::{Order, Prefilter, SurfacePoint};
 use clap::{Args, ValueEnum};
@@ -188,12 +188,26 @@ fn cover_text(found: &Cover, files: &[Option<PathBuf>], poses: usize) -> String 
     if !found.uncovered.is_empty() {
         put!(
             t,
-            "  {} poses cannot be painted from any base: {:?}",
+            "  {} poses cannot be painted from {}: {}",
             found.uncovered.len(),
-            found.uncovered
+            searched_words(found),
+            basepos_commands::output::index_ranges(&found.uncovered)
         );
     }
     t
+}
+
+/// The bases a cover searched, as the text names them ("none of the rail's 71 positions").
+fn searched_words(found: &Cover) -> String {
+    let yaw = found.stations.first().map_or(String::new(), |s| {
+        format!(" at yaw {:.0} deg", s.base.yaw_deg)
+    });
+    match found.searched {
+        SearchedBases::ConeGrids => "any candidate of their patch's cone grid (--grid)".into(),
+        SearchedBases::Rail(n) => format!("any of the rail's {n} positions{yaw}"),
+        SearchedBases::Lattice(n) => format!("any of the box's {n} lattice bases"),
+        SearchedBases::Listed(n) => format!("any of the {n} listed bases"),
+    }
 }
 
 /// The columns of a patch file and how each point's row is written.

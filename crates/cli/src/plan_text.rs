@@ -6,7 +6,7 @@ use basepos_planner::plan::diagnosis::RULES;
 use basepos_planner::plan::{Assessed, CandidateResult, Diagnosis, NextStep, Plan};
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::track::Rule;
-use basepos_planner::{Failure, Reason};
+use basepos_planner::{Failure, Margins, Reason};
 use basepos_report::names;
 
 use crate::output::name_of;
@@ -80,10 +80,33 @@ pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
     s
 }
 
+/// The margins line: the closest approach to each joint's limits, the wrist's to a singular
+/// value, the largest step, and the gun speed's shortfall.
+pub fn margins_text(m: &Margins, speed: Option<&SpeedProfile>) -> String {
+    let limits: Vec<String> = m
+        .joint_limit_deg
+        .iter()
+        .enumerate()
+        .map(|(j, d)| format!("q{} {d:.1}", j + 1))
+        .collect();
+    let mut s = format!(
+        "margins deg: to the limits {}; wrist {:.1} (at least {:.0}); largest step {:.1}",
+        limits.join(" "),
+        m.wrist_deg,
+        m.wrist_margin_deg,
+        m.max_step_deg
+    );
+    if let Some(sp) = speed {
+        let short = (sp.programmed_mm_s - sp.min_mm_s).max(0.0);
+        s.push_str(&format!("; gun speed short by {short:.1} mm/s at most"));
+    }
+    s
+}
+
 /// What a rule is called in the diagnosis.
 fn rule_words(rule: Rule) -> &'static str {
     match rule {
-        Rule::Reach => "out of reach",
+        Rule::Reach => "no IK solution within the limits",
         Rule::Prefilter => "pruned by the map",
         Rule::JointLimit => "joint limits",
         Rule::WristMargin => "wrist margin",
@@ -235,6 +258,9 @@ fn best_text(p: &Plan, cell: Option<&Cell>, set: &str) -> String {
     );
     if let Some(sp) = &b.feasible.speed {
         put!(s, "{}", speed_text(sp));
+    }
+    if let Some(m) = &p.best_margins {
+        put!(s, "{}", margins_text(m, b.feasible.speed.as_ref()));
     }
     if let (Some(c), Some(cell)) = (&p.best_clearance, cell) {
         let n = names::contact(cell, &c.contact());
@@ -419,6 +445,21 @@ pub fn given_base_text(
             "no xi*: xi* compares a base with a feasible set; give --grid K,L,Q or --candidates SET to score this base against that set's feasible bases"
         ),
         _ => {}
+    }
+    if let Some(m) = &given.margins {
+        put!(s, "{}", margins_text(m, given.speed.as_ref()));
+    }
+    if let (Some(c), Some(cell)) = (&given.clearance, cell) {
+        let n = names::contact(cell, &c.contact());
+        put!(
+            s,
+            "clearance {:.1} mm (at least {:.0} asked): {} to {}, near pose {}",
+            c.distance_mm,
+            cell.clearance_mm(),
+            n.solid,
+            n.other,
+            c.pose
+        );
     }
     s
 }

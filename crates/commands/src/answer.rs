@@ -5,7 +5,7 @@
 use anyhow::{Result, bail};
 use basepos_planner::cover::{Cover, CoverSettings, cover};
 use basepos_planner::plan::{
-    Assessed, Plan, RankBy, Refined, SpeedSettings, evaluate_base, refine,
+    Assessed, Plan, RankBy, Refined, SearchSpace, SpeedSettings, evaluate_base, refine,
 };
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{Prefilter, Track, plan};
@@ -78,8 +78,8 @@ impl PlanOptions {
             || segment.yaw.is_some()
     }
 
-    /// `--base X,Y,Z[,YAW]`: a position in mm and a yaw in degrees (0 when not given).
-    pub fn base_and_yaw(&self) -> Result<Option<(Vector3<f64>, f64)>> {
+    /// `--base X,Y,Z[,YAW]`: a position in mm and, when given, a yaw in degrees.
+    pub fn base_and_yaw(&self) -> Result<Option<(Vector3<f64>, Option<f64>)>> {
         let Some(text) = &self.base else {
             return Ok(None);
         };
@@ -88,10 +88,10 @@ impl PlanOptions {
             if yaw.abs() > 360.0 {
                 bail!("--base {text}: yaw {yaw} deg is beyond +-360");
             }
-            return Ok(Some((Vector3::new(x, y, z), yaw)));
+            return Ok(Some((Vector3::new(x, y, z), Some(yaw))));
         }
         let [x, y, z] = numbers::<3>(text, "base")?;
-        Ok(Some((Vector3::new(x, y, z), 0.0)))
+        Ok(Some((Vector3::new(x, y, z), None)))
     }
 }
 
@@ -130,7 +130,7 @@ pub fn plan_answer(
     prefilter: Option<&dyn Prefilter>,
 ) -> Result<PlanAnswer> {
     let search = || plan(&seg.model, &seg.points, &seg.settings, prefilter);
-    let Some((base_mm, yaw_deg)) = o.base_and_yaw()? else {
+    let Some((base_mm, given_yaw)) = o.base_and_yaw()? else {
         let plan = search();
         let refined = o.refine.then(|| {
             let t = std::time::Instant::now();
@@ -138,6 +138,16 @@ pub fn plan_answer(
             (r, t.elapsed().as_secs_f64() * 1e3)
         });
         return Ok(PlanAnswer::Searched { plan, refined });
+    };
+    let yaw_deg = match given_yaw {
+        Some(y) => y,
+        None => yaw_of_given_base(seg, a.yaw.is_some(), base_mm).map_err(|e| {
+            anyhow::anyhow!(
+                "--base {} --yaw {}: {e}: give it as --base X,Y,Z,YAW",
+                o.base.as_deref().unwrap_or_default(),
+                a.yaw.as_deref().unwrap_or_default()
+            )
+        })?,
     };
     let grid = o.searches(a).then(search);
     let turned = seg.model.with_base_yaw(yaw_deg);
@@ -148,6 +158,27 @@ pub fn plan_answer(
         yaw_deg,
         grid,
     })
+}
+
+/// A yaw rule (`MIN,MAX,STEP`) that gives one given base several yaws (how many).
+#[derive(Debug, thiserror::Error)]
+#[error("the yaw rule gives a base {0} yaws, and a given base has one")]
+pub struct SeveralYaws(pub usize);
+
+/// The yaw (degrees) of a base given without one at `base_mm`: 0 without a yaw rule, else the
+/// one yaw the rule of `seg`'s settings gives it (`face` turns it toward the surface's centre).
+pub fn yaw_of_given_base(
+    seg: &Segment,
+    has_yaw_rule: bool,
+    base_mm: Vector3<f64>,
+) -> std::result::Result<f64, SeveralYaws> {
+    if !has_yaw_rule {
+        return Ok(0.0);
+    }
+    match SearchSpace::yaws_at(&seg.model, &seg.points, &seg.settings, base_mm)[..] {
+        [y] => Ok(y),
+        ref several => Err(SeveralYaws(several.len())),
+    }
 }
 
 impl PlanAnswer {

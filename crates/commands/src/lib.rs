@@ -7,6 +7,7 @@
 
 pub mod answer;
 pub mod candidates_arg;
+pub mod fit;
 pub mod map;
 pub mod options;
 pub mod output;

@@ -176,6 +176,11 @@ pub struct SegmentArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
+    /// A step between consecutive poses of one stroke longer than this (mm) splits the stroke
+    /// there, the gun off across the gap, said on standard error. Default: 4 times the path's
+    /// median step within a stroke (docs/path-format.md).
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub max_gap: Option<f64>,
     /// Merge near-duplicate targets of a target set: keep one of each group within this many
     /// mm (and 10 degrees of normal), said on standard error (docs/method.md section 11).
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]

@@ -8,7 +8,7 @@ use basepos_kinematics::pose::{quaternion_wxyz, ypr_of};
 use std::path::PathBuf;
 
 use basepos_planner::check::{Coverage, Cut, Run, SegmentCheck, Verdict};
-use basepos_planner::cover::Cover;
+use basepos_planner::cover::{Cover, SearchedBases};
 use basepos_planner::plan::{Assessed, CandidateResult, Counts, Plan, RankedBase, Status, Timing};
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::track::Rule;
@@ -139,6 +139,60 @@ pub struct Best {
     /// The robot solid and the object (`part NAME` or `obstacle NAME`) `clearance_mm` was
     /// measured between, and the pose nearest to where.
     clearance_at: Option<ClearanceAt>,
+    /// Its absolute margins (xi* only ranks bases against each other).
+    margins: Option<MarginsOut>,
+}
+
+/// A track's absolute margins: how close it comes to each rule's edge.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct MarginsOut {
+    /// Per joint q1..q6, the closest approach to either limit along the track, degrees.
+    pub joint_limit_deg: [f64; 6],
+    /// The smallest distance of q5 from a singular value (0 and +-180), degrees.
+    pub wrist_deg: f64,
+    /// The wrist margin `wrist_deg` must keep, degrees.
+    pub wrist_margin_deg: f64,
+    /// The largest change of any joint between consecutive poses of a stroke, degrees.
+    pub max_step_deg: f64,
+    /// The smallest clearance from any robot solid to any object along the track, mm
+    /// (`null` without meshes).
+    pub clearance_mm: Option<f64>,
+    /// Between what `clearance_mm` was measured.
+    pub clearance_at: Option<ClearanceAt>,
+    /// How far the slowest gun speed at speed falls below the programmed one, mm/s (`null`
+    /// without axis limits).
+    pub speed_shortfall_mm_s: Option<f64>,
+}
+
+impl MarginsOut {
+    /// The margins `m` with the track's clearance and gun speed.
+    pub fn new(
+        m: &basepos_planner::Margins,
+        clearance: Option<&basepos_collision::Clearance>,
+        speed: Option<&basepos_planner::speed::SpeedProfile>,
+        cell: Option<&Cell>,
+    ) -> MarginsOut {
+        MarginsOut {
+            joint_limit_deg: m.joint_limit_deg,
+            wrist_deg: m.wrist_deg,
+            wrist_margin_deg: m.wrist_margin_deg,
+            max_step_deg: m.max_step_deg,
+            clearance_mm: clearance.map(|c| c.distance_mm),
+            clearance_at: clearance.and_then(|c| clearance_at(c, cell)),
+            speed_shortfall_mm_s: speed.map(|s| (s.programmed_mm_s - s.min_mm_s).max(0.0)),
+        }
+    }
+}
+
+/// Where clearance `c` was measured, named by `cell`.
+fn clearance_at(c: &basepos_collision::Clearance, cell: Option<&Cell>) -> Option<ClearanceAt> {
+    let n = names::contact(cell?, &c.contact());
+    Some(ClearanceAt {
+        solid: n.solid,
+        object: n.other,
+        pose: c.pose,
+    })
 }
 
 /// Where the smallest clearance of the best track is.
@@ -445,6 +499,8 @@ pub struct RefinedOut {
     pub time_ms: f64,
     /// Its track, one row per pose, degrees.
     pub joints_deg: Vec<[f64; 6]>,
+    /// Its track's absolute margins (no clearance: it is measured for the grid's best).
+    pub margins: MarginsOut,
 }
 
 impl RefinedOut {
@@ -460,6 +516,7 @@ impl RefinedOut {
             evaluations: r.evaluations,
             time_ms,
             joints_deg: joints_deg(&r.track),
+            margins: MarginsOut::new(&r.margins, None, r.speed.as_ref(), None),
         }
     }
 }
@@ -479,20 +536,19 @@ impl PlanOut {
         axis_limits: Option<&str>,
         cell: Option<&Cell>,
     ) -> PlanOut {
-        let at = |c: &basepos_collision::Clearance| {
-            let n = names::contact(cell?, &c.contact());
-            Some(ClearanceAt {
-                solid: n.solid,
-                object: n.other,
-                pose: c.pose,
-            })
-        };
         PlanOut {
             best: p.best().map(|b| Best {
                 ranked: Ranked::of(&b),
                 joints_deg: joints_deg(&b.feasible.track),
                 clearance_mm: p.best_clearance.map(|c| c.distance_mm),
-                clearance_at: p.best_clearance.as_ref().and_then(at),
+                clearance_at: p
+                    .best_clearance
+                    .as_ref()
+                    .and_then(|c| clearance_at(c, cell)),
+                margins: p.best_margins.as_ref().map(|m| {
+                    let speed = b.feasible.speed.as_ref();
+                    MarginsOut::new(m, p.best_clearance.as_ref(), speed, cell)
+                }),
             }),
             weights: p.normalisation.as_ref().map(|n| n.weights.clone()),
             counts: CountsOut::from(&p.counts),
@@ -549,6 +605,8 @@ pub struct GivenBaseOut {
     pub joints_deg: Option<Vec<[f64; 6]>>,
     /// The gun's speed along its track.
     pub speed: Option<SpeedOut>,
+    /// Its track's absolute margins, when feasible.
+    pub margins: Option<MarginsOut>,
 }
 
 impl GivenBaseOut {
@@ -571,6 +629,10 @@ impl GivenBaseOut {
             weights: grid.and_then(|g| g.normalisation.as_ref().map(|n| n.weights.clone())),
             joints_deg: t.map(joints_deg),
             speed: base.speed.as_ref().map(SpeedOut::from),
+            margins: base
+                .margins
+                .as_ref()
+                .map(|m| MarginsOut::new(m, base.clearance.as_ref(), base.speed.as_ref(), cell)),
         }
     }
 }
@@ -868,8 +930,10 @@ pub struct CoverOut {
     lower_bound: usize,
     /// Whether `count` equals `lower_bound` (then it is minimal over the pool).
     minimal: bool,
-    /// Poses no station paints (0-based).
+    /// Poses no station paints (0-based): reachable from none of the bases `searched`.
     uncovered: Vec<usize>,
+    /// The candidate bases searched, which `uncovered` is said of.
+    searched: SearchedOut,
     /// Platform travel through the stations in order, mm.
     travel_mm: f64,
     /// Wall time, ms.
@@ -897,12 +961,54 @@ impl CoverOut {
             lower_bound: found.lower_bound,
             minimal: found.lower_bound == found.stations.len(),
             uncovered: found.uncovered.clone(),
+            searched: SearchedOut::from(found.searched),
             travel_mm: found.travel_mm,
             timing_ms: CoverTiming {
                 total: found.timing_ms,
             },
         }
     }
+}
+
+/// The candidate bases a cover searched.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct SearchedOut {
+    /// `cone_grids` (each patch's own cone grid), `rail`, `lattice` or `listed`.
+    set: &'static str,
+    /// How many bases the set held (`None` for the cone grids, one per patch).
+    bases: Option<usize>,
+}
+
+impl From<SearchedBases> for SearchedOut {
+    fn from(s: SearchedBases) -> SearchedOut {
+        let (set, bases) = match s {
+            SearchedBases::ConeGrids => ("cone_grids", None),
+            SearchedBases::Rail(n) => ("rail", Some(n)),
+            SearchedBases::Lattice(n) => ("lattice", Some(n)),
+            SearchedBases::Listed(n) => ("listed", Some(n)),
+        };
+        SearchedOut { set, bases }
+    }
+}
+
+/// Sorted pose indices as ranges: `0-147, 150, 152-160`.
+pub fn index_ranges(indices: &[usize]) -> String {
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for &i in indices {
+        match runs.last_mut() {
+            Some((_, end)) if *end + 1 == i => *end = i,
+            _ => runs.push((i, i)),
+        }
+    }
+    let run = |&(a, b): &(usize, usize)| {
+        if a == b {
+            a.to_string()
+        } else {
+            format!("{a}-{b}")
+        }
+    };
+    runs.iter().map(run).collect::<Vec<_>>().join(", ")
 }
 
 /// The JSON name of a unit enum's value (a status, a rule), for text output.
@@ -916,6 +1022,19 @@ pub fn name_of<T: Serialize>(value: &T) -> String {
 /// One JSON line of any of these types (for `say!`).
 pub fn to_json<T: Serialize>(value: &T) -> String {
     serde_json::to_string(value).expect("output types serialise")
+}
+
+#[cfg(test)]
+mod ranges_tests {
+    use super::index_ranges;
+
+    #[test]
+    fn runs_of_consecutive_poses_are_ranges() {
+        assert_eq!(index_ranges(&[]), "");
+        assert_eq!(index_ranges(&[4]), "4");
+        assert_eq!(index_ranges(&(0..148).collect::<Vec<_>>()), "0-147");
+        assert_eq!(index_ranges(&[0, 1, 2, 5, 7, 8]), "0-2, 5, 7-8");
+    }
 }
 
 #[cfg(test)]

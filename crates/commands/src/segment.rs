@@ -11,6 +11,7 @@ use basepos_kinematics::Model;
 use basepos_kinematics::pose::rotation_from_ypr;
 use basepos_planner::pcd::{looks_like_pcd, read_pcd};
 use basepos_planner::progress::ProgressHook;
+use basepos_planner::stroke_gaps::{GAP_FACTOR, Gap, MaxGap, split_at_gaps};
 use basepos_planner::{
     ConeGridSpec, Order, PathFile, PlanSettings, PlatformBox, Spray, SurfacePoint, TrackSettings,
     Units, read_path,
@@ -159,9 +160,11 @@ impl Segment {
         };
         let mut settings = self.settings.clone();
         settings.track.order = order;
+        let points = path_points(a, path, read.file.points, order, notes)?;
+        say_misfits(settings.cell.as_deref(), &points, path, notes);
         Ok(Segment {
             model: self.model.clone(),
-            points: merged_targets(a, path, read.file.points, order, notes)?,
+            points,
             settings,
             mesh_ms: None,
             csv_text: read.csv_text,
@@ -223,7 +226,8 @@ pub fn segment_of(
     } else {
         Order::Path
     };
-    let points = merged_targets(a, name, read.file.points, order, notes)?;
+    let points = path_points(a, name, read.file.points, order, notes)?;
+    say_misfits(cell.as_deref(), &points, name, notes);
     let settings = PlanSettings {
         standoff_mm: a.standoff,
         grid,
@@ -246,6 +250,80 @@ pub fn segment_of(
         mesh_ms,
         csv_text: read.csv_text,
     })
+}
+
+/// The warnings of meshes that do not fit the path (see [`crate::fit`]).
+fn say_misfits(cell: Option<&Cell>, points: &[SurfacePoint], path: &Path, notes: Notes) {
+    let Some(cell) = cell else { return };
+    let name = path.display().to_string();
+    for w in crate::fit::misfit_warnings(&cell.scene().objects, points, &name) {
+        notes(&w);
+    }
+}
+
+/// The poses of a path file as planned: a path's strokes split at their gaps (`--max-gap`), a
+/// target set's near-duplicates merged (`--target-spacing`).
+fn path_points(
+    a: &SegmentArgs,
+    path: &Path,
+    mut points: Vec<SurfacePoint>,
+    order: Order,
+    notes: Notes,
+) -> Result<Vec<SurfacePoint>> {
+    let max_gap = match a.max_gap {
+        None => MaxGap::Auto,
+        Some(mm) if mm.is_finite() && mm > 0.0 && mm <= ABSURD_MM => MaxGap::Mm(mm),
+        Some(mm) => bail!("--max-gap {mm}: must be a positive number of mm, at most {ABSURD_MM}"),
+    };
+    if order == Order::Targets && a.max_gap.is_some() {
+        bail!("--max-gap splits a path's strokes; a target set (--targets, a .pcd) has none");
+    }
+    if order == Order::Path {
+        let gaps = split_at_gaps(&mut points, max_gap);
+        say_gaps(path, &gaps, a.max_gap.is_some(), notes);
+    }
+    merged_targets(a, path, points, order, notes)
+}
+
+/// The most gaps named one by one; the rest are counted.
+const GAPS_NAMED: usize = 5;
+
+/// A warning for each stroke split at a gap (the first [`GAPS_NAMED`], then a count).
+fn say_gaps(path: &Path, gaps: &[Gap], given: bool, notes: Notes) {
+    for g in gaps.iter().take(GAPS_NAMED) {
+        let why = if given {
+            format!("beyond --max-gap {} mm", fmt_mm(g.max_gap_mm))
+        } else {
+            format!(
+                "over {GAP_FACTOR} times the path's median step of {} mm; --max-gap MM sets the limit",
+                fmt_mm(g.median_step_mm)
+            )
+        };
+        notes(&format!(
+            "warning: {}: stroke {} jumps {} mm between lines {} and {} ({why}): split there, the gun off across the gap",
+            path.display(),
+            g.stroke,
+            fmt_mm(g.jump_mm),
+            g.lines.0,
+            g.lines.1
+        ));
+    }
+    if gaps.len() > GAPS_NAMED {
+        notes(&format!(
+            "warning: {}: {} more strokes split at gaps",
+            path.display(),
+            gaps.len() - GAPS_NAMED
+        ));
+    }
+}
+
+/// A length in mm as a person reads it: whole mm, or one decimal below 10 mm.
+fn fmt_mm(mm: f64) -> String {
+    if mm.abs() < 10.0 {
+        format!("{mm:.1}")
+    } else {
+        format!("{mm:.0}")
+    }
 }
 
 /// `--target-spacing`: the targets kept after merging near-duplicates, said on standard error.

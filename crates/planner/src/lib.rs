@@ -14,17 +14,20 @@ pub mod cover;
 pub mod criteria;
 pub mod critic;
 pub mod gun;
+pub mod margins;
 pub mod path;
 pub mod pcd;
 pub mod plan;
 pub mod progress;
 pub mod speed;
+pub mod stroke_gaps;
 pub mod thin;
 pub mod track;
 
 pub use cone::{Candidate, ConeGrid, ConeGridSpec, PlatformBox};
 pub use criteria::{CRITERIA, Criterion, Xi};
 pub use gun::{Aims, FlangeTargets, GunPose, Spray, gun_poses};
+pub use margins::Margins;
 pub use path::{
     PathError, PathFile, SurfacePoint, Units, frame_from_normal, parse_path, parse_poses, read_path,
 };

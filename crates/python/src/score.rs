@@ -14,6 +14,12 @@ use pyo3::types::PyDict;
 
 use crate::arrays::rows;
 use crate::{Input, PlanCall, detached, options};
+use basepos_commands::answer::yaw_of_given_base;
+use basepos_commands::segment::Segment;
+
+/// The most bases one call scores: its answer and the tracks it computes stay well under a
+/// gigabyte (10^6 bases, about 100 bytes each in the answer).
+const MAX_BASES: usize = 1_000_000;
 
 /// One base's verdict: its criteria when feasible, else the failing pose and rule.
 enum Verdict {
@@ -29,7 +35,8 @@ fn verdict_of(failure: &FailureOut) -> Verdict {
 }
 
 /// Scores each base of `bases`, an (m, 3) array of positions in F0 (mm) or (m, 4) with a yaw
-/// in degrees, for the path `path`, with the options `plan` takes (but `base` and `refine`).
+/// in degrees, for the path `path`, with the options `plan` takes (but `base` and `refine`);
+/// `yaw=` turns (m, 3) bases by its rule (`"face"`, or one angle), as `plan --base X,Y,Z --yaw`.
 /// Returns a dict of arrays: `feasible` (m,) bool; `pose` (m,) int, the failing pose (0-based;
 /// -1 when feasible or when no pose is to blame); `reason` (m,) str, the rule it breaks ("" when
 /// feasible); `xi` (m, 3) float, the raw criteria (NaN when infeasible).
@@ -58,20 +65,24 @@ pub fn score_bases<'py>(
         );
         return Err(PyValueError::new_err(msg));
     }
+    let yaw_rule = call.segment.yaw.is_some();
+    if yaw_rule && bases.ncols() == 4 {
+        return Err(PyValueError::new_err(
+            "yaw: the bases carry their own yaws (column 4); give yaw= only with (m, 3) bases",
+        ));
+    }
+    if bases.nrows() > MAX_BASES {
+        let msg = format!(
+            "bases: {} rows; score_bases takes at most {MAX_BASES} at once (call it in chunks)",
+            bases.nrows()
+        );
+        return Err(PyValueError::new_err(msg));
+    }
     let verdicts = detached(py, |notes| {
         let mut seg = input.segment(&call.segment, notes)?;
         seg.settings.speed = call.plan.speed_settings(seg.settings.speed)?;
         let cell = seg.settings.cell.as_deref();
-        let given: Vec<(Vector3<f64>, f64)> = bases
-            .rows()
-            .into_iter()
-            .map(|b| {
-                (
-                    Vector3::new(b[0], b[1], b[2]),
-                    b.get(3).copied().unwrap_or(0.0),
-                )
-            })
-            .collect();
+        let given = given_bases(&seg, &bases, yaw_rule)?;
         let tracks = evaluate_bases(&seg.model, &seg.points, &seg.settings, &given);
         let verdict = |t: &Result<Track, Failure>| match t {
             Ok(t) => Verdict::Feasible(t.xi.values().to_vec()),
@@ -80,6 +91,26 @@ pub fn score_bases<'py>(
         Ok(tracks.iter().map(verdict).collect::<Vec<_>>())
     })?;
     answer(py, &verdicts)
+}
+
+/// The bases of the rows of `bases`, each with its yaw: column 4, else the one yaw the yaw
+/// rule gives it (with `yaw=`), else 0.
+fn given_bases(
+    seg: &Segment,
+    bases: &Array2<f64>,
+    yaw_rule: bool,
+) -> anyhow::Result<Vec<(Vector3<f64>, f64)>> {
+    let base = |(row, b): (usize, numpy::ndarray::ArrayView1<f64>)| {
+        let position = Vector3::new(b[0], b[1], b[2]);
+        let yaw = match b.get(3) {
+            Some(&yaw) => yaw,
+            None => yaw_of_given_base(seg, yaw_rule, position).map_err(|e| {
+                anyhow::anyhow!("bases: row {row}: yaw: {e}: give bases a column 4")
+            })?,
+        };
+        Ok((position, yaw))
+    };
+    bases.rows().into_iter().enumerate().map(base).collect()
 }
 
 /// The verdicts as the dict of arrays `score_bases` returns.

@@ -30,5 +30,5 @@ mod station;
 
 pub use patches::plane_coordinates;
 pub use route::route;
-pub use search::{Cover, CoverSettings, cover};
+pub use search::{Cover, CoverSettings, SearchedBases, cover};
 pub use station::{Station, clip};

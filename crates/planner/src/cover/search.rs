@@ -20,14 +20,42 @@ use crate::track::Order;
 pub struct Cover {
     /// Stations in visiting order.
     pub stations: Vec<Station>,
-    /// Poses no station paints (reachable from no candidate of their own grid).
+    /// Poses no station paints: reachable from none of [`Cover::searched`].
     pub uncovered: Vec<usize>,
+    /// The candidate bases searched, which `uncovered` is said of.
+    pub searched: SearchedBases,
     /// A lower bound on the number of stations (over the pool of candidate bases).
     pub lower_bound: usize,
     /// Platform travel through the stations in order, mm.
     pub travel_mm: f64,
     /// Wall time, milliseconds.
     pub timing_ms: f64,
+}
+
+/// The candidate bases a cover searched: a pose left uncovered is reachable from none of them
+/// (not from no base at all).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SearchedBases {
+    /// Each patch's own cone grid (`--grid`) about the surface normals.
+    ConeGrids,
+    /// The rail's positions, at each yaw of the rule (this many bases).
+    Rail(usize),
+    /// The lattice over the platform box (this many bases).
+    Lattice(usize),
+    /// The listed bases (this many).
+    Listed(usize),
+}
+
+impl SearchedBases {
+    /// The bases of `set` when the search space holds `count` of them.
+    fn of(set: &CandidateSet, count: usize) -> SearchedBases {
+        match set {
+            CandidateSet::Cone => SearchedBases::ConeGrids,
+            CandidateSet::Rail { .. } => SearchedBases::Rail(count),
+            CandidateSet::Lattice { .. } => SearchedBases::Lattice(count),
+            CandidateSet::Listed(_) => SearchedBases::Listed(count),
+        }
+    }
 }
 
 /// The order of `bases` along the rail from `from_mm` toward `to_mm`, and the travel.
@@ -105,6 +133,7 @@ fn cover_at_yaws(
 ) -> Cover {
     let t0 = Instant::now();
     let mut segment = SearchSpace::new(model, points, settings);
+    let searched = SearchedBases::of(&settings.candidates, segment.grid.candidates.len());
     let (stations, uncovered, pool) = match settings.track.order {
         Order::Path => cover_path(
             model,
@@ -128,6 +157,7 @@ fn cover_at_yaws(
     Cover {
         stations: ordered,
         uncovered,
+        searched,
         lower_bound,
         travel_mm,
         timing_ms: t0.elapsed().as_secs_f64() * 1e3,

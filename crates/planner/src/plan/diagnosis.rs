@@ -114,7 +114,7 @@ impl Diagnosis {
             (joints, NextStep::MountOrYaw),
             (collision, NextStep::Collisions),
         ];
-        weighted.sort_by(|a, b| b.0.cmp(&a.0));
+        weighted.sort_by_key(|w| std::cmp::Reverse(w.0));
         let mut next: Vec<NextStep> = weighted
             .iter()
             .filter(|(n, _)| *n > 0)

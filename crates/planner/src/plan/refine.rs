@@ -18,6 +18,7 @@ use super::settings::{PlanSettings, SearchSpace, Yawed};
 use crate::candidates::{CandidateSet, YawRule};
 use crate::criteria::Xi;
 use crate::gun::{GunPose, gun_poses};
+use crate::margins::Margins;
 use crate::path::SurfacePoint;
 use crate::speed::SpeedProfile;
 use crate::track::Track;
@@ -54,6 +55,8 @@ pub struct Refined {
     pub evaluations: usize,
     /// Its gun speed (a path's; `None` for a target set).
     pub speed: Option<SpeedProfile>,
+    /// Its track's absolute margins.
+    pub margins: Margins,
 }
 
 /// The robot turned to each yaw the search has tried, with its targets.
@@ -162,12 +165,13 @@ pub fn refine(
                 position_mm: end.p,
                 yaw_deg: end.yaw,
                 xi: track.xi.clone(),
-                track,
                 xi_star,
                 from_index: s.candidate.index,
                 from_yaw_deg: s.candidate.yaw_deg,
                 evaluations: 0,
                 speed: None,
+                margins: Margins::of(model, &track, &space.strokes),
+                track,
             });
         }
     }

@@ -14,6 +14,7 @@ use super::prune::prune;
 use super::ranking::{Normalisation, RankBy, Ranking, better_than};
 use super::settings::{PlanSettings, Prefilter, SearchSpace};
 use crate::cone::{Candidate, ConeGrid};
+use crate::margins::Margins;
 use crate::path::SurfacePoint;
 use crate::speed::{SpeedProfile, simulate};
 use crate::track::{Failure, Order, Track, best_track};
@@ -57,6 +58,11 @@ pub struct Assessed {
     pub speed: Option<SpeedProfile>,
     /// Its xi* against the feasible set, when it is feasible and there is one.
     pub score: Option<Score>,
+    /// Its track's absolute margins, when feasible.
+    pub margins: Option<Margins>,
+    /// The smallest clearance along its track, when feasible among meshes (a given base's;
+    /// not measured for the naive base).
+    pub clearance: Option<Clearance>,
 }
 
 /// Distance of the naive base from P'_c along n, mm.
@@ -81,6 +87,8 @@ pub struct Plan {
     pub naive: Assessed,
     /// The smallest clearance along the best track, with a cell of at least one object.
     pub best_clearance: Option<Clearance>,
+    /// The best track's absolute margins.
+    pub best_margins: Option<Margins>,
 }
 
 impl Plan {
@@ -247,6 +255,8 @@ pub(crate) fn assess(
         position_mm,
         speed: ok.and_then(|t| speed_of(model, space, settings, t)),
         score: ok.and_then(|t| against.and_then(|p| p.score(t))),
+        margins: ok.map(|t| Margins::of(model, t, &space.strokes)),
+        clearance: None,
         track,
     }
 }
@@ -298,7 +308,11 @@ pub fn plan(
         timing: Timing::default(),
         naive: assess(model, &space, settings, naive_mm, None),
         best_clearance,
+        best_margins: None,
     };
+    p.best_margins = p
+        .best()
+        .map(|b| Margins::of(model, &b.feasible.track, &space.strokes));
     p.naive.score = p.naive.track.as_ref().ok().and_then(|t| p.score(t));
     p.timing = Timing {
         setup: ms(t0, t_setup),
@@ -324,7 +338,15 @@ pub fn evaluate_base(
     against: Option<&Plan>,
 ) -> Assessed {
     let space = SearchSpace::new(model, points, &settings.for_one_base());
-    assess(model, &space, settings, *base_mm, against)
+    let mut given = assess(model, &space, settings, *base_mm, against);
+    given.clearance = match (&space.cell, &given.track) {
+        (Some(cell), Ok(t)) => {
+            let swept = settings.track.order == Order::Path;
+            cell.track_clearance(model, base_mm, &t.joints, swept)
+        }
+        _ => None,
+    };
+    given
 }
 
 /// Many given bases, each a position in F0 (mm) and a yaw (degrees), assessed as

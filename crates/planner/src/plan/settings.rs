@@ -207,6 +207,30 @@ impl SearchSpace {
         }
     }
 
+    /// The yaws that `settings`' yaw rule gives one base at `position_mm` (the rule as it
+    /// turns a listed base without a yaw of its own: `plan --base X,Y,Z --yaw ...`).
+    pub fn yaws_at(
+        model: &Model,
+        points: &[SurfacePoint],
+        settings: &PlanSettings,
+        position_mm: Vector3<f64>,
+    ) -> Vec<f64> {
+        let listed = crate::candidates::ListedBase {
+            position_mm,
+            yaw_deg: None,
+        };
+        let one = PlanSettings {
+            candidates: CandidateSet::Listed(vec![listed]),
+            yaw: settings.yaw.clone(),
+            ..settings.for_one_base()
+        };
+        let mut grid = ConeGrid::new(points, one.standoff_mm, one.grid);
+        let centre = points[grid.center_point].frame.translation.vector;
+        let x = model.mount() * Vector3::x();
+        grid.candidates = candidates(&one.candidates, &one.yaw, &grid, &centre, x.y.atan2(x.x));
+        grid.candidates.iter().map(|c| c.yaw_deg).collect()
+    }
+
     /// Gun poses, IK targets, strokes and candidates of `points`.
     pub fn new(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) -> SearchSpace {
         let guns = gun_poses(points, settings.standoff_mm);
