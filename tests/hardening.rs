@@ -297,12 +297,55 @@ fn first_runs_at_once_build_the_map_once() {
         .filter(|e| e.contains("building it once"))
         .count();
     assert_eq!(builders, 1, "{errs:?}");
-    let names: Vec<_> = std::fs::read_dir(&cache)
+    let mut names: Vec<String> = std::fs::read_dir(&cache)
         .unwrap()
         .flatten()
-        .map(|e| e.file_name())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(names.len(), 1, "no lock or temporary left: {names:?}");
+    names.sort();
+    assert_eq!(
+        names.len(),
+        2,
+        "the map and its lock, no temporary: {names:?}"
+    );
+    assert_eq!(format!("{}.lock", names[0]), names[1]);
+}
+
+/// The map cache is the tool's own file: a link planted at its place (to a file the user can
+/// write) is replaced by the map, never written through; a lock file left empty or holding a
+/// stranger's text does not make the next run wait.
+#[test]
+fn a_link_planted_in_the_map_cache_is_replaced_not_followed() {
+    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    let narrow = robot
+        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
+        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
+    let robot_file = tmp("narrow_planted.toml", &narrow);
+    let cache = test_dir().join("planted_cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    std::fs::create_dir_all(&cache).unwrap();
+    let env = [("BASEPOS_MAP_DIR", cache.to_str().unwrap())];
+    let where_ = basepos_with(&["map", "path", "--robot", &robot_file], &env);
+    let map = String::from_utf8_lossy(&where_.stdout).trim().to_string();
+    let victim = test_dir().join("victim_notes.txt");
+    std::fs::write(&victim, "the user's notes").unwrap();
+    std::os::unix::fs::symlink(&victim, &map).unwrap();
+    std::fs::write(format!("{map}.lock"), "").unwrap();
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let o = basepos_with(
+        &["plan", &scenario, "--robot", &robot_file, "--grid", "2,4,3"],
+        &env,
+    );
+    assert!(answered(&o), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read_to_string(&victim).unwrap(),
+        "the user's notes"
+    );
+    let meta = std::fs::symlink_metadata(&map).unwrap();
+    assert!(
+        meta.is_file() && meta.len() > 1000,
+        "the map replaced the link"
+    );
 }
 
 /// Row 8: a map build killed while it wrote left its hidden temporary forever; the next write

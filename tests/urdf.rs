@@ -559,3 +559,46 @@ fn the_irb6640s_balancing_cylinder_turns_with_axis_2_and_can_meet_the_booth_wall
     assert_eq!(solid(1), "link_cylinder", "{}", candidates[1]);
     assert_eq!(candidates[2]["status"], "feasible", "{}", candidates[2]);
 }
+
+/// A joint name with a line break and a TOML key in it (`joint_1&#10;ik = "numeric"`) stays in
+/// its comment: the imported robot file has no `ik` key, and reads back as the same robot.
+#[test]
+fn names_from_a_urdf_cannot_add_keys_to_the_robot_file() {
+    let text = std::fs::read_to_string(repo(IRB2400))
+        .unwrap()
+        .replace("\"joint_1\"", "\"joint_1&#10;ik = &quot;numeric&quot;\"");
+    let urdf = tmp("injected_irb2400.urdf", &text);
+    let out = test_dir().join("injected_irb2400.toml");
+    let o = basepos(&[
+        "robot",
+        "import",
+        &urdf,
+        "--no-robot-meshes",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let robot = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        robot.contains("#   q1 = joint_1\\nik = \"numeric\""),
+        "{robot}"
+    );
+    assert!(!robot.lines().any(|l| l.starts_with("ik")), "{robot}");
+    let fk = basepos(&[
+        "robot",
+        "fk",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "--robot",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        fk.status.success(),
+        "{}",
+        String::from_utf8_lossy(&fk.stderr)
+    );
+}

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use basepos_kinematics::{Model, Pose};
+use basepos_outfile::Links;
 use basepos_planner::Prefilter;
 use basepos_reachmap::{BuildSettings, ReachMap, build, write_map};
 
@@ -36,7 +37,7 @@ pub fn build_and_write(
     progress: BuildProgress,
 ) -> Result<ReachMap> {
     let data = build(model, settings, progress)?;
-    write_map(&data, out)?;
+    write_map(&data, out, Links::Follow)?;
     Ok(ReachMap::from_data(data))
 }
 
@@ -52,38 +53,40 @@ pub fn map_for(
         return Ok(ReachMap::open(p, model)?);
     }
     let path = default_map_path(model);
-    loop {
-        let e = match ReachMap::open(&path, model) {
-            Ok(m) => return Ok(m),
-            Err(e) => e,
-        };
-        prepare_cache(&path)?;
-        // Programs started at once build the map once: one builds under the lock, the others
-        // wait for it and then open what it wrote.
-        let lock = basepos_outfile::lock::lock_or_wait(&path, |pid| {
-            notes(&format!(
-                "note: another basepos (process {pid}) is building the map; waiting for it"
-            ))
-        })
-        .with_context(|| format!("{}: the map cache's lock", path.display()))?;
-        let basepos_outfile::lock::Locked::Held(lock) = lock else {
-            continue;
-        };
-        if let Ok(m) = ReachMap::open(&path, model) {
-            return Ok(m);
-        }
-        if path.exists() {
-            notes(&format!("note: {e}; rebuilding it"));
+    let e = match ReachMap::open(&path, model) {
+        Ok(m) => return Ok(m),
+        Err(e) => e,
+    };
+    prepare_cache(&path)?;
+    // Programs started at once build the map once: one builds under the lock, the others
+    // wait for it and then open what it wrote.
+    let lock = basepos_outfile::lock::lock_or_wait(&path, |pid| {
+        let who = if pid > 0 {
+            format!("process {pid}")
         } else {
-            notes(&format!(
-                "note: no reachability map for this robot yet; building it once at {}",
-                path.display()
-            ));
-        }
-        let map = build_and_write(model, &BuildSettings::default(), &path, progress);
-        drop(lock);
-        return map;
+            "a process".into()
+        };
+        notes(&format!(
+            "note: another basepos ({who}) holds the map cache's lock {}.lock, building the map; waiting for it",
+            path.display()
+        ))
+    })
+    .with_context(|| format!("{}: the map cache's lock", path.display()))?;
+    if let Ok(m) = ReachMap::open(&path, model) {
+        return Ok(m);
     }
+    if std::fs::symlink_metadata(&path).is_ok() {
+        notes(&format!("note: {e}; rebuilding it"));
+    } else {
+        notes(&format!(
+            "note: no reachability map for this robot yet; building it once at {}",
+            path.display()
+        ));
+    }
+    let map = build(model, &BuildSettings::default(), progress)?;
+    write_map(&map, &path, Links::Replace)?;
+    drop(lock);
+    Ok(ReachMap::from_data(map))
 }
 
 /// The cache folder made, and the map's place in it checked writable, before any build.
@@ -96,7 +99,7 @@ pub fn prepare_cache(path: &Path) -> Result<()> {
             .with_context(|| format!("{}", dir.display()))
             .context(hint)?;
     }
-    basepos_outfile::check_writable(path).context(hint)?;
+    basepos_outfile::check_writable_with(path, Links::Replace).context(hint)?;
     Ok(())
 }
 

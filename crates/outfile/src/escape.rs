@@ -10,6 +10,9 @@
 //!   plain words bare, others in single quotes, words with control characters in bash's
 //!   `$'...'` form; never a raw control character.
 //!
+//! - [`toml_string`]: a TOML basic string, quoted, with TOML's own escapes (`\"`, `\\`,
+//!   `\n`, `\uXXXX`): read back, it is the text given, and it can never end the string.
+//!
 //! HTML is escaped by the report's own writer (`basepos_report`), which also leaves no control
 //! character raw.
 
@@ -52,6 +55,27 @@ pub fn one_line(s: &str) -> Cow<'_, str> {
         }
     }
     Cow::Owned(out)
+}
+
+/// `s` as a TOML basic string, quotes included (TOML 1.0, section "String").
+pub fn toml_string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if is_unsafe(c) => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 /// Characters a shell word may hold without quotes.
@@ -98,6 +122,15 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_toml_string_cannot_end_itself_or_hold_a_raw_control_character() {
+        assert_eq!(toml_string("joint_1"), "\"joint_1\"");
+        assert_eq!(
+            toml_string("j1\nik = \"numeric\"\\\u{1b}"),
+            "\"j1\\nik = \\\"numeric\\\"\\\\\\u001B\""
+        );
+    }
 
     #[test]
     fn a_line_holds_no_line_break_or_escape_sequence() {

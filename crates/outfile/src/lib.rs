@@ -3,7 +3,9 @@
 //!
 //! - The bytes go to a temporary file beside the target, are synced, and replace the target by
 //!   a rename: an interrupted write leaves the old file or nothing, never half a file.
-//! - A symbolic link is followed to its target, which is written; the link stays.
+//! - A symbolic link is followed to its target, which is written; the link stays. A file the
+//!   tool owns (the map cache) is written with [`Links::Replace`]: a link at its place is
+//!   replaced by the file, never followed.
 //! - A directory, a device, a pipe or a socket is refused, and so is an existing file without
 //!   write permission (even for root, who could otherwise replace it).
 //! - An existing file keeps its mode; a new one gets the process's default.
@@ -153,11 +155,31 @@ fn final_target(path: &Path) -> Result<PathBuf, OutFileError> {
     })
 }
 
-/// Checks that `path` (typed by the user) may be written, and returns the file to replace and
-/// its mode to keep, if it exists.
-fn writable_target(path: &Path) -> Result<(PathBuf, Option<fs::Permissions>), OutFileError> {
-    let target = final_target(path)?;
-    match fs::metadata(&target) {
+/// What a write does with a symbolic link at the target's place.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Links {
+    /// Follow it and write its target (a path the user typed).
+    Follow,
+    /// Replace the link itself (a file the tool owns, such as the map cache).
+    Replace,
+}
+
+/// Checks that `path` may be written, and returns the file to replace and its mode to keep,
+/// if it exists.
+fn writable_target(
+    path: &Path,
+    links: Links,
+) -> Result<(PathBuf, Option<fs::Permissions>), OutFileError> {
+    let target = match links {
+        Links::Follow => final_target(path)?,
+        Links::Replace => path.to_path_buf(),
+    };
+    let meta = match links {
+        Links::Follow => fs::metadata(&target),
+        Links::Replace => fs::symlink_metadata(&target),
+    };
+    match meta {
+        Ok(m) if m.file_type().is_symlink() => Ok((target, None)),
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok((target, None)),
         Err(source) => Err(OutFileError::Io {
             path: path.to_path_buf(),
@@ -193,8 +215,11 @@ fn io_error(path: &Path) -> impl Fn(io::Error) -> OutFileError + '_ {
 
 /// The file to replace, its mode to keep if it exists, and a fresh temporary file's path
 /// beside it; the target's folder must exist.
-fn prepare(path: &Path) -> Result<(PathBuf, Option<fs::Permissions>, PathBuf), OutFileError> {
-    let (target, mode) = writable_target(path)?;
+fn prepare(
+    path: &Path,
+    links: Links,
+) -> Result<(PathBuf, Option<fs::Permissions>, PathBuf), OutFileError> {
+    let (target, mode) = writable_target(path, links)?;
     if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty())
         && !dir.is_dir()
     {
@@ -216,7 +241,12 @@ fn prepare(path: &Path) -> Result<(PathBuf, Option<fs::Permissions>, PathBuf), O
 /// [`write_atomically`]), found by creating and removing a temporary file beside it: the
 /// check to run before a long computation whose result goes there.
 pub fn check_writable(path: &Path) -> Result<(), OutFileError> {
-    let (_, _, probe) = prepare(path)?;
+    check_writable_with(path, Links::Follow)
+}
+
+/// [`check_writable`] with `links` as the write will treat them.
+pub fn check_writable_with(path: &Path, links: Links) -> Result<(), OutFileError> {
+    let (_, _, probe) = prepare(path, links)?;
     OpenOptions::new()
         .write(true)
         .create_new(true)
@@ -231,7 +261,16 @@ pub fn write_atomically(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), OutFileError> {
-    let (target, mode, tmp) = prepare(path)?;
+    write_atomically_with(path, Links::Follow, fill)
+}
+
+/// [`write_atomically`] with a link at `path` followed or replaced as `links` says.
+pub fn write_atomically_with(
+    path: &Path,
+    links: Links,
+    fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), OutFileError> {
+    let (target, mode, tmp) = prepare(path, links)?;
     register(&tmp);
     let result = (|| {
         let mut file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
@@ -284,6 +323,21 @@ mod tests {
         let _ = fs::remove_dir_all(&d);
         fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    #[test]
+    fn a_file_of_its_own_replaces_a_link_and_never_writes_through_it() {
+        let _s = serial();
+        let d = dir("own");
+        let victim = d.join("victim.txt");
+        fs::write(&victim, "the user's file").unwrap();
+        let own = d.join("cache.bin");
+        symlink(&victim, &own).unwrap();
+        check_writable_with(&own, Links::Replace).unwrap();
+        write_atomically_with(&own, Links::Replace, |w| w.write_all(b"map")).unwrap();
+        assert_eq!(fs::read_to_string(&victim).unwrap(), "the user's file");
+        assert!(fs::symlink_metadata(&own).unwrap().is_file());
+        assert_eq!(fs::read(&own).unwrap(), b"map");
     }
 
     #[test]

@@ -9,6 +9,7 @@
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
+use basepos_outfile::Links;
 use bytemuck::{Pod, Zeroable};
 use memmap2::Mmap;
 
@@ -226,8 +227,9 @@ fn check(
 }
 
 /// Writes `map` to `path` atomically, by the rules of `basepos_outfile` (temporary file, sync,
-/// rename; links followed; devices, directories and read-only files refused).
-pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
+/// rename; devices, directories and read-only files refused); a link there is followed (a
+/// file the user names) or replaced (the map cache, the tool's own file) as `links` says.
+pub fn write_map(map: &MapData, path: &Path, links: Links) -> Result<(), MapFileError> {
     let g = &map.grid;
     let layout = SphereLayout::new(g);
     let words = layout.words();
@@ -278,7 +280,7 @@ pub fn write_map(map: &MapData, path: &Path) -> Result<(), MapFileError> {
         header_checksum: 0,
     };
     h.header_checksum = u64::from(checksum(&bytemuck::bytes_of(&h)[..HEADER_BYTES - 8]));
-    basepos_outfile::write_atomically(path, |out| {
+    basepos_outfile::write_atomically_with(path, links, |out| {
         out.write_all(bytemuck::bytes_of(&h))?;
         out.write_all(&payload)
     })?;

@@ -261,7 +261,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("basepos-map-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("m.bpmap");
-        write_map(&data, &path).unwrap();
+        write_map(&data, &path, basepos_outfile::Links::Follow).unwrap();
         let map = ReachMap::open(&path, &model).unwrap();
         let mut rng = SplitMix64(5);
         let owned = ReachMap::from_data(data);

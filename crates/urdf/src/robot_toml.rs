@@ -6,6 +6,8 @@ use std::fmt::Write;
 use basepos_kinematics::SideJoint;
 use basepos_kinematics::pose::{Pose, ypr_of};
 
+use basepos_outfile::escape::{one_line, toml_string};
+
 use crate::dh::DhArm;
 use crate::link_solids::LinkCapsule;
 
@@ -94,9 +96,9 @@ fn transform(out: &mut String, section: &str, pose: &Pose) {
 pub fn write(arm: &DhArm, s: &Sections) -> String {
     let mut out = String::new();
     for line in &s.header {
-        let _ = writeln!(out, "# {line}");
+        let _ = writeln!(out, "# {}", one_line(line));
     }
-    let _ = writeln!(out, "\nname = {:?}\n", s.name);
+    let _ = writeln!(out, "\nname = {}\n", toml_string(&s.name));
     for (row, name) in arm
         .rows
         .iter()
@@ -121,7 +123,8 @@ pub fn write(arm: &DhArm, s: &Sections) -> String {
     let (singular, margin, source) = &s.wrist;
     let _ = writeln!(
         out,
-        "\n# {source}\n[wrist]\nsingular_q5_deg = {}\nmargin_deg = {}\n",
+        "\n# {}\n[wrist]\nsingular_q5_deg = {}\nmargin_deg = {}\n",
+        one_line(source),
         list(singular),
         num(*margin)
     );
@@ -130,9 +133,10 @@ pub fn write(arm: &DhArm, s: &Sections) -> String {
     if let Some((speed, accel, source)) = &s.axes {
         let _ = writeln!(
             out,
-            "[axes]\nspeed_deg_s = {}\naccel_deg_s2 = {}\nsource = {source:?}\n",
+            "[axes]\nspeed_deg_s = {}\naccel_deg_s2 = {}\nsource = {}\n",
             list(speed),
-            list(accel)
+            list(accel),
+            toml_string(source)
         );
     }
     solids(&mut out, s);
@@ -151,7 +155,7 @@ fn solids(out: &mut String, s: &Sections) {
     let pairs: Vec<String> = s
         .self_pairs
         .iter()
-        .map(|[a, b]| format!("[{a:?}, {b:?}]"))
+        .map(|[a, b]| format!("[{}, {}]", toml_string(a), toml_string(b)))
         .collect();
     let mut source =
         "bounding capsules of the URDF's <collision> geometry, fitted by basepos robot import"
@@ -165,15 +169,16 @@ fn solids(out: &mut String, s: &Sections) {
     let _ = writeln!(
         out,
         "# Self pairs: links neither in one frame nor in neighbouring ones that keep apart at q = 0.\n\
-         [collision]\nself_pairs = [{}]\nsource = {source:?}\n",
-        pairs.join(", ")
+         [collision]\nself_pairs = [{}]\nsource = {}\n",
+        pairs.join(", "),
+        toml_string(&source)
     );
     for c in &s.solids {
         let _ = writeln!(
             out,
-            "[[solid]]\nname = {:?}\nframe = {:?}\na_mm = {}\nb_mm = {}\nradius_mm = {}",
-            c.name,
-            c.frame,
+            "[[solid]]\nname = {}\nframe = {}\na_mm = {}\nb_mm = {}\nradius_mm = {}",
+            toml_string(&c.name),
+            toml_string(&c.frame),
             list(c.a_mm.coords.as_slice()),
             list(c.b_mm.coords.as_slice()),
             num(c.radius_mm.max(1e-3))
