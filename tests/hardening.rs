@@ -369,8 +369,10 @@ fn a_dead_writers_temporary_is_removed_by_the_next_build() {
 
 /// Rows 6, 7 and 11: `cover --out-dir` wrote five files before it met a read-only one, left
 /// the stale files of an earlier, larger cover, and found a regular file in the way only after
-/// the whole computation. Now every target is checked first, stale station files that cover
-/// wrote are removed (others never), and a file as the folder is refused before any work.
+/// the whole computation. Now the set is written whole or not at all, the files an earlier
+/// cover listed in its manifest and this one does not write are removed (others never, even
+/// one that starts as a station file does), and a file as the folder is refused before any
+/// work.
 #[test]
 fn cover_out_dir_is_all_or_nothing() {
     let map = small_map();
@@ -395,13 +397,22 @@ fn cover_out_dir_is_all_or_nothing() {
     assert_eq!(cover(&[]).status.code(), Some(1));
     let first = std::fs::read_dir(&dir).unwrap().count();
     assert!(first >= 6, "{first}");
-    // An earlier cover's extra station, and a file of someone else with such a name.
+    // An earlier, larger cover's extra station (in its manifest), and files of someone else
+    // with such names, one of them even starting as a station file does: only the listed one
+    // goes.
+    let manifest = dir.join("cover-files.txt");
+    let listed = std::fs::read_to_string(&manifest).unwrap();
+    assert!(listed.contains("station_01.csv\nstation_01.plan.json\n"), "{listed}");
+    std::fs::write(&manifest, listed + "station_07.csv\n").unwrap();
     std::fs::write(dir.join("station_07.csv"), "# Station 7 of 7, old\n").unwrap();
     std::fs::write(dir.join("station_08.csv"), "my notes\n").unwrap();
+    std::fs::write(dir.join("station_09.csv"), "# Station 9, my own\n").unwrap();
     let o = cover(&[]);
     assert_eq!(o.status.code(), Some(1));
     assert!(!dir.join("station_07.csv").exists());
     assert!(dir.join("station_08.csv").exists(), "not ours: kept");
+    assert!(dir.join("station_09.csv").exists(), "not listed: kept");
+    assert!(!std::fs::read_to_string(&manifest).unwrap().contains("station_07"));
     assert!(String::from_utf8_lossy(&o.stderr).contains("station_07.csv"));
     // A read-only station file: refused before anything is written.
     let module = dir.join("station_02.mod");

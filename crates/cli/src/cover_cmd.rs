@@ -312,40 +312,45 @@ fn prepare_out_dir(dir: &Path) -> Result<()> {
         .map_err(|e| anyhow::anyhow!("--out-dir {e}"))
 }
 
-/// Whether `file` (a `station_NN.*` name) holds what `cover` writes there: a station path, a
-/// station plan or a station module.
-fn written_by_cover(file: &Path) -> bool {
-    use std::io::Read;
-    let mut bytes = Vec::with_capacity(64);
-    let read = std::fs::File::open(file).and_then(|f| f.take(64).read_to_end(&mut bytes));
-    if read.is_err() {
-        return false;
-    }
-    let head = String::from_utf8_lossy(&bytes);
-    head.starts_with("# Station ")
-        || head.starts_with("{\"best\":")
-        || head.starts_with("MODULE Station")
-}
+/// The file in an `--out-dir` folder that lists the files `cover` wrote there (one name a
+/// line after its comment): the next cover removes those it does not write again, and never
+/// a file that is not listed.
+const MANIFEST: &str = "cover-files.txt";
 
-/// The station files of an earlier cover that this cover did not write (`written`): only
-/// names `station_NN.csv`, `.plan.json` and `.mod` whose contents `cover` wrote.
-fn stale_station_files(dir: &Path, written: &[(PathBuf, String)]) -> Vec<PathBuf> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
+/// The names the manifest in `dir` lists (none without one).
+fn listed_files(dir: &Path) -> Vec<String> {
+    let Ok(text) = std::fs::read_to_string(dir.join(MANIFEST)) else {
         return Vec::new();
     };
-    let mut stale: Vec<PathBuf> = entries
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| {
-            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
-            let number = name
-                .strip_prefix("station_")
-                .and_then(|r| r.split_once('.'))
-                .filter(|(_, ext)| matches!(*ext, "csv" | "plan.json" | "mod"))
-                .and_then(|(n, _)| n.parse::<usize>().ok());
-            let ours = written.iter().any(|(f, _)| f.file_name() == p.file_name());
-            number.is_some() && !ours && written_by_cover(p)
-        })
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .filter(|l| !l.contains('/') && *l != MANIFEST && !l.starts_with('.'))
+        .map(String::from)
+        .collect()
+}
+
+/// The manifest of the files `written` in a folder.
+fn manifest(written: &[(PathBuf, String)]) -> String {
+    let mut text = String::from(
+        "# The files basepos cover wrote in this folder; the next cover removes those it does not write again.\n",
+    );
+    for (f, _) in written {
+        if let Some(name) = f.file_name() {
+            text.push_str(&basepos_outfile::escape::one_line(&name.to_string_lossy()));
+            text.push('\n');
+        }
+    }
+    text
+}
+
+/// The files of an earlier cover in `dir` (by its manifest) that this cover does not write.
+fn stale_station_files(dir: &Path, written: &[(PathBuf, String)]) -> Vec<PathBuf> {
+    let mut stale: Vec<PathBuf> = listed_files(dir)
+        .into_iter()
+        .map(|name| dir.join(name))
+        .filter(|p| !written.iter().any(|(f, _)| f.file_name() == p.file_name()))
+        .filter(|p| std::fs::symlink_metadata(p).is_ok_and(|m| m.is_file()))
         .collect();
     stale.sort();
     stale
@@ -439,9 +444,10 @@ fn station_files(
     (out, paths)
 }
 
-/// Writes every station's files, all or nothing: each target is checked before the first is
-/// written, and a failure part-way removes the new files this run made. Then removes the
-/// stale station files of an earlier cover (saying so). Returns the path files.
+/// Writes every station's files and the folder's manifest, all or nothing
+/// ([`basepos_outfile::write_set`]: a reader sees the old set or the new one). Then removes
+/// the files an earlier cover wrote there (by its manifest) and this one did not (saying so).
+/// Returns the path files.
 fn write_stations(
     dir: &Path,
     a: &CoverArgs,
@@ -449,23 +455,15 @@ fn write_stations(
     stations: &[Station],
 ) -> Result<Vec<PathBuf>> {
     let (files, paths) = station_files(dir, a, seg, stations);
-    for (file, _) in &files {
-        basepos_outfile::check_writable(file).map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
-    }
-    let mut made = Vec::new();
-    for (file, text) in &files {
-        let existed = file.exists();
-        if let Err(e) = basepos_outfile::write_bytes(file, text.as_bytes()) {
-            for m in &made {
-                let _ = std::fs::remove_file(m);
-            }
-            bail!("--out-dir {e}; the station files this run made are removed");
-        }
-        if !existed {
-            made.push(file.clone());
-        }
-    }
-    for stale in stale_station_files(dir, &files) {
+    let stale = stale_station_files(dir, &files);
+    let mut set: Vec<(PathBuf, Vec<u8>)> = files
+        .iter()
+        .map(|(f, text)| (f.clone(), text.clone().into_bytes()))
+        .collect();
+    set.push((dir.join(MANIFEST), manifest(&files).into_bytes()));
+    basepos_outfile::write_set(&set)
+        .map_err(|e| anyhow::anyhow!("--out-dir {e}; no station file was changed"))?;
+    for stale in stale {
         if std::fs::remove_file(&stale).is_ok() {
             note!(
                 "note: removed {}, left by an earlier cover",

@@ -25,32 +25,46 @@ pub mod escape;
 use std::fs::{self, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, MutexGuard};
 
-/// Temporary files being written now (and lock files held), for [`remove_pending`].
+/// Temporary files being written now, for [`remove_pending`].
 static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// Registers `path` as in progress.
-pub(crate) fn register(path: &Path) {
-    if let Ok(mut p) = PENDING.lock() {
-        p.push(path.to_path_buf());
+/// Set by [`remove_pending`]: the program is ending, and no new temporary may be made.
+static CLOSING: AtomicBool = AtomicBool::new(false);
+
+/// The pending list, even if a thread panicked while holding it.
+fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
+    PENDING.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Creates the temporary file `path` (it must not exist) and registers it, in one step under
+/// the pending list's lock: an interrupt either removes it or finds it not yet made, and once
+/// the program is ending, none is made.
+fn create_registered(path: &Path) -> io::Result<fs::File> {
+    let mut p = pending();
+    if CLOSING.load(Ordering::SeqCst) {
+        return Err(io::Error::new(io::ErrorKind::Interrupted, "interrupted"));
     }
+    let file = OpenOptions::new().write(true).create_new(true).open(path)?;
+    p.push(path.to_path_buf());
+    Ok(file)
 }
 
 /// Forgets `path` (written or removed).
-pub(crate) fn unregister(path: &Path) {
-    if let Ok(mut p) = PENDING.lock() {
-        p.retain(|q| q != path);
-    }
+fn unregister(path: &Path) {
+    pending().retain(|q| q != path);
 }
 
-/// Removes every temporary file being written and every lock held, for a program that is
-/// being interrupted: what it leaves is then the old files or nothing.
+/// Removes every temporary file being written, for a program that is being interrupted:
+/// what it leaves is then the old files or nothing. A set of files being put in place
+/// ([`write_set`]) is finished first.
 pub fn remove_pending() {
-    if let Ok(mut p) = PENDING.lock() {
-        for path in p.drain(..) {
-            let _ = fs::remove_file(path);
-        }
+    let mut p = pending();
+    CLOSING.store(true, Ordering::SeqCst);
+    for path in p.drain(..) {
+        let _ = fs::remove_file(path);
     }
 }
 
@@ -122,13 +136,14 @@ pub enum OutFileError {
         /// The path as given.
         path: PathBuf,
     },
-    /// The system refused (no such folder, no permission, disk full, ...).
-    #[error("{path}")]
+    /// The system refused (no such folder, no permission, disk full, ...); the message names
+    /// the system's reason after the path.
+    #[error("{path}: {cause}")]
     Io {
         /// The path as given.
         path: PathBuf,
         /// The system's error.
-        source: io::Error,
+        cause: io::Error,
     },
 }
 
@@ -138,9 +153,9 @@ fn final_target(path: &Path) -> Result<PathBuf, OutFileError> {
     for _ in 0..40 {
         match fs::symlink_metadata(&target) {
             Ok(m) if m.file_type().is_symlink() => {
-                let link = fs::read_link(&target).map_err(|source| OutFileError::Io {
+                let link = fs::read_link(&target).map_err(|cause| OutFileError::Io {
                     path: path.to_path_buf(),
-                    source,
+                    cause,
                 })?;
                 target = match target.parent() {
                     Some(dir) if link.is_relative() => dir.join(link),
@@ -181,9 +196,9 @@ fn writable_target(
     match meta {
         Ok(m) if m.file_type().is_symlink() => Ok((target, None)),
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok((target, None)),
-        Err(source) => Err(OutFileError::Io {
+        Err(cause) => Err(OutFileError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         }),
         Ok(m) => {
             let not = |what| OutFileError::NotAFile {
@@ -207,9 +222,9 @@ fn writable_target(
 }
 
 fn io_error(path: &Path) -> impl Fn(io::Error) -> OutFileError + '_ {
-    move |source| OutFileError::Io {
+    move |cause| OutFileError::Io {
         path: path.to_path_buf(),
-        source,
+        cause,
     }
 }
 
@@ -271,24 +286,68 @@ pub fn write_atomically_with(
     fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), OutFileError> {
     let (target, mode, tmp) = prepare(path, links)?;
-    register(&tmp);
-    let result = (|| {
-        let mut file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-        {
-            let mut out = io::BufWriter::new(&mut file);
-            fill(&mut out)?;
-            out.flush()?;
-        }
-        if let Some(mode) = mode {
-            file.set_permissions(mode)?;
-        }
-        file.sync_all()?;
-        fs::rename(&tmp, &target)
-    })();
+    let result = fill_temporary(&tmp, mode, fill).and_then(|()| fs::rename(&tmp, &target));
     unregister(&tmp);
     if let Err(e) = result {
         let _ = fs::remove_file(&tmp);
         return Err(io_error(path)(e));
+    }
+    Ok(())
+}
+
+/// Makes the temporary `tmp`, fills it, gives it `mode` and syncs it.
+fn fill_temporary(
+    tmp: &Path,
+    mode: Option<fs::Permissions>,
+    fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
+    let mut file = create_registered(tmp)?;
+    {
+        let mut out = io::BufWriter::new(&mut file);
+        fill(&mut out)?;
+        out.flush()?;
+    }
+    if let Some(mode) = mode {
+        file.set_permissions(mode)?;
+    }
+    file.sync_all()
+}
+
+/// Writes several files all or nothing: every target is checked, then every file's bytes go
+/// to its temporary and are synced; only when all are written do they replace their targets,
+/// one rename each, which an interrupt waits for. A failure before that (a full disk) leaves
+/// every target as it was, and names the file and the system's reason.
+pub fn write_set(files: &[(PathBuf, Vec<u8>)]) -> Result<(), OutFileError> {
+    let mut prepared = Vec::with_capacity(files.len());
+    for (path, _) in files {
+        prepared.push(prepare(path, Links::Follow)?);
+    }
+    let mut made: Vec<&Path> = Vec::new();
+    let undo = |made: &[&Path]| {
+        for tmp in made {
+            let _ = fs::remove_file(tmp);
+            unregister(tmp);
+        }
+    };
+    for ((path, bytes), (_, mode, tmp)) in files.iter().zip(&prepared) {
+        let written = fill_temporary(tmp, mode.clone(), |out| out.write_all(bytes));
+        if fs::symlink_metadata(tmp).is_ok() {
+            made.push(tmp);
+        }
+        if let Err(e) = written {
+            undo(&made);
+            return Err(io_error(path)(e));
+        }
+    }
+    let mut p = pending();
+    for ((path, _), (target, _, tmp)) in files.iter().zip(&prepared) {
+        if let Err(e) = fs::rename(tmp, target) {
+            drop(p);
+            undo(&made);
+            return Err(io_error(path)(e));
+        }
+        p.retain(|q| q != tmp);
+        made.retain(|m| m != tmp);
     }
     Ok(())
 }
@@ -323,6 +382,46 @@ mod tests {
         let _ = fs::remove_dir_all(&d);
         fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    #[test]
+    fn a_set_is_written_whole_or_not_at_all() {
+        let _s = serial();
+        let d = dir("set");
+        let (a, b) = (d.join("station_01.csv"), d.join("station_02.csv"));
+        fs::write(&a, "old 1").unwrap();
+        fs::write(&b, "old 2").unwrap();
+        // The third target is a folder: refused when checked, before anything is written.
+        let c = d.join("station_03.csv");
+        fs::create_dir(&c).unwrap();
+        let set = |third: &Path| {
+            vec![
+                (a.clone(), b"new 1".to_vec()),
+                (b.clone(), b"new 2".to_vec()),
+                (third.to_path_buf(), b"new 3".to_vec()),
+            ]
+        };
+        assert!(write_set(&set(&c)).is_err());
+        assert_eq!(fs::read(&a).unwrap(), b"old 1");
+        assert_eq!(fs::read(&b).unwrap(), b"old 2");
+        // A temporary that cannot be made part-way (its name taken by a folder) undoes the
+        // temporaries made before it.
+        let ok = d.join("station_04.csv");
+        fs::create_dir(d.join(format!(".station_04.csv.{}.tmp", std::process::id()))).unwrap();
+        let e = write_set(&set(&ok)).unwrap_err().to_string();
+        assert!(e.contains("station_04.csv"), "{e}");
+        assert_eq!(fs::read(&a).unwrap(), b"old 1");
+        let names: Vec<String> = fs::read_dir(&d)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp") && !n.starts_with(".station_04"))
+            .collect();
+        assert!(names.is_empty(), "{names:?}");
+        fs::remove_dir(d.join(format!(".station_04.csv.{}.tmp", std::process::id()))).unwrap();
+        write_set(&set(&ok)).unwrap();
+        assert_eq!(fs::read(&a).unwrap(), b"new 1");
+        assert_eq!(fs::read(&ok).unwrap(), b"new 3");
     }
 
     #[test]
@@ -426,10 +525,17 @@ mod tests {
         let _serial = serial();
         let d = dir("pending");
         let tmp = d.join(".x.csv.1.tmp");
-        fs::write(&tmp, "partial").unwrap();
-        register(&tmp);
+        create_registered(&tmp)
+            .unwrap()
+            .write_all(b"partial")
+            .unwrap();
         remove_pending();
         assert!(!tmp.exists());
+        // Once interrupted, no temporary is made any more (it would be left behind).
+        let late = write_bytes(&d.join("late.csv"), b"x").unwrap_err().to_string();
+        assert!(late.contains("interrupted"), "{late}");
+        assert!(fs::read_dir(&d).unwrap().next().is_none());
+        CLOSING.store(false, Ordering::SeqCst);
         let dead = d.join(".x.csv.4294967295.tmp");
         fs::write(&dead, "partial").unwrap();
         write_bytes(&d.join("x.csv"), b"whole").unwrap();
