@@ -402,7 +402,10 @@ fn cover_out_dir_is_all_or_nothing() {
     // goes.
     let manifest = dir.join("cover-files.txt");
     let listed = std::fs::read_to_string(&manifest).unwrap();
-    assert!(listed.contains("station_01.csv\nstation_01.plan.json\n"), "{listed}");
+    assert!(
+        listed.contains("station_01.csv\nstation_01.plan.json\n"),
+        "{listed}"
+    );
     std::fs::write(&manifest, listed + "station_07.csv\n").unwrap();
     std::fs::write(dir.join("station_07.csv"), "# Station 7 of 7, old\n").unwrap();
     std::fs::write(dir.join("station_08.csv"), "my notes\n").unwrap();
@@ -412,7 +415,11 @@ fn cover_out_dir_is_all_or_nothing() {
     assert!(!dir.join("station_07.csv").exists());
     assert!(dir.join("station_08.csv").exists(), "not ours: kept");
     assert!(dir.join("station_09.csv").exists(), "not listed: kept");
-    assert!(!std::fs::read_to_string(&manifest).unwrap().contains("station_07"));
+    assert!(
+        !std::fs::read_to_string(&manifest)
+            .unwrap()
+            .contains("station_07")
+    );
     assert!(String::from_utf8_lossy(&o.stderr).contains("station_07.csv"));
     // A read-only station file: refused before anything is written.
     let module = dir.join("station_02.mod");

@@ -386,7 +386,12 @@ fn plan_builds_and_caches_the_map_on_first_use() {
         String::from_utf8_lossy(&first.stderr)
     );
     assert!(String::from_utf8_lossy(&first.stderr).contains("building it once"));
-    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
+    let maps = std::fs::read_dir(&cache)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".bpmap"))
+        .count();
+    assert_eq!(maps, 1, "one map, beside its lock");
     let second = run();
     assert!(answered(&second));
     assert!(

@@ -1,5 +1,6 @@
 //! The path reader must reject bad text with an error, never panic, in every column form
-//! (angles, quaternions, normals with or without an axis, strokes) and both units.
+//! (angles, quaternions, normals with or without an axis, strokes) and both units; what it
+//! accepts splits at its stroke gaps into consecutive strokes, each gap one more.
 #![no_main]
 use basepos_planner::{
     ConeGrid, ConeGridSpec, PlanSettings, Spray, TrackSettings, Units, gun_poses, read_path,
@@ -30,5 +31,13 @@ fuzz_target!(|data: &[u8]| {
         let segment = basepos_planner::plan::SearchSpace::new(&model, points, &settings);
         assert_eq!(segment.strokes.iter().map(|s| s.len()).sum::<usize>(), points.len());
         assert_eq!(segment.strokes.len(), file.strokes());
+        let mut split = file.points.clone();
+        let gaps = basepos_planner::stroke_gaps::split_at_gaps(
+            &mut split,
+            basepos_planner::stroke_gaps::MaxGap::Auto,
+        );
+        let strokes = split.last().map_or(0, |p| p.stroke + 1);
+        assert_eq!(strokes, file.strokes() + gaps.len());
+        assert!(split.windows(2).all(|w| w[1].stroke == w[0].stroke || w[1].stroke == w[0].stroke + 1));
     }
 });

@@ -9,10 +9,10 @@ macro_rules! say {
     };
 }
 
-/// `eprintln!` of a note or error for the terminal, control characters escaped.
+/// A note or error line for the terminal on standard error, control characters escaped.
 macro_rules! note {
     ($($arg:tt)*) => {
-        eprintln!("{}", basepos_outfile::escape::one_line(&format!($($arg)*)))
+        $crate::tell(&format!("{}\n", basepos_outfile::escape::one_line(&format!($($arg)*))))
     };
 }
 
@@ -159,6 +159,13 @@ fn main() -> ExitCode {
     }
 }
 
+/// Writes to standard error. A standard error that cannot be written (a full device, a
+/// closed pipe) loses the message, and the exit status still tells the outcome.
+pub fn tell(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stderr().lock().write_all(text.as_bytes());
+}
+
 /// Writes to standard output. A closed pipe (as in `basepos map query ... | head`) ends the
 /// program quietly with success, as a reader that stopped reading expects.
 pub fn emit(text: &str) {
@@ -169,7 +176,7 @@ pub fn emit(text: &str) {
             std::process::exit(i32::from(EXIT_OK));
         }
         note!("error: standard output: {e}");
-        std::process::exit(i32::from(EXIT_INTERNAL));
+        std::process::exit(i32::from(EXIT_INPUT));
     }
 }
 

@@ -110,7 +110,7 @@ fn summary(a: &PlanArgs, text: &str) {
     let dash = Path::new("-");
     let files = [&a.joints_out, &a.rapid, &a.segment.report];
     if files.iter().any(|f| f.as_deref() == Some(dash)) {
-        eprint!("{text}");
+        crate::tell(text);
     } else {
         crate::emit(text);
     }

@@ -108,19 +108,111 @@ pub enum RapidBase {
     Wobj,
 }
 
-/// A RAPID identifier: a letter, then letters, digits or `_`, at most 32 characters.
+/// RAPID's reserved words (ABB, Technical reference manual RAPID kernel, "Reserved words"):
+/// no identifier may be one, in any case.
+const RESERVED_WORDS: [&str; 58] = [
+    "ALIAS",
+    "AND",
+    "BACKWARD",
+    "CASE",
+    "CONNECT",
+    "CONST",
+    "DEFAULT",
+    "DIV",
+    "DO",
+    "ELSE",
+    "ELSEIF",
+    "ENDFOR",
+    "ENDFUNC",
+    "ENDIF",
+    "ENDMODULE",
+    "ENDPROC",
+    "ENDRECORD",
+    "ENDTEST",
+    "ENDTRAP",
+    "ENDWHILE",
+    "ERROR",
+    "EXIT",
+    "FALSE",
+    "FOR",
+    "FROM",
+    "FUNC",
+    "GOTO",
+    "IF",
+    "INOUT",
+    "LOCAL",
+    "MOD",
+    "MODULE",
+    "NOSTEPIN",
+    "NOT",
+    "NOVIEW",
+    "OR",
+    "PERS",
+    "PROC",
+    "RAISE",
+    "READONLY",
+    "RECORD",
+    "RETRY",
+    "RETURN",
+    "STEP",
+    "SYSMODULE",
+    "TEST",
+    "THEN",
+    "TO",
+    "TRAP",
+    "TRUE",
+    "TRYNEXT",
+    "UNDO",
+    "VAR",
+    "VIEWONLY",
+    "WHILE",
+    "WITH",
+    "XOR",
+    "ERRNO",
+];
+
+/// The names a module declares itself (a gun signal of one of these names would clash).
+const MODULE_NAMES: [&str; 9] = [
+    "main",
+    "gunOn",
+    "gunOnStart",
+    "gunOff",
+    "tGun",
+    "wCell",
+    "vPaint",
+    "jStart",
+    "BasePos",
+];
+
+/// A RAPID identifier: a letter, then letters, digits or `_`, at most 32 characters; not a
+/// reserved word nor a name the module declares (RAPID names are case-insensitive), nor a
+/// target's name (`pNNNN`, `pRunInNN`, `pRunOutNN`).
 fn identifier(text: &str) -> Result<String, String> {
     let ok = text.len() <= 32
         && text.starts_with(|c: char| c.is_ascii_alphabetic())
         && text.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    if ok {
-        Ok(text.to_string())
-    } else {
-        Err(format!(
+    if !ok {
+        return Err(format!(
             "`{}` is not a RAPID identifier (a letter, then letters, digits or _, at most 32)",
             one_line(text)
-        ))
+        ));
     }
+    let same = |w: &&str| w.eq_ignore_ascii_case(text);
+    if RESERVED_WORDS.iter().any(same) {
+        return Err(format!("`{text}` is a RAPID reserved word"));
+    }
+    let lower = text.to_ascii_lowercase();
+    let target = ["prunin", "prunout", "p", "station"].iter().any(|p| {
+        lower
+            .strip_prefix(p)
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    });
+    if MODULE_NAMES.iter().any(same) || target {
+        return Err(format!(
+            "`{text}` is a name the module declares itself (its targets, tool, triggers or routines)"
+        ));
+    }
+    Ok(text.to_string())
 }
 
 /// What a module is written from.
@@ -460,6 +552,21 @@ impl Program<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_gun_signal_is_no_reserved_word_nor_a_name_of_the_module() {
+        for good in ["doGunOn", "do_Gun2", "Station", "p12a", "stationGun"] {
+            assert_eq!(identifier(good).as_deref(), Ok(good));
+        }
+        for reserved in ["ENDMODULE", "var", "AND", "If", "TRUE"] {
+            let e = identifier(reserved).unwrap_err();
+            assert!(e.contains("reserved word"), "{e}");
+        }
+        for own in ["gunOn", "TGUN", "main", "p0012", "pRunIn03", "Station01"] {
+            let e = identifier(own).unwrap_err();
+            assert!(e.contains("the module declares itself"), "{own}: {e}");
+        }
+    }
 
     #[test]
     fn numbers_have_no_negative_zero() {

@@ -20,5 +20,5 @@ pub use cell::{
     Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM, clearance_tolerance_mm,
 };
 pub use hull::{ConvexHull, NoHull};
-pub use mesh::{Mesh, MeshError, MeshFormat, MeshUnits, read_mesh};
+pub use mesh::{MAX_MESH_FILE_BYTES, Mesh, MeshError, MeshFormat, MeshUnits, read_mesh};
 pub use scene::{Object, Role, Scene, WorldCapsule};

@@ -83,6 +83,9 @@ impl MeshFormat {
 
 /// Most triangles a mesh may have (about 2 GB of BVH and vertices).
 pub const MAX_TRIANGLES: usize = 5_000_000;
+
+/// Largest mesh file read, bytes (a binary STL of the most triangles is 250 MB).
+pub const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
 /// Largest extent of a mesh, mm: a painting cell is at most a few tens of metres.
 pub const MAX_EXTENT_MM: f64 = 100_000.0;
 /// Smallest extent of a mesh, mm: anything smaller is a unit mistake.

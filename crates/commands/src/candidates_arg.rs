@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use basepos_outfile::escape::one_line;
 use basepos_planner::PlatformBox;
 use basepos_planner::candidates::{CandidateSet, MAX_SET_CANDIDATES, YawRule, read_bases};
@@ -48,14 +48,8 @@ pub fn candidate_set(text: &str, platform: Option<&PlatformBox>) -> Result<Candi
             one_line(text)
         );
     }
-    let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
-    if size > MAX_BASES_FILE_BYTES {
-        bail!(
-            "--candidates {}: {size} bytes; at most {MAX_BASES_FILE_BYTES}",
-            path.display()
-        );
-    }
-    let bytes = std::fs::read(path).with_context(|| format!("--candidates {}", path.display()))?;
+    let bytes = basepos_outfile::input::read_bounded(path, MAX_BASES_FILE_BYTES, "file of bases")
+        .map_err(|e| anyhow::anyhow!("--candidates {e}"))?;
     let text = String::from_utf8(bytes)
         .map_err(|e| anyhow::anyhow!("--candidates {}: not UTF-8 text ({e})", path.display()))?;
     let rows =

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use basepos_kinematics::Model;
+use basepos_outfile::input::read_text_bounded;
 pub use basepos_urdf::FK_CHECKS;
 use basepos_urdf::link_solids::{MeshSearch, SolidShape};
 use basepos_urdf::overlay::Overlay;
@@ -72,6 +73,13 @@ impl RobotSource {
     }
 }
 
+/// Largest robot file or overlay read, bytes (the bundled robot file with its hulls is under
+/// 100 KB).
+pub const MAX_ROBOT_FILE_BYTES: u64 = 16 << 20;
+
+/// Largest URDF read, bytes (a URDF of 100,000 joints is about 25 MB).
+pub const MAX_URDF_BYTES: u64 = 64 << 20;
+
 /// Whether `path` names a URDF (by its extension) rather than a TOML robot file.
 pub fn is_urdf(path: &Path) -> bool {
     path.extension()
@@ -82,10 +90,10 @@ pub fn is_urdf(path: &Path) -> bool {
 /// Imports the URDF at `source.robot` with its overlay and flange link.
 pub fn import_urdf(source: &RobotSource) -> Result<Imported> {
     let path = source.robot.as_deref().context("no URDF given")?;
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    let text = read_text_bounded(path, MAX_URDF_BYTES, "URDF")?;
     let overlay = match &source.robot_overlay {
         Some(o) => {
-            let t = std::fs::read_to_string(o).with_context(|| format!("{}", o.display()))?;
+            let t = read_text_bounded(o, MAX_ROBOT_FILE_BYTES, "robot overlay")?;
             Overlay::from_toml(&t).with_context(|| format!("{}", o.display()))?
         }
         None => Overlay::default(),
@@ -126,7 +134,7 @@ pub fn load_robot(source: &RobotSource) -> Result<Model> {
             p.display()
         );
     }
-    let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
+    let text = read_text_bounded(p, MAX_ROBOT_FILE_BYTES, "robot file")?;
     // `file:line: problem` when the line is known, `file: problem` otherwise.
     Model::from_toml(&text).map_err(|e| match e.line() {
         Some(_) => anyhow::anyhow!("{}:{e}", p.display()),

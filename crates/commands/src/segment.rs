@@ -6,9 +6,12 @@ use std::path::Path;
 use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
-use basepos_collision::{Cell, MeshFormat, MeshUnits, Object, Role, Scene, read_mesh};
+use basepos_collision::{
+    Cell, MAX_MESH_FILE_BYTES, MeshFormat, MeshUnits, Object, Role, Scene, read_mesh,
+};
 use basepos_kinematics::Model;
 use basepos_kinematics::pose::rotation_from_ypr;
+use basepos_outfile::input::read_bounded;
 use basepos_planner::pcd::{looks_like_pcd, read_pcd};
 use basepos_planner::progress::ProgressHook;
 use basepos_planner::stroke_gaps::{GAP_FACTOR, Gap, MaxGap, split_at_gaps};
@@ -41,9 +44,6 @@ pub const MAX_CANDIDATES: usize = 2_000_000;
 
 /// Memory per candidate while a plan runs, bytes (its result and a share of the search).
 pub const CANDIDATE_BYTES: usize = 256;
-
-/// Largest mesh file read, bytes (a binary STL of the most triangles is 250 MB).
-const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
 
 /// Largest standoff, cone radius or platform coordinate taken, mm (1 km).
 const ABSURD_MM: f64 = 1e6;
@@ -375,9 +375,7 @@ fn load_cell(a: &SegmentArgs, model: &Model, notes: Notes) -> Result<Option<Arc<
     let mut scene = Scene::default();
     let files = a.part.iter().map(|f| (f, Role::Part));
     for (file, role) in files.chain(a.obstacle.iter().map(|f| (f, Role::Obstacle))) {
-        scene.objects.push(
-            load_object(file, role, units, notes).with_context(|| file.display().to_string())?,
-        );
+        scene.objects.push(load_object(file, role, units, notes)?);
     }
     let robot = a
         .robot
@@ -396,15 +394,14 @@ fn load_object(file: &Path, role: Role, units: MeshUnits, notes: Notes) -> Resul
         .extension()
         .and_then(|e| e.to_str())
         .and_then(MeshFormat::from_extension)
-        .ok_or_else(|| anyhow::anyhow!("unknown mesh format: name it .stl or .obj"))?;
-    let size = std::fs::metadata(file)?.len();
-    if size > MAX_MESH_FILE_BYTES {
-        bail!(
-            "{size} bytes is more than a mesh file may hold ({MAX_MESH_FILE_BYTES}; docs/limits.md)"
-        );
-    }
-    let bytes = std::fs::read(file)?;
-    let mesh = read_mesh(&bytes, format, units)?;
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: unknown mesh format: name it .stl or .obj",
+                file.display()
+            )
+        })?;
+    let bytes = read_bounded(file, MAX_MESH_FILE_BYTES, "mesh file")?;
+    let mesh = read_mesh(&bytes, format, units).with_context(|| file.display().to_string())?;
     if let Some((first, _)) = mesh.slivers.first() {
         notes(&format!(
             "note: {}: {} of {} triangles have zero area and are left out (first: triangle {first})",
@@ -417,7 +414,7 @@ fn load_object(file: &Path, role: Role, units: MeshUnits, notes: Notes) -> Resul
         || file.display().to_string(),
         |n| n.to_string_lossy().into(),
     );
-    Ok(Object::new(name, role, mesh)?)
+    Object::new(name, role, mesh).with_context(|| file.display().to_string())
 }
 
 /// A segment file as read: its points and, for a CSV path, its text (the station files of
@@ -435,17 +432,8 @@ pub struct SegmentFile {
 /// Reads a path file: a PCD point cloud (by its `.pcd` name or its first line) or a CSV path,
 /// in the asked unit or the format's default.
 pub fn read_segment_file(path: &Path, units: Option<UnitsArg>) -> Result<SegmentFile> {
-    let size = std::fs::metadata(path)
-        .with_context(|| path.display().to_string())?
-        .len();
     let limit = basepos_planner::path::MAX_PATH_FILE_BYTES;
-    if size > limit {
-        bail!(
-            "{}: {size} bytes is more than a path file may hold ({limit}; docs/limits.md)",
-            path.display()
-        );
-    }
-    let bytes = std::fs::read(path).with_context(|| path.display().to_string())?;
+    let bytes = read_bounded(path, limit, "path file")?;
     let named_pcd = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("pcd"));

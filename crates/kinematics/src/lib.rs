@@ -30,6 +30,6 @@ pub use model::{
     matrix_from_rows, wrap_angle,
 };
 pub use pose::Pose;
-pub use robot_file::{IRB5500_TOML, RobotFileError};
+pub use robot_file::{IRB5500_TOML, MAX_HULL_POINTS, RobotFileError};
 pub use side::{MAX_SIDE_JOINTS, MOTION_ROWS, SideJoint};
 pub use solids::{ArmFrames, FRAME_NAMES, Solid, Solids};

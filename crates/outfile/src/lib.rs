@@ -21,6 +21,7 @@
 pub mod lock;
 
 pub mod escape;
+pub mod input;
 
 use std::fs::{self, OpenOptions};
 use std::io::{self, Write};
@@ -532,7 +533,9 @@ mod tests {
         remove_pending();
         assert!(!tmp.exists());
         // Once interrupted, no temporary is made any more (it would be left behind).
-        let late = write_bytes(&d.join("late.csv"), b"x").unwrap_err().to_string();
+        let late = write_bytes(&d.join("late.csv"), b"x")
+            .unwrap_err()
+            .to_string();
         assert!(late.contains("interrupted"), "{late}");
         assert!(fs::read_dir(&d).unwrap().next().is_none());
         CLOSING.store(false, Ordering::SeqCst);

@@ -46,23 +46,35 @@ pub struct AxisLine {
     pub direction: Unit<Vector3<f64>>,
 }
 
+/// The links no joint leads away from.
 fn leaves(tree: &Tree) -> Vec<usize> {
-    (0..tree.links.len())
-        .filter(|&l| tree.joints.iter().all(|j| j.parent != l))
-        .collect()
+    let mut has_child = vec![false; tree.links.len()];
+    for j in &tree.joints {
+        has_child[j.parent] = true;
+    }
+    (0..tree.links.len()).filter(|&l| !has_child[l]).collect()
+}
+
+/// For each link, (moving joints, joints) on its path from the root: one pass down the tree.
+fn depths(tree: &Tree) -> Vec<(usize, usize)> {
+    let mut depth = vec![(0, 0); tree.links.len()];
+    for l in tree.from_root() {
+        if let Some(j) = tree.parent_joint[l] {
+            let joint = &tree.joints[j];
+            let (moving, all) = depth[joint.parent];
+            depth[l] = (moving + usize::from(joint.kind.moves()), all + 1);
+        }
+    }
+    depth
 }
 
 /// The flange link when none is named: the leaf with the most moving joints above it (then
 /// the most joints); two different such leaves are an error that asks for `--flange-link`.
 fn default_flange(tree: &Tree) -> Result<usize, ImportError> {
+    let depth = depths(tree);
     let mut best: Vec<(usize, (usize, usize))> = Vec::new();
     for leaf in leaves(tree) {
-        let path = tree.path_to(leaf)?;
-        let moving = path
-            .iter()
-            .filter(|&&j| tree.joints[j].kind.moves())
-            .count();
-        let key = (moving, path.len());
+        let key = depth[leaf];
         match best.first().map(|b| b.1) {
             Some(k) if k > key => {}
             Some(k) if k == key => best.push((leaf, key)),
@@ -195,7 +207,15 @@ fn axes_of(
         .filter(|&j| tree.joints[j].mimic.is_none())
         .collect();
     let axes: [usize; 6] = independent.as_slice().try_into().map_err(|_| {
-        let names: Vec<&str> = independent.iter().map(|&j| tree.joints[j].name.as_str()).collect();
+        // The first dozen named: a URDF of thousands of joints gets a message of one line.
+        let mut names: Vec<String> = independent
+            .iter()
+            .take(12)
+            .map(|&j| tree.joints[j].name.clone())
+            .collect();
+        if independent.len() > names.len() {
+            names.push(format!("and {} more", independent.len() - names.len()));
+        }
         let hint = if independent.len() == 7 {
             ": if one of them is geared to another (a coupled wrist's 5b), declare it in a \
              --robot-overlay file, e.g. [mimic] joint5b = { joint = \"joint5\", multiplier = -1 }"

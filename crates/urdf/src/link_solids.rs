@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use basepos_collision::{ConvexHull, MeshFormat, MeshUnits, read_mesh};
 use basepos_kinematics::pose::{Pose, rotation_from_ypr};
 use basepos_kinematics::side::after_side;
-use basepos_kinematics::{FRAME_NAMES, Joints, Model, SideJoint, SixthRow};
+use basepos_kinematics::{FRAME_NAMES, Joints, MAX_HULL_POINTS, Model, SideJoint, SixthRow};
 use nalgebra::{Point3, SymmetricEigen, Translation3, Vector3};
 
 use crate::ImportError;
@@ -147,7 +147,12 @@ fn element_points(c: &xml::Collision, search: &MeshSearch) -> Result<Vec<Point3<
                 ));
             };
             let path = search.resolve(filename)?;
-            let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let bytes = basepos_outfile::input::read_bounded(
+                &path,
+                basepos_collision::MAX_MESH_FILE_BYTES,
+                "mesh file",
+            )
+            .map_err(|e| e.to_string())?;
             // A URDF's meshes are in metres after `scale`: a scale of 0.001 or less marks a
             // file in millimetres (CAD exports), which the mesh reader's size checks then see.
             let scale = scale.unwrap_or([1.0; 3]);
@@ -323,9 +328,8 @@ pub fn link_capsules(
             )));
         }
         let (a_mm, b_mm, radius_mm) = fit_capsule(&points);
-        let coords: Vec<Vector3<f64>> = points.iter().map(|p| p.coords).collect();
         let hull_mm = match search.shape {
-            SolidShape::Hull => ConvexHull::new(&coords).map_or_else(Vec::new, |h| h.corners()),
+            SolidShape::Hull => link_hull(&link.name, &points, &mut skipped)?,
             SolidShape::Capsule => Vec::new(),
         };
         out.push(LinkCapsule {
@@ -339,6 +343,36 @@ pub fn link_capsules(
         });
     }
     Ok((out, skipped))
+}
+
+/// The most vertices a link's meshes may have for a hull to be fitted to them (the links of
+/// the bundled URDFs have at most 12,500; the hull of 100,000 takes about a second).
+pub const MAX_HULL_VERTICES: usize = 100_000;
+
+/// The hull corners of a link's `points`, or none (the capsule alone) when the hull has more
+/// corners than a robot file holds, said in `notes`. Too many vertices are refused before the
+/// hull is fitted, naming the link and the way out.
+fn link_hull(
+    link: &str,
+    points: &[Point3<f64>],
+    notes: &mut Vec<String>,
+) -> Result<Vec<Vector3<f64>>, ImportError> {
+    if points.len() > MAX_HULL_VERTICES {
+        return Err(ImportError::Tree(format!(
+            "link {link}: its collision meshes hold {} vertices, more than the {MAX_HULL_VERTICES} a hull is fitted to (docs/limits.md): decimate them, or import with --robot-capsules",
+            points.len()
+        )));
+    }
+    let coords: Vec<Vector3<f64>> = points.iter().map(|p| p.coords).collect();
+    let corners = ConvexHull::new(&coords).map_or_else(Vec::new, |h| h.corners());
+    if corners.len() > MAX_HULL_POINTS {
+        notes.push(format!(
+            "{link}: its hull has {} corners, more than the {MAX_HULL_POINTS} a robot file holds, so the capsule alone",
+            corners.len()
+        ));
+        return Ok(Vec::new());
+    }
+    Ok(corners)
 }
 
 /// The self-collision pairs: solids in frames neither the same nor next to each other along

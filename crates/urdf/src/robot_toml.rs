@@ -164,7 +164,10 @@ fn solids(out: &mut String, s: &Sections) {
         source += "; side branches turned by their <mimic> joints";
     }
     if !s.skipped_links.is_empty() {
-        source += &format!(" (left out: {})", s.skipped_links.join("; "));
+        source += &format!(
+            " (left out, or kept as capsules: {})",
+            s.skipped_links.join("; ")
+        );
     }
     let _ = writeln!(
         out,
@@ -178,7 +181,7 @@ fn solids(out: &mut String, s: &Sections) {
             out,
             "[[solid]]\nname = {}\nframe = {}\na_mm = {}\nb_mm = {}\nradius_mm = {}",
             toml_string(&c.name),
-            toml_string(&c.frame),
+            toml_string(c.frame),
             list(c.a_mm.coords.as_slice()),
             list(c.b_mm.coords.as_slice()),
             num(c.radius_mm.max(1e-3))

@@ -276,10 +276,34 @@ impl Tree {
             parent_joint,
         };
         // One root and one parent each: a loop would leave its links unreachable from the root.
-        for l in 0..tree.links.len() {
-            tree.path_to(l)?;
+        let order = tree.from_root();
+        if order.len() < tree.links.len() {
+            let mut reached = vec![false; tree.links.len()];
+            order.iter().for_each(|&l| reached[l] = true);
+            let lost = reached.iter().position(|r| !r).unwrap_or(0);
+            return Err(ImportError::Tree(format!(
+                "link {:?} lies on a loop of joints",
+                tree.links[lost]
+            )));
         }
         Ok(tree)
+    }
+
+    /// The links reachable from the root, each after its parent (breadth first), in time
+    /// linear in the tree's size.
+    pub fn from_root(&self) -> Vec<usize> {
+        let mut children = vec![Vec::new(); self.links.len()];
+        for j in &self.joints {
+            children[j.parent].push(j.child);
+        }
+        let mut order = vec![self.root];
+        let mut next = 0;
+        while next < order.len() {
+            let at = order[next];
+            next += 1;
+            order.extend(children[at].iter().copied());
+        }
+        order
     }
 
     /// The joints from the root to link `link`, root first.

@@ -283,8 +283,68 @@ fn joint(node: &Node) -> Result<Joint, ImportError> {
     })
 }
 
+/// The deepest nesting of elements a URDF may have (a URDF nests four deep; the XML parser
+/// recurses per level, and tens of thousands of levels overflow its stack).
+pub const MAX_XML_DEPTH: usize = 256;
+
+/// The index just past the first `end` at or after `from` (the text's end when none).
+fn past(bytes: &[u8], from: usize, end: &[u8]) -> usize {
+    bytes[from.min(bytes.len())..]
+        .windows(end.len())
+        .position(|w| w == end)
+        .map_or(bytes.len(), |i| from + i + end.len())
+}
+
+/// Whether the elements of `text` nest deeper than `limit`, found by a scan of its tags
+/// (comments, CDATA, processing instructions and quoted attribute values skipped) that stops
+/// as soon as they do.
+fn nests_deeper_than(text: &str, limit: usize) -> bool {
+    let b = text.as_bytes();
+    let (mut i, mut depth) = (0, 0usize);
+    while let Some(k) = b[i..].iter().position(|&c| c == b'<') {
+        let at = i + k;
+        let rest = &b[at..];
+        i = if rest.starts_with(b"<!--") {
+            past(b, at, b"-->")
+        } else if rest.starts_with(b"<![CDATA[") {
+            past(b, at, b"]]>")
+        } else if rest.starts_with(b"<?") {
+            past(b, at, b"?>")
+        } else if rest.starts_with(b"<!") || rest.starts_with(b"</") {
+            depth = depth.saturating_sub(usize::from(rest.starts_with(b"</")));
+            past(b, at, b">")
+        } else {
+            let (mut j, mut quote) = (at + 1, None);
+            while j < b.len() && (quote.is_some() || b[j] != b'>') {
+                match (quote, b[j]) {
+                    (None, q @ (b'"' | b'\'')) => quote = Some(q),
+                    (Some(q), c) if c == q => quote = None,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if b.get(j.wrapping_sub(1)) != Some(&b'/') {
+                depth += 1;
+                if depth > limit {
+                    return true;
+                }
+            }
+            j + 1
+        };
+        if i >= b.len() {
+            break;
+        }
+    }
+    false
+}
+
 /// Reads a URDF's text.
 pub fn parse(text: &str) -> Result<Robot, ImportError> {
+    if nests_deeper_than(text, MAX_XML_DEPTH) {
+        return Err(ImportError::Xml(format!(
+            "its elements nest more than {MAX_XML_DEPTH} deep (a URDF nests four deep; docs/limits.md)"
+        )));
+    }
     let doc = Document::parse(text).map_err(|e| ImportError::Xml(e.to_string()))?;
     let root = doc.root_element();
     if !root.has_tag_name("robot") {
@@ -311,6 +371,18 @@ pub fn parse(text: &str) -> Result<Robot, ImportError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nesting_is_counted_past_comments_quotes_and_empty_elements() {
+        let urdf = "<?xml version=\"1.0\"?><!-- <a><b> --><robot name='a>b'><link name=\"l\"/>\
+                    <joint><origin xyz=\"0 0 0\"/></joint><![CDATA[<x><y>]]></robot>";
+        assert!(!nests_deeper_than(urdf, 2));
+        assert!(nests_deeper_than(urdf, 1));
+        let deep = "<a>".repeat(30_000) + &"</a>".repeat(30_000);
+        assert!(nests_deeper_than(&deep, MAX_XML_DEPTH));
+        let e = parse(&deep).unwrap_err().to_string();
+        assert!(e.contains("nest more than 256 deep"), "{e}");
+    }
 
     #[test]
     fn a_joint_and_a_link_read_with_their_defaults_and_errors_name_the_line() {

@@ -8,6 +8,7 @@ use serde::Deserialize;
 use thiserror::Error;
 
 mod solids;
+pub use solids::MAX_HULL_POINTS;
 
 use crate::chain::SixthRow;
 use crate::model::{AxisLimits, DhRow, JointRange, Model, ToolLoad, WristRule};

@@ -48,7 +48,7 @@ const MAX_SOLID_MM: f64 = 1e5;
 const HULL_SLACK_MM: f64 = 1e-6;
 
 /// Most points of one solid's hull.
-const MAX_HULL_POINTS: usize = 4096;
+pub const MAX_HULL_POINTS: usize = 4096;
 
 /// A solid's hull: at most [`MAX_HULL_POINTS`] finite points, none outside its capsule (the
 /// capsule must bound the hull for the sweep's proofs to hold).
