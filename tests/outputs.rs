@@ -230,3 +230,51 @@ fn refine_writes_the_refined_base() {
         .collect();
     assert!(text.contains(&format!("jStart := [[{}]", first.join(","))));
 }
+
+/// Each file written is said on standard error ("wrote FILE"), not with `--quiet`; off a
+/// terminal (a log, CI), a long stage says every tenth it passes, the first map build too.
+#[test]
+fn files_written_are_said_and_progress_reaches_a_log() {
+    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    let narrow = robot
+        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
+        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
+    let robot_file = tmp("narrow_progress.toml", &narrow);
+    let cache = test_dir().join("progress_cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let env = [
+        ("BASEPOS_MAP_DIR", cache.to_str().unwrap()),
+        ("BASEPOS_PROGRESS_AFTER_MS", "0"),
+    ];
+    let o = basepos_with(
+        &["plan", &scenario, "--robot", &robot_file, "--grid", "2,4,3"],
+        &env,
+    );
+    let first = String::from_utf8_lossy(&o.stderr);
+    for want in [
+        "building reachability map: 10 % (",
+        "building reachability map: 100 % (",
+    ] {
+        assert!(first.contains(want), "{want}: {first}");
+    }
+    let joints = test_dir().join("progress_joints.csv");
+    let plan = |quiet: &[&str]| {
+        let mut args = vec![
+            "plan",
+            &scenario,
+            "--no-map",
+            "--joints-out",
+            joints.to_str().unwrap(),
+        ];
+        args.extend(quiet);
+        let o = basepos(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let said = plan(&[]);
+    let want = format!("wrote {} (--joints-out, ", joints.display());
+    assert!(said.contains(&want), "{said}");
+    let quiet = plan(&["--quiet"]);
+    assert!(quiet.is_empty(), "{quiet}");
+}

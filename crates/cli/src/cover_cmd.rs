@@ -52,7 +52,7 @@ fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
         g.q,
         g.r_min_mm,
         g.r_max_mm,
-        s.track.max_joint_step_rad.to_degrees(),
+        a.max_joint_step,
         option_name(&a.spray)
     );
     let mut word = |w: String| o.push_str(&format!(" {}", shell_word(w.as_ref())));
@@ -93,6 +93,9 @@ fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
     }
     if a.self_collision {
         word("--self-collision".into());
+    }
+    if let Some(mm) = a.max_gap {
+        word(format!("--max-gap={mm}"));
     }
     word(format!("--speed={}", s.speed.programmed_mm_s));
     if s.speed.run_up_mm > 0.0 {
@@ -183,6 +186,12 @@ fn cover_text(found: &Cover, files: &[Option<PathBuf>], poses: usize) -> String 
             s.xi_star.map_or("-".into(), |x| format!("{x:.4}")),
             f.as_ref()
                 .map_or(String::new(), |f| format!("  {}", f.display()))
+        );
+    }
+    if found.stations.iter().any(|s| s.xi_star.is_none()) {
+        put!(
+            t,
+            "  xi* -: the station's base came from the cover's pool (bases that reach many poses at once), so it is scored alone, not ranked against a grid; its plan.json has its criteria"
         );
     }
     if !found.uncovered.is_empty() {
@@ -281,9 +290,33 @@ impl<'a> Rows<'a> {
             Rows::Cloud => {
                 let t = p.frame.translation.vector;
                 let n = p.frame.rotation * nalgebra::Vector3::z();
-                format!("{},{},{},{},{},{}", t.x, t.y, t.z, n.x, n.y, n.z)
+                let mm = |v: f64| decimals(v, 6);
+                let unit = |v: f64| decimals(v, 9);
+                format!(
+                    "{},{},{},{},{},{}",
+                    mm(t.x),
+                    mm(t.y),
+                    mm(t.z),
+                    unit(n.x),
+                    unit(n.y),
+                    unit(n.z)
+                )
             }
         }
+    }
+}
+
+/// `v` with at most `places` decimals, trailing zeros dropped (a cloud's metres read as mm
+/// keep the cloud's precision: `56.451142`, not `56.451142000000004`).
+fn decimals(v: f64, places: usize) -> String {
+    let text = format!("{v:.places$}");
+    let text = match text.contains('.') {
+        true => text.trim_end_matches('0').trim_end_matches('.'),
+        false => &text,
+    };
+    match text {
+        "-0" => "0".into(),
+        t => t.into(),
     }
 }
 
@@ -463,6 +496,12 @@ fn write_stations(
     set.push((dir.join(MANIFEST), manifest(&files).into_bytes()));
     basepos_outfile::write_set(&set)
         .map_err(|e| anyhow::anyhow!("--out-dir {e}; no station file was changed"))?;
+    crate::wrote(&format!(
+        "{} files in {} (--out-dir: {} stations, listed in {MANIFEST})",
+        set.len(),
+        dir.display(),
+        stations.len()
+    ));
     for stale in stale {
         if std::fs::remove_file(&stale).is_ok() {
             note!(

@@ -90,6 +90,13 @@ pub enum Outcome {
 }
 
 fn run(cli: Cli) -> anyhow::Result<Outcome> {
+    let quiet = match &cli.command {
+        Command::Plan(a) => a.segment.quiet,
+        Command::Check(a) => a.quiet,
+        Command::Cover(a) => a.segment.quiet,
+        _ => false,
+    };
+    QUIET.store(quiet, std::sync::atomic::Ordering::Relaxed);
     match cli.command {
         Command::Robot { command } => robot_cmd::run(command),
         Command::Plan(args) => plan_cmd::run(args),
@@ -192,14 +199,36 @@ pub fn check_outputs(outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `--quiet`: no progress bar, and no "wrote FILE" lines.
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether `--quiet` was given.
+pub fn quiet() -> bool {
+    QUIET.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// Says on standard error that `what` was written (not with `--quiet`).
+pub fn wrote(what: &str) {
+    if !quiet() {
+        note!("wrote {what}");
+    }
+}
+
 /// Writes a text output file the user named (`option` FILE): `-` is standard output; any other
-/// path is written atomically by the rules of `basepos_outfile`.
+/// path is written atomically by the rules of `basepos_outfile`, and said.
 pub fn write_output(path: &Path, option: &str, text: &str) -> anyhow::Result<()> {
     if path.as_os_str() == "-" {
         emit(text);
         return Ok(());
     }
-    basepos_outfile::write_bytes(path, text.as_bytes()).map_err(|e| anyhow::anyhow!("{option} {e}"))
+    basepos_outfile::write_bytes(path, text.as_bytes())
+        .map_err(|e| anyhow::anyhow!("{option} {e}"))?;
+    wrote(&format!(
+        "{} ({option}, {} bytes)",
+        path.display(),
+        text.len()
+    ));
+    Ok(())
 }
 
 /// The command as the user typed it, quoted for a shell and free of control characters, for

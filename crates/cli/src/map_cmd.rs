@@ -108,11 +108,15 @@ fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> R
     map
 }
 
-/// A map build's progress, shown on `bar`.
+/// A map build's progress, shown on `bar` (on a terminal) or as a line every 10 %.
 fn shown_on(bar: &ProgressBar) -> impl Fn(usize, usize) + Sync + '_ {
-    |done, total| {
+    let lines = crate::progress::TenthLines::new("building reachability map");
+    move |done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
+        if let Some(lines) = &lines {
+            lines.update(done as u64, total as u64);
+        }
     }
 }
 
@@ -124,10 +128,7 @@ pub fn prefilter_for(
     no_map: bool,
 ) -> Result<Option<MapPrefilter>> {
     let bar = map_bar();
-    let shown = |done: usize, total: usize| {
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-    };
+    let shown = shown_on(&bar);
     let found =
         basepos_commands::map::prefilter_for(model, explicit, no_map, &crate::notes, &shown);
     bar.finish_and_clear();

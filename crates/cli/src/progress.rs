@@ -1,8 +1,11 @@
 //! The progress bar of long plans, checks and covers: an indicatif bar on standard error that
 //! appears once a command has run for [`SHOW_AFTER`] and only when standard error is a
-//! terminal (indicatif draws nothing otherwise); none at all with `--quiet`.
+//! terminal (indicatif draws nothing otherwise); none at all with `--quiet`. When standard
+//! error is not a terminal (a log, CI), a line every 10 % instead ([`TenthLines`]).
 
+use std::io::IsTerminal;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use basepos_planner::progress::Progress;
@@ -19,11 +22,54 @@ fn show_after() -> Duration {
         .map_or(SHOW_AFTER, Duration::from_millis)
 }
 
-/// A bar per stage, shown after [`SHOW_AFTER`].
+/// Progress as lines, one each time another tenth of a stage is done once the stage has run
+/// for [`SHOW_AFTER`], for a standard error that is not a terminal.
+pub struct TenthLines {
+    stage: Mutex<(&'static str, Instant)>,
+    after: Duration,
+    /// The last tenth said, + 1 (0: none yet).
+    said: AtomicU64,
+}
+
+impl TenthLines {
+    /// Lines for `stage`, when standard error is not a terminal.
+    pub fn new(stage: &'static str) -> Option<TenthLines> {
+        (!std::io::stderr().is_terminal() && !crate::quiet()).then(|| TenthLines {
+            stage: Mutex::new((stage, Instant::now())),
+            after: show_after(),
+            said: AtomicU64::new(0),
+        })
+    }
+
+    /// A new stage: its tenths are said afresh.
+    fn restart(&self, stage: &'static str) {
+        *self.stage.lock().unwrap_or_else(|e| e.into_inner()) = (stage, Instant::now());
+        self.said.store(0, Ordering::Relaxed);
+    }
+
+    /// `done` of `total`: a line when a new tenth is reached.
+    pub fn update(&self, done: u64, total: u64) {
+        let (stage, started) = *self.stage.lock().unwrap_or_else(|e| e.into_inner());
+        if total == 0 || started.elapsed() < self.after {
+            return;
+        }
+        let tenth = (done.min(total) * 10 / total) + 1;
+        if self.said.fetch_max(tenth, Ordering::Relaxed) < tenth && tenth > 1 {
+            note!(
+                "{stage}: {} % ({done} of {total}, {:.0} s)",
+                (tenth - 1) * 10,
+                started.elapsed().as_secs_f64()
+            );
+        }
+    }
+}
+
+/// A bar per stage, shown after [`SHOW_AFTER`] (or lines, off a terminal).
 pub struct TerminalBar {
     started: Instant,
     after: Duration,
     bar: Mutex<Option<ProgressBar>>,
+    lines: Option<TenthLines>,
 }
 
 impl TerminalBar {
@@ -33,6 +79,7 @@ impl TerminalBar {
             started: Instant::now(),
             after: show_after(),
             bar: Mutex::new(None),
+            lines: TenthLines::new(""),
         }
     }
 }
@@ -49,6 +96,9 @@ impl Progress for TerminalBar {
         if total == 0 {
             bar.set_length(0);
         }
+        if let Some(lines) = &self.lines {
+            lines.restart(stage);
+        }
         let mut held = self.bar.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(old) = held.replace(bar) {
             old.finish_and_clear();
@@ -59,7 +109,9 @@ impl Progress for TerminalBar {
         let held = self.bar.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(bar) = held.as_ref() {
             bar.inc(n);
-            if bar.is_hidden() && self.started.elapsed() >= self.after {
+            if let Some(lines) = &self.lines {
+                lines.update(bar.position(), bar.length().unwrap_or(0));
+            } else if bar.is_hidden() && self.started.elapsed() >= self.after {
                 bar.set_draw_target(ProgressDrawTarget::stderr());
             }
         }

@@ -211,12 +211,28 @@
       D.route.forEach((p, i) => { const q = project(p, b); if (i === 0) ctx.moveTo(q[0], q[1]); else ctx.lineTo(q[0], q[1]); });
       ctx.stroke(); ctx.setLineDash([]);
     }
+    // Labels never overlap: each takes the first free place of a few around its base, then
+    // steps down until it is free.
+    const placed = [];
+    const free = (r) => placed.every((q) => r[0] + r[2] <= q[0] || q[0] + q[2] <= r[0] || r[1] + r[3] <= q[1] || q[1] + q[3] <= r[1]);
+    const labelAt = (p, w) => {
+      const tries = [[11, -20], [11, 4], [-11 - w, -20], [-11 - w, 4]];
+      for (let k = 0; k < 40; k++) {
+        for (const [dx, dy] of tries) {
+          const r = [p[0] + dx, p[1] + dy + 15 * k * (dy < 0 ? -1 : 1), w, 15];
+          if (free(r)) { placed.push(r); return r; }
+        }
+      }
+      const r = [p[0] + 11, p[1] - 20, w, 15]; placed.push(r); return r;
+    };
     D.bases.forEach((base) => {
       const p = project(base.at, b);
       ctx.lineWidth = 2.5;
       ctx.strokeStyle = base.kind === "naive" ? D.palette.naive : (base.kind === "station" ? STATION_COLOURS[base.station % STATION_COLOURS.length] : D.palette.best);
       ctx.beginPath(); ctx.arc(p[0], p[1], base.kind === "best" ? 9 : 7, 0, 2 * Math.PI); ctx.stroke();
-      ctx.fillStyle = "#111111"; ctx.font = "12px sans-serif"; ctx.fillText(base.label, p[0] + 11, p[1] - 8);
+      ctx.fillStyle = "#111111"; ctx.font = "12px sans-serif";
+      const r = labelAt(p, ctx.measureText(base.label).width);
+      ctx.fillText(base.label, r[0], r[1] + 12);
     });
     // Axes triad at the lower left.
     const o = [50, cv.height - 50];

@@ -24,7 +24,11 @@ pub fn route(points: &[Vector3<f64>]) -> (Vec<usize>, f64) {
 }
 
 fn length(order: &[usize], d: &impl Fn(usize, usize) -> f64) -> f64 {
-    order.windows(2).map(|w| d(w[0], w[1])).sum()
+    // A fold from +0: an empty `sum` of floats is -0.0, printed "-0".
+    order
+        .windows(2)
+        .map(|w| d(w[0], w[1]))
+        .fold(0.0, |a, b| a + b)
 }
 
 /// The exact shortest open route of `n` points by Held-Karp over subsets: cost[set][last] of

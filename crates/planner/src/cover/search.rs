@@ -68,10 +68,11 @@ fn along(
     let at = |i: usize| (bases[i] - from_mm).dot(&dir);
     let mut order: Vec<usize> = (0..bases.len()).collect();
     order.sort_by(|&a, &b| at(a).total_cmp(&at(b)).then(a.cmp(&b)));
+    // A fold from +0: an empty `sum` of floats is -0.0, printed "-0".
     let travel = order
         .windows(2)
         .map(|w| (bases[w[1]] - bases[w[0]]).norm())
-        .sum();
+        .fold(0.0, |a, b| a + b);
     (order, travel)
 }
 
