@@ -257,3 +257,83 @@ fn negative_values_as_separate_words_get_the_equals_form() {
     assert!(!err.contains("-- -"), "{err}");
     assert!(err.contains("as --base=-1165,-250,1546"), "{err}");
 }
+
+/// Files that are no regular files (a FIFO, `/dev/zero`) are refused at once, named as what
+/// they are, where they blocked forever or grew to the memory limit; XML given as a robot
+/// file is said to be XML; absurd numbers read as typed; a full standard error never aborts;
+/// a batch folder without path files is passed over, and its FIFO gets an error row.
+#[test]
+fn inputs_that_are_no_files_and_outputs_that_cannot_be_written() {
+    let dir = test_dir().join("not_files");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("empty")).unwrap();
+    std::fs::create_dir_all(dir.join("paths")).unwrap();
+    let fifo = dir.join("paths").join("fifo.csv");
+    mkfifo(&fifo);
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let xml = tmp(
+        "robot.xml",
+        "<?xml version=\"1.0\"?>\n<robot name=\"r\"/>\n",
+    );
+    let f = fifo.to_str().unwrap();
+    let cases: [(Vec<&str>, &str); 4] = [
+        (
+            vec!["plan", f, "--no-map"],
+            "fifo.csv: is a FIFO (a named pipe), not a regular file",
+        ),
+        (
+            vec!["plan", &scenario, "--no-map", "--robot", "/dev/zero"],
+            "/dev/zero: is a device, not a regular file",
+        ),
+        (
+            vec!["plan", &scenario, "--no-map", "--robot", &xml],
+            "is XML, not a robot file (TOML)",
+        ),
+        (
+            vec!["plan", &scenario, "--no-map", "--speed", "1e308"],
+            "--speed 1e308: must be a positive number of mm/s, at most 10000",
+        ),
+    ];
+    for (args, want) in cases {
+        let o = basepos(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_basepos"))
+        .args(["plan", "no_such_path.csv"])
+        .stderr(full)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "an error, not an abort");
+    let (empty, paths) = (dir.join("empty"), dir.join("paths"));
+    let o = basepos(&[
+        "plan",
+        empty.to_str().unwrap(),
+        paths.to_str().unwrap(),
+        &scenario,
+        "--no-map",
+        "--grid",
+        "2,4,3",
+        "--format",
+        "jsonl",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("empty: no .csv or .pcd path file in this folder"),
+        "{err}"
+    );
+    let rows: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert!(
+        rows[0]["error"].as_str().unwrap().contains("is a FIFO"),
+        "{rows:?}"
+    );
+}

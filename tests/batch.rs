@@ -62,11 +62,11 @@ fn a_batch_answers_each_segment_as_plan_alone_would() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("one path at a time"));
 }
 
-/// Progress (issue 24): on a terminal (here a pseudo-terminal made by `script`), a long stage
-/// shows its bar on standard error (with the delay set to 0 for the test); nothing when
+/// Progress: on a terminal (here a pseudo-terminal made by `script`), a long stage shows its
+/// bar on standard error (with the delay set to 0 for the test); a line every 10 % when
 /// standard error is not a terminal, and nothing with `--quiet`.
 #[test]
-fn a_bar_on_a_terminal_only() {
+fn a_bar_on_a_terminal_and_lines_in_a_log() {
     let door = repo("data/paths/door_panel_1200x800.csv");
     let bin = env!("CARGO_BIN_EXE_basepos");
     let plan = format!("{bin} plan {door} --grid 4,8,6 --no-map");
@@ -86,5 +86,12 @@ fn a_bar_on_a_terminal_only() {
         &[("BASEPOS_PROGRESS_AFTER_MS", "0")],
     );
     assert!(piped.status.success());
-    assert!(!String::from_utf8_lossy(&piped.stderr).contains("IK tracks"));
+    // Off a terminal (a log, CI): a line every 10 %, no bar.
+    let log = String::from_utf8_lossy(&piped.stderr);
+    assert!(log.contains("IK tracks of the candidates: 10 % ("), "{log}");
+    assert!(
+        log.contains("IK tracks of the candidates: 100 % ("),
+        "{log}"
+    );
+    assert!(!log.contains('\r') && !log.contains('\u{1b}'), "{log}");
 }

@@ -265,11 +265,7 @@ fn a_huge_grid_is_refused_with_its_memory() {
 /// a lock, and the others wait for it and use its map.
 #[test]
 fn first_runs_at_once_build_the_map_once() {
-    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
-    let narrow = robot
-        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
-        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
-    let robot_file = tmp("narrow_at_once.toml", &narrow);
+    let robot_file = narrow_robot("narrow_at_once.toml");
     let cache = test_dir().join("at_once_cache");
     let _ = std::fs::remove_dir_all(&cache);
     let scenario = repo("data/paths/scenario1_flat_1800.csv");
@@ -316,11 +312,7 @@ fn first_runs_at_once_build_the_map_once() {
 /// stranger's text does not make the next run wait.
 #[test]
 fn a_link_planted_in_the_map_cache_is_replaced_not_followed() {
-    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
-    let narrow = robot
-        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
-        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
-    let robot_file = tmp("narrow_planted.toml", &narrow);
+    let robot_file = narrow_robot("narrow_planted.toml");
     let cache = test_dir().join("planted_cache");
     let _ = std::fs::remove_dir_all(&cache);
     std::fs::create_dir_all(&cache).unwrap();

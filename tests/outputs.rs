@@ -235,11 +235,7 @@ fn refine_writes_the_refined_base() {
 /// terminal (a log, CI), a long stage says every tenth it passes, the first map build too.
 #[test]
 fn files_written_are_said_and_progress_reaches_a_log() {
-    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
-    let narrow = robot
-        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
-        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
-    let robot_file = tmp("narrow_progress.toml", &narrow);
+    let robot_file = narrow_robot("narrow_progress.toml");
     let cache = test_dir().join("progress_cache");
     let _ = std::fs::remove_dir_all(&cache);
     let scenario = repo("data/paths/scenario1_flat_1800.csv");

@@ -357,12 +357,9 @@ fn plan_scores_a_given_base() {
 /// a map that builds in a moment).
 #[test]
 fn plan_builds_and_caches_the_map_on_first_use() {
-    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
-    let narrow = robot
-        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
-        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
-    assert_ne!(narrow, robot);
-    let robot_file = tmp("narrow.toml", &narrow);
+    let robot_file = narrow_robot("narrow.toml");
+    let bundled = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    assert_ne!(std::fs::read_to_string(&robot_file).unwrap(), bundled);
     let cache = test_dir().join("first_use_cache");
     let _ = std::fs::remove_dir_all(&cache);
     let run = || {

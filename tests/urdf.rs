@@ -584,21 +584,48 @@ fn names_from_a_urdf_cannot_add_keys_to_the_robot_file() {
         "{robot}"
     );
     assert!(!robot.lines().any(|l| l.starts_with("ik")), "{robot}");
-    let fk = basepos(&[
-        "robot",
-        "fk",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "0",
-        "--robot",
-        out.to_str().unwrap(),
-    ]);
+    let fk = fk_zero(out.to_str().unwrap(), &[]);
     assert!(
         fk.status.success(),
         "{}",
         String::from_utf8_lossy(&fk.stderr)
+    );
+}
+
+/// A `package://` mesh name that leaves its package (`..`) is refused, naming it; a mesh that
+/// is a FIFO is named as one, not as missing.
+#[test]
+fn a_package_mesh_stays_in_its_package_and_a_fifo_is_named() {
+    let text = std::fs::read_to_string(repo(IRB2400)).unwrap().replacen(
+        "package://abb_irb2400_support/meshes/irb2400/collision/link_1.stl",
+        "package://abb_irb2400_support/../../../../etc/passwd.stl",
+        1,
+    );
+    let dir = repo("data/robots/urdf/abb_irb2400_support/urdf");
+    let escaping = format!("{dir}/.escaping_{}.urdf", std::process::id());
+    std::fs::write(&escaping, &text).unwrap();
+    let o = fk_zero(&escaping, &[]);
+    let _ = std::fs::remove_file(&escaping);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("leaves its package"), "{err}");
+    let fifo_dir = test_dir().join("fifo_mesh");
+    let _ = std::fs::remove_dir_all(&fifo_dir);
+    std::fs::create_dir_all(&fifo_dir).unwrap();
+    let fifo = fifo_dir.join("link.stl");
+    mkfifo(&fifo);
+    let urdf = std::fs::read_to_string(repo(IRB2400)).unwrap().replacen(
+        "package://abb_irb2400_support/meshes/irb2400/collision/link_1.stl",
+        &format!("file://{}", fifo.display()),
+        1,
+    );
+    let f = tmp("fifo_mesh.urdf", &urdf);
+    let packages = repo("data/robots/urdf");
+    let o = fk_zero(&f, &["--urdf-packages", &packages]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("is a FIFO (a named pipe), not a regular file"),
+        "{err}"
     );
 }

@@ -92,6 +92,7 @@ def score_bases(
     path: Union[Path, _PathLike], bases: _ArrayLike, **options: Any
 ) -> dict[str, Any]:
     """Scores each base of an (m, 3) array of F0 positions in mm, or (m, 4) with a yaw in
-    degrees, as ``plan --base`` does, in parallel. Returns ``feasible`` (m,) bool, ``pose``
+    degrees, as ``plan --base`` does, in parallel; ``yaw="face"`` (or one angle) turns (m, 3)
+    bases by that rule. Returns ``feasible`` (m,) bool, ``pose``
     (m,) int (the failing pose, -1 if none), ``reason`` (list of m str, "" when feasible) and
     ``xi`` (m, 3) raw criteria (NaN when infeasible)."""

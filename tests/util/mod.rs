@@ -118,3 +118,22 @@ pub fn seed_default_map() {
         std::fs::copy(small_map(), &path).unwrap();
     });
 }
+
+/// The bundled robot with q2 and q3 narrowed (20..40 and -10..10 degrees), written to `name`:
+/// its map builds in a moment, for tests of the map cache.
+pub fn narrow_robot(name: &str) -> String {
+    let robot = std::fs::read_to_string(repo("data/robots/irb5500.toml")).unwrap();
+    let narrow = robot
+        .replacen("q2 = [-65.0, 150.0]", "q2 = [20.0, 40.0]", 1)
+        .replacen("q3 = [-70.0, 70.0]", "q3 = [-10.0, 10.0]", 1);
+    tmp(name, &narrow)
+}
+
+/// Makes a FIFO (a named pipe) at `path`.
+pub fn mkfifo(path: &std::path::Path) {
+    let made = Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success(), "mkfifo {}", path.display());
+}

@@ -29,7 +29,9 @@ struct BatchLine {
 }
 
 /// The path files of the arguments, in order: files as given, each folder's `.csv` and `.pcd`
-/// files sorted by name.
+/// entries sorted by name. An entry that is not a regular file (a FIFO, a dangling link) is
+/// kept, so that its row says what is wrong with it; a folder without any is said and passed
+/// over; none at all is an error.
 pub fn path_files(args: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for a in args {
@@ -42,7 +44,7 @@ pub fn path_files(args: &[PathBuf]) -> Result<Vec<PathBuf>> {
             .flatten()
             .map(|e| e.path())
             .filter(|p| {
-                p.is_file()
+                !p.is_dir()
                     && p.extension().is_some_and(|x| {
                         x.eq_ignore_ascii_case("csv") || x.eq_ignore_ascii_case("pcd")
                     })
@@ -50,9 +52,15 @@ pub fn path_files(args: &[PathBuf]) -> Result<Vec<PathBuf>> {
             .collect();
         found.sort();
         if found.is_empty() {
-            bail!("{}: no .csv or .pcd path file in this folder", a.display());
+            note!(
+                "note: {}: no .csv or .pcd path file in this folder",
+                a.display()
+            );
         }
         out.extend(found);
+    }
+    if out.is_empty() {
+        bail!("no path file to plan in the folders given");
     }
     Ok(out)
 }

@@ -170,6 +170,7 @@ fn main() -> ExitCode {
 /// closed pipe) loses the message, and the exit status still tells the outcome.
 pub fn tell(text: &str) {
     use std::io::Write;
+    let text = basepos_outfile::escape::lines(text);
     let _ = std::io::stderr().lock().write_all(text.as_bytes());
 }
 
@@ -178,6 +179,7 @@ pub fn tell(text: &str) {
 pub fn emit(text: &str) {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
+    let text = basepos_outfile::escape::lines(text);
     if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
             std::process::exit(i32::from(EXIT_OK));

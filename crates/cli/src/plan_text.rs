@@ -1,7 +1,7 @@
 //! What `basepos plan` prints for people: the best base and its criteria, the weights, the
 //! counts, the ranking, the naive base, the timings and, with `--all`, every candidate.
 
-use basepos_collision::Cell;
+use basepos_collision::{Cell, Clearance};
 use basepos_planner::plan::diagnosis::RULES;
 use basepos_planner::plan::{Assessed, CandidateResult, Diagnosis, NextStep, Plan};
 use basepos_planner::speed::SpeedProfile;
@@ -263,18 +263,22 @@ fn best_text(p: &Plan, cell: Option<&Cell>, set: &str) -> String {
         put!(s, "{}", margins_text(m, b.feasible.speed.as_ref()));
     }
     if let (Some(c), Some(cell)) = (&p.best_clearance, cell) {
-        let n = names::contact(cell, &c.contact());
-        put!(
-            s,
-            "clearance {:.1} mm (at least {:.0} asked): {} to {}, near pose {}",
-            c.distance_mm,
-            cell.clearance_mm(),
-            n.solid,
-            n.other,
-            c.pose
-        );
+        put!(s, "{}", clearance_text(c, cell));
     }
     s
+}
+
+/// A track's smallest clearance, and between what.
+fn clearance_text(c: &Clearance, cell: &Cell) -> String {
+    let n = names::contact(cell, &c.contact());
+    format!(
+        "clearance {:.1} mm (at least {:.0} asked): {} to {}, near pose {}",
+        c.distance_mm,
+        cell.clearance_mm(),
+        n.solid,
+        n.other,
+        c.pose
+    )
 }
 
 /// The paper's naive base, its verdict and gun speed.
@@ -450,16 +454,7 @@ pub fn given_base_text(
         put!(s, "{}", margins_text(m, given.speed.as_ref()));
     }
     if let (Some(c), Some(cell)) = (&given.clearance, cell) {
-        let n = names::contact(cell, &c.contact());
-        put!(
-            s,
-            "clearance {:.1} mm (at least {:.0} asked): {} to {}, near pose {}",
-            c.distance_mm,
-            cell.clearance_mm(),
-            n.solid,
-            n.other,
-            c.pose
-        );
+        put!(s, "{}", clearance_text(c, cell));
     }
     s
 }

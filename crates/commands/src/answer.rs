@@ -255,7 +255,7 @@ impl CoverOptions {
         if !(self.overlap.is_finite() && self.overlap >= 0.0) {
             bail!(
                 "--overlap {}: must be a non-negative number of mm",
-                self.overlap
+                crate::options::typed(self.overlap)
             );
         }
         Ok(CoverSettings {

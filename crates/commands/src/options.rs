@@ -35,14 +35,34 @@ pub struct SpeedArg {
     pub run_up_mm: f64,
 }
 
+/// The fastest programmed gun speed taken, mm/s (painting runs at 200 to 1,500).
+pub const MAX_SPEED_MM_S: f64 = 10_000.0;
+
+/// A number as a user would have typed it, for messages: whole numbers without a fraction,
+/// huge or tiny ones in exponent form (`1e308`, not 309 digits).
+pub fn typed(v: f64) -> String {
+    let a = v.abs();
+    if a >= 1e15 || (a < 1e-4 && a > 0.0) {
+        format!("{v:e}")
+    } else if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v}")
+    }
+}
+
 impl SpeedArg {
-    /// The speed settings, checked: a positive speed, a run-up of 0 to 10 m.
+    /// The speed settings, checked: a positive speed up to [`MAX_SPEED_MM_S`], a run-up of 0
+    /// to 10 m.
     pub fn settings(&self, base: SpeedSettings) -> Result<SpeedSettings> {
-        if !(self.mm_s.is_finite() && self.mm_s > 0.0) {
-            bail!("--speed {}: must be a positive number of mm/s", self.mm_s);
+        if !(self.mm_s.is_finite() && self.mm_s > 0.0 && self.mm_s <= MAX_SPEED_MM_S) {
+            bail!(
+                "--speed {}: must be a positive number of mm/s, at most {MAX_SPEED_MM_S}",
+                typed(self.mm_s)
+            );
         }
         if !(self.run_up_mm.is_finite() && (0.0..=10_000.0).contains(&self.run_up_mm)) {
-            bail!("--run-up {}: must be 0 to 10000 mm", self.run_up_mm);
+            bail!("--run-up {}: must be 0 to 10000 mm", typed(self.run_up_mm));
         }
         Ok(SpeedSettings {
             programmed_mm_s: self.mm_s,
@@ -220,4 +240,17 @@ pub fn numbers<const N: usize>(text: &str, option: &str) -> Result<[f64; N]> {
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod typed_tests {
+    use super::typed;
+
+    #[test]
+    fn numbers_read_as_typed() {
+        assert_eq!(typed(1e308), "1e308");
+        assert_eq!(typed(500.0), "500");
+        assert_eq!(typed(-2.5), "-2.5");
+        assert_eq!(typed(1e-7), "1e-7");
+    }
 }

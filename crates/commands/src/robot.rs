@@ -135,6 +135,16 @@ pub fn load_robot(source: &RobotSource) -> Result<Model> {
         );
     }
     let text = read_text_bounded(p, MAX_ROBOT_FILE_BYTES, "robot file")?;
+    if text
+        .trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with('<')
+    {
+        bail!(
+            "{}: is XML, not a robot file (TOML): a URDF is read by its name, FILE.urdf (docs/urdf.md)",
+            p.display()
+        );
+    }
     // `file:line: problem` when the line is known, `file: problem` otherwise.
     Model::from_toml(&text).map_err(|e| match e.line() {
         Some(_) => anyhow::anyhow!("{}:{e}", p.display()),

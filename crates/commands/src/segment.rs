@@ -22,7 +22,7 @@ use basepos_planner::{
 use nalgebra::Vector3;
 
 use crate::Notes;
-use crate::options::{Mount, SegmentArgs, SprayArg, UnitsArg, numbers};
+use crate::options::{Mount, SegmentArgs, SprayArg, UnitsArg, numbers, typed};
 use crate::robot::load_robot;
 /// Everything a segment command needs: robot, path points and planner settings.
 pub struct Segment {
@@ -201,13 +201,13 @@ pub fn segment_of(
     if !(a.standoff.is_finite() && (0.0..=ABSURD_MM).contains(&a.standoff)) {
         bail!(
             "--standoff {}: must be a non-negative number of mm, at most {ABSURD_MM}",
-            a.standoff
+            typed(a.standoff)
         );
     }
     if !(a.max_joint_step > 0.0 && a.max_joint_step <= 360.0) {
         bail!(
             "--max-joint-step {}: must be in (0, 360] degrees",
-            a.max_joint_step
+            typed(a.max_joint_step)
         );
     }
     let model = robot_model(a)?;
@@ -273,7 +273,10 @@ fn path_points(
     let max_gap = match a.max_gap {
         None => MaxGap::Auto,
         Some(mm) if mm.is_finite() && mm > 0.0 && mm <= ABSURD_MM => MaxGap::Mm(mm),
-        Some(mm) => bail!("--max-gap {mm}: must be a positive number of mm, at most {ABSURD_MM}"),
+        Some(mm) => bail!(
+            "--max-gap {}: must be a positive number of mm, at most {ABSURD_MM}",
+            typed(mm)
+        ),
     };
     if order == Order::Targets && a.max_gap.is_some() {
         bail!("--max-gap splits a path's strokes; a target set (--targets, a .pcd) has none");
@@ -338,7 +341,10 @@ fn merged_targets(
         return Ok(points);
     };
     if !(mm.is_finite() && mm > 0.0 && mm <= ABSURD_MM) {
-        bail!("--target-spacing {mm}: must be a positive number of mm");
+        bail!(
+            "--target-spacing {}: must be a positive number of mm",
+            typed(mm)
+        );
     }
     if order == Order::Path {
         bail!(
@@ -362,7 +368,7 @@ fn load_cell(a: &SegmentArgs, model: &Model, notes: Notes) -> Result<Option<Arc<
     if !(a.clearance.is_finite() && a.clearance >= 0.0) {
         bail!(
             "--clearance {}: must be a non-negative number of mm",
-            a.clearance
+            typed(a.clearance)
         );
     }
     if a.part.is_empty() && a.obstacle.is_empty() && !a.self_collision {

@@ -40,21 +40,26 @@ fn escaped(c: char, out: &mut String) {
     }
 }
 
-/// One line of text for a comment in a file we write (RAPID `!`, CSV `#`) or a message on the
-/// terminal: every control character shown as an escape, so none stays raw.
-pub fn one_line(s: &str) -> Cow<'_, str> {
-    if !s.chars().any(is_unsafe) {
+/// `s` with every character `unsafe_here` says must not stay raw shown as an escape.
+fn escaping(s: &str, unsafe_here: impl Fn(char) -> bool) -> Cow<'_, str> {
+    if !s.chars().any(&unsafe_here) {
         return Cow::Borrowed(s);
     }
     let mut out = String::with_capacity(s.len() + 8);
     for c in s.chars() {
-        if is_unsafe(c) {
+        if unsafe_here(c) {
             escaped(c, &mut out);
         } else {
             out.push(c);
         }
     }
     Cow::Owned(out)
+}
+
+/// One line of text for a comment in a file we write (RAPID `!`, CSV `#`) or a message on the
+/// terminal: every control character shown as an escape, so none stays raw.
+pub fn one_line(s: &str) -> Cow<'_, str> {
+    escaping(s, is_unsafe)
 }
 
 /// `s` as a TOML basic string, quotes included (TOML 1.0, section "String").
@@ -76,6 +81,13 @@ pub fn toml_string(s: &str) -> String {
     }
     out.push('"');
     out
+}
+
+/// Text of several lines for the terminal (a command's answer): each line as [`one_line`]
+/// makes it, the line breaks and tabs kept, so a name in it (a mesh file's, a robot's) can
+/// never move the cursor or clear the screen.
+pub fn lines(s: &str) -> Cow<'_, str> {
+    escaping(s, |c| is_unsafe(c) && c != '\n' && c != '\t')
 }
 
 /// Characters a shell word may hold without quotes.

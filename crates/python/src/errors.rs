@@ -16,9 +16,14 @@ pub fn to_py(e: anyhow::Error) -> PyErr {
         .collect::<Vec<_>>()
         .join(": ")
         .replace('\n', " ");
-    let io = e
-        .chain()
-        .any(|c| c.downcast_ref::<std::io::Error>().is_some());
+    // The system refused a file (no such file, no permission): an OSError, as Python's own.
+    let io = e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>().is_some()
+            || matches!(
+                c.downcast_ref::<basepos_outfile::input::InputError>(),
+                Some(basepos_outfile::input::InputError::Io { .. })
+            )
+    });
     match io {
         true => PyOSError::new_err(text),
         false => PyValueError::new_err(text),

@@ -140,6 +140,25 @@ def test_score_bases_with_yaw_agrees_with_plan_base():
         assert scored["feasible"][i] == want["feasible"]
 
 
+def test_score_bases_applies_a_yaw_rule_as_plan_base_does():
+    best = basepos.plan(SCENARIO1, no_map=True, grid=(5, 10, 10))["best"]["position_mm"]
+    bases = np.array([best, [best[0] + 300.0, best[1], best[2]]])
+    for rule in ("face", "40"):
+        scored = basepos.score_bases(SCENARIO1, bases, yaw=rule)
+        for i, b in enumerate(bases):
+            want = cli("plan", SCENARIO1, "--base={},{},{}".format(*b), "--yaw", rule)
+            assert scored["feasible"][i] == want["feasible"]
+            if want["feasible"]:
+                np.testing.assert_array_equal(scored["xi"][i], want["xi"])
+    unturned = basepos.score_bases(SCENARIO1, bases)
+    turned = basepos.score_bases(SCENARIO1, bases, yaw="40")
+    assert not np.array_equal(unturned["xi"], turned["xi"], equal_nan=True), "the yaw is applied"
+    with pytest.raises(ValueError, match="several|yaws"):
+        basepos.score_bases(SCENARIO1, bases, yaw="0,90,10")
+    with pytest.raises(ValueError, match="column 4"):
+        basepos.score_bases(SCENARIO1, np.array([[*best, 0.0]]), yaw="face")
+
+
 @pytest.mark.parametrize("bad, words", [
     (np.zeros((4, 2)), "shape"),
     (np.array([[0.0, 0.0, np.nan]]), "not a finite number"),

@@ -69,6 +69,17 @@ impl MeshSearch {
             let (package, inner) = rest
                 .split_once('/')
                 .ok_or(format!("{name}: no file after the package"))?;
+            let leaves = Path::new(inner).components().any(|c| {
+                !matches!(
+                    c,
+                    std::path::Component::Normal(_) | std::path::Component::CurDir
+                )
+            });
+            if leaves || package.is_empty() || package == ".." || package == "." {
+                return Err(format!(
+                    "{name}: leaves its package (a `..` or an absolute path); a package:// name stays inside its package"
+                ));
+            }
             let mut tried = Vec::new();
             let roots = self
                 .urdf_dir
@@ -77,7 +88,7 @@ impl MeshSearch {
                 .chain(self.packages.iter().cloned());
             for root in roots {
                 for dir in [root.join(package), root.clone()] {
-                    if dir.file_name().is_some_and(|n| n == package) && dir.join(inner).is_file() {
+                    if dir.file_name().is_some_and(|n| n == package) && dir.join(inner).exists() {
                         return Ok(dir.join(inner));
                     }
                     tried.push(dir);
@@ -92,7 +103,8 @@ impl MeshSearch {
         let path = name
             .strip_prefix("file://")
             .map_or_else(|| self.urdf_dir.join(name), PathBuf::from);
-        if path.is_file() {
+        // Anything there is read (and a FIFO or a folder refused as what it is).
+        if path.exists() {
             Ok(path)
         } else {
             Err(format!(

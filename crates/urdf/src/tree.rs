@@ -177,6 +177,12 @@ fn joint_of(
         "limit",
         &[lim.lower, lim.upper, lim.velocity.unwrap_or(0.0)],
     )?;
+    if lim.lower > lim.upper {
+        return Err(ImportError::Tree(format!(
+            "joint {name}: <limit lower=\"{}\" upper=\"{}\">: the lower limit is above the upper",
+            lim.lower, lim.upper
+        )));
+    }
     let [x, y, z] = j.origin.xyz.map(|m| m * 1000.0);
     let [roll, pitch, yaw] = j.origin.rpy;
     Ok(Joint {
@@ -430,6 +436,10 @@ mod tests {
             (one("revolute", "<axis xyz=\"0 0 0\"/>"), "zero vector"),
             (one("floating", ""), "not a serial arm's joint"),
             (one("revolute", "<origin xyz=\"1e9 0 0\"/>"), "beyond"),
+            (
+                one("revolute", "<limit lower=\"1\" upper=\"-1\"/>"),
+                "joint a: <limit lower=\"1\" upper=\"-1\">: the lower limit is above the upper",
+            ),
         ];
         for (text, want) in cases {
             let e = tree_error(&text);
