@@ -396,3 +396,25 @@ fn a_refined_base_scores_again_the_same() {
         assert!((a - b).abs() < 1e-9);
     }
 }
+
+/// A base listed several times is one candidate (the first row's): "3 (1 distinct)".
+#[test]
+fn a_base_listed_twice_is_one_candidate() {
+    let wall = repo("data/paths/wall_facing_x_1200x1000.csv");
+    let bases = tmp(
+        "same_bases.csv",
+        "x,y,z,yaw_deg\n2739,0,705.8,180\n2739,0,705.8,180\n2739,0,705.8,180\n",
+    );
+    let v = json_answer(&basepos(&[
+        "plan",
+        &wall,
+        "--no-map",
+        "--candidates",
+        &bases,
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["counts"]["candidates"], 3);
+    assert_eq!(v["counts"]["distinct"], 1);
+    assert_eq!(v["best"]["index"], serde_json::json!([0, 0, 0]));
+}

@@ -234,6 +234,8 @@ pub fn candidates(
             _ => None,
         };
     let mut out = Vec::with_capacity(places.len() * per);
+    // A base listed twice (the same position and yaw) is one candidate: the first.
+    let mut seen = std::collections::HashSet::new();
     for (index, position_mm, listed) in places {
         let yaws: Vec<f64> = match (listed, rule, rail_face) {
             (Some(y), ..) => vec![y],
@@ -244,11 +246,14 @@ pub fn candidates(
             }
         };
         for yaw_deg in yaws {
-            out.push(Candidate {
-                index,
-                position_mm,
-                yaw_deg,
-            });
+            let key = [position_mm.x, position_mm.y, position_mm.z, yaw_deg].map(f64::to_bits);
+            if seen.insert(key) {
+                out.push(Candidate {
+                    index,
+                    position_mm,
+                    yaw_deg,
+                });
+            }
         }
     }
     out

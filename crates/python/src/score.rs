@@ -21,6 +21,9 @@ use basepos_commands::segment::Segment;
 /// gigabyte (10^6 bases, about 100 bytes each in the answer).
 const MAX_BASES: usize = 1_000_000;
 
+/// Bases scored between two checks for Ctrl-C (about a tenth of a second on two cores).
+const CHUNK_BASES: usize = 2048;
+
 /// One base's verdict: its criteria when feasible, else the failing pose and rule.
 enum Verdict {
     /// Feasible, with [xi1, xi2, xi3].
@@ -78,18 +81,24 @@ pub fn score_bases<'py>(
         );
         return Err(PyValueError::new_err(msg));
     }
-    let verdicts = detached(py, |notes| {
+    let (seg, given) = detached(py, |notes| {
         let mut seg = input.segment(&call.segment, notes)?;
         seg.settings.speed = call.plan.speed_settings(seg.settings.speed)?;
-        let cell = seg.settings.cell.as_deref();
         let given = given_bases(&seg, &bases, yaw_rule)?;
-        let tracks = evaluate_bases(&seg.model, &seg.points, &seg.settings, &given);
-        let verdict = |t: &Result<Track, Failure>| match t {
-            Ok(t) => Verdict::Feasible(t.xi.values().to_vec()),
-            Err(f) => verdict_of(&FailureOut::new(f, cell)),
-        };
-        Ok(tracks.iter().map(verdict).collect::<Vec<_>>())
+        Ok((seg, given))
     })?;
+    let cell = seg.settings.cell.as_deref();
+    let verdict = |t: &Result<Track, Failure>| match t {
+        Ok(t) => Verdict::Feasible(t.xi.values().to_vec()),
+        Err(f) => verdict_of(&FailureOut::new(f, cell)),
+    };
+    // In chunks, so that Ctrl-C (a KeyboardInterrupt) acts between them, not at the end.
+    let mut verdicts = Vec::with_capacity(given.len());
+    for chunk in given.chunks(CHUNK_BASES) {
+        let tracks = py.detach(|| evaluate_bases(&seg.model, &seg.points, &seg.settings, chunk));
+        verdicts.extend(tracks.iter().map(verdict));
+        py.check_signals()?;
+    }
     answer(py, &verdicts)
 }
 

@@ -256,9 +256,18 @@ impl SearchSpace {
             .map(|yaw_deg| Yawed::new(model, &guns, spray, yaw_deg))
             .collect();
         // The paper's count of the cone grid at each yaw; any other set's own count.
-        let paper_count = match settings.candidates {
+        // A base listed twice counts twice here and is one distinct candidate.
+        let per_place = match &settings.yaw {
+            YawRule::Each(yaws) => yaws.len().max(1),
+            YawRule::Face => 1,
+        };
+        let paper_count = match &settings.candidates {
             CandidateSet::Cone => cone_paper * (grid.candidates.len() / cone_distinct.max(1)),
-            _ => grid.candidates.len(),
+            CandidateSet::Listed(rows) => rows
+                .iter()
+                .map(|r| if r.yaw_deg.is_some() { 1 } else { per_place })
+                .sum(),
+            set => set.positions(cone_distinct) * per_place,
         };
         SearchSpace {
             yawed,
