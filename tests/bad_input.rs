@@ -1,7 +1,6 @@
 //! End-to-end tests of bad input: every error names the file, line or option and exits 2.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 #[test]
 fn plan_bad_input_names_file_and_line() {

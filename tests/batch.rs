@@ -1,7 +1,6 @@
-//! End-to-end tests of `basepos plan A B DIR ...` (issue 24): many segments in one process.
+//! End-to-end tests of `basepos plan A B DIR ...` many segments in one process.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// Without its timings, a plan's JSON.
 fn untimed(mut v: serde_json::Value) -> serde_json::Value {

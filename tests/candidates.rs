@@ -1,10 +1,9 @@
-//! End-to-end tests of where and how the robot stands (issue 22): candidate sets, base yaw,
+//! End-to-end tests of where and how the robot stands: candidate sets, base yaw,
 //! and stations that plan again.
 
-mod util;
+use crate::util::*;
 use basepos_kinematics::{Joints, Model};
 use nalgebra::Vector3;
-use util::*;
 
 /// The gun positions of a path file with columns x,y,z,nx,ny,nz,...: surface point plus the
 /// standoff along the normal.

@@ -1,7 +1,6 @@
 //! End-to-end tests of `basepos check`: its verdict and exit status.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 #[test]
 fn check_exit_status_tells_feasible_from_infeasible() {

@@ -1,7 +1,6 @@
 //! End-to-end tests of `basepos cover`: stations of paths and target sets, and their files.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// `cover`: the 3.2 m x 2.4 m panel in 2 stations (minimal by the lower bound), scenario 4 in
 /// at most 4; every written patch file, planned again, is feasible with the base cover
@@ -137,7 +136,7 @@ fn cover_of_a_target_set() {
     assert_eq!(poses, 144);
 }
 
-/// `--target-spacing` (issue 24): near-duplicate targets are merged only when asked, and the
+/// `--target-spacing`: near-duplicate targets are merged only when asked, and the
 /// merge is said: 10 clusters of 4 targets a few mm apart are covered as 10 targets; a path
 /// is refused (its poses are its order).
 #[test]

@@ -1,8 +1,7 @@
-//! End-to-end tests of the hardening battery (issue 26): crashes, hangs and injections found by
+//! End-to-end tests of the hardening battery: crashes, hangs and injections found by
 //! trying the binary as a user or an attacker would. Each test failed before its fix.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// A flat floor (z = 0) in front of the part: no cone candidate lies on it.
 const FLOOR: &str = "--platform=-5000,5000,-3000,-300,0,0";
@@ -23,7 +22,7 @@ fn door_panel() -> String {
     tmp("door_panel_279.csv", &rows)
 }
 
-/// Row 0a: `check` with a platform that holds no candidate answered with a panic.
+/// `check` with a platform that holds no candidate answered with a panic.
 #[test]
 fn check_with_no_candidate_on_the_platform_says_so() {
     let scenario = repo("data/paths/scenario1_flat_1800.csv");
@@ -45,7 +44,7 @@ fn check_with_no_candidate_on_the_platform_says_so() {
     assert!(v["coverage"].is_null());
 }
 
-/// Row 0b: `cover` of a door panel on a floor platform ran for 14 minutes (the patch search
+/// `cover` of a door panel on a floor platform ran for 14 minutes (the patch search
 /// tried both ends of every cut at every level, exponential in the patches); the memo of
 /// regions makes it a few seconds. The test bounds the work, not the time: it would not end.
 #[test]
@@ -69,7 +68,7 @@ fn cover_on_a_floor_platform_ends() {
 /// The name that tried to inject code: newlines, then RAPID's module and procedure words.
 const EVIL: &str = "a\nENDMODULE\nMODULE evil\nPROC main()\nx.csv";
 
-/// Rows 1 and 2: a path file or folder whose name holds newlines added lines of code to the
+/// A path file or folder whose name holds newlines added lines of code to the
 /// RAPID module and split the station CSV's header comment.
 #[test]
 fn names_with_newlines_reach_no_written_file_raw() {
@@ -158,7 +157,7 @@ fn names_with_newlines_reach_no_written_file_raw() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
-/// Row 13: control bytes of a name or value are escaped in every message.
+/// Control bytes of a name or value are escaped in every message.
 #[test]
 fn messages_escape_control_bytes() {
     let o = basepos(&["plan", "x\u{1b}[31m\u{7f}.csv", "--no-map"]);
@@ -173,7 +172,7 @@ fn messages_escape_control_bytes() {
     assert!(!err.contains('\u{1b}') && err.contains("\\x1b[2J"), "{err}");
 }
 
-/// Row 10: the pose that rejected a map-pruned candidate changed between runs with 2 threads
+/// The pose that rejected a map-pruned candidate changed between runs with 2 threads
 /// (each thread's hint); the output is now the same for any thread count.
 #[test]
 fn plan_all_is_the_same_for_any_thread_count() {
@@ -208,7 +207,7 @@ fn robot_with_upper_arm(a_mm: &str) -> String {
     tmp(&format!("robot_{a_mm}.toml"), &text)
 }
 
-/// Rows 3 and 4: absurd link lengths panicked ("capacity overflow") or aborted on allocations
+/// Absurd link lengths panicked ("capacity overflow") or aborted on allocations
 /// of up to 3.9 TB; the robot file now refuses links over 100 m, and the map build refuses a
 /// grid over its memory bound, before anything is allocated.
 #[test]
@@ -240,7 +239,7 @@ fn absurd_link_lengths_are_refused_before_any_allocation() {
     assert!(!std::path::Path::new(out).exists());
 }
 
-/// Row 5: `--grid 1000,1000,1000` (inside the range each number may take) aborted after
+/// `--grid 1000,1000,1000` (inside the range each number may take) aborted after
 /// 6.35 GB; it is refused before any work, with the memory it would need.
 #[test]
 fn a_huge_grid_is_refused_with_its_memory() {
@@ -252,7 +251,7 @@ fn a_huge_grid_is_refused_with_its_memory() {
         err.contains("1001001001 distinct candidates") && err.contains("GB"),
         "{err}"
     );
-    // Row 16: absurd finite values.
+    // Absurd finite values.
     for bad in [["--standoff", "1e308"], ["--radii", "0,1e308"]] {
         let o = basepos(&["plan", &scenario, "--no-map", bad[0], bad[1]]);
         assert_eq!(o.status.code(), Some(2), "{bad:?}");
@@ -261,7 +260,7 @@ fn a_huge_grid_is_refused_with_its_memory() {
     assert_eq!(o.status.code(), Some(2));
 }
 
-/// Row 9: four first runs at once on an empty cache each built the map; now one builds under
+/// Four first runs at once on an empty cache each built the map; now one builds under
 /// a lock, and the others wait for it and use its map.
 #[test]
 fn first_runs_at_once_build_the_map_once() {
@@ -340,7 +339,7 @@ fn a_link_planted_in_the_map_cache_is_replaced_not_followed() {
     );
 }
 
-/// Row 8: a map build killed while it wrote left its hidden temporary forever; the next write
+/// A map build killed while it wrote left its hidden temporary forever; the next write
 /// of the same file removes the temporaries of processes that are gone (and Ctrl-C removes
 /// its own: `basepos_outfile::remove_pending`).
 #[test]
@@ -359,7 +358,7 @@ fn a_dead_writers_temporary_is_removed_by_the_next_build() {
     assert!(other.exists(), "another file's temporary is left alone");
 }
 
-/// Rows 6, 7 and 11: `cover --out-dir` wrote five files before it met a read-only one, left
+/// `cover --out-dir` wrote five files before it met a read-only one, left
 /// the stale files of an earlier, larger cover, and found a regular file in the way only after
 /// the whole computation. Now the set is written whole or not at all, the files an earlier
 /// cover listed in its manifest and this one does not write are removed (others never, even
@@ -435,7 +434,7 @@ fn cover_out_dir_is_all_or_nothing() {
     let o = basepos(&["cover", &panel, "--map", &map, "--out-dir", &file]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("is a file, not a folder"));
-    // Row 16: a missing folder for an output file is refused, not made.
+    // A missing folder for an output file is refused, not made.
     let scenario = repo("data/paths/scenario1_flat_1800.csv");
     let missing = test_dir().join("nodir").join("x.csv");
     let o = basepos(&[
@@ -450,7 +449,7 @@ fn cover_out_dir_is_all_or_nothing() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("does not exist; create it first"));
 }
 
-/// Row 15: a 10 M-line CSV was read whole, memory growing without bound; more than
+/// A 10 M-line CSV was read whole, memory growing without bound; more than
 /// `MAX_POSES` poses are refused as they are read, with the line.
 #[test]
 fn more_poses_than_the_limit_are_refused_with_the_line() {

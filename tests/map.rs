@@ -2,8 +2,7 @@
 
 use std::process::Command;
 
-mod util;
-use util::*;
+use crate::util::*;
 
 #[test]
 fn map_info_validate_and_query() {

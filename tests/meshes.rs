@@ -1,7 +1,6 @@
 //! End-to-end tests of collisions with the part and the cell's meshes.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// The README's collision example: the plate, the car body and the booth wall.
 #[test]

@@ -2,8 +2,7 @@
 
 use std::process::Command;
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// A reader that stops early (`| head`) ends the output quietly, not with an internal error.
 #[test]
@@ -130,7 +129,7 @@ fn joints_out_is_written_safely() {
 }
 
 /// `--joints-out -` puts the track on standard output and the answer on standard error, so
-/// that each stream holds one output (issue 27).
+/// that each stream holds one output.
 #[test]
 fn joints_to_standard_output_move_the_answer_to_standard_error() {
     let map = small_map();
@@ -147,7 +146,7 @@ fn joints_to_standard_output_move_the_answer_to_standard_error() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("best base (robot frame origin, F1)"));
 }
 
-/// Every writing option is checked before any work (issue 27): a report, a module or a track
+/// Every writing option is checked before any work: a report, a module or a track
 /// into a folder that does not exist is refused at once, naming the option.
 #[test]
 fn output_targets_are_checked_before_any_work() {

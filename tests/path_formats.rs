@@ -1,7 +1,6 @@
 //! End-to-end tests of the path formats: point clouds (PCD) and points with normals.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// Point clouds and point-and-normal paths from the command line: a `.pcd` is a target set in
 /// metres; the binary and ASCII clouds plan alike; a path without an ellipse axis needs a

@@ -2,8 +2,7 @@
 
 use std::process::{Command, Output};
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// The README's first command, with the map cached.
 #[test]
@@ -406,7 +405,7 @@ fn plan_builds_and_caches_the_map_on_first_use() {
     assert_eq!(answer(&first), answer(&second));
 }
 
-/// The text reads on its own (issue 27): what the base position is, that a lower xi* is
+/// The text reads on its own: what the base position is, that a lower xi* is
 /// better, no grid index outside `--all`, `check`'s base is not ranked, the weights after
 /// collisions, a one-pose path without speed figures, and the `--base` sentence whole.
 #[test]

@@ -1,7 +1,6 @@
 //! End-to-end tests of the HTML report of `plan`, `check` and `cover`.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// The report's script holds the drawn scene as JSON between `const DATA = ` and `//END DATA`.
 fn report_data(html: &str) -> serde_json::Value {
@@ -168,7 +167,7 @@ fn cover_and_check_reports_hold_their_stations() {
     assert_eq!(bad.status.code(), Some(2));
 }
 
-/// Issue 27: the default 3-D view of a vertical door panel with its part and a booth wall
+/// The default 3-D view of a vertical door panel with its part and a booth wall
 /// looks at the painted face (along the spray, +y for a face toward -y), is fitted to the
 /// path, the bases and the robot rather than the 10 m wall, shows the feasible candidates only
 /// (the rest behind an unticked box), has a legend of its own command, and every plot has

@@ -1,7 +1,6 @@
 //! End-to-end tests of `basepos robot`: forward and inverse kinematics from the command line.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 #[test]
 fn robot_fk_matches_the_spec_at_zero_and_takes_negative_numbers() {

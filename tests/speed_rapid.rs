@@ -1,7 +1,6 @@
 //! End-to-end tests of the gun speed and the RAPID module.
 
-mod util;
-use util::*;
+use crate::util::*;
 
 /// Gun speed in `plan`: the best base's, the top entries' and the naive base's (when
 /// feasible), `--rank-by speed`, the `t_s` column, and the RAPID module of a stroke raster planned

@@ -4,9 +4,8 @@
 //! turned base"). Run for `plan`, `check` and `cover`, with the bundled robot's capsules and
 //! with an imported robot's convex hulls, by a quarter turn and by an odd angle.
 
-mod util;
+use crate::util::*;
 use serde_json::Value;
-use util::*;
 
 /// The bundled hood raster: 16 strokes of 19 points, with normals and ellipse axes.
 const HOOD: &str = "data/paths/hood_1400x1150.csv";

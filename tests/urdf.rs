@@ -1,9 +1,8 @@
 //! End-to-end tests of URDF robots (docs/urdf.md): `basepos robot import`, `--robot FILE.urdf`
 //! on the public ROS-Industrial IRB 5400 and IRB 2400, and the errors of broken URDFs.
 
-mod util;
+use crate::util::*;
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, Vector3};
-use util::*;
 
 const IRB5400: &str = "data/robots/urdf/abb_irb5400_support/urdf/irb5400.urdf";
 const IRB2400: &str = "data/robots/urdf/abb_irb2400_support/urdf/irb2400.urdf";

@@ -2,7 +2,7 @@
 """Medians of `basepos plan` on scenario 1 without meshes, with its 5,472-triangle plate, and
 with a 101,120-triangle plate (written by `gen-paths --fine 100000` to the temporary folder);
 and of the door panel raster (402 poses, about 740 feasible bases) without a mesh and with its
-panel as a closed 30,000-triangle part (`gen-paths --fine 30000`; issue 24's collision case):
+panel as a closed 30,000-triangle part (`gen-paths --fine 30000`; the collision benchmark case):
 the plan's own time (`timing_ms.total`, which excludes reading the meshes), its IK stage (where
 the swept collision check runs), the best track's clearance branch and bound, the mesh loading
 time (`mesh_load_ms`) and the whole process. Runs are interleaved.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Medians of `basepos cover` on random target sets (issue 24's benchmark), for one or more
+"""Medians of `basepos cover` on random target sets (the target-set benchmark), for one or more
 binaries in the same run: 2,000, 20,000 and 200,000 targets on a 3 m x 2 m plane
 (`tools/plane-targets.py`, seed 24, `--spray round`) and the two bundled blade clouds. Each
 row gives the median wall time, the largest peak memory (GNU time's maximum resident set), the

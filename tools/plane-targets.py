@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Random painting targets on a 3 m x 2 m plane, as an ASCII PCL point cloud in metres.
 
-The benchmark case of issue 24 (`cover` of target sets that scale): N points drawn uniformly
+The benchmark case of `cover` on target sets that scale: N points drawn uniformly
 over x in [-1.5, 1.5] m, y in [-1, 1] m at z = 0.8 m (a part on a stand 800 mm high), each with
 the normal +z. The draw is seeded, so a count always gives the same cloud.
 

@@ -1,4 +1,4 @@
-"""Benchmarks of the Python package (issue 25): medians of repeated runs, printed as a table.
+"""Benchmarks of the Python package: medians of repeated runs, printed as a table.
 
     python tools/python/bench.py [--bin target/release/basepos] [--repeat 5]
 

@@ -1,4 +1,4 @@
-//! Single-thread micro-benchmark of the kinematics (issue: FK, FK + Jacobian, tracking IK from a
+//! Single-thread micro-benchmark of the kinematics (FK, FK + Jacobian, tracking IK from a
 //! seed within 2 degrees per joint, all-branches IK by the closed-form seeds and by 64-start
 //! Newton). Prints the median over 21 batches.
 //!

@@ -1,4 +1,4 @@
-//! Why candidates that the map keeps still fail (issue: pruning power). For each path segment,
+//! Why candidates that the map keeps still fail (the map's pruning power). For each path segment,
 //! plans with the map and sorts the candidates that reach IK without a feasible track into
 //! those with a pose that no admissible configuration reaches (the map could in principle have
 //! rejected them) and those whose every pose is reachable one by one (they fail on track

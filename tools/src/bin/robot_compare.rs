@@ -1,4 +1,4 @@
-//! Two robot files of one arm against each other (issue 23: the bundled IRB 5500 against the
+//! Two robot files of one arm against each other (for example the bundled IRB 5500 against the
 //! CAD-based URDFs of `work-r-labs/robots`, imported with `basepos robot import`).
 //!
 //! The two base frames F1 may stand at different heights on axis 1 (each file puts F1 where its
