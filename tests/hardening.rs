@@ -170,6 +170,29 @@ fn messages_escape_control_bytes() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains('\u{1b}') && err.contains("\\x1b[2J"), "{err}");
+    // A mesh whose name holds a terminal escape reaches the answer (its clearance line) only
+    // escaped.
+    let dir = test_dir().join("escape_names");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mesh = dir.join("wall\u{1b}[2J.obj");
+    std::fs::write(
+        &mesh,
+        "v 3000 -3000 0\nv 3100 -3000 0\nv 3100 3000 0\nv 3000 3000 0\nf 1 2 3\nf 1 3 4\n",
+    )
+    .unwrap();
+    let scenario = repo("data/paths/scenario1_flat_1800.csv");
+    let o = basepos(&[
+        "plan",
+        &scenario,
+        "--no-map",
+        "--obstacle",
+        mesh.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("obstacle wall\\x1b[2J.obj"), "{out}");
+    assert!(!out.contains('\u{1b}'), "{out}");
 }
 
 /// The pose that rejected a map-pruned candidate changed between runs with 2 threads

@@ -434,6 +434,40 @@ pub fn self_pairs(capsules: &[LinkCapsule], model: &Model) -> Vec<[String; 2]> {
 mod tests {
     use super::*;
 
+    /// Points on a sphere of radius 100 mm (a golden-angle spiral): every one a hull corner.
+    fn sphere(n: usize) -> Vec<Point3<f64>> {
+        (0..n)
+            .map(|k| {
+                let z = 1.0 - 2.0 * (k as f64 + 0.5) / n as f64;
+                let r = (1.0 - z * z).sqrt();
+                let a = k as f64 * 2.399_963_229_728_653;
+                Point3::new(100.0 * r * a.cos(), 100.0 * r * a.sin(), 100.0 * z)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_link_too_fine_for_a_hull_is_refused_or_kept_as_its_capsule() {
+        let mut notes = Vec::new();
+        let e = link_hull("link_3", &sphere(MAX_HULL_VERTICES + 1), &mut notes).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("link link_3: its collision meshes hold 100001 vertices"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("--robot-capsules"), "{e}");
+        let hull = link_hull("link_3", &sphere(5000), &mut notes).unwrap();
+        assert!(
+            hull.is_empty(),
+            "more corners than a robot file holds: the capsule alone"
+        );
+        assert!(
+            notes[0].starts_with("link_3: its hull has 5000 corners"),
+            "{notes:?}"
+        );
+        assert_eq!(link_hull("l", &sphere(200), &mut notes).unwrap().len(), 200);
+    }
+
     #[test]
     fn a_fitted_capsule_holds_every_point_and_is_tight_on_a_rod() {
         let mut points = Vec::new();
