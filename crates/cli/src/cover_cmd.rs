@@ -120,13 +120,8 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
     let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
     let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
     let found = cover_answer(&seg, &a.cover, f)?;
-    if a.out_dir.is_some()
-        && yaws_differ(&found.stations)
-        && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track
-    {
-        note!(
-            "note: the stations stand at different yaws, and a robot keeps one turn on its rail's carriage: no station programs (station_NN.mod); give --rapid-base wobj"
-        );
+    if let (Some(_), Err(e)) = (&a.out_dir, programs_possible(&a, &found.stations)) {
+        note!("note: {e}: no station programs (station_NN.mod); give --rapid-base wobj");
     }
     let files = match &a.out_dir {
         None => vec![None; found.stations.len()],
@@ -392,12 +387,11 @@ fn stale_station_files(dir: &Path, written: &[(PathBuf, String)]) -> Vec<PathBuf
 /// The files of each station: `station_NN.csv` (the station's path, which `plan` reads with
 /// the same options), `station_NN.plan.json` (its plan) and, for a path, `station_NN.mod`;
 /// with the path files.
-/// Whether the stations stand at different yaws: a robot on a rail's carriage keeps one turn,
-/// so such stations share no `track` program.
-fn yaws_differ(stations: &[Station]) -> bool {
-    stations
-        .windows(2)
-        .any(|w| w[0].base.yaw_deg != w[1].base.yaw_deg)
+/// Whether the stations can have robot programs where `--rapid-base` puts the base: on a rail,
+/// only at one yaw ([`basepos_rapid::one_turn_on_a_rail`]).
+fn programs_possible(a: &CoverArgs, stations: &[Station]) -> Result<(), basepos_rapid::RapidError> {
+    let yaws: Vec<f64> = stations.iter().map(|s| s.base.yaw_deg).collect();
+    basepos_rapid::one_turn_on_a_rail(a.rapid_options.rapid_base.into(), &yaws)
 }
 
 fn station_files(
@@ -443,20 +437,19 @@ fn station_files(
         out.push((name("plan.json"), json));
         // A path station's robot program (a target set has no order to program), when the
         // tool's load is known.
-        let track_cannot_turn =
-            yaws_differ(stations) && a.rapid_options.rapid_base == crate::rapid::RapidBase::Track;
+        let possible = programs_possible(a, stations).is_ok();
         let load = a
             .rapid_options
             .load_for(&seg.model)
             .ok()
-            .filter(|_| !track_cannot_turn);
+            .filter(|_| possible);
         let turned = seg.model.with_base_yaw(s.base.yaw_deg);
         if let (Some(track), Order::Path, Some(tool_load)) =
             (&s.track, seg.settings.track.order, load)
         {
             let strokes = strokes_of(&s.points);
             let origin = format!("{command}, station {}", k + 1);
-            let module = crate::rapid::Program {
+            let module = basepos_rapid::Program {
                 name: &format!("Station{:02}", k + 1),
                 origin: &origin,
                 model: &turned,
@@ -465,7 +458,7 @@ fn station_files(
                 strokes: &strokes,
                 speed: &seg.settings.speed,
                 gun_signal: &a.rapid_options.gun_signal,
-                base_in: a.rapid_options.rapid_base,
+                base_in: a.rapid_options.rapid_base.into(),
                 track_axes: a.rapid_options.track_axes,
                 tool_load,
             }

@@ -171,7 +171,7 @@ fn write_rapid(
     let origin = crate::command_line();
     let strokes = strokes_of(&seg.points);
     let turned = seg.model.with_base_yaw(yaw_deg);
-    let module = crate::rapid::Program {
+    let module = basepos_rapid::Program {
         name: "BasePos",
         origin: &origin,
         model: &turned,
@@ -180,7 +180,7 @@ fn write_rapid(
         strokes: &strokes,
         speed: &seg.settings.speed,
         gun_signal: &options.gun_signal,
-        base_in: options.rapid_base,
+        base_in: options.rapid_base.into(),
         track_axes: options.track_axes,
         tool_load: options.load_for(&seg.model)?,
     }

@@ -1,29 +1,21 @@
-//! A robot program for a planned base: an ABB RAPID module (docs/rapid.md). The base position
-//! goes into the rail's three external axes; a `MoveAbsJ` goes to the first pose's joints; each
-//! stroke is a `TriggL`/`MoveL` sequence through robtargets (TCP in the cell frame, this
-//! model's configuration as `confdata`) that switches the gun on at its first pose and off at
-//! its last, joined by `MoveJ` transitions with the gun off. Plain text: no crate needed.
-
-use std::fmt::Write as _;
-use std::ops::Range;
+//! The options of the robot programs that `plan --rapid` and `cover --out-dir` write; the
+//! programs themselves are `basepos_rapid`'s.
 
 use anyhow::{Result, bail};
-use basepos_kinematics::pose::quaternion_wxyz;
-use basepos_kinematics::{Joints, Model, Pose, ToolLoad};
+use basepos_kinematics::{Model, ToolLoad};
 use basepos_outfile::escape::one_line;
-use basepos_planner::plan::SpeedSettings;
-use nalgebra::{Translation3, Vector3};
+use basepos_rapid::{RapidBase, TrackAxes};
 
 /// The options of the RAPID modules that `plan --rapid` and `cover --out-dir` write.
 #[derive(clap::Args)]
 pub struct RapidArg {
     /// The digital output that switches the gun on (1) and off (0), a RAPID identifier.
-    #[arg(long = "rapid-gun-signal", default_value = "doGunOn", value_name = "NAME", value_parser = identifier)]
+    #[arg(long = "rapid-gun-signal", default_value = "doGunOn", value_name = "NAME", value_parser = gun_signal)]
     pub gun_signal: String,
     /// Where the base position goes: the rail's coordinated external axes (`track`), or the
     /// work object's user frame (`wobj`: a fixed robot or a vehicle).
     #[arg(long = "rapid-base", value_enum, default_value = "track")]
-    pub rapid_base: RapidBase,
+    pub rapid_base: RapidBaseArg,
     /// With `--rapid-base track`: the external axes that carry the base's x, y and z, each a
     /// letter a..f, or `-` for a coordinate no axis moves (fixed by the installation).
     #[arg(long = "rapid-track-axes", default_value = "a,b,c", value_name = "X,Y,Z", value_parser = track_axes)]
@@ -49,38 +41,32 @@ impl RapidArg {
     }
 }
 
-/// The external axis (0 = eax_a .. 5 = eax_f) carrying each base coordinate x, y, z, if any.
-pub type TrackAxes = [Option<usize>; 3];
+/// `--rapid-base`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
+pub enum RapidBaseArg {
+    /// The base in the external axes eax_a..eax_c (a 3-axis rail coordinated with the robot).
+    Track,
+    /// The base in the work object's user frame; no external axes.
+    Wobj,
+}
 
-/// `--rapid-track-axes`: three of `a`..`f` or `-`, no letter twice.
+impl From<RapidBaseArg> for RapidBase {
+    fn from(a: RapidBaseArg) -> RapidBase {
+        match a {
+            RapidBaseArg::Track => RapidBase::Track,
+            RapidBaseArg::Wobj => RapidBase::Wobj,
+        }
+    }
+}
+
+/// `--rapid-gun-signal`: a RAPID identifier the module does not use itself.
+fn gun_signal(text: &str) -> Result<String, String> {
+    basepos_rapid::identifier(text).map_err(|e| e.to_string())
+}
+
+/// `--rapid-track-axes`.
 fn track_axes(text: &str) -> Result<TrackAxes, String> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    let wrong = || {
-        format!(
-            "`{}`: give three of a..f or - (e.g. a,b,c or a,-,-), no letter twice",
-            one_line(text)
-        )
-    };
-    let [x, y, z] = parts[..] else {
-        return Err(wrong());
-    };
-    let mut out = [None; 3];
-    for (o, p) in out.iter_mut().zip([x, y, z]) {
-        *o = match p {
-            "-" => None,
-            _ => Some(
-                "abcdef"
-                    .find(p)
-                    .filter(|_| p.len() == 1)
-                    .ok_or_else(wrong)?,
-            ),
-        };
-    }
-    let used: Vec<usize> = out.iter().flatten().copied().collect();
-    if (1..used.len()).any(|i| used[..i].contains(&used[i])) {
-        return Err(wrong());
-    }
-    Ok(out)
+    basepos_rapid::track_axes(text).map_err(|e| e.to_string())
 }
 
 /// `--rapid-tool-load KG[,X,Y,Z]`.
@@ -99,545 +85,12 @@ fn tool_load(text: &str) -> Result<ToolLoad, String> {
     .map_err(|e| wrong(&e))
 }
 
-/// `--rapid-base`.
-#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
-pub enum RapidBase {
-    /// The base in the external axes eax_a..eax_c (a 3-axis rail coordinated with the robot).
-    Track,
-    /// The base in the work object's user frame; no external axes.
-    Wobj,
-}
-
-/// RAPID's reserved words (ABB, Technical reference manual RAPID kernel, "Reserved words"):
-/// no identifier may be one, in any case.
-const RESERVED_WORDS: [&str; 58] = [
-    "ALIAS",
-    "AND",
-    "BACKWARD",
-    "CASE",
-    "CONNECT",
-    "CONST",
-    "DEFAULT",
-    "DIV",
-    "DO",
-    "ELSE",
-    "ELSEIF",
-    "ENDFOR",
-    "ENDFUNC",
-    "ENDIF",
-    "ENDMODULE",
-    "ENDPROC",
-    "ENDRECORD",
-    "ENDTEST",
-    "ENDTRAP",
-    "ENDWHILE",
-    "ERROR",
-    "EXIT",
-    "FALSE",
-    "FOR",
-    "FROM",
-    "FUNC",
-    "GOTO",
-    "IF",
-    "INOUT",
-    "LOCAL",
-    "MOD",
-    "MODULE",
-    "NOSTEPIN",
-    "NOT",
-    "NOVIEW",
-    "OR",
-    "PERS",
-    "PROC",
-    "RAISE",
-    "READONLY",
-    "RECORD",
-    "RETRY",
-    "RETURN",
-    "STEP",
-    "SYSMODULE",
-    "TEST",
-    "THEN",
-    "TO",
-    "TRAP",
-    "TRUE",
-    "TRYNEXT",
-    "UNDO",
-    "VAR",
-    "VIEWONLY",
-    "WHILE",
-    "WITH",
-    "XOR",
-    "ERRNO",
-];
-
-/// The names a module declares itself (a gun signal of one of these names would clash).
-const MODULE_NAMES: [&str; 9] = [
-    "main",
-    "gunOn",
-    "gunOnStart",
-    "gunOff",
-    "tGun",
-    "wCell",
-    "vPaint",
-    "jStart",
-    "BasePos",
-];
-
-/// A RAPID identifier: a letter, then letters, digits or `_`, at most 32 characters; not a
-/// reserved word nor a name the module declares (RAPID names are case-insensitive), nor a
-/// target's name (`pNNNN`, `pRunInNN`, `pRunOutNN`).
-fn identifier(text: &str) -> Result<String, String> {
-    let ok = text.len() <= 32
-        && text.starts_with(|c: char| c.is_ascii_alphabetic())
-        && text.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    if !ok {
-        return Err(format!(
-            "`{}` is not a RAPID identifier (a letter, then letters, digits or _, at most 32)",
-            one_line(text)
-        ));
-    }
-    let same = |w: &&str| w.eq_ignore_ascii_case(text);
-    if RESERVED_WORDS.iter().any(same) {
-        return Err(format!("`{text}` is a RAPID reserved word"));
-    }
-    let lower = text.to_ascii_lowercase();
-    let target = ["prunin", "prunout", "p", "station"].iter().any(|p| {
-        lower
-            .strip_prefix(p)
-            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
-    });
-    if MODULE_NAMES.iter().any(same) || target {
-        return Err(format!(
-            "`{text}` is a name the module declares itself (its targets, tool, triggers or routines)"
-        ));
-    }
-    Ok(text.to_string())
-}
-
-/// What a module is written from.
-pub struct Program<'a> {
-    /// The module's name (a RAPID identifier).
-    pub name: &'a str,
-    /// Where it comes from: the command as typed (any text: it is escaped into a comment).
-    pub origin: &'a str,
-    /// The robot.
-    pub model: &'a Model,
-    /// The base position in F0, mm (the rail's external axes).
-    pub base_mm: Vector3<f64>,
-    /// The track, one joint vector per pose.
-    pub joints: &'a [Joints],
-    /// The strokes, ranges of poses.
-    pub strokes: &'a [Range<usize>],
-    /// The programmed painting speed and the run-up.
-    pub speed: &'a SpeedSettings,
-    /// The digital output that switches the gun (a RAPID identifier).
-    pub gun_signal: &'a str,
-    /// Where the base position goes.
-    pub base_in: RapidBase,
-    /// With a rail: the axes that carry x, y, z.
-    pub track_axes: TrackAxes,
-    /// The tool's load, and where it comes from (named in the header).
-    pub tool_load: (ToolLoad, &'a str),
-}
-
-/// A RAPID number: fixed decimals without a negative zero.
-fn num(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    if s.trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        s.trim_start_matches('-').to_string()
-    } else {
-        s
-    }
-}
-
-/// The two parts of a RAPID `pose`, `[x,y,z],[q1,q2,q3,q4]`: mm to 3 decimals, the unit
-/// quaternion (w first) to 7.
-fn pose_text(p: &Vector3<f64>, r: &nalgebra::Rotation3<f64>) -> String {
-    let q = quaternion_wxyz(r);
-    format!(
-        "[{},{},{}],[{},{},{},{}]",
-        num(p.x, 3),
-        num(p.y, 3),
-        num(p.z, 3),
-        num(q[0], 7),
-        num(q[1], 7),
-        num(q[2], 7),
-        num(q[3], 7)
-    )
-}
-
-/// ABB's quarter-turn number of an axis angle: floor(q / 90 deg).
-fn quadrant(q: f64) -> i64 {
-    (q.to_degrees() / 90.0).floor() as i64
-}
-
-/// `confdata` [cf1, cf4, cf6, cfx] of this model's joints: the quarter turns of axes 1, 4 and
-/// 6, and cfx = 4 (wrist centre behind axis 1) + 2 (elbow below the shoulder-wrist line) +
-/// 1 (q5 < 0).
-pub fn confdata(model: &Model, q: &Joints) -> [i64; 4] {
-    let frame = |rows: usize| model.chain_product(0..rows, q);
-    let (f1, shoulder, elbow, wrist) = (frame(1), frame(2), frame(3), frame(4));
-    let w = wrist.translation.vector;
-    let forward = f1.rotation * Vector3::x();
-    let behind = (w - f1.translation.vector).dot(&forward) < 0.0;
-    let s = shoulder.translation.vector;
-    let axis2 = shoulder.rotation * Vector3::z();
-    let below = (elbow.translation.vector - s).cross(&(w - s)).dot(&axis2) < 0.0;
-    let cfx = 4 * i64::from(behind) + 2 * i64::from(below) + i64::from(q[4] < 0.0);
-    [quadrant(q[0]), quadrant(q[3]), quadrant(q[5]), cfx]
-}
-
-impl Program<'_> {
-    /// The external axes: the base's x, y, z on the rail, 9E9 for the three unused (all 9E9
-    /// when the base is in the work object).
-    fn eax(&self) -> String {
-        let mut eax = [
-            "9E9".to_string(),
-            "9E9".into(),
-            "9E9".into(),
-            "9E9".into(),
-            "9E9".into(),
-            "9E9".into(),
-        ];
-        if self.base_in == RapidBase::Track {
-            for (c, axis) in self.track_axes.iter().enumerate() {
-                if let Some(a) = axis {
-                    eax[*a] = num(self.base_mm[c], 2);
-                }
-            }
-        }
-        format!("[{}]", eax.join(","))
-    }
-
-    /// A `CONST robtarget` named `name`: the TCP of joints `q` from `base`, moved `along_mm`
-    /// straight away from pose `toward`'s TCP (a run-up point; 0 for the pose itself).
-    fn robtarget(
-        &self,
-        name: &str,
-        base: &Pose,
-        q: &Joints,
-        along_mm: f64,
-        toward: usize,
-    ) -> String {
-        let m = self.model;
-        let tcp = base * m.tcp(q);
-        let mut p = tcp.translation.vector;
-        if along_mm > 0.0 {
-            let other = (base * m.tcp(&self.joints[toward])).translation.vector;
-            p += (p - other).try_normalize(1e-9).unwrap_or_default() * along_mm;
-        }
-        let c = confdata(m, q);
-        format!(
-            "  CONST robtarget {name} := [{},[{},{},{},{}],{}];",
-            pose_text(&p, &tcp.rotation),
-            c[0],
-            c[1],
-            c[2],
-            c[3],
-            self.eax()
-        )
-    }
-
-    /// The run-up targets of stroke `k`: (name, pose it extends, the pose it leads away from).
-    fn run_ups(&self, k: usize, stroke: &Range<usize>) -> Vec<(String, usize, usize)> {
-        if self.speed.run_up_mm <= 0.0 || stroke.len() < 2 {
-            return Vec::new();
-        }
-        vec![
-            (format!("pRunIn{k:02}"), stroke.start, stroke.start + 1),
-            (format!("pRunOut{k:02}"), stroke.end - 1, stroke.end - 2),
-        ]
-    }
-
-    /// The moves of stroke `k`: to its start (a joint move between strokes, the run-in with a
-    /// run-up), through its poses at the painting speed with the gun switched on at the first
-    /// pose and off at the last (`TriggL` with the `TriggIO` events of `main`), and out along
-    /// the run-up.
-    fn stroke_moves(&self, k: usize, stroke: &Range<usize>) -> String {
-        let mut w = String::new();
-        let (start, last) = (stroke.start, stroke.end - 1);
-        let _ = writeln!(w, "    ! Stroke {k}: poses {start} to {last}");
-        let tool = "tGun\\WObj:=wCell";
-        if start == last {
-            let _ = writeln!(w, "    ! one pose: no motion to paint along");
-            return w;
-        }
-        let run_ups = self.run_ups(k, stroke);
-        let out_zone = if run_ups.is_empty() { "fine" } else { "z1" };
-        let last_trigg = |w: &mut String| {
-            let _ = writeln!(
-                w,
-                "    TriggL p{last:04}, vPaint, gunOff, {out_zone}, {tool};"
-            );
-        };
-        match run_ups.first() {
-            // The run-in with the gun off, then on as the gun reaches the first pose.
-            Some((name, ..)) => {
-                let _ = writeln!(w, "    MoveJ {name}, v1000, z10, {tool};");
-                let _ = writeln!(w, "    TriggL p{start:04}, vPaint, gunOn, z1, {tool};");
-            }
-            // The arm stands at the first pose (jStart, or a joint move there): the gun goes
-            // on as the first painting move starts.
-            None => {
-                if k > 0 {
-                    let _ = writeln!(w, "    MoveJ p{start:04}, v1000, fine, {tool};");
-                }
-                if start + 1 == last {
-                    let _ = writeln!(
-                        w,
-                        "    TriggL p{last:04}, vPaint, gunOnStart\\T2:=gunOff, {out_zone}, {tool};"
-                    );
-                    return w;
-                }
-                let _ = writeln!(
-                    w,
-                    "    TriggL p{:04}, vPaint, gunOnStart, z1, {tool};",
-                    start + 1
-                );
-            }
-        }
-        let from = if run_ups.is_empty() {
-            start + 2
-        } else {
-            start + 1
-        };
-        for i in from..last {
-            let _ = writeln!(w, "    MoveL p{i:04}, vPaint, z1, {tool};");
-        }
-        last_trigg(&mut w);
-        if let Some((name, ..)) = run_ups.get(1) {
-            let _ = writeln!(w, "    MoveL {name}, vPaint, fine, {tool};");
-        }
-        w
-    }
-
-    /// The header comments after the command: the base position, the joint convention, the
-    /// axis limits.
-    fn header(&self, w: &mut String) {
-        let b = self.base_mm;
-        let x = self.model.mount() * Vector3::x();
-        let heading = num(x.y.atan2(x.x).to_degrees(), 3);
-        let _ = match self.base_in {
-            RapidBase::Track => writeln!(
-                w,
-                "  ! Base position (robot frame origin F1 in the cell frame F0, mm): [{},{},{}], x y z in the rail axes {}",
-                num(b.x, 2),
-                num(b.y, 2),
-                num(b.z, 2),
-                self.track_axes
-                    .map(|a| a.map_or("(fixed)".to_string(), |a| format!(
-                        "eax_{}",
-                        &"abcdef"[a..=a]
-                    )))
-                    .join(" ")
-            )
-            .and_then(|_| {
-                // The rail moves the robot; its turn on the carriage is the robot's base frame.
-                let turn = self.model.mount();
-                writeln!(
-                    w,
-                    "  ! The robot on its carriage: F1's x axis heading {heading} deg about z; its base frame relative to the rail's carriage (the controller's system parameters, Motion: Robot, base frame) is [{}]",
-                    pose_text(&Vector3::zeros(), turn)
-                )
-            }),
-            RapidBase::Wobj => {
-                writeln!(
-                    w,
-                    "  ! Base position (robot frame origin F1 in the cell frame F0, mm): [{},{},{}], F1's x axis heading {} deg about z; in the user frame of wCell",
-                    num(b.x, 2),
-                    num(b.y, 2),
-                    num(b.z, 2),
-                    heading
-                )
-            }
-        };
-        let _ = writeln!(
-            w,
-            "  ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes."
-        );
-        if let Some(a) = self.model.axes() {
-            let _ = writeln!(w, "  ! Axis limits used to plan: {}", one_line(&a.source));
-        }
-    }
-
-    /// The module's text.
-    pub fn module(&self) -> String {
-        let m = self.model;
-        let base = Pose::from_parts(Translation3::from(self.base_mm), *m.mount());
-        let tool = m.tool();
-        let mut out = String::new();
-        let w = &mut out;
-        let _ = writeln!(w, "MODULE {}", self.name);
-        let _ = writeln!(w, "  ! Written by: {}", one_line(self.origin));
-        self.header(w);
-        let (load, load_from) = self.tool_load;
-        let [cx, cy, cz] = load.cog_mm.map(|v| num(v, 1));
-        let _ = writeln!(
-            w,
-            "  ! Tool load from {load_from}: {} kg, centre of gravity [{cx},{cy},{cz}] mm in the flange frame",
-            num(load.mass_kg, 3)
-        );
-        let _ = writeln!(
-            w,
-            "  PERS tooldata tGun := [TRUE,[{}],[{},[{cx},{cy},{cz}],[1,0,0,0],0,0,0]];",
-            pose_text(&tool.translation.vector, &tool.rotation),
-            num(load.mass_kg, 3)
-        );
-        // The cell frame F0 seen from the robot: itself with a rail, the base's inverse without.
-        let cell = match self.base_in {
-            RapidBase::Track => Pose::identity(),
-            RapidBase::Wobj => base.inverse(),
-        };
-        let _ = writeln!(
-            w,
-            "  PERS wobjdata wCell := [FALSE,TRUE,\"\",[{}],[[0,0,0],[1,0,0,0]]];",
-            pose_text(&cell.translation.vector, &cell.rotation)
-        );
-        let v = num(self.speed.programmed_mm_s, 1);
-        let _ = writeln!(w, "  CONST speeddata vPaint := [{v},500,5000,1000];");
-        let _ = writeln!(w, "  VAR triggdata gunOnStart;");
-        let _ = writeln!(w, "  VAR triggdata gunOn;");
-        let _ = writeln!(w, "  VAR triggdata gunOff;");
-        let q0 = &self.joints[0];
-        let _ = writeln!(
-            w,
-            "  CONST jointtarget jStart := [[{}],{}];",
-            (0..6)
-                .map(|j| num(q0[j].to_degrees(), 4))
-                .collect::<Vec<_>>()
-                .join(","),
-            self.eax()
-        );
-        for (i, q) in self.joints.iter().enumerate() {
-            let _ = writeln!(
-                w,
-                "{}",
-                self.robtarget(&format!("p{i:04}"), &base, q, 0.0, 0)
-            );
-        }
-        for (k, stroke) in self.strokes.iter().enumerate() {
-            for (name, pose, next) in self.run_ups(k, stroke) {
-                let d = self.speed.run_up_mm;
-                let _ = writeln!(
-                    w,
-                    "{}",
-                    self.robtarget(&name, &base, &self.joints[pose], d, next)
-                );
-            }
-        }
-        let _ = writeln!(w, "  PROC main()");
-        let _ = writeln!(
-            w,
-            "    MoveAbsJ jStart\\NoEOffs, v1000, fine, tGun\\WObj:=wCell;"
-        );
-        // The spray: on at the start of a move (gunOnStart) or at its end (gunOn, after a
-        // run-in), off at the end of a stroke's last move.
-        let sig = self.gun_signal;
-        let _ = writeln!(w, "    TriggIO gunOnStart, 0\\Start\\DOp:={sig}, 1;");
-        let _ = writeln!(w, "    TriggIO gunOn, 0\\DOp:={sig}, 1;");
-        let _ = writeln!(w, "    TriggIO gunOff, 0\\DOp:={sig}, 0;");
-        for (k, stroke) in self.strokes.iter().enumerate() {
-            w.push_str(&self.stroke_moves(k, stroke));
-        }
-        let _ = writeln!(w, "  ENDPROC");
-        let _ = writeln!(w, "ENDMODULE");
-        out
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn a_gun_signal_is_no_reserved_word_nor_a_name_of_the_module() {
-        for good in ["doGunOn", "do_Gun2", "Station", "p12a", "stationGun"] {
-            assert_eq!(identifier(good).as_deref(), Ok(good));
-        }
-        for reserved in ["ENDMODULE", "var", "AND", "If", "TRUE"] {
-            let e = identifier(reserved).unwrap_err();
-            assert!(e.contains("reserved word"), "{e}");
-        }
-        for own in ["gunOn", "TGUN", "main", "p0012", "pRunIn03", "Station01"] {
-            let e = identifier(own).unwrap_err();
-            assert!(e.contains("the module declares itself"), "{own}: {e}");
-        }
-    }
-
-    #[test]
-    fn numbers_have_no_negative_zero() {
-        assert_eq!(num(-0.00001, 3), "0.000");
-        assert_eq!(num(-1.5, 1), "-1.5");
-    }
-
-    #[test]
-    fn confdata_follows_the_ik_branches() {
-        let model = Model::irb5500();
-        let mut data = basepos_kinematics::Data::default();
-        let q = Joints::new(0.3, 0.2, -0.1, 2.0, 0.8, -1.7);
-        let sols = model.ik_all(&model.flange(&q), &mut data);
-        // Each branch of one pose has its own cfx; the quarter turns follow the angles.
-        let mut seen = std::collections::HashSet::new();
-        for s in sols.as_slice() {
-            let c = confdata(&model, &s.joints);
-            assert_eq!(c[3] & 1, i64::from(s.joints[4] < 0.0));
-            assert_eq!(c[3] & 4 != 0, !s.branch.shoulder_front, "{s:?}");
-            assert!(seen.insert(c[3]), "two branches share cfx {}", c[3]);
-        }
-        assert_eq!(confdata(&model, &q)[..3], [0, 1, -2]);
-    }
-
-    #[test]
-    fn a_base_in_the_work_object_puts_the_cell_frame_there_and_no_rail_axes() {
-        let model = Model::irb5500();
-        let q = Joints::new(0.3, 0.2, -0.1, 2.0, 0.8, -1.7);
-        let joints = [q, q + Joints::new(0.01, 0.0, 0.0, 0.0, 0.0, 0.0)];
-        let stroke = 0..2;
-        let strokes = std::slice::from_ref(&stroke);
-        let speed = SpeedSettings::default();
-        let module = |base_in| {
-            Program {
-                name: "T",
-                origin: "test",
-                model: &model,
-                base_mm: Vector3::new(1000.0, -2000.0, 500.0),
-                joints: &joints,
-                strokes,
-                speed: &speed,
-                gun_signal: "doGunOn",
-                base_in,
-                track_axes: [Some(0), Some(1), Some(2)],
-                tool_load: (ToolLoad::new(7.5, [0.0, 0.0, 120.0]).unwrap(), "test"),
-            }
-            .module()
-        };
-        let wobj = module(RapidBase::Wobj);
-        assert!(wobj.contains("wCell := [FALSE,TRUE,\"\",[[-1000.000,2000.000,-500.000],[1.0000000,0.0000000,0.0000000,0.0000000]]"), "{wobj}");
-        assert_eq!(
-            wobj.matches("[9E9,9E9,9E9,9E9,9E9,9E9]").count(),
-            3,
-            "jStart and both targets"
-        );
-        let track = module(RapidBase::Track);
-        assert!(track.contains("[1000.00,-2000.00,500.00,9E9,9E9,9E9]"));
-        assert!(track.contains("wCell := [FALSE,TRUE,\"\",[[0.000,0.000,0.000],[1.0000000,"));
-        assert!(
-            track.contains("[7.500,[0.0,0.0,120.0],[1,0,0,0],0,0,0]];"),
-            "{track}"
-        );
-    }
-
-    #[test]
-    fn track_axes_and_tool_loads_are_parsed_or_refused() {
-        assert_eq!(track_axes("a,b,c"), Ok([Some(0), Some(1), Some(2)]));
-        assert_eq!(track_axes("b, -, f"), Ok([Some(1), None, Some(5)]));
-        for bad in ["a,a,b", "a,b", "a,b,g", "ab,c,d", "a,b,c,d", ""] {
-            assert!(track_axes(bad).is_err(), "{bad}");
-        }
+    fn tool_loads_are_parsed_or_refused() {
         assert_eq!(
             tool_load("7.5").unwrap(),
             ToolLoad::new(7.5, [0.0; 3]).unwrap()
