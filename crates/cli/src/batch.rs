@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::map_cmd::prefilter_for;
 use crate::output::{PlanOut, to_json};
-use crate::plan_cmd::{PlanArgs, plan_segment};
+use crate::plan_args::{PlanArgs, plan_segment};
 use crate::plan_text::plan_text;
 use crate::{Format, Outcome};
 

@@ -27,6 +27,7 @@ mod batch;
 mod check_cmd;
 mod cover_cmd;
 mod map_cmd;
+mod plan_args;
 mod plan_cmd;
 mod plan_text;
 mod progress;
@@ -61,7 +62,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// The best base position for a path segment.
-    Plan(plan_cmd::PlanArgs),
+    Plan(plan_args::PlanArgs),
     /// Whether a segment fits one base position, and how to cut it (exit 0 feasible, 1 not).
     Check(options::SegmentArgs),
     /// The fewest base stations for a surface too large for one base, with a path for each

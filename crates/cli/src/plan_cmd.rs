@@ -1,63 +1,25 @@
 //! `basepos plan`: the best base position for a path segment (method sections 2, 4-7 and 10).
 //! Parses the options, calls the planner, prints and writes what it answered.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use basepos_commands::answer::{PlanAnswer, PlanOptions, Planned, plan_answer};
+use basepos_commands::answer::{PlanAnswer, Planned, plan_answer};
 use basepos_planner::plan::strokes_of;
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{Order, Prefilter, Track};
-use clap::Args;
 use nalgebra::Vector3;
 
 use crate::map_cmd::prefilter_for;
-use crate::options::SegmentArgs;
 use crate::output::joints_deg;
+use crate::plan_args::{PlanArgs, plan_segment};
 use crate::plan_text::{given_base_text, plan_text, refined_text};
 use crate::segment::Segment;
 use crate::{Format, Outcome, write_output};
 
-/// `basepos plan` options.
-#[derive(Args)]
-pub struct PlanArgs {
-    #[command(flatten)]
-    pub segment: SegmentArgs,
-    /// More path files or folders (their .csv and .pcd files): a batch, planned in one process
-    /// with the robot, meshes and map loaded once; one answer per segment (with `--format
-    /// json`, one JSON line each).
-    #[arg(value_name = "MORE")]
-    pub more: Vec<PathBuf>,
-    #[command(flatten)]
-    pub plan: PlanOptions,
-    #[command(flatten)]
-    pub rapid_options: crate::rapid::RapidArg,
-    /// Write an ABB RAPID module for the best base (or `--base`) here (`-` for standard output).
-    #[arg(long, value_name = "FILE.mod")]
-    pub rapid: Option<PathBuf>,
-    /// Write the best track here (CSV, one row per pose, degrees; `-` for standard output).
-    #[arg(long, value_name = "FILE")]
-    pub joints_out: Option<PathBuf>,
-}
-
-/// The segment of `a` read from `path`, with the plan's speed and ranking settings.
-pub fn plan_segment(a: &PlanArgs, path: &Path) -> Result<Segment> {
-    let mut seg = crate::load_segment(&a.segment, path)?;
-    seg.settings.speed = a.plan.speed_settings(seg.settings.speed)?;
-    Ok(seg)
-}
-
 /// Runs `basepos plan`.
 pub fn run(a: PlanArgs) -> Result<Outcome> {
-    a.plan.base_and_yaw()?;
-    if a.plan.base.is_some() && a.segment.report.is_some() {
-        bail!("--report shows a search of the cone grid; it does not go with --base");
-    }
-    crate::check_outputs(&[
-        ("--rapid", a.rapid.as_deref()),
-        ("--joints-out", a.joints_out.as_deref()),
-        ("--report", a.segment.report.as_deref()),
-    ])?;
+    a.check()?;
     if crate::batch::is_batch(&a) {
         return crate::batch::run(&a);
     }

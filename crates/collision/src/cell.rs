@@ -22,9 +22,7 @@ use basepos_kinematics::{ArmFrames, Joints, MOTION_ROWS, Model, Pose, Solids};
 use nalgebra::{Point3, Translation3, Vector3};
 
 use crate::hull::{Hull, NoHull, Placed};
-use crate::proven::Proven;
 use crate::scene::{Scene, WorldCapsule};
-use crate::sweep::{Span, Sweep};
 
 /// How far any point of a solid may move within the smallest stretch tested, mm: the
 /// clearance is guaranteed to within this.
@@ -118,27 +116,6 @@ pub struct Cell {
     pub(crate) hulls: Vec<Option<Hull>>,
 }
 
-/// What the sweep's search makes of one test on one stretch.
-enum Verdict {
-    /// No configuration of the stretch fails it (or, on a sub-step, none by more than the
-    /// tolerance).
-    Clear,
-    /// The plain solids at the middle fail it.
-    Contact,
-    /// Undecided: the stretch is split.
-    Open,
-}
-
-impl Verdict {
-    fn open_unless(settled: bool) -> Verdict {
-        if settled {
-            Verdict::Clear
-        } else {
-            Verdict::Open
-        }
-    }
-}
-
 /// One test of the sweep: a moving solid against an object or a self pair.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Test {
@@ -149,7 +126,7 @@ pub(crate) struct Test {
 }
 
 impl Test {
-    fn contact(&self) -> Contact {
+    pub(crate) fn contact(&self) -> Contact {
         Contact {
             solid: self.solid,
             other: self.other,
@@ -302,7 +279,7 @@ impl Cell {
 
     /// The tests a moving configuration needs: each moving solid against each object, and the
     /// self pairs.
-    fn tests(&self) -> Vec<Test> {
+    pub(crate) fn tests(&self) -> Vec<Test> {
         let mut tests = Vec::new();
         for (s, solid) in self.solids.solids.iter().enumerate() {
             if !solid.is_static() {
@@ -321,7 +298,7 @@ impl Cell {
 
     /// How far test `t`'s two sides move towards each other at most, each solid `s` by
     /// `grow(s)`.
-    fn closing(t: &Test, grow: impl Fn(usize) -> f64) -> f64 {
+    pub(crate) fn closing(t: &Test, grow: impl Fn(usize) -> f64) -> f64 {
         match t.other {
             Other::Object(_) => grow(t.solid),
             Other::Solid(b) => grow(t.solid) + grow(b),
@@ -329,7 +306,7 @@ impl Cell {
     }
 
     /// Whether test `t` fails at `caps`, with the gap narrowed by `extra_mm`.
-    fn touches(&self, t: &Test, caps: &[WorldCapsule], extra_mm: f64) -> bool {
+    pub(crate) fn touches(&self, t: &Test, caps: &[WorldCapsule], extra_mm: f64) -> bool {
         match t.other {
             Other::Object(o) => {
                 self.scene.objects[o].touches(&caps[t.solid], self.clearance_mm + extra_mm)
@@ -339,7 +316,7 @@ impl Cell {
     }
 
     /// Whether test `t` involves a solid with a hull.
-    fn has_hull(&self, t: &Test) -> bool {
+    pub(crate) fn has_hull(&self, t: &Test) -> bool {
         let other = match t.other {
             Other::Object(_) => None,
             Other::Solid(b) => Some(b),
@@ -361,7 +338,7 @@ impl Cell {
     }
 
     /// [`Self::touches`] with each solid's hull where it has one (frames `frames`).
-    fn hull_touches(
+    pub(crate) fn hull_touches(
         &self,
         t: &Test,
         caps: &[WorldCapsule],
@@ -377,114 +354,6 @@ impl Cell {
             (Other::Solid(b), _) => a.within(&self.placed(b, caps, frames), extra_mm),
         }
     }
-
-    /// What the search does with test `t` on `span` (middle `node`): the grown capsules
-    /// prove it clear, the plain solids fail it, or the span must be split. With a hull, the
-    /// hull decides where the grown capsule touches (`frames`: the middle's, found once).
-    fn verdict(
-        &self,
-        t: &Test,
-        sweep: &Sweep,
-        span: Span,
-        node: &crate::sweep::Node,
-        frames: &mut Option<ArmFrames>,
-    ) -> Verdict {
-        // A self pair moves together with the arm before it: its relative motion bounds it.
-        let relative = match t.other {
-            Other::Solid(b) => sweep.relative_growth(span, t.solid, b),
-            Other::Object(_) => f64::INFINITY,
-        };
-        let closing = Self::closing(t, |s| node.grow[s]).min(relative);
-        if !self.touches(t, &node.capsules, closing) {
-            return Verdict::Clear;
-        }
-        // Proven by the turns' bound: no configuration here touches.
-        let turned = |s| sweep.turned(span, s).unwrap_or(f64::INFINITY);
-        let bound = Self::closing(t, turned);
-        if bound < closing && !self.touches(t, &node.capsules, bound) {
-            return Verdict::Clear;
-        }
-        let at_step = matches!(span, Span::Step(..));
-        if self.has_hull(t) {
-            let frames =
-                frames.get_or_insert_with(|| sweep.model.solid_frames(&sweep.base, &node.q));
-            let hull_grow = |s| node.grow[s] + self.hull_offset_mm(s) * sweep.frame_turn(span, s);
-            let closing = Self::closing(t, hull_grow).min(relative);
-            if !self.hull_touches(t, &node.capsules, frames, closing) {
-                return Verdict::Clear;
-            }
-            if closing == 0.0 || self.hull_touches(t, &node.capsules, frames, 0.0) {
-                return Verdict::Contact;
-            }
-            return Verdict::open_unless(at_step && closing <= SWEEP_TOLERANCE_MM);
-        }
-        // The grown capsules touch: the plain ones here may already.
-        if closing == 0.0 || self.touches(t, &node.capsules, 0.0) {
-            return Verdict::Contact;
-        }
-        // Within the tolerance of a configuration that keeps the rule, or still open.
-        Verdict::open_unless(at_step && closing <= SWEEP_TOLERANCE_MM)
-    }
-
-    /// A configuration of the track at which the plain capsule of some test is too close, or
-    /// `None` when the whole track keeps the rule. `joints` are consecutive configurations
-    /// joined by joint-linear motion; with `swept` false only the configurations themselves
-    /// count (a target set, which has no motion between targets).
-    pub fn track_contact(
-        &self,
-        model: &Model,
-        base_mm: &Vector3<f64>,
-        joints: &[Joints],
-        swept: bool,
-    ) -> Option<(usize, Contact)> {
-        let tests = self.tests();
-        if tests.is_empty() || joints.is_empty() {
-            return None;
-        }
-        if !swept {
-            let base = Self::base_pose(model, base_mm);
-            for (i, q) in joints.iter().enumerate() {
-                let caps = self.posed(model, &base, q);
-                let mut frames = None;
-                let mut fails = |t: &Test| {
-                    self.touches(t, &caps, 0.0)
-                        && (!self.has_hull(t) || {
-                            let f = frames.get_or_insert_with(|| model.solid_frames(&base, q));
-                            self.hull_touches(t, &caps, f, 0.0)
-                        })
-                };
-                if let Some(t) = tests.iter().find(|t| fails(t)) {
-                    return Some((i, t.contact()));
-                }
-            }
-            return None;
-        }
-        // Each stretch carries the tests still open on it, so that its middle is computed
-        // once for all of them; a test proven on the stretch by bounds alone is left out.
-        let sweep = Sweep::new(self, model, base_mm, joints);
-        let proven: Vec<Proven> = tests.iter().map(|t| sweep.proven(t)).collect();
-        let mut stack: Vec<(Span, Vec<usize>)> = vec![(sweep.root(), (0..tests.len()).collect())];
-        while let Some((span, mut open)) = stack.pop() {
-            open.retain(|&k| !proven[k].covers(span));
-            if open.is_empty() {
-                continue;
-            }
-            let node = sweep.node(span);
-            let mut frames = None;
-            let mut still = Vec::new();
-            for k in open {
-                match self.verdict(&tests[k], &sweep, span, &node, &mut frames) {
-                    Verdict::Clear => {}
-                    Verdict::Contact => return Some((node.near, tests[k].contact())),
-                    Verdict::Open => still.push(k),
-                }
-            }
-            if !still.is_empty() {
-                sweep.split(span, |part| stack.push((part, still.clone())));
-            }
-        }
-        None
-    }
 }
 
 #[cfg(test)]
@@ -492,6 +361,7 @@ mod tests {
     use super::*;
     use crate::mesh::Mesh;
     use crate::scene::{Object, Role};
+    use crate::sweep::Sweep;
     use proptest::prelude::*;
 
     /// Distance from `p` to the box `[lo, hi]` (0 inside).

@@ -15,7 +15,7 @@ use parry3d_f64::math::{Pose as ParryPose, Rotation, Vector as ParryVector};
 use parry3d_f64::query::details::distance_support_map_support_map;
 use parry3d_f64::shape::{Capsule, SupportMap};
 
-use crate::scene::{WorldCapsule, to_parry};
+use crate::world_capsule::{WorldCapsule, to_parry};
 
 /// One solid's hull, in the frame it moves with: its corners and which share an edge, so that
 /// the support function (the corner farthest along a direction, which GJK asks for at every

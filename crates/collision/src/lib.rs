@@ -14,7 +14,10 @@ pub mod mesh;
 mod proven;
 pub mod proximity;
 pub mod scene;
+mod span;
 mod sweep;
+mod track_check;
+mod world_capsule;
 
 pub use cell::{
     Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM, clearance_tolerance_mm,

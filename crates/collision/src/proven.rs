@@ -52,10 +52,10 @@ impl Proven {
     }
 
     /// Whether the stretch `span` of the track is proven.
-    pub(crate) fn covers(&self, span: crate::sweep::Span) -> bool {
+    pub(crate) fn covers(&self, span: crate::span::Span) -> bool {
         match span {
-            crate::sweep::Span::Poses(i, j) => self.poses(i, j),
-            crate::sweep::Span::Step(l, ..) => self.step(l),
+            crate::span::Span::Poses(i, j) => self.poses(i, j),
+            crate::span::Span::Step(l, ..) => self.step(l),
         }
     }
 

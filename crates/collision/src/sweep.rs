@@ -9,15 +9,7 @@ use crate::cell::{Cell, Other, Test};
 use crate::proven::{Proven, apart_step, boxes_apart, object_step, step_box};
 use crate::proximity::segment_box_distance;
 use crate::scene::WorldCapsule;
-
-/// A stretch of a track: poses `i..=j`, or the fractions `lo..hi` of step `i` (to pose i + 1).
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Span {
-    /// Poses `i..=j` and the steps between them.
-    Poses(usize, usize),
-    /// The fractions `lo..hi` of step `i`.
-    Step(usize, f64, f64),
-}
+pub(crate) use crate::span::Span;
 
 /// Values per pose (or step) and solid in one allocation: `table[l][s]`.
 pub(crate) struct Table<T> {

@@ -6,6 +6,7 @@
 //! Inside the crate lengths are millimetres and angles radians.
 
 pub mod chain;
+mod f64x2;
 mod fk;
 mod fourier;
 mod ik;

@@ -5,7 +5,7 @@
 // The kernel constants are fdlibm's, digit for digit.
 #![allow(clippy::excessive_precision)]
 
-use crate::lanes::F64x2;
+use crate::f64x2::F64x2;
 
 /// Beyond this magnitude (rad) the standard library's `sin_cos` is used.
 const FAST_RANGE: f64 = 1.0e5;
