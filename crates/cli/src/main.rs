@@ -25,6 +25,8 @@ macro_rules! put {
 
 mod batch;
 mod check_cmd;
+#[cfg(test)]
+mod cli_docs;
 mod cover_cmd;
 mod map_cmd;
 mod plan_args;
@@ -61,7 +63,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// The best base position for a path segment.
+    /// The best base position for a path segment (exit 0 one is feasible, 1 none is).
     Plan(plan_args::PlanArgs),
     /// Whether a segment fits one base position, and how to cut it (exit 0 feasible, 1 not).
     Check(options::SegmentArgs),

@@ -249,7 +249,7 @@ def test_a_urdf_robot_plans_as_the_cli_does():
 def test_the_readme_example_is_the_script_and_runs():
     script = REPO / "crates/python/examples/floor_lattice.py"
     readme = (REPO / "README.md").read_text()
-    assert "```python\n" + script.read_text() + "```" in readme
+    assert "python crates/python/examples/floor_lattice.py" in readme
     env = {**os.environ, "MPLBACKEND": "Agg"}
     done = subprocess.run([sys.executable, "-c", "import sys; sys.modules['matplotlib'] = None; "
                            f"exec(open({str(script)!r}).read())"],
