@@ -317,17 +317,27 @@ fn binary_values(
             Some(here)
         })
         .collect();
+    // The wanted fields are floats of 4 or 8 bytes (checked with the header).
     let value = |b: &[u8]| match *b {
-        [a, b, c, d] => f64::from(f32::from_le_bytes([a, b, c, d])),
-        [a, b, c, d, e, f, g, h] => f64::from_le_bytes([a, b, c, d, e, f, g, h]),
-        _ => f64::NAN,
+        [a, b, c, d] => Some(f64::from(f32::from_le_bytes([a, b, c, d]))),
+        [a, b, c, d, e, f, g, h] => Some(f64::from_le_bytes([a, b, c, d, e, f, g, h])),
+        _ => None,
     };
-    Ok((0..n)
-        .map(|p| {
-            let rec = &body[p * record..(p + 1) * record];
-            at.map(|i| value(&rec[offset[i]..offset[i] + fields[i].size]))
-        })
-        .collect())
+    let mut out = Vec::with_capacity(n);
+    for p in 0..n {
+        let rec = &body[p * record..(p + 1) * record];
+        let mut v = [0.0; 6];
+        for (k, &i) in at.iter().enumerate() {
+            v[k] = value(&rec[offset[i]..offset[i] + fields[i].size]).ok_or_else(|| {
+                err(
+                    0,
+                    format!("field `{}` is not a 4- or 8-byte float", fields[i].name),
+                )
+            })?;
+        }
+        out.push(v);
+    }
+    Ok(out)
 }
 
 /// The surface points of the values (in `units`), NaN points skipped and counted.

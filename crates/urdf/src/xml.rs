@@ -202,7 +202,11 @@ fn geometry(collision: &Node) -> Result<Geometry, ImportError> {
         .ok_or_else(|| at(&g, "<geometry> is empty"))?;
     Ok(match shape.tag_name().name() {
         "box" => Geometry::Box {
-            size: triple(&shape, "size", [f64::NAN; 3])?,
+            size: shape
+                .attribute("size")
+                .map(|_| triple(&shape, "size", [0.0; 3]))
+                .transpose()?
+                .ok_or_else(|| at(&shape, "<box> has no size"))?,
         },
         "cylinder" => Geometry::Cylinder {
             radius: number(&shape, "radius", None)?,
