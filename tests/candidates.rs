@@ -259,16 +259,11 @@ fn every_station_command_gives_its_base() {
     assert!(pooled >= 1, "the case has a pool station");
 }
 
-/// Files of bases: rows with a yaw column are planned at their own yaw; bad files and options
-/// are refused before any work, naming the line or the option.
-#[test]
-fn listed_bases_and_bad_sets() {
+/// The wall planned from a file of bases `rows` written to `name`: the file and the answer.
+fn plan_listed(name: &str, rows: &str) -> (String, serde_json::Value) {
     let wall = repo("data/paths/wall_facing_x_1200x1000.csv");
-    let bases = tmp(
-        "bases.csv",
-        "x,y,z,yaw_deg\n2739,0,705.8,180\n2739,0,705.8,0\n",
-    );
-    let v = json(&basepos(&[
+    let bases = tmp(name, rows);
+    let v = json_answer(&basepos(&[
         "plan",
         &wall,
         "--no-map",
@@ -277,6 +272,18 @@ fn listed_bases_and_bad_sets() {
         "--format",
         "json",
     ]));
+    (bases, v)
+}
+
+/// Files of bases: rows with a yaw column are planned at their own yaw; bad files and options
+/// are refused before any work, naming the line or the option.
+#[test]
+fn listed_bases_and_bad_sets() {
+    let wall = repo("data/paths/wall_facing_x_1200x1000.csv");
+    let (bases, v) = plan_listed(
+        "bases.csv",
+        "x,y,z,yaw_deg\n2739,0,705.8,180\n2739,0,705.8,0\n",
+    );
     assert_eq!(v["counts"]["distinct"], 2);
     assert_eq!(v["best"]["yaw_deg"], 180.0);
     assert_eq!(v["best"]["index"], serde_json::json!([0, 0, 0]));
@@ -399,20 +406,10 @@ fn a_refined_base_scores_again_the_same() {
 /// A base listed several times is one candidate (the first row's): "3 (1 distinct)".
 #[test]
 fn a_base_listed_twice_is_one_candidate() {
-    let wall = repo("data/paths/wall_facing_x_1200x1000.csv");
-    let bases = tmp(
+    let (_, v) = plan_listed(
         "same_bases.csv",
         "x,y,z,yaw_deg\n2739,0,705.8,180\n2739,0,705.8,180\n2739,0,705.8,180\n",
     );
-    let v = json_answer(&basepos(&[
-        "plan",
-        &wall,
-        "--no-map",
-        "--candidates",
-        &bases,
-        "--format",
-        "json",
-    ]));
     assert_eq!(v["counts"]["candidates"], 3);
     assert_eq!(v["counts"]["distinct"], 1);
     assert_eq!(v["best"]["index"], serde_json::json!([0, 0, 0]));

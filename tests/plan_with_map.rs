@@ -36,10 +36,10 @@ fn same_feasible_set_weights_and_ranking_with_and_without_the_map() {
         let points = scenario(name);
         let plain = plan(&model, &points, &settings, None);
         let pruned = plan(&model, &points, &settings, Some(&|p: &Pose| map.allows(p)));
-        assert_eq!(plain.ranking, pruned.ranking, "{name}");
-        assert_eq!(plain.normalisation, pruned.normalisation, "{name}");
+        assert_eq!(plain.ranking(), pruned.ranking(), "{name}");
+        assert_eq!(plain.normalisation(), pruned.normalisation(), "{name}");
         assert_eq!(plain.counts.feasible, pruned.counts.feasible, "{name}");
-        for (a, b) in plain.results.iter().zip(&pruned.results) {
+        for (a, b) in plain.results().iter().zip(pruned.results()) {
             assert_eq!(
                 a.outcome.status() == Status::Feasible,
                 b.outcome.status() == Status::Feasible,

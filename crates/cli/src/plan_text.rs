@@ -16,7 +16,7 @@ use crate::segment::Segment;
 pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
     let cell = seg.settings.cell.as_deref();
     let mut s = best_text(p, cell, &seg.settings.candidates.describe());
-    if let Some(d) = Diagnosis::of(&p.results) {
+    if let Some(d) = Diagnosis::of(p.results()) {
         s.push_str(&diagnosis_text(&d, &seg.settings.candidates.describe()));
     }
     let moves = basepos_planner::plan::strokes_of(&seg.points)
@@ -29,7 +29,7 @@ pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
             "gun speed: none (no stroke has two poses to move between)"
         );
     }
-    match &p.normalisation {
+    match p.normalisation() {
         Some(n) => put!(s, "weights  {}", numbered("w", &n.weights)),
         None => put!(s, "weights  none (no feasible candidate)"),
     }
@@ -73,7 +73,7 @@ pub fn plan_text(p: &Plan, top: usize, all: bool, seg: &Segment) -> String {
             s,
             "every candidate (index, position mm, status, first failure):"
         );
-        for r in &p.results {
+        for r in p.results() {
             s.push_str(&candidate_line(r, cell));
         }
     }

@@ -157,7 +157,7 @@ fn a_wall_in_the_arms_way_forces_another_base_that_keeps_the_clearance() {
     );
     let second = plan(&model, &points, &settings(Some(both.clone())), None);
     let old = second
-        .results
+        .results()
         .iter()
         .find(|r| r.candidate.index == b1.candidate.index)
         .unwrap();
@@ -202,7 +202,7 @@ fn scenario1_with_its_plate_a_car_body_and_a_booth_wall() {
     let closed = plan(&model, &points, &settings(Some(cell.clone())), None);
     let mut removed = Vec::new();
     let mut pedestal = 0;
-    for (a, b) in open.results.iter().zip(&closed.results) {
+    for (a, b) in open.results().iter().zip(closed.results()) {
         assert_eq!(a.candidate.index, b.candidate.index);
         match (a.outcome.status(), b.outcome.status()) {
             (Status::Feasible, Status::Collision) => {

@@ -61,7 +61,7 @@ fn assert_reaches(
 }
 
 fn feasible(p: &Plan) -> Vec<[usize; 3]> {
-    p.results
+    p.results()
         .iter()
         .filter(|r| r.outcome.status() == Status::Feasible)
         .map(|r| r.candidate.index)
@@ -98,7 +98,7 @@ fn fixed_spray_on_a_flipping_axis_needs_strokes() {
     let p = plan(&model, &one_stroke, &s, None);
     assert_eq!(p.counts.feasible, 0);
     // The candidates that got furthest broke on joint 6's step at a pass end.
-    assert!(p.results.iter().any(|r| {
+    assert!(p.results().iter().any(|r| {
         r.outcome
             .failure()
             .is_some_and(|f| f.reason == Reason::JointStep(5) && f.pose % 23 == 0)
@@ -170,7 +170,7 @@ fn two_face_blade_target_set_in_metres() {
     let best = p.best().expect("a base reaches both faces");
     let track = &best.feasible.track;
     assert_eq!(track.xi[1], 0.0, "a target set has no joint motion");
-    assert_eq!(p.normalisation.as_ref().unwrap().weights[1], 0.0);
+    assert_eq!(p.normalisation().unwrap().weights[1], 0.0);
     assert_reaches(
         &model,
         &best.candidate.position_mm,

@@ -47,7 +47,7 @@ fn best_tracks_reproduce_every_gun_pose() {
         // The ranking is ascending in xi* and the weights sum to 1.
         let xs: Vec<f64> = p.ranked().map(|r| r.feasible.xi_star).collect();
         assert!(xs.windows(2).all(|w| w[0] <= w[1]));
-        assert!((p.normalisation.unwrap().weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert!((p.normalisation().unwrap().weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert_eq!(p.counts.candidates, 4620);
         assert_eq!(p.counts.distinct, 4221);
     }
@@ -63,7 +63,7 @@ fn large_patch_has_no_feasible_base() {
     );
     assert!(p.best().is_none());
     assert_eq!(p.counts.feasible, 0);
-    assert_eq!(p.normalisation, None);
+    assert_eq!(p.normalisation(), None);
 }
 
 #[test]
@@ -79,10 +79,10 @@ fn ranking_is_the_same_with_one_and_two_threads() {
         pool.install(|| plan(&model, &points, &settings, None))
     };
     let (a, b, c) = (run(1), run(2), run(2));
-    assert_eq!(b.ranking, c.ranking, "repeated runs differ");
-    assert_eq!(a.ranking, b.ranking);
-    assert_eq!(a.normalisation, b.normalisation);
-    for (x, y) in a.results.iter().zip(&b.results) {
+    assert_eq!(b.ranking(), c.ranking(), "repeated runs differ");
+    assert_eq!(a.ranking(), b.ranking());
+    assert_eq!(a.normalisation(), b.normalisation());
+    for (x, y) in a.results().iter().zip(b.results()) {
         assert_eq!(x.outcome.status(), y.outcome.status());
         let xi =
             |r: &basepos_planner::plan::CandidateResult| r.outcome.feasible().map(|f| f.xi_star);
@@ -110,7 +110,7 @@ fn platform_box_excludes_candidates() {
     };
     let p = plan(&model, &points, &settings, None);
     let above = p
-        .results
+        .results()
         .iter()
         .filter(|r| r.candidate.position_mm.z > 1500.0)
         .count();

@@ -364,7 +364,7 @@ fn drawn_candidates(plan: &Plan) -> Vec<[f64; 5]> {
         .map(|b| b.feasible.xi_star)
         .fold(0.0f64, f64::max)
         .max(1e-12);
-    plan.results
+    plan.results()
         .iter()
         .map(|c| {
             let p = c.candidate.position_mm;
@@ -519,7 +519,7 @@ fn answer_tables(r: &Report) -> String {
             s.push_str("<h2>Candidates</h2>\n<table class=\"counts\">\n<tr><th>status</th><th>candidates</th></tr>\n");
             for st in Status::ALL {
                 let n = plan
-                    .results
+                    .results()
                     .iter()
                     .filter(|c| c.outcome.status() == st)
                     .count();
@@ -530,7 +530,7 @@ fn answer_tables(r: &Report) -> String {
             }
             s.push_str(&format!(
                 "<tr><td>distinct</td><td>{}</td></tr>\n</table>\n",
-                plan.results.len()
+                plan.results().len()
             ));
             if let Some(c) = plan.best_clearance {
                 let (solid, object) = r.cell.map_or((String::new(), String::new()), |cell| {

@@ -299,7 +299,7 @@ pub fn speed(
 /// Grouped bars of every criterion (each over the feasible set's largest) and xi* for the
 /// `top` ranked candidates, with the CRITIC weights.
 pub fn criteria(plan: &Plan, top: usize) -> String {
-    let Some(norm) = &plan.normalisation else {
+    let Some(norm) = plan.normalisation() else {
         return "<p class=\"no-criteria\">No feasible candidate: no criteria.</p>\n".into();
     };
     let ranked: Vec<_> = plan.ranked().take(top.max(1)).collect();

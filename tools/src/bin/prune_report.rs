@@ -44,7 +44,7 @@ fn main() -> ExitCode {
         let segment = SearchSpace::new(&model, &points, &settings);
         let (mut continuity, mut unreachable, mut poses, mut margin_only) = (0, 0, 0, 0);
         for r in result
-            .results
+            .results()
             .iter()
             .filter(|r| r.outcome.status() == Status::Infeasible)
         {

@@ -428,18 +428,18 @@ impl PlanOut {
                     MarginsOut::new(m, p.best_clearance.as_ref(), speed, cell)
                 }),
             }),
-            weights: p.normalisation.as_ref().map(|n| n.weights.clone()),
+            weights: p.normalisation().map(|n| n.weights.clone()),
             counts: CountsOut::from(&p.counts),
             ranking: p.ranked().take(top).map(|b| Ranked::of(&b)).collect(),
             naive: NaiveOut::new(&p.naive),
             axis_limits: axis_limits.map(String::from),
             timing_ms: PlanTiming::from(&p.timing),
             mesh_load_ms: None,
-            diagnosis: basepos_planner::plan::Diagnosis::of(&p.results)
+            diagnosis: basepos_planner::plan::Diagnosis::of(p.results())
                 .as_ref()
                 .map(DiagnosisOut::new),
             candidates: all.then(|| {
-                p.results
+                p.results()
                     .iter()
                     .map(|r| CandidateOut::new(r, cell))
                     .collect()
@@ -504,7 +504,7 @@ impl GivenBaseOut {
             xi: t.map(|t| t.xi.clone()),
             xi_star: base.score.map(|s| s.xi_star),
             better_candidates: base.score.map(|s| s.better_candidates),
-            weights: grid.and_then(|g| g.normalisation.as_ref().map(|n| n.weights.clone())),
+            weights: grid.and_then(|g| g.normalisation().map(|n| n.weights.clone())),
             joints_deg: t.map(joints_deg),
             speed: base.speed.as_ref().map(SpeedOut::from),
             margins: base

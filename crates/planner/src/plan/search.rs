@@ -73,12 +73,12 @@ pub const NAIVE_DISTANCE_MM: f64 = 2500.0;
 pub struct Plan {
     /// The grid that was searched.
     pub grid: ConeGrid,
-    /// Every distinct candidate in index order.
-    pub results: Vec<CandidateResult>,
+    /// Every distinct candidate in index order ([`Plan::results`]).
+    results: Vec<CandidateResult>,
     /// The feasible set's maxima and weights; `None` when no candidate is feasible.
-    pub normalisation: Option<Normalisation>,
-    /// The feasible candidates, best first.
-    pub ranking: Ranking,
+    normalisation: Option<Normalisation>,
+    /// The feasible candidates, best first: indices into `results`, each a feasible one.
+    ranking: Ranking,
     /// Counts.
     pub counts: Counts,
     /// Stage timings.
@@ -102,15 +102,34 @@ impl Plan {
         })
     }
 
-    /// The feasible candidates, best first.
+    /// Every distinct candidate in index order, with its outcome.
+    pub fn results(&self) -> &[CandidateResult] {
+        &self.results
+    }
+
+    /// The feasible set's maxima and weights; `None` when no candidate is feasible.
+    pub fn normalisation(&self) -> Option<&Normalisation> {
+        self.normalisation.as_ref()
+    }
+
+    /// The feasible candidates, best first, as indices into [`Plan::results`].
+    pub fn ranking(&self) -> &Ranking {
+        &self.ranking
+    }
+
+    /// The feasible candidates, best first. The ranking holds feasible candidates only (the
+    /// plan builds it from them, and its fields cannot be changed from outside).
     pub fn ranked(&self) -> impl Iterator<Item = RankedBase<'_>> {
-        self.ranking.iter().filter_map(|i| {
+        self.ranking.iter().map(|i| {
             let r = &self.results[i];
-            Some(RankedBase {
+            RankedBase {
                 result: i,
                 candidate: &r.candidate,
-                feasible: r.outcome.feasible()?,
-            })
+                feasible: r
+                    .outcome
+                    .feasible()
+                    .expect("the ranking holds feasible candidates only"),
+            }
         })
     }
 
