@@ -31,7 +31,7 @@ pub struct CoverArgs {
     #[arg(long, value_name = "DIR")]
     pub out_dir: Option<PathBuf>,
     #[command(flatten)]
-    pub rapid_options: crate::rapid::RapidArg,
+    pub rapid_options: basepos_commands::rapid_options::RapidArg,
 }
 
 /// The name of a value of an option's enum, as the option takes it.

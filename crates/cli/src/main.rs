@@ -33,7 +33,6 @@ mod plan_args;
 mod plan_cmd;
 mod plan_text;
 mod progress;
-mod rapid;
 mod report;
 mod robot_cmd;
 

@@ -23,7 +23,7 @@ pub struct PlanArgs {
     #[command(flatten)]
     pub plan: PlanOptions,
     #[command(flatten)]
-    pub rapid_options: crate::rapid::RapidArg,
+    pub rapid_options: basepos_commands::rapid_options::RapidArg,
     /// Write an ABB RAPID module for the best base (or `--base`) here (`-` for standard output).
     #[arg(long, value_name = "FILE.mod")]
     pub rapid: Option<PathBuf>,

@@ -3,12 +3,11 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
-use basepos_commands::answer::{PlanAnswer, Planned, plan_answer};
-use basepos_planner::plan::strokes_of;
+use anyhow::{Context, Result};
+use basepos_commands::answer::{PlanAnswer, plan_answer};
+use basepos_commands::rapid_options::plan_module;
 use basepos_planner::speed::SpeedProfile;
-use basepos_planner::{Order, Prefilter, Track};
-use nalgebra::Vector3;
+use basepos_planner::{Prefilter, Track};
 
 use crate::map_cmd::prefilter_for;
 use crate::output::joints_deg;
@@ -33,7 +32,7 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
     };
     let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
     let answer = plan_answer(&a.segment, &seg, &a.plan, f)?;
-    write_files(&a, &seg, answer.planned())?;
+    write_files(&a, &seg, &answer)?;
     let text = match &answer {
         PlanAnswer::Searched { plan, refined } => {
             let text = plan_text(plan, a.plan.top, a.plan.all, &seg);
@@ -79,17 +78,19 @@ fn summary(a: &PlanArgs, text: &str) {
 }
 
 /// `--rapid` and `--joints-out` for the planned base, or a note that there is none.
-fn write_files(a: &PlanArgs, seg: &Segment, planned: Option<Planned>) -> Result<()> {
+fn write_files(a: &PlanArgs, seg: &Segment, answer: &PlanAnswer) -> Result<()> {
     if let Some(out) = &a.rapid {
-        write_rapid(
-            out,
-            seg,
-            &a.rapid_options,
-            planned.map(|(b, yaw, t, _)| (b, yaw, t)),
-        )?;
+        let origin = crate::command_line();
+        match plan_module(seg, answer, &a.rapid_options, &origin).context("--rapid")? {
+            Some(module) => write_output(out, "--rapid", &module)?,
+            None => note!(
+                "note: no feasible base, so no program: nothing written to {}",
+                out.display()
+            ),
+        }
     }
     if let Some(out) = &a.joints_out {
-        match planned {
+        match answer.planned() {
             Some((_, _, track, speed)) => {
                 write_output(out, "--joints-out", &track_csv(track, speed))?
             }
@@ -111,41 +112,4 @@ fn track_csv(track: &Track, speed: Option<&SpeedProfile>) -> String {
         csv.push_str(&format!("{t},{i},{}\n", v.join(",")));
     }
     csv
-}
-
-/// Writes the RAPID module of `track` from `base_mm` to `out`, or says why not.
-fn write_rapid(
-    out: &Path,
-    seg: &Segment,
-    options: &crate::rapid::RapidArg,
-    planned: Option<(&Vector3<f64>, f64, &Track)>,
-) -> Result<()> {
-    let Some((base_mm, yaw_deg, track)) = planned else {
-        note!(
-            "note: no feasible base, so no program: nothing written to {}",
-            out.display()
-        );
-        return Ok(());
-    };
-    if seg.settings.track.order == Order::Targets {
-        bail!("--rapid: a target set has no path order to program; plan it as a path");
-    }
-    let origin = crate::command_line();
-    let strokes = strokes_of(&seg.points);
-    let turned = seg.model.with_base_yaw(yaw_deg);
-    let module = basepos_rapid::Program {
-        name: "BasePos",
-        origin: &origin,
-        model: &turned,
-        base_mm: *base_mm,
-        joints: &track.joints,
-        strokes: &strokes,
-        speed: &seg.settings.speed,
-        gun_signal: &options.gun_signal,
-        base_in: options.rapid_base.into(),
-        track_axes: options.track_axes,
-        tool_load: options.load_for(&seg.model)?,
-    }
-    .module();
-    write_output(out, "--rapid", &module)
 }

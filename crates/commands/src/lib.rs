@@ -11,6 +11,7 @@ pub mod fit;
 pub mod map;
 pub mod options;
 pub mod output;
+pub mod rapid_options;
 pub mod robot;
 pub mod segment;
 

@@ -34,6 +34,11 @@ struct PlanCall {
     segment: SegmentArgs,
     #[command(flatten)]
     plan: PlanOptions,
+    #[command(flatten)]
+    rapid_options: basepos_commands::rapid_options::RapidArg,
+    /// The ABB RAPID module of the planned base, written here (as `plan --rapid`).
+    #[arg(long)]
+    rapid: Option<PathBuf>,
 }
 
 /// `check`'s options, as `basepos check` takes them.
@@ -144,6 +149,9 @@ fn plan<'py>(
             false => None,
         };
         let answer = plan_answer(a, &seg, o, map.as_deref().map(|f| f as &dyn Prefilter))?;
+        if let Some(out) = &call.rapid {
+            write_module(&seg, &answer, &call, out, notes)?;
+        }
         let track = answer.planned().map(|(_, _, t, _)| joints_deg(t));
         Ok((answer.json(&seg, o), track))
     })?;
@@ -156,6 +164,33 @@ fn plan<'py>(
         PyArray2::from_owned_array(py, a).into_any()
     });
     Ok((answer, track).into_pyobject(py)?.into_any())
+}
+
+/// `rapid=FILE`: the planned base's module written there atomically (as `plan --rapid`), or a
+/// note that no base is feasible.
+fn write_module(
+    seg: &basepos_commands::segment::Segment,
+    answer: &basepos_commands::answer::PlanAnswer,
+    call: &PlanCall,
+    out: &std::path::Path,
+    notes: &Notes,
+) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let origin = "basepos.plan (Python)";
+    let module =
+        basepos_commands::rapid_options::plan_module(seg, answer, &call.rapid_options, origin)
+            .context("rapid")?;
+    match module {
+        Some(m) => basepos_outfile::write_bytes(out, m.as_bytes())
+            .map_err(|e| anyhow::anyhow!("rapid: {e}")),
+        None => {
+            notes.say(&format!(
+                "note: no feasible base, so no program: nothing written to {}",
+                out.display()
+            ));
+            Ok(())
+        }
+    }
 }
 
 /// Whether a segment fits one base, and how to cut it, as `basepos check --format json`

@@ -140,6 +140,21 @@ def test_score_bases_with_yaw_agrees_with_plan_base():
         assert scored["feasible"][i] == want["feasible"]
 
 
+def test_plan_writes_the_robot_program_the_cli_writes(tmp_path):
+    module = tmp_path / "p.mod"
+    answer = basepos.plan(SCENARIO1, no_map=True, rapid=module, rapid_tool_load="7.5")
+    assert answer["best"] is not None
+    cli_module = tmp_path / "cli.mod"
+    done = subprocess.run([binary(), "plan", SCENARIO1, "--no-map", "--rapid", str(cli_module),
+                           "--rapid-tool-load", "7.5"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    ours, theirs = module.read_text().splitlines(), cli_module.read_text().splitlines()
+    assert ours[1] == "  ! Written by: basepos.plan (Python)"
+    assert ours[0] == theirs[0] and ours[2:] == theirs[2:], "the same module but its origin"
+    with pytest.raises(ValueError, match="tool's load"):
+        basepos.plan(SCENARIO1, no_map=True, rapid=tmp_path / "x.mod")
+
+
 def test_score_bases_applies_a_yaw_rule_as_plan_base_does():
     best = basepos.plan(SCENARIO1, no_map=True, grid=(5, 10, 10))["best"]["position_mm"]
     bases = np.array([best, [best[0] + 300.0, best[1], best[2]]])

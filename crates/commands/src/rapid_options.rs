@@ -1,10 +1,16 @@
-//! The options of the robot programs that `plan --rapid` and `cover --out-dir` write; the
-//! programs themselves are `basepos_rapid`'s.
+//! The options of the robot programs that `plan --rapid` and `cover --out-dir` write (the CLI's
+//! and Python's), and the module of a plan's answer; the programs themselves are
+//! `basepos_rapid`'s.
 
 use anyhow::{Result, bail};
 use basepos_kinematics::{Model, ToolLoad};
 use basepos_outfile::escape::one_line;
+use basepos_planner::Order;
+use basepos_planner::plan::strokes_of;
 use basepos_rapid::{RapidBase, TrackAxes};
+
+use crate::answer::PlanAnswer;
+use crate::segment::Segment;
 
 /// The options of the RAPID modules that `plan --rapid` and `cover --out-dir` write.
 #[derive(clap::Args)]
@@ -39,6 +45,39 @@ impl RapidArg {
             ),
         }
     }
+}
+
+/// The RAPID module `BasePos` of the base `answer` plans (`origin`: the command, for its
+/// header), or `None` when no base is feasible.
+pub fn plan_module(
+    seg: &Segment,
+    answer: &PlanAnswer,
+    options: &RapidArg,
+    origin: &str,
+) -> Result<Option<String>> {
+    let Some((base_mm, yaw_deg, track, _)) = answer.planned() else {
+        return Ok(None);
+    };
+    if seg.settings.track.order == Order::Targets {
+        bail!("a target set has no path order to program; plan it as a path");
+    }
+    let strokes = strokes_of(&seg.points);
+    let turned = seg.model.with_base_yaw(yaw_deg);
+    let module = basepos_rapid::Program {
+        name: "BasePos",
+        origin,
+        model: &turned,
+        base_mm: *base_mm,
+        joints: &track.joints,
+        strokes: &strokes,
+        speed: &seg.settings.speed,
+        gun_signal: &options.gun_signal,
+        base_in: options.rapid_base.into(),
+        track_axes: options.track_axes,
+        tool_load: options.load_for(&seg.model)?,
+    }
+    .module();
+    Ok(Some(module))
 }
 
 /// `--rapid-base`.
