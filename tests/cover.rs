@@ -192,8 +192,15 @@ fn near_duplicate_targets_merge_when_asked_and_it_is_said() {
 #[test]
 fn a_rail_keeps_its_robots_yaw() {
     let map = small_map();
-    let rail = "--candidates=rail:-3000,-1500,0,3000,-1500,0,100";
-    for (k, yaw) in ["face", "60,120,30"].iter().enumerate() {
+    // A long rail, and one shorter than the part: the patches' own centres lie beyond its ends,
+    // yet the whole rail keeps the one yaw that faces the whole part.
+    let cases = [
+        ("rail:-3000,-1500,0,3000,-1500,0,100", "face"),
+        ("rail:-3000,-1500,0,3000,-1500,0,100", "60,120,30"),
+        ("rail:-1000,-1500,0,1000,-1500,0,100", "face"),
+    ];
+    for (k, (set, yaw)) in cases.iter().enumerate() {
+        let rail = &format!("--candidates={set}");
         let dir = test_dir().join(format!("rail-yaw-{k}"));
         let out = basepos(&[
             "cover",
@@ -221,7 +228,7 @@ fn a_rail_keeps_its_robots_yaw() {
         assert!(yaws.iter().all(|y| *y == yaws[0]), "{yaw}: {yaws:?}");
         // The car side faces -y from y = 0: facing it from the rail at y = -1500 is 90 deg.
         if *yaw == "face" {
-            assert_eq!(yaws[0], 90.0);
+            assert_eq!(yaws[0], 90.0, "{set}");
         }
         for n in 1..=stations.len() {
             let module = std::fs::read_to_string(dir.join(format!("station_{n:02}.mod"))).unwrap();

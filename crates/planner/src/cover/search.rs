@@ -84,8 +84,8 @@ pub struct CoverSettings {
 }
 
 /// Covers `points` with the fewest stations found (see the module). On a rail every station
-/// shares one yaw (a carriage cannot turn its robot): with several yaws, the rail is covered at
-/// each and the cover with the fewest stations wins (then the fewest unpainted poses, then the
+/// shares one yaw (a carriage cannot turn its robot): `face` is the yaw that faces the whole
+/// path from the rail; with several yaws, the rail is covered at each and the cover with the fewest stations wins (then the fewest unpainted poses, then the
 /// least travel, then the first yaw); its lower bound is the smallest of theirs.
 pub fn cover(
     model: &Model,
@@ -96,6 +96,18 @@ pub fn cover(
 ) -> Cover {
     let yaws = match (&settings.candidates, &settings.yaw) {
         (CandidateSet::Rail { .. }, YawRule::Each(yaws)) if yaws.len() > 1 => yaws.clone(),
+        // `face` on a rail: the one yaw that faces the whole path, not each patch's part of it.
+        (CandidateSet::Rail { .. }, YawRule::Face) => {
+            let whole = SearchSpace::new(model, points, settings);
+            let Some(yaw) = whole.grid.candidates.first().map(|c| c.yaw_deg) else {
+                return cover_at_yaws(model, points, settings, cover, prefilter);
+            };
+            let one = PlanSettings {
+                yaw: YawRule::Each(vec![yaw]),
+                ..settings.clone()
+            };
+            return cover_at_yaws(model, points, &one, cover, prefilter);
+        }
         _ => return cover_at_yaws(model, points, settings, cover, prefilter),
     };
     let t0 = Instant::now();
