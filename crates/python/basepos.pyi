@@ -79,14 +79,16 @@ def plan(
     path: Union[Path, _PathLike], *, joints: bool = False, **options: Any
 ) -> Union[dict[str, Any], Tuple[dict[str, Any], Optional[npt.NDArray[np.float64]]]]:
     """The best base, as ``basepos plan --format json``; with ``joints=True`` a pair
-    (answer, the best track as an (n, 6) array in degrees, or None)."""
+    (answer, the best track as an (n, 6) array in degrees, or None); ``rapid="FILE.mod"``
+    writes the planned base's RAPID module."""
 
 def check(path: Union[Path, _PathLike], **options: Any) -> dict[str, Any]:
     """Whether the segment fits one base and how to cut it, as ``basepos check --format
     json``."""
 
 def cover(path: Union[Path, _PathLike], **options: Any) -> dict[str, Any]:
-    """The fewest stations, as ``basepos cover --format json`` (no files written)."""
+    """The fewest stations, as ``basepos cover --format json``; ``out_dir="DIR"`` writes each
+    station's files there, as ``cover --out-dir`` does."""
 
 def score_bases(
     path: Union[Path, _PathLike], bases: _ArrayLike, **options: Any

@@ -14,6 +14,7 @@ pub mod output;
 pub mod rapid_options;
 pub mod robot;
 pub mod segment;
+pub mod stations;
 
 use clap::ValueEnum;
 

@@ -13,6 +13,7 @@ mod score;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use anyhow::Context;
 use basepos_commands::answer::{CoverOptions, PlanOptions, cover_answer, cover_json, plan_answer};
 use basepos_commands::options::SegmentArgs;
 use basepos_commands::output::{CheckOut, joints_deg, to_json};
@@ -57,6 +58,11 @@ struct CoverCall {
     segment: SegmentArgs,
     #[command(flatten)]
     cover: CoverOptions,
+    #[command(flatten)]
+    rapid_options: basepos_commands::rapid_options::RapidArg,
+    /// The folder for each station's files (as `cover --out-dir`).
+    #[arg(long)]
+    out_dir: Option<PathBuf>,
 }
 
 /// The path a call plans: a file to read, or a `basepos.Path` read before.
@@ -175,7 +181,6 @@ fn write_module(
     out: &std::path::Path,
     notes: &Notes,
 ) -> anyhow::Result<()> {
-    use anyhow::Context;
     let origin = "basepos.plan (Python)";
     let module =
         basepos_commands::rapid_options::plan_module(seg, answer, &call.rapid_options, origin)
@@ -215,8 +220,9 @@ fn check<'py>(
     from_json(py, &json)
 }
 
-/// The fewest base stations for a surface, as `basepos cover --format json` answers it (no
-/// files are written: `path_file` is None).
+/// The fewest base stations for a surface, as `basepos cover --format json` answers it; with
+/// `out_dir=`, each station's files are written there as `cover --out-dir` writes them (else
+/// `path_file` is None).
 #[pyfunction]
 #[pyo3(signature = (path, **options))]
 fn cover<'py>(
@@ -231,12 +237,30 @@ fn cover<'py>(
         seg.settings.speed = call.cover.speed.settings(seg.settings.speed)?;
         let a = &call.segment;
         let map = maps::prefilter(&seg.model, a.map.as_deref(), false, &|t| notes.say(t))?;
+        if let Some(dir) = &call.out_dir {
+            basepos_commands::stations::prepare_out_dir(dir).context("out_dir")?;
+        }
         let found = cover_answer(
             &seg,
             &call.cover,
             map.as_deref().map(|f| f as &dyn Prefilter),
         )?;
-        Ok(cover_json(&found))
+        let Some(dir) = &call.out_dir else {
+            return Ok(cover_json(&found));
+        };
+        let how = basepos_commands::stations::StationWriting {
+            segment: a,
+            rapid: &call.rapid_options,
+            command: "basepos.cover (Python)",
+        };
+        let note = |t: &str| notes.say(t);
+        let written =
+            basepos_commands::stations::write_stations(dir, &how, &seg, &found.stations, &note)
+                .context("out_dir")?;
+        let files: Vec<Option<PathBuf>> = written.paths.into_iter().map(Some).collect();
+        Ok(to_json(&basepos_commands::output::CoverOut::new(
+            &found, &files,
+        )))
     })?;
     from_json(py, &json)
 }

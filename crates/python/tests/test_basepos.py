@@ -155,6 +155,26 @@ def test_plan_writes_the_robot_program_the_cli_writes(tmp_path):
         basepos.plan(SCENARIO1, no_map=True, rapid=tmp_path / "x.mod")
 
 
+def test_cover_writes_the_station_files_the_cli_writes(tmp_path, small_map):
+    ours, theirs = tmp_path / "py", tmp_path / "cli"
+    answer = basepos.cover(SCENARIO4, map=small_map, out_dir=ours, rapid_tool_load="7.5")
+    done = subprocess.run([binary(), "cover", SCENARIO4, "--map", small_map, "--out-dir",
+                           str(theirs), "--rapid-tool-load", "7.5"], capture_output=True, text=True)
+    assert done.returncode in (0, 1), done.stderr
+    names = sorted(p.name for p in ours.iterdir())
+    assert names == sorted(p.name for p in theirs.iterdir()) and "cover-files.txt" in names
+    assert [s["path_file"] for s in answer["stations"]] == [
+        str(ours / f"station_{k + 1:02}.csv") for k in range(len(answer["stations"]))]
+    for name in names:
+        a, b = (ours / name).read_text(), (theirs / name).read_text()
+        if name.endswith(".json"):
+            assert untimed(json.loads(a)) == untimed(json.loads(b)), name
+            continue
+        # The header names what wrote the file (and the folder it was written to).
+        strip = lambda t: [l for l in t.splitlines() if "basepos" not in l and str(tmp_path) not in l]
+        assert strip(a) == strip(b), name
+
+
 def test_score_bases_applies_a_yaw_rule_as_plan_base_does():
     best = basepos.plan(SCENARIO1, no_map=True, grid=(5, 10, 10))["best"]["position_mm"]
     bases = np.array([best, [best[0] + 300.0, best[1], best[2]]])

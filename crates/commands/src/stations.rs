@@ -1,0 +1,396 @@
+//! The files of a cover's stations in an output folder (`cover --out-dir`, Python's
+//! `cover(..., out_dir=)`): each station's path (`station_NN.csv`, the input's own rows, which
+//! `plan` reads with the same options), its plan (`station_NN.plan.json`) and, for a path, its
+//! RAPID module (`station_NN.mod`), with a manifest of what was written, all written as one set.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, bail};
+use basepos_outfile::escape::shell_word;
+use basepos_planner::cover::Station;
+use basepos_planner::plan::{evaluate_base, strokes_of};
+use basepos_planner::{Order, SurfacePoint};
+use clap::ValueEnum;
+
+use crate::Notes;
+use crate::options::SegmentArgs;
+use crate::output::{GivenBaseOut, PlanOut, to_json};
+use crate::rapid_options::RapidArg;
+use crate::segment::Segment;
+
+/// What the station files are written with: the segment's options (for each file's `plan`
+/// line), the robot program's, and the command that made them (for the headers).
+pub struct StationWriting<'a> {
+    /// The segment's options.
+    pub segment: &'a SegmentArgs,
+    /// The robot program's options.
+    pub rapid: &'a RapidArg,
+    /// The command as typed (or the Python call), for the files' headers.
+    pub command: &'a str,
+}
+
+/// What [`write_stations`] wrote: each station's path file, and how many files in all.
+pub struct Written {
+    /// The path file of each station, in station order.
+    pub paths: Vec<PathBuf>,
+    /// The files written (the manifest included).
+    pub files: usize,
+}
+
+/// The name of a value of an option's enum, as the option takes it.
+fn option_name<T: ValueEnum>(v: &T) -> String {
+    v.to_possible_value()
+        .map_or_else(String::new, |p| p.get_name().to_string())
+}
+
+/// The option words that plan a station's file with the settings the cover used.
+fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
+    let s = &seg.settings;
+    let g = &s.grid;
+    let mut o = format!(
+        "--standoff {} --grid {},{},{} --radii {},{} --max-joint-step {} --spray {}",
+        s.standoff_mm,
+        g.k,
+        g.l,
+        g.q,
+        g.r_min_mm,
+        g.r_max_mm,
+        a.max_joint_step,
+        option_name(&a.spray)
+    );
+    let mut word = |w: String| o.push_str(&format!(" {}", shell_word(w.as_ref())));
+    if let Some(b) = &s.platform {
+        let (lo, hi) = (b.min_mm, b.max_mm);
+        word(format!(
+            "--platform={},{},{},{},{},{}",
+            lo.x, hi.x, lo.y, hi.y, lo.z, hi.z
+        ));
+    }
+    if a.candidates != "cone" {
+        word(format!("--candidates={}", a.candidates));
+    }
+    if let Some(y) = &a.yaw {
+        word(format!("--yaw={y}"));
+    }
+    if let Some(m) = a.mount {
+        word(format!("--mount={}", option_name(&m)));
+    }
+    for w in a.robot.words() {
+        word(w);
+    }
+    if s.track.order == Order::Targets {
+        word("--targets".into());
+    }
+    // A cloud's stations are written in mm, the CSV default; a CSV's keep the unit asked.
+    if let (Some(u), Some(_)) = (a.units, &seg.csv_text) {
+        word(format!("--units={}", option_name(&u)));
+    }
+    for (flag, files) in [("--part", &a.part), ("--obstacle", &a.obstacle)] {
+        for f in files {
+            word(format!("{flag}={}", f.display()));
+        }
+    }
+    if let Some(cell) = &s.cell {
+        word(format!("--clearance={}", cell.clearance_mm()));
+        word(format!("--mesh-units={}", option_name(&a.mesh_units)));
+    }
+    if a.self_collision {
+        word("--self-collision".into());
+    }
+    if let Some(mm) = a.max_gap {
+        word(format!("--max-gap={mm}"));
+    }
+    word(format!("--speed={}", s.speed.programmed_mm_s));
+    if s.speed.run_up_mm > 0.0 {
+        word(format!("--run-up={}", s.speed.run_up_mm));
+    }
+    o
+}
+
+/// The columns of a patch file and how each point's row is written.
+enum Rows<'a> {
+    /// A CSV input: its header, the index of its stroke column (if any), its lines (as read
+    /// once by `load_segment`).
+    Csv {
+        header: String,
+        stroke_column: Option<usize>,
+        lines: Vec<&'a str>,
+    },
+    /// A point cloud: rows `x,y,z,nx,ny,nz` in mm.
+    Cloud,
+}
+
+impl<'a> Rows<'a> {
+    /// The rows of the segment's input: its CSV lines, or a cloud's points.
+    fn of(seg: &'a Segment) -> Rows<'a> {
+        let Some(text) = &seg.csv_text else {
+            return Rows::Cloud;
+        };
+        let lines = basepos_planner::path::text_lines(text);
+        let header = lines
+            .iter()
+            .map(|l| l.trim().trim_start_matches('\u{feff}'))
+            .find(|l| !l.is_empty() && !l.starts_with('#'))
+            .unwrap_or_default()
+            .to_string();
+        let stroke_column = header
+            .split(',')
+            .position(|h| h.trim().eq_ignore_ascii_case("stroke"));
+        Rows::Csv {
+            header,
+            stroke_column,
+            lines,
+        }
+    }
+
+    fn header(&self) -> String {
+        match self {
+            Rows::Csv {
+                header,
+                stroke_column: Some(_),
+                ..
+            } => header.clone(),
+            Rows::Csv { header, .. } => format!("{header},stroke"),
+            Rows::Cloud => "x,y,z,nx,ny,nz".into(),
+        }
+    }
+
+    fn row(&self, p: &SurfacePoint) -> String {
+        match self {
+            Rows::Csv {
+                stroke_column,
+                lines,
+                ..
+            } => {
+                let fields: Vec<&str> =
+                    lines[p.line - 1].trim().split(',').map(str::trim).collect();
+                let stroke = p.stroke.to_string();
+                match stroke_column {
+                    Some(k) => fields
+                        .iter()
+                        .enumerate()
+                        .map(|(i, f)| if i == *k { stroke.as_str() } else { f })
+                        .collect::<Vec<_>>()
+                        .join(","),
+                    None => format!("{},{stroke}", fields.join(",")),
+                }
+            }
+            Rows::Cloud => {
+                let t = p.frame.translation.vector;
+                let n = p.frame.rotation * nalgebra::Vector3::z();
+                let mm = |v: f64| decimals(v, 6);
+                let unit = |v: f64| decimals(v, 9);
+                format!(
+                    "{},{},{},{},{},{}",
+                    mm(t.x),
+                    mm(t.y),
+                    mm(t.z),
+                    unit(n.x),
+                    unit(n.y),
+                    unit(n.z)
+                )
+            }
+        }
+    }
+}
+
+/// `v` with at most `places` decimals, trailing zeros dropped (a cloud's metres read as mm
+/// keep the cloud's precision: `56.451142`, not `56.451142000000004`).
+fn decimals(v: f64, places: usize) -> String {
+    let text = format!("{v:.places$}");
+    let text = match text.contains('.') {
+        true => text.trim_end_matches('0').trim_end_matches('.'),
+        false => &text,
+    };
+    match text {
+        "-0" => "0".into(),
+        t => t.into(),
+    }
+}
+
+/// A station's points as a path file: the header, then each point's input row (a CSV
+/// path's own line with its stroke renumbered, or a cloud's point in mm).
+fn station_csv(s: &Station, rows: &Rows, comments: &str) -> String {
+    let mut csv = format!("{comments}{}\n", rows.header());
+    for p in &s.points {
+        csv.push_str(&rows.row(p));
+        csv.push('\n');
+    }
+    csv
+}
+
+/// The `--out-dir` folder, checked before any work: made when missing (its parent must
+/// exist), refused when it is something else, and a station file in it checked writable.
+pub fn prepare_out_dir(dir: &Path) -> Result<()> {
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => bail!("{}: is a file, not a folder", dir.display()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => std::fs::create_dir(dir)
+            .map_err(|e| anyhow::anyhow!("{}: cannot be made: {e}", dir.display()))?,
+        Err(e) => bail!("{}: {e}", dir.display()),
+    }
+    basepos_outfile::check_writable(&dir.join("station_01.csv")).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// The file in an `--out-dir` folder that lists the files `cover` wrote there (one name a
+/// line after its comment): the next cover removes those it does not write again, and never
+/// a file that is not listed.
+pub const MANIFEST: &str = "cover-files.txt";
+
+/// The names the manifest in `dir` lists (none without one).
+fn listed_files(dir: &Path) -> Vec<String> {
+    let Ok(text) = std::fs::read_to_string(dir.join(MANIFEST)) else {
+        return Vec::new();
+    };
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .filter(|l| !l.contains('/') && *l != MANIFEST && !l.starts_with('.'))
+        .map(String::from)
+        .collect()
+}
+
+/// The manifest of the files `written` in a folder.
+fn manifest(written: &[(PathBuf, String)]) -> String {
+    let mut text = String::from(
+        "# The files basepos cover wrote in this folder; the next cover removes those it does not write again.\n",
+    );
+    for (f, _) in written {
+        if let Some(name) = f.file_name() {
+            text.push_str(&basepos_outfile::escape::one_line(&name.to_string_lossy()));
+            text.push('\n');
+        }
+    }
+    text
+}
+
+/// The files of an earlier cover in `dir` (by its manifest) that this cover does not write.
+fn stale_station_files(dir: &Path, written: &[(PathBuf, String)]) -> Vec<PathBuf> {
+    let mut stale: Vec<PathBuf> = listed_files(dir)
+        .into_iter()
+        .map(|name| dir.join(name))
+        .filter(|p| !written.iter().any(|(f, _)| f.file_name() == p.file_name()))
+        .filter(|p| std::fs::symlink_metadata(p).is_ok_and(|m| m.is_file()))
+        .collect();
+    stale.sort();
+    stale
+}
+
+/// The files of each station: `station_NN.csv` (the station's path, which `plan` reads with
+/// the same options), `station_NN.plan.json` (its plan) and, for a path, `station_NN.mod`;
+/// with the path files.
+/// Whether the stations can have robot programs where `--rapid-base` puts the base: on a rail,
+/// only at one yaw ([`basepos_rapid::one_turn_on_a_rail`]).
+pub fn programs_possible(
+    rapid: &RapidArg,
+    stations: &[Station],
+) -> Result<(), basepos_rapid::RapidError> {
+    let yaws: Vec<f64> = stations.iter().map(|s| s.base.yaw_deg).collect();
+    basepos_rapid::one_turn_on_a_rail(rapid.rapid_base.into(), &yaws)
+}
+
+fn station_files(
+    dir: &Path,
+    a: &StationWriting,
+    seg: &Segment,
+    stations: &[Station],
+) -> (Vec<(PathBuf, String)>, Vec<PathBuf>) {
+    let options = plan_options(a.segment, seg);
+    let rows = Rows::of(seg);
+    let command = a.command;
+    let source = seg.model.axes().map(|x| x.source.as_str());
+    let cell = seg.settings.cell.as_deref();
+    let (mut out, mut paths) = (Vec::new(), Vec::new());
+    for (k, s) in stations.iter().enumerate() {
+        let name = |ext: &str| dir.join(format!("station_{:02}.{ext}", k + 1));
+        let file = name("csv");
+        // A station whose base its own plan finds is planned again by `plan`; one whose base
+        // came from the cover's pool is scored again at that base (`--base`).
+        let pool_base = s.xi_star.is_none().then(|| {
+            let b = &s.base;
+            let p = b.position_mm;
+            format!(" --base={},{},{},{}", p.x, p.y, p.z, b.yaw_deg)
+        });
+        let comments = format!(
+            "# Station {} of {}, {} poses of the input, written by: {command}\n# Plan it with: basepos plan {}{} {options}\n",
+            k + 1,
+            stations.len(),
+            s.poses.len(),
+            shell_word(file.as_os_str()),
+            pool_base.as_deref().unwrap_or(""),
+        );
+        out.push((file.clone(), station_csv(s, &rows, &comments)));
+        let json = match &pool_base {
+            None => to_json(&PlanOut::new(&s.plan, 10, false, source, cell)),
+            Some(_) => {
+                let turned = seg.model.with_base_yaw(s.base.yaw_deg);
+                let given =
+                    evaluate_base(&turned, &s.points, &seg.settings, &s.base.position_mm, None);
+                to_json(&GivenBaseOut::new(&given, s.base.yaw_deg, None, cell))
+            }
+        } + "\n";
+        out.push((name("plan.json"), json));
+        // A path station's robot program (a target set has no order to program), when the
+        // tool's load is known.
+        let possible = programs_possible(a.rapid, stations).is_ok();
+        let load = a.rapid.load_for(&seg.model).ok().filter(|_| possible);
+        let turned = seg.model.with_base_yaw(s.base.yaw_deg);
+        if let (Some(track), Order::Path, Some(tool_load)) =
+            (&s.track, seg.settings.track.order, load)
+        {
+            let strokes = strokes_of(&s.points);
+            let origin = format!("{command}, station {}", k + 1);
+            let module = basepos_rapid::Program {
+                name: &format!("Station{:02}", k + 1),
+                origin: &origin,
+                model: &turned,
+                base_mm: s.base.position_mm,
+                joints: &track.joints,
+                strokes: &strokes,
+                speed: &seg.settings.speed,
+                gun_signal: &a.rapid.gun_signal,
+                base_in: a.rapid.rapid_base.into(),
+                track_axes: a.rapid.track_axes,
+                tool_load,
+            }
+            .module();
+            out.push((name("mod"), module));
+        }
+        paths.push(file);
+    }
+    (out, paths)
+}
+
+/// Writes every station's files and the folder's manifest, all or nothing
+/// ([`basepos_outfile::write_set`]: a reader sees the old set or the new one). Then removes
+/// the files an earlier cover wrote there (by its manifest) and this one did not (saying so).
+/// Returns the path files.
+pub fn write_stations(
+    dir: &Path,
+    a: &StationWriting,
+    seg: &Segment,
+    stations: &[Station],
+    notes: Notes,
+) -> Result<Written> {
+    let (files, paths) = station_files(dir, a, seg, stations);
+    let stale = stale_station_files(dir, &files);
+    let mut set: Vec<(PathBuf, Vec<u8>)> = files
+        .iter()
+        .map(|(f, text)| (f.clone(), text.clone().into_bytes()))
+        .collect();
+    set.push((dir.join(MANIFEST), manifest(&files).into_bytes()));
+    basepos_outfile::write_set(&set)
+        .map_err(|e| anyhow::anyhow!("{e}; no station file was changed"))?;
+    for stale in stale {
+        if std::fs::remove_file(&stale).is_ok() {
+            notes(&format!(
+                "note: removed {}, left by an earlier cover",
+                stale.display()
+            ));
+        }
+    }
+    Ok(Written {
+        paths,
+        files: set.len(),
+    })
+}
