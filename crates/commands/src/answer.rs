@@ -28,6 +28,7 @@ pub struct PlanOptions {
     /// Also list every candidate with its status.
     #[arg(long)]
     pub all: bool,
+    #[allow(missing_docs)] // clap shows a flattened group's own options, not this field.
     #[command(flatten)]
     pub speed: SpeedArg,
     /// Rank the feasible bases by xi* (the paper's) or by the deviation of the gun speed (then
@@ -245,6 +246,7 @@ pub struct CoverOptions {
         allow_negative_numbers = true
     )]
     pub overlap: f64,
+    #[allow(missing_docs)] // clap shows a flattened group's own options, not this field.
     #[command(flatten)]
     pub speed: SpeedArg,
 }

@@ -105,7 +105,7 @@ pub enum Mount {
 #[derive(Args)]
 pub struct SegmentArgs {
     /// Path segment: CSV with x,y,z and yaw,pitch,roll (degrees) or qw,qx,qy,qz or
-    /// nx,ny,nz[,ax,ay,az], an optional stroke column (cell frame F0), or a PCL .pcd point
+    /// nx,ny,nz (optionally ax,ay,az), an optional stroke column (cell frame F0), or a PCL .pcd point
     /// cloud with normals (a target set); see docs/path-format.md.
     pub path: PathBuf,
     /// Length unit of the file's coordinates (default: mm for CSV, m for .pcd).
@@ -166,6 +166,7 @@ pub struct SegmentArgs {
         allow_negative_numbers = true
     )]
     pub max_joint_step: f64,
+    #[allow(missing_docs)] // clap shows a flattened group's own options, not this field.
     #[command(flatten)]
     pub robot: RobotSource,
     /// Reachability map file (default: the cached map of the robot, built on first use).

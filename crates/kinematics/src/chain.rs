@@ -28,7 +28,7 @@ pub enum Topology {
     SphericalWrist,
     /// Any other chain of these rows (other twists, an offset wrist), or one whose robot file
     /// asks for it (`ik = "numeric"`): FK row by row, and every IK branch by numerical
-    /// multi-start ([`crate::ik`]'s `numeric`). The sixth row is as the file names it.
+    /// multi-start (the `ik` module's `numeric`). The sixth row is as the file names it.
     General(SixthRow),
 }
 

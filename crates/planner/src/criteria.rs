@@ -9,7 +9,7 @@
 //! A criterion is one `impl` of [`Criterion`] and one entry of [`CRITERIA`]; every value is
 //! non-negative and smaller is better. The track search ([`crate::track`]) picks a base's track
 //! by the sum of all of them, and drops a track early by a lower bound of xi1 + xi2 from
-//! partial sums ([`prefix_bound`]), which holds because the other terms are non-negative.
+//! partial sums (`prefix_bound`), which holds because the other terms are non-negative.
 
 use std::f64::consts::PI;
 use std::ops::Range;

@@ -181,7 +181,7 @@ impl Aims {
 
     /// Every IK solution within the joint limits at pose `i` from base `base_mm`, for every
     /// roll the spray allows (a round spray with a tool off the flange axis: the branches found
-    /// at [`ROUND_START_ROLLS`] rolls, the first solution of each).
+    /// at `ROUND_START_ROLLS` rolls, the first solution of each).
     pub fn solutions(
         &self,
         model: &Model,

@@ -1,7 +1,7 @@
 //! Base-position planning for a mobile painting manipulator (method sections 2 and 4-7): the data
 //! flow reads like the method,
 //! [`path`] -> [`gun`] poses -> [`cone`] grid candidates -> prefilter -> IK [`track`]s (with
-//! collisions) -> [`criteria`] -> [`critic`] weights -> ranking ([`plan`]); [`check`] answers
+//! collisions) -> [`criteria`] -> [`critic`] weights -> ranking ([`plan`](mod@plan)); [`check`] answers
 //! whether a segment fits one base position and how to cut it, and [`cover`] finds the fewest
 //! stations for a larger one.
 

@@ -1,6 +1,6 @@
 //! Reachability map of the robot (method section 8): built once per robot model, stored in a
 //! file, memory-mapped, and queried "may this flange pose (F1) be reached within the limits and
-//! the wrist margin?". It never rejects a reachable pose ([`build`] says why), so pruning the
+//! the wrist margin?". It never rejects a reachable pose ([`build`](mod@build) says why), so pruning the
 //! cone grid with it (as the planner's prefilter) leaves the feasible set and ranking unchanged.
 
 mod acc;

@@ -93,7 +93,7 @@ fn default_flange(tree: &Tree) -> Result<usize, ImportError> {
 }
 
 impl ArmChain {
-    /// The chain from `base` (default: the root) to `flange` (default: [`default_flange`]).
+    /// The chain from `base` (default: the root) to `flange` (default: the end of the longest chain, `default_flange`).
     pub fn new(
         tree: &Tree,
         base: Option<&str>,
