@@ -142,7 +142,7 @@ pub fn plan_answer(
     };
     let yaw_deg = match given_yaw {
         Some(y) => y,
-        None => yaw_of_given_base(seg, a.yaw.is_some(), base_mm).map_err(|e| {
+        None => given_base_yaws(seg, a.yaw.is_some())(base_mm).map_err(|e| {
             anyhow::anyhow!(
                 "--base {} --yaw {}: {e}: give it as --base X,Y,Z,YAW",
                 o.base.as_deref().unwrap_or_default(),
@@ -166,19 +166,18 @@ pub fn plan_answer(
 #[error("the yaw rule gives a base {0} yaws, and a given base has one")]
 pub struct SeveralYaws(pub usize);
 
-/// The yaw (degrees) of a base given without one at `base_mm`: 0 without a yaw rule, else the
-/// one yaw the rule of `seg`'s settings gives it (`face` turns it toward the surface's centre).
-pub fn yaw_of_given_base(
+/// The yaw (degrees) of a base given without one, as a function of its position: 0 without a
+/// yaw rule, else the one yaw the rule of `seg`'s settings gives it (`face` turns it toward the
+/// surface's centre). The path's grid is found once, for any number of bases.
+pub fn given_base_yaws(
     seg: &Segment,
     has_yaw_rule: bool,
-    base_mm: Vector3<f64>,
-) -> std::result::Result<f64, SeveralYaws> {
-    if !has_yaw_rule {
-        return Ok(0.0);
-    }
-    match SearchSpace::yaws_at(&seg.model, &seg.points, &seg.settings, base_mm)[..] {
-        [y] => Ok(y),
-        ref several => Err(SeveralYaws(several.len())),
+) -> impl Fn(Vector3<f64>) -> std::result::Result<f64, SeveralYaws> + use<> {
+    let rule = has_yaw_rule.then(|| SearchSpace::yaws_at(&seg.model, &seg.points, &seg.settings));
+    move |base_mm| match rule.as_ref().map(|yaws| yaws(base_mm)).as_deref() {
+        None => Ok(0.0),
+        Some([y]) => Ok(*y),
+        Some(several) => Err(SeveralYaws(several.len())),
     }
 }
 

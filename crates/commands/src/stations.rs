@@ -276,9 +276,6 @@ fn stale_station_files(dir: &Path, written: &[(PathBuf, String)]) -> Vec<PathBuf
     stale
 }
 
-/// The files of each station: `station_NN.csv` (the station's path, which `plan` reads with
-/// the same options), `station_NN.plan.json` (its plan) and, for a path, `station_NN.mod`;
-/// with the path files.
 /// Whether the stations can have robot programs where `--rapid-base` puts the base: on a rail,
 /// only at one yaw ([`basepos_rapid::one_turn_on_a_rail`]).
 pub fn programs_possible(
@@ -289,6 +286,9 @@ pub fn programs_possible(
     basepos_rapid::one_turn_on_a_rail(rapid.rapid_base.into(), &yaws)
 }
 
+/// The files of each station: `station_NN.csv` (its path, which `plan` reads with the same
+/// options), `station_NN.plan.json` (its plan) and, for a path, `station_NN.mod`; with the
+/// path files.
 fn station_files(
     dir: &Path,
     a: &StationWriting,
@@ -298,6 +298,10 @@ fn station_files(
     let options = plan_options(a.segment, seg);
     let rows = Rows::of(seg);
     let command = a.command;
+    // A path station's robot program (a target set has no order to program), when the tool's
+    // load is known and the stations can share where the base goes.
+    let possible = programs_possible(a.rapid, stations).is_ok();
+    let load = a.rapid.load_for(&seg.model).ok().filter(|_| possible);
     let source = seg.model.axes().map(|x| x.source.as_str());
     let cell = seg.settings.cell.as_deref();
     let (mut out, mut paths) = (Vec::new(), Vec::new());
@@ -330,10 +334,6 @@ fn station_files(
             }
         } + "\n";
         out.push((name("plan.json"), json));
-        // A path station's robot program (a target set has no order to program), when the
-        // tool's load is known.
-        let possible = programs_possible(a.rapid, stations).is_ok();
-        let load = a.rapid.load_for(&seg.model).ok().filter(|_| possible);
         let turned = seg.model.with_base_yaw(s.base.yaw_deg);
         if let (Some(track), Order::Path, Some(tool_load)) =
             (&s.track, seg.settings.track.order, load)

@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 
 use crate::arrays::rows;
 use crate::{Input, PlanCall, detached, options};
-use basepos_commands::answer::yaw_of_given_base;
+use basepos_commands::answer::given_base_yaws;
 use basepos_commands::segment::Segment;
 
 /// The most bases one call scores: its answer and the tracks it computes stay well under a
@@ -109,11 +109,12 @@ fn given_bases(
     bases: &Array2<f64>,
     yaw_rule: bool,
 ) -> anyhow::Result<Vec<(Vector3<f64>, f64)>> {
+    let yaw_at = given_base_yaws(seg, yaw_rule);
     let base = |(row, b): (usize, numpy::ndarray::ArrayView1<f64>)| {
         let position = Vector3::new(b[0], b[1], b[2]);
         let yaw = match b.get(3) {
             Some(&yaw) => yaw,
-            None => yaw_of_given_base(seg, yaw_rule, position).map_err(|e| {
+            None => yaw_at(position).map_err(|e| {
                 anyhow::anyhow!("bases: row {row}: yaw: {e}: give bases a column 4")
             })?,
         };

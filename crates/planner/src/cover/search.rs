@@ -98,8 +98,7 @@ pub fn cover(
         (CandidateSet::Rail { .. }, YawRule::Each(yaws)) if yaws.len() > 1 => yaws.clone(),
         // `face` on a rail: the one yaw that faces the whole path, not each patch's part of it.
         (CandidateSet::Rail { .. }, YawRule::Face) => {
-            let whole = SearchSpace::new(model, points, settings);
-            let Some(yaw) = whole.grid.candidates.first().map(|c| c.yaw_deg) else {
+            let Some(yaw) = SearchSpace::rail_facing_yaw(model, points, settings) else {
                 return cover_at_yaws(model, points, settings, cover, prefilter);
             };
             let one = PlanSettings {

@@ -192,6 +192,25 @@ pub struct SearchSpace {
     spray: Spray,
 }
 
+/// Puts the candidates of `settings`' set and yaw rule on `grid` (the cone grid of `points`),
+/// facing toward the path's centre point as seen by `model`'s mount.
+fn place_candidates(
+    model: &Model,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    grid: &mut ConeGrid,
+) {
+    let centre = points[grid.center_point].frame.translation.vector;
+    let x = model.mount() * Vector3::x();
+    grid.candidates = candidates(
+        &settings.candidates,
+        &settings.yaw,
+        grid,
+        &centre,
+        x.y.atan2(x.x),
+    );
+}
+
 impl SearchSpace {
     /// Adds the robot `model` turned to each of `yaws` not yet held, so that [`Self::at_yaw`]
     /// answers for them (bases from elsewhere, such as a cover's pool).
@@ -207,28 +226,41 @@ impl SearchSpace {
         }
     }
 
-    /// The yaws that `settings`' yaw rule gives one base at `position_mm` (the rule as it
-    /// turns a listed base without a yaw of its own: `plan --base X,Y,Z --yaw ...`).
+    /// The yaws that `settings`' yaw rule gives a base at a position (the rule as it turns a
+    /// listed base without a yaw of its own: `plan --base X,Y,Z --yaw ...`), as a function of
+    /// the position: the path's cone grid and centre are found once for any number of bases.
     pub fn yaws_at(
         model: &Model,
         points: &[SurfacePoint],
         settings: &PlanSettings,
-        position_mm: Vector3<f64>,
-    ) -> Vec<f64> {
-        let listed = crate::candidates::ListedBase {
-            position_mm,
-            yaw_deg: None,
-        };
-        let one = PlanSettings {
-            candidates: CandidateSet::Listed(vec![listed]),
-            yaw: settings.yaw.clone(),
-            ..settings.for_one_base()
-        };
-        let mut grid = ConeGrid::new(points, one.standoff_mm, one.grid);
+    ) -> impl Fn(Vector3<f64>) -> Vec<f64> + use<> {
+        // The smallest grid: only the path's centre point is used.
+        let one = settings.for_one_base();
+        let grid = ConeGrid::new(points, one.standoff_mm, one.grid);
         let centre = points[grid.center_point].frame.translation.vector;
         let x = model.mount() * Vector3::x();
-        grid.candidates = candidates(&one.candidates, &one.yaw, &grid, &centre, x.y.atan2(x.x));
-        grid.candidates.iter().map(|c| c.yaw_deg).collect()
+        let (rule, heading) = (settings.yaw.clone(), x.y.atan2(x.x));
+        move |position_mm| {
+            let listed = crate::candidates::ListedBase {
+                position_mm,
+                yaw_deg: None,
+            };
+            let set = CandidateSet::Listed(vec![listed]);
+            let placed = candidates(&set, &rule, &grid, &centre, heading);
+            placed.iter().map(|c| c.yaw_deg).collect()
+        }
+    }
+
+    /// The one yaw `face` gives every base of a rail: the turn that faces the whole of
+    /// `points` from the rail (`None` for an empty rail).
+    pub fn rail_facing_yaw(
+        model: &Model,
+        points: &[SurfacePoint],
+        settings: &PlanSettings,
+    ) -> Option<f64> {
+        let mut grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
+        place_candidates(model, points, settings, &mut grid);
+        grid.candidates.first().map(|c| c.yaw_deg)
     }
 
     /// Gun poses, IK targets, strokes and candidates of `points`.
@@ -236,15 +268,7 @@ impl SearchSpace {
         let guns = gun_poses(points, settings.standoff_mm);
         let mut grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
         let (cone_paper, cone_distinct) = (grid.paper_count(), grid.candidates.len());
-        let centre = points[grid.center_point].frame.translation.vector;
-        let x = model.mount() * Vector3::x();
-        grid.candidates = candidates(
-            &settings.candidates,
-            &settings.yaw,
-            &grid,
-            &centre,
-            x.y.atan2(x.x),
-        );
+        place_candidates(model, points, settings, &mut grid);
         // Yaw 0 always: the segment's own targets ([`Self::aims`]).
         let mut yaws: Vec<f64> = grid.candidates.iter().map(|c| c.yaw_deg).collect();
         yaws.push(0.0);
