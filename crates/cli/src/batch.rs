@@ -6,27 +6,14 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
-use basepos_planner::{Prefilter, plan};
-use serde::Serialize;
+use basepos_commands::answer::search_plan;
+use basepos_commands::map::MapPrefilter;
+use basepos_commands::text::plan_text;
 
 use crate::map_cmd::prefilter_for;
-use crate::output::{PlanOut, to_json};
+use crate::output::{BatchLine, PlanOut, to_json};
 use crate::plan_args::{PlanArgs, plan_segment};
-use crate::plan_text::plan_text;
 use crate::{Format, Outcome};
-
-/// One line of a JSON batch: the segment's path and its plan's JSON, or its error.
-#[derive(Serialize)]
-struct BatchLine {
-    /// The path file, as found.
-    path: String,
-    /// Why the segment was not planned.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error: Option<String>,
-    /// The plan, as `plan --format json` gives it.
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    plan: Option<PlanOut>,
-}
 
 /// The path files of the arguments, in order: files as given, each folder's `.csv` and `.pcd`
 /// entries sorted by name. An entry that is not a regular file (a FIFO, a dangling link) is
@@ -115,8 +102,8 @@ pub fn run(a: &PlanArgs) -> Result<Outcome> {
         let f = prefilter
             .as_ref()
             .and_then(|p| p.as_ref())
-            .map(|f| f as &dyn Prefilter);
-        let p = plan(&seg.model, &seg.points, &seg.settings, f);
+            .map(MapPrefilter::as_prefilter);
+        let p = search_plan(&seg, f);
         match a.segment.format {
             Format::Json | Format::Jsonl => {
                 let source = seg.model.axes().map(|x| x.source.as_str());

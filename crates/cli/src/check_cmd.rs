@@ -2,27 +2,26 @@
 //! (method section 9). Exit status 0 when feasible, 1 when infeasible.
 
 use anyhow::Result;
-use basepos_planner::Prefilter;
-use basepos_planner::check::{Coverage, Cut, SegmentCheck, Verdict, check};
+use basepos_commands::answer::check_answer;
+use basepos_commands::map::MapPrefilter;
+use basepos_commands::report_file::check_report;
+use basepos_commands::text::check_text;
 
-use crate::load_segment;
 use crate::map_cmd::prefilter_for;
 use crate::options::SegmentArgs;
 use crate::output::{CheckOut, to_json};
-use crate::plan_text::failure_text;
-use crate::segment::Segment;
-use crate::{Format, Outcome};
+use crate::{Format, Outcome, load_segment, write_output};
 
 /// Runs `basepos check`.
 pub fn run(a: SegmentArgs) -> Result<Outcome> {
     crate::check_outputs(&[("--report", a.report.as_deref())])?;
     let seg = load_segment(&a, &a.path)?;
     let prefilter = prefilter_for(&seg.model, a.map.as_deref(), false)?;
-    let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
-    let c = check(&seg.model, &seg.points, &seg.settings, f);
+    let c = check_answer(&seg, prefilter.as_ref().map(MapPrefilter::as_prefilter));
     let text = check_text(&c, &seg);
     if let Some(path) = &a.report {
-        crate::report::write(path, &seg, text.clone(), basepos_report::Answer::Check(&c))?;
+        let page = check_report(&seg, &c, text.clone(), crate::command_line());
+        write_output(path, "--report", &page)?;
     }
     match a.format {
         Format::Json | Format::Jsonl => say!(
@@ -36,105 +35,4 @@ pub fn run(a: SegmentArgs) -> Result<Outcome> {
     } else {
         Outcome::Infeasible
     })
-}
-
-/// `check`'s answer for people.
-fn check_text(c: &SegmentCheck, seg: &Segment) -> String {
-    let mut t = String::new();
-    match &c.verdict {
-        Verdict::Feasible { witness, .. } => put!(
-            t,
-            "feasible: a base at {:.1} {:.1} {:.1} mm{} paints the whole segment ({:.1} ms); it is the first found, not ranked: `basepos plan` gives the best",
-            witness.position_mm.x,
-            witness.position_mm.y,
-            witness.position_mm.z,
-            crate::plan_text::yaw_text(witness.yaw_deg),
-            c.timing_ms.0
-        ),
-        Verdict::Infeasible { coverage: None, .. } => put!(
-            t,
-            "infeasible: no candidate of {} lies in the platform (all outside it); widen the \
-             platform box, give floor bases (`--candidates box:STEP_MM`, a rail or a file, \
-             docs/method.md section 14), or score a base you choose with `basepos plan --base X,Y,Z`",
-            seg.settings.candidates.describe()
-        ),
-        Verdict::Infeasible {
-            certain_by_prefilter,
-            coverage: Some(cov),
-            cut,
-        } => {
-            t.push_str(&coverage_line(cov, *certain_by_prefilter, c.timing_ms.0));
-            t.push_str(&cut_text(cut, seg, c.timing_ms.1));
-        }
-    }
-    t
-}
-
-/// How much one base reaches, and whether the map alone decided.
-fn coverage_line(cov: &Coverage, certain: bool, ms: f64) -> String {
-    format!(
-        "infeasible{}: one base reaches at most {:.0}% of the poses (map bound), exactly {:.0}% ({ms:.1} ms)\n",
-        if certain {
-            ", certain by the map alone"
-        } else {
-            ""
-        },
-        100.0 * cov.prefilter_bound,
-        100.0 * cov.exact,
-    )
-}
-
-/// The cut into runs, or why there is none.
-fn cut_text(cut: &Cut, seg: &Segment, ms: f64) -> String {
-    let mut t = String::new();
-    let (runs, complete) = match cut {
-        Cut::Unordered => {
-            put!(
-                t,
-                "a target set has no order to cut along; `basepos cover` finds the fewest stations"
-            );
-            return t;
-        }
-        Cut::Impossible => {
-            put!(
-                t,
-                "some pose cannot be reached from any candidate of its own grid; no cut helps"
-            );
-            return t;
-        }
-        Cut::Runs { runs, complete } => (runs, *complete),
-    };
-    if complete {
-        put!(t, "cut into {} run(s) ({ms:.1} ms):", runs.len());
-    } else {
-        let last = runs.last().map_or(0, |r| r.last);
-        put!(
-            t,
-            "the cut stopped after {} runs at pose {last} of {} ({ms:.1} ms): this path \
-             needs more stations than a segment should; regenerate it (the reasons \
-             below say where it breaks; an ellipse axis that flips by half a turn \
-             needs --spray symmetric)",
-            runs.len(),
-            seg.points.len(),
-        );
-    }
-    let cell = seg.settings.cell.as_deref();
-    for r in runs {
-        let p = r.best.position_mm;
-        let ends = r.ends_because.as_ref().map_or(String::new(), |f| {
-            format!("  ends at {}", failure_text(f, cell))
-        });
-        put!(
-            t,
-            "  poses {:>3}..={:<3} base {:.1} {:.1} {:.1} mm{}  xi* {:.4}{ends}",
-            r.first,
-            r.last,
-            p.x,
-            p.y,
-            p.z,
-            crate::plan_text::yaw_text(r.best.yaw_deg),
-            r.xi_star
-        );
-    }
-    t
 }

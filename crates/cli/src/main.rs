@@ -16,13 +16,6 @@ macro_rules! note {
     };
 }
 
-/// Appends one formatted line to a `String`.
-macro_rules! put {
-    ($s:expr, $($arg:tt)*) => {
-        $s.push_str(&format!("{}\n", format_args!($($arg)*)))
-    };
-}
-
 mod batch;
 mod check_cmd;
 #[cfg(test)]
@@ -31,9 +24,7 @@ mod cover_cmd;
 mod map_cmd;
 mod plan_args;
 mod plan_cmd;
-mod plan_text;
 mod progress;
-mod report;
 mod robot_cmd;
 
 use std::path::Path;
@@ -242,16 +233,24 @@ pub fn command_line() -> String {
     basepos_outfile::escape::shell_command(std::iter::once("basepos".into()).chain(words))
 }
 
+/// Prints a command's answer in `format`.
+pub fn print(answer: &basepos_commands::Printed, format: Format) {
+    match format {
+        Format::Json | Format::Jsonl => say!("{}", answer.json),
+        Format::Text => emit(&answer.text),
+    }
+}
+
 /// Where the CLI's notes go: standard error, one line each, control characters escaped.
 pub fn notes(text: &str) {
     note!("{text}");
 }
 
 /// The progress bar of a segment command: on a terminal unless `--quiet`.
-pub fn progress_hook(quiet: bool) -> basepos_planner::progress::ProgressHook {
+pub fn progress_hook(quiet: bool) -> basepos_commands::progress::ProgressHook {
     match quiet {
         true => Default::default(),
-        false => basepos_planner::progress::ProgressHook::new(std::sync::Arc::new(
+        false => basepos_commands::progress::ProgressHook::new(std::sync::Arc::new(
             progress::TerminalBar::new(),
         )),
     }

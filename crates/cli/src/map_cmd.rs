@@ -3,18 +3,15 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use basepos_kinematics::Model;
-use basepos_kinematics::pose::{pose_from_xyz_ypr, ypr_of};
-use basepos_planner::parse_poses;
-use basepos_reachmap::{BuildSettings, MapFile, ReachMap, count_misses};
+use basepos_commands::map::{
+    BuildSettings, MapPrefilter, build_summary, default_map_path, prepare_cache,
+};
+use basepos_commands::map_queries;
+use basepos_commands::robot::{Model, RobotSource, load_robot};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use basepos_commands::map::{MapPrefilter, default_map_path, prepare_cache};
-use basepos_commands::robot::{RobotSource, load_robot};
-
-use crate::output::{MapGrid, MapInfoOut, MapStats, MapSteps, ValidateOut, to_json};
-use crate::{Format, Outcome, count, seed};
+use crate::{Format, Outcome, count, print, seed};
 
 /// Map subcommands.
 #[derive(Subcommand)]
@@ -101,11 +98,11 @@ fn map_bar() -> ProgressBar {
 }
 
 /// Builds a map with a progress bar and writes it to `out`.
-fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> Result<ReachMap> {
+fn build_with_progress(model: &Model, settings: &BuildSettings, out: &Path) -> Result<String> {
     let bar = map_bar();
     let map = basepos_commands::map::build_and_write(model, settings, out, &shown_on(&bar));
     bar.finish_and_clear();
-    map
+    Ok(build_summary(&map?, out))
 }
 
 /// A map build's progress, shown on `bar` (on a terminal) or as a line every 10 %.
@@ -185,103 +182,15 @@ fn run_build(out: Option<PathBuf>, r: &Resolution, robot: &RobotSource) -> Resul
         }
     };
     basepos_outfile::check_writable(&out).context("--out")?;
-    let map = build_with_progress(&model, &settings, &out)?;
-    let s = map.stats();
-    let bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
-    say!(
-        "wrote {} ({:.1} MB): {} samples in {:.1} s, eps {:.1} mm / {:.3}",
-        out.display(),
-        bytes as f64 / 1e6,
-        s.samples,
-        s.seconds,
-        s.eps_position_mm,
-        s.eps_direction
-    );
+    say!("{}", build_with_progress(&model, &settings, &out)?);
     Ok(())
 }
 
 /// `basepos map info`.
 fn run_info(file: &Path, robot: &RobotSource, format: Format) -> Result<()> {
     let model = load_robot(robot)?;
-    let f = MapFile::open(file, None)?;
-    let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
-    let matches = h.robot_hash == model.kinematic_hash();
-    let v = MapInfoOut {
-        format_version: basepos_reachmap::file::FORMAT_VERSION,
-        robot_hash: format!("{:016x}", h.robot_hash),
-        matches_robot: matches,
-        file_bytes: f.file_bytes(),
-        grid: MapGrid {
-            cell_mm: g.cell_mm,
-            n_r: g.n_r,
-            n_z: g.n_z,
-            z_min_mm: g.z_min_mm,
-            direction_cells: g.n_d,
-        },
-        settings: MapSteps {
-            arm_step_deg: s.arm_step_deg,
-            wrist_step_deg: s.wrist_step_deg,
-        },
-        stats: MapStats {
-            samples: st.samples,
-            build_seconds: st.seconds,
-            set_bits: st.set_bits,
-            eps_position_mm: st.eps_position_mm,
-            eps_direction: st.eps_direction,
-        },
-    };
-    match format {
-        Format::Json | Format::Jsonl => say!("{}", to_json(&v)),
-        Format::Text => crate::emit(&info_text(&f, matches)),
-    }
+    print(&map_queries::info(file, &model)?, format);
     Ok(())
-}
-
-/// `map info`'s text.
-fn info_text(f: &MapFile, matches: bool) -> String {
-    let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
-    let mut t = String::new();
-    put!(
-        t,
-        "basepos reachability map, format version {}",
-        basepos_reachmap::file::FORMAT_VERSION
-    );
-    put!(
-        t,
-        "robot hash {:016x} ({})",
-        h.robot_hash,
-        if matches {
-            "matches this robot"
-        } else {
-            "another robot"
-        }
-    );
-    put!(t, "file {:.1} MB", f.file_bytes() as f64 / 1e6);
-    put!(
-        t,
-        "grid {} x {} cells of {} mm from z = {:.0} mm, {}^3 direction cells",
-        g.n_r,
-        g.n_z,
-        g.cell_mm,
-        g.z_min_mm,
-        g.n_d
-    );
-    put!(
-        t,
-        "steps: arm {} deg, wrist {} deg",
-        s.arm_step_deg,
-        s.wrist_step_deg
-    );
-    put!(
-        t,
-        "built from {} samples in {:.1} s; {} direction bits set; bounds {:.1} mm, {:.3}",
-        st.samples,
-        st.seconds,
-        st.set_bits,
-        st.eps_position_mm,
-        st.eps_direction
-    );
-    t
 }
 
 /// `basepos map validate`.
@@ -293,28 +202,13 @@ fn run_validate(
     format: Format,
 ) -> Result<()> {
     let model = load_robot(robot)?;
-    let map = ReachMap::open(file, &model)?;
-    let t = std::time::Instant::now();
-    let misses = count_misses(&map, &model, samples, seed);
-    let ms = t.elapsed().as_secs_f64() * 1e3;
-    match format {
-        Format::Json | Format::Jsonl => say!(
-            "{}",
-            to_json(&ValidateOut {
-                samples,
-                misses,
-                seed,
-                ms,
-            })
-        ),
-        Format::Text => {
-            say!("{misses} misses in {samples} reachable poses (seed {seed}, {ms:.0} ms)")
-        }
-    }
-    if misses > 0 {
+    let v = map_queries::validate(file, &model, samples, seed)?;
+    print(&v.printed, format);
+    if v.misses > 0 {
         bail!(
-            "{}: the map rejected {misses} reachable poses",
-            file.display()
+            "{}: the map rejected {} reachable poses",
+            file.display(),
+            v.misses
         );
     }
     Ok(())
@@ -323,16 +217,6 @@ fn run_validate(
 /// `basepos map query`.
 fn run_query(file: &Path, poses: &Path, robot: &RobotSource) -> Result<()> {
     let model = load_robot(robot)?;
-    let map = ReachMap::open(file, &model)?;
-    let text = std::fs::read_to_string(poses).with_context(|| poses.display().to_string())?;
-    let rows = parse_poses(&text).map_err(|e| crate::segment::path_error(poses, &e))?;
-    let mut out = String::with_capacity(rows.len() * 2);
-    for r in rows {
-        // Rebuild from position and angles so both column forms are read the same way.
-        let t = r.frame.translation.vector;
-        let pose = pose_from_xyz_ypr([t.x, t.y, t.z], ypr_of(&r.frame.rotation));
-        out.push_str(if map.allows(&pose) { "1\n" } else { "0\n" });
-    }
-    crate::emit(&out);
+    crate::emit(&map_queries::query(file, poses, &model)?);
     Ok(())
 }

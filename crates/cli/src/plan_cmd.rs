@@ -5,14 +5,13 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use basepos_commands::answer::{PlanAnswer, plan_answer};
+use basepos_commands::map::MapPrefilter;
 use basepos_commands::rapid_options::plan_module;
-use basepos_planner::speed::SpeedProfile;
-use basepos_planner::{Prefilter, Track};
+use basepos_commands::report_file::plan_report;
+use basepos_commands::text::plan_text;
 
 use crate::map_cmd::prefilter_for;
-use crate::output::joints_deg;
 use crate::plan_args::{PlanArgs, plan_segment};
-use crate::plan_text::{given_base_text, plan_text, refined_text};
 use crate::segment::Segment;
 use crate::{Format, Outcome, write_output};
 
@@ -30,30 +29,20 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         true => prefilter_for(&seg.model, a.segment.map.as_deref(), a.plan.no_map)?,
         false => None,
     };
-    let f = prefilter.as_ref().map(|f| f as &dyn Prefilter);
+    let f = prefilter.as_ref().map(MapPrefilter::as_prefilter);
     let answer = plan_answer(&a.segment, &seg, &a.plan, f)?;
     write_files(&a, &seg, &answer)?;
-    let text = match &answer {
-        PlanAnswer::Searched { plan, refined } => {
-            let text = plan_text(plan, a.plan.top, a.plan.all, &seg);
-            if let Some(path) = &a.segment.report {
-                let top = a.plan.top;
-                let refined = refined.as_ref().and_then(|(r, _)| r.as_ref());
-                let shown = basepos_report::Answer::Plan { plan, top, refined };
-                crate::report::write(path, &seg, text.clone(), shown)?;
-            }
-            let extra = refined
-                .as_ref()
-                .map_or(String::new(), |(r, ms)| refined_text(plan, r.as_ref(), *ms));
-            text + &extra
+    let text = answer.text(&seg, &a.plan);
+    if let Some(path) = &a.segment.report {
+        // The page's summary is the ranking, without the refined base printed after it.
+        let summary = match &answer {
+            PlanAnswer::Searched { plan, .. } => plan_text(plan, a.plan.top, a.plan.all, &seg),
+            PlanAnswer::Given { .. } => text.clone(),
+        };
+        if let Some(page) = plan_report(&seg, &answer, a.plan.top, summary, crate::command_line()) {
+            write_output(path, "--report", &page)?;
         }
-        PlanAnswer::Given {
-            given,
-            yaw_deg,
-            grid,
-            ..
-        } => given_base_text(given, *yaw_deg, grid.as_ref(), seg.settings.cell.as_deref()),
-    };
+    }
     match a.segment.format {
         Format::Json | Format::Jsonl => summary(&a, &(answer.json(&seg, &a.plan) + "\n")),
         Format::Text => summary(&a, &text),
@@ -90,10 +79,8 @@ fn write_files(a: &PlanArgs, seg: &Segment, answer: &PlanAnswer) -> Result<()> {
         }
     }
     if let Some(out) = &a.joints_out {
-        match answer.planned() {
-            Some((_, _, track, speed)) => {
-                write_output(out, "--joints-out", &track_csv(track, speed))?
-            }
+        match answer.joints_csv() {
+            Some(csv) => write_output(out, "--joints-out", &csv)?,
             None => note!(
                 "note: no feasible base, so no track: nothing written to {}",
                 out.display()
@@ -101,15 +88,4 @@ fn write_files(a: &PlanArgs, seg: &Segment, answer: &PlanAnswer) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// A track as CSV (`t_s,pose,q1..q6`: time at the pose, s, then degrees).
-fn track_csv(track: &Track, speed: Option<&SpeedProfile>) -> String {
-    let mut csv = String::from("t_s,pose,q1,q2,q3,q4,q5,q6\n");
-    for (i, row) in joints_deg(track).iter().enumerate() {
-        let v: Vec<String> = row.iter().map(|x| format!("{x:.6}")).collect();
-        let t = speed.map_or(String::new(), |s| format!("{:.4}", s.pose_times_s[i]));
-        csv.push_str(&format!("{t},{i},{}\n", v.join(",")));
-    }
-    csv
 }

@@ -2,13 +2,12 @@
 
 use std::path::PathBuf;
 
-use crate::output::{FkOut, IkOut, IkSolution, PoseOut, to_json};
-use crate::{Format, Outcome};
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use basepos_commands::robot::{RobotSource, import_urdf, load_robot};
-use basepos_kinematics::pose::{pose_from_xyz_ypr, quaternion_wxyz, ypr_of};
-use basepos_kinematics::{Data, Joints, Pose, Solid};
+use basepos_commands::robot_queries::{fk, ik, import_summary};
 use clap::{Args, Subcommand};
+
+use crate::{Format, Outcome, print};
 
 /// Robot subcommands.
 #[derive(Subcommand)]
@@ -82,23 +81,6 @@ pub struct RobotArgs {
     pub format: Format,
 }
 
-fn finite_values(values: &[f64], what: &str) -> Result<()> {
-    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-        bail!("{what}: {v} is not a finite number");
-    }
-    Ok(())
-}
-
-fn pose_text(name: &str, p: &Pose) -> String {
-    let t = p.translation.vector;
-    let [y, pi, r] = ypr_of(&p.rotation).map(f64::to_degrees);
-    let [qw, qx, qy, qz] = quaternion_wxyz(&p.rotation);
-    format!(
-        "{name:<7} position_mm {:.3} {:.3} {:.3}  ypr_deg {:.4} {:.4} {:.4}  quaternion_wxyz {:.6} {:.6} {:.6} {:.6}",
-        t.x, t.y, t.z, y, pi, r, qw, qx, qy, qz
-    )
-}
-
 /// `basepos robot import`: the robot file, written atomically, and what was checked.
 fn run_import(a: ImportArgs) -> Result<()> {
     let out = a.out.as_path();
@@ -113,19 +95,13 @@ fn run_import(a: ImportArgs) -> Result<()> {
     basepos_outfile::check_writable(out).context("--out")?;
     let imported = import_urdf(&source)?;
     basepos_outfile::write_bytes(out, imported.toml.as_bytes()).context("--out")?;
-    let (mm, rad) = imported.fk_check;
-    let solids = imported.model.solids().map_or(&[][..], |s| &s.solids);
-    let count = |keep: fn(&Solid) -> bool| solids.iter().filter(|s| keep(s)).count();
-    say!(
-        "wrote {}: {}, {} link solids ({} of them convex hulls, {} on side joints); its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {} random configurations",
-        out.display(),
-        imported.model.name(),
-        solids.len(),
-        count(|s| !s.hull_mm.is_empty()),
-        count(|s| !s.side.is_empty()),
-        basepos_commands::robot::FK_CHECKS
-    );
+    say!("{}", import_summary(&imported, out));
     Ok(())
+}
+
+/// Six values of the command line (clap gives exactly six).
+fn six(values: &[f64]) -> [f64; 6] {
+    std::array::from_fn(|k| values[k])
 }
 
 /// Runs a robot subcommand.
@@ -133,70 +109,16 @@ pub fn run(cmd: RobotCommand) -> Result<Outcome> {
     match cmd {
         RobotCommand::Import(a) => run_import(a)?,
         RobotCommand::Fk { joints, common } => {
-            finite_values(&joints, "joint values")?;
             let model = load_robot(&common.robot)?;
-            let q = Joints::from_iterator(joints.iter().map(|d| d.to_radians()));
-            let flange = model.flange(&q);
-            let tcp = model.tcp(&q);
-            match common.format {
-                Format::Json | Format::Jsonl => say!(
-                    "{}",
-                    to_json(&FkOut {
-                        flange: PoseOut::from(&flange),
-                        tcp: PoseOut::from(&tcp),
-                    })
-                ),
-                Format::Text => {
-                    say!("{}", pose_text("flange", &flange));
-                    say!("{}", pose_text("tcp", &tcp));
-                }
-            }
+            print(&fk(&model, &six(&joints))?, common.format);
         }
         RobotCommand::Ik {
             pose,
             flange,
             common,
         } => {
-            finite_values(&pose, "pose values")?;
             let model = load_robot(&common.robot)?;
-            let target = pose_from_xyz_ypr(
-                [pose[0], pose[1], pose[2]],
-                [pose[3], pose[4], pose[5]].map(f64::to_radians),
-            );
-            let target = if flange {
-                target
-            } else {
-                model.flange_target(&target)
-            };
-            let mut data = Data::default();
-            let sols = model.ik_all(&target, &mut data);
-            let solutions: Vec<IkSolution> = sols
-                .as_slice()
-                .iter()
-                .map(|s| IkSolution {
-                    joints_deg: std::array::from_fn(|j| s.joints[j].to_degrees()),
-                    wrist_ok: model.wrist().ok(s.joints[4]),
-                })
-                .collect();
-            match common.format {
-                Format::Json | Format::Jsonl => say!("{}", to_json(&IkOut { solutions })),
-                Format::Text => {
-                    say!("{} solution(s) within the joint limits", solutions.len());
-                    for s in &solutions {
-                        let q: Vec<String> =
-                            s.joints_deg.iter().map(|v| format!("{v:9.4}")).collect();
-                        say!(
-                            "  q_deg {}  wrist {}",
-                            q.join(" "),
-                            if s.wrist_ok {
-                                "ok"
-                            } else {
-                                "too close to singular"
-                            }
-                        );
-                    }
-                }
-            }
+            print(&ik(&model, &six(&pose), flange)?, common.format);
         }
     }
     Ok(Outcome::Done)

@@ -1,8 +1,9 @@
-//! The answers of `plan` and `cover` for a loaded segment (method sections 2, 4-7, 10, 11 and
+//! The answers of `plan`, `check` and `cover` for a loaded segment (method sections 2, 4-7, 10, 11 and
 //! 14): the options that shape them beyond the segment's, the planner called once, and the
 //! JSON of `docs/json.md`.
 
 use anyhow::{Result, bail};
+use basepos_planner::check::{SegmentCheck, check};
 use basepos_planner::cover::{Cover, CoverSettings, cover};
 use basepos_planner::plan::{
     Assessed, Plan, RankBy, Refined, SearchSpace, SpeedSettings, evaluate_base, refine,
@@ -13,8 +14,9 @@ use clap::Args;
 use nalgebra::Vector3;
 
 use crate::options::{SegmentArgs, SpeedArg, count, numbers};
-use crate::output::{CoverOut, GivenBaseOut, PlanOut, RefinedOut, to_json};
+use crate::output::{CoverOut, GivenBaseOut, PlanOut, RefinedOut, joints_deg, to_json};
 use crate::segment::Segment;
+use crate::text::{given_base_text, plan_text, refined_text};
 
 /// The options of `plan` that shape its answer (the CLI adds the files it writes).
 #[derive(Args)]
@@ -130,7 +132,7 @@ pub fn plan_answer(
     o: &PlanOptions,
     prefilter: Option<&dyn Prefilter>,
 ) -> Result<PlanAnswer> {
-    let search = || plan(&seg.model, &seg.points, &seg.settings, prefilter);
+    let search = || search_plan(seg, prefilter);
     let Some((base_mm, given_yaw)) = o.base_and_yaw()? else {
         let plan = search();
         let refined = o.refine.then(|| {
@@ -159,6 +161,17 @@ pub fn plan_answer(
         yaw_deg,
         grid,
     })
+}
+
+/// The candidate set of `seg` searched and ranked, as `plan` does without `--base` or
+/// `--refine` (each path of a batch).
+pub fn search_plan(seg: &Segment, prefilter: Option<&dyn Prefilter>) -> Plan {
+    plan(&seg.model, &seg.points, &seg.settings, prefilter)
+}
+
+/// Whether `seg` fits one base, and if not, how to cut it (`basepos check`, method section 9).
+pub fn check_answer(seg: &Segment, prefilter: Option<&dyn Prefilter>) -> SegmentCheck {
+    check(&seg.model, &seg.points, &seg.settings, prefilter)
 }
 
 /// A yaw rule (`MIN,MAX,STEP`) that gives one given base several yaws (how many).
@@ -207,6 +220,40 @@ impl PlanAnswer {
                 .ok()
                 .map(|t| (base_mm, *yaw_deg, t, given.speed.as_ref())),
         }
+    }
+
+    /// The answer as `basepos plan --format text` prints it: the ranking (with the refined base
+    /// after it), or the given base's verdict and criteria.
+    pub fn text(&self, seg: &Segment, o: &PlanOptions) -> String {
+        let cell = seg.settings.cell.as_deref();
+        match self {
+            PlanAnswer::Searched { plan, refined } => {
+                let extra = refined
+                    .as_ref()
+                    .map_or(String::new(), |(r, ms)| refined_text(plan, r.as_ref(), *ms));
+                plan_text(plan, o.top, o.all, seg) + &extra
+            }
+            PlanAnswer::Given {
+                given,
+                yaw_deg,
+                grid,
+                ..
+            } => given_base_text(given, *yaw_deg, grid.as_ref(), cell),
+        }
+    }
+
+    /// The planned base's track as `--joints-out` writes it: `t_s,pose,q1..q6` (the time the
+    /// pose is painted, s, when the gun speed is known; then degrees), or none without a
+    /// feasible base.
+    pub fn joints_csv(&self) -> Option<String> {
+        let (_, _, track, speed) = self.planned()?;
+        let mut csv = String::from("t_s,pose,q1,q2,q3,q4,q5,q6\n");
+        for (i, row) in joints_deg(track).iter().enumerate() {
+            let v: Vec<String> = row.iter().map(|x| format!("{x:.6}")).collect();
+            let t = speed.map_or(String::new(), |s| format!("{:.4}", s.pose_times_s[i]));
+            csv.push_str(&format!("{t},{i},{}\n", v.join(",")));
+        }
+        Some(csv)
     }
 
     /// The answer as `basepos plan --format json` prints it (one line, no newline).

@@ -5,16 +5,29 @@
 //! caller gives, and errors are returned with the file, line or value they name.
 #![forbid(unsafe_code)]
 
+/// Appends one formatted line to a `String`.
+macro_rules! put {
+    ($s:expr, $($arg:tt)*) => {
+        $s.push_str(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 pub mod answer;
 pub mod candidates_arg;
 pub mod fit;
 pub mod map;
+pub mod map_queries;
 pub mod options;
 pub mod output;
 pub mod rapid_options;
+pub mod report_file;
 pub mod robot;
+pub mod robot_queries;
 pub mod segment;
 pub mod stations;
+pub mod text;
+
+pub use basepos_planner::progress;
 
 use clap::ValueEnum;
 
@@ -31,4 +44,13 @@ pub enum Format {
     Json,
     /// JSON Lines: the same as `json`, one object per line.
     Jsonl,
+}
+
+/// A command's answer ready to print: for people (`--format text`, whole lines) and for
+/// programs (`--format json`, one line without its newline).
+pub struct Printed {
+    /// The text answer.
+    pub text: String,
+    /// The JSON answer.
+    pub json: String,
 }

@@ -7,7 +7,9 @@ use anyhow::{Context, Result};
 use basepos_kinematics::{Model, Pose};
 use basepos_outfile::Links;
 use basepos_planner::Prefilter;
-use basepos_reachmap::{BuildSettings, ReachMap, build, write_map};
+use basepos_reachmap::{ReachMap, build, write_map};
+
+pub use basepos_reachmap::BuildSettings;
 
 use crate::Notes;
 
@@ -105,6 +107,28 @@ pub fn prepare_cache(path: &Path) -> Result<()> {
 
 /// The reachability map as the planner's prefilter.
 pub struct MapPrefilter(pub ReachMap);
+
+impl MapPrefilter {
+    /// The map as the planner's prefilter.
+    pub fn as_prefilter(&self) -> &dyn Prefilter {
+        self
+    }
+}
+
+/// What a map build wrote to `out`: its size, samples, time and error bounds, one line.
+pub fn build_summary(map: &ReachMap, out: &Path) -> String {
+    let s = map.stats();
+    let bytes = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);
+    format!(
+        "wrote {} ({:.1} MB): {} samples in {:.1} s, eps {:.1} mm / {:.3}",
+        out.display(),
+        bytes as f64 / 1e6,
+        s.samples,
+        s.seconds,
+        s.eps_position_mm,
+        s.eps_direction
+    )
+}
 
 impl Prefilter for MapPrefilter {
     fn allows(&self, flange_in_f1: &Pose) -> bool {

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use basepos_kinematics::Model;
+pub use basepos_kinematics::Model;
 use basepos_outfile::input::read_text_bounded;
 pub use basepos_urdf::FK_CHECKS;
 use basepos_urdf::link_solids::{MeshSearch, SolidShape};

@@ -148,6 +148,11 @@ fn check_file(read: &SegmentFile, path: &Path, spray: Spray, notes: Notes) -> Re
 }
 
 impl Segment {
+    /// Whether its poses are a path, painted in the file's order (not a set of targets).
+    pub fn is_path(&self) -> bool {
+        self.settings.track.order == Order::Path
+    }
+
     /// Another path file planned with this segment's robot and settings: the meshes and the
     /// options are not read again (a batch, `plan A.csv B.csv ...`).
     pub fn with_path(&self, a: &SegmentArgs, path: &Path, notes: Notes) -> Result<Segment> {

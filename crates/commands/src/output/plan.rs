@@ -514,3 +514,16 @@ impl GivenBaseOut {
         }
     }
 }
+
+/// One line of a JSON batch: the segment's path and its plan's JSON, or its error.
+#[derive(Serialize)]
+pub struct BatchLine {
+    /// The path file, as found.
+    pub path: String,
+    /// Why the segment was not planned.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// The plan, as `plan --format json` gives it.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub plan: Option<PlanOut>,
+}
