@@ -2,7 +2,7 @@
 //! and stations that plan again.
 
 use crate::util::*;
-use basepos_kinematics::{Joints, Model};
+use basepos_kinematics::{Joints, Robot};
 use nalgebra::Vector3;
 
 /// The gun positions of a path file with columns x,y,z,nx,ny,nz,...: surface point plus the
@@ -45,7 +45,7 @@ fn a_turned_robot_stands_in_front_of_the_wall() {
         "turned toward the wall: {yaw}"
     );
     // FK of the turned robot puts the TCP on every gun position.
-    let model = Model::irb5500().with_base_yaw(yaw);
+    let model = Robot::irb5500().with_base_yaw(yaw);
     let base = basepos_kinematics::Pose::from_parts(
         nalgebra::Translation3::new(p[0], p[1], p[2]),
         *model.mount(),

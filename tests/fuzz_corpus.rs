@@ -53,7 +53,7 @@ fn pcd_reader_inputs() {
 fn robot_file_inputs() {
     for (_, bytes) in inputs("robot_file") {
         if let Ok(text) = std::str::from_utf8(&bytes)
-            && let Ok(model) = basepos_kinematics::Model::from_toml(text)
+            && let Ok(model) = basepos_kinematics::Robot::from_toml(text)
         {
             let q = basepos_kinematics::Joints::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
             let mut data = basepos_kinematics::Data::default();

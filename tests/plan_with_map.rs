@@ -1,7 +1,7 @@
 //! Planning with the map gives exactly what planning without it gives (method section 8), on all
 //! example segments; the map-only verdict of the check is certain.
 
-use basepos_kinematics::{Model, Pose};
+use basepos_kinematics::{Pose, Robot};
 use basepos_planner::check::check;
 use basepos_planner::{PlanSettings, Status, parse_path, plan};
 use basepos_reachmap::{BuildSettings, ReachMap, build};
@@ -12,7 +12,7 @@ fn scenario(name: &str) -> Vec<basepos_planner::SurfacePoint> {
 }
 
 /// A small map, quick to build, with the same guarantee as the default one.
-fn small_map(model: &Model) -> ReachMap {
+fn small_map(model: &Robot) -> ReachMap {
     let s = BuildSettings {
         cell_mm: 80.0,
         direction_cells: 16,
@@ -24,7 +24,7 @@ fn small_map(model: &Model) -> ReachMap {
 
 #[test]
 fn same_feasible_set_weights_and_ranking_with_and_without_the_map() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let map = small_map(&model);
     let settings = PlanSettings::default();
     for name in [
@@ -57,7 +57,7 @@ fn same_feasible_set_weights_and_ranking_with_and_without_the_map() {
 
 #[test]
 fn large_patch_is_infeasible_by_the_map_alone() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let map = small_map(&model);
     let c = check(
         &model,

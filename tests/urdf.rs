@@ -191,7 +191,7 @@ fn the_ur5_plans_as_a_general_chain_whose_tracks_meet_the_gun_poses() {
     let o = fk_zero(&repo(UR5), &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let file = import(UR5, &test_dir().join("ur5.toml"));
-    let model = basepos_kinematics::Model::from_toml(&file).unwrap();
+    let model = basepos_kinematics::Robot::from_toml(&file).unwrap();
     assert!(matches!(
         model.topology(),
         basepos_kinematics::Topology::General(_)

@@ -27,7 +27,7 @@ fuzz_target!(|data: &[u8]| {
             track: TrackSettings { spray: Spray::Symmetric, ..TrackSettings::default() },
             ..PlanSettings::default()
         };
-        let model = basepos_kinematics::Model::irb5500();
+        let model = basepos_kinematics::Robot::irb5500();
         let segment = basepos_planner::plan::SearchSpace::new(&model, points, &settings);
         assert_eq!(segment.strokes.iter().map(|s| s.len()).sum::<usize>(), points.len());
         assert_eq!(segment.strokes.len(), file.strokes());

@@ -6,7 +6,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        if let Ok(model) = basepos_kinematics::Model::from_toml(text) {
+        if let Ok(model) = basepos_kinematics::Robot::from_toml(text) {
             let q = basepos_kinematics::Joints::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
             let pose = model.flange(&q);
             let mut data = basepos_kinematics::Data::default();

@@ -24,11 +24,11 @@ fuzz_target!(|data: &[u8]| {
     let options = basepos_urdf::ImportOptions { overlay, meshes: Some(meshes), ..Default::default() };
     if let Ok(imported) = basepos_urdf::import(urdf, &options) {
         let q = basepos_kinematics::Joints::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
-        let pose = imported.model.flange(&q);
+        let pose = imported.robot.flange(&q);
         let mut data = basepos_kinematics::Data::default();
-        let _ = imported.model.ik_all(&pose, &mut data);
-        if let Some(solids) = imported.model.solids() {
-            let frames = imported.model.solid_frames(&pose, &q);
+        let _ = imported.robot.ik_all(&pose, &mut data);
+        if let Some(solids) = imported.robot.solids() {
+            let frames = imported.robot.solid_frames(&pose, &q);
             for s in &solids.solids {
                 let _ = frames.of(s);
             }

@@ -17,8 +17,8 @@
 //! down to sub-steps on which no point moves more than [`SWEEP_TOLERANCE_MM`]; there the plain
 //! capsule decides.
 
-use basepos_kinematics::solids::segment_in;
-use basepos_kinematics::{ArmFrames, Joints, MOTION_ROWS, Model, Pose, Solids};
+use basepos_kinematics::segment_in;
+use basepos_kinematics::{ArmFrames, Joints, MOTION_ROWS, Pose, Robot, Solids};
 use nalgebra::{Point3, Translation3, Vector3};
 
 use crate::hull::{Hull, NoHull, Placed};
@@ -136,7 +136,7 @@ impl Test {
 
 impl Cell {
     /// The cell of `model`'s solids among `scene`'s objects.
-    pub fn new(model: &Model, scene: Scene, clearance_mm: f64) -> Result<Cell, CellError> {
+    pub fn new(model: &Robot, scene: Scene, clearance_mm: f64) -> Result<Cell, CellError> {
         let solids = model.solids().ok_or(CellError::NoSolids)?.clone();
         if !(clearance_mm >= 0.0 && clearance_mm.is_finite()) {
             return Err(CellError::Clearance(clearance_mm));
@@ -211,12 +211,12 @@ impl Cell {
     /// F1 in F0 for `model`'s base at `base_mm`: the translation and `model`'s mount, which
     /// holds the base's yaw ([`Model::with_base_yaw`]). The cell keeps no mount of its own:
     /// the model whose IK gave the joints is the one whose solids are placed.
-    pub(crate) fn base_pose(model: &Model, base_mm: &Vector3<f64>) -> Pose {
+    pub(crate) fn base_pose(model: &Robot, base_mm: &Vector3<f64>) -> Pose {
         Pose::from_parts(Translation3::from(*base_mm), *model.mount())
     }
 
     /// Every solid's capsule in F0 at joints `q`, F1 at `base`.
-    pub(crate) fn posed(&self, model: &Model, base: &Pose, q: &Joints) -> Vec<WorldCapsule> {
+    pub(crate) fn posed(&self, model: &Robot, base: &Pose, q: &Joints) -> Vec<WorldCapsule> {
         let mut out = Vec::with_capacity(self.solids.solids.len());
         self.posed_into(model, base, q, &mut out);
         out
@@ -225,7 +225,7 @@ impl Cell {
     /// [`Self::posed`], appended to `out`.
     pub(crate) fn posed_into(
         &self,
-        model: &Model,
+        model: &Robot,
         base: &Pose,
         q: &Joints,
         out: &mut Vec<WorldCapsule>,
@@ -238,14 +238,14 @@ impl Cell {
     }
 
     /// Every solid's capsule in F0 at joints `q` of the robot standing at `base_mm`.
-    pub fn capsules(&self, model: &Model, base_mm: &Vector3<f64>, q: &Joints) -> Vec<WorldCapsule> {
+    pub fn capsules(&self, model: &Robot, base_mm: &Vector3<f64>, q: &Joints) -> Vec<WorldCapsule> {
         self.posed(model, &Self::base_pose(model, base_mm), q)
     }
 
     /// The first static solid (on the base frame: the pedestal) that comes within the
     /// clearance of an object, with `model`'s robot (its mount and yaw) at `base_mm`: such a
     /// base is refused before IK. Needs no FK: these solids sit on the base frame itself.
-    pub fn pedestal_contact(&self, model: &Model, base_mm: &Vector3<f64>) -> Option<Contact> {
+    pub fn pedestal_contact(&self, model: &Robot, base_mm: &Vector3<f64>) -> Option<Contact> {
         let base = Self::base_pose(model, base_mm);
         self.solids
             .solids
@@ -371,7 +371,7 @@ mod tests {
 
     #[test]
     fn bounds_prove_a_far_track_and_leave_a_near_one_to_the_search() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let cell_at = |x: f64| {
             let (lo, hi) = ([x, -400.0, 0.0], [x + 600.0, 400.0, 1500.0]);
             let object = Object::new("box".into(), Role::Obstacle, Mesh::cuboid(lo, hi)).unwrap();
@@ -404,7 +404,7 @@ mod tests {
     /// A 600 x 800 x 1500 mm box 1.2 m in front of the robot, shifted sideways by `shift`, as
     /// the only object of a cell of `model`'s solids without self pairs (clearance 20 mm);
     /// with the box's corners.
-    fn box_cell(model: &Model, shift: f64) -> (Cell, [f64; 3], [f64; 3]) {
+    fn box_cell(model: &Robot, shift: f64) -> (Cell, [f64; 3], [f64; 3]) {
         let (lo, hi) = (
             [1200.0, -400.0 + shift, 0.0],
             [1800.0, 400.0 + shift, 1500.0],
@@ -426,7 +426,7 @@ mod tests {
 
     /// A step from `a` the `share` of the way to `b`, each joint given in [-1, 1] of its range
     /// (at most a turn either side of the range's middle).
-    fn random_step(model: &Model, a: &[f64], b: &[f64], share: f64) -> [Joints; 2] {
+    fn random_step(model: &Robot, a: &[f64], b: &[f64], share: f64) -> [Joints; 2] {
         let l = model.limits();
         let q = |v: &[f64]| {
             Joints::from_fn(|j, _| {
@@ -442,7 +442,7 @@ mod tests {
 
     /// The bundled robot with its forearm as a box-shaped hull inside the forearm's capsule
     /// (the box's corners at `fill` of the radius from the segment), and no self pairs.
-    fn with_forearm_hull(model: &Model, fill: f64) -> Model {
+    fn with_forearm_hull(model: &Robot, fill: f64) -> Robot {
         let mut solids = model.solids().unwrap().clone();
         solids.self_pairs.clear();
         let f = solids
@@ -474,7 +474,7 @@ mod tests {
     /// capsule when `hulls`), on side joints: one on frame 2 turned by a quarter of axis 2
     /// backwards (like a balancing cylinder), one on frame 3 after two side joints turned by
     /// axes 3 and 5.
-    fn with_side_solids(model: &Model, hulls: bool) -> Model {
+    fn with_side_solids(model: &Robot, hulls: bool) -> Robot {
         use basepos_kinematics::pose::pose_from_xyz_ypr;
         use basepos_kinematics::{SideJoint, Solid};
         let side = |xyz, ypr, axis, multiplier| SideJoint {
@@ -520,7 +520,7 @@ mod tests {
 
     #[test]
     fn a_hull_inside_its_capsule_decides_where_the_capsule_touches() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let q = Joints::new(0.0, 0.3, 0.2, 0.0, 0.4, 0.0);
         let base = Vector3::zeros();
         // A box beside the forearm, 30 mm beyond its capsule's surface (clearance 20 mm): the
@@ -539,7 +539,7 @@ mod tests {
         // q1 = 0: the arm in the x-z plane, the side along y.
         let side = (c.ends[1] - c.ends[0]).cross(&Vector3::z()).normalize();
         assert!(side.y.abs() > 1.0 - 1e-9);
-        let cell_at = |m: &Model, gap: f64| {
+        let cell_at = |m: &Robot, gap: f64| {
             let centre = mid + side * (c.radius_mm + gap + 100.0);
             let (lo, hi) = (
                 centre.coords.add_scalar(-100.0),
@@ -579,7 +579,7 @@ mod tests {
                 .is_none()
         );
         // The clearance reported is the hull's: about 5 + 0.9 r further than the capsule's.
-        let d = |m: &Model| {
+        let d = |m: &Robot| {
             cell_at(m, 5.0)
                 .track_clearance(m, &base, &track, true)
                 .unwrap()
@@ -591,9 +591,9 @@ mod tests {
     /// The bundled robot and its two side-joint bars, with hulls for every moving solid (boxes
     /// at `fill` of the radius about their segments), every two solids that are not in the same
     /// or next frames and keep apart at the zero configuration a self pair.
-    fn hulled_with_pairs(fill: f64) -> Model {
+    fn hulled_with_pairs(fill: f64) -> Robot {
         use basepos_kinematics::Solid;
-        let model = with_side_solids(&Model::irb5500(), true);
+        let model = with_side_solids(&Robot::irb5500(), true);
         let mut solids = model.solids().unwrap().clone();
         for s in solids
             .solids
@@ -679,7 +679,7 @@ mod tests {
             a in proptest::collection::vec(-1.0f64..1.0, 6),
             b in proptest::collection::vec(-1.0f64..1.0, 6),
         ) {
-            let model = with_side_solids(&Model::irb5500(), false);
+            let model = with_side_solids(&Robot::irb5500(), false);
             let (cell, _, _) = box_cell(&model, 0.0);
             let [qa, qb] = random_step(&model, &a, &b, 1.0);
             let base = Vector3::zeros();
@@ -715,7 +715,7 @@ mod tests {
             shift in -600.0f64..600.0,
             sides in any::<bool>(),
         ) {
-            let model = with_forearm_hull(&Model::irb5500(), 0.99);
+            let model = with_forearm_hull(&Robot::irb5500(), 0.99);
             let model = if sides { with_side_solids(&model, true) } else { model };
             let (cell, lo, hi) = box_cell(&model, shift);
             let [qa, qb] = random_step(&model, &a, &b, 0.1);
@@ -767,7 +767,7 @@ mod tests {
             shift in -600.0f64..600.0,
             sides in any::<bool>(),
         ) {
-            let model = Model::irb5500();
+            let model = Robot::irb5500();
             // Capsules alone: the truth here is the capsule's distance.
             let model = if sides { with_side_solids(&model, false) } else { model };
             let (cell, lo, hi) = box_cell(&model, shift);

@@ -4,7 +4,7 @@
 
 use std::cell::OnceCell;
 
-use basepos_kinematics::{ArmFrames, Joints, Model};
+use basepos_kinematics::{ArmFrames, Joints, Robot};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -19,7 +19,7 @@ impl Cell {
     /// cannot beat the best so far is not split.
     pub fn track_clearance(
         &self,
-        model: &Model,
+        model: &Robot,
         base_mm: &Vector3<f64>,
         joints: &[Joints],
         swept: bool,

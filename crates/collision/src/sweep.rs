@@ -2,7 +2,7 @@
 //! how far the segment ends can move, the stretches that the search of [`crate::cell`] tests
 //! from the whole track down, and the steps proven clear by bounds alone ([`crate::proven`]).
 
-use basepos_kinematics::{Joints, MOTION_ROWS, Model, Pose};
+use basepos_kinematics::{Joints, MOTION_ROWS, Pose};
 use nalgebra::Vector3;
 
 use crate::cell::{Cell, Other, Test};
@@ -10,6 +10,7 @@ use crate::proven::{Proven, apart_step, boxes_apart, object_step, step_box};
 use crate::proximity::segment_box_distance;
 use crate::scene::WorldCapsule;
 pub(crate) use crate::span::Span;
+use basepos_kinematics::Robot;
 
 /// Values per pose (or step) and solid in one allocation: `table[l][s]`.
 pub(crate) struct Table<T> {
@@ -42,7 +43,7 @@ impl<T> std::ops::Index<usize> for Table<T> {
 /// chord of the ends and the bound `A` on their second derivative.
 pub(crate) struct Sweep<'a> {
     pub(crate) cell: &'a Cell,
-    pub(crate) model: &'a Model,
+    pub(crate) model: &'a Robot,
     pub(crate) base: Pose,
     pub(crate) joints: &'a [Joints],
     pub(crate) at_pose: Table<WorldCapsule>,
@@ -81,7 +82,7 @@ fn moved(a: &WorldCapsule, b: &WorldCapsule) -> f64 {
 impl<'a> Sweep<'a> {
     pub(crate) fn new(
         cell: &'a Cell,
-        model: &'a Model,
+        model: &'a Robot,
         base_mm: &Vector3<f64>,
         joints: &'a [Joints],
     ) -> Self {

@@ -2,7 +2,7 @@
 //! search over the track's stretches, each test proven clear by bounds, failed by the plain
 //! solids, or split, down to the sweep tolerance.
 
-use basepos_kinematics::{ArmFrames, Joints, Model};
+use basepos_kinematics::{ArmFrames, Joints, Robot};
 use nalgebra::Vector3;
 
 use crate::cell::{Cell, Contact, Other, SWEEP_TOLERANCE_MM, Test};
@@ -86,7 +86,7 @@ impl Cell {
     /// count (a target set, which has no motion between targets).
     pub fn track_contact(
         &self,
-        model: &Model,
+        model: &Robot,
         base_mm: &Vector3<f64>,
         joints: &[Joints],
         swept: bool,

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 use basepos_kinematics::pose::{pose_from_xyz_ypr, ypr_of};
 use basepos_planner::parse_poses;
 use basepos_reachmap::file::FORMAT_VERSION;
@@ -16,7 +16,7 @@ use crate::output::{MapGrid, MapInfoOut, MapStats, MapSteps, ValidateOut, to_jso
 use crate::text::info_text;
 
 /// The header of the map file `file`, and whether it is `model`'s own map.
-pub fn info(file: &Path, model: &Model) -> Result<Printed> {
+pub fn info(file: &Path, model: &Robot) -> Result<Printed> {
     let f = MapFile::open(file, None)?;
     let (h, g, s, st) = (&f.header, &f.grid, f.settings(), f.stats());
     let matches = h.robot_hash == model.kinematic_hash();
@@ -60,7 +60,7 @@ pub struct Validation {
 
 /// `samples` reachable flange poses of `model` (random admissible configurations from `seed`)
 /// tried on the map file `file`.
-pub fn validate(file: &Path, model: &Model, samples: usize, seed: u64) -> Result<Validation> {
+pub fn validate(file: &Path, model: &Robot, samples: usize, seed: u64) -> Result<Validation> {
     let map = ReachMap::open(file, model)?;
     let t = std::time::Instant::now();
     let misses = count_misses(&map, model, samples, seed);
@@ -80,7 +80,7 @@ pub fn validate(file: &Path, model: &Model, samples: usize, seed: u64) -> Result
 
 /// The map file's answer for each flange pose of the CSV `poses` (F1, `x,y,z,yaw,pitch,roll`
 /// or a quaternion form): `1` (allowed) or `0` (rejected), a line each.
-pub fn query(file: &Path, poses: &Path, model: &Model) -> Result<String> {
+pub fn query(file: &Path, poses: &Path, model: &Robot) -> Result<String> {
     let map = ReachMap::open(file, model)?;
     let text = std::fs::read_to_string(poses).with_context(|| poses.display().to_string())?;
     let rows = parse_poses(&text).map_err(|e| crate::segment::path_error(poses, &e))?;

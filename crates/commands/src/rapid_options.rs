@@ -3,7 +3,7 @@
 //! `basepos_rapid`'s.
 
 use anyhow::{Result, bail};
-use basepos_kinematics::{Model, ToolLoad};
+use basepos_kinematics::{Robot, ToolLoad};
 use basepos_outfile::escape::one_line;
 use basepos_planner::Order;
 use basepos_planner::plan::strokes_of;
@@ -35,7 +35,7 @@ pub struct RapidArg {
 impl RapidArg {
     /// The tool load for `model`'s modules: `--rapid-tool-load`, else the robot file's, and
     /// where it comes from; an error when neither gives one (a program declares it).
-    pub fn load_for(&self, model: &Model) -> Result<(ToolLoad, &'static str)> {
+    pub fn load_for(&self, model: &Robot) -> Result<(ToolLoad, &'static str)> {
         match (self.tool_load, model.tool_load()) {
             (Some(l), _) => Ok((l, "--rapid-tool-load")),
             (None, Some(l)) => Ok((*l, "the robot file's [tool]")),

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-pub use basepos_kinematics::Model;
+pub use basepos_kinematics::{Model, Robot};
 use basepos_outfile::input::read_text_bounded;
 pub use basepos_urdf::FK_CHECKS;
 use basepos_urdf::link_solids::{MeshSearch, SolidShape};
@@ -118,15 +118,15 @@ pub fn import_urdf(source: &RobotSource) -> Result<Imported> {
 
 /// Loads the robot: the bundled IRB 5500, a robot file (errors name the file and, when known,
 /// the line) or a URDF.
-pub fn load_robot(source: &RobotSource) -> Result<Model> {
+pub fn load_robot(source: &RobotSource) -> Result<Robot> {
     let Some(p) = source.robot.as_deref() else {
         if source.robot_overlay.is_some() || source.flange_link.is_some() {
             bail!("--robot-overlay and --flange-link need a URDF --robot");
         }
-        return Ok(Model::irb5500());
+        return Ok(Robot::irb5500());
     };
     if is_urdf(p) {
-        return Ok(import_urdf(source)?.model);
+        return Ok(import_urdf(source)?.robot);
     }
     if source.robot_overlay.is_some() || source.flange_link.is_some() {
         bail!(
@@ -146,7 +146,7 @@ pub fn load_robot(source: &RobotSource) -> Result<Model> {
         );
     }
     // `file:line: problem` when the line is known, `file: problem` otherwise.
-    Model::from_toml(&text).map_err(|e| match e.line() {
+    Robot::from_toml(&text).map_err(|e| match e.line() {
         Some(_) => anyhow::anyhow!("{}:{e}", p.display()),
         None => anyhow::anyhow!("{}: {e}", p.display()),
     })

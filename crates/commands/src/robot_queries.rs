@@ -3,7 +3,7 @@
 
 use anyhow::{Result, bail};
 use basepos_kinematics::pose::pose_from_xyz_ypr;
-use basepos_kinematics::{Data, Joints, Model, Solid};
+use basepos_kinematics::{Data, Joints, Robot, Solid};
 
 use crate::Printed;
 use crate::output::{FkOut, IkOut, IkSolution, PoseOut, to_json};
@@ -21,7 +21,7 @@ fn finite_values(values: &[f64], what: &str) -> Result<()> {
 }
 
 /// The flange and TCP poses of `model` at the joint values `joints_deg` (q1..q6, degrees).
-pub fn fk(model: &Model, joints_deg: &[f64; 6]) -> Result<Printed> {
+pub fn fk(model: &Robot, joints_deg: &[f64; 6]) -> Result<Printed> {
     finite_values(joints_deg, "joint values")?;
     let q = Joints::from_iterator(joints_deg.iter().map(|d| d.to_radians()));
     let (flange, tcp) = (model.flange(&q), model.tcp(&q));
@@ -37,7 +37,7 @@ pub fn fk(model: &Model, joints_deg: &[f64; 6]) -> Result<Printed> {
 
 /// Every IK branch within the joint limits for `pose` = X Y Z (mm) YAW PITCH ROLL (degrees),
 /// the TCP's pose, or the flange's when `flange`.
-pub fn ik(model: &Model, pose: &[f64; 6], flange: bool) -> Result<Printed> {
+pub fn ik(model: &Robot, pose: &[f64; 6], flange: bool) -> Result<Printed> {
     finite_values(pose, "pose values")?;
     let target = pose_from_xyz_ypr(
         [pose[0], pose[1], pose[2]],
@@ -66,12 +66,12 @@ pub fn ik(model: &Model, pose: &[f64; 6], flange: bool) -> Result<Printed> {
 /// What `robot import` checked, for the line that says the robot file `out` was written.
 pub fn import_summary(imported: &Imported, out: &std::path::Path) -> String {
     let (mm, rad) = imported.fk_check;
-    let solids = imported.model.solids().map_or(&[][..], |s| &s.solids);
+    let solids = imported.robot.solids().map_or(&[][..], |s| &s.solids);
     let count = |keep: fn(&Solid) -> bool| solids.iter().filter(|s| keep(s)).count();
     format!(
         "wrote {}: {}, {} link solids ({} of them convex hulls, {} on side joints); its flange matches the URDF's within {mm:.1e} mm and {rad:.1e} rad at {FK_CHECKS} random configurations",
         out.display(),
-        imported.model.name(),
+        imported.robot.name(),
         solids.len(),
         count(|s| !s.hull_mm.is_empty()),
         count(|s| !s.side.is_empty()),

@@ -9,7 +9,7 @@ use anyhow::{Context, Result, bail};
 use basepos_collision::{
     Cell, MAX_MESH_FILE_BYTES, MeshFormat, MeshUnits, Object, Role, Scene, read_mesh,
 };
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 use basepos_kinematics::pose::rotation_from_ypr;
 use basepos_outfile::input::read_bounded;
 use basepos_planner::pcd::{looks_like_pcd, read_pcd};
@@ -27,7 +27,7 @@ use crate::robot::load_robot;
 /// Everything a segment command needs: robot, path points and planner settings.
 pub struct Segment {
     /// The robot with the asked mount.
-    pub model: Model,
+    pub model: Robot,
     /// The path points.
     pub points: Vec<SurfacePoint>,
     /// Planner settings.
@@ -103,7 +103,7 @@ fn platform_box(a: &SegmentArgs) -> Result<Option<PlatformBox>> {
 }
 
 /// The robot of `--robot` with the `--mount` asked.
-fn robot_model(a: &SegmentArgs) -> Result<Model> {
+fn robot_model(a: &SegmentArgs) -> Result<Robot> {
     let model = load_robot(&a.robot)?;
     Ok(match a.mount {
         None => model,
@@ -369,7 +369,7 @@ fn merged_targets(
 
 /// Reads the `--part` and `--obstacle` meshes and sets up the collision check, when any mesh
 /// or `--self-collision` is given.
-fn load_cell(a: &SegmentArgs, model: &Model, notes: Notes) -> Result<Option<Arc<Cell>>> {
+fn load_cell(a: &SegmentArgs, model: &Robot, notes: Notes) -> Result<Option<Arc<Cell>>> {
     if !(a.clearance.is_finite() && a.clearance >= 0.0) {
         bail!(
             "--clearance {}: must be a non-negative number of mm",

@@ -5,7 +5,8 @@
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use crate::lanes::{LaneKernel, Lanes3, V3, dispatch};
-use crate::model::{CHAIN_ROWS, Joints, Link, LinkKind, Model, Turn};
+use crate::links::{CHAIN_ROWS, Joints, Link, LinkKind, Turn};
+use crate::model::Model;
 use crate::pose::Pose;
 
 /// The joint axis of one chain row after its joint rotation, in F1: what the Jacobian needs.
@@ -355,7 +356,8 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::matrix_from_rows;
+    use crate::Robot;
+    use crate::links::matrix_from_rows;
 
     fn reference_rows() -> Vec<(Joints, Pose)> {
         let path = concat!(
@@ -387,7 +389,7 @@ mod tests {
 
     #[test]
     fn reproduces_every_reference_row() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let rows = reference_rows();
         assert_eq!(rows.len(), 50);
         for (q, expected) in rows {
@@ -401,7 +403,7 @@ mod tests {
 
     #[test]
     fn tcp_is_flange_times_tool() {
-        let model = Model::irb5500().with_tool(crate::pose::pose_from_xyz_ypr(
+        let model = Robot::irb5500().with_tool(crate::pose::pose_from_xyz_ypr(
             [10.0, -20.0, 250.0],
             [0.3, -0.2, 0.1],
         ));
@@ -416,7 +418,7 @@ mod tests {
     #[test]
     fn both_lane_builds_give_the_same_bits() {
         use crate::lanes::{Isa, dispatch_on};
-        let model = Model::irb5500().with_tool(crate::pose::pose_from_xyz_ypr(
+        let model = Robot::irb5500().with_tool(crate::pose::pose_from_xyz_ypr(
             [10.0, -20.0, 250.0],
             [0.3, -0.2, 0.1],
         ));
@@ -441,7 +443,7 @@ mod tests {
 
     #[test]
     fn zero_pose_matches_spec() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let f = model.flange(&Joints::zeros());
         assert!((f.translation.vector - Vector3::new(1722.101, 5.0, 1736.0)).amax() < 1e-3);
         assert!((f.rotation.matrix().column(2) - Vector3::x()).amax() < 1e-12);
@@ -451,7 +453,7 @@ mod tests {
 
     #[test]
     fn jacobian_matches_finite_differences() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let mut data = Data::default();
         for q in [
             Joints::new(0.1, 0.2, -0.3, 0.4, 0.9, -0.2),

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector6;
 
-use crate::model::Joints;
+use crate::links::Joints;
 
 /// Solves `J x = e` by Gaussian elimination with partial pivoting, free of allocation; `None`
 /// when a pivot vanishes. The rows of `[J | e]` are padded to eight lanes and updated whole, so

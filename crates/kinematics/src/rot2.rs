@@ -1,7 +1,7 @@
 //! Angles held as their cosine and sine (2-D rotations), so that the IK seed iteration needs no
 //! trigonometric calls: sums of angles are products, differences products with the conjugate.
 
-use crate::model::Link;
+use crate::links::Link;
 
 /// An angle as its cosine and sine.
 #[derive(Debug, Clone, Copy, PartialEq)]

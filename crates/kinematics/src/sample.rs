@@ -1,6 +1,7 @@
 //! Reproducible sampling of admissible configurations (tests, benchmarks, map validation).
 
-use crate::model::{Joints, Model};
+use crate::links::Joints;
+use crate::model::Model;
 
 /// SplitMix64: a small, fast, seedable generator, the same on every platform.
 #[derive(Debug, Clone)]

@@ -8,7 +8,7 @@
 
 use nalgebra::{Rotation3, Translation3, Vector3};
 
-use crate::model::{CHAIN_ROWS, Joints};
+use crate::links::{CHAIN_ROWS, Joints};
 use crate::pose::Pose;
 
 /// Most side joints of one robot, over all its solids.

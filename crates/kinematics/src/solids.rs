@@ -8,7 +8,8 @@
 
 use nalgebra::{Point3, Vector3};
 
-use crate::model::{CHAIN_ROWS, Joints, Model};
+use crate::links::{CHAIN_ROWS, Joints};
+use crate::model::Model;
 use crate::pose::Pose;
 use crate::side::{MOTION_ROWS, SideJoint, after_side};
 
@@ -211,19 +212,6 @@ impl Model {
             q: *q,
         }
     }
-
-    /// The robot's collision solids, when the robot file gives them.
-    pub fn solids(&self) -> Option<&Solids> {
-        self.solids.as_ref()
-    }
-
-    /// A copy of this model with these solids.
-    pub fn with_solids(&self, solids: Option<Solids>) -> Model {
-        Model {
-            solids,
-            ..self.clone()
-        }
-    }
 }
 
 /// Distance from `p` to the segment `a`-`b`, mm.
@@ -246,10 +234,11 @@ pub fn segment_in(frames: &ArmFrames, solid: &Solid) -> [Point3<f64>; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Robot;
 
     #[test]
     fn frames_end_at_the_flange() {
-        let m = Model::irb5500();
+        let m = Robot::irb5500();
         let q = Joints::new(0.3, 0.4, -0.2, 0.5, 0.7, 0.1);
         let f = m.frames(&q);
         let (d, a) = crate::pose::pose_distance(&f[CHAIN_ROWS], &m.flange_reference(&q));
@@ -262,7 +251,7 @@ mod tests {
         // Turning any one row (the flange's included) by a small angle moves no end of a
         // solid's segment by more than its end arm times the angle; the gun on the flange's
         // axis does not move when the flange turns.
-        let m = Model::irb5500();
+        let m = Robot::irb5500();
         let solids = m.solids().expect("bundled solids");
         let arms = solids.end_arms_mm(&m);
         let q = Joints::new(0.2, -0.3, 0.4, 1.0, 0.8, -0.5);
@@ -295,9 +284,9 @@ mod tests {
     }
 
     /// The bundled robot with a solid on two side joints (driven by axes 2 and 5) on frame 3.
-    fn with_side_solid() -> Model {
+    fn with_side_solid() -> Robot {
         use crate::pose::pose_from_xyz_ypr;
-        let m = Model::irb5500();
+        let m = Robot::irb5500();
         let mut solids = m.solids().unwrap().clone();
         let side = |xyz, ypr, axis, multiplier| SideJoint {
             origin: pose_from_xyz_ypr(xyz, ypr),
@@ -368,7 +357,7 @@ mod tests {
     fn lever_arms_bound_the_motion_of_every_solid() {
         // Turning one row by a small angle moves no point of a solid by more than its lever arm
         // times the angle.
-        let m = Model::irb5500();
+        let m = Robot::irb5500();
         let solids = m.solids().expect("bundled solids");
         let arms = solids.lever_arms_mm(&m);
         let q = Joints::new(0.2, -0.3, 0.4, 1.0, 0.8, -0.5);

@@ -12,7 +12,7 @@
 
 use std::time::Instant;
 
-use basepos_kinematics::{Data, Model};
+use basepos_kinematics::{Data, Robot};
 use rayon::prelude::*;
 
 use crate::cone::Candidate;
@@ -199,7 +199,7 @@ fn search(
 /// A candidate of the grid of `points` with a feasible track: the first found, trying bases at a
 /// comfortable reach first (deterministic).
 pub fn first_feasible(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
@@ -253,7 +253,7 @@ fn coverage(
 
 /// Checks a segment and, when it is infeasible, cuts it into the fewest feasible runs.
 pub fn check(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
@@ -285,7 +285,7 @@ pub fn check(
 
 /// The fewest runs of an infeasible path: greedy longest feasible prefixes (see the module).
 fn cut(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
@@ -360,7 +360,7 @@ fn longest_run(
 /// from `base`, the base its search found (which need not be a candidate of the longer run's
 /// grid, so it may even reach the next pose: then no reason is given).
 fn run(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,

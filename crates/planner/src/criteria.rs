@@ -14,7 +14,7 @@
 use std::f64::consts::PI;
 use std::ops::Range;
 
-use basepos_kinematics::{Joints, Model};
+use basepos_kinematics::{Joints, Robot};
 use serde::Serialize;
 
 use crate::path::Order;
@@ -23,7 +23,7 @@ use crate::path::Order;
 #[derive(Debug, Clone, Copy)]
 pub struct TrackView<'a> {
     /// The robot (its joint limits).
-    pub model: &'a Model,
+    pub model: &'a Robot,
     /// Joint values per pose, radians.
     pub joints: &'a [Joints],
     /// Ranges of `joints` that are strokes: motion counts within them only (the transitions
@@ -90,7 +90,7 @@ pub fn applicable(order: Order) -> Vec<bool> {
 }
 
 /// Half range `h_j` and middle `m_j` of joints 1-3 (radians).
-pub(crate) fn half_ranges(model: &Model) -> [(f64, f64); 3] {
+pub(crate) fn half_ranges(model: &Robot) -> [(f64, f64); 3] {
     let l = model.limits();
     [0, 1, 2].map(|j| ((l[j].max - l[j].min) / 2.0, (l[j].max + l[j].min) / 2.0))
 }
@@ -213,7 +213,7 @@ pub(crate) fn prefix_bound(s1: f64, s2: f64, n: usize, steps: usize) -> f64 {
 mod tests {
     use super::*;
 
-    fn xi(model: &Model, joints: &[Joints]) -> Xi {
+    fn xi(model: &Robot, joints: &[Joints]) -> Xi {
         Xi::of(&TrackView {
             model,
             joints,
@@ -223,7 +223,7 @@ mod tests {
 
     #[test]
     fn criteria_of_a_hand_made_track() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         // At the middle of joints 1-3: xi1 = 0; no motion: xi2 = 0.
         let hm = half_ranges(&model);
         let mid = Joints::new(hm[0].1, hm[1].1, hm[2].1, PI, 1.0, PI);
@@ -242,7 +242,7 @@ mod tests {
 
     #[test]
     fn motion_counts_within_strokes_only_and_applies_to_paths() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let a = Joints::new(0.0, 0.0, 0.0, 0.0, 1.0, 0.0);
         let b = Joints::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
         let joints = [a, b];
@@ -262,7 +262,7 @@ mod tests {
 
     #[test]
     fn the_prefix_bound_never_exceeds_the_criteria() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let hm = half_ranges(&model);
         let joints: Vec<Joints> = (0..7)
             .map(|i| Joints::new(0.1 * i as f64, -0.2, 0.3, 0.5, 1.0, -0.5))

@@ -1,7 +1,7 @@
 //! Gun poses (paper eq. 2, method section 4): `P_i = P'_i + d_gun z'_i`, `R_i = R'_i Rx(180 deg)`,
 //! and the flange targets they give in F1 for a base position.
 
-use basepos_kinematics::{Branch, Data, Joints, Model, Pose, Solution};
+use basepos_kinematics::{Branch, Data, Joints, Pose, Robot, Solution};
 use nalgebra::{Rotation3, Translation3, Vector3};
 
 use crate::path::SurfacePoint;
@@ -37,7 +37,7 @@ pub struct FlangeTargets {
 
 impl FlangeTargets {
     /// Precomputes `M^T R_i R_tool^-1` and `M^T P_i - (that) t_tool` for every gun pose.
-    pub fn new(model: &Model, guns: &[GunPose]) -> FlangeTargets {
+    pub fn new(model: &Robot, guns: &[GunPose]) -> FlangeTargets {
         let mount_t = model.mount().inverse();
         let tool_inv = model.tool().inverse();
         let mut rotations = Vec::with_capacity(guns.len());
@@ -127,7 +127,7 @@ pub struct Aims {
 
 impl Aims {
     /// The targets of `guns` for `model` and `spray`.
-    pub fn new(model: &Model, guns: &[GunPose], spray: Spray) -> Aims {
+    pub fn new(model: &Robot, guns: &[GunPose], spray: Spray) -> Aims {
         let flange = FlangeTargets::new(model, guns);
         let flipped = (spray == Spray::Symmetric).then(|| {
             let half = Rotation3::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI);
@@ -184,7 +184,7 @@ impl Aims {
     /// at `ROUND_START_ROLLS` rolls, the first solution of each).
     pub fn solutions(
         &self,
-        model: &Model,
+        model: &Robot,
         i: usize,
         base_mm: &Vector3<f64>,
         data: &mut Data,
@@ -234,7 +234,7 @@ impl Aims {
     /// does not converge); round, the roll left free.
     pub fn follow(
         &self,
-        model: &Model,
+        model: &Robot,
         i: usize,
         base_mm: &Vector3<f64>,
         prev: &Joints,
@@ -303,7 +303,7 @@ mod tests {
 
     #[test]
     fn flange_targets_put_the_tcp_on_the_gun_pose() {
-        let model = Model::irb5500().with_mount(Rotation3::from_euler_angles(
+        let model = Robot::irb5500().with_mount(Rotation3::from_euler_angles(
             std::f64::consts::PI,
             0.0,
             0.0,

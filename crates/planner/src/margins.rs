@@ -6,7 +6,7 @@
 
 use std::ops::Range;
 
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 
 use crate::track::Track;
 
@@ -28,7 +28,7 @@ pub struct Margins {
 impl Margins {
     /// The margins of `track` by `model`'s limits and wrist rule; `strokes` are the ranges of
     /// poses painted continuously (steps between strokes are free transitions, not counted).
-    pub fn of(model: &Model, track: &Track, strokes: &[Range<usize>]) -> Margins {
+    pub fn of(model: &Robot, track: &Track, strokes: &[Range<usize>]) -> Margins {
         let mut joint_limit = [f64::INFINITY; 6];
         let mut wrist = f64::INFINITY;
         for q in &track.joints {
@@ -67,7 +67,7 @@ mod tests {
 
     #[test]
     fn margins_are_the_closest_approaches_along_the_track() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let deg = |v: [f64; 6]| {
             Joints::new(
                 v[0].to_radians(),

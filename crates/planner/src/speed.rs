@@ -23,7 +23,7 @@
 
 use std::ops::Range;
 
-use basepos_kinematics::{AxisLimits, Data, Joints, Model, Pose};
+use basepos_kinematics::{AxisLimits, Data, Joints, Pose, Robot};
 use nalgebra::UnitQuaternion;
 
 use crate::track::Track;
@@ -89,7 +89,7 @@ pub struct StrokeSamples {
 /// index of each path pose's sample: for cross-checks with other TOPP implementations
 /// (`tools/`).
 pub fn stroke_samples(
-    model: &Model,
+    model: &Robot,
     track: &Track,
     stroke: &Range<usize>,
 ) -> (Vec<Sample>, Vec<usize>) {
@@ -105,7 +105,7 @@ fn sample_count(length_mm: f64) -> usize {
 /// The run-up of `run_up_mm` straight on from the TCP pose of `q` along `direction`, tracked
 /// by IK from `q`: samples at distances `1/m .. 1` of it, cut where IK loses the line.
 fn run_up(
-    model: &Model,
+    model: &Robot,
     q: &Joints,
     direction: &nalgebra::Vector3<f64>,
     run_up_mm: f64,
@@ -138,7 +138,7 @@ fn run_up(
 /// joints alone decide the motion), tracked by IK; with `run_up_mm`, the run-ups before and
 /// after it.
 fn sample_stroke(
-    model: &Model,
+    model: &Robot,
     track: &Track,
     stroke: &Range<usize>,
     run_up_mm: f64,
@@ -459,7 +459,7 @@ impl Totals {
 /// `programmed_mm_s`, with a run-up of `run_up_mm` before and after each stroke; `None` when
 /// the robot file gives no axis limits, or when no stroke has two poses to move between.
 pub fn simulate(
-    model: &Model,
+    model: &Robot,
     strokes: &[Range<usize>],
     track: &Track,
     programmed_mm_s: f64,
@@ -503,7 +503,7 @@ mod tests {
 
     /// The gun on a horizontal circle around axis 1, turning with the radius: only axis 1
     /// moves, so away from the ends the speed is min(programmed, r * omega1).
-    fn circle(model: &Model, poses: usize, degrees: f64) -> (Track, f64) {
+    fn circle(model: &Robot, poses: usize, degrees: f64) -> (Track, f64) {
         // The wrist close to axis 1 (r about 0.6 m), where axis 1's speed binds before the small
         // accelerations of axes 2 and 3 that the straight steps between circle points need.
         let q0 = Joints::new(0.0, -0.45, 0.9, 0.4, 1.9, -0.3);
@@ -527,7 +527,7 @@ mod tests {
 
     #[test]
     fn axis_1_alone_sets_the_speed_on_a_circle() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let axes = model.axes().unwrap().clone();
         let (track, r) = circle(&model, 61, 120.0);
         let whole = 0..61;
@@ -550,7 +550,7 @@ mod tests {
 
     #[test]
     fn a_slow_programmed_speed_is_never_reduced() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let (track, _) = circle(&model, 31, 60.0);
         let s = simulate(&model, std::slice::from_ref(&(0..31)), &track, 50.0, 0.0).unwrap();
         assert!((s.min_mm_s - 50.0).abs() < 1e-6, "{}", s.min_mm_s);
@@ -561,7 +561,7 @@ mod tests {
 
     #[test]
     fn ramps_are_apart_and_a_run_up_takes_them_off_the_painted_length() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let (track, _) = circle(&model, 31, 60.0);
         let one = std::slice::from_ref(&(0..31));
         let plain = simulate(&model, one, &track, 500.0, 0.0).unwrap();
@@ -580,7 +580,7 @@ mod tests {
 
     #[test]
     fn joint_moves_take_the_slowest_axis_time() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let axes = model.axes().unwrap();
         let a = Joints::zeros();
         let mut b = a;

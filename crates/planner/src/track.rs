@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 use std::ops::Range;
 
 use basepos_collision::{Cell, Contact};
-use basepos_kinematics::{Data, Joints, Model, Solution};
+use basepos_kinematics::{Data, Joints, Robot, Solution};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -24,7 +24,7 @@ pub struct Track {
 
 impl Track {
     /// The track of `joints` (ranges `strokes` of it are strokes) with its criteria.
-    pub fn new(model: &Model, joints: Vec<Joints>, strokes: &[Range<usize>]) -> Track {
+    pub fn new(model: &Robot, joints: Vec<Joints>, strokes: &[Range<usize>]) -> Track {
         let xi = Xi::of(&TrackView {
             model,
             joints: &joints,
@@ -49,7 +49,7 @@ const PREDICTED_RAD: f64 = 0.02;
 const PREDICT_BELOW_RAD: f64 = 0.05;
 
 /// Whole turns `k` with `[lo, hi] + 2 pi k` inside the joint's range.
-fn turn_range(model: &Model, joint: usize, lo: f64, hi: f64) -> Range<i32> {
+fn turn_range(model: &Robot, joint: usize, lo: f64, hi: f64) -> Range<i32> {
     let r = model.limits()[joint];
     let k_lo = ((r.min - 1e-9 - lo) / TAU).ceil() as i32;
     let k_hi = ((r.max + 1e-9 - hi) / TAU).floor() as i32;
@@ -58,7 +58,7 @@ fn turn_range(model: &Model, joint: usize, lo: f64, hi: f64) -> Range<i32> {
 
 /// Applies the q4/q6 turns (within limits) that minimise xi3; the joint (3 or 5) whose values
 /// fit no whole turn of its range otherwise.
-fn choose_turns(model: &Model, joints: &mut [Joints]) -> Result<(), usize> {
+fn choose_turns(model: &Robot, joints: &mut [Joints]) -> Result<(), usize> {
     let bounds = |j: usize| {
         joints
             .iter()
@@ -104,7 +104,7 @@ fn choose_turns(model: &Model, joints: &mut [Joints]) -> Result<(), usize> {
 
 /// With q6 free (a round spray on the flange axis), `q6 = -q4` wherever that lies within q6's
 /// limits: the wind-up q4 + q6 is then 0, and q6 moves exactly as much as q4.
-fn unwind_q6(model: &Model, joints: &mut [Joints]) {
+fn unwind_q6(model: &Robot, joints: &mut [Joints]) {
     let r6 = model.limits()[5];
     if joints.iter().all(|q| r6.contains(-q[3])) {
         for q in joints.iter_mut() {
@@ -190,7 +190,7 @@ pub struct Failure {
 }
 
 /// The first rule one tracked pose breaks among q1-q3 and q5 limits and the wrist margin.
-fn pose_fault(model: &Model, q: &Joints) -> Option<Reason> {
+fn pose_fault(model: &Robot, q: &Joints) -> Option<Reason> {
     let l = model.limits();
     if let Some(j) = (0..3).find(|&j| !l[j].contains(q[j])) {
         return Some(Reason::JointLimit(j));
@@ -205,7 +205,7 @@ fn pose_fault(model: &Model, q: &Joints) -> Option<Reason> {
 
 /// Whether a solution of one target (within the joint limits, as `ik_all` gives them) is
 /// admissible: q1-q3 and q5 within limits and the wrist margin kept.
-pub fn admissible_target(model: &Model, q: &Joints) -> bool {
+pub fn admissible_target(model: &Robot, q: &Joints) -> bool {
     pose_fault(model, q).is_none()
 }
 
@@ -255,7 +255,7 @@ pub struct Poses<'a> {
 /// track must keep the clearance along its whole motion ([`Cell::track_contact`]): the best
 /// track is the best collision-free one.
 pub fn best_track(
-    model: &Model,
+    model: &Robot,
     poses: &Poses,
     base_mm: &Vector3<f64>,
     settings: &TrackSettings,
@@ -293,7 +293,7 @@ enum Followed {
 
 /// One base's search over the start branches of a path.
 struct PathSearch<'a> {
-    model: &'a Model,
+    model: &'a Robot,
     poses: &'a Poses<'a>,
     base_mm: &'a Vector3<f64>,
     settings: &'a TrackSettings,
@@ -402,7 +402,7 @@ impl PathSearch<'_> {
 /// checks of tracks that a later, better one would have replaced (about half of them on the
 /// door raster), so the answer is the same either way.
 fn best_path_track(
-    model: &Model,
+    model: &Robot,
     poses: &Poses,
     base_mm: &Vector3<f64>,
     settings: &TrackSettings,
@@ -499,7 +499,7 @@ impl PathSearch<'_> {
 /// solution, with its best whole turns of q4 and q6 (and q6 = -q4 when q6 is free), whose share
 /// of xi1^4 + xi3^4 is smallest. xi2 is 0.
 fn target_track(
-    model: &Model,
+    model: &Robot,
     aims: &Aims,
     cell: Option<&Cell>,
     base_mm: &Vector3<f64>,
@@ -556,7 +556,7 @@ mod tests {
 
     #[test]
     fn turns_minimise_wind_up_within_limits() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let q = Joints::new(0.0, 0.0, 0.0, 3.0 * PI, 1.0, 0.5);
         let mut chosen = [q];
         choose_turns(&model, &mut chosen).unwrap();

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use basepos_collision::{
     Cell, Mesh, MeshFormat, MeshUnits, Object, Other, Role, SWEEP_TOLERANCE_MM, Scene, read_mesh,
 };
-use basepos_kinematics::{Joints, Model};
+use basepos_kinematics::{Joints, Robot};
 use basepos_planner::plan::evaluate_base;
 use basepos_planner::{PlanSettings, Reason, Status, SurfacePoint, parse_path, plan};
 use nalgebra::{Point3, Vector3};
@@ -25,7 +25,7 @@ fn part_file(name: &str) -> Mesh {
     read_mesh(&bytes, MeshFormat::Stl, MeshUnits::Millimetres).unwrap()
 }
 
-fn cell(model: &Model, objects: Vec<(&str, Role, Mesh)>) -> Arc<Cell> {
+fn cell(model: &Robot, objects: Vec<(&str, Role, Mesh)>) -> Arc<Cell> {
     let scene = Scene {
         objects: objects
             .into_iter()
@@ -67,7 +67,7 @@ fn point_triangle(p: &Point3<f64>, t: &[Point3<f64>; 3]) -> f64 {
 /// `meshes`, over configurations sampled `per_step` times along each joint-linear step of
 /// `joints` (poses included), with 10 points on each capsule's axis.
 fn brute_clearance(
-    model: &Model,
+    model: &Robot,
     cell: &Cell,
     base: &Vector3<f64>,
     joints: &[Joints],
@@ -102,7 +102,7 @@ fn brute_clearance(
 
 #[test]
 fn a_base_inside_a_box_part_is_refused_before_ik() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let points = scenario1();
     let base = Vector3::new(-1504.5, 326.1, 1173.6);
     let around = Mesh::cuboid([-2500.0, -700.0, 900.0], [-1000.0, 1200.0, 2200.0]);
@@ -128,7 +128,7 @@ fn a_base_inside_a_box_part_is_refused_before_ik() {
 
 #[test]
 fn a_wall_in_the_arms_way_forces_another_base_that_keeps_the_clearance() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let points = scenario1();
     let plate = part_file("scenario1_plate.stl");
     let with_plate = cell(&model, vec![("plate", Role::Part, plate.clone())]);
@@ -187,7 +187,7 @@ fn a_wall_in_the_arms_way_forces_another_base_that_keeps_the_clearance() {
 
 #[test]
 fn scenario1_with_its_plate_a_car_body_and_a_booth_wall() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let points = scenario1();
     let open = plan(&model, &points, &settings(None), None);
     let meshes = [
@@ -246,7 +246,7 @@ fn scenario1_with_its_plate_a_car_body_and_a_booth_wall() {
 
 #[test]
 fn self_collision_is_found_along_a_track() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let cell = cell(&model, vec![]);
     let base = Vector3::zeros();
     // Scan the arm and wrist for a configuration within the limits where a self pair touches.

@@ -3,7 +3,7 @@
 //! point cloud of both faces of a blade read in metres, and the bounded cut.
 
 use basepos_kinematics::pose::pose_from_xyz_ypr;
-use basepos_kinematics::{Model, Pose};
+use basepos_kinematics::{Pose, Robot};
 use basepos_planner::check::{Cut, MAX_RUNS, Verdict, check};
 use basepos_planner::pcd::read_pcd;
 use basepos_planner::plan::{Plan, Status};
@@ -43,7 +43,7 @@ fn settings(spray: Spray, order: Order) -> PlanSettings {
 /// Every pose's TCP, by FK from `base`, has the gun pose's position and axis (the roll may be
 /// free).
 fn assert_reaches(
-    model: &Model,
+    model: &Robot,
     base_mm: &Vector3<f64>,
     joints: &[basepos_kinematics::Joints],
     points: &[SurfacePoint],
@@ -72,7 +72,7 @@ fn feasible(p: &Plan) -> Vec<[usize; 3]> {
 /// a symmetric spray the two are one path.
 #[test]
 fn symmetric_spray_makes_a_flipping_axis_harmless() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let s = settings(Spray::Symmetric, Order::Path);
     let travel = plan(&model, &csv("raster_strokes_travel.csv"), &s, None);
     let along = plan(&model, &csv("raster_strokes_along.csv"), &s, None);
@@ -88,7 +88,7 @@ fn symmetric_spray_makes_a_flipping_axis_harmless() {
 /// strokes and sprays existed; with stroke ids the turn happens in the free transition.
 #[test]
 fn fixed_spray_on_a_flipping_axis_needs_strokes() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let s = settings(Spray::Fixed, Order::Path);
     let with_strokes = csv("raster_strokes_travel.csv");
     let one_stroke: Vec<SurfacePoint> = with_strokes
@@ -110,7 +110,7 @@ fn fixed_spray_on_a_flipping_axis_needs_strokes() {
 /// axis joint 6 is then free and the wind-up xi3 is 0.
 #[test]
 fn round_spray_frees_joint_6() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let points = csv("raster_strokes_normals.csv");
     let p = plan(&model, &points, &settings(Spray::Round, Order::Path), None);
     let best = p.best().expect("feasible");
@@ -127,7 +127,7 @@ fn round_spray_frees_joint_6() {
 /// without the map (which cannot speak for a free roll of such a tool).
 #[test]
 fn round_spray_with_a_tool_off_the_flange_axis() {
-    let model = Model::irb5500().with_tool(pose_from_xyz_ypr([60.0, 0.0, 240.0], [0.0, 0.3, 0.0]));
+    let model = Robot::irb5500().with_tool(pose_from_xyz_ypr([60.0, 0.0, 240.0], [0.0, 0.3, 0.0]));
     assert!(!model.tool_along_flange_axis());
     let mut s = settings(Spray::Round, Order::Path);
     s.grid = ConeGridSpec {
@@ -147,7 +147,7 @@ fn round_spray_with_a_tool_off_the_flange_axis() {
 /// configuration verified by FK; ASCII and binary clouds plan alike.
 #[test]
 fn two_face_blade_target_set_in_metres() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let read = |name: &str| read_pcd(&std::fs::read(data(name)).unwrap(), Units::Metres).unwrap();
     let (ascii, binary) = (
         read("blade_two_faces.pcd"),
@@ -194,7 +194,7 @@ fn two_face_blade_target_set_in_metres() {
 /// transition.
 #[test]
 fn strokes_are_continuous_within_and_free_between() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let points = csv("raster_strokes_along.csv");
     assert_eq!(points.last().unwrap().stroke, 7);
     let p = plan(&model, &points, &PlanSettings::default(), None);
@@ -223,7 +223,7 @@ fn strokes_are_continuous_within_and_free_between() {
 /// `MAX_RUNS` runs, each saying it ends on joint 6's step.
 #[test]
 fn the_cut_is_bounded_when_every_run_is_one_pose() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let base: Vec<SurfacePoint> = csv("raster_strokes_along.csv");
     let flipping: Vec<SurfacePoint> = base
         .iter()

@@ -1,7 +1,7 @@
 //! The planner on the bundled example segments (docs/examples.md).
 
 use basepos_kinematics::pose::poses_match;
-use basepos_kinematics::{Model, Pose};
+use basepos_kinematics::{Pose, Robot};
 use basepos_planner::{PlanSettings, SurfacePoint, gun_poses, parse_path, plan};
 use nalgebra::{Translation3, Vector3};
 
@@ -18,7 +18,7 @@ const FEASIBLE: [&str; 3] = [
 
 #[test]
 fn best_tracks_reproduce_every_gun_pose() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     for name in FEASIBLE {
         let points = scenario(name);
         let settings = PlanSettings::default();
@@ -56,7 +56,7 @@ fn best_tracks_reproduce_every_gun_pose() {
 #[test]
 fn large_patch_has_no_feasible_base() {
     let p = plan(
-        &Model::irb5500(),
+        &Robot::irb5500(),
         &scenario("scenario4_flat_3500.csv"),
         &PlanSettings::default(),
         None,
@@ -68,7 +68,7 @@ fn large_patch_has_no_feasible_base() {
 
 #[test]
 fn ranking_is_the_same_with_one_and_two_threads() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let points = scenario("scenario2_right_1800.csv");
     let settings = PlanSettings::default();
     let run = |threads: usize| {
@@ -92,7 +92,7 @@ fn ranking_is_the_same_with_one_and_two_threads() {
 
 #[test]
 fn platform_box_excludes_candidates() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let points = scenario("scenario1_flat_1800.csv");
     let settings = PlanSettings {
         grid: basepos_planner::ConeGridSpec {
@@ -121,7 +121,7 @@ fn platform_box_excludes_candidates() {
 #[test]
 fn check_cuts_the_large_patch_into_feasible_runs() {
     use basepos_planner::check::{check, first_feasible};
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let settings = PlanSettings::default();
     for name in FEASIBLE {
         assert!(

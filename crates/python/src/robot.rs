@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use basepos_commands::robot::{RobotSource, load_robot};
-use basepos_kinematics::{Data, Joints, Model, Pose};
+use basepos_kinematics::{Data, Joints, Pose};
 use nalgebra::{Matrix4, Rotation3, Translation3};
 use numpy::PyArray2;
 use pyo3::exceptions::PyValueError;
@@ -20,7 +20,7 @@ pub struct Robot {
     /// Its file and URDF options (no file for the bundled robot).
     pub source: RobotSource,
     /// Its model.
-    pub model: Model,
+    pub model: basepos_kinematics::Robot,
 }
 
 /// A 4x4 homogeneous matrix as a pose, checked: finite, a rotation block within 1e-6 of

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::ops::Range;
 
 use basepos_kinematics::pose::quaternion_wxyz;
-use basepos_kinematics::{Joints, Model, Pose, ToolLoad};
+use basepos_kinematics::{Joints, Pose, Robot, ToolLoad};
 use basepos_outfile::escape::one_line;
 use basepos_planner::plan::SpeedSettings;
 use nalgebra::{Translation3, Vector3};
@@ -18,7 +18,7 @@ pub struct Program<'a> {
     /// Where it comes from: the command as typed (any text: it is escaped into a comment).
     pub origin: &'a str,
     /// The robot.
-    pub model: &'a Model,
+    pub model: &'a Robot,
     /// The base position in F0, mm (the rail's external axes).
     pub base_mm: Vector3<f64>,
     /// The track, one joint vector per pose.
@@ -74,7 +74,7 @@ fn quadrant(q: f64) -> i64 {
 /// `confdata` [cf1, cf4, cf6, cfx] of this model's joints: the quarter turns of axes 1, 4 and
 /// 6, and cfx = 4 (wrist centre behind axis 1) + 2 (elbow below the shoulder-wrist line) +
 /// 1 (q5 < 0).
-pub fn confdata(model: &Model, q: &Joints) -> [i64; 4] {
+pub fn confdata(model: &Robot, q: &Joints) -> [i64; 4] {
     let frame = |rows: usize| model.chain_product(0..rows, q);
     let (f1, shoulder, elbow, wrist) = (frame(1), frame(2), frame(3), frame(4));
     let w = wrist.translation.vector;
@@ -357,7 +357,7 @@ mod tests {
 
     #[test]
     fn confdata_follows_the_ik_branches() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let mut data = basepos_kinematics::Data::default();
         let q = Joints::new(0.3, 0.2, -0.1, 2.0, 0.8, -1.7);
         let sols = model.ik_all(&model.flange(&q), &mut data);
@@ -374,7 +374,7 @@ mod tests {
 
     #[test]
     fn a_base_in_the_work_object_puts_the_cell_frame_there_and_no_rail_axes() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let q = Joints::new(0.3, 0.2, -0.1, 2.0, 0.8, -1.7);
         let joints = [q, q + Joints::new(0.01, 0.0, 0.0, 0.0, 0.0, 0.0)];
         let stroke = 0..2;

@@ -560,10 +560,11 @@ fn mark(grid: &Grid, layout: &SphereLayout, acc: &mut Acc, located: &Located, n:
 #[cfg(test)]
 mod tests {
     use super::*;
+    use basepos_kinematics::Robot;
 
     #[test]
     fn q5_intervals_keep_the_wrist_margin() {
-        let m = Model::irb5500();
+        let m = Robot::irb5500();
         let iv = q5_intervals(&m);
         assert_eq!(iv.len(), 2);
         let deg = |v: f64| (v.to_degrees() * 1e6).round() / 1e6;
@@ -574,7 +575,7 @@ mod tests {
     #[test]
     fn decomposition_matches_forward_kinematics() {
         // Against the reference chain (basepos_kinematics::chain), over random joints.
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let l = model.links();
         let base = shoulder_frame(&model);
         let mut rng = basepos_kinematics::sample::SplitMix64(11);

@@ -208,6 +208,7 @@ pub fn count_misses(map: &ReachMap, model: &Model, samples: usize, seed: u64) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+    use basepos_kinematics::Robot;
     use basepos_kinematics::pose::pose_from_xyz_ypr;
 
     fn coarse() -> BuildSettings {
@@ -221,7 +222,7 @@ mod tests {
 
     #[test]
     fn coarse_map_never_rejects_a_reachable_pose_and_rejects_far_ones() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let map = ReachMap::from_data(build(&model, &coarse(), &|_, _| {}).unwrap());
         assert_eq!(count_misses(&map, &model, 20_000, 99), 0);
         assert!(!map.allows(&pose_from_xyz_ypr([5000.0, 0.0, 0.0], [0.0, 0.0, 0.0])));
@@ -235,7 +236,7 @@ mod tests {
     fn coarse_map() -> &'static ReachMap {
         static MAP: std::sync::OnceLock<ReachMap> = std::sync::OnceLock::new();
         MAP.get_or_init(|| {
-            ReachMap::from_data(build(&Model::irb5500(), &coarse(), &|_, _| {}).unwrap())
+            ReachMap::from_data(build(&Robot::irb5500(), &coarse(), &|_, _| {}).unwrap())
         })
     }
 
@@ -247,7 +248,7 @@ mod tests {
             q1 in -1.815f64..1.815, q2 in -1.134f64..2.618, q3 in -1.221f64..1.221,
             q4 in -12.56f64..12.56, q5 in 0.1746f64..2.967, neg in proptest::bool::ANY, q6 in -12.56f64..12.56,
         ) {
-            let model = Model::irb5500();
+            let model = Robot::irb5500();
             let q = basepos_kinematics::Joints::new(q1, q2, q3, q4, if neg { -q5 } else { q5 }, q6);
             proptest::prop_assume!(model.admissible(&q));
             proptest::prop_assert!(coarse_map().allows(&model.flange(&q)));
@@ -256,7 +257,7 @@ mod tests {
 
     #[test]
     fn file_round_trip_and_damage_is_refused() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let data = build(&model, &coarse(), &|_, _| {}).unwrap();
         let dir = std::env::temp_dir().join(format!("basepos-map-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -294,7 +295,7 @@ mod tests {
         );
         let text = basepos_kinematics::IRB5500_TOML
             .replace("q1 = [-104.0, 104.0]", "q1 = [-100.0, 100.0]");
-        let narrower = Model::from_toml(&text).unwrap();
+        let narrower = Robot::from_toml(&text).unwrap();
         assert!(
             ReachMap::open(&path, &narrower)
                 .unwrap_err()

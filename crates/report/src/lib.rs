@@ -17,8 +17,8 @@ pub use palette::{PALETTE, Palette};
 use view::{DefaultView, view_section};
 
 use basepos_collision::{Cell, Scene};
-use basepos_kinematics::solids::segment_in;
-use basepos_kinematics::{Model, Pose};
+use basepos_kinematics::segment_in;
+use basepos_kinematics::{Pose, Robot};
 use basepos_planner::candidates::CandidateSet;
 use basepos_planner::check::{SegmentCheck, Verdict};
 use basepos_planner::cover::Cover;
@@ -149,7 +149,7 @@ pub struct Report<'a> {
     /// The command's text answer.
     pub summary: String,
     /// The robot.
-    pub model: &'a Model,
+    pub model: &'a Robot,
     /// The segment's points.
     pub points: &'a [SurfacePoint],
     /// Gun standoff, mm.
@@ -283,7 +283,7 @@ fn meshes(scene: Option<&Scene>) -> Vec<DrawnMesh> {
 }
 
 /// Each solid's hull corners in its frame, flat (empty for a capsule).
-fn drawn_hulls(model: &Model) -> Vec<Vec<f32>> {
+fn drawn_hulls(model: &Robot) -> Vec<Vec<f32>> {
     let solids = model.solids().map_or(&[][..], |s| &s.solids);
     solids
         .iter()
@@ -296,7 +296,7 @@ fn drawn_hulls(model: &Model) -> Vec<Vec<f32>> {
         .collect()
 }
 
-fn drawn_track(model: &Model, label: &str, s: &StationView) -> Option<DrawnTrack> {
+fn drawn_track(model: &Robot, label: &str, s: &StationView) -> Option<DrawnTrack> {
     let track = s.track.as_ref()?;
     let model = &model.with_base_yaw(s.yaw_deg);
     let base = Pose::from_parts(Translation3::from(s.base_mm), *model.mount());

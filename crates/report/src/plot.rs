@@ -2,7 +2,7 @@
 //! wrist margin (method sections 6-7), the gun speed against the programmed speed (section 12),
 //! and the criteria of the best candidates with the CRITIC weights (section 7).
 
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 use basepos_planner::plan::Plan;
 use basepos_planner::speed::SpeedProfile;
 
@@ -102,7 +102,7 @@ fn points(xy: impl Iterator<Item = (f64, f64)>) -> String {
 /// q1..q6 (degrees) along the poses for every station's track, one panel per joint, with the
 /// joint limits (when within view) and, for q5, the wrist-margin bands around the singular
 /// values.
-pub fn joints(model: &Model, poses: usize, tracks: &[StationView]) -> String {
+pub fn joints(model: &Robot, poses: usize, tracks: &[StationView]) -> String {
     let (ph, gap, left, right) = (120.0, 26.0, 60.0, 20.0);
     let h = 6.0 * (ph + gap) + 30.0;
     let mut s = format!(
@@ -176,7 +176,7 @@ fn joint_range(tracks: &[StationView], j: usize, lim_lo: f64, lim_hi: f64) -> (f
 
 /// The wrist-margin bands of q5 within `[lo, hi]` degrees.
 fn wrist_bands(
-    model: &Model,
+    model: &Robot,
     lo: f64,
     hi: f64,
     y: &impl Fn(f64) -> f64,

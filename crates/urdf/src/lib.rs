@@ -67,8 +67,8 @@ pub struct ImportOptions {
 pub struct Imported {
     /// The robot file's text.
     pub toml: String,
-    /// The model, as `Model::from_toml` reads the text.
-    pub model: Model,
+    /// The robot, as `Robot::from_toml` reads the text.
+    pub robot: basepos_kinematics::Robot,
     /// Largest flange differences found against the URDF's own FK: mm and radians.
     pub fk_check: (f64, f64),
 }
@@ -113,7 +113,7 @@ pub fn import(text: &str, options: &ImportOptions) -> Result<Imported, ImportErr
     let arm = DhArm::new(&tree, &chain)?;
     let mut sections = sections(&tree, &chain, &arm, options)?;
     let read = |toml: &str| {
-        Model::from_toml(toml)
+        basepos_kinematics::Robot::from_toml(toml)
             .map_err(|e| ImportError::Kernel(format!("the rows do not make a robot file: {e}")))
     };
     let mut toml = robot_toml::write(&arm, &sections);
@@ -138,7 +138,7 @@ pub fn import(text: &str, options: &ImportOptions) -> Result<Imported, ImportErr
     }
     Ok(Imported {
         toml,
-        model,
+        robot: model,
         fk_check,
     })
 }
@@ -318,6 +318,7 @@ fn header(tree: &Tree, chain: &ArmChain, arm: &DhArm, options: &ImportOptions) -
 #[cfg(test)]
 mod tests {
     use super::*;
+    use basepos_kinematics::Robot;
     use basepos_kinematics::pose::{rotation_from_ypr, ypr_of};
     use nalgebra::{Rotation3, Vector3};
     use proptest::prelude::*;
@@ -348,7 +349,7 @@ mod tests {
     /// `turns` (yaw, pitch, roll each), with axis `i` flipped where `flips[i]` is -1; the
     /// flange link is the DH flange. Returns the text.
     fn bundled_as_urdf(turns: &[[f64; 3]; 7], flips: &[f64; 7]) -> String {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let links = model.links();
         let names = ["j1", "j2", "j3", "j4", "j5", "j5b", "j6"];
         let mut s = String::from("<robot name=\"irb5500\"><link name=\"base\"/>");
@@ -405,17 +406,17 @@ mod tests {
         let imported = import(IRB2400, &ImportOptions::default()).unwrap();
         assert!(imported.toml.contains("row = \"6\""));
         assert_eq!(
-            imported.model.topology(),
+            imported.robot.topology(),
             basepos_kinematics::Topology::SphericalWrist
         );
-        let rows = imported.model.dh_rows();
+        let rows = imported.robot.dh_rows();
         let lengths: Vec<(f64, f64)> = rows.iter().map(|r| (r.a_mm, r.d_mm)).collect();
         assert_eq!(
             &lengths[..4],
             &[(0.0, 615.0), (100.0, 0.0), (705.0, 0.0), (135.0, 755.0)]
         );
         assert_eq!(
-            imported.model.wrist().singular_q5,
+            imported.robot.wrist().singular_q5,
             vec![0.0, 180f64.to_radians()]
         );
     }
@@ -433,8 +434,8 @@ mod tests {
         // The lower arm, the forearm to where axis 5 crosses axis 4, and the wrist rows are
         // the bundled file's (1300, 1510.5, 79.169 mm, twists 35 and 70 degrees); the flange
         // link is 0.046 degrees off axis 6 (its rpy 1.57 for a quarter turn).
-        let rows = imported.model.dh_rows();
-        let bundled = Model::irb5500();
+        let rows = imported.robot.dh_rows();
+        let bundled = Robot::irb5500();
         let ours = bundled.dh_rows();
         for (got, want) in [
             (rows[2].a_mm, ours[2].a_mm),
@@ -453,7 +454,7 @@ mod tests {
     #[test]
     fn the_ros_industrial_irb5400_imports_with_its_own_lengths() {
         let imported = import(IRB5400, &ImportOptions::default()).unwrap();
-        let rows = imported.model.dh_rows();
+        let rows = imported.robot.dh_rows();
         let lengths: Vec<(f64, f64)> = rows.iter().map(|r| (r.a_mm, r.d_mm)).collect();
         let want = [(0.0, 660.0), (300.0, 0.0), (1200.0, 0.0), (186.0, 1408.3)];
         for (got, want) in lengths.iter().zip(want) {
@@ -470,7 +471,7 @@ mod tests {
         );
         // Aligned axes 4 and 6, and the coupled wrist's largest bend.
         assert_eq!(
-            imported.model.wrist().singular_q5,
+            imported.robot.wrist().singular_q5,
             vec![0.0, 180f64.to_radians()]
         );
     }
@@ -483,8 +484,8 @@ mod tests {
         let general = |text: &str| {
             let imported = import(text, &ImportOptions::default()).unwrap();
             assert!(imported.fk_check.0 < 1e-6 && imported.fk_check.1 < 1e-9);
-            assert!(!imported.model.topology().has_kernel());
-            imported.model.general_because().unwrap().to_string()
+            assert!(!imported.robot.topology().has_kernel());
+            imported.robot.general_because().unwrap().to_string()
         };
         let offset = IRB2400.replace("xyz=\"0.497 0 0\"", "xyz=\"0.497 0.02 0\"");
         assert!(general(&offset).contains("axes 4, 5 and 6 meet"));
@@ -535,8 +536,8 @@ mod tests {
         };
         let a = import(&seven, &options).unwrap();
         let b = import(IRB5400, &ImportOptions::default()).unwrap();
-        assert_eq!(a.model.dh_rows(), b.model.dh_rows());
-        assert_eq!(a.model.limits()[0].max, 100f64.to_radians());
+        assert_eq!(a.robot.dh_rows(), b.robot.dh_rows());
+        assert_eq!(a.robot.limits()[0].max, 100f64.to_radians());
     }
 
     proptest! {
@@ -551,10 +552,10 @@ mod tests {
         ) {
             let text = bundled_as_urdf(&turns, &flips);
             let imported = import(&text, &ImportOptions::default()).unwrap();
-            let bundled = Model::irb5500();
+            let bundled = Robot::irb5500();
             let axis_flips = [flips[0], flips[1], flips[2], flips[3], flips[4], flips[6]];
             let q_imported: [f64; 6] = std::array::from_fn(|i| imported_sign(&imported, i) * axis_flips[i] * q[i]);
-            let got = imported.model.flange(&Joints::from(q_imported));
+            let got = imported.robot.flange(&Joints::from(q_imported));
             let want = bundled.flange(&Joints::from(q));
             let (mm, rad) = pose_distance(&got, &want);
             prop_assert!(mm < 1e-6 && rad < 1e-9, "{mm} mm {rad} rad");

@@ -7,8 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use basepos_collision::{ConvexHull, MeshFormat, MeshUnits, read_mesh};
+use basepos_kinematics::after_side;
 use basepos_kinematics::pose::{Pose, rotation_from_ypr};
-use basepos_kinematics::side::after_side;
 use basepos_kinematics::{FRAME_NAMES, Joints, MAX_HULL_POINTS, Model, SideJoint, SixthRow};
 use nalgebra::{Point3, SymmetricEigen, Translation3, Vector3};
 

@@ -162,7 +162,7 @@ mod tests {
         let tree = Tree::new(&robot, &Default::default()).unwrap();
         let chain = ArmChain::new(&tree, None, None).unwrap();
         let arm = DhArm::new(&tree, &chain).unwrap();
-        let solids = imported.model.solids().unwrap();
+        let solids = imported.robot.solids().unwrap();
         let mut rng = SplitMix64(17);
         let configurations: Vec<Joints> = (0..200)
             .map(|_| Joints::from_fn(|_, _| rng.next_f64() * 4.0 - 2.0))
@@ -194,7 +194,7 @@ mod tests {
             .map(|v| Point3::from(*v))
             .collect();
             let ours = |q: &Joints, c: &Vector3<f64>| {
-                imported.model.solid_frames(&Pose::identity(), q).of(s) * Point3::from(*c)
+                imported.robot.solid_frames(&Pose::identity(), q).of(s) * Point3::from(*c)
             };
             assert!(s.hull_mm.len() > 8, "{name}");
             for c in &s.hull_mm {

@@ -7,7 +7,7 @@
 
 use std::fmt::Write as _;
 
-use basepos_kinematics::{Joints, Model, Pose};
+use basepos_kinematics::{Joints, Pose, Robot};
 use nalgebra::{Translation3, Vector3};
 
 /// Pixels per millimetre.
@@ -87,7 +87,7 @@ fn cell(w: &mut String, b: &Vector3<f64>) {
 
 /// The arm through its frame origins to the TCP, and the panel across the spray a standoff
 /// (250 mm) in front of the TCP. Returns the frame origins.
-fn arm(w: &mut String, model: &Model, base: &Pose, q: &Joints) -> Vec<Vector3<f64>> {
+fn arm(w: &mut String, model: &Robot, base: &Pose, q: &Joints) -> Vec<Vector3<f64>> {
     let joints: Vec<Vector3<f64>> = model
         .frames(q)
         .iter()
@@ -160,7 +160,7 @@ fn main() -> std::io::Result<()> {
     let out = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "docs/base-frame.svg".into());
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     // A base on a carriage 1.2 m above the floor, the arm reaching forward to a panel.
     let b = Vector3::new(900.0, 0.0, 1200.0);
     let base = Pose::from_parts(Translation3::from(b), *model.mount());

@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use basepos_kinematics::sample::SplitMix64;
-use basepos_kinematics::{Data, Joints, Model};
+use basepos_kinematics::{Data, Joints, Robot};
 
 fn median_ns(batches: usize, per_batch: usize, mut f: impl FnMut(usize)) -> f64 {
     let mut times: Vec<f64> = (0..batches)
@@ -27,10 +27,10 @@ fn median_ns(batches: usize, per_batch: usize, mut f: impl FnMut(usize)) -> f64 
 
 fn main() {
     let model = match std::env::args().nth(1) {
-        None => Model::irb5500(),
+        None => Robot::irb5500(),
         Some(path) => {
             let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-            Model::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+            Robot::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
         }
     };
     let mut rng = SplitMix64(42);

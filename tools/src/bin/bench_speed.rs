@@ -5,13 +5,13 @@
 
 use std::time::Instant;
 
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 use basepos_planner::plan::strokes_of;
 use basepos_planner::speed::simulate;
 use basepos_planner::{PlanSettings, parse_path, plan};
 
 fn main() {
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     for name in [
         "scenario1_flat_1800.csv",
         "scenario2_right_1800.csv",

@@ -7,7 +7,7 @@
 //! (defaults 10,000 poses, 128 starts; a URDF is imported first with `basepos robot import`).
 
 use basepos_kinematics::sample::SplitMix64;
-use basepos_kinematics::{Data, Model};
+use basepos_kinematics::{Data, Robot};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -17,7 +17,7 @@ fn main() {
     let poses: usize = args.next().map_or(10_000, |a| a.parse().expect("POSES"));
     let starts: usize = args.next().map_or(128, |a| a.parse().expect("STARTS"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let model = Model::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let model = Robot::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
     let spread = model.spread_starts(starts);
     let mut rng = SplitMix64(2026);
     let mut data = Data::default();

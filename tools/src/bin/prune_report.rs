@@ -11,7 +11,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use basepos_kinematics::{Data, Model, Pose};
+use basepos_kinematics::{Data, Pose, Robot};
 use basepos_planner::plan::SearchSpace;
 use basepos_planner::{PlanSettings, Status, plan};
 use basepos_reachmap::ReachMap;
@@ -22,7 +22,7 @@ fn main() -> ExitCode {
         eprintln!("usage: prune-report MAP.bpmap PATH.csv...");
         return ExitCode::from(2);
     }
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let map = match ReachMap::open(Path::new(&args[0]), &model) {
         Ok(m) => m,
         Err(e) => {

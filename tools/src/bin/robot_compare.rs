@@ -20,24 +20,24 @@
 //! that cannot be imported (the IRB 5500-27 export has no axis 6).
 
 use basepos_kinematics::sample::SplitMix64;
-use basepos_kinematics::{Data, Joints, Model, Pose};
+use basepos_kinematics::{Data, Joints, Pose, Robot};
 use nalgebra::{Translation3, Vector3};
 
-fn load(path: &str) -> Model {
+fn load(path: &str) -> Robot {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    Model::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+    Robot::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
 /// The flange seen from the shoulder: F1 lowered by row 1's height, turned by the mount.
-fn from_shoulder(model: &Model, q: &Joints) -> Pose {
+fn from_shoulder(model: &Robot, q: &Joints) -> Pose {
     let d1 = model.dh_rows()[0].d_mm;
     let mount = Pose::from_parts(Translation3::identity(), *model.mount());
     Pose::from_parts(Translation3::new(0.0, 0.0, -d1), Default::default()) * mount * model.flange(q)
 }
 
 /// +1 or -1 per joint: whether B's axis points as A's at zero (seen from the shoulder).
-fn joint_signs(a: &Model, b: &Model) -> [f64; 6] {
-    let axes = |m: &Model| {
+fn joint_signs(a: &Robot, b: &Robot) -> [f64; 6] {
+    let axes = |m: &Robot| {
         let mut data = Data::default();
         m.fk_axes(&Joints::zeros(), &mut data);
         let rows = [0, 1, 2, 3, 4, 6];
@@ -47,7 +47,7 @@ fn joint_signs(a: &Model, b: &Model) -> [f64; 6] {
     std::array::from_fn(|i| za[i].dot(&zb[i]).signum())
 }
 
-fn print_rows(name: &str, m: &Model) {
+fn print_rows(name: &str, m: &Robot) {
     println!("{name}: {}", m.name());
     for (r, label) in m.dh_rows().iter().zip(["1", "2", "3", "4", "5", "6th"]) {
         println!(
@@ -88,11 +88,11 @@ fn urdf_lengths(path: &str, base: &str, tip: &str) {
 
 /// A's robot file text with B's solids, moved from B's frames into A's at the zero
 /// configuration (`zeros`: B's joint values there; the shoulders aligned).
-fn solids_in(a_text: &str, a: &Model, b: &Model, zeros: &Joints) -> String {
+fn solids_in(a_text: &str, a: &Robot, b: &Robot, zeros: &Joints) -> String {
     let solids = b.solids().expect("B has no collision solids");
     let (fa, fb) = (a.frames(&Joints::zeros()), b.frames(zeros));
-    let shoulder = |m: &Model| Translation3::new(0.0, 0.0, -m.dh_rows()[0].d_mm);
-    let mount = |m: &Model| Pose::from_parts(Translation3::identity(), *m.mount());
+    let shoulder = |m: &Robot| Translation3::new(0.0, 0.0, -m.dh_rows()[0].d_mm);
+    let mount = |m: &Robot| Pose::from_parts(Translation3::identity(), *m.mount());
     // A point of B's frame k seen in A's frame k.
     let carry = |k: usize, p: &Vector3<f64>| {
         let world = shoulder(b) * mount(b) * fb[k] * nalgebra::Point3::from(*p);

@@ -7,7 +7,7 @@
 
 use std::process::ExitCode;
 
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 use basepos_planner::plan::strokes_of;
 use basepos_planner::speed::{simulate, stroke_samples};
 use basepos_planner::{PlanSettings, plan};
@@ -26,7 +26,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let model = Model::irb5500();
+    let model = Robot::irb5500();
     let p = plan(&model, &points, &PlanSettings::default(), None);
     let Some(track) = p.best().map(|b| &b.feasible.track) else {
         eprintln!("{file}: no feasible base");

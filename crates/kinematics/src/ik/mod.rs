@@ -22,9 +22,9 @@ use nalgebra::Vector6;
 
 use crate::fk::{Data, RowAxis};
 use crate::linear::{damped_step, solve6};
-use crate::model::{CHAIN_ROWS, Joints, Model};
+use crate::links::{CHAIN_ROWS, Joints};
+use crate::model::Model;
 use crate::pose::{Pose, rotation_error};
-pub(crate) use seed::IkGeometry;
 use seed::NEAR_AXIS1_MM;
 
 /// Newton stops when the position error is below this (mm).
@@ -274,7 +274,7 @@ impl Model {
             }; MAX_SOLUTIONS],
             len: 0,
         };
-        if self.ik.is_none() {
+        if self.closed_form().is_none() {
             self.ik_all_general(target, &mut out, data);
             return out;
         }
@@ -366,7 +366,8 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::wrap_angle;
+    use crate::Robot;
+    use crate::links::wrap_angle;
     use crate::pose::poses_match;
     use proptest::prelude::*;
 
@@ -378,7 +379,7 @@ mod tests {
 
     #[test]
     fn all_branches_recover_the_generating_configuration() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let mut data = Data::default();
         let mut rng = SplitMix64(7);
         let n = 10_000;
@@ -406,7 +407,7 @@ mod tests {
 
     #[test]
     fn tracking_converges_from_nearby_seed() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let mut data = Data::default();
         let mut rng = SplitMix64(11);
         for _ in 0..2000 {
@@ -423,7 +424,7 @@ mod tests {
     #[test]
     fn tracking_answers_meet_the_convergence_tolerances() {
         // Also the answers that a small last Newton step settles without another FK.
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let mut data = Data::default();
         let mut rng = SplitMix64(12);
         let mut converged = 0;
@@ -450,7 +451,7 @@ mod tests {
         // The SSE2 build runs on processors without AVX2; it must agree bit for bit with the
         // best build of this processor.
         use crate::lanes::{Isa, dispatch_on};
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let (mut a, mut b) = (Data::default(), Data::default());
         let mut rng = SplitMix64(13);
         for _ in 0..2000 {
@@ -468,7 +469,7 @@ mod tests {
 
     #[test]
     fn unreachable_pose_has_no_solution() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let mut data = Data::default();
         let far = crate::pose::pose_from_xyz_ypr([9000.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
         assert!(model.ik_all(&far, &mut data).as_slice().is_empty());
@@ -477,7 +478,7 @@ mod tests {
 
     #[test]
     fn zero_configuration_is_among_the_branches() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let mut data = Data::default();
         let q = Joints::new(0.0, 0.0, 0.0, 0.0, 1.2, 0.0);
         let sols = model.ik_all(&model.flange(&q), &mut data);
@@ -500,7 +501,7 @@ mod tests {
             q1 in -1.8f64..1.8, q2 in -1.1f64..2.6, q3 in -1.2f64..1.2,
             q4 in -12.0f64..12.0, q5 in 0.18f64..2.96, neg in any::<bool>(), q6 in -12.0f64..12.0,
         ) {
-            let model = Model::irb5500();
+            let model = Robot::irb5500();
             let mut data = Data::default();
             let q = Joints::new(q1, q2, q3, q4, if neg { -q5 } else { q5 }, q6);
             let target = model.flange(&q);

@@ -8,7 +8,8 @@ use nalgebra::Vector3;
 
 use super::{Branch, Solution, Solutions};
 use crate::fk::Data;
-use crate::model::{Joints, Model};
+use crate::links::Joints;
+use crate::model::Model;
 use crate::pose::Pose;
 
 /// The Newton run from each start of [`Model::ik_all`] for a general chain: far steps are
@@ -42,7 +43,7 @@ impl Model {
     /// (canonical turns) kept with the branch its geometry gives ([`Model::branch_of`]), then
     /// sorted into branch order.
     pub(super) fn ik_all_general(&self, target: &Pose, out: &mut Solutions, data: &mut Data) {
-        for start in &self.general_starts {
+        for start in self.general().map_or(&[][..], |(_, starts)| starts) {
             if out.as_slice().len() == super::MAX_SOLUTIONS {
                 break;
             }
@@ -113,11 +114,12 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Robot;
     use crate::sample::SplitMix64;
 
     /// A chain no kernel fits: a UR5-like arm (twists 0, 90, 0, 0, 90, -90: axes 2, 3 and 4
     /// parallel, an offset wrist), its sixth row the fixed row to axis 6.
-    fn offset_wrist_arm() -> Model {
+    fn offset_wrist_arm() -> Robot {
         let text = crate::IRB5500_TOML;
         let start = text.find("[[dh]]").unwrap();
         let end = text.find("[flange]").unwrap();
@@ -139,7 +141,7 @@ mod tests {
             .replace("q4 = [-720.0, 720.0]", "q4 = [-360.0, 360.0]")
             .replace("q6 = [-720.0, 720.0]", "q6 = [-360.0, 360.0]");
         let no_solids = text.split("\n[collision]").next().unwrap().to_string();
-        Model::from_toml(&no_solids).unwrap()
+        Robot::from_toml(&no_solids).unwrap()
     }
 
     #[test]
@@ -188,7 +190,7 @@ mod tests {
 
     #[test]
     fn numerical_branches_are_among_the_closed_form_ones_of_the_irb5500() {
-        let model = Model::irb5500();
+        let model = Robot::irb5500();
         let starts = model.spread_starts(64);
         let mut rng = SplitMix64(7);
         let mut data = Data::default();

@@ -9,7 +9,8 @@ use nalgebra::{Rotation3, Vector3};
 
 use super::{NewtonTarget, TrackIk};
 use crate::fk::Data;
-use crate::model::{Joints, Model};
+use crate::links::Joints;
+use crate::model::Model;
 use crate::pose::Pose;
 
 /// A TCP target whose roll about its own z axis is free, as a [`NewtonTarget`].
@@ -71,15 +72,16 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Robot;
     use crate::pose::pose_from_xyz_ypr;
     use crate::sample::SplitMix64;
 
     #[test]
     fn free_roll_reaches_position_and_axis_for_any_tool() {
         let tool = pose_from_xyz_ypr([40.0, -25.0, 230.0], [0.3, 0.2, -0.1]);
-        let model = Model::irb5500().with_tool(tool);
+        let model = Robot::irb5500().with_tool(tool);
         assert!(!model.tool_along_flange_axis());
-        assert!(Model::irb5500().tool_along_flange_axis());
+        assert!(Robot::irb5500().tool_along_flange_axis());
         let mut rng = SplitMix64(5);
         let mut data = Data::default();
         let mut converged = 0;

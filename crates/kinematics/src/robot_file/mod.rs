@@ -10,9 +10,13 @@ use thiserror::Error;
 mod solids;
 pub use solids::MAX_HULL_POINTS;
 
-use crate::chain::SixthRow;
-use crate::model::{AxisLimits, DhRow, JointRange, Model, ToolLoad, WristRule};
+use crate::links::MAX_LINK_MM;
+use crate::links::{DhRow, JointRange, WristRule};
+use crate::model::Model;
 use crate::pose::{Pose, rotation_from_ypr};
+use crate::robot::Robot;
+use crate::robot::{AxisLimits, ToolLoad};
+use crate::topology::SixthRow;
 
 /// The bundled IRB 5500 robot file, the default when no `--robot` is given.
 pub const IRB5500_TOML: &str = include_str!("../../../../data/robots/irb5500.toml");
@@ -180,14 +184,14 @@ fn transform(key: &str, t: &Transform) -> Result<Pose, RobotFileError> {
     ))
 }
 
-impl Model {
+impl Robot {
     /// The bundled ABB IRB 5500.
-    pub fn irb5500() -> Model {
-        Model::from_toml(IRB5500_TOML).expect("the bundled robot file is valid")
+    pub fn irb5500() -> Robot {
+        Robot::from_toml(IRB5500_TOML).expect("the bundled robot file is valid")
     }
 
     /// Reads and validates a robot file's text.
-    pub fn from_toml(text: &str) -> Result<Model, RobotFileError> {
+    pub fn from_toml(text: &str) -> Result<Robot, RobotFileError> {
         let file: RobotFile = toml::from_str(text).map_err(|e| syntax_error(text, &e))?;
         let rows = dh_rows(&file)?;
         let flange = transform("flange", &file.flange)?;
@@ -238,7 +242,7 @@ impl Model {
             mount,
         )
         .map_err(|p| invalid("dh", p))?;
-        Ok(model
+        Ok(Robot::new(model)
             .with_axes(axes)
             .with_solids(solids)
             .with_tool_load(tool_load))
@@ -260,10 +264,6 @@ fn syntax_error(text: &str, e: &toml::de::Error) -> RobotFileError {
     }
     RobotFileError::Syntax { line, message }
 }
-
-/// Longest link length or offset a robot file may give, mm (100 m: no painting robot is
-/// larger, and the map's grid grows with the reach).
-pub const MAX_LINK_MM: f64 = 1e5;
 
 /// The six DH rows, in order and finite, with lengths within [`MAX_LINK_MM`], and what the
 /// sixth row is (its name: "5b" for a coupled wrist, "6" for a spherical one).
@@ -393,17 +393,17 @@ fn axis_limits(a: &Axes) -> Result<AxisLimits, RobotFileError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::chain::Topology;
+    use crate::topology::Topology;
 
     fn broken(from: &str, to: &str) -> String {
         assert!(IRB5500_TOML.contains(from), "{from}");
         let text = IRB5500_TOML.replacen(from, to, 1);
-        Model::from_toml(&text).unwrap_err().to_string()
+        Robot::from_toml(&text).unwrap_err().to_string()
     }
 
     #[test]
     fn bundled_file_loads() {
-        let m = Model::irb5500();
+        let m = Robot::irb5500();
         assert_eq!(m.name(), "ABB IRB 5500 (coupled wrist)");
         assert!((m.limits()[1].max.to_degrees() - 150.0).abs() < 1e-12);
     }
@@ -417,7 +417,7 @@ mod tests {
         assert!(broken("row = \"5b\"", "row = \"7\"").contains("dh[5].row"));
         // The IRB 5500's rows are no spherical wrist: as row "6" they make a general chain.
         let text = IRB5500_TOML.replacen("row = \"5b\"", "row = \"6\"", 1);
-        let general = Model::from_toml(&text).unwrap();
+        let general = Robot::from_toml(&text).unwrap();
         assert_eq!(general.topology(), Topology::General(SixthRow::Axis6));
         assert!(
             general
@@ -452,14 +452,14 @@ mod tests {
             |side: &str| IRB5500_TOML.replacen(capsule, &format!("{capsule}\nside = [{side}]"), 1);
         let joint = "{ translation_mm = [10.0, 0.0, 5.0], ypr_deg = [0.0, 90.0, 0.0], axis = 2, \
                      multiplier = -0.25, offset_deg = 30.0 }";
-        let m = Model::from_toml(&with(joint)).unwrap();
+        let m = Robot::from_toml(&with(joint)).unwrap();
         let forearm = &m.solids().unwrap().solids[4];
         assert_eq!(forearm.side.len(), 1);
         let j = &forearm.side[0];
         assert_eq!((j.axis, j.multiplier), (1, -0.25));
         assert!((j.offset_rad - 30f64.to_radians()).abs() < 1e-15);
         assert!(!forearm.is_static());
-        let bad = |side: &str| Model::from_toml(&with(side)).unwrap_err().to_string();
+        let bad = |side: &str| Robot::from_toml(&with(side)).unwrap_err().to_string();
         let e = bad(&joint.replace("axis = 2", "axis = 7"));
         assert!(e.contains("solid[4].side[0].axis"), "{e}");
         let e = bad(&joint.replace("-0.25", "nan"));
@@ -477,7 +477,7 @@ mod tests {
         let capsule = "b_mm = [0.0, 0.0, -60.0]\nradius_mm = 110.0";
         let with =
             |hull: &str| IRB5500_TOML.replacen(capsule, &format!("{capsule}\nhull_mm = {hull}"), 1);
-        let m = Model::from_toml(&with(
+        let m = Robot::from_toml(&with(
             "[[100.0, 0.0, -900.0], [0.0, 50.0, -60.0], [0.0, 0.0, -1760.0]]",
         ))
         .unwrap();
@@ -487,35 +487,35 @@ mod tests {
             ("forearm", 3)
         );
         assert!((forearm.hull_offset_mm() - 100.0).abs() < 1e-12);
-        let outside = Model::from_toml(&with("[[0.0, 0.0, -900.0], [110.1, 0.0, -900.0]]"));
+        let outside = Robot::from_toml(&with("[[0.0, 0.0, -900.0], [110.1, 0.0, -900.0]]"));
         let e = outside.unwrap_err().to_string();
         assert!(
             e.contains("solid[4].hull_mm[1]") && e.contains("110.100 mm"),
             "{e}"
         );
-        let e = Model::from_toml(&with("[[nan, 0.0, 0.0]]"))
+        let e = Robot::from_toml(&with("[[nan, 0.0, 0.0]]"))
             .unwrap_err()
             .to_string();
         assert!(e.contains("solid[4].hull_mm[0]"), "{e}");
         let many = format!("[{}]", vec!["[0.0, 0.0, -900.0]"; 4097].join(", "));
-        let e = Model::from_toml(&with(&many)).unwrap_err().to_string();
+        let e = Robot::from_toml(&with(&many)).unwrap_err().to_string();
         assert!(e.contains("4097 points"), "{e}");
     }
 
     #[test]
     fn tool_load_is_read_and_checked() {
         let tcp = "translation_mm = [0.0, 0.0, 250.0]";
-        assert!(Model::irb5500().tool_load().is_none());
+        assert!(Robot::irb5500().tool_load().is_none());
         let text = IRB5500_TOML.replacen(
             tcp,
             &format!("{tcp}\nload_kg = 7.5\ncog_mm = [0.0, 0.0, 120.0]"),
             1,
         );
-        let load = *Model::from_toml(&text).unwrap().tool_load().unwrap();
+        let load = *Robot::from_toml(&text).unwrap().tool_load().unwrap();
         assert_eq!(load, ToolLoad::new(7.5, [0.0, 0.0, 120.0]).unwrap());
         let no_cog = IRB5500_TOML.replacen(tcp, &format!("{tcp}\nload_kg = 3"), 1);
         assert_eq!(
-            Model::from_toml(&no_cog)
+            Robot::from_toml(&no_cog)
                 .unwrap()
                 .tool_load()
                 .unwrap()

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 use nalgebra::Vector3;
 
 use super::station::{Found, Station, clip};
@@ -76,7 +76,7 @@ struct Region {
 
 /// The search for the fewest guillotine patches, with its memo of regions and verdicts.
 struct PatchSearch<'a> {
-    model: &'a Model,
+    model: &'a Robot,
     points: &'a [SurfacePoint],
     uv: Vec<[f64; 2]>,
     settings: &'a PlanSettings,
@@ -227,7 +227,7 @@ impl PatchSearch<'_> {
 }
 
 pub(super) fn cover_path(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     segment: &SearchSpace,
     settings: &PlanSettings,

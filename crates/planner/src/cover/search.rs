@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 
 use super::bound::pool_lower_bound;
 use super::patches::cover_path;
@@ -88,7 +88,7 @@ pub struct CoverSettings {
 /// path from the rail; with several yaws, the rail is covered at each and the cover with the fewest stations wins (then the fewest unpainted poses, then the
 /// least travel, then the first yaw); its lower bound is the smallest of theirs.
 pub fn cover(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     cover: &CoverSettings,
@@ -137,7 +137,7 @@ pub fn cover(
 
 /// [`cover`] with every yaw of the settings' rule open to every station.
 fn cover_at_yaws(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     cover: &CoverSettings,

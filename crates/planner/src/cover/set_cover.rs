@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use basepos_kinematics::{Data, Joints, Model};
+use basepos_kinematics::{Data, Joints, Robot};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -480,7 +480,7 @@ fn target_pool(
 }
 
 pub(super) fn cover_targets(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     segment: &SearchSpace,
     settings: &PlanSettings,
@@ -557,7 +557,7 @@ pub(super) fn cover_targets(
 /// same; its base is the plan's best, or the pool base `pool_base` (without xi*) where that
 /// plan finds none.
 fn station(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,

@@ -5,7 +5,7 @@
 //! the plan's own normalisation (its feasible set's maxima and CRITIC weights), so a refined
 //! base is never worse than the grid's best, and `plan --base` scores it the same.
 
-use basepos_kinematics::Model;
+use basepos_kinematics::Robot;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -66,7 +66,7 @@ struct YawCache(Mutex<Vec<Arc<Yawed>>>);
 impl YawCache {
     fn get(
         &self,
-        model: &Model,
+        model: &Robot,
         guns: &[GunPose],
         settings: &PlanSettings,
         yaw_deg: f64,
@@ -126,7 +126,7 @@ fn first_steps(settings: &PlanSettings) -> (f64, f64) {
 /// Refines `plan`'s best base (see the module); `None` without a feasible candidate, or for a
 /// listed set (its bases are the user's, not a grid to refine between).
 pub fn refine(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     plan: &Plan,

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use basepos_collision::Clearance;
-use basepos_kinematics::{Data, Model};
+use basepos_kinematics::{Data, Robot};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -208,7 +208,7 @@ fn outcomes(
 
 /// The gun speed along `track` of `space`'s strokes, for a path whose robot has axis limits.
 pub(crate) fn speed_of(
-    model: &Model,
+    model: &Robot,
     space: &SearchSpace,
     settings: &PlanSettings,
     track: &Track,
@@ -229,7 +229,7 @@ pub(crate) fn speed_of(
 /// Profiles the gun speed of the bases the settings ask for (the best few by xi*, or every
 /// feasible one to rank by speed), in place.
 fn profile_speeds(
-    model: &Model,
+    model: &Robot,
     space: &SearchSpace,
     settings: &PlanSettings,
     results: &mut [CandidateResult],
@@ -255,7 +255,7 @@ fn profile_speeds(
 
 /// A base that is not a candidate, assessed by the same rules and scored against `plan`.
 pub(crate) fn assess(
-    model: &Model,
+    model: &Robot,
     space: &SearchSpace,
     settings: &PlanSettings,
     position_mm: Vector3<f64>,
@@ -282,7 +282,7 @@ pub(crate) fn assess(
 
 /// Plans the base position for one path segment.
 pub fn plan(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     prefilter: Option<&dyn Prefilter>,
@@ -350,7 +350,7 @@ pub fn plan(
 /// its track or why it has none, its gun speed, and with `against` its xi* against that
 /// plan's feasible set (`basepos plan --base`).
 pub fn evaluate_base(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     base_mm: &Vector3<f64>,
@@ -372,7 +372,7 @@ pub fn evaluate_base(
 /// [`evaluate_base`] assesses `model.with_base_yaw(yaw)` at that position, without the gun
 /// speed: the track or why it has none, in parallel. The targets are aimed once per yaw.
 pub fn evaluate_bases(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     bases: &[(Vector3<f64>, f64)],
@@ -381,7 +381,7 @@ pub fn evaluate_bases(
     yaws.sort_by(f64::total_cmp);
     yaws.dedup();
     let one = settings.for_one_base();
-    let spaces: Vec<(Model, SearchSpace)> = yaws
+    let spaces: Vec<(Robot, SearchSpace)> = yaws
         .par_iter()
         .map(|&yaw| {
             let turned = model.with_base_yaw(yaw);

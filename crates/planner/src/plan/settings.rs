@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use basepos_collision::Cell;
-use basepos_kinematics::{Model, Pose};
+use basepos_kinematics::{Pose, Robot};
 use nalgebra::Vector3;
 
 use super::ranking::RankBy;
@@ -154,14 +154,14 @@ pub struct Yawed {
     /// The yaw, degrees.
     pub yaw_deg: f64,
     /// The robot with its mount turned by the yaw.
-    pub model: Model,
+    pub model: Robot,
     /// IK targets in that robot's F1.
     pub aims: Aims,
 }
 
 impl Yawed {
     /// `model` turned by `yaw_deg`, with the targets of `guns` for `spray`.
-    pub fn new(model: &Model, guns: &[GunPose], spray: Spray, yaw_deg: f64) -> Yawed {
+    pub fn new(model: &Robot, guns: &[GunPose], spray: Spray, yaw_deg: f64) -> Yawed {
         let model = model.with_base_yaw(yaw_deg);
         let aims = Aims::new(&model, guns, spray);
         Yawed {
@@ -195,7 +195,7 @@ pub struct SearchSpace {
 /// Puts the candidates of `settings`' set and yaw rule on `grid` (the cone grid of `points`),
 /// facing toward the path's centre point as seen by `model`'s mount.
 fn place_candidates(
-    model: &Model,
+    model: &Robot,
     points: &[SurfacePoint],
     settings: &PlanSettings,
     grid: &mut ConeGrid,
@@ -214,7 +214,7 @@ fn place_candidates(
 impl SearchSpace {
     /// Adds the robot `model` turned to each of `yaws` not yet held, so that [`Self::at_yaw`]
     /// answers for them (bases from elsewhere, such as a cover's pool).
-    pub fn ensure_yaws(&mut self, model: &Model, yaws: impl IntoIterator<Item = f64>) {
+    pub fn ensure_yaws(&mut self, model: &Robot, yaws: impl IntoIterator<Item = f64>) {
         for yaw_deg in yaws {
             if let Err(i) = self
                 .yawed
@@ -230,7 +230,7 @@ impl SearchSpace {
     /// listed base without a yaw of its own: `plan --base X,Y,Z --yaw ...`), as a function of
     /// the position: the path's cone grid and centre are found once for any number of bases.
     pub fn yaws_at(
-        model: &Model,
+        model: &Robot,
         points: &[SurfacePoint],
         settings: &PlanSettings,
     ) -> impl Fn(Vector3<f64>) -> Vec<f64> + use<> {
@@ -254,7 +254,7 @@ impl SearchSpace {
     /// The one yaw `face` gives every base of a rail: the turn that faces the whole of
     /// `points` from the rail (`None` for an empty rail).
     pub fn rail_facing_yaw(
-        model: &Model,
+        model: &Robot,
         points: &[SurfacePoint],
         settings: &PlanSettings,
     ) -> Option<f64> {
@@ -264,7 +264,7 @@ impl SearchSpace {
     }
 
     /// Gun poses, IK targets, strokes and candidates of `points`.
-    pub fn new(model: &Model, points: &[SurfacePoint], settings: &PlanSettings) -> SearchSpace {
+    pub fn new(model: &Robot, points: &[SurfacePoint], settings: &PlanSettings) -> SearchSpace {
         let guns = gun_poses(points, settings.standoff_mm);
         let mut grid = ConeGrid::new(points, settings.standoff_mm, settings.grid);
         let (cone_paper, cone_distinct) = (grid.paper_count(), grid.candidates.len());
