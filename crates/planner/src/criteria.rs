@@ -8,13 +8,13 @@
 //!
 //! A criterion is one `impl` of [`Criterion`] and one entry of [`CRITERIA`]; every value is
 //! non-negative and smaller is better. The track search ([`crate::track`]) picks a base's track
-//! by the sum of all of them, and drops a track early by a lower bound of xi1 + xi2 from
-//! partial sums (`prefix_bound`), which holds because the other terms are non-negative.
+//! by the sum of all of them, keeps their term sums as it follows a track, and drops it early by
+//! the lower bound those partial sums give, which holds because every term is non-negative.
 
 use std::f64::consts::PI;
 use std::ops::Range;
 
-use basepos_kinematics::{Joints, Robot};
+use basepos_kinematics::{Joints, Model, Robot};
 use serde::Serialize;
 
 use crate::path::Order;
@@ -31,7 +31,37 @@ pub struct TrackView<'a> {
     pub strokes: &'a [Range<usize>],
 }
 
-/// One ranking criterion.
+/// What the criteria's terms are scaled by: the half range `h_j` and middle `m_j` of joints 1-3
+/// (radians).
+#[derive(Debug, Clone, Copy)]
+pub struct Scales {
+    /// `(h_j, m_j)` for joints 1-3.
+    pub half_ranges: [(f64, f64); 3],
+}
+
+impl Scales {
+    /// The scales of `model`'s joint limits.
+    pub fn of(model: &Model) -> Scales {
+        let l = model.limits();
+        Scales {
+            half_ranges: [0, 1, 2]
+                .map(|j| ((l[j].max - l[j].min) / 2.0, (l[j].max + l[j].min) / 2.0)),
+        }
+    }
+}
+
+/// Sums of a criterion's terms over a track, or over its part so far.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TermSums {
+    /// The sum of its pose terms.
+    pub pose: f64,
+    /// The sum of its step terms.
+    pub step: f64,
+}
+
+/// One ranking criterion: a mean of non-negative terms, one per pose and one per step between
+/// consecutive poses of a stroke, and its value from their sums. The track search keeps the
+/// sums as it goes, so a criterion is all in its own `impl`.
 pub trait Criterion: Sync {
     /// Its name in the output (`xi1`, ...).
     fn name(&self) -> &'static str;
@@ -43,8 +73,46 @@ pub trait Criterion: Sync {
         let _ = order;
         true
     }
+    /// One pose's term (0 for a criterion of steps only); non-negative.
+    fn pose_term(&self, scales: &Scales, q: &Joints) -> f64 {
+        let _ = (scales, q);
+        0.0
+    }
+    /// One step's term, from `a` to `b` within a stroke (0 for a criterion of poses only);
+    /// non-negative.
+    fn step_term(&self, scales: &Scales, a: &Joints, b: &Joints) -> f64 {
+        let _ = (scales, a, b);
+        0.0
+    }
+    /// How many terms of its mean one pose term holds (3 for a sum over joints 1-3): a pose
+    /// term divided by this is the pose's share of the mean, the cost by which a target's
+    /// branch is chosen.
+    fn terms_per_pose(&self) -> f64 {
+        1.0
+    }
+    /// Its value from the sums of its terms over `poses` poses and `steps` steps; never
+    /// decreasing as a sum grows, so that partial sums give a lower bound.
+    fn of_sums(&self, sums: TermSums, poses: usize, steps: usize) -> f64;
+    /// Whether its terms depend on joints 1-3 only. The track search fixes those pose by pose
+    /// (it picks the wrist's whole turns at the end), so only such a criterion's partial sums
+    /// bound its final value while a track is followed.
+    fn fixed_while_tracking(&self) -> bool;
     /// Its value for a track: non-negative, smaller is better.
-    fn value(&self, track: &TrackView) -> f64;
+    fn value(&self, track: &TrackView) -> f64 {
+        let scales = Scales::of(track.model);
+        let mut sums = TermSums::default();
+        for q in track.joints {
+            sums.pose += self.pose_term(&scales, q);
+        }
+        let mut steps = 0;
+        for stroke in track.strokes {
+            for w in track.joints[stroke.clone()].windows(2) {
+                steps += 1;
+                sums.step += self.step_term(&scales, &w[0], &w[1]);
+            }
+        }
+        self.of_sums(sums, track.joints.len(), steps)
+    }
 }
 
 /// The planner's criteria, in output order (`xi` arrays list their values in this order).
@@ -89,31 +157,9 @@ pub fn applicable(order: Order) -> Vec<bool> {
     CRITERIA.iter().map(|c| c.applies_to(order)).collect()
 }
 
-/// Half range `h_j` and middle `m_j` of joints 1-3 (radians).
-pub(crate) fn half_ranges(model: &Robot) -> [(f64, f64); 3] {
-    let l = model.limits();
-    [0, 1, 2].map(|j| ((l[j].max - l[j].min) / 2.0, (l[j].max + l[j].min) / 2.0))
-}
-
 /// xi1 (eq. 7): `(1/(3N) sum_i sum_{j<=3} (|q_ij - m_j| / h_j)^4)^(1/4)`.
 #[derive(Debug, Clone, Copy)]
 pub struct JointLimits;
-
-impl JointLimits {
-    /// One pose's share of the sum: `sum_j (|q_j - m_j| / h_j)^4` over joints 1-3.
-    #[inline]
-    pub(crate) fn pose_term(hm: &[(f64, f64); 3], q: &Joints) -> f64 {
-        let mut s = 0.0;
-        for (j, (h, m)) in hm.iter().enumerate() {
-            s += ((q[j] - m).abs() / h).powi(4);
-        }
-        s
-    }
-
-    fn of_sum(s1: f64, n: usize) -> f64 {
-        (s1 / (3.0 * n as f64)).powf(0.25)
-    }
-}
 
 impl Criterion for JointLimits {
     fn name(&self) -> &'static str {
@@ -122,10 +168,23 @@ impl Criterion for JointLimits {
     fn meaning(&self) -> &'static str {
         "closeness of joints 1-3 to their limits"
     }
-    fn value(&self, t: &TrackView) -> f64 {
-        let hm = half_ranges(t.model);
-        let s1: f64 = t.joints.iter().map(|q| Self::pose_term(&hm, q)).sum();
-        Self::of_sum(s1, t.joints.len())
+    /// `sum_j (|q_j - m_j| / h_j)^4` over joints 1-3.
+    #[inline]
+    fn pose_term(&self, scales: &Scales, q: &Joints) -> f64 {
+        let mut s = 0.0;
+        for (j, (h, m)) in scales.half_ranges.iter().enumerate() {
+            s += ((q[j] - m).abs() / h).powi(4);
+        }
+        s
+    }
+    fn terms_per_pose(&self) -> f64 {
+        3.0
+    }
+    fn of_sums(&self, sums: TermSums, poses: usize, _steps: usize) -> f64 {
+        (sums.pose / (3.0 * poses as f64)).powf(0.25)
+    }
+    fn fixed_while_tracking(&self) -> bool {
+        true
     }
 }
 
@@ -133,26 +192,6 @@ impl Criterion for JointLimits {
 /// the steps within strokes; 0 without a step. A target set has no motion: it does not apply.
 #[derive(Debug, Clone, Copy)]
 pub struct JointMotion;
-
-impl JointMotion {
-    /// One step's share of the sum: `sum_j ((b_j - a_j) / h_j)^2` over joints 1-3.
-    #[inline]
-    pub(crate) fn step_term(hm: &[(f64, f64); 3], a: &Joints, b: &Joints) -> f64 {
-        let mut s = 0.0;
-        for (j, (h, _)) in hm.iter().enumerate() {
-            s += ((b[j] - a[j]) / h).powi(2);
-        }
-        s
-    }
-
-    fn of_sum(s2: f64, steps: usize) -> f64 {
-        if steps == 0 {
-            0.0
-        } else {
-            (s2 / (3.0 * steps as f64)).sqrt()
-        }
-    }
-}
 
 impl Criterion for JointMotion {
     fn name(&self) -> &'static str {
@@ -164,30 +203,30 @@ impl Criterion for JointMotion {
     fn applies_to(&self, order: Order) -> bool {
         order == Order::Path
     }
-    fn value(&self, t: &TrackView) -> f64 {
-        let hm = half_ranges(t.model);
-        let (mut s2, mut steps) = (0.0, 0usize);
-        for stroke in t.strokes {
-            for w in t.joints[stroke.clone()].windows(2) {
-                steps += 1;
-                s2 += Self::step_term(&hm, &w[0], &w[1]);
-            }
+    /// `sum_j ((b_j - a_j) / h_j)^2` over joints 1-3.
+    #[inline]
+    fn step_term(&self, scales: &Scales, a: &Joints, b: &Joints) -> f64 {
+        let mut s = 0.0;
+        for (j, (h, _)) in scales.half_ranges.iter().enumerate() {
+            s += ((b[j] - a[j]) / h).powi(2);
         }
-        Self::of_sum(s2, steps)
+        s
+    }
+    fn of_sums(&self, sums: TermSums, _poses: usize, steps: usize) -> f64 {
+        if steps == 0 {
+            0.0
+        } else {
+            (sums.step / (3.0 * steps as f64)).sqrt()
+        }
+    }
+    fn fixed_while_tracking(&self) -> bool {
+        true
     }
 }
 
 /// xi3 (eq. 9): `(1/N sum_i ((q_i4 + q_i6) / 720 deg)^4)^(1/4)`.
 #[derive(Debug, Clone, Copy)]
 pub struct WindUp;
-
-impl WindUp {
-    /// One pose's share of the sum: `((q4 + q6) / 4 pi)^4`.
-    #[inline]
-    pub(crate) fn pose_term(q: &Joints) -> f64 {
-        ((q[3] + q[5]) / (4.0 * PI)).powi(4)
-    }
-}
 
 impl Criterion for WindUp {
     fn name(&self) -> &'static str {
@@ -196,17 +235,62 @@ impl Criterion for WindUp {
     fn meaning(&self) -> &'static str {
         "wind-up of the wrist, q4 + q6"
     }
-    fn value(&self, t: &TrackView) -> f64 {
-        let s3: f64 = t.joints.iter().map(Self::pose_term).sum();
-        (s3 / t.joints.len() as f64).powf(0.25)
+    /// `((q4 + q6) / 4 pi)^4`.
+    #[inline]
+    fn pose_term(&self, _scales: &Scales, q: &Joints) -> f64 {
+        ((q[3] + q[5]) / (4.0 * PI)).powi(4)
+    }
+    fn of_sums(&self, sums: TermSums, poses: usize, _steps: usize) -> f64 {
+        (sums.pose / poses as f64).powf(0.25)
+    }
+    fn fixed_while_tracking(&self) -> bool {
+        false
     }
 }
 
-/// xi1 + xi2 from partial sums (of `n` poses and `steps` steps in all): never more than the
-/// final sum of the criteria, since every term is non-negative (up to rounding, which the
-/// caller's relative margin of 1e-12 covers).
-pub(crate) fn prefix_bound(s1: f64, s2: f64, n: usize, steps: usize) -> f64 {
-    JointLimits::of_sum(s1, n) + JointMotion::of_sum(s2, steps)
+/// The criteria's term sums along a track as the track search follows it.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct RunningSums {
+    sums: [TermSums; CRITERIA.len()],
+}
+
+impl RunningSums {
+    /// Adds pose `q`'s terms.
+    #[inline]
+    pub(crate) fn add_pose(&mut self, scales: &Scales, q: &Joints) {
+        for (c, s) in CRITERIA.iter().zip(&mut self.sums) {
+            s.pose += c.pose_term(scales, q);
+        }
+    }
+
+    /// Adds the terms of the step from `a` to `b`.
+    #[inline]
+    pub(crate) fn add_step(&mut self, scales: &Scales, a: &Joints, b: &Joints) {
+        for (c, s) in CRITERIA.iter().zip(&mut self.sums) {
+            s.step += c.step_term(scales, a, b);
+        }
+    }
+
+    /// A lower bound of the final sum of the criteria of a track of `poses` poses and `steps`
+    /// steps: the criteria fixed while tracking, from the sums so far (never more than the final
+    /// sum, since every term is non-negative, up to rounding, which the caller's relative
+    /// margin of 1e-12 covers).
+    pub(crate) fn bound(&self, poses: usize, steps: usize) -> f64 {
+        CRITERIA
+            .iter()
+            .zip(&self.sums)
+            .filter(|(c, _)| c.fixed_while_tracking())
+            .map(|(c, s)| c.of_sums(*s, poses, steps))
+            .sum()
+    }
+}
+
+/// Pose `q`'s share of the criteria's means, the cost by which a target's branch is chosen.
+pub(crate) fn pose_cost(scales: &Scales, q: &Joints) -> f64 {
+    CRITERIA
+        .iter()
+        .map(|c| c.pose_term(scales, q) / c.terms_per_pose())
+        .sum()
 }
 
 #[cfg(test)]
@@ -225,7 +309,7 @@ mod tests {
     fn criteria_of_a_hand_made_track() {
         let model = Robot::irb5500();
         // At the middle of joints 1-3: xi1 = 0; no motion: xi2 = 0.
-        let hm = half_ranges(&model);
+        let hm = Scales::of(&model).half_ranges;
         let mid = Joints::new(hm[0].1, hm[1].1, hm[2].1, PI, 1.0, PI);
         let x = xi(&model, &[mid, mid]);
         assert!(x[0].abs() < 1e-12 && x[1].abs() < 1e-12);
@@ -261,21 +345,25 @@ mod tests {
     }
 
     #[test]
-    fn the_prefix_bound_never_exceeds_the_criteria() {
+    fn the_running_bound_never_exceeds_the_criteria_and_reaches_the_fixed_ones() {
         let model = Robot::irb5500();
-        let hm = half_ranges(&model);
+        let scales = Scales::of(&model);
         let joints: Vec<Joints> = (0..7)
             .map(|i| Joints::new(0.1 * i as f64, -0.2, 0.3, 0.5, 1.0, -0.5))
             .collect();
         let x = xi(&model, &joints);
-        let s1: f64 = joints[..4]
-            .iter()
-            .map(|q| JointLimits::pose_term(&hm, q))
-            .sum();
-        let s2: f64 = joints[..4]
-            .windows(2)
-            .map(|w| JointMotion::step_term(&hm, &w[0], &w[1]))
-            .sum();
-        assert!(prefix_bound(s1, s2, 7, 6) <= x.sum());
+        let mut running = RunningSums::default();
+        running.add_pose(&scales, &joints[0]);
+        for w in joints.windows(2) {
+            running.add_pose(&scales, &w[1]);
+            running.add_step(&scales, &w[0], &w[1]);
+            assert!(running.bound(7, 6) <= x.sum());
+        }
+        // Over the whole track the bound is the criteria fixed while tracking: xi1 + xi2.
+        assert!((running.bound(7, 6) - (x[0] + x[1])).abs() < 1e-15);
+        // A target's cost is its share of xi1^4 (over three joints) and xi3^4.
+        let q = joints[3];
+        let share = JointLimits.pose_term(&scales, &q) / 3.0 + WindUp.pose_term(&scales, &q);
+        assert_eq!(pose_cost(&scales, &q), share);
     }
 }

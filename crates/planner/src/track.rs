@@ -9,7 +9,7 @@ use basepos_kinematics::{Data, Joints, Robot, Solution};
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::criteria::{JointLimits, JointMotion, TrackView, WindUp, Xi, half_ranges, prefix_bound};
+use crate::criteria::{RunningSums, Scales, TrackView, Xi, pose_cost};
 use crate::gun::{Aims, Spray, nearest_in_branch};
 pub use crate::path::Order;
 
@@ -273,12 +273,11 @@ pub fn best_track(
     }
 }
 
-/// A track whose partial criteria already exceed the best one's sum is dropped: the sums of
-/// its xi1^4 and xi2^2 terms so far, against that bound.
+/// A track whose partial criteria already exceed the best one's sum is dropped: the criteria's
+/// term sums so far, against that bound.
 struct Prefix {
     bound: f64,
-    s1: f64,
-    s2: f64,
+    sums: RunningSums,
 }
 
 /// How following one start branch ended.
@@ -297,7 +296,7 @@ struct PathSearch<'a> {
     poses: &'a Poses<'a>,
     base_mm: &'a Vector3<f64>,
     settings: &'a TrackSettings,
-    hm: [(f64, f64); 3],
+    scales: Scales,
     /// Steps within strokes in all.
     steps: usize,
     /// The solutions at the first pose of each later stroke, found once per base when needed.
@@ -349,7 +348,7 @@ impl PathSearch<'_> {
         let mut joints = Vec::with_capacity(n);
         joints.push(start.joints);
         if let Some(p) = &mut prefix {
-            p.s1 = JointLimits::pose_term(&self.hm, &start.joints);
+            p.sums.add_pose(&self.scales, &start.joints);
         }
         for (k, stroke) in self.poses.strokes.iter().enumerate() {
             if k > 0 {
@@ -370,17 +369,17 @@ impl PathSearch<'_> {
                     Err(reason) => return Followed::Failed(i, reason),
                 };
                 if let Some(p) = &mut prefix {
-                    p.s1 += JointLimits::pose_term(&self.hm, &q);
-                    p.s2 += JointMotion::step_term(&self.hm, &joints[i - 1], &q);
-                    if i % 32 == 0 && prefix_bound(p.s1, p.s2, n, self.steps) > p.bound {
+                    p.sums.add_pose(&self.scales, &q);
+                    p.sums.add_step(&self.scales, &joints[i - 1], &q);
+                    if i % 32 == 0 && p.sums.bound(n, self.steps) > p.bound {
                         return Followed::Dropped;
                     }
                 }
                 joints.push(q);
             }
             if let (true, Some(p)) = (k > 0, &mut prefix) {
-                // The stroke's first pose counts toward xi1 (its step from the last one does not).
-                p.s1 += JointLimits::pose_term(&self.hm, &joints[stroke.start]);
+                // The stroke's first pose counts (its step from the last one does not).
+                p.sums.add_pose(&self.scales, &joints[stroke.start]);
             }
         }
         if aims.q6_free() {
@@ -415,7 +414,7 @@ fn best_path_track(
         poses,
         base_mm,
         settings,
-        hm: half_ranges(model),
+        scales: Scales::of(model),
         steps: n - poses.strokes.len(),
         stroke_starts: vec![None; poses.strokes.len()],
     };
@@ -469,8 +468,7 @@ impl PathSearch<'_> {
             // smaller sum wins). Only a track after the first feasible one can be dropped.
             let prefix = best.as_ref().map(|b| Prefix {
                 bound: b.xi_sum() * (1.0 + 1e-12),
-                s1: 0.0,
-                s2: 0.0,
+                sums: RunningSums::default(),
             });
             let joints = match self.follow(start, prefix, data) {
                 Followed::Track(joints) => joints,
@@ -497,7 +495,7 @@ impl PathSearch<'_> {
 
 /// A target set's track: at each target the admissible (and, with a cell, collision-free)
 /// solution, with its best whole turns of q4 and q6 (and q6 = -q4 when q6 is free), whose share
-/// of xi1^4 + xi3^4 is smallest. xi2 is 0.
+/// of the criteria's means is smallest (a target set has no steps).
 fn target_track(
     model: &Robot,
     aims: &Aims,
@@ -505,8 +503,8 @@ fn target_track(
     base_mm: &Vector3<f64>,
     data: &mut Data,
 ) -> Result<Track, Failure> {
-    let hm = half_ranges(model);
-    let cost = |q: &Joints| JointLimits::pose_term(&hm, q) / 3.0 + WindUp::pose_term(q);
+    let scales = Scales::of(model);
+    let cost = |q: &Joints| pose_cost(&scales, q);
     let mut joints = Vec::with_capacity(aims.len());
     for i in 0..aims.len() {
         let sols = aims.solutions(model, i, base_mm, data);
