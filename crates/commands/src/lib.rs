@@ -3,7 +3,8 @@
 //! files, robot files, meshes, the cached reachability map) and their answers as the JSON
 //! objects of `docs/json.md`. Nothing here prints or exits: notes go to a [`Notes`] sink that the
 //! caller gives, and errors are returned with the file, line or value they name.
-#![forbid(unsafe_code)]
+// One call maps the cached reachability map (`map::open_cached`, its safety argument beside it).
+#![deny(unsafe_code)]
 
 /// Appends one formatted line to a `String`.
 macro_rules! put {

@@ -43,6 +43,17 @@ pub fn build_and_write(
     Ok(ReachMap::from_data(data))
 }
 
+/// The cached map at `path` (the default location of `model`'s map), mapped into memory: a
+/// plan reads a small part of it. A file given with `--map` is read whole instead
+/// ([`ReachMap::open`]), since the tool cannot vouch for it.
+#[allow(unsafe_code)]
+fn open_cached(path: &Path, model: &Model) -> Result<ReachMap, basepos_reachmap::MapFileError> {
+    // SAFETY: the cache holds files this tool wrote; it replaces them by rename and never
+    // writes into one in place, so a mapped file does not change while the map lives (only a
+    // user editing the cache by hand could break that).
+    unsafe { ReachMap::map(path, model) }
+}
+
 /// The map for a segment command: `--map FILE` (must be valid), or the default location, built
 /// and cached on first use (rebuilt when the cached file is invalid).
 pub fn map_for(
@@ -55,7 +66,7 @@ pub fn map_for(
         return Ok(ReachMap::open(p, model)?);
     }
     let path = default_map_path(model);
-    let e = match ReachMap::open(&path, model) {
+    let e = match open_cached(&path, model) {
         Ok(m) => return Ok(m),
         Err(e) => e,
     };
@@ -74,7 +85,7 @@ pub fn map_for(
         ))
     })
     .with_context(|| format!("{}: the map cache's lock", path.display()))?;
-    if let Ok(m) = ReachMap::open(&path, model) {
+    if let Ok(m) = open_cached(&path, model) {
         return Ok(m);
     }
     if std::fs::symlink_metadata(&path).is_ok() {

@@ -121,7 +121,7 @@ fn tool_load(text: &str) -> Result<ToolLoad, String> {
             ));
         }
     }
-    .map_err(|e| wrong(&e))
+    .map_err(|e| wrong(&e.to_string()))
 }
 
 #[cfg(test)]

@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use basepos_outfile::escape::shell_word;
+use basepos_planner::Order;
 use basepos_planner::cover::Station;
+use basepos_planner::path_writer::{PathSource, write_points};
 use basepos_planner::plan::{evaluate_base, strokes_of};
-use basepos_planner::{Order, SurfacePoint};
 use clap::ValueEnum;
 
 use crate::Notes;
@@ -107,116 +108,12 @@ fn plan_options(a: &SegmentArgs, seg: &Segment) -> String {
     o
 }
 
-/// The columns of a patch file and how each point's row is written.
-enum Rows<'a> {
-    /// A CSV input: its header, the index of its stroke column (if any), its lines (as read
-    /// once by `load_segment`).
-    Csv {
-        header: String,
-        stroke_column: Option<usize>,
-        lines: Vec<&'a str>,
-    },
-    /// A point cloud: rows `x,y,z,nx,ny,nz` in mm.
-    Cloud,
-}
-
-impl<'a> Rows<'a> {
-    /// The rows of the segment's input: its CSV lines, or a cloud's points.
-    fn of(seg: &'a Segment) -> Rows<'a> {
-        let Some(text) = &seg.csv_text else {
-            return Rows::Cloud;
-        };
-        let lines = basepos_planner::path::text_lines(text);
-        let header = lines
-            .iter()
-            .map(|l| l.trim().trim_start_matches('\u{feff}'))
-            .find(|l| !l.is_empty() && !l.starts_with('#'))
-            .unwrap_or_default()
-            .to_string();
-        let stroke_column = header
-            .split(',')
-            .position(|h| h.trim().eq_ignore_ascii_case("stroke"));
-        Rows::Csv {
-            header,
-            stroke_column,
-            lines,
-        }
+/// Where a segment's points came from, for writing a part of them as a path file.
+fn source_of(seg: &Segment) -> PathSource<'_> {
+    match &seg.csv_text {
+        Some(text) => PathSource::Csv(text),
+        None => PathSource::Cloud,
     }
-
-    fn header(&self) -> String {
-        match self {
-            Rows::Csv {
-                header,
-                stroke_column: Some(_),
-                ..
-            } => header.clone(),
-            Rows::Csv { header, .. } => format!("{header},stroke"),
-            Rows::Cloud => "x,y,z,nx,ny,nz".into(),
-        }
-    }
-
-    fn row(&self, p: &SurfacePoint) -> String {
-        match self {
-            Rows::Csv {
-                stroke_column,
-                lines,
-                ..
-            } => {
-                let fields: Vec<&str> =
-                    lines[p.line - 1].trim().split(',').map(str::trim).collect();
-                let stroke = p.stroke.to_string();
-                match stroke_column {
-                    Some(k) => fields
-                        .iter()
-                        .enumerate()
-                        .map(|(i, f)| if i == *k { stroke.as_str() } else { f })
-                        .collect::<Vec<_>>()
-                        .join(","),
-                    None => format!("{},{stroke}", fields.join(",")),
-                }
-            }
-            Rows::Cloud => {
-                let t = p.frame.translation.vector;
-                let n = p.frame.rotation * nalgebra::Vector3::z();
-                let mm = |v: f64| decimals(v, 6);
-                let unit = |v: f64| decimals(v, 9);
-                format!(
-                    "{},{},{},{},{},{}",
-                    mm(t.x),
-                    mm(t.y),
-                    mm(t.z),
-                    unit(n.x),
-                    unit(n.y),
-                    unit(n.z)
-                )
-            }
-        }
-    }
-}
-
-/// `v` with at most `places` decimals, trailing zeros dropped (a cloud's metres read as mm
-/// keep the cloud's precision: `56.451142`, not `56.451142000000004`).
-fn decimals(v: f64, places: usize) -> String {
-    let text = format!("{v:.places$}");
-    let text = match text.contains('.') {
-        true => text.trim_end_matches('0').trim_end_matches('.'),
-        false => &text,
-    };
-    match text {
-        "-0" => "0".into(),
-        t => t.into(),
-    }
-}
-
-/// A station's points as a path file: the header, then each point's input row (a CSV
-/// path's own line with its stroke renumbered, or a cloud's point in mm).
-fn station_csv(s: &Station, rows: &Rows, comments: &str) -> String {
-    let mut csv = format!("{comments}{}\n", rows.header());
-    for p in &s.points {
-        csv.push_str(&rows.row(p));
-        csv.push('\n');
-    }
-    csv
 }
 
 /// The `--out-dir` folder, checked before any work: made when missing (its parent must
@@ -296,7 +193,7 @@ fn station_files(
     stations: &[Station],
 ) -> (Vec<(PathBuf, String)>, Vec<PathBuf>) {
     let options = plan_options(a.segment, seg);
-    let rows = Rows::of(seg);
+    let path_source = source_of(seg);
     let command = a.command;
     // A path station's robot program (a target set has no order to program), when the tool's
     // load is known and the stations can share where the base goes.
@@ -323,7 +220,10 @@ fn station_files(
             shell_word(file.as_os_str()),
             pool_base.as_deref().unwrap_or(""),
         );
-        out.push((file.clone(), station_csv(s, &rows, &comments)));
+        out.push((
+            file.clone(),
+            write_points(path_source, &s.points, &comments),
+        ));
         let json = match &pool_base {
             None => to_json(&PlanOut::new(&s.plan, 10, false, source, cell)),
             Some(_) => {

@@ -39,7 +39,7 @@ pub use links::{
 };
 pub use model::Model;
 pub use pose::Pose;
-pub use robot::{AxisLimits, Robot, ToolLoad};
+pub use robot::{AxisLimits, Robot, ToolLoad, ToolLoadError};
 pub use robot_file::{IRB5500_TOML, MAX_HULL_POINTS, RobotFileError};
 pub use side::{MAX_SIDE_JOINTS, MAX_SIDE_MULTIPLIER, MOTION_ROWS, SideJoint, after_side};
 pub use solids::{ArmFrames, FRAME_NAMES, Solid, Solids, segment_distance, segment_in};

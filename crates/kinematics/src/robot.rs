@@ -31,26 +31,31 @@ pub struct ToolLoad {
     pub cog_mm: [f64; 3],
 }
 
+/// What is wrong with a tool load.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ToolLoadError {
+    /// The mass is not in (0, [`ToolLoad::MAX_MASS_KG`]] kg.
+    #[error("tool mass {0} kg is not in (0, {max}] kg", max = ToolLoad::MAX_MASS_KG)]
+    Mass(f64),
+    /// A coordinate of the centre of gravity is not within +-[`MAX_LINK_MM`] mm.
+    #[error("centre of gravity coordinate {0} mm is not within +-{MAX_LINK_MM} mm")]
+    CentreOfGravity(f64),
+}
+
 impl ToolLoad {
     /// Largest mass accepted, kg (a sanity bound, far above any painting robot's payload).
     pub const MAX_MASS_KG: f64 = 1000.0;
 
     /// A load from its mass and centre of gravity, or what is wrong with them.
-    pub fn new(mass_kg: f64, cog_mm: [f64; 3]) -> Result<ToolLoad, String> {
+    pub fn new(mass_kg: f64, cog_mm: [f64; 3]) -> Result<ToolLoad, ToolLoadError> {
         if !(mass_kg > 0.0 && mass_kg <= Self::MAX_MASS_KG) {
-            return Err(format!(
-                "tool mass {mass_kg} kg is not in (0, {}] kg",
-                Self::MAX_MASS_KG
-            ));
+            return Err(ToolLoadError::Mass(mass_kg));
         }
         if let Some(v) = cog_mm
             .iter()
             .find(|v| !v.is_finite() || v.abs() > MAX_LINK_MM)
         {
-            return Err(format!(
-                "centre of gravity coordinate {v} mm is not within +-{} mm",
-                MAX_LINK_MM
-            ));
+            return Err(ToolLoadError::CentreOfGravity(*v));
         }
         Ok(ToolLoad { mass_kg, cog_mm })
     }

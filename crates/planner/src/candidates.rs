@@ -52,23 +52,49 @@ fn points_along(length: f64, step: f64) -> Option<usize> {
     (n.is_finite() && n >= 1.0 && n <= MAX_SET_CANDIDATES as f64).then_some(n as usize)
 }
 
+/// Why a candidate set cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CandidateSetError {
+    /// The step between positions is not a positive number of mm (`what` names the set).
+    #[error("{what} step {step_mm:?} mm: must be a positive number of mm")]
+    Step {
+        /// `box` or `rail`.
+        what: &'static str,
+        /// The step given, mm.
+        step_mm: f64,
+    },
+    /// The set would hold more positions than [`MAX_SET_CANDIDATES`].
+    #[error(
+        "a {step_mm:?} mm {what} grid would hold more than {MAX_SET_CANDIDATES} positions: take a larger step"
+    )]
+    TooMany {
+        /// `box` or `rail`.
+        what: &'static str,
+        /// The step given, mm.
+        step_mm: f64,
+    },
+}
+
+/// The step of a set named `what`, checked.
+fn positive_step(what: &'static str, step_mm: f64) -> Result<(), CandidateSetError> {
+    match step_mm.is_finite() && step_mm > 0.0 {
+        true => Ok(()),
+        false => Err(CandidateSetError::Step { what, step_mm }),
+    }
+}
+
 impl CandidateSet {
     /// A lattice over `region` with `step_mm`, or why not.
-    pub fn lattice(region: PlatformBox, step_mm: f64) -> Result<CandidateSet, String> {
-        if !(step_mm.is_finite() && step_mm > 0.0) {
-            return Err(format!(
-                "box step {step_mm:?} mm: must be a positive number of mm"
-            ));
-        }
+    pub fn lattice(region: PlatformBox, step_mm: f64) -> Result<CandidateSet, CandidateSetError> {
+        positive_step("box", step_mm)?;
         let side = |k: usize| points_along(region.max_mm[k] - region.min_mm[k], step_mm);
         let count = match (side(0), side(1), side(2)) {
             (Some(a), Some(b), Some(c)) => a.saturating_mul(b).saturating_mul(c),
             _ => usize::MAX,
         };
         if count > MAX_SET_CANDIDATES {
-            return Err(format!(
-                "a {step_mm:?} mm box grid over the platform would hold more than {MAX_SET_CANDIDATES} positions: take a larger step"
-            ));
+            let what = "box";
+            return Err(CandidateSetError::TooMany { what, step_mm });
         }
         Ok(CandidateSet::Lattice { region, step_mm })
     }
@@ -78,16 +104,11 @@ impl CandidateSet {
         from_mm: Vector3<f64>,
         to_mm: Vector3<f64>,
         step_mm: f64,
-    ) -> Result<CandidateSet, String> {
-        if !(step_mm.is_finite() && step_mm > 0.0) {
-            return Err(format!(
-                "rail step {step_mm:?} mm: must be a positive number of mm"
-            ));
-        }
+    ) -> Result<CandidateSet, CandidateSetError> {
+        positive_step("rail", step_mm)?;
         if points_along((to_mm - from_mm).norm(), step_mm).is_none() {
-            return Err(format!(
-                "the rail would hold more than {MAX_SET_CANDIDATES} positions: take a larger step"
-            ));
+            let what = "rail";
+            return Err(CandidateSetError::TooMany { what, step_mm });
         }
         Ok(CandidateSet::Rail {
             from_mm,

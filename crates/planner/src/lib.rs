@@ -16,6 +16,7 @@ pub mod critic;
 pub mod gun;
 pub mod margins;
 pub mod path;
+pub mod path_writer;
 pub mod pcd;
 pub mod plan;
 pub mod progress;

@@ -337,18 +337,23 @@ fn row_position(
     Ok(Translation3::new(pos[0], pos[1], pos[2]))
 }
 
-fn parse_rows(text: &str, units: Units) -> Result<PathFile, PathError> {
+/// The lines of a path file that hold a header or a row, trimmed, with their 1-based line
+/// numbers: a UTF-8 BOM, blank lines and `#` comments are passed over.
+pub(crate) fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    text_lines(text)
+        .into_iter()
+        .enumerate()
+        .map(|(i, raw)| (i + 1, raw.trim()))
+        .filter(|(_, c)| !c.is_empty() && !c.starts_with('#'))
+}
+
+fn parse_rows(text: &str, units: Units) -> Result<PathFile, PathError> {
     let mut largest_angle: Option<f64> = None;
     let mut found: Option<(Layout, usize)> = None;
     let mut points = Vec::new();
     let mut strokes = StrokeIds::default();
-    for (i, raw) in text_lines(text).into_iter().enumerate() {
-        let line = i + 1;
-        let content = raw.trim();
-        if content.is_empty() || content.starts_with('#') {
-            continue;
-        }
+    for (line, content) in content_lines(text) {
         let fields: Vec<&str> = content.split(',').map(str::trim).collect();
         let Some((layout, width)) = &found else {
             found = Some((layout(&fields, line)?, fields.len()));

@@ -84,6 +84,15 @@ fn invalid(path: &Path, problem: impl Into<String>) -> MapFileError {
     }
 }
 
+/// The map file at `path`, opened for reading: a regular file, not a directory.
+fn open_file(path: &Path) -> Result<File, MapFileError> {
+    let meta = std::fs::metadata(path).map_err(|e| io(path, e))?;
+    if meta.is_dir() {
+        return Err(invalid(path, "is a directory, not a map file"));
+    }
+    File::open(path).map_err(|e| io(path, e))
+}
+
 fn io(path: &Path, source: std::io::Error) -> MapFileError {
     MapFileError::Io {
         path: path.to_path_buf(),
@@ -287,10 +296,29 @@ pub fn write_map(map: &MapData, path: &Path, links: Links) -> Result<(), MapFile
     Ok(())
 }
 
-/// A validated, memory-mapped map file.
+/// A map file's bytes: read into memory, or mapped (see [`MapFile::map`]).
+#[derive(Debug)]
+enum Bytes {
+    /// Read whole, in 8-byte words (so that the direction words are aligned), and its length.
+    Read(Vec<u64>, usize),
+    /// Mapped from the file.
+    Mapped(Mmap),
+}
+
+impl Bytes {
+    /// The file's bytes.
+    fn as_slice(&self) -> &[u8] {
+        match self {
+            Bytes::Read(words, len) => &bytemuck::cast_slice(words)[..*len],
+            Bytes::Mapped(m) => m,
+        }
+    }
+}
+
+/// A validated map file.
 #[derive(Debug)]
 pub struct MapFile {
-    mmap: Mmap,
+    bytes: Bytes,
     /// The header.
     pub header: Header,
     /// The grid it describes.
@@ -300,21 +328,46 @@ pub struct MapFile {
 }
 
 impl MapFile {
-    /// Opens and checks a map file: magic, version, header checksum, sizes, payload checksum and,
-    /// when `robot_hash` is given, the robot model.
+    /// Reads and checks a map file: magic, version, header checksum, sizes, payload checksum
+    /// and, when `robot_hash` is given, the robot model. The file is read whole, so that nothing
+    /// another process does to it later changes the map.
     pub fn open(path: &Path, robot_hash: Option<u64>) -> Result<MapFile, MapFileError> {
-        let meta = std::fs::metadata(path).map_err(|e| io(path, e))?;
-        if meta.is_dir() {
-            return Err(invalid(path, "is a directory, not a map file"));
-        }
-        let file = File::open(path).map_err(|e| io(path, e))?;
-        // SAFETY: the map is read-only and checked below; files we write are never changed in
-        // place (they are replaced by rename).
+        let mut file = open_file(path)?;
+        let len = file.metadata().map_err(|e| io(path, e))?.len();
+        let len = usize::try_from(len).map_err(|_| invalid(path, "is larger than memory"))?;
+        let mut words = vec![0u64; len.div_ceil(8)];
+        let buffer: &mut [u8] = bytemuck::cast_slice_mut(&mut words);
+        std::io::Read::read_exact(&mut file, &mut buffer[..len]).map_err(|e| io(path, e))?;
+        MapFile::checked(path, Bytes::Read(words, len), robot_hash)
+    }
+
+    /// [`MapFile::open`] without reading the file: its pages are mapped into memory and read as
+    /// they are needed (a plan reads a small part of a map).
+    ///
+    /// # Safety
+    ///
+    /// No process may change the file in place (write into it or truncate it) while the map
+    /// lives: the checks hold for the bytes as they were, and a truncated file ends the process
+    /// with SIGBUS at the next read. Files this crate writes are never changed in place (a new
+    /// map replaces the old one by rename), so a map the tool wrote and keeps in its cache
+    /// fulfils this; a file from elsewhere is safer read with [`MapFile::open`].
+    pub unsafe fn map(path: &Path, robot_hash: Option<u64>) -> Result<MapFile, MapFileError> {
+        let file = open_file(path)?;
+        // SAFETY: the caller promises that the file is not changed while the map lives.
         let mmap = unsafe { Mmap::map(&file) }.map_err(|e| io(path, e))?;
+        MapFile::checked(path, Bytes::Mapped(mmap), robot_hash)
+    }
+
+    /// The map file of `bytes`, checked.
+    fn checked(
+        path: &Path,
+        bytes: Bytes,
+        robot_hash: Option<u64>,
+    ) -> Result<MapFile, MapFileError> {
         let (header, grid, layout, parts) =
-            check(&mmap, robot_hash).map_err(|p| invalid(path, p))?;
+            check(bytes.as_slice(), robot_hash).map_err(|p| invalid(path, p))?;
         Ok(MapFile {
-            mmap,
+            bytes,
             header,
             grid,
             layout,
@@ -326,7 +379,11 @@ impl MapFile {
     #[inline]
     pub fn block(&self, b: usize) -> Option<(&[u64], &[[u8; 2]])> {
         let at = HEADER_BYTES + 4 * b;
-        let slot = u32::from_le_bytes(self.mmap[at..at + 4].try_into().expect("4 bytes"));
+        let slot = u32::from_le_bytes(
+            self.bytes.as_slice()[at..at + 4]
+                .try_into()
+                .expect("4 bytes"),
+        );
         if slot == EMPTY {
             return None;
         }
@@ -336,8 +393,8 @@ impl MapFile {
         let cells_at =
             HEADER_BYTES + self.parts.index + self.parts.words + slot * AZIMUTH_CELLS * 2;
         Some((
-            bytemuck::cast_slice(&self.mmap[words_at..words_at + words * 8]),
-            bytemuck::cast_slice(&self.mmap[cells_at..cells_at + AZIMUTH_CELLS * 2]),
+            bytemuck::cast_slice(&self.bytes.as_slice()[words_at..words_at + words * 8]),
+            bytemuck::cast_slice(&self.bytes.as_slice()[cells_at..cells_at + AZIMUTH_CELLS * 2]),
         ))
     }
 
@@ -349,7 +406,7 @@ impl MapFile {
     /// Azimuth intervals of all blocks.
     pub fn azimuth(&self) -> &[[f32; 2]] {
         let at = HEADER_BYTES + self.parts.index + self.parts.words + self.parts.cells;
-        bytemuck::cast_slice(&self.mmap[at..at + self.parts.intervals])
+        bytemuck::cast_slice(&self.bytes.as_slice()[at..at + self.parts.intervals])
     }
 
     /// Joint 1 limits the map was built with, rad.
@@ -380,7 +437,7 @@ impl MapFile {
 
     /// Size of the file, bytes.
     pub fn file_bytes(&self) -> usize {
-        self.mmap.len()
+        self.bytes.as_slice().len()
     }
 }
 

@@ -22,7 +22,7 @@ use grid::{AZIMUTH_CELLS, Grid, SphereLayout, canonical, decode_offsets, directi
 #[derive(Debug)]
 enum Storage {
     Owned(MapData),
-    Mapped(MapFile),
+    File(MapFile),
 }
 
 /// A reachability map ready for queries, in memory or memory-mapped from a file.
@@ -76,11 +76,30 @@ impl ReachMap {
         )
     }
 
-    /// Opens a map file for `model` (refused when built for another robot model).
+    /// Reads a map file for `model` (refused when built for another robot model), as
+    /// [`MapFile::open`] reads it.
     pub fn open(path: &Path, model: &Model) -> Result<ReachMap, MapFileError> {
-        let f = MapFile::open(path, Some(model.kinematic_hash()))?;
+        Ok(ReachMap::of_file(MapFile::open(
+            path,
+            Some(model.kinematic_hash()),
+        )?))
+    }
+
+    /// [`ReachMap::open`] with the file mapped into memory ([`MapFile::map`]).
+    ///
+    /// # Safety
+    ///
+    /// As for [`MapFile::map`]: no process changes the file in place while the map lives.
+    pub unsafe fn map(path: &Path, model: &Model) -> Result<ReachMap, MapFileError> {
+        // SAFETY: the caller's promise, passed on.
+        let f = unsafe { MapFile::map(path, Some(model.kinematic_hash())) }?;
+        Ok(ReachMap::of_file(f))
+    }
+
+    /// The map of a checked file.
+    fn of_file(f: MapFile) -> ReachMap {
         let (grid, q1, stats, layout) = (f.grid, f.q1_limits(), f.stats(), f.layout().clone());
-        Ok(ReachMap::new(Storage::Mapped(f), grid, layout, q1, stats))
+        ReachMap::new(Storage::File(f), grid, layout, q1, stats)
     }
 
     /// The cell layout.
@@ -99,14 +118,14 @@ impl ReachMap {
                     &d.azimuth_cells[b * AZIMUTH_CELLS..(b + 1) * AZIMUTH_CELLS],
                 ))
             }
-            Storage::Mapped(f) => f.block(b),
+            Storage::File(f) => f.block(b),
         }
     }
 
     fn azimuth(&self) -> &[[f32; 2]] {
         match &self.storage {
             Storage::Owned(d) => &d.azimuth,
-            Storage::Mapped(f) => f.azimuth(),
+            Storage::File(f) => f.azimuth(),
         }
     }
 
@@ -175,7 +194,7 @@ impl ReachMap {
     pub fn settings(&self) -> BuildSettings {
         match &self.storage {
             Storage::Owned(d) => d.settings,
-            Storage::Mapped(f) => f.settings(),
+            Storage::File(f) => f.settings(),
         }
     }
 
@@ -183,7 +202,7 @@ impl ReachMap {
     pub fn stats(&self) -> BuildStats {
         match &self.storage {
             Storage::Owned(d) => d.stats,
-            Storage::Mapped(f) => f.stats(),
+            Storage::File(f) => f.stats(),
         }
     }
 }
@@ -264,6 +283,8 @@ mod tests {
         let path = dir.join("m.bpmap");
         write_map(&data, &path, basepos_outfile::Links::Follow).unwrap();
         let map = ReachMap::open(&path, &model).unwrap();
+        // SAFETY: the test's own file, not changed while the map lives.
+        let mapped = unsafe { ReachMap::map(&path, &model) }.unwrap();
         let mut rng = SplitMix64(5);
         let owned = ReachMap::from_data(data);
         for _ in 0..2000 {
@@ -271,6 +292,7 @@ mod tests {
             let mut f = model.flange(&q);
             f.translation.vector.x += 300.0 * (rng.next_f64() - 0.5);
             assert_eq!(map.allows(&f), owned.allows(&f));
+            assert_eq!(mapped.allows(&f), owned.allows(&f));
         }
         let bytes = std::fs::read(&path).unwrap();
         for at in [0, 9, 40, 200, bytes.len() / 2, bytes.len() - 1] {

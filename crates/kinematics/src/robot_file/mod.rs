@@ -126,7 +126,7 @@ impl ToolEntry {
             (None, Some(_)) => Err(invalid("tool.cog_mm", "given without tool.load_kg")),
             (Some(kg), cog) => ToolLoad::new(kg, cog.unwrap_or_default())
                 .map(Some)
-                .map_err(|p| invalid("tool.load_kg", p)),
+                .map_err(|p| invalid("tool.load_kg", p.to_string())),
         }
     }
 }
