@@ -80,7 +80,7 @@ fn urdf_reader_inputs() {
         else {
             continue;
         };
-        let Ok(overlay) = basepos_urdf::overlay::Overlay::from_toml(overlay) else {
+        let Ok(overlay) = basepos_urdf::Overlay::from_toml(overlay) else {
             continue;
         };
         let options = basepos_urdf::ImportOptions {

@@ -14,10 +14,10 @@ fuzz_target!(|data: &[u8]| {
     let (Ok(urdf), Ok(overlay)) = (std::str::from_utf8(urdf), std::str::from_utf8(overlay)) else {
         return;
     };
-    let Ok(overlay) = basepos_urdf::overlay::Overlay::from_toml(overlay) else {
+    let Ok(overlay) = basepos_urdf::Overlay::from_toml(overlay) else {
         return;
     };
-    let meshes = basepos_urdf::link_solids::MeshSearch {
+    let meshes = basepos_urdf::MeshSearch {
         urdf_dir: "/nonexistent-basepos-fuzz".into(),
         ..Default::default()
     };

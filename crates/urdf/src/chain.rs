@@ -58,7 +58,7 @@ fn leaves(tree: &Tree) -> Vec<usize> {
 /// For each link, (moving joints, joints) on its path from the root: one pass down the tree.
 fn depths(tree: &Tree) -> Vec<(usize, usize)> {
     let mut depth = vec![(0, 0); tree.links.len()];
-    for l in tree.from_root() {
+    for l in tree.links_from_root() {
         if let Some(j) = tree.parent_joint[l] {
             let joint = &tree.joints[j];
             let (moving, all) = depth[joint.parent];

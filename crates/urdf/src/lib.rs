@@ -1,20 +1,23 @@
-//! URDF robots for the planner (docs/urdf.md): a URDF's XML ([`xml`]), its tree ([`tree`]), the arm's chain in
-//! it ([`chain`]), that chain as the coupled-wrist kernel's modified-DH rows (method section
-//! 3, [`dh`]) and a robot file written from them ([`robot_toml`]). An [`overlay`] supplies
-//! what the URDF lacks (limits of continuous joints, a geared joint declared as a plain one).
+//! URDF robots for the planner (docs/urdf.md): a URDF's XML, its tree, the arm's chain in it,
+//! that chain as the coupled-wrist kernel's modified-DH rows (method section 3) and a robot file
+//! written from them ([`import`]). An [`Overlay`] supplies what the URDF lacks (limits of
+//! continuous joints, a geared joint declared as a plain one).
 //!
 //! Every import checks itself: the robot file's model and the URDF's own joint origins must
 //! give the same flange at 1,000 random configurations.
 
-pub mod chain;
-pub mod dh;
-pub mod link_solids;
-pub mod overlay;
-pub mod robot_toml;
-pub mod side_branch;
-pub mod tree;
+mod chain;
+mod dh;
+mod link_solids;
+mod overlay;
+mod robot_toml;
+mod side_branch;
+mod tree;
 mod wrist;
-pub mod xml;
+mod xml;
+
+pub use link_solids::{MeshSearch, SolidShape};
+pub use overlay::Overlay;
 
 use basepos_kinematics::pose::{Pose, pose_distance, pose_from_xyz_ypr};
 use basepos_kinematics::sample::SplitMix64;
@@ -22,7 +25,6 @@ use basepos_kinematics::{Joints, Model};
 
 use crate::chain::ArmChain;
 use crate::dh::DhArm;
-use crate::overlay::Overlay;
 use crate::tree::{JointKind, Mimic, Tree};
 
 /// Why a URDF cannot be imported.
@@ -71,6 +73,44 @@ pub struct Imported {
     pub robot: basepos_kinematics::Robot,
     /// Largest flange differences found against the URDF's own FK: mm and radians.
     pub fk_check: (f64, f64),
+}
+
+/// Two consecutive joint axes of a URDF's chain and the modified-DH lengths between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisPair {
+    /// The first joint's name.
+    pub from: String,
+    /// The second joint's name.
+    pub to: String,
+    /// The angle between the axes, radians (unsigned).
+    pub twist_rad: f64,
+    /// The length of their common normal, mm.
+    pub normal_mm: f64,
+    /// The distance along the second axis from that normal's foot to the next normal's, mm
+    /// (0 for the last pair).
+    pub offset_mm: f64,
+}
+
+/// The lengths between consecutive joint axes of the chain from link `base` to link `tip` at
+/// zero: what the DH rows of an import are made of, for a user comparing a URDF with a data
+/// sheet.
+pub fn axis_pairs(text: &str, base: &str, tip: &str) -> Result<Vec<AxisPair>, ImportError> {
+    let robot = xml::parse(text)?;
+    let tree = Tree::new(&robot, &Default::default())?;
+    let chain = ArmChain::new(&tree, Some(base), Some(tip))?;
+    let (joints, lines): (Vec<usize>, Vec<_>) =
+        chain.axis_lines(&tree, &[0.0; 6]).into_iter().unzip();
+    let name = |k: usize| tree.joints[joints[k]].name.clone();
+    let pairs = dh::line_lengths(&lines).into_iter().enumerate();
+    Ok(pairs
+        .map(|(i, (twist_rad, normal_mm, offset_mm))| AxisPair {
+            from: name(i),
+            to: name(i + 1),
+            twist_rad,
+            normal_mm,
+            offset_mm,
+        })
+        .collect())
 }
 
 /// Configurations the import's FK check compares.

@@ -282,7 +282,7 @@ impl Tree {
             parent_joint,
         };
         // One root and one parent each: a loop would leave its links unreachable from the root.
-        let order = tree.from_root();
+        let order = tree.links_from_root();
         if order.len() < tree.links.len() {
             let mut reached = vec![false; tree.links.len()];
             order.iter().for_each(|&l| reached[l] = true);
@@ -297,7 +297,7 @@ impl Tree {
 
     /// The links reachable from the root, each after its parent (breadth first), in time
     /// linear in the tree's size.
-    pub fn from_root(&self) -> Vec<usize> {
+    pub fn links_from_root(&self) -> Vec<usize> {
         let mut children = vec![Vec::new(); self.links.len()];
         for j in &self.joints {
             children[j.parent].push(j.child);

@@ -62,26 +62,18 @@ fn print_rows(name: &str, m: &Robot) {
 
 /// `--urdf-lengths`: twist, normal and offset of each pair of consecutive axes.
 fn urdf_lengths(path: &str, base: &str, tip: &str) {
-    use basepos_urdf::{chain::ArmChain, dh::line_lengths, tree::Tree};
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let robot = basepos_urdf::xml::parse(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let tree = Tree::new(&robot, &Default::default()).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let chain = ArmChain::new(&tree, Some(base), Some(tip)).unwrap_or_else(|e| panic!("{e}"));
-    let lines = chain.axis_lines(&tree, &[0.0; 6]);
-    let names: Vec<&str> = lines
-        .iter()
-        .map(|(j, _)| tree.joints[*j].name.as_str())
-        .collect();
-    let lines: Vec<_> = lines.into_iter().map(|(_, l)| l).collect();
-    for (i, (twist, a, d)) in line_lengths(&lines).into_iter().enumerate() {
+    let pairs =
+        basepos_urdf::axis_pairs(&text, base, tip).unwrap_or_else(|e| panic!("{path}: {e}"));
+    for p in pairs {
         println!(
             "{:>8} -> {:<8} twist {:8.4} deg  normal {:9.3} mm  then along {:<8} {:9.3} mm",
-            names[i],
-            names[i + 1],
-            twist.to_degrees(),
-            a,
-            names[i + 1],
-            d
+            p.from,
+            p.to,
+            p.twist_rad.to_degrees(),
+            p.normal_mm,
+            p.to,
+            p.offset_mm
         );
     }
 }
