@@ -17,6 +17,7 @@ macro_rules! note {
 }
 
 mod batch;
+mod booth_cmd;
 mod check_cmd;
 #[cfg(test)]
 mod cli_docs;
@@ -60,6 +61,9 @@ enum Command {
     /// The fewest base stations for a surface too large for one base, with a path for each
     /// (exit 0 one station, 1 more).
     Cover(cover_cmd::CoverArgs),
+    /// Several robots on one part: who paints what from where, in what order, with
+    /// interlocks, for the shortest cycle (exit 0 all painted, 1 not).
+    Booth(booth_cmd::BoothArgs),
     /// The reachability map: build, info, validate, query.
     Map {
         #[command(subcommand)]
@@ -87,6 +91,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Plan(a) => a.segment.quiet,
         Command::Check(a) => a.quiet,
         Command::Cover(a) => a.segment.quiet,
+        Command::Booth(a) => a.quiet,
         _ => false,
     };
     QUIET.store(quiet, std::sync::atomic::Ordering::Relaxed);
@@ -95,6 +100,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Plan(args) => plan_cmd::run(args),
         Command::Check(args) => check_cmd::run(args),
         Command::Cover(args) => cover_cmd::run(args),
+        Command::Booth(args) => booth_cmd::run(args),
         Command::Map { command } => map_cmd::run(command),
     }
 }

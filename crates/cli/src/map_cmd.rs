@@ -132,6 +132,15 @@ pub fn prefilter_for(
     found
 }
 
+/// Runs `f` with a map build's progress shown (a bar on a terminal, else a line every 10 %).
+pub fn with_map_progress<T>(f: impl FnOnce(basepos_commands::map::BuildProgress) -> T) -> T {
+    let bar = map_bar();
+    let shown = shown_on(&bar);
+    let out = f(&shown);
+    bar.finish_and_clear();
+    out
+}
+
 /// Runs a map subcommand.
 pub fn run(cmd: MapCommand) -> Result<Outcome> {
     match cmd {

@@ -14,6 +14,7 @@ macro_rules! put {
 }
 
 pub mod answer;
+pub mod booth;
 pub mod candidates_arg;
 pub mod fit;
 pub mod map;

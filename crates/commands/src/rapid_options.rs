@@ -75,6 +75,7 @@ pub fn plan_module(
         base_in: options.rapid_base.into(),
         track_axes: options.track_axes,
         tool_load: options.load_for(&seg.model)?,
+        leg: "",
     }
     .module();
     Ok(Some(module))

@@ -7,9 +7,9 @@ use anyhow::{Context, Result, bail};
 pub use basepos_kinematics::{Model, Robot};
 use basepos_outfile::input::read_text_bounded;
 pub use basepos_urdf::FK_CHECKS;
-use basepos_urdf::{MeshSearch, SolidShape};
 use basepos_urdf::Overlay;
 use basepos_urdf::{ImportOptions, Imported};
+use basepos_urdf::{MeshSearch, SolidShape};
 use clap::Args;
 
 /// `--robot FILE` with the options of a URDF robot.

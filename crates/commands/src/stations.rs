@@ -252,6 +252,7 @@ fn station_files(
                 base_in: a.rapid.rapid_base.into(),
                 track_axes: a.rapid.track_axes,
                 tool_load,
+                leg: "",
             }
             .module();
             out.push((name("mod"), module));

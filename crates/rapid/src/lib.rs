@@ -12,9 +12,11 @@ use basepos_outfile::escape::one_line;
 
 mod names;
 mod program;
+mod task;
 
 pub use names::identifier;
 pub use program::{Program, confdata};
+pub use task::{Step, Task};
 
 /// What is wrong with a value for a robot program; the front end names the option.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

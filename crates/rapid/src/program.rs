@@ -35,6 +35,9 @@ pub struct Program<'a> {
     pub track_axes: TrackAxes,
     /// The tool's load, and where it comes from (named in the header).
     pub tool_load: (ToolLoad, &'a str),
+    /// What its target names start with after their kind (`p`, `pRunIn`, `j`): empty for a
+    /// module of one station, a leg's own prefix in a task of several ([`crate::Task`]).
+    pub leg: &'a str,
 }
 
 /// A RAPID number: fixed decimals without a negative zero.
@@ -144,8 +147,16 @@ impl Program<'_> {
             return Vec::new();
         }
         vec![
-            (format!("pRunIn{k:02}"), stroke.start, stroke.start + 1),
-            (format!("pRunOut{k:02}"), stroke.end - 1, stroke.end - 2),
+            (
+                format!("pRunIn{}{k:02}", self.leg),
+                stroke.start,
+                stroke.start + 1,
+            ),
+            (
+                format!("pRunOut{}{k:02}", self.leg),
+                stroke.end - 1,
+                stroke.end - 2,
+            ),
         ]
     }
 
@@ -167,31 +178,38 @@ impl Program<'_> {
         let last_trigg = |w: &mut String| {
             let _ = writeln!(
                 w,
-                "    TriggL p{last:04}, vPaint, gunOff, {out_zone}, {tool};"
+                "    TriggL p{}{last:04}, vPaint, gunOff, {out_zone}, {tool};",
+                self.leg
             );
         };
         match run_ups.first() {
             // The run-in with the gun off, then on as the gun reaches the first pose.
             Some((name, ..)) => {
                 let _ = writeln!(w, "    MoveJ {name}, v1000, z10, {tool};");
-                let _ = writeln!(w, "    TriggL p{start:04}, vPaint, gunOn, z1, {tool};");
+                let _ = writeln!(
+                    w,
+                    "    TriggL p{}{start:04}, vPaint, gunOn, z1, {tool};",
+                    self.leg
+                );
             }
             // The arm stands at the first pose (jStart, or a joint move there): the gun goes
             // on as the first painting move starts.
             None => {
                 if k > 0 {
-                    let _ = writeln!(w, "    MoveJ p{start:04}, v1000, fine, {tool};");
+                    let _ = writeln!(w, "    MoveJ p{}{start:04}, v1000, fine, {tool};", self.leg);
                 }
                 if start + 1 == last {
                     let _ = writeln!(
                         w,
-                        "    TriggL p{last:04}, vPaint, gunOnStart\\T2:=gunOff, {out_zone}, {tool};"
+                        "    TriggL p{}{last:04}, vPaint, gunOnStart\\T2:=gunOff, {out_zone}, {tool};",
+                        self.leg
                     );
                     return w;
                 }
                 let _ = writeln!(
                     w,
-                    "    TriggL p{:04}, vPaint, gunOnStart, z1, {tool};",
+                    "    TriggL p{}{:04}, vPaint, gunOnStart, z1, {tool};",
+                    self.leg,
                     start + 1
                 );
             }
@@ -202,7 +220,7 @@ impl Program<'_> {
             start + 1
         };
         for i in from..last {
-            let _ = writeln!(w, "    MoveL p{i:04}, vPaint, z1, {tool};");
+            let _ = writeln!(w, "    MoveL p{}{i:04}, vPaint, z1, {tool};", self.leg);
         }
         last_trigg(&mut w);
         if let Some((name, ..)) = run_ups.get(1) {
@@ -213,7 +231,7 @@ impl Program<'_> {
 
     /// The header comments after the command: the base position, the joint convention, the
     /// axis limits.
-    fn header(&self, w: &mut String) {
+    pub(crate) fn header(&self, w: &mut String) {
         let b = self.base_mm;
         let x = self.model.mount() * Vector3::x();
         let heading = num(x.y.atan2(x.x).to_degrees(), 3);
@@ -260,16 +278,12 @@ impl Program<'_> {
         }
     }
 
-    /// The module's text.
-    pub fn module(&self) -> String {
+    /// The module's data shared by its legs: the tool, the cell's work object, the painting
+    /// speed and the spray's triggers.
+    pub(crate) fn declarations(&self, w: &mut String) {
         let m = self.model;
         let base = Pose::from_parts(Translation3::from(self.base_mm), *m.mount());
         let tool = m.tool();
-        let mut out = String::new();
-        let w = &mut out;
-        let _ = writeln!(w, "MODULE {}", self.name);
-        let _ = writeln!(w, "  ! Written by: {}", one_line(self.origin));
-        self.header(w);
         let (load, load_from) = self.tool_load;
         let [cx, cy, cz] = load.cog_mm.map(|v| num(v, 1));
         let _ = writeln!(
@@ -298,10 +312,16 @@ impl Program<'_> {
         let _ = writeln!(w, "  VAR triggdata gunOnStart;");
         let _ = writeln!(w, "  VAR triggdata gunOn;");
         let _ = writeln!(w, "  VAR triggdata gunOff;");
+    }
+
+    /// This leg's targets: its start joints, each pose's robtarget and the run-ups.
+    pub(crate) fn targets(&self, w: &mut String) {
+        let base = Pose::from_parts(Translation3::from(self.base_mm), *self.model.mount());
         let q0 = &self.joints[0];
         let _ = writeln!(
             w,
-            "  CONST jointtarget jStart := [[{}],{}];",
+            "  CONST jointtarget j{}Start := [[{}],{}];",
+            self.leg,
             (0..6)
                 .map(|j| num(q0[j].to_degrees(), 4))
                 .collect::<Vec<_>>()
@@ -309,11 +329,8 @@ impl Program<'_> {
             self.eax()
         );
         for (i, q) in self.joints.iter().enumerate() {
-            let _ = writeln!(
-                w,
-                "{}",
-                self.robtarget(&format!("p{i:04}"), &base, q, 0.0, 0)
-            );
+            let name = format!("p{}{i:04}", self.leg);
+            let _ = writeln!(w, "{}", self.robtarget(&name, &base, q, 0.0, 0));
         }
         for (k, stroke) in self.strokes.iter().enumerate() {
             for (name, pose, next) in self.run_ups(k, stroke) {
@@ -325,20 +342,47 @@ impl Program<'_> {
                 );
             }
         }
-        let _ = writeln!(w, "  PROC main()");
-        let _ = writeln!(
-            w,
-            "    MoveAbsJ jStart\\NoEOffs, v1000, fine, tGun\\WObj:=wCell;"
-        );
-        // The spray: on at the start of a move (gunOnStart) or at its end (gunOn, after a
-        // run-in), off at the end of a stroke's last move.
+    }
+
+    /// The spray's trigger events, set once at the start of `main`: on at the start of a move
+    /// (gunOnStart) or at its end (gunOn, after a run-in), off at the end of a stroke's last
+    /// move.
+    pub(crate) fn triggers(&self, w: &mut String) {
         let sig = self.gun_signal;
         let _ = writeln!(w, "    TriggIO gunOnStart, 0\\Start\\DOp:={sig}, 1;");
         let _ = writeln!(w, "    TriggIO gunOn, 0\\DOp:={sig}, 1;");
         let _ = writeln!(w, "    TriggIO gunOff, 0\\DOp:={sig}, 0;");
+    }
+
+    /// The move to this leg's start: the rail to its station, the arm to its first pose.
+    pub(crate) fn arrive(&self, w: &mut String) {
+        let _ = writeln!(
+            w,
+            "    MoveAbsJ j{}Start\\NoEOffs, v1000, fine, tGun\\WObj:=wCell;",
+            self.leg
+        );
+    }
+
+    /// This leg's strokes.
+    pub(crate) fn paint(&self, w: &mut String) {
         for (k, stroke) in self.strokes.iter().enumerate() {
             w.push_str(&self.stroke_moves(k, stroke));
         }
+    }
+
+    /// The module's text.
+    pub fn module(&self) -> String {
+        let mut out = String::new();
+        let w = &mut out;
+        let _ = writeln!(w, "MODULE {}", self.name);
+        let _ = writeln!(w, "  ! Written by: {}", one_line(self.origin));
+        self.header(w);
+        self.declarations(w);
+        self.targets(w);
+        let _ = writeln!(w, "  PROC main()");
+        self.arrive(w);
+        self.triggers(w);
+        self.paint(w);
         let _ = writeln!(w, "  ENDPROC");
         let _ = writeln!(w, "ENDMODULE");
         out
@@ -393,6 +437,7 @@ mod tests {
                 base_in,
                 track_axes: [Some(0), Some(1), Some(2)],
                 tool_load: (ToolLoad::new(7.5, [0.0, 0.0, 120.0]).unwrap(), "test"),
+                leg: "",
             }
             .module()
         };

@@ -15,12 +15,14 @@ use serde::Serialize;
 #[cfg(test)]
 use schemars::JsonSchema;
 
+mod booth;
 mod check;
 mod cover;
 mod map;
 mod plan;
 mod robot;
 
+pub use booth::*;
 pub use check::*;
 pub use cover::*;
 pub use map::*;
@@ -234,6 +236,7 @@ mod tests {
         document::<GivenBaseOut>("basepos plan --base", &mut text);
         document::<CheckOut>("basepos check", &mut text);
         document::<CoverOut>("basepos cover", &mut text);
+        document::<BoothOut>("basepos booth", &mut text);
         document::<FkOut>("basepos robot fk", &mut text);
         document::<IkOut>("basepos robot ik", &mut text);
         document::<MapInfoOut>("basepos map info", &mut text);

@@ -1,12 +1,14 @@
 //! What the commands print for people (`--format text`), a module per command's answer, as
 //! [`crate::output`] holds what they print for programs.
 
+mod booth;
 mod check;
 mod cover;
 mod map;
 mod plan;
 mod robot;
 
+pub use booth::booth_text;
 pub use check::check_text;
 pub use cover::cover_text;
 pub use map::info_text;
