@@ -1,8 +1,9 @@
-//! Who paints what (docs/booth.md, "Assignment"): each work's strokes are cut where the set of
-//! stations that can paint them changes, into units; each unit goes to one robot's station.
-//! A unit only one robot reaches goes to it; the rest are dealt longest first to the robot
-//! whose painting time is then the smallest (LPT), then moved one at a time while that shortens
-//! the cycle (the schedule's end, moves and transitions included).
+//! Who paints what (docs/booth.md, "Assignment"): each work's strokes are cut into units where
+//! the set of stations that can paint them changes, or the nearest of those stations; each unit
+//! goes to one robot's station. A unit only one robot reaches goes to it; the others first go
+//! to their nearest station (each robot paints what lies in front of it, so that robots
+//! sharing a track or a part work apart), then are moved one at a time to another station while
+//! that shortens the cycle (the schedule's end, moves and transitions included).
 
 use basepos_planner::plan::strokes_of;
 
@@ -34,13 +35,24 @@ pub struct Assignment {
     pub unassigned: Vec<Vec<usize>>,
 }
 
-/// The units of `works` by the stations of `reach`, and the poses nothing paints.
-fn units(reach: &Reach, works: &[BoothWork]) -> (Vec<Unit>, Vec<Vec<usize>>) {
+/// The station among `options` nearest to pose `p` of `work`.
+fn nearest(reach: &Reach, work: &BoothWork, p: usize, options: &[usize]) -> usize {
+    let at = work.points[p].frame.translation.vector;
+    let d = |s: usize| (reach.stations[s].base_mm - at).norm();
+    *options
+        .iter()
+        .min_by(|&&a, &&b| d(a).total_cmp(&d(b)).then(a.cmp(&b)))
+        .expect("a pose with options")
+}
+
+/// The units of `works` by the stations of `reach`, each with its nearest station, and the
+/// poses nothing paints.
+fn units(reach: &Reach, works: &[BoothWork]) -> (Vec<(Unit, usize)>, Vec<Vec<usize>>) {
     let mut out = Vec::new();
     let mut unassigned = vec![Vec::new(); works.len()];
     for (w, work) in works.iter().enumerate() {
         for (k, stroke) in strokes_of(&work.points).into_iter().enumerate() {
-            let mut open: Option<Unit> = None;
+            let mut open: Option<(Unit, usize)> = None;
             for p in stroke {
                 let options = &reach.options[w][p];
                 if options.is_empty() {
@@ -48,17 +60,21 @@ fn units(reach: &Reach, works: &[BoothWork]) -> (Vec<Unit>, Vec<Vec<usize>>) {
                     out.extend(open.take());
                     continue;
                 }
+                let near = nearest(reach, work, p, options);
                 match &mut open {
-                    Some(u) if u.options == *options && u.last + 1 == p => u.last = p,
+                    Some((u, n)) if u.options == *options && *n == near && u.last + 1 == p => {
+                        u.last = p
+                    }
                     _ => {
                         out.extend(open.take());
-                        open = Some(Unit {
+                        let unit = Unit {
                             work: w,
                             stroke: k,
                             first: p,
                             last: p,
                             options: options.clone(),
-                        });
+                        };
+                        open = Some((unit, near));
                     }
                 }
             }
@@ -77,50 +93,12 @@ pub(crate) fn unit_time_s(reach: &Reach, u: &Unit, s: usize) -> f64 {
     }
 }
 
-/// The first assignment: single-option units fixed, the rest dealt longest first.
-pub(crate) fn initial(reach: &Reach, works: &[BoothWork], robots: usize) -> Assignment {
+/// The first assignment: each unit to its nearest station.
+pub(crate) fn initial(reach: &Reach, works: &[BoothWork]) -> Assignment {
     let (units, unassigned) = units(reach, works);
-    let mut chosen = vec![usize::MAX; units.len()];
-    let mut load = vec![0.0; robots];
-    let robot_of = |s: usize| reach.stations[s].robot;
-    for (k, u) in units.iter().enumerate() {
-        if let [only] = u.options[..] {
-            chosen[k] = only;
-            load[robot_of(only)] += unit_time_s(reach, u, only);
-        }
-    }
-    let longest = |u: &Unit| {
-        u.options
-            .iter()
-            .map(|&s| unit_time_s(reach, u, s))
-            .fold(0.0, f64::max)
-    };
-    let mut open: Vec<usize> = (0..units.len())
-        .filter(|&k| chosen[k] == usize::MAX)
-        .collect();
-    open.sort_by(|&a, &b| {
-        longest(&units[b])
-            .total_cmp(&longest(&units[a]))
-            .then(a.cmp(&b))
-    });
-    for k in open {
-        let u = &units[k];
-        let end = |s: usize| load[robot_of(s)] + unit_time_s(reach, u, s);
-        let best = u
-            .options
-            .iter()
-            .copied()
-            .min_by(|&a, &b| {
-                end(a)
-                    .total_cmp(&end(b))
-                    .then(robot_of(a).cmp(&robot_of(b)))
-            })
-            .expect("a unit has an option");
-        load[robot_of(best)] += unit_time_s(reach, u, best);
-        chosen[k] = best;
-    }
+    let chosen = units.iter().map(|(_, near)| *near).collect();
     Assignment {
-        units,
+        units: units.into_iter().map(|(u, _)| u).collect(),
         chosen,
         unassigned,
     }

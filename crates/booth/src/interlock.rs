@@ -4,8 +4,7 @@
 //! does). A robot that stands in the way while it waits waits one activity earlier. The
 //! schedule is timed again and checked from the start, until no two robots meet.
 
-use crate::BoothError;
-use crate::meet::{Body, Closest, Conflict, first_conflict};
+use crate::meet::{Body, Closest, Conflict, closest_sampled, first_conflict};
 use crate::schedule::{Activity, Schedule, Sync, timed};
 
 /// Most interlocks one booth may need.
@@ -15,24 +14,24 @@ const MAX_INTERLOCKS: usize = 200;
 fn interlock_for(s: &Schedule, c: &Conflict) -> Result<Sync, &'static str> {
     let [a, b] = c.robots;
     let (ia, ib) = (s.activity_at(a, c.t_s), s.activity_at(b, c.t_s));
-    let (na, nb) = (s.robots[a].len(), s.robots[b].len());
-    if ia == na || ib == nb {
-        return Err("one robot has finished where the other must work");
-    }
-    let started = |r: usize, i: usize| s.robots[r][i].start_s;
-    let (x, ix, y, iy) =
-        match started(a, ia) > started(b, ib) || (started(a, ia) == started(b, ib) && a > b) {
-            true => (a, ia, b, ib),
-            false => (b, ib, a, ia),
-        };
-    // A robot waiting where the other must pass has to wait before it came there.
-    let waiting = |r: usize, i: usize| c.t_s < s.robots[r][i].start_s;
-    let (x, ix, y, iy) = match (waiting(x, ix), ix) {
+    // A robot waiting, or done, stands where it is before its next activity (its count of
+    // activities once done); it must have waited before it came there.
+    let standing = |r: usize, i: usize| s.robots[r].get(i).is_none_or(|x| c.t_s < x.start_s);
+    let started = |r: usize, i: usize| s.robots[r].get(i).map_or(f64::INFINITY, |x| x.start_s);
+    let later_a = started(a, ia) > started(b, ib) || (started(a, ia) == started(b, ib) && a > b);
+    let (x, ix, y, iy) = match later_a {
+        true => (a, ia, b, ib),
+        false => (b, ib, a, ia),
+    };
+    let (x, ix, y, iy) = match (standing(x, ix), ix) {
         (false, _) => (x, ix, y, iy),
         (true, i) if i > 0 => (x, i - 1, y, iy),
-        (true, _) if !waiting(y, iy) => (y, iy, x, ix),
+        (true, _) if !standing(y, iy) => (y, iy, x, ix),
         _ => return Err("both robots stand in each other's way before their first runs"),
     };
+    if iy >= s.robots[y].len() {
+        return Err("one robot has finished where the other must work");
+    }
     Ok(Sync {
         a: x,
         before_a: ix,
@@ -41,30 +40,38 @@ fn interlock_for(s: &Schedule, c: &Conflict) -> Result<Sync, &'static str> {
     })
 }
 
-/// Adds `new` to `syncs` so that the robots' interlocks stay in one order (none waits for an
-/// interlock the other passes only after a later one): an older interlock the new one implies
-/// is dropped, one it would cross raises the new one's signal. `false` when it adds nothing.
-fn add(syncs: &mut Vec<Sync>, mut new: Sync) -> bool {
-    let seen_as = |s: &Sync| match (s.a == new.a && s.b == new.b, s.a == new.b && s.b == new.a) {
-        (true, _) => Some((s.before_a, s.before_b)),
-        (_, true) => Some((s.before_b, s.before_a)),
-        _ => None,
-    };
-    for s in syncs.iter() {
-        if let Some((ex, ey)) = seen_as(s)
-            && ex <= new.before_a
-            && ey > new.before_b
-        {
-            new.before_b = ey;
-        }
-    }
+/// Adds `new` to `syncs` if it keeps the robots' interlocks in one order: two interlocks of
+/// the same robots hold them at points `(x1, y1)` and `(x2, y2)` of their activities, which
+/// both pass in order only when `x1 <= x2` and `y1 <= y2` or the other way round (else each
+/// would wait for the other). An interlock of the same waiter that the new one makes wait no
+/// later, for no less of the other's work, is dropped: the new one holds it. `false` when it
+/// adds nothing or would cross another.
+fn add(syncs: &mut Vec<Sync>, new: Sync) -> bool {
     if syncs.contains(&new) {
         return false;
     }
-    syncs.retain(|s| seen_as(s).is_none_or(|(ex, ey)| !(ex >= new.before_a && ey <= new.before_b)));
+    syncs.retain(|s| {
+        let same = s.a == new.a && s.b == new.b;
+        !(same && s.before_a >= new.before_a && s.before_b <= new.before_b)
+    });
+    let crosses = syncs.iter().any(|s| {
+        let (x, y) = match (s.a == new.a && s.b == new.b, s.a == new.b && s.b == new.a) {
+            (true, _) => (s.before_a, s.before_b),
+            (_, true) => (s.before_b, s.before_a),
+            _ => return false,
+        };
+        let (nx, ny) = (new.before_a, new.before_b);
+        !((x <= nx && y <= ny) || (x >= nx && y >= ny))
+    });
+    if crosses {
+        return false;
+    }
     syncs.push(new);
     true
 }
+
+/// Why interlocks could not keep two robots apart: the conflict that stayed, and why.
+pub(crate) type Unresolved = (Conflict, &'static str);
 
 /// The schedule of `activities` with the interlocks that keep every two robots
 /// `clearance_mm` apart, and where each pair comes closest.
@@ -72,42 +79,40 @@ pub(crate) fn resolve(
     activities: Vec<Vec<Activity>>,
     bodies: &[Body],
     clearance_mm: f64,
-    names: &[String],
-) -> Result<(Schedule, Vec<Closest>), BoothError> {
+) -> Result<(Schedule, Vec<Closest>), Unresolved> {
     let mut syncs = Vec::new();
-    let unresolved = |c: &Conflict, why| BoothError::Unresolved {
-        a: names[c.robots[0]].clone(),
-        b: names[c.robots[1]].clone(),
-        t_s: c.t_s,
-        distance_mm: c.distance_mm,
-        why,
-    };
     for _ in 0..=MAX_INTERLOCKS {
         let s = timed(activities.clone(), syncs.clone()).expect("interlocks kept in one order");
         let (conflict, closest) = first_conflict(&s, bodies, clearance_mm);
         let Some(c) = conflict else {
             return Ok((s, closest));
         };
-        let sync = interlock_for(&s, &c).map_err(|why| unresolved(&c, why))?;
+        let sync = interlock_for(&s, &c).map_err(|why| (c, why))?;
         if !add(&mut syncs, sync) {
-            return Err(unresolved(
-                &c,
-                "waiting for the other robot's activity does not keep them apart",
+            return Err((
+                c,
+                "waiting for the other robot's activity does not keep them apart, or would wait for an interlock the other passes later",
             ));
         }
     }
     let s = timed(activities, syncs).expect("interlocks kept in one order");
     let (c, _) = first_conflict(&s, bodies, clearance_mm);
-    let c = c.expect("the last check found a conflict");
-    Err(unresolved(&c, "more than 200 interlocks"))
+    Err((
+        c.expect("the last check found a conflict"),
+        "more than 200 interlocks",
+    ))
 }
 
-/// The first conflict of the schedule without any interlock (the naive one), if any.
-pub(crate) fn naive_conflict(
+/// The schedule without any interlock (the naive one): its first conflict, if any, and where
+/// its robots come closest.
+pub(crate) fn naive(
     activities: Vec<Vec<Activity>>,
     bodies: &[Body],
     clearance_mm: f64,
-) -> Option<Conflict> {
+) -> (Option<Conflict>, Option<Closest>) {
     let s = timed(activities, Vec::new()).expect("no interlock to order");
-    first_conflict(&s, bodies, clearance_mm).0
+    (
+        first_conflict(&s, bodies, clearance_mm).0,
+        closest_sampled(&s, bodies),
+    )
 }

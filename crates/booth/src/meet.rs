@@ -234,6 +234,30 @@ fn check_interval(
     )
 }
 
+/// Where two robots of `s` come closest at the instants checked (without the proof between
+/// them), over the whole schedule: what a schedule without interlocks would do.
+pub(crate) fn closest_sampled(s: &Schedule, bodies: &[Body]) -> Option<Closest> {
+    let n = bodies.len();
+    let pairs: Vec<(usize, usize)> = (0..n)
+        .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+        .collect();
+    pairs
+        .par_iter()
+        .map(|&(a, b)| {
+            let mut closest = Closest {
+                distance_mm: f64::INFINITY,
+                t_s: 0.0,
+                robots: [a, b],
+            };
+            for t in instants(s, a, b) {
+                let at = |r: usize| bodies[r].capsules(&s.state(r, t));
+                note(&mut closest, gap(&at(a), &at(b), None).0, t);
+            }
+            closest
+        })
+        .min_by(|x, y| x.distance_mm.total_cmp(&y.distance_mm))
+}
+
 /// The first conflict between any two robots of `s`, and where each pair comes closest.
 pub(crate) fn first_conflict(
     s: &Schedule,

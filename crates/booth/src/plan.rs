@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use crate::BoothError;
 use crate::assign::{Assignment, improve, initial};
 use crate::bound::{LowerBound, lower_bound};
-use crate::interlock::{naive_conflict, resolve};
+use crate::interlock::{naive, resolve};
 use crate::meet::{Body, Closest, Conflict};
 use crate::moves::MoveModel;
 use crate::reach::{BoothRobot, BoothWork, Reach, reach};
@@ -92,6 +92,8 @@ pub struct BoothPlan {
     pub interlocks: Vec<Interlock>,
     /// The first conflict of the same schedule without interlocks, if it has one.
     pub naive_conflict: Option<Conflict>,
+    /// Where the robots of that schedule come closest (negative: their solids overlap).
+    pub naive_closest: Option<Closest>,
     /// Poses no robot paints, per work.
     pub unassigned: Vec<Vec<usize>>,
     /// The candidate bases each robot's stations were searched among.
@@ -112,16 +114,62 @@ fn along(robot: &BoothRobot) -> Vector3<f64> {
     }
 }
 
-/// Every robot's activities for assignment `a`.
+/// Every robot's activities for assignment `a`, robot `r` visiting its stations backwards
+/// along its rail when `reversed[r]`.
 fn all_activities(
     reach: &Reach,
     a: &Assignment,
     robots: &[BoothRobot],
     moves: &[MoveModel],
+    reversed: &[bool],
 ) -> Vec<Vec<Activity>> {
     (0..robots.len())
-        .map(|r| activities(reach, &runs_of(reach, a, r, &along(&robots[r])), &moves[r]))
+        .map(|r| {
+            let runs = runs_of(reach, a, r, &along(&robots[r]), reversed[r]);
+            activities(reach, &runs, &moves[r])
+        })
         .collect()
+}
+
+/// The schedule with interlocks: the robots visit their stations along their rails; where
+/// interlocks cannot keep two apart (both start in each other's way), one of them, then the
+/// other, visits its stations the other way round.
+fn interlocked(
+    reach: &Reach,
+    a: &Assignment,
+    robots: &[BoothRobot],
+    moves: &[MoveModel],
+    bodies: &[Body],
+    clearance_mm: f64,
+) -> Result<(Schedule, Vec<Closest>, Vec<bool>), BoothError> {
+    let mut reversed = vec![false; robots.len()];
+    let mut tried = Vec::new();
+    loop {
+        let acts = all_activities(reach, a, robots, moves, &reversed);
+        let (c, why) = match resolve(acts, bodies, clearance_mm) {
+            Ok((s, closest)) => return Ok((s, closest, reversed)),
+            Err(e) => e,
+        };
+        tried.push(reversed.clone());
+        let [x, y] = c.robots;
+        let flip = |r: usize| {
+            let mut next = reversed.clone();
+            next[r] = !next[r];
+            next
+        };
+        match [flip(y), flip(x)].into_iter().find(|n| !tried.contains(n)) {
+            Some(next) => reversed = next,
+            None => {
+                return Err(BoothError::Unresolved {
+                    a: robots[x].name.clone(),
+                    b: robots[y].name.clone(),
+                    t_s: c.t_s,
+                    distance_mm: c.distance_mm,
+                    why,
+                });
+            }
+        }
+    }
 }
 
 /// The limits of each robot's moves, checked.
@@ -183,18 +231,23 @@ pub fn plan_booth(
     let moves = move_models(robots)?;
     let reach = reach(robots, works)?;
     let turned = turned_robots(&reach, robots)?;
-    let first = initial(&reach, works, robots.len());
+    let first = initial(&reach, works);
+    let forward = vec![false; robots.len()];
     let cycle = |a: &Assignment| {
-        crate::schedule::timed(all_activities(&reach, a, robots, &moves), Vec::new())
-            .map_or(f64::INFINITY, |s| s.cycle_s())
+        crate::schedule::timed(
+            all_activities(&reach, a, robots, &moves, &forward),
+            Vec::new(),
+        )
+        .map_or(f64::INFINITY, |s| s.cycle_s())
     };
     let assignment = improve(first, 4, cycle);
     let bound = lower_bound(&reach, &assignment, robots.len());
-    let acts = all_activities(&reach, &assignment, robots, &moves);
     let bodies: Vec<Body> = turned.iter().map(Body::new).collect();
-    let naive = naive_conflict(acts.clone(), &bodies, clearance_mm);
+    let (schedule, closest, reversed) =
+        interlocked(&reach, &assignment, robots, &moves, &bodies, clearance_mm)?;
+    let acts = all_activities(&reach, &assignment, robots, &moves, &reversed);
+    let (naive_conflict, naive_closest) = naive(acts, &bodies, clearance_mm);
     let names: Vec<String> = robots.iter().map(|r| r.name.clone()).collect();
-    let (schedule, closest) = resolve(acts, &bodies, clearance_mm, &names)?;
     let closest = closest
         .into_iter()
         .min_by(|a, b| a.distance_mm.total_cmp(&b.distance_mm));
@@ -204,7 +257,8 @@ pub fn plan_booth(
         bound,
         closest,
         interlocks: interlocks(&schedule),
-        naive_conflict: naive,
+        naive_conflict,
+        naive_closest,
         unassigned: assignment.unassigned.clone(),
         searched: reach.searched.clone(),
         schedule,

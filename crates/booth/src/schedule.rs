@@ -87,12 +87,14 @@ pub struct Schedule {
 }
 
 /// The runs of robot `r` in `a`, in the order it paints them: stations by their position along
-/// `along` (the robot's rail direction), a station's runs in the files' order.
+/// `along` (the robot's rail direction), a station's runs in the files' order; all of it the
+/// other way round when `reversed`.
 pub(crate) fn runs_of(
     reach: &Reach,
     a: &Assignment,
     r: usize,
     along: &Vector3<f64>,
+    reversed: bool,
 ) -> Vec<RunRef> {
     let mut runs: Vec<(RunRef, usize)> = Vec::new();
     for (u, &s) in a.units.iter().zip(&a.chosen) {
@@ -125,6 +127,9 @@ pub(crate) fn runs_of(
         let (a, b) = (key(&x.0), key(&y.0));
         a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2))
     });
+    if reversed {
+        runs.reverse();
+    }
     runs.into_iter().map(|(run, _)| run).collect()
 }
 

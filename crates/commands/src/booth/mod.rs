@@ -13,6 +13,9 @@ use std::path::Path;
 use anyhow::{Result, bail};
 pub use basepos_booth::BoothPlan;
 use basepos_booth::{BoothRobot, BoothWork, plan_booth};
+use basepos_planner::SurfacePoint;
+use basepos_planner::candidates::{CandidateSet, YawRule};
+use basepos_planner::plan::SearchSpace;
 use basepos_planner::progress::ProgressHook;
 use clap::Parser;
 
@@ -106,6 +109,7 @@ pub fn load_booth(
             map_args.get_or_insert(a.map.clone());
             row.push(seg);
         }
+        one_facing_yaw(&mut row);
         let explicit = map_args.expect("a booth has a work");
         maps.push(prefilter_for(
             &row[0].model,
@@ -121,6 +125,24 @@ pub fn load_booth(
         segments,
         maps,
     })
+}
+
+/// `yaw = "face"` on a rail: the one yaw that faces all the robot's works together (a carriage
+/// does not turn its robot between works), given to every segment of the robot.
+fn one_facing_yaw(row: &mut [Segment]) {
+    let first = &row[0].settings;
+    if !matches!(
+        (&first.yaw, &first.candidates),
+        (YawRule::Face, CandidateSet::Rail { .. })
+    ) {
+        return;
+    }
+    let all: Vec<SurfacePoint> = row.iter().flat_map(|s| s.points.iter().cloned()).collect();
+    if let Some(yaw) = SearchSpace::rail_facing_yaw(&row[0].model, &all, &row[0].settings) {
+        for s in row {
+            s.settings.yaw = YawRule::Each(vec![yaw]);
+        }
+    }
 }
 
 /// Clap's error without its usage lines.

@@ -41,8 +41,12 @@ pub struct BoothOut {
     pub timeline: Vec<TimelineOut>,
     /// The interlocks.
     pub interlocks: Vec<InterlockOut>,
-    /// The first instant at which two robots would come too close without interlocks.
+    /// The first instant at which two robots would come too close without interlocks (or could
+    /// not be proven not to).
     pub naive_conflict: Option<ConflictOut>,
+    /// Where two robots come closest in the schedule without interlocks, mm (negative: their
+    /// solids would overlap), at the instants checked.
+    pub naive_closest: Option<ConflictOut>,
     /// Poses no robot can paint, per work (empty when all is painted).
     pub unassigned: Vec<UnassignedOut>,
     /// Wall time of the plan, ms.
@@ -236,6 +240,11 @@ impl BoothOut {
                 })
                 .collect(),
             naive_conflict: plan.naive_conflict.as_ref().map(conflict),
+            naive_closest: plan.naive_closest.map(|c| ConflictOut {
+                t_s: c.t_s,
+                robots: pair(c.robots),
+                distance_mm: c.distance_mm,
+            }),
             unassigned: plan
                 .unassigned
                 .iter()

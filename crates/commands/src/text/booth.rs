@@ -76,14 +76,17 @@ pub fn booth_text(b: &BoothOut, works: &[String]) -> String {
             run(&l.zone[1])
         );
     }
-    if let Some(c) = &b.naive_conflict {
+    if let (Some(c), Some(n)) = (&b.naive_conflict, &b.naive_closest) {
         put!(
             t,
-            "  without interlocks {} and {} would come within {:.0} mm at {:.2} s",
+            "  without interlocks {} and {} come within the clearance at {:.2} s; the closest two robots come is {:.0} mm ({} and {} at {:.2} s)",
             c.robots[0],
             c.robots[1],
-            c.distance_mm,
-            c.t_s
+            c.t_s,
+            n.distance_mm,
+            n.robots[0],
+            n.robots[1],
+            n.t_s
         );
     }
     for u in &b.unassigned {
