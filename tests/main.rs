@@ -6,6 +6,7 @@ mod util;
 
 mod bad_input;
 mod batch;
+mod booth;
 mod candidates;
 mod check;
 mod cover;
