@@ -1,17 +1,20 @@
 //! Interlocks (docs/booth.md, "Interlocks"): where two robots would come closer than the
 //! clearance, the one whose current activity started later waits before it until the other
 //! has finished its own (both hold at the interlock until both are there, as `WaitSyncTask`
-//! does). A robot that stands in the way while it waits waits one activity earlier. The
-//! schedule is timed again and checked from the start, until no two robots meet.
+//! does); where that would wait for an interlock the other passes later, the other one waits.
+//! A robot that stands in the way while it waits waits one activity earlier. The schedule is
+//! timed again and checked from the start, until no two robots meet.
 
 use crate::meet::{Body, Closest, Conflict, closest_sampled, first_conflict};
-use crate::schedule::{Activity, Schedule, Sync, timed};
+use crate::schedule::{Activity, ActivityKind, Schedule, Sync, timed};
 
 /// Most interlocks one booth may need.
 const MAX_INTERLOCKS: usize = 200;
 
-/// The interlock that separates the robots of conflict `c` in `s`, or why none does.
-fn interlock_for(s: &Schedule, c: &Conflict) -> Result<Sync, &'static str> {
+/// The interlocks that could separate the robots of conflict `c` in `s`, best first: the robot
+/// whose current activity started later waits before it until the other has finished its own,
+/// else the other way round; or why none can.
+fn interlocks_for(s: &Schedule, c: &Conflict) -> Result<Vec<Sync>, &'static str> {
     let [a, b] = c.robots;
     let (ia, ib) = (s.activity_at(a, c.t_s), s.activity_at(b, c.t_s));
     // A robot waiting, or done, stands where it is before its next activity (its count of
@@ -19,25 +22,48 @@ fn interlock_for(s: &Schedule, c: &Conflict) -> Result<Sync, &'static str> {
     let standing = |r: usize, i: usize| s.robots[r].get(i).is_none_or(|x| c.t_s < x.start_s);
     let started = |r: usize, i: usize| s.robots[r].get(i).map_or(f64::INFINITY, |x| x.start_s);
     let later_a = started(a, ia) > started(b, ib) || (started(a, ia) == started(b, ib) && a > b);
-    let (x, ix, y, iy) = match later_a {
-        true => (a, ia, b, ib),
-        false => (b, ib, a, ia),
+    let orders = match later_a {
+        true => [(a, ia, b, ib), (b, ib, a, ia)],
+        false => [(b, ib, a, ia), (a, ia, b, ib)],
     };
-    let (x, ix, y, iy) = match (standing(x, ix), ix) {
-        (false, _) => (x, ix, y, iy),
-        (true, i) if i > 0 => (x, i - 1, y, iy),
-        (true, _) if !standing(y, iy) => (y, iy, x, ix),
-        _ => return Err("both robots stand in each other's way before their first runs"),
+    let waits = |(x, ix, y, iy): (usize, usize, usize, usize)| -> Option<Sync> {
+        let ix = match (standing(x, ix), ix) {
+            (false, _) => ix,
+            (true, i) if i > 0 => i - 1,
+            _ => return None,
+        };
+        (iy < s.robots[y].len()).then_some(Sync {
+            a: x,
+            before_a: ix,
+            b: y,
+            before_b: iy + 1,
+        })
     };
-    if iy >= s.robots[y].len() {
-        return Err("one robot has finished where the other must work");
+    // Coarser: the waiter holds before it came to its station until the other has left its own.
+    let moves = |r: usize| {
+        let acts = &s.robots[r];
+        move |k: usize| acts.get(k).is_some_and(|a| a.kind == ActivityKind::Move)
+    };
+    let station = |(x, ix, y, iy): (usize, usize, usize, usize)| -> Option<Sync> {
+        let (mx, my) = (moves(x), moves(y));
+        let came = (0..=ix.min(s.robots[x].len()))
+            .rev()
+            .find(|&k| mx(k))
+            .unwrap_or(0);
+        let leaves = (iy + 1..s.robots[y].len()).find(|&k| my(k))?;
+        Some(Sync {
+            a: x,
+            before_a: came,
+            b: y,
+            before_b: leaves,
+        })
+    };
+    let mut found: Vec<Sync> = orders.into_iter().filter_map(waits).collect();
+    found.extend(orders.into_iter().filter_map(station));
+    match found.is_empty() {
+        true => Err("each robot stands in the other's way before its first run or after its last"),
+        false => Ok(found),
     }
-    Ok(Sync {
-        a: x,
-        before_a: ix,
-        b: y,
-        before_b: iy + 1,
-    })
 }
 
 /// Adds `new` to `syncs` if it keeps the robots' interlocks in one order: two interlocks of
@@ -50,11 +76,11 @@ fn add(syncs: &mut Vec<Sync>, new: Sync) -> bool {
     if syncs.contains(&new) {
         return false;
     }
-    syncs.retain(|s| {
+    let held = |s: &Sync| {
         let same = s.a == new.a && s.b == new.b;
-        !(same && s.before_a >= new.before_a && s.before_b <= new.before_b)
-    });
-    let crosses = syncs.iter().any(|s| {
+        same && s.before_a >= new.before_a && s.before_b <= new.before_b
+    };
+    let crosses = |s: &Sync| {
         let (x, y) = match (s.a == new.a && s.b == new.b, s.a == new.b && s.b == new.a) {
             (true, _) => (s.before_a, s.before_b),
             (_, true) => (s.before_b, s.before_a),
@@ -62,10 +88,11 @@ fn add(syncs: &mut Vec<Sync>, new: Sync) -> bool {
         };
         let (nx, ny) = (new.before_a, new.before_b);
         !((x <= nx && y <= ny) || (x >= nx && y >= ny))
-    });
-    if crosses {
+    };
+    if syncs.iter().filter(|s| !held(s)).any(crosses) {
         return false;
     }
+    syncs.retain(|s| !held(s));
     syncs.push(new);
     true
 }
@@ -87,8 +114,8 @@ pub(crate) fn resolve(
         let Some(c) = conflict else {
             return Ok((s, closest));
         };
-        let sync = interlock_for(&s, &c).map_err(|why| (c, why))?;
-        if !add(&mut syncs, sync) {
+        let options = interlocks_for(&s, &c).map_err(|why| (c, why))?;
+        if !options.into_iter().any(|sync| add(&mut syncs, sync)) {
             return Err((
                 c,
                 "waiting for the other robot's activity does not keep them apart, or would wait for an interlock the other passes later",

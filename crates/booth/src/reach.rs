@@ -22,6 +22,8 @@ pub struct BoothRobot<'a> {
     /// The plan's settings for each work, in `[[work]]` order (candidates, yaw rule, cell,
     /// spray ... as `plan` takes them).
     pub settings: Vec<PlanSettings>,
+    /// Whether it may paint each work (`[[robot]] works`; all by default).
+    pub paints: Vec<bool>,
     /// The map that prunes its candidates, if any.
     pub prefilter: Option<&'a dyn Prefilter>,
     /// How fast its rail (or vehicle) moves between stations, mm/s.
@@ -136,6 +138,7 @@ pub fn reach(robots: &[BoothRobot], works: &[BoothWork]) -> Result<Reach, BoothE
     }
     let pairs: Vec<(usize, usize)> = (0..robots.len())
         .flat_map(|r| (0..works.len()).map(move |w| (r, w)))
+        .filter(|&(r, w)| robots[r].paints[w])
         .collect();
     let found: Vec<(Vec<RobotStation>, SearchedBases)> = pairs
         .par_iter()

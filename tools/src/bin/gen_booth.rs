@@ -2,7 +2,8 @@
 //! a path generator writes them (both sides, the hood and the roof, rasters of strokes with
 //! their normals and the spray ellipse's axis), and the body's envelope as two closed boxes.
 //! The shapes are flat stand-ins of a 4.5 m x 1.8 m saloon, made here (no mesh from
-//! elsewhere). Usage: `cargo run --release -p basepos-tools --bin gen-booth [OUT_DIR]`.
+//! elsewhere). Usage: `cargo run --release -p basepos-tools --bin gen-booth [OUT_DIR] [--fine]`;
+//! `--fine` halves the steps and the strokes' pitch (about 2,500 poses: the benchmark booth).
 
 use std::path::{Path, PathBuf};
 
@@ -114,13 +115,28 @@ fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
+/// `p` with half its step and pitch: twice the points and strokes over the same panel.
+fn finer(p: Panel) -> Panel {
+    Panel {
+        step: p.step / 2.0,
+        points: 2 * p.points - 1,
+        pitch: p.pitch / 2.0,
+        strokes: 2 * p.strokes,
+        ..p
+    }
+}
+
 fn main() -> std::io::Result<()> {
-    let out = std::env::args()
-        .nth(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let fine = args.iter().any(|a| a == "--fine");
+    let out = args
+        .iter()
+        .find(|a| !a.starts_with("--"))
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("data/booths/car"));
     std::fs::create_dir_all(&out)?;
     for (name, p) in panels() {
+        let p = if fine { finer(p) } else { p };
         write(&out.join(name), panel_csv(&p).as_bytes())?;
     }
     // The body under its panels: the lower body 20 mm inside the sides and 50 mm under the

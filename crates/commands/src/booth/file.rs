@@ -38,6 +38,8 @@ pub struct RobotEntry {
     pub rail_speed_mm_s: f64,
     /// `rail_accel_mm_s2` (default 1000).
     pub rail_accel_mm_s2: f64,
+    /// `works`: the works it may paint, 0-based indices into `[[work]]` (default: all).
+    pub works: Option<Vec<usize>>,
     /// Its `plan` keys as words (`--candidates=...`).
     pub words: Vec<String>,
 }
@@ -160,6 +162,32 @@ fn number(table: &toml::Table, key: &str, default: f64, at: &str) -> Result<f64>
     }
 }
 
+/// `works` of a `[[robot]]`: indices into the `works` works, each once.
+fn work_list(table: &toml::Table, works: usize, at: &str) -> Result<Option<Vec<usize>>> {
+    let Some(v) = table.get("works") else {
+        return Ok(None);
+    };
+    let wrong = || {
+        anyhow::anyhow!(
+            "{at}: `works` must list 0-based indices into [[work]] (0 to {}), each once",
+            works.saturating_sub(1)
+        )
+    };
+    let items = v.as_array().ok_or_else(wrong)?;
+    let mut out = Vec::with_capacity(items.len());
+    for i in items {
+        let k = i
+            .as_integer()
+            .filter(|k| (0..works as i64).contains(k))
+            .ok_or_else(wrong)? as usize;
+        if out.contains(&k) {
+            return Err(wrong());
+        }
+        out.push(k);
+    }
+    Ok(Some(out))
+}
+
 /// Reads the booth file at `path`.
 pub fn read_booth_file(path: &Path) -> Result<BoothFile> {
     let text = basepos_outfile::input::read_text_bounded(path, MAX_BOOTH_FILE_BYTES, "booth file")?;
@@ -174,16 +202,13 @@ pub fn read_booth_file(path: &Path) -> Result<BoothFile> {
             Some(_) => bail!("{here}: `name` must be a string"),
             None => format!("robot{}", k + 1),
         };
+        let own = ["name", "rail_speed_mm_s", "rail_accel_mm_s2", "works"];
         robots.push(RobotEntry {
             name,
             rail_speed_mm_s: number(t, "rail_speed_mm_s", 1000.0, &here)?,
             rail_accel_mm_s2: number(t, "rail_accel_mm_s2", 1000.0, &here)?,
-            words: table_words(
-                t,
-                &["name", "rail_speed_mm_s", "rail_accel_mm_s2"],
-                dir,
-                &here,
-            )?,
+            works: work_list(t, raw.work.len(), &here)?,
+            words: table_words(t, &own, dir, &here)?,
         });
     }
     let mut works = Vec::new();

@@ -166,6 +166,9 @@ pub fn booth_answer(b: &LoadedBooth) -> Result<BoothPlan> {
             name: entry.name.clone(),
             robot: segs[0].model.clone(),
             settings: segs.iter().map(|s| s.settings.clone()).collect(),
+            paints: (0..b.file.works.len())
+                .map(|w| entry.works.as_ref().is_none_or(|l| l.contains(&w)))
+                .collect(),
             prefilter: map.as_ref().map(MapPrefilter::as_prefilter),
             rail_speed_mm_s: entry.rail_speed_mm_s,
             rail_accel_mm_s2: entry.rail_accel_mm_s2,
