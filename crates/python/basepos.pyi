@@ -90,6 +90,10 @@ def cover(path: Union[Path, _PathLike], **options: Any) -> dict[str, Any]:
     """The fewest stations, as ``basepos cover --format json``; ``out_dir="DIR"`` writes each
     station's files there, as ``cover --out-dir`` does."""
 
+def booth(file: _PathLike, **options: Any) -> dict[str, Any]:
+    """Several robots on one part, as ``basepos booth FILE --format json``; ``out_dir="DIR"``
+    (with the ``rapid_*`` options) writes each robot's RAPID module there."""
+
 def score_bases(
     path: Union[Path, _PathLike], bases: _ArrayLike, **options: Any
 ) -> dict[str, Any]:

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Result;
-use basepos_commands::booth::{booth_answer, booth_modules, load_booth};
+use basepos_commands::booth::{booth_answer, load_booth, write_booth_modules};
 use basepos_commands::output::{BoothOut, to_json};
 use basepos_commands::rapid_options::RapidArg;
 use basepos_commands::text::booth_text;
@@ -70,18 +70,11 @@ fn write_modules(
     booth: &basepos_commands::booth::LoadedBooth,
     plan: &basepos_commands::booth::BoothPlan,
 ) -> Result<()> {
-    let speeds: Vec<_> = booth.segments.iter().map(|s| s[0].settings.speed).collect();
-    let mut files = Vec::new();
-    for (name, module) in booth_modules(plan, &speeds, &a.rapid_options, &crate::command_line()) {
-        match module {
-            Ok(text) => files.push((dir.join(&name), text.into_bytes())),
-            Err(e) => note!("note: no {name}: {e}"),
-        }
-    }
-    basepos_outfile::write_set(&files).map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
+    let origin = crate::command_line();
+    let n = write_booth_modules(dir, booth, plan, &a.rapid_options, &origin, &crate::notes)
+        .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
     crate::wrote(&format!(
-        "{} robot programs in {} (--out-dir)",
-        files.len(),
+        "{n} robot programs in {} (--out-dir)",
         dir.display()
     ));
     Ok(())

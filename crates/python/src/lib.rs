@@ -265,6 +265,55 @@ fn cover<'py>(
     from_json(py, &json)
 }
 
+/// `booth`'s options beyond the file: where the robot programs go, and their options.
+#[derive(Parser)]
+#[command(name = "booth")]
+struct BoothCall {
+    #[command(flatten)]
+    rapid_options: basepos_commands::rapid_options::RapidArg,
+    /// Each robot's RAPID module, written here (as `booth --out-dir`).
+    #[arg(long)]
+    out_dir: Option<PathBuf>,
+}
+
+/// Several robots on one part, as `basepos booth FILE --format json` answers it; with
+/// `out_dir=` (and the `rapid_*` options) each robot's RAPID module is written there.
+#[pyfunction]
+#[pyo3(signature = (file, **options))]
+fn booth<'py>(
+    py: Python<'py>,
+    file: PathBuf,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let call: BoothCall = options::parse(&options::words(&["booth".into()], options)?)?;
+    let json = detached(py, |notes| {
+        let note = |t: &str| notes.say(t);
+        if let Some(dir) = &call.out_dir {
+            basepos_commands::stations::prepare_out_dir(dir).context("out_dir")?;
+        }
+        let loaded =
+            basepos_commands::booth::load_booth(&file, &note, Default::default(), &|_, _| {})?;
+        let started = std::time::Instant::now();
+        let plan = basepos_commands::booth::booth_answer(&loaded)?;
+        let ms = started.elapsed().as_secs_f64() * 1e3;
+        if let Some(dir) = &call.out_dir {
+            let origin = "basepos.booth (Python)";
+            basepos_commands::booth::write_booth_modules(
+                dir,
+                &loaded,
+                &plan,
+                &call.rapid_options,
+                origin,
+                &note,
+            )
+            .context("out_dir")?;
+        }
+        let out = basepos_commands::output::BoothOut::new(&plan, loaded.file.clearance_mm, ms);
+        Ok(to_json(&out))
+    })?;
+    from_json(py, &json)
+}
+
 /// The module `basepos`.
 #[pymodule]
 fn basepos(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -275,6 +324,7 @@ fn basepos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(cover, m)?)?;
+    m.add_function(wrap_pyfunction!(booth, m)?)?;
     m.add_function(wrap_pyfunction!(score::score_bases, m)?)?;
     Ok(())
 }

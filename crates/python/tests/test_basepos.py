@@ -307,3 +307,37 @@ def test_the_gil_is_released_while_rust_computes():
         spins += 1
     # Holding the GIL for the whole call would leave this loop a handful of turns.
     assert spins > 10_000
+
+
+def booth_file(tmp_path, small_map, name="hood_roof_overhead_pair.toml"):
+    """An example booth with absolute paths and the small map for each robot."""
+    text = (REPO / "data/booths" / name).read_text()
+    text = text.replace('"car/', f'"{REPO / "data/booths/car"}/')
+    text = text.replace("[[robot]]", f'[[robot]]\nmap = "{small_map}"')
+    out = tmp_path / name
+    out.write_text(text)
+    return out
+
+
+def test_booth_equals_the_cli_and_writes_its_programs(tmp_path, small_map):
+    file = booth_file(tmp_path, small_map)
+    ours, theirs = tmp_path / "py", tmp_path / "cli"
+    answer = basepos.booth(file, out_dir=ours, rapid_tool_load="7.5")
+    assert untimed(answer) == untimed(cli("booth", file, "--quiet"))
+    assert answer["interlocks"] and answer["min_robot_distance_mm"] >= answer["clearance_mm"]
+    done = subprocess.run([binary(), "booth", file, "--out-dir", str(theirs), "--rapid-tool-load",
+                           "7.5", "--quiet"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    names = sorted(p.name for p in ours.iterdir())
+    assert names == sorted(p.name for p in theirs.iterdir()) == [
+        "overhead_left.mod", "overhead_right.mod"]
+    strip = lambda t: [l for l in t.splitlines() if "Written by" not in l]
+    for name in names:
+        assert strip((ours / name).read_text()) == strip((theirs / name).read_text()), name
+
+
+def test_a_bad_booth_file_raises_with_the_cli_message(tmp_path, small_map):
+    file = booth_file(tmp_path, small_map)
+    file.write_text(file.read_text().replace('yaw = "face"', 'yaw = "face"\ncolour = "red"', 1))
+    with pytest.raises(ValueError, match=r"\[\[robot\]\] 1: unknown key `colour`"):
+        basepos.booth(file)

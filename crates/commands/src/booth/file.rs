@@ -191,7 +191,13 @@ fn work_list(table: &toml::Table, works: usize, at: &str) -> Result<Option<Vec<u
 /// Reads the booth file at `path`.
 pub fn read_booth_file(path: &Path) -> Result<BoothFile> {
     let text = basepos_outfile::input::read_text_bounded(path, MAX_BOOTH_FILE_BYTES, "booth file")?;
-    let raw: Raw = toml::from_str(&text).with_context(|| path.display().to_string())?;
+    parse_booth_file(&text, path)
+}
+
+/// A booth file's `text`, read as the file at `path` (its folder resolves the paths in it; the
+/// messages name it).
+pub fn parse_booth_file(text: &str, path: &Path) -> Result<BoothFile> {
+    let raw: Raw = toml::from_str(text).with_context(|| path.display().to_string())?;
     let dir = path.parent().unwrap_or(Path::new(""));
     let at = |what: &str| format!("{}: {what}", path.display());
     let mut robots = Vec::new();

@@ -5,8 +5,10 @@
 mod file;
 mod programs;
 
-pub use file::{BoothFile, MAX_BOOTH_FILE_BYTES, RobotEntry, WorkEntry, read_booth_file};
-pub use programs::{booth_modules, task_name};
+pub use file::{
+    BoothFile, MAX_BOOTH_FILE_BYTES, RobotEntry, WorkEntry, parse_booth_file, read_booth_file,
+};
+pub use programs::{booth_modules, task_name, write_booth_modules};
 
 use std::path::Path;
 

@@ -66,6 +66,28 @@ pub fn booth_modules(
         .collect()
 }
 
+/// Writes each robot's module into `dir`, all or nothing; a robot whose module cannot be made
+/// (no tool load known) is said in `notes`. Returns how many were written.
+pub fn write_booth_modules(
+    dir: &std::path::Path,
+    booth: &super::LoadedBooth,
+    plan: &BoothPlan,
+    options: &RapidArg,
+    origin: &str,
+    notes: crate::Notes,
+) -> Result<usize> {
+    let speeds: Vec<SpeedSettings> = booth.segments.iter().map(|s| s[0].settings.speed).collect();
+    let mut files = Vec::new();
+    for (name, module) in booth_modules(plan, &speeds, options, origin) {
+        match module {
+            Ok(text) => files.push((dir.join(&name), text.into_bytes())),
+            Err(e) => notes(&format!("note: no {name}: {e}")),
+        }
+    }
+    basepos_outfile::write_set(&files)?;
+    Ok(files.len())
+}
+
 /// A file name from a robot's name: its own when it is letters, digits, `-` and `_`.
 fn file_stem(name: &str, r: usize) -> String {
     let plain = !name.is_empty()
