@@ -169,9 +169,18 @@ fn interlocks_keep_apart_two_robots_that_would_meet_without_them() {
     let dir = test_dir().join("booth_pair");
     let _ = std::fs::remove_dir_all(&dir);
     let dir_text = dir.to_str().unwrap();
+    let report = dir.with_extension("html");
+    let report_text = report.to_str().unwrap();
     let v = planned(
         &booth("hood_roof_overhead_pair.toml"),
-        &["--out-dir", dir_text, "--rapid-tool-load", "7.5"],
+        &[
+            "--out-dir",
+            dir_text,
+            "--rapid-tool-load",
+            "7.5",
+            "--report",
+            report_text,
+        ],
     );
     let clearance = f(&v["clearance_mm"]);
     assert!(
@@ -204,6 +213,32 @@ fn interlocks_keep_apart_two_robots_that_would_meet_without_them() {
     let (left, right) = (syncs("overhead_left.mod"), syncs("overhead_right.mod"));
     assert_eq!(left.len(), v["interlocks"].as_array().unwrap().len());
     assert_eq!(left, right);
+    // The report: XML, a line per run in the top view, a red line per interlock in the chart.
+    let page = std::fs::read_to_string(&report).unwrap();
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(&page, options).unwrap();
+    let count = |tag: &str, class: &str| {
+        doc.descendants()
+            .filter(|n| {
+                n.has_tag_name(tag) && n.ancestors().any(|a| a.attribute("class") == Some(class))
+            })
+            .count()
+    };
+    let runs: usize = v["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r["stations"].as_array().unwrap())
+        .map(|s| s["runs"].as_array().unwrap().len())
+        .sum();
+    assert_eq!(count("polyline", "booth-top"), runs);
+    assert_eq!(
+        count("line", "booth-gantt"),
+        v["interlocks"].as_array().unwrap().len()
+    );
 }
 
 /// Where one robot alone reaches everything (the hood and the roof from overhead), two take at

@@ -8,6 +8,7 @@ use anyhow::Result;
 use basepos_commands::booth::{booth_answer, load_booth, write_booth_modules};
 use basepos_commands::output::{BoothOut, to_json};
 use basepos_commands::rapid_options::RapidArg;
+use basepos_commands::report_file::booth_report;
 use basepos_commands::text::booth_text;
 use clap::Args;
 
@@ -21,6 +22,9 @@ pub struct BoothArgs {
     /// Write each robot's RAPID module here (`NAME.mod`, one task each).
     #[arg(long, value_name = "DIR")]
     pub out_dir: Option<PathBuf>,
+    /// Write an HTML report: the robots at their stations and the cycle's Gantt chart.
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
@@ -33,6 +37,7 @@ pub struct BoothArgs {
 
 /// Runs `basepos booth`.
 pub fn run(a: BoothArgs) -> Result<Outcome> {
+    crate::check_outputs(&[("--report", a.report.as_deref())])?;
     if let Some(dir) = &a.out_dir {
         basepos_commands::stations::prepare_out_dir(dir)
             .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
@@ -53,9 +58,14 @@ pub fn run(a: BoothArgs) -> Result<Outcome> {
         .iter()
         .map(|w| w.path.display().to_string())
         .collect();
+    let text = booth_text(&out, &works);
+    if let Some(path) = &a.report {
+        let page = booth_report(&booth, &plan, text.clone(), crate::command_line());
+        crate::write_output(path, "--report", &page)?;
+    }
     match a.format {
         Format::Json | Format::Jsonl => say!("{}", to_json(&out)),
-        Format::Text => crate::emit(&booth_text(&out, &works)),
+        Format::Text => crate::emit(&text),
     }
     Ok(match out.unassigned.is_empty() {
         true => Outcome::Done,

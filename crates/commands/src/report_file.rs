@@ -52,3 +52,19 @@ pub fn check_report(seg: &Segment, c: &SegmentCheck, summary: String, command: S
 pub fn cover_report(seg: &Segment, found: &Cover, summary: String, command: String) -> String {
     page(seg, summary, Answer::Cover(found), command)
 }
+
+/// The report of a booth: its robots at their stations over the works' points, and the cycle's
+/// Gantt chart.
+pub fn booth_report(
+    booth: &crate::booth::LoadedBooth,
+    plan: &basepos_booth::BoothPlan,
+    summary: String,
+    command: String,
+) -> String {
+    basepos_report::render_booth(&basepos_report::BoothReport {
+        command,
+        summary,
+        plan,
+        works: booth.segments[0].iter().map(|s| &s.points[..]).collect(),
+    })
+}

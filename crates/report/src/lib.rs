@@ -8,11 +8,13 @@
 
 #![forbid(unsafe_code)]
 
+mod booth;
 pub mod names;
 mod palette;
 mod plot;
 mod view;
 
+pub use booth::{BoothReport, render_booth};
 pub use palette::{PALETTE, Palette};
 use view::{DefaultView, view_section};
 
