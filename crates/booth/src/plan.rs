@@ -240,7 +240,7 @@ pub fn plan_booth(
         )
         .map_or(f64::INFINITY, |s| s.cycle_s())
     };
-    let assignment = improve(first, 4, cycle);
+    let assignment = improve(first, 12, cycle);
     let bound = lower_bound(&reach, &assignment, robots.len());
     let bodies: Vec<Body> = turned.iter().map(Body::new).collect();
     let (schedule, closest, reversed) =

@@ -31,33 +31,7 @@ pub fn booth_text(b: &BoothOut, works: &[String]) -> String {
         _ => put!(t, "one robot: no other to keep apart from"),
     }
     for r in &b.robots {
-        put!(
-            t,
-            "  {}: {} station(s), busy {:.2} s, waiting {:.2} s, done at {:.2} s",
-            r.name,
-            r.stations.len(),
-            r.busy_s,
-            r.wait_s,
-            r.end_s
-        );
-        for (k, s) in r.stations.iter().enumerate() {
-            let p = s.position_mm;
-            let runs: Vec<String> = s
-                .runs
-                .iter()
-                .map(|run| format!("{} {}-{}", work_name(works, run.work), run.first, run.last))
-                .collect();
-            put!(
-                t,
-                "    station {}: base {:.0} {:.0} {:.0} mm yaw {:.0} deg: {}",
-                k + 1,
-                p[0],
-                p[1],
-                p[2],
-                s.yaw_deg,
-                runs.join(", ")
-            );
-        }
+        t.push_str(&robot_lines(r, works));
     }
     for l in &b.interlocks {
         let run = |z: &Option<crate::output::ZoneRunOut>| {
@@ -97,6 +71,39 @@ pub fn booth_text(b: &BoothOut, works: &[String]) -> String {
             u.poses.len(),
             index_ranges(&u.poses),
             u.searched.join("; ")
+        );
+    }
+    t
+}
+
+/// A robot's line, then a line per station with its runs.
+fn robot_lines(r: &crate::output::BoothRobotOut, works: &[String]) -> String {
+    let mut t = String::new();
+    put!(
+        t,
+        "  {}: {} station(s), busy {:.2} s, waiting {:.2} s, done at {:.2} s",
+        r.name,
+        r.stations.len(),
+        r.busy_s,
+        r.wait_s,
+        r.end_s
+    );
+    for (k, s) in r.stations.iter().enumerate() {
+        let p = s.position_mm;
+        let runs: Vec<String> = s
+            .runs
+            .iter()
+            .map(|run| format!("{} {}-{}", work_name(works, run.work), run.first, run.last))
+            .collect();
+        put!(
+            t,
+            "    station {}: base {:.0} {:.0} {:.0} mm yaw {:.0} deg: {}",
+            k + 1,
+            p[0],
+            p[1],
+            p[2],
+            s.yaw_deg,
+            runs.join(", ")
         );
     }
     t
