@@ -143,3 +143,31 @@ pub(crate) fn naive(
         closest_sampled(&s, bodies),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sync(a: usize, before_a: usize, b: usize, before_b: usize) -> Sync {
+        Sync {
+            a,
+            before_a,
+            b,
+            before_b,
+        }
+    }
+
+    #[test]
+    fn interlocks_of_two_robots_keep_one_order() {
+        let mut syncs = vec![sync(0, 3, 1, 2)];
+        // Later for both robots: in order.
+        assert!(add(&mut syncs, sync(0, 5, 1, 4)));
+        // Earlier for one and later for the other: each would wait for the other.
+        assert!(!add(&mut syncs, sync(1, 5, 0, 1)));
+        // The same again adds nothing.
+        assert!(!add(&mut syncs, sync(0, 5, 1, 4)));
+        // The same waiter, waiting no later for more of the other's work: it replaces the old.
+        assert!(add(&mut syncs, sync(0, 3, 1, 3)));
+        assert_eq!(syncs, vec![sync(0, 5, 1, 4), sync(0, 3, 1, 3)]);
+    }
+}

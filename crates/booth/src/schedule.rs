@@ -299,3 +299,89 @@ impl Schedule {
         self.robots[r].iter().map(|a| a.start_s - a.arrival_s).sum()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn still(at: f64, seconds: f64) -> Activity {
+        let s = State {
+            base_mm: Vector3::new(at, 0.0, 0.0),
+            joints: Joints::zeros(),
+        };
+        untimed(ActivityKind::Transition, vec![(0.0, s), (seconds, s)])
+    }
+
+    fn moving(from: f64, to: f64, seconds: f64) -> Activity {
+        let at = |x: f64| State {
+            base_mm: Vector3::new(x, 0.0, 0.0),
+            joints: Joints::from_element(x / 1000.0),
+        };
+        untimed(ActivityKind::Move, vec![(0.0, at(from)), (seconds, at(to))])
+    }
+
+    #[test]
+    fn an_interlock_holds_both_robots_until_both_are_there() {
+        // Robot 0 is ready for its second activity at 2 s, robot 1 for its second at 5 s.
+        let robots = vec![
+            vec![still(0.0, 2.0), still(0.0, 1.0)],
+            vec![still(9.0, 5.0), still(9.0, 1.0)],
+        ];
+        let sync = Sync {
+            a: 0,
+            before_a: 1,
+            b: 1,
+            before_b: 1,
+        };
+        let s = timed(robots, vec![sync]).unwrap();
+        assert_eq!(s.robots[0][1].arrival_s, 2.0);
+        assert_eq!(s.robots[0][1].start_s, 5.0);
+        assert_eq!(s.robots[1][1].start_s, 5.0);
+        assert_eq!((s.wait_s(0), s.wait_s(1)), (3.0, 0.0));
+        assert_eq!(s.cycle_s(), 6.0);
+    }
+
+    #[test]
+    fn interlocks_that_wait_for_each_other_have_no_schedule() {
+        let robots = vec![
+            vec![still(0.0, 1.0), still(0.0, 1.0)],
+            vec![still(9.0, 1.0), still(9.0, 1.0)],
+        ];
+        // 0 waits before its 2nd until 1 is past its 2nd, and 1 before its 2nd until 0 is.
+        let a = Sync {
+            a: 0,
+            before_a: 1,
+            b: 1,
+            before_b: 2,
+        };
+        let b = Sync {
+            a: 1,
+            before_a: 1,
+            b: 0,
+            before_b: 2,
+        };
+        assert!(timed(robots, vec![a, b]).is_none());
+    }
+
+    #[test]
+    fn a_robot_moves_continuously_through_its_activities_and_waits() {
+        let robots = vec![
+            vec![moving(0.0, 1000.0, 2.0), moving(1000.0, 3000.0, 1.0)],
+            vec![still(9.0, 4.0), still(9.0, 1.0)],
+        ];
+        let sync = Sync {
+            a: 0,
+            before_a: 1,
+            b: 1,
+            before_b: 1,
+        };
+        let s = timed(robots, vec![sync]).unwrap();
+        let x = |t: f64| s.state(0, t).base_mm.x;
+        assert_eq!(x(1.0), 500.0);
+        // Waiting from 2 s to 4 s at the end of its first move, then on.
+        assert_eq!((x(2.0), x(3.0), x(4.0)), (1000.0, 1000.0, 1000.0));
+        assert_eq!(x(4.5), 2000.0);
+        assert_eq!(x(10.0), 3000.0);
+        assert!(s.breakpoints(0).contains(&4.0));
+    }
+}
