@@ -1,9 +1,9 @@
 //! A paint booth: several robots on one part at once (docs/booth.md). The data flow reads like
-//! the method: each robot's stations and what it can paint from them ([`reach`]), the strokes
-//! split among the robots for the shortest cycle ([`assign`]), each robot's timed work
-//! ([`schedule`]), the check that no two robots come closer than the clearance at any instant
-//! ([`meet`]), and the interlocks that make one robot wait where they would ([`interlock`]).
-//! The cycle time is the time at which the last robot finishes; a lower bound ([`bound`]) says
+//! the method: each robot's stations and what it can paint from them (`reach`), the strokes
+//! split among the robots for the shortest cycle (`assign`), each robot's timed work
+//! (`schedule`), the check that no two robots come closer than the clearance at any instant
+//! (`meet`), and the interlocks that make one robot wait where they would (`interlock`).
+//! The cycle time is the time at which the last robot finishes; a lower bound (`bound`) says
 //! how far from the best it can be.
 #![forbid(unsafe_code)]
 
