@@ -13,7 +13,7 @@ from typing import Any, Optional, Tuple, Union, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["__version__", "Path", "Robot", "check", "cover", "plan", "read_path", "score_bases"]
+__all__ = ["__version__", "Path", "Robot", "booth", "check", "cover", "plan", "read_path", "score_bases"]
 __version__: str
 
 _ArrayLike = npt.ArrayLike

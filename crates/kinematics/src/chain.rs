@@ -131,6 +131,7 @@ mod tests {
         assert!(
             Topology::of(&dh, SixthRow::CoupledRow5b)
                 .unwrap_err()
+                .0
                 .contains("row 2 alpha_deg")
         );
     }

@@ -43,5 +43,5 @@ pub use robot::{AxisLimits, Robot, ToolLoad, ToolLoadError};
 pub use robot_file::{IRB5500_TOML, MAX_HULL_POINTS, RobotFileError};
 pub use side::{MAX_SIDE_JOINTS, MAX_SIDE_MULTIPLIER, MOTION_ROWS, SideJoint, after_side};
 pub use solids::{ArmFrames, FRAME_NAMES, Solid, Solids, segment_distance, segment_in};
-pub use topology::{SixthRow, Topology};
+pub use topology::{NoKernel, SixthRow, Topology};
 pub use trig::{sin_cos, sin_cos6};

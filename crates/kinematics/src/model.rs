@@ -66,7 +66,7 @@ impl Model {
             if numeric {
                 return Err("the robot file asks for numerical IK (ik = \"numeric\")".into());
             }
-            let topology = Topology::of(&dh, sixth)?;
+            let topology = Topology::of(&dh, sixth).map_err(|e| e.0)?;
             if topology == Topology::SphericalWrist {
                 check_wrist_centre(links)?;
             }

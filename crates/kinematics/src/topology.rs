@@ -6,6 +6,11 @@ use nalgebra::Vector3;
 
 use crate::links::{CHAIN_ROWS, DhRow, Link, Turn, product_at_angles};
 
+/// Why no closed-form IK kernel fits a chain (it gets the general, numerical one).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct NoKernel(pub String);
+
 /// The kinds of arm this crate has kernels for, found from the robot file's rows when a model
 /// is assembled. Both kernels share the arm (rows 1 to 4); their wrists differ in row 5b (the
 /// file's sixth row). Any other chain is [`Topology::General`].
@@ -68,7 +73,11 @@ impl Topology {
     }
 
     /// The topology of these DH rows, or why no kernel fits them.
-    pub fn of(dh: &[DhRow; 6], sixth: SixthRow) -> Result<Topology, String> {
+    pub fn of(dh: &[DhRow; 6], sixth: SixthRow) -> Result<Topology, NoKernel> {
+        Topology::kernel_of(dh, sixth).map_err(NoKernel)
+    }
+
+    fn kernel_of(dh: &[DhRow; 6], sixth: SixthRow) -> Result<Topology, String> {
         let twists = [(0, 0.0), (3, -90.0), (0, 0.0), (3, -90.0)];
         for (i, (quarters, degrees)) in twists.into_iter().enumerate() {
             if Turn::of(dh[i].alpha) != Turn::Quarters(quarters) {

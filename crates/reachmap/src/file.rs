@@ -151,10 +151,17 @@ impl Parts {
     }
 }
 
+/// What is wrong with a map file's bytes.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct BadMapBytes(pub String);
+
 /// Checks a whole map file's bytes: magic, version, header checksum, grid, sizes, payload
 /// checksum, block slots and, when given, the robot model. Returns the header and the grid.
-pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Grid), String> {
-    check(bytes, robot_hash).map(|(header, grid, _, _)| (header, grid))
+pub fn check_bytes(bytes: &[u8], robot_hash: Option<u64>) -> Result<(Header, Grid), BadMapBytes> {
+    check(bytes, robot_hash)
+        .map(|(header, grid, _, _)| (header, grid))
+        .map_err(BadMapBytes)
 }
 
 /// [`check_bytes`], also returning the direction layout and the payload's parts.
