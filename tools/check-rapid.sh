@@ -31,4 +31,4 @@ sed 's/ENDPROC/ENDPRC/' $out/scenario1_flat_1800.mod > $out/broken.txt
 if $env/bin/python -m rapidchecker $out/broken.txt >/dev/null; then
   echo "rapidchecker passed a broken module: the check means nothing" >&2; exit 1
 fi
-echo "rapidchecker: $(ls $out/*.mod $out/cover/*.mod $out/rail/*.mod tests/golden/*.mod | wc -l) modules, no error"
+echo "rapidchecker: $(ls $out/*.mod $out/cover/*.mod $out/rail/*.mod $out/booth/*.mod $out/booth4/*.mod tests/golden/*.mod | wc -l) modules, no error"
