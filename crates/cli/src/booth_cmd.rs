@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Result;
-use basepos_commands::booth::{booth_answer, load_booth, write_booth_modules};
+use basepos_commands::booth::{booth_answer, load_booth, open_map_with, write_booth_modules};
 use basepos_commands::output::{BoothOut, to_json};
 use basepos_commands::rapid_options::RapidArg;
 use basepos_commands::report_file::booth_report;
@@ -42,8 +42,9 @@ pub fn run(a: BoothArgs) -> Result<Outcome> {
         basepos_commands::stations::prepare_out_dir(dir)
             .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
     }
-    let booth = crate::map_cmd::with_map_progress(|maps| {
-        load_booth(&a.file, &crate::notes, crate::progress_hook(a.quiet), maps)
+    let booth = crate::map_cmd::with_map_progress(|progress| {
+        let open = open_map_with(&crate::notes, progress);
+        load_booth(&a.file, &crate::notes, crate::progress_hook(a.quiet), &open)
     })?;
     let started = Instant::now();
     let plan = booth_answer(&booth)?;

@@ -291,8 +291,11 @@ fn booth<'py>(
         if let Some(dir) = &call.out_dir {
             basepos_commands::stations::prepare_out_dir(dir).context("out_dir")?;
         }
-        let loaded =
-            basepos_commands::booth::load_booth(&file, &note, Default::default(), &|_, _| {})?;
+        // The maps of this process, opened once (a study's worker plans many variants).
+        let open = |model: &basepos_kinematics::Model, explicit: Option<&std::path::Path>| {
+            maps::prefilter(model, explicit, false, &note)
+        };
+        let loaded = basepos_commands::booth::load_booth(&file, &note, Default::default(), &open)?;
         let started = std::time::Instant::now();
         let plan = basepos_commands::booth::booth_answer(&loaded)?;
         let ms = started.elapsed().as_secs_f64() * 1e3;

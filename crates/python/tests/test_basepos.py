@@ -341,3 +341,65 @@ def test_a_bad_booth_file_raises_with_the_cli_message(tmp_path, small_map):
     file.write_text(file.read_text().replace('yaw = "face"', 'yaw = "face"\ncolour = "red"', 1))
     with pytest.raises(ValueError, match=r"\[\[robot\]\] 1: unknown key `colour`"):
         basepos.booth(file)
+
+
+def study_variants(tmp_path, small_map):
+    """12 variants of the overhead pair: 3 rail offsets x 2 heights x 1 or 2 robots."""
+    file = booth_file(tmp_path, small_map)
+    vary = {"rail_offset_mm": [700, 900, 1100], "rail_height_mm": [3300, 3450], "robots": [1, 2]}
+    return basepos.study.grid(file, vary=vary, out_dir=tmp_path / "variants")
+
+
+def without_times(rows):
+    return [{k: v for k, v in r.items() if k != "seconds"} for r in rows]
+
+
+def test_a_study_gives_the_same_rows_serially_in_processes_and_on_ray(tmp_path, small_map):
+    variants = study_variants(tmp_path, small_map)
+    assert len(variants) == 12
+    serial = basepos.study.run(variants)
+    assert [r["variant"] for r in serial] == [v["variant"] for v in variants]
+    assert all(r["robots"] in (1, 2) and (r["feasible"] or r["error"]) for r in serial)
+    # A one-robot row is the booth of that robot alone, as basepos.booth plans it.
+    one = next(r for r, v in zip(serial, variants) if v["params"]["robots"] == 1 and r["feasible"])
+    again = basepos.booth(next(v["file"] for v in variants if v["variant"] == one["variant"]))
+    assert again["cycle_s"] == one["cycle_s"] and one["min_robot_distance_mm"] is None
+    # Spawned, not forked: a forked child of a process whose Rust thread pool runs has no
+    # threads behind that pool.
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        assert without_times(basepos.study.run(variants, executor=pool)) == without_times(serial)
+    if os.environ.get("BASEPOS_STUDY_RAY") != "required":
+        pytest.importorskip("ray")
+    import ray
+    from ray.util.multiprocessing import Pool
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        with Pool(processes=2) as pool:
+            on_ray = basepos.study.run(variants, executor=pool)
+    finally:
+        ray.shutdown()
+    assert without_times(on_ray) == without_times(serial)
+
+
+def test_a_variant_that_fails_has_its_error_in_its_row_and_the_study_goes_on(tmp_path, small_map):
+    variants = study_variants(tmp_path, small_map)[:3]
+    pathlib.Path(variants[1]["file"]).write_text("[[robot]]\ncolour = 1\n")
+    rows = basepos.study.run(variants)
+    assert "unknown key `colour`" in rows[1]["error"] and rows[1]["feasible"] is False
+    assert rows[1]["cycle_s"] is None
+    assert rows[0]["error"] == "" or "interlock" in rows[0]["error"]
+    assert rows[2]["variant"] == variants[2]["variant"]
+    out = tmp_path / "rows.csv"
+    basepos.study.write(rows, out)
+    lines = out.read_text().splitlines()
+    assert lines[0].startswith("rail_offset_mm,rail_height_mm,robots,variant,feasible") and len(lines) == 4
+
+
+def test_grid_refuses_what_it_cannot_vary(tmp_path, small_map):
+    file = booth_file(tmp_path, small_map)
+    with pytest.raises(ValueError, match="unknown parameter 'colour'"):
+        basepos.study.grid(file, vary={"colour": [1]})
+    with pytest.raises(ValueError, match="robots=3: the booth file has 2 robots"):
+        basepos.study.grid(file, vary={"robots": [3]})

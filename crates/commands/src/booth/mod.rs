@@ -11,6 +11,7 @@ pub use file::{
 pub use programs::{booth_modules, task_name, write_booth_modules};
 
 use std::path::Path;
+use std::sync::Arc;
 
 use anyhow::{Result, bail};
 pub use basepos_booth::BoothPlan;
@@ -23,6 +24,7 @@ use clap::Parser;
 
 use crate::Notes;
 use crate::map::{BuildProgress, MapPrefilter, prefilter_for};
+use crate::robot::Model;
 use crate::segment::{Segment, load_segment};
 use file::Words;
 
@@ -33,7 +35,19 @@ pub struct LoadedBooth {
     /// Each robot's segment of each work: `segments[robot][work]`.
     pub segments: Vec<Vec<Segment>>,
     /// Each robot's map.
-    pub maps: Vec<Option<MapPrefilter>>,
+    pub maps: Vec<Option<Arc<MapPrefilter>>>,
+}
+
+/// How a front end opens a robot's map (`map` key or the robot's cached map): the CLI with a
+/// progress bar, Python from the maps its process has opened before.
+pub type OpenMap<'a> = &'a dyn Fn(&Model, Option<&Path>) -> Result<Option<Arc<MapPrefilter>>>;
+
+/// The CLI's map opener: [`prefilter_for`] with `progress` shown while a map is built.
+pub fn open_map_with<'a>(
+    notes: Notes<'a>,
+    progress: BuildProgress<'a>,
+) -> impl Fn(&Model, Option<&Path>) -> Result<Option<Arc<MapPrefilter>>> + 'a {
+    move |model, explicit| Ok(prefilter_for(model, explicit, false, notes, progress)?.map(Arc::new))
 }
 
 /// The flag of a word (`--candidates` of `--candidates=rail:...`).
@@ -72,13 +86,13 @@ fn segment_words(f: &BoothFile, r: usize, w: usize) -> Result<Vec<String>> {
     Ok(words)
 }
 
-/// Reads the booth file at `path` and everything it names; `notes` and the progress hooks as
-/// for a segment command.
+/// Reads the booth file at `path` and everything it names; `notes` and the progress hook as
+/// for a segment command, `open_map` for each robot's map.
 pub fn load_booth(
     path: &Path,
     notes: Notes,
     progress: ProgressHook,
-    map_progress: BuildProgress,
+    open_map: OpenMap,
 ) -> Result<LoadedBooth> {
     let file = read_booth_file(path)?;
     if file.robots.is_empty() || file.works.is_empty() {
@@ -113,13 +127,7 @@ pub fn load_booth(
         }
         one_facing_yaw(&mut row);
         let explicit = map_args.expect("a booth has a work");
-        maps.push(prefilter_for(
-            &row[0].model,
-            explicit.as_deref(),
-            false,
-            notes,
-            map_progress,
-        )?);
+        maps.push(open_map(&row[0].model, explicit.as_deref())?);
         segments.push(row);
     }
     Ok(LoadedBooth {
@@ -171,7 +179,7 @@ pub fn booth_answer(b: &LoadedBooth) -> Result<BoothPlan> {
             paints: (0..b.file.works.len())
                 .map(|w| entry.works.as_ref().is_none_or(|l| l.contains(&w)))
                 .collect(),
-            prefilter: map.as_ref().map(MapPrefilter::as_prefilter),
+            prefilter: map.as_deref().map(MapPrefilter::as_prefilter),
             rail_speed_mm_s: entry.rail_speed_mm_s,
             rail_accel_mm_s2: entry.rail_accel_mm_s2,
         })

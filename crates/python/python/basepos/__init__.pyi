@@ -13,7 +13,9 @@ from typing import Any, Optional, Tuple, Union, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["__version__", "Path", "Robot", "booth", "check", "cover", "plan", "read_path", "score_bases"]
+from . import study as study
+
+__all__ = ["__version__", "Path", "Robot", "booth", "check", "cover", "plan", "read_path", "score_bases", "study"]
 __version__: str
 
 _ArrayLike = npt.ArrayLike
