@@ -149,12 +149,7 @@ mod tests {
     use super::*;
 
     fn sync(a: usize, before_a: usize, b: usize, before_b: usize) -> Sync {
-        Sync {
-            a,
-            before_a,
-            b,
-            before_b,
-        }
+        Sync::new(a, before_a, b, before_b)
     }
 
     #[test]

@@ -77,6 +77,19 @@ pub struct Sync {
     pub before_b: usize,
 }
 
+#[cfg(test)]
+impl Sync {
+    /// Robot `a` waits before its activity `before_a` for robot `b` before its `before_b`.
+    pub(crate) fn new(a: usize, before_a: usize, b: usize, before_b: usize) -> Sync {
+        Sync {
+            a,
+            before_a,
+            b,
+            before_b,
+        }
+    }
+}
+
 /// Every robot's activities, timed.
 #[derive(Debug, Clone)]
 pub struct Schedule {
@@ -327,12 +340,7 @@ mod tests {
             vec![still(0.0, 2.0), still(0.0, 1.0)],
             vec![still(9.0, 5.0), still(9.0, 1.0)],
         ];
-        let sync = Sync {
-            a: 0,
-            before_a: 1,
-            b: 1,
-            before_b: 1,
-        };
+        let sync = Sync::new(0, 1, 1, 1);
         let s = timed(robots, vec![sync]).unwrap();
         assert_eq!(s.robots[0][1].arrival_s, 2.0);
         assert_eq!(s.robots[0][1].start_s, 5.0);
@@ -348,18 +356,8 @@ mod tests {
             vec![still(9.0, 1.0), still(9.0, 1.0)],
         ];
         // 0 waits before its 2nd until 1 is past its 2nd, and 1 before its 2nd until 0 is.
-        let a = Sync {
-            a: 0,
-            before_a: 1,
-            b: 1,
-            before_b: 2,
-        };
-        let b = Sync {
-            a: 1,
-            before_a: 1,
-            b: 0,
-            before_b: 2,
-        };
+        let a = Sync::new(0, 1, 1, 2);
+        let b = Sync::new(1, 1, 0, 2);
         assert!(timed(robots, vec![a, b]).is_none());
     }
 
@@ -369,12 +367,7 @@ mod tests {
             vec![moving(0.0, 1000.0, 2.0), moving(1000.0, 3000.0, 1.0)],
             vec![still(9.0, 4.0), still(9.0, 1.0)],
         ];
-        let sync = Sync {
-            a: 0,
-            before_a: 1,
-            b: 1,
-            before_b: 1,
-        };
+        let sync = Sync::new(0, 1, 1, 1);
         let s = timed(robots, vec![sync]).unwrap();
         let x = |t: f64| s.state(0, t).base_mm.x;
         assert_eq!(x(1.0), 500.0);
