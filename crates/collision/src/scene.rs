@@ -36,6 +36,7 @@ impl Role {
 }
 
 /// One mesh of the cell.
+#[derive(Clone)]
 pub struct Object {
     /// Its name (the file's, as the user gave it).
     pub name: String,

@@ -16,6 +16,7 @@ macro_rules! put {
 pub mod answer;
 pub mod booth;
 pub mod candidates_arg;
+mod file_cache;
 pub mod fit;
 pub mod map;
 pub mod map_queries;

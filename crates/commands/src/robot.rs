@@ -6,6 +6,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 pub use basepos_kinematics::{Model, Robot};
 use basepos_outfile::input::read_text_bounded;
+use std::sync::Mutex;
+
+use crate::file_cache::{FileKey, Store, kept};
 pub use basepos_urdf::FK_CHECKS;
 use basepos_urdf::Overlay;
 use basepos_urdf::{ImportOptions, Imported};
@@ -128,6 +131,12 @@ pub fn load_robot(source: &RobotSource) -> Result<Robot> {
     if is_urdf(p) {
         return Ok(import_urdf(source)?.robot);
     }
+    static ROBOTS: Store<FileKey, Robot> = Mutex::new(Vec::new());
+    kept(&ROBOTS, FileKey::of(p), || robot_file(source, p))
+}
+
+/// The robot file at `p` (TOML), read and checked.
+fn robot_file(source: &RobotSource, p: &Path) -> Result<Robot> {
     if source.robot_overlay.is_some() || source.flange_link.is_some() {
         bail!(
             "{}: --robot-overlay and --flange-link apply to a URDF robot, not a robot file",

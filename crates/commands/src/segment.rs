@@ -2,8 +2,8 @@
 //! with its mount, the grid or candidate set, the meshes and the feasibility settings (method
 //! sections 2, 4-6).
 
-use std::path::Path;
-use std::sync::Arc;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, Result, bail};
 use basepos_collision::{
@@ -22,6 +22,7 @@ use basepos_planner::{
 use nalgebra::Vector3;
 
 use crate::Notes;
+use crate::file_cache::{FileKey, Store, kept};
 use crate::options::{Mount, SegmentArgs, SprayArg, UnitsArg, numbers, typed};
 use crate::robot::load_robot;
 /// Everything a segment command needs: robot, path points and planner settings.
@@ -399,8 +400,16 @@ fn load_cell(a: &SegmentArgs, model: &Robot, notes: Notes) -> Result<Option<Arc<
     Ok(Some(Arc::new(cell)))
 }
 
-/// One mesh file as a cell object, named by the file's name.
+/// One mesh file as a cell object, named by the file's name (kept by the process once read).
 fn load_object(file: &Path, role: Role, units: MeshUnits, notes: Notes) -> Result<Object> {
+    type Key = (FileKey, Role, MeshUnits, PathBuf);
+    static OBJECTS: Store<Key, Object> = Mutex::new(Vec::new());
+    let key = FileKey::of(file).map(|k| (k, role, units, file.to_path_buf()));
+    kept(&OBJECTS, key, || read_object(file, role, units, notes))
+}
+
+/// [`load_object`] from the file.
+fn read_object(file: &Path, role: Role, units: MeshUnits, notes: Notes) -> Result<Object> {
     let format = file
         .extension()
         .and_then(|e| e.to_str())
