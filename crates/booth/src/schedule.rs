@@ -177,10 +177,7 @@ pub(crate) fn activities(reach: &Reach, runs: &[RunRef], moves: &MoveModel) -> V
                 .1;
             let to = path[0].1;
             let t = moves.time_s(&from.joints, &to.joints, &from.base_mm, &to.base_mm);
-            let kind = match runs[k - 1].station == run.station
-                || reach.stations[runs[k - 1].station].base_mm
-                    == reach.stations[run.station].base_mm
-            {
+            let kind = match from.base_mm == to.base_mm {
                 true => ActivityKind::Transition,
                 false => ActivityKind::Move,
             };

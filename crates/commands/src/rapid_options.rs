@@ -5,7 +5,6 @@
 use anyhow::{Result, bail};
 use basepos_kinematics::{Robot, ToolLoad};
 use basepos_outfile::escape::one_line;
-use basepos_planner::Order;
 use basepos_planner::plan::strokes_of;
 use basepos_rapid::{RapidBase, TrackAxes};
 
@@ -58,7 +57,7 @@ pub fn plan_module(
     let Some((base_mm, yaw_deg, track, _)) = answer.planned() else {
         return Ok(None);
     };
-    if seg.settings.track.order == Order::Targets {
+    if !seg.is_path() {
         bail!("a target set has no path order to program; plan it as a path");
     }
     let strokes = strokes_of(&seg.points);

@@ -15,10 +15,10 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use basepos_commands::answer::{CoverOptions, PlanOptions, cover_answer, cover_json, plan_answer};
+use basepos_commands::map::MapPrefilter;
 use basepos_commands::options::SegmentArgs;
 use basepos_commands::output::{CheckOut, joints_deg, to_json};
 use basepos_commands::segment::{Segment, SegmentFile, load_segment, segment_of};
-use basepos_planner::Prefilter;
 use clap::Parser;
 use numpy::PyArray2;
 use numpy::ndarray::Array2;
@@ -154,7 +154,7 @@ fn plan<'py>(
             true => maps::prefilter(&seg.model, a.map.as_deref(), o.no_map, &|t| notes.say(t))?,
             false => None,
         };
-        let answer = plan_answer(a, &seg, o, map.as_deref().map(|f| f as &dyn Prefilter))?;
+        let answer = plan_answer(a, &seg, o, map.as_deref().map(MapPrefilter::as_prefilter))?;
         if let Some(out) = &call.rapid {
             write_module(&seg, &answer, &call, out, notes)?;
         }
@@ -213,8 +213,8 @@ fn check<'py>(
         let seg = input.segment(&call.segment, notes)?;
         let a = &call.segment;
         let map = maps::prefilter(&seg.model, a.map.as_deref(), false, &|t| notes.say(t))?;
-        let f = map.as_deref().map(|f| f as &dyn Prefilter);
-        let c = basepos_planner::check::check(&seg.model, &seg.points, &seg.settings, f);
+        let f = map.as_deref().map(MapPrefilter::as_prefilter);
+        let c = basepos_commands::answer::check_answer(&seg, f);
         Ok(to_json(&CheckOut::new(&c, seg.settings.cell.as_deref())))
     })?;
     from_json(py, &json)
@@ -243,7 +243,7 @@ fn cover<'py>(
         let found = cover_answer(
             &seg,
             &call.cover,
-            map.as_deref().map(|f| f as &dyn Prefilter),
+            map.as_deref().map(MapPrefilter::as_prefilter),
         )?;
         let Some(dir) = &call.out_dir else {
             return Ok(cover_json(&found));

@@ -8,7 +8,7 @@ mod programs;
 pub use file::{
     BoothFile, MAX_BOOTH_FILE_BYTES, RobotEntry, WorkEntry, parse_booth_file, read_booth_file,
 };
-pub use programs::{booth_modules, task_name, write_booth_modules};
+pub use programs::write_booth_modules;
 
 use std::path::Path;
 use std::sync::Arc;

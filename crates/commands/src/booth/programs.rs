@@ -11,7 +11,7 @@ use basepos_rapid::{Program, Step, Task};
 use crate::rapid_options::RapidArg;
 
 /// The controller task of robot `r` (0-based).
-pub fn task_name(r: usize) -> String {
+fn task_name(r: usize) -> String {
     format!("T_ROB{}", r + 1)
 }
 
@@ -52,7 +52,7 @@ fn steps(plan: &BoothPlan, r: usize) -> Vec<Step> {
 
 /// The module of each robot (file name, text), or why a robot has none: `speed` is each
 /// robot's painting speed, `origin` the command for the headers.
-pub fn booth_modules(
+fn booth_modules(
     plan: &BoothPlan,
     speed: &[SpeedSettings],
     options: &RapidArg,

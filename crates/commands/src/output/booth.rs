@@ -2,13 +2,12 @@
 //! timeline, the interlocks and what nobody paints (docs/booth.md).
 
 use basepos_booth::{BoothPlan, Conflict, State};
-use basepos_planner::cover::SearchedBases;
 use serde::Serialize;
 
 #[cfg(test)]
 use schemars::JsonSchema;
 
-use super::xyz;
+use super::{degrees, searched_words, xyz};
 
 /// Largest step between a timeline's samples, s.
 pub const TIMELINE_STEP_S: f64 = 0.05;
@@ -181,26 +180,12 @@ pub struct UnassignedOut {
     pub searched: Vec<String>,
 }
 
-/// The searched set in words.
-pub fn searched_words(s: &SearchedBases) -> String {
-    match s {
-        SearchedBases::ConeGrids => "each patch's cone grid".into(),
-        SearchedBases::Rail(n) => format!("the rail's {n} positions"),
-        SearchedBases::Lattice(n) => format!("the box's {n} lattice bases"),
-        SearchedBases::Listed(n) => format!("the {n} listed bases"),
-    }
-}
-
-fn deg6(q: &basepos_kinematics::Joints) -> [f64; 6] {
-    std::array::from_fn(|j| q[j].to_degrees())
-}
-
 fn sample(t: f64, s: &State, yaw_deg: f64) -> SampleOut {
     SampleOut {
         t_s: t,
         position_mm: xyz(&s.base_mm),
         yaw_deg,
-        joints_deg: deg6(&s.joints),
+        joints_deg: degrees(&s.joints),
     }
 }
 
@@ -253,7 +238,12 @@ impl BoothOut {
                 .map(|(work, poses)| UnassignedOut {
                     work,
                     poses: poses.clone(),
-                    searched: plan.searched.iter().map(searched_words).collect(),
+                    searched: plan
+                        .searched
+                        .iter()
+                        .zip(&plan.robots)
+                        .map(|(s, r)| searched_words(*s, r.stations.first().map(|s| s.yaw_deg)))
+                        .collect(),
                 })
                 .collect(),
             timing_ms,
@@ -285,7 +275,7 @@ fn robot(r: &basepos_booth::RobotPlan) -> BoothRobotOut {
                         first: run.first,
                         last: run.last,
                         t_s: run.t_s.clone(),
-                        joints_deg: run.joints.iter().map(deg6).collect(),
+                        joints_deg: run.joints.iter().map(degrees).collect(),
                     })
                     .collect(),
             })

@@ -116,6 +116,18 @@ impl From<SearchedBases> for SearchedOut {
     }
 }
 
+/// The bases a cover searched, as its text names them ("any of the rail's 71 positions at yaw
+/// 90 deg"); `yaw_deg` is the stations' yaw, said for a rail.
+pub fn searched_words(searched: SearchedBases, yaw_deg: Option<f64>) -> String {
+    let yaw = yaw_deg.map_or(String::new(), |y| format!(" at yaw {y:.0} deg"));
+    match searched {
+        SearchedBases::ConeGrids => "any candidate of their patch's cone grid (--grid)".into(),
+        SearchedBases::Rail(n) => format!("any of the rail's {n} positions{yaw}"),
+        SearchedBases::Lattice(n) => format!("any of the box's {n} lattice bases"),
+        SearchedBases::Listed(n) => format!("any of the {n} listed bases"),
+    }
+}
+
 /// Sorted pose indices as ranges: `0-147, 150, 152-160`.
 pub fn index_ranges(indices: &[usize]) -> String {
     let mut runs: Vec<(usize, usize)> = Vec::new();

@@ -29,6 +29,11 @@ pub use map::*;
 pub use plan::*;
 pub use robot::*;
 
+/// Joint values in degrees.
+fn degrees(q: &basepos_kinematics::Joints) -> [f64; 6] {
+    std::array::from_fn(|j| q[j].to_degrees())
+}
+
 fn xyz(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }

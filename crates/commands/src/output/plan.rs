@@ -124,10 +124,7 @@ pub struct ClearanceAt {
 
 /// The joint track in degrees, one row per pose.
 pub fn joints_deg(t: &Track) -> Vec<[f64; 6]> {
-    t.joints
-        .iter()
-        .map(|q| std::array::from_fn(|j| q[j].to_degrees()))
-        .collect()
+    t.joints.iter().map(degrees).collect()
 }
 
 /// Candidate counts (method section 5).

@@ -2,9 +2,10 @@
 
 use std::path::PathBuf;
 
-use basepos_planner::cover::{Cover, SearchedBases};
+use basepos_planner::cover::Cover;
 
 use super::plan::yaw_text;
+use crate::output::{index_ranges, searched_words};
 
 /// `cover`'s answer for people.
 pub fn cover_text(found: &Cover, files: &[Option<PathBuf>], poses: usize) -> String {
@@ -50,22 +51,12 @@ pub fn cover_text(found: &Cover, files: &[Option<PathBuf>], poses: usize) -> Str
             t,
             "  {} poses cannot be painted from {}: {}",
             found.uncovered.len(),
-            searched_words(found),
-            crate::output::index_ranges(&found.uncovered)
+            searched_words(
+                found.searched,
+                found.stations.first().map(|s| s.base.yaw_deg)
+            ),
+            index_ranges(&found.uncovered)
         );
     }
     t
-}
-
-/// The bases a cover searched, as the text names them ("none of the rail's 71 positions").
-fn searched_words(found: &Cover) -> String {
-    let yaw = found.stations.first().map_or(String::new(), |s| {
-        format!(" at yaw {:.0} deg", s.base.yaw_deg)
-    });
-    match found.searched {
-        SearchedBases::ConeGrids => "any candidate of their patch's cone grid (--grid)".into(),
-        SearchedBases::Rail(n) => format!("any of the rail's {n} positions{yaw}"),
-        SearchedBases::Lattice(n) => format!("any of the box's {n} lattice bases"),
-        SearchedBases::Listed(n) => format!("any of the {n} listed bases"),
-    }
 }
