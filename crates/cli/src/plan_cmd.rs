@@ -8,7 +8,7 @@ use basepos_commands::answer::{PlanAnswer, plan_answer};
 use basepos_commands::map::MapPrefilter;
 use basepos_commands::rapid_options::plan_module;
 use basepos_commands::report_file::plan_report;
-use basepos_commands::text::plan_text;
+use basepos_commands::text::{moving_text, plan_text};
 
 use crate::map_cmd::prefilter_for;
 use crate::plan_args::{PlanArgs, plan_segment};
@@ -37,6 +37,9 @@ pub fn run(a: PlanArgs) -> Result<Outcome> {
         // The page's summary is the ranking, without the refined base printed after it.
         let summary = match &answer {
             PlanAnswer::Searched { plan, .. } => plan_text(plan, a.plan.top, a.plan.all, &seg),
+            PlanAnswer::Moving(m) => {
+                plan_text(&m.plan, a.plan.top, a.plan.all, &seg) + &moving_text(m)
+            }
             PlanAnswer::Given { .. } => text.clone(),
         };
         if let Some(page) = plan_report(&seg, &answer, a.plan.top, summary, crate::command_line()) {

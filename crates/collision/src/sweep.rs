@@ -60,6 +60,9 @@ pub(crate) struct Sweep<'a> {
     /// two poses grown by the radius and how far the ends leave it (the chord's sag `A / 8`,
     /// or the motion from the nearer pose).
     pub(crate) boxes: Table<[Vector3<f64>; 2]>,
+    /// How far the base may lie from `base` along the stretch, mm (0 for a fixed base): every
+    /// object test keeps the clearance plus this ([`crate::moving`]).
+    pub(crate) drift_mm: f64,
 }
 
 /// One stretch seen from its middle: the capsules there, the pose nearest, and per solid how
@@ -136,6 +139,7 @@ impl<'a> Sweep<'a> {
             turned_before,
             moves,
             boxes,
+            drift_mm: 0.0,
         }
     }
 
@@ -267,7 +271,7 @@ impl<'a> Sweep<'a> {
         let (at, cell) = (&self.at_pose, self.cell);
         let [lo, hi] = cell.scene.objects[o].bounds_mm();
         let object = [Vector3::from(lo), Vector3::from(hi)];
-        let clearance = cell.clearance_mm;
+        let clearance = cell.clearance_mm + self.drift_mm;
         let mut apart: Vec<Option<f64>> = vec![None; self.joints.len()];
         let mut gap = |i: usize| {
             *apart[i].get_or_insert_with(|| {

@@ -44,18 +44,20 @@ impl Cell {
         frames: &mut Option<ArmFrames>,
     ) -> Verdict {
         // A self pair moves together with the arm before it: its relative motion bounds it.
-        let relative = match t.other {
-            Other::Solid(b) => sweep.relative_growth(span, t.solid, b),
-            Other::Object(_) => f64::INFINITY,
+        // A moving base moves the solids, not the objects: objects are kept the drift apart
+        // more, which no split of the stretch makes smaller.
+        let (relative, drift) = match t.other {
+            Other::Solid(b) => (sweep.relative_growth(span, t.solid, b), 0.0),
+            Other::Object(_) => (f64::INFINITY, sweep.drift_mm),
         };
         let closing = Self::closing(t, |s| node.grow[s]).min(relative);
-        if !self.touches(t, &node.capsules, closing) {
+        if !self.touches(t, &node.capsules, closing + drift) {
             return Verdict::Clear;
         }
         // Proven by the turns' bound: no configuration here touches.
         let turned = |s| sweep.turned(span, s).unwrap_or(f64::INFINITY);
         let bound = Self::closing(t, turned);
-        if bound < closing && !self.touches(t, &node.capsules, bound) {
+        if bound < closing && !self.touches(t, &node.capsules, bound + drift) {
             return Verdict::Clear;
         }
         let at_step = matches!(span, Span::Step(..));
@@ -64,16 +66,16 @@ impl Cell {
                 frames.get_or_insert_with(|| sweep.model.solid_frames(&sweep.base, &node.q));
             let hull_grow = |s| node.grow[s] + self.hull_offset_mm(s) * sweep.frame_turn(span, s);
             let closing = Self::closing(t, hull_grow).min(relative);
-            if !self.hull_touches(t, &node.capsules, frames, closing) {
+            if !self.hull_touches(t, &node.capsules, frames, closing + drift) {
                 return Verdict::Clear;
             }
-            if closing == 0.0 || self.hull_touches(t, &node.capsules, frames, 0.0) {
+            if closing == 0.0 || self.hull_touches(t, &node.capsules, frames, drift) {
                 return Verdict::Contact;
             }
             return Verdict::open_unless(at_step && closing <= SWEEP_TOLERANCE_MM);
         }
         // The grown capsules touch: the plain ones here may already.
-        if closing == 0.0 || self.touches(t, &node.capsules, 0.0) {
+        if closing == 0.0 || self.touches(t, &node.capsules, drift) {
             return Verdict::Contact;
         }
         // Within the tolerance of a configuration that keeps the rule, or still open.
@@ -113,9 +115,14 @@ impl Cell {
             }
             return None;
         }
+        self.swept_contact(&Sweep::new(self, model, base_mm, joints))
+    }
+
+    /// The swept check of one prepared sweep: the first configuration found too close.
+    pub(crate) fn swept_contact(&self, sweep: &Sweep) -> Option<(usize, Contact)> {
+        let tests = self.tests();
         // Each stretch carries the tests still open on it, so that its middle is computed
         // once for all of them; a test proven on the stretch by bounds alone is left out.
-        let sweep = Sweep::new(self, model, base_mm, joints);
         let proven: Vec<Proven> = tests.iter().map(|t| sweep.proven(t)).collect();
         let mut stack: Vec<(Span, Vec<usize>)> = vec![(sweep.root(), (0..tests.len()).collect())];
         while let Some((span, mut open)) = stack.pop() {
@@ -127,7 +134,7 @@ impl Cell {
             let mut frames = None;
             let mut still = Vec::new();
             for k in open {
-                match self.verdict(&tests[k], &sweep, span, &node, &mut frames) {
+                match self.verdict(&tests[k], sweep, span, &node, &mut frames) {
                     Verdict::Clear => {}
                     Verdict::Contact => return Some((node.near, tests[k].contact())),
                     Verdict::Open => still.push(k),

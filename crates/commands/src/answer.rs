@@ -8,15 +8,16 @@ use basepos_planner::cover::{Cover, CoverSettings, cover};
 use basepos_planner::plan::{
     Assessed, Plan, RankBy, Refined, SearchSpace, SpeedSettings, evaluate_base, refine,
 };
+use basepos_planner::moving::{MovingPlan, PassMotion, plan_moving};
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{Prefilter, Track, plan};
 use clap::Args;
 use nalgebra::Vector3;
 
 use crate::options::{SegmentArgs, SpeedArg, count, numbers};
-use crate::output::{CoverOut, GivenBaseOut, PlanOut, RefinedOut, joints_deg, to_json};
+use crate::output::{CoverOut, GivenBaseOut, MovingOut, PlanOut, RefinedOut, joints_deg, to_json};
 use crate::segment::Segment;
-use crate::text::{given_base_text, plan_text, refined_text};
+use crate::text::{given_base_text, moving_text, plan_text, refined_text};
 
 /// The options of `plan` that shape its answer (the CLI adds the files it writes).
 #[derive(Args)]
@@ -48,6 +49,9 @@ pub struct PlanOptions {
     /// base's; the grid's best is reported beside it.
     #[arg(long, conflicts_with = "base")]
     pub refine: bool,
+    #[allow(missing_docs)] // clap shows a flattened group's own options, not this field.
+    #[command(flatten)]
+    pub motion: crate::motion_args::MotionArgs,
 }
 
 /// `--rank-by`.
@@ -119,6 +123,8 @@ pub enum PlanAnswer {
         /// The set it is scored against.
         grid: Option<Plan>,
     },
+    /// A moving pass (`--moving`, `--conveyor`): every candidate's pass, ranked.
+    Moving(MovingPlan),
 }
 
 /// The planned base: position (mm), yaw (degrees), track and gun speed.
@@ -132,6 +138,13 @@ pub fn plan_answer(
     o: &PlanOptions,
     prefilter: Option<&dyn Prefilter>,
 ) -> Result<PlanAnswer> {
+    if let Some(motion) = o.motion.motion(seg)? {
+        if o.base.is_some() || o.refine {
+            bail!("--moving and --conveyor plan every candidate's pass; they go without --base and --refine");
+        }
+        let moving = plan_moving(&seg.model, &seg.points, &seg.settings, prefilter, &motion)?;
+        return Ok(PlanAnswer::Moving(moving));
+    }
     let search = || search_plan(seg, prefilter);
     let Some((base_mm, given_yaw)) = o.base_and_yaw()? else {
         let plan = search();
@@ -204,11 +217,13 @@ impl PlanAnswer {
                 refined: Some((Some(r), _)),
                 ..
             } => Some((&r.position_mm, r.yaw_deg, &r.track, r.speed.as_ref())),
-            PlanAnswer::Searched { plan, .. } => plan.best().map(|b| {
-                let t = &b.feasible.track;
-                let c = &b.candidate;
-                (&c.position_mm, c.yaw_deg, t, b.feasible.speed.as_ref())
-            }),
+            PlanAnswer::Searched { plan, .. } | PlanAnswer::Moving(MovingPlan { plan, .. }) => {
+                plan.best().map(|b| {
+                    let t = &b.feasible.track;
+                    let c = &b.candidate;
+                    (&c.position_mm, c.yaw_deg, t, b.feasible.speed.as_ref())
+                })
+            }
             PlanAnswer::Given {
                 given,
                 base_mm,
@@ -239,6 +254,15 @@ impl PlanAnswer {
                 grid,
                 ..
             } => given_base_text(given, *yaw_deg, grid.as_ref(), cell),
+            PlanAnswer::Moving(m) => plan_text(&m.plan, o.top, o.all, seg) + &moving_text(m),
+        }
+    }
+
+    /// The planned pass's motion, on a moving plan.
+    pub fn motion(&self) -> Option<&PassMotion> {
+        match self {
+            PlanAnswer::Moving(m) => m.best_motion(),
+            _ => None,
         }
     }
 
@@ -247,11 +271,14 @@ impl PlanAnswer {
     /// feasible base.
     pub fn joints_csv(&self) -> Option<String> {
         let (_, _, track, speed) = self.planned()?;
-        let mut csv = String::from("t_s,pose,q1,q2,q3,q4,q5,q6\n");
+        let rail = self.motion().and_then(|m| m.rail.as_ref());
+        let mut csv = String::from("t_s,pose,q1,q2,q3,q4,q5,q6");
+        csv.push_str(if rail.is_some() { ",rail_mm\n" } else { "\n" });
         for (i, row) in joints_deg(track).iter().enumerate() {
             let v: Vec<String> = row.iter().map(|x| format!("{x:.6}")).collect();
             let t = speed.map_or(String::new(), |s| format!("{:.4}", s.pose_times_s[i]));
-            csv.push_str(&format!("{t},{i},{}\n", v.join(",")));
+            let r = rail.map_or(String::new(), |r| format!(",{:.3}", r.rail_mm[i]));
+            csv.push_str(&format!("{t},{i},{}{r}\n", v.join(",")));
         }
         Some(csv)
     }
@@ -277,6 +304,13 @@ impl PlanAnswer {
                 grid,
                 ..
             } => to_json(&GivenBaseOut::new(given, *yaw_deg, grid.as_ref(), cell)),
+            PlanAnswer::Moving(m) => {
+                let source = seg.model.axes().map(|a| a.source.as_str());
+                let out = PlanOut::new(&m.plan, o.top, o.all, source, cell)
+                    .with_mesh_time(seg.mesh_ms)
+                    .with_moving(MovingOut::new(m));
+                to_json(&out)
+            }
         }
     }
 }

@@ -20,6 +20,7 @@ mod file_cache;
 pub mod fit;
 pub mod map;
 pub mod map_queries;
+pub mod motion_args;
 pub mod options;
 pub mod output;
 pub mod rapid_options;

@@ -20,6 +20,10 @@ pub struct AxisLimits {
     pub accel_rad_s2: [f64; 6],
     /// Where the figures come from (shown with every output that uses them).
     pub source: String,
+    /// The rail's (or track's) largest speed, mm/s, when the file gives one.
+    pub rail_speed_mm_s: Option<f64>,
+    /// The rail's largest acceleration, mm/s^2, when the file gives one.
+    pub rail_accel_mm_s2: Option<f64>,
 }
 
 /// The tool's load as a controller wants it (ABB `loaddata`): its mass and centre of gravity.

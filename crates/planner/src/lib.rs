@@ -15,6 +15,7 @@ pub mod criteria;
 pub mod critic;
 pub mod gun;
 pub mod margins;
+pub mod moving;
 pub mod path;
 pub mod path_writer;
 pub mod pcd;

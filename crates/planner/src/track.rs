@@ -133,6 +133,9 @@ pub enum Reason {
     /// A robot solid came within the clearance of the part or an obstacle, or touched another
     /// solid (method section 13). A static solid (the pedestal) is found before any IK.
     Collision(Contact),
+    /// A moving pass: the rail cannot get, at its speed, to any position that reaches the pose
+    /// ([`crate::moving`]).
+    RailSpeed,
 }
 
 /// The rule a [`Reason`] names, without its data: what the output calls it.
@@ -154,6 +157,8 @@ pub enum Rule {
     Prefilter,
     /// [`Reason::Collision`].
     Collision,
+    /// [`Reason::RailSpeed`].
+    RailSpeed,
 }
 
 impl Reason {
@@ -167,6 +172,7 @@ impl Reason {
             Reason::Configuration => Rule::Configuration,
             Reason::Prefilter => Rule::Prefilter,
             Reason::Collision(_) => Rule::Collision,
+            Reason::RailSpeed => Rule::RailSpeed,
         }
     }
 
@@ -294,7 +300,8 @@ enum Followed {
 struct PathSearch<'a> {
     model: &'a Robot,
     poses: &'a Poses<'a>,
-    base_mm: &'a Vector3<f64>,
+    /// The base, F0 mm: one for a fixed base, one per pose for a moving one.
+    bases_mm: &'a [Vector3<f64>],
     settings: &'a TrackSettings,
     scales: Scales,
     /// Steps within strokes in all.
@@ -304,6 +311,14 @@ struct PathSearch<'a> {
 }
 
 impl PathSearch<'_> {
+    /// The base at pose `i`.
+    fn base(&self, i: usize) -> &Vector3<f64> {
+        match self.bases_mm {
+            [one] => one,
+            all => &all[i],
+        }
+    }
+
     /// The next pose `i` of a stroke from `prev` (and, where the last step was small, from
     /// the linear extrapolation of the last two poses: fewer Newton steps, kept only when it
     /// lies within PREDICTED_RAD of the prediction), checked against the rules.
@@ -320,11 +335,11 @@ impl PathSearch<'_> {
             .filter(|step| step.amax() < PREDICT_BELOW_RAD)
             .and_then(|step| {
                 let seed = prev + step;
-                aims.follow(self.model, i, self.base_mm, &seed, data)
+                aims.follow(self.model, i, self.base(i), &seed, data)
                     .filter(|q| (q - seed).amax() < PREDICTED_RAD)
             });
         let q = predicted
-            .or_else(|| aims.follow(self.model, i, self.base_mm, &prev, data))
+            .or_else(|| aims.follow(self.model, i, self.base(i), &prev, data))
             .ok_or(Reason::Reach)?;
         let step = (q - prev).abs();
         if step.amax() > self.settings.max_joint_step_rad {
@@ -352,9 +367,9 @@ impl PathSearch<'_> {
         }
         for (k, stroke) in self.poses.strokes.iter().enumerate() {
             if k > 0 {
-                let base = self.base_mm;
+                let base = *self.base(stroke.start);
                 let sols = self.stroke_starts[k]
-                    .get_or_insert_with(|| aims.solutions(model, stroke.start, base, data));
+                    .get_or_insert_with(|| aims.solutions(model, stroke.start, &base, data));
                 let ok = |q: &Joints| pose_fault(model, q).is_none();
                 let prev = joints[joints.len() - 1];
                 let Some(q) = nearest_in_branch(sols, start.branch, &prev, ok) else {
@@ -407,12 +422,36 @@ fn best_path_track(
     settings: &TrackSettings,
     data: &mut Data,
 ) -> Result<Track, Failure> {
+    best_moving_track(model, poses, std::slice::from_ref(base_mm), settings, data)
+}
+
+/// [`best_track`] of a path whose base is `bases_mm[i]` at pose `i` (a rail that moves while the
+/// gun paints, or a part that rides a conveyor, seen from the part): the same search, each pose
+/// tracked from its own base; with a cell, the swept check of a moving base
+/// ([`Cell::moving_track_contact`]). One base stands for a fixed base.
+pub fn best_moving_track(
+    model: &Robot,
+    poses: &Poses,
+    bases_mm: &[Vector3<f64>],
+    settings: &TrackSettings,
+    data: &mut Data,
+) -> Result<Track, Failure> {
     let n = poses.aims.len();
-    let starts = poses.aims.solutions(model, 0, base_mm, data);
+    if let (Some(cell), [_, _, ..]) = (poses.cell, bases_mm) {
+        let touching = bases_mm
+            .iter()
+            .enumerate()
+            .find_map(|(i, b)| Some((i, cell.pedestal_contact(model, b)?)));
+        if let Some((pose, contact)) = touching {
+            let reason = Reason::Collision(contact);
+            return Err(Failure { pose, reason });
+        }
+    }
+    let starts = poses.aims.solutions(model, 0, &bases_mm[0], data);
     let mut search = PathSearch {
         model,
         poses,
-        base_mm,
+        bases_mm,
         settings,
         scales: Scales::of(model),
         steps: n - poses.strokes.len(),
@@ -420,11 +459,7 @@ fn best_path_track(
     };
     let (best, furthest) = search.tracks(&starts, None, data);
     let (best, furthest) = match (poses.cell, &best) {
-        (Some(cell), Some(t))
-            if cell
-                .track_contact(model, base_mm, &t.joints, true)
-                .is_some() =>
-        {
+        (Some(cell), Some(t)) if search.contact(cell, &t.joints).is_some() => {
             search.tracks(&starts, Some(cell), data)
         }
         _ => (best, furthest),
@@ -436,6 +471,14 @@ fn best_path_track(
 }
 
 impl PathSearch<'_> {
+    /// The first pose of `joints` too close to `cell`'s objects, from this search's base(s).
+    fn contact(&self, cell: &Cell, joints: &[Joints]) -> Option<(usize, Contact)> {
+        match self.bases_mm {
+            [one] => cell.track_contact(self.model, one, joints, true),
+            all => cell.moving_track_contact(self.model, all, joints),
+        }
+    }
+
     /// Every start followed into a track: the best (smallest xi1 + xi2 + xi3, the first on a
     /// tie) and the failure that got furthest. With `cell`, a track that would win is checked
     /// for collisions first, and one that collides counts as further than any IK failure.
@@ -480,9 +523,7 @@ impl PathSearch<'_> {
             };
             let track = Track::new(model, joints, self.poses.strokes);
             if best.as_ref().is_none_or(|b| track.xi_sum() < b.xi_sum()) {
-                if let Some((pose, contact)) =
-                    cell.and_then(|c| c.track_contact(model, self.base_mm, &track.joints, true))
-                {
+                if let Some((pose, contact)) = cell.and_then(|c| self.contact(c, &track.joints)) {
                     fail(pose, Reason::Collision(contact));
                     continue;
                 }

@@ -19,6 +19,7 @@ mod booth;
 mod check;
 mod cover;
 mod map;
+mod moving;
 mod plan;
 mod robot;
 
@@ -26,6 +27,7 @@ pub use booth::*;
 pub use check::*;
 pub use cover::*;
 pub use map::*;
+pub use moving::*;
 pub use plan::*;
 pub use robot::*;
 

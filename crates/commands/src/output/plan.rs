@@ -26,6 +26,9 @@ pub struct Ranked {
     xi_star: f64,
     /// The gun's speed along its track (best, `--top` entries, `--rank-by speed`).
     speed: Option<SpeedOut>,
+    /// On a moving pass: where the base is at each pose and when (absent otherwise).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    motion: Option<PoseMotionOut>,
 }
 
 impl Ranked {
@@ -35,6 +38,7 @@ impl Ranked {
             xi: r.feasible.track.xi.clone(),
             xi_star: r.feasible.xi_star,
             speed: r.feasible.speed.as_ref().map(SpeedOut::from),
+            motion: r.feasible.motion.as_deref().map(PoseMotionOut::new),
         }
     }
 }
@@ -289,6 +293,9 @@ pub struct PlanOut {
     refined: Option<Option<RefinedOut>>,
     /// Why no candidate is feasible and what to try; `null` when one is.
     diagnosis: Option<DiagnosisOut>,
+    /// With `--moving` or `--conveyor`: the motion, the best pass's figures and the breaks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    moving: Option<MovingOut>,
 }
 
 /// Why a plan found no feasible base (docs/json.md): each candidate's first failure counted by
@@ -442,6 +449,15 @@ impl PlanOut {
                     .collect()
             }),
             refined: None,
+            moving: None,
+        }
+    }
+
+    /// The same answer, with a moving plan's figures.
+    pub fn with_moving(self, moving: MovingOut) -> PlanOut {
+        PlanOut {
+            moving: Some(moving),
+            ..self
         }
     }
 

@@ -5,6 +5,7 @@ mod booth;
 mod check;
 mod cover;
 mod map;
+mod moving;
 mod plan;
 mod robot;
 
@@ -12,6 +13,7 @@ pub use booth::booth_text;
 pub use check::check_text;
 pub use cover::cover_text;
 pub use map::info_text;
+pub use moving::moving_text;
 pub use plan::{
     diagnosis_text, failure_text, given_base_text, margins_text, plan_text, refined_text,
     speed_text, yaw_text,

@@ -113,6 +113,7 @@ fn rule_words(rule: Rule) -> &'static str {
         Rule::JointStep => "joint step",
         Rule::Configuration => "configuration change between strokes",
         Rule::Collision => "collision",
+        Rule::RailSpeed => "rail speed",
     }
 }
 
@@ -363,6 +364,7 @@ pub fn failure_text(f: &Failure, cell: Option<&Cell>) -> String {
         Reason::WristMargin => "wrist margin".to_string(),
         Reason::JointStep(j) => format!("joint {} step", j + 1),
         Reason::Prefilter => "rejected by the map".to_string(),
+        Reason::RailSpeed => "the rail cannot get to a position that reaches it".to_string(),
         Reason::Configuration => {
             "no solution in the track's configuration at the stroke's start".to_string()
         }

@@ -82,6 +82,8 @@ struct Axes {
     speed_deg_s: [f64; 6],
     accel_deg_s2: [f64; 6],
     source: String,
+    rail_speed_mm_s: Option<f64>,
+    rail_accel_mm_s2: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -383,10 +385,20 @@ fn axis_limits(a: &Axes) -> Result<AxisLimits, RobotFileError> {
             return Err(invalid(key, format!("{x} is not in (0, 1e6)")));
         }
     }
+    for (key, v) in [
+        ("axes.rail_speed_mm_s", a.rail_speed_mm_s),
+        ("axes.rail_accel_mm_s2", a.rail_accel_mm_s2),
+    ] {
+        if let Some(x) = v.filter(|x| !(*x > 0.0 && *x < 1e6)) {
+            return Err(invalid(key, format!("{x} is not in (0, 1e6)")));
+        }
+    }
     Ok(AxisLimits {
         speed_rad_s: a.speed_deg_s.map(f64::to_radians),
         accel_rad_s2: a.accel_deg_s2.map(f64::to_radians),
         source: a.source.clone(),
+        rail_speed_mm_s: a.rail_speed_mm_s,
+        rail_accel_mm_s2: a.rail_accel_mm_s2,
     })
 }
 

@@ -6,7 +6,7 @@ use super::outcome::{CandidateResult, Outcome};
 use crate::track::Rule;
 
 /// The rules a candidate can fail by, in the order they are reported.
-pub const RULES: [Rule; 7] = [
+pub const RULES: [Rule; 8] = [
     Rule::Reach,
     Rule::Prefilter,
     Rule::JointLimit,
@@ -14,6 +14,7 @@ pub const RULES: [Rule; 7] = [
     Rule::JointStep,
     Rule::Configuration,
     Rule::Collision,
+    Rule::RailSpeed,
 ];
 
 /// A next step for a plan without a feasible base.
@@ -103,7 +104,9 @@ impl Diagnosis {
         if self.candidates > 0 && self.outside_platform == self.candidates {
             return vec![NextStep::BasesOnThePlatform, NextStep::OtherCandidates];
         }
-        let reach = self.count(Rule::Reach) + self.count(Rule::Prefilter);
+        let reach = self.count(Rule::Reach)
+            + self.count(Rule::Prefilter)
+            + self.count(Rule::RailSpeed);
         let joints = self.count(Rule::JointLimit)
             + self.count(Rule::WristMargin)
             + self.count(Rule::JointStep)

@@ -45,6 +45,8 @@ pub struct Feasible {
     pub xi_star: f64,
     /// The gun's speed along its track, for the bases the plan profiles.
     pub speed: Option<SpeedProfile>,
+    /// On a moving pass ([`crate::moving`]): where the base is at each pose and when.
+    pub motion: Option<Box<crate::moving::PassMotion>>,
 }
 
 /// What became of one candidate.
@@ -82,6 +84,7 @@ impl Outcome {
                 xi_star: xi_star(&track),
                 track,
                 speed: None,
+                motion: None,
             }),
             Err(Failure {
                 pose,

@@ -74,11 +74,11 @@ pub struct Plan {
     /// The grid that was searched.
     pub grid: ConeGrid,
     /// Every distinct candidate in index order ([`Plan::results`]).
-    results: Vec<CandidateResult>,
+    pub(crate) results: Vec<CandidateResult>,
     /// The feasible set's maxima and weights; `None` when no candidate is feasible.
-    normalisation: Option<Normalisation>,
+    pub(crate) normalisation: Option<Normalisation>,
     /// The feasible candidates, best first: indices into `results`, each a feasible one.
-    ranking: Ranking,
+    pub(crate) ranking: Ranking,
     /// Counts.
     pub counts: Counts,
     /// Stage timings.
@@ -150,7 +150,7 @@ pub struct RankedBase<'a> {
     pub feasible: &'a Feasible,
 }
 
-fn ms(a: Instant, b: Instant) -> f64 {
+pub(crate) fn ms(a: Instant, b: Instant) -> f64 {
     (b - a).as_secs_f64() * 1e3
 }
 
@@ -180,7 +180,7 @@ fn track_undecided(
 
 /// Every candidate's outcome, feasible ones with their xi* over the feasible set's
 /// normalisation (`None` when nothing is feasible).
-fn outcomes(
+pub(crate) fn outcomes(
     space: &SearchSpace,
     order: Order,
     decided: Vec<Option<Outcome>>,

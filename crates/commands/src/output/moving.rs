@@ -1,0 +1,206 @@
+//! The JSON of a moving pass (`plan --moving`, `--conveyor`; docs/json.md): per pose of a
+//! candidate with a track, where the base is and when the pose is painted; and the pass's
+//! figures, the tracking window and where the passes broke.
+
+use basepos_planner::moving::{Break, MovingPlan, PassMotion, RailMotion};
+use serde::Serialize;
+
+#[cfg(test)]
+use schemars::JsonSchema;
+
+use super::*;
+
+/// Per pose of a moving pass, beside `joints_deg`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct PoseMotionOut {
+    /// The base at each pose in the cell frame F0, mm.
+    pub base_mm: Vec<[f64; 3]>,
+    /// The distance along the rail from its first end at each pose, mm (`null` without a rail).
+    pub rail_mm: Option<Vec<f64>>,
+    /// The time each pose is painted, s from the pass's start.
+    pub t_s: Vec<f64>,
+    /// How far the part has moved at each pose, F0 mm (`null` without a conveyor).
+    pub part_offset_mm: Option<Vec<[f64; 3]>>,
+}
+
+impl PoseMotionOut {
+    /// The per-pose figures of `m`.
+    pub fn new(m: &PassMotion) -> PoseMotionOut {
+        PoseMotionOut {
+            base_mm: m.base_mm.iter().map(xyz).collect(),
+            rail_mm: m.rail.as_ref().map(|r| r.rail_mm.clone()),
+            t_s: m.t_s.clone(),
+            part_offset_mm: m
+                .part_offset_mm
+                .as_ref()
+                .map(|o| o.iter().map(xyz).collect()),
+        }
+    }
+}
+
+/// The rail a moving plan drove.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct RailOut {
+    /// Its first end (rail position 0), F0 mm.
+    pub from_mm: [f64; 3],
+    /// Its other end, F0 mm.
+    pub to_mm: [f64; 3],
+    /// Its length, mm.
+    pub length_mm: f64,
+    /// The grid of rail positions the profile was searched on, mm.
+    pub step_mm: f64,
+    /// Its speed limit, mm/s.
+    pub speed_limit_mm_s: f64,
+    /// Its acceleration limit, mm/s^2.
+    pub accel_limit_mm_s2: f64,
+    /// Whether it moved one way only.
+    pub monotone: bool,
+}
+
+impl From<&RailMotion> for RailOut {
+    fn from(r: &RailMotion) -> RailOut {
+        RailOut {
+            from_mm: xyz(&r.from_mm),
+            to_mm: xyz(&r.to_mm),
+            length_mm: r.length_mm(),
+            step_mm: r.step_mm,
+            speed_limit_mm_s: r.speed_mm_s,
+            accel_limit_mm_s2: r.accel_mm_s2,
+            monotone: r.monotone,
+        }
+    }
+}
+
+/// Where the part is when the best pass starts and ends painting (with a conveyor).
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct TrackingWindowOut {
+    /// The part's offset from its place in the path file at the first pose, mm (0 at t = 0).
+    pub start_offset_mm: [f64; 3],
+    /// Its offset at the last pose, mm.
+    pub end_offset_mm: [f64; 3],
+    /// The time of the last pose, s.
+    pub duration_s: f64,
+}
+
+/// The best pass's figures.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct PassOut {
+    /// The time of the last pose, s (transitions included).
+    pub duration_s: f64,
+    /// The rail's travel, mm (0 without a rail).
+    pub rail_travel_mm: f64,
+    /// The rail positions it used, mm (lowest, highest; `null` without a rail).
+    pub rail_range_mm: Option<[f64; 2]>,
+    /// The largest rail speed, mm/s (`null` without a rail).
+    pub rail_peak_speed_mm_s: Option<f64>,
+    /// The largest rail acceleration, mm/s^2 (`null` without a rail).
+    pub rail_peak_accel_mm_s2: Option<f64>,
+    /// The rail speed at each pose, mm/s, signed along the rail (`null` without a rail).
+    pub rail_speed_mm_s: Option<Vec<f64>>,
+    /// Rounds of track and timing until the part's place agreed (1 without a conveyor).
+    pub rounds: usize,
+    /// How far the part's place the track was solved for lies from the timing's, mm.
+    pub part_gap_mm: f64,
+    /// With a conveyor: where the part is when painting starts and ends.
+    pub tracking_window: Option<TrackingWindowOut>,
+}
+
+impl PassOut {
+    fn new(m: &PassMotion) -> PassOut {
+        let rail = m.rail.as_ref();
+        let duration_s = m.t_s.last().copied().unwrap_or(0.0);
+        PassOut {
+            duration_s,
+            rail_travel_mm: m.travel_mm(),
+            rail_range_mm: rail.map(|r| {
+                let lo = r.rail_mm.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = r.rail_mm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                [lo, hi]
+            }),
+            rail_peak_speed_mm_s: rail.map(|r| r.peak_speed_mm_s),
+            rail_peak_accel_mm_s2: rail.map(|r| r.peak_accel_mm_s2),
+            rail_speed_mm_s: rail.map(|r| r.speed_mm_s.clone()),
+            rounds: m.rounds,
+            part_gap_mm: m.part_gap_mm,
+            tracking_window: m.part_offset_mm.as_ref().and_then(|o| {
+                Some(TrackingWindowOut {
+                    start_offset_mm: xyz(o.first()?),
+                    end_offset_mm: xyz(o.last()?),
+                    duration_s,
+                })
+            }),
+        }
+    }
+}
+
+/// Where one candidate's pass broke.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct BreakOut {
+    /// The candidate's set index.
+    pub index: [usize; 3],
+    /// Its yaw, degrees.
+    pub yaw_deg: f64,
+    /// The pose (0-based) where it broke.
+    pub pose: usize,
+    /// The rule: `reach`, `map`, `joint_limit`, `wrist_margin`, `joint_step`,
+    /// `configuration`, `collision` or `rail_speed`.
+    pub rule: basepos_planner::track::Rule,
+    /// The rail positions searched, mm from the first end (`null` without a rail).
+    pub tried_mm: Option<[f64; 2]>,
+    /// With `rail_speed`: the positions that reach the pose, mm.
+    pub reachable_mm: Option<[f64; 2]>,
+    /// With `rail_speed`: the positions the rail can be at by then, mm.
+    pub attainable_mm: Option<[f64; 2]>,
+}
+
+impl BreakOut {
+    fn new(c: &basepos_planner::Candidate, b: &Break) -> BreakOut {
+        let pair = |p: (f64, f64)| [p.0, p.1];
+        BreakOut {
+            index: c.index,
+            yaw_deg: c.yaw_deg,
+            pose: b.failure.pose,
+            rule: b.failure.reason.rule(),
+            tried_mm: b.tried_mm.map(pair),
+            reachable_mm: b.rail_speed.map(|r| pair(r.0)),
+            attainable_mm: b.rail_speed.map(|r| pair(r.1)),
+        }
+    }
+}
+
+/// `moving` in `basepos plan --moving --format json`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct MovingOut {
+    /// The rail driven (`null` for a fixed base on a conveyor).
+    pub rail: Option<RailOut>,
+    /// The conveyor's velocity, F0 mm/s (zero without one).
+    pub conveyor_mm_s: [f64; 3],
+    /// The best pass's figures (`null` when no pass is feasible).
+    pub best: Option<PassOut>,
+    /// Every candidate whose pass broke, where and why.
+    pub breaks: Vec<BreakOut>,
+}
+
+impl MovingOut {
+    /// The JSON of `m`.
+    pub fn new(m: &MovingPlan) -> MovingOut {
+        MovingOut {
+            rail: m.motion.rail.as_ref().map(RailOut::from),
+            conveyor_mm_s: xyz(&m.motion.conveyor_mm_s),
+            best: m.best_motion().map(PassOut::new),
+            breaks: m
+                .plan
+                .results()
+                .iter()
+                .zip(&m.breaks)
+                .filter_map(|(r, b)| Some(BreakOut::new(&r.candidate, b.as_ref()?)))
+                .collect(),
+        }
+    }
+}

@@ -1,0 +1,260 @@
+//! One candidate's moving pass: the rail's profile ([`super::profile`]), the exact IK track
+//! from each pose's own base ([`crate::track::best_moving_track`]) and the timing
+//! ([`super::timing`]). With a conveyor the part's place at each pose depends on the times, and
+//! the times on the track: the three are repeated from the times the last timing gave until the
+//! part's place moves by less than [`PART_AGREEMENT_MM`] (at most [`MAX_ROUNDS`] rounds).
+
+use std::ops::Range;
+
+use basepos_kinematics::{AxisLimits, Data, Robot};
+use nalgebra::Vector3;
+
+use super::profile::{ProfileBreak, ProfileInput, profile};
+use super::rail::Motion;
+use super::timing::{Timed, TimingInput, time_pass};
+use crate::gun::Aims;
+use crate::plan::Prefilter;
+use crate::speed::SpeedProfile;
+use crate::track::{Failure, Poses, Reason, Track, TrackSettings, best_moving_track};
+
+/// The part's place at each pose agrees with the timing within this, mm.
+pub const PART_AGREEMENT_MM: f64 = 0.5;
+
+/// Most rounds of track and timing for a conveyor.
+pub const MAX_ROUNDS: usize = 8;
+
+/// What the rail does over a pass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailFigures {
+    /// Rail position at each pose, mm from its first end.
+    pub rail_mm: Vec<f64>,
+    /// Rail speed at each pose, mm/s (signed along the rail).
+    pub speed_mm_s: Vec<f64>,
+    /// The rail's travel over the pass, mm.
+    pub travel_mm: f64,
+    /// The largest rail speed, mm/s.
+    pub peak_speed_mm_s: f64,
+    /// The largest rail acceleration, mm/s^2.
+    pub peak_accel_mm_s2: f64,
+    /// The rail's speed limit, mm/s.
+    pub speed_limit_mm_s: f64,
+    /// The rail's acceleration limit, mm/s^2.
+    pub accel_limit_mm_s2: f64,
+}
+
+/// Where the base is at each pose of a moving pass and when the pose is painted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassMotion {
+    /// The base at each pose in the cell frame F0, mm (where the robot stands then).
+    pub base_mm: Vec<Vector3<f64>>,
+    /// The time each pose is painted, s from the pass's start.
+    pub t_s: Vec<f64>,
+    /// How far the part has moved at each pose, F0 mm (with a conveyor).
+    pub part_offset_mm: Option<Vec<Vector3<f64>>>,
+    /// The rail's profile (with a rail).
+    pub rail: Option<RailFigures>,
+    /// Rounds of track and timing (1 without a conveyor).
+    pub rounds: usize,
+    /// How far the part's place that the track was solved for lies from the timing's, mm.
+    pub part_gap_mm: f64,
+}
+
+impl PassMotion {
+    /// The rail's travel, mm (0 without a rail).
+    pub fn travel_mm(&self) -> f64 {
+        self.rail.as_ref().map_or(0.0, |r| r.travel_mm)
+    }
+}
+
+/// Where a moving pass breaks: the pose and rule, and the rail positions tried.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Break {
+    /// The pose and the rule, as a plan's candidates fail.
+    pub failure: Failure,
+    /// The rail positions searched, mm from the first end (lowest, highest); `None` without a
+    /// rail.
+    pub tried_mm: Option<(f64, f64)>,
+    /// With [`Reason::RailSpeed`]: the positions that reach the pose and those the rail can be
+    /// at by then, mm.
+    pub rail_speed: Option<((f64, f64), (f64, f64))>,
+}
+
+/// One candidate: the robot at its yaw and what it paints.
+pub struct PassInput<'a> {
+    /// The robot turned to the candidate's yaw.
+    pub model: &'a Robot,
+    /// Its targets and strokes, and the cell (seen from the part).
+    pub poses: Poses<'a>,
+    /// TCP distance from the previous pose on the part, mm (0 for the first).
+    pub step_mm: &'a [f64],
+    /// The rail and the conveyor.
+    pub motion: &'a Motion,
+    /// The base without a rail, F0 mm.
+    pub fixed_base_mm: Vector3<f64>,
+    /// Track rules.
+    pub track: &'a TrackSettings,
+    /// The programmed gun speed, mm/s.
+    pub programmed_mm_s: f64,
+    /// The axes' limits.
+    pub axes: &'a AxisLimits,
+    /// The reachability map's test, if any.
+    pub prefilter: Option<&'a dyn Prefilter>,
+}
+
+/// The times of the poses at the programmed speed, each stroke's first pose reached from the
+/// last one's by a straight move at that speed (the first round's guess).
+pub fn nominal_times(step_mm: &[f64], strokes: &[Range<usize>], gap_mm: &[f64], v: f64) -> Vec<f64> {
+    let mut t = vec![0.0; step_mm.len()];
+    for i in 1..t.len() {
+        let starts = strokes.iter().any(|s| s.start == i);
+        t[i] = t[i - 1] + if starts { gap_mm[i] } else { step_mm[i] } / v;
+    }
+    t
+}
+
+/// The break of a profile, as a failure with the positions tried.
+fn profile_break(b: ProfileBreak, length_mm: f64) -> Break {
+    let (reason, rail_speed) = match b {
+        ProfileBreak::Unreachable { map: true, .. } => (Reason::Prefilter, None),
+        ProfileBreak::Unreachable { map: false, .. } => (Reason::Reach, None),
+        ProfileBreak::RailSpeed {
+            reachable_mm,
+            attainable_mm,
+            ..
+        } => (Reason::RailSpeed, Some((reachable_mm, attainable_mm))),
+    };
+    Break {
+        failure: Failure {
+            pose: b.pose(),
+            reason,
+        },
+        tried_mm: Some((0.0, length_mm)),
+        rail_speed,
+    }
+}
+
+/// One round: the base at each pose (F0) and the track for the times `t`.
+fn round(
+    input: &PassInput,
+    t: &[f64],
+    data: &mut Data,
+) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Track), Break> {
+    let (motion, n) = (input.motion, input.poses.aims.len());
+    let track_from = |rail: &[f64], data: &mut Data| {
+        let bases: Vec<Vector3<f64>> = match &motion.rail {
+            Some(r) => rail.iter().map(|&x| r.at(x)).collect(),
+            None => vec![input.fixed_base_mm; n],
+        };
+        let relative: Vec<Vector3<f64>> =
+            (0..n).map(|i| motion.relative_base(&bases[i], t[i])).collect();
+        let track = best_moving_track(input.model, &input.poses, &relative, input.track, data);
+        (bases, track)
+    };
+    let Some(rail) = &motion.rail else {
+        let (bases, track) = track_from(&[], data);
+        return track
+            .map(|t| (Vec::new(), bases, t))
+            .map_err(|failure| Break {
+                failure,
+                tried_mm: None,
+                rail_speed: None,
+            });
+    };
+    let aims: &Aims = input.poses.aims;
+    let pin = ProfileInput {
+        model: input.model,
+        aims,
+        rail,
+        motion,
+        times_s: t,
+        prefilter: input.prefilter,
+        cell: input.poses.cell,
+    };
+    let p = profile(&pin, input.poses.strokes).map_err(|b| profile_break(b, rail.length_mm()))?;
+    let tried = Some((0.0, rail.length_mm()));
+    let (bases, smoothed) = track_from(&p.rail_mm, data);
+    match smoothed {
+        Ok(track) => Ok((p.rail_mm, bases, track)),
+        Err(first) => {
+            let (bases, raw) = track_from(&p.raw_mm, data);
+            raw.map(|track| (p.raw_mm, bases, track)).map_err(|f| Break {
+                failure: if f.pose >= first.pose { f } else { first },
+                tried_mm: tried,
+                rail_speed: None,
+            })
+        }
+    }
+}
+
+/// The pass of one candidate: its track, where the base is at each pose and when, and the
+/// gun's speed; or where it breaks.
+pub fn moving_pass(
+    input: &PassInput,
+    nominal_s: &[f64],
+) -> Result<(Track, PassMotion, SpeedProfile), Break> {
+    let mut data = Data::default();
+    let mut t = nominal_s.to_vec();
+    let speed_of_conveyor = input.motion.conveyor_mm_s.norm();
+    let mut rounds = 0;
+    loop {
+        rounds += 1;
+        let (rail_mm, base_mm, track) = round(input, &t, &mut data)?;
+        let timed = time_pass(&TimingInput {
+            joints: &track.joints,
+            rail_mm: input.motion.rail.as_ref().map(|_| rail_mm.as_slice()),
+            step_mm: input.step_mm,
+            strokes: input.poses.strokes,
+            axes: input.axes,
+            rail: input.motion.rail.as_ref(),
+            programmed_mm_s: input.programmed_mm_s,
+        });
+        let new_t = &timed.speed.pose_times_s;
+        let gap = speed_of_conveyor
+            * t.iter()
+                .zip(new_t)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+        let settled = !input.motion.has_conveyor() || gap < PART_AGREEMENT_MM;
+        if settled || rounds == MAX_ROUNDS {
+            let motion = pass_motion(input, rail_mm, base_mm, &timed, rounds, gap);
+            return Ok((track, motion, timed.speed));
+        }
+        t.clone_from(new_t);
+    }
+}
+
+/// The motion of a finished pass.
+fn pass_motion(
+    input: &PassInput,
+    rail_mm: Vec<f64>,
+    base_mm: Vec<Vector3<f64>>,
+    timed: &Timed,
+    rounds: usize,
+    part_gap_mm: f64,
+) -> PassMotion {
+    let t_s = timed.speed.pose_times_s.clone();
+    let c = input.motion.conveyor_mm_s;
+    PassMotion {
+        part_offset_mm: input
+            .motion
+            .has_conveyor()
+            .then(|| t_s.iter().map(|&t| c * t).collect()),
+        rail: input.motion.rail.as_ref().map(|r| RailFigures {
+            travel_mm: rail_mm.windows(2).map(|w| (w[1] - w[0]).abs()).sum(),
+            speed_mm_s: timed.rail_speed_mm_s.clone(),
+            peak_speed_mm_s: timed.rail_peak_speed_mm_s,
+            peak_accel_mm_s2: timed.rail_peak_accel_mm_s2,
+            speed_limit_mm_s: r.speed_mm_s,
+            accel_limit_mm_s2: r.accel_mm_s2,
+            rail_mm,
+        }),
+        base_mm,
+        t_s,
+        rounds,
+        part_gap_mm: if input.motion.has_conveyor() {
+            part_gap_mm
+        } else {
+            0.0
+        },
+    }
+}

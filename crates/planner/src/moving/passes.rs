@@ -1,0 +1,159 @@
+//! The fewest moving passes of a part one pass cannot paint (`cover --moving`): passes of
+//! consecutive poses in path order, each as long as a pass can be. From the first pose not yet
+//! painted, the rest is planned; where no candidate paints it, the rest is cut at the pose where
+//! the pass that got furthest broke, and planned again, until a pass paints its poses.
+//!
+//! The lower bound: the same greedy cut on the programme's relaxation ([`super::profile::reach`]:
+//! IK within limits and the rail's speed at each pose, joint steps and collisions along the
+//! motion left out). Any pass paints no more than the relaxation allows from its first pose, and
+//! for cuts into consecutive runs the greedy cut of a relaxation whose every sub-run of a
+//! feasible run is feasible is the fewest, so no cut of the path into consecutive passes (on the
+//! rail's grid, at the programmed speed) has fewer passes than it.
+
+use std::ops::Range;
+
+use basepos_kinematics::Robot;
+
+use super::profile::{ProfileInput, reach};
+use super::pass::nominal_times;
+use super::rail::Motion;
+use super::search::{MovingError, MovingPlan, plan_moving};
+use crate::path::SurfacePoint;
+use crate::plan::settings::{PlanSettings, Prefilter, SearchSpace};
+
+/// One pass of a cover: its poses and its plan.
+#[derive(Debug, Clone)]
+pub struct Pass {
+    /// The poses it paints (consecutive, in path order).
+    pub poses: Range<usize>,
+    /// Its plan.
+    pub plan: MovingPlan,
+}
+
+/// The passes of a part, in path order.
+#[derive(Debug, Clone)]
+pub struct MovingCover {
+    /// The passes.
+    pub passes: Vec<Pass>,
+    /// No cut into consecutive passes has fewer (see the module's comment).
+    pub lower_bound: usize,
+    /// The first pose no pass can start at, when one cannot (the poses from it are unpainted).
+    pub unpainted_from: Option<usize>,
+}
+
+/// The furthest pose (0-based, within the plan's poses) any candidate of `p` got to.
+fn furthest_break(p: &MovingPlan) -> usize {
+    p.breaks
+        .iter()
+        .flatten()
+        .map(|b| b.failure.pose)
+        .max()
+        .unwrap_or(0)
+}
+
+/// The longest pass from pose `start` (at least one pose), or `None` when none paints it.
+fn longest_pass(
+    model: &Robot,
+    points: &[SurfacePoint],
+    start: usize,
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+    motion: &Motion,
+) -> Result<Option<Pass>, MovingError> {
+    let mut end = points.len();
+    loop {
+        let plan = plan_moving(model, &points[start..end], settings, prefilter, motion)?;
+        if plan.plan.best().is_some() {
+            return Ok(Some(Pass {
+                poses: start..end,
+                plan,
+            }));
+        }
+        let reached = furthest_break(&plan);
+        if reached == 0 {
+            return Ok(None);
+        }
+        end = start + reached.min(end - start - 1);
+    }
+}
+
+/// How many leading poses of `points` the relaxation paints from some yaw of the set.
+fn relaxed_reach(
+    model: &Robot,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+    motion: &Motion,
+) -> usize {
+    let Some(rail) = &motion.rail else {
+        return points.len();
+    };
+    let space = SearchSpace::new(model, points, settings);
+    let steps: Vec<f64> = (0..points.len())
+        .map(|i| match i {
+            0 => 0.0,
+            _ => (space.gun_position_mm(i) - space.gun_position_mm(i - 1)).norm(),
+        })
+        .collect();
+    let times = nominal_times(&steps, &space.strokes, &steps, settings.speed.programmed_mm_s);
+    let mut yaws: Vec<f64> = space.grid.candidates.iter().map(|c| c.yaw_deg).collect();
+    yaws.sort_by(f64::total_cmp);
+    yaws.dedup();
+    yaws.iter()
+        .map(|&yaw| {
+            let y = space.at_yaw(yaw);
+            reach(&ProfileInput {
+                model: &y.model,
+                aims: &y.aims,
+                rail,
+                motion,
+                times_s: &times,
+                prefilter,
+                cell: space.cell.as_deref(),
+            })
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// The fewest passes of `points` (see the module's comment).
+pub fn moving_cover(
+    model: &Robot,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+    motion: &Motion,
+) -> Result<MovingCover, MovingError> {
+    let quiet = settings.quietly();
+    let mut passes = Vec::new();
+    let mut start = 0;
+    let mut unpainted_from = None;
+    while start < points.len() {
+        settings.progress.begin("moving passes", (points.len() - start) as u64);
+        match longest_pass(model, points, start, &quiet, prefilter, motion)? {
+            Some(pass) => {
+                start = pass.poses.end;
+                passes.push(pass);
+            }
+            None => {
+                unpainted_from = Some(start);
+                break;
+            }
+        }
+    }
+    let mut lower_bound = 0;
+    let mut from = 0;
+    while from < points.len() {
+        let r = relaxed_reach(model, &points[from..], &quiet, prefilter, motion);
+        if r == 0 {
+            break;
+        }
+        lower_bound += 1;
+        from += r;
+    }
+    Ok(MovingCover {
+        passes,
+        lower_bound,
+        unpainted_from,
+    })
+}

@@ -1,0 +1,255 @@
+//! The plan of a moving pass (`plan --moving`, `plan --conveyor`): every candidate gets its
+//! pass ([`super::pass`]): on a rail, the rail at each yaw the yaw rule gives (one yaw for a
+//! whole pass); with a conveyor and no rail, each base of the candidate set, first pruned by the
+//! map at its bases seen from the part. The feasible passes are ranked by xi* with CRITIC weights
+//! (paper eq. 10-13) over the paper's criteria of the moving track and, on a rail, a fourth: the
+//! rail's travel per millimetre of rail. The answer is a [`Plan`] whose feasible candidates carry
+//! their motion, with each candidate's break.
+
+use std::time::Instant;
+
+use basepos_kinematics::Robot;
+use rayon::prelude::*;
+
+use super::pass::{Break, PassInput, PassMotion, moving_pass, nominal_times};
+use super::rail::Motion;
+use crate::cone::Candidate;
+use crate::criteria::{Xi, applicable};
+use crate::critic::{critic_weights, maxima, normalise};
+use crate::margins::Margins;
+use crate::path::SurfacePoint;
+use crate::plan::outcome::{CandidateResult, Counts, Feasible, Outcome};
+use crate::plan::ranking::{Normalisation, Ranking};
+use crate::plan::search::{NAIVE_DISTANCE_MM, Plan, Timing, assess, ms};
+use crate::plan::settings::{PlanSettings, Prefilter, SearchSpace};
+use crate::plan::prune::prefilter_rejection;
+use crate::speed::SpeedProfile;
+use crate::track::{Failure, Order, Track};
+
+/// Why a moving plan cannot be made.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MovingError {
+    /// The timing needs the axes' limits.
+    #[error("painting on the move needs the axes' speed and acceleration limits ([axes] in the robot file)")]
+    NoAxisLimits,
+    /// A moving pass is a path's.
+    #[error("painting on the move needs a path (poses in order), not a target set")]
+    NotAPath,
+}
+
+/// The plan of a moving pass: a plan whose feasible candidates carry their motion.
+#[derive(Debug, Clone)]
+pub struct MovingPlan {
+    /// The plan: candidates, ranking, the best's track and figures.
+    pub plan: Plan,
+    /// Per result (in the plan's order), where its pass broke, if it did.
+    pub breaks: Vec<Option<Break>>,
+    /// What moved.
+    pub motion: Motion,
+}
+
+impl MovingPlan {
+    /// The best pass's motion, if any is feasible.
+    pub fn best_motion(&self) -> Option<&PassMotion> {
+        self.plan.best()?.feasible.motion.as_deref()
+    }
+}
+
+/// The candidates of a moving plan: the rail's first end at each distinct yaw of the set (on a
+/// rail), or the set's own bases.
+fn moving_candidates(space: &SearchSpace, motion: &Motion) -> Vec<Candidate> {
+    let Some(rail) = &motion.rail else {
+        return space.grid.candidates.clone();
+    };
+    let mut yaws: Vec<f64> = space.grid.candidates.iter().map(|c| c.yaw_deg).collect();
+    yaws.sort_by(f64::total_cmp);
+    yaws.dedup();
+    yaws.into_iter()
+        .enumerate()
+        .map(|(k, yaw_deg)| Candidate {
+            index: [k, 0, 0],
+            position_mm: rail.from_mm,
+            yaw_deg,
+        })
+        .collect()
+}
+
+/// The TCP's distance from the previous pose on the part, per pose (0 for the first).
+fn steps_mm(space: &SearchSpace, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| match i {
+            0 => 0.0,
+            _ => (space.gun_position_mm(i) - space.gun_position_mm(i - 1)).norm(),
+        })
+        .collect()
+}
+
+/// Plans a moving pass of `points` (see the module's comment).
+pub fn plan_moving(
+    model: &Robot,
+    points: &[SurfacePoint],
+    settings: &PlanSettings,
+    prefilter: Option<&dyn Prefilter>,
+    motion: &Motion,
+) -> Result<MovingPlan, MovingError> {
+    let axes = model.axes().ok_or(MovingError::NoAxisLimits)?;
+    if settings.track.order != Order::Path {
+        return Err(MovingError::NotAPath);
+    }
+    let t0 = Instant::now();
+    let space = SearchSpace::new(model, points, settings);
+    let candidates = moving_candidates(&space, motion);
+    let step_mm = steps_mm(&space, points.len());
+    let v = settings.speed.programmed_mm_s;
+    let nominal = nominal_times(&step_mm, &space.strokes, &step_mm, v);
+    let t_setup = Instant::now();
+    settings
+        .progress
+        .begin("moving passes of the candidates", candidates.len() as u64);
+    let passes: Vec<Result<(Track, PassMotion, SpeedProfile), Break>> = candidates
+        .par_iter()
+        .map(|c| {
+            let y = space.at_yaw(c.yaw_deg);
+            let input = PassInput {
+                model: &y.model,
+                poses: space.poses_with(&y.aims),
+                step_mm: &step_mm,
+                motion,
+                fixed_base_mm: c.position_mm,
+                track: &settings.track,
+                programmed_mm_s: v,
+                axes,
+                prefilter,
+            };
+            let pass = match (motion.rail, prefilter) {
+                (None, Some(f)) => pruned(f, &input, &nominal).map_or_else(
+                    || moving_pass(&input, &nominal),
+                    |pose| Err(Break::pruned(pose)),
+                ),
+                _ => moving_pass(&input, &nominal),
+            };
+            settings.progress.advance(1);
+            pass
+        })
+        .collect();
+    let t_passes = Instant::now();
+    let (results, breaks, normalisation) = rank_passes(&candidates, passes, motion);
+    let ranking = Ranking::of(&results, settings.speed.rank_by);
+    let t_rank = Instant::now();
+    let naive_mm = points[space.grid.center_point].frame.translation.vector
+        + space.grid.normal * NAIVE_DISTANCE_MM;
+    let mut plan = Plan {
+        grid: space.grid.clone(),
+        counts: Counts::of(&results, candidates.len()),
+        results,
+        normalisation,
+        ranking,
+        timing: Timing::default(),
+        naive: assess(model, &space, settings, naive_mm, None),
+        best_clearance: None,
+        best_margins: None,
+    };
+    plan.best_margins = plan.best().map(|b| {
+        let turned = &space.at_yaw(b.candidate.yaw_deg).model;
+        Margins::of(turned, &b.feasible.track, &space.strokes)
+    });
+    plan.naive.score = None;
+    plan.timing = Timing {
+        setup: ms(t0, t_setup),
+        ik: ms(t_setup, t_passes),
+        rank: ms(t_passes, t_rank),
+        total: ms(t0, Instant::now()),
+        ..Timing::default()
+    };
+    Ok(MovingPlan {
+        plan,
+        breaks,
+        motion: *motion,
+    })
+}
+
+/// The first pose the map rules out from a fixed base on a conveyor, at the nominal times.
+fn pruned(f: &dyn Prefilter, input: &PassInput, nominal: &[f64]) -> Option<usize> {
+    let aims = input.poses.aims;
+    let mut hint = Default::default();
+    if input.motion.has_conveyor() {
+        return (0..aims.len()).find(|&i| {
+            let base = input.motion.relative_base(&input.fixed_base_mm, nominal[i]);
+            aims.rejected(f, i, &base)
+        });
+    }
+    prefilter_rejection(f, aims, &input.fixed_base_mm, &mut hint)
+}
+
+impl Break {
+    /// The map ruled out `pose` before any IK.
+    fn pruned(pose: usize) -> Break {
+        Break {
+            failure: Failure {
+                pose,
+                reason: crate::track::Reason::Prefilter,
+            },
+            tried_mm: None,
+            rail_speed: None,
+        }
+    }
+}
+
+/// The results of the passes, their breaks and the normalisation of the feasible ones: the
+/// paper's criteria and, on a rail, the rail's travel per millimetre of rail.
+fn rank_passes(
+    candidates: &[Candidate],
+    passes: Vec<Result<(Track, PassMotion, SpeedProfile), Break>>,
+    motion: &Motion,
+) -> (Vec<CandidateResult>, Vec<Option<Break>>, Option<Normalisation>) {
+    let rail_length = motion.rail.map(|r| r.length_mm().max(1e-9));
+    let passes: Vec<_> = passes
+        .into_iter()
+        .map(|p| {
+            p.map(|(mut track, m, speed)| {
+                if let Some(length) = rail_length {
+                    let mut values = track.xi.values().to_vec();
+                    values.push(m.travel_mm() / length);
+                    track.xi = Xi::from_values(values);
+                }
+                (track, m, speed)
+            })
+        })
+        .collect();
+    let xis: Vec<&Xi> = passes.iter().flatten().map(|p| &p.0.xi).collect();
+    let mut used = applicable(Order::Path);
+    if rail_length.is_some() {
+        used.push(true);
+    }
+    let maxima = maxima(&xis);
+    let rows: Vec<Vec<f64>> = xis.iter().map(|x| normalise(x, &maxima)).collect();
+    let norm = Normalisation {
+        weights: critic_weights(&rows, &used),
+        maxima,
+    };
+    let feasible = !xis.is_empty();
+    let mut breaks = Vec::with_capacity(passes.len());
+    let results = candidates
+        .iter()
+        .zip(passes)
+        .map(|(c, p)| CandidateResult {
+            candidate: *c,
+            outcome: match p {
+                Ok((track, m, speed)) => {
+                    breaks.push(None);
+                    Outcome::Feasible(Feasible {
+                        xi_star: norm.xi_star(&track.xi),
+                        track,
+                        speed: Some(speed),
+                        motion: Some(Box::new(m)),
+                    })
+                }
+                Err(b) => {
+                    breaks.push(Some(b));
+                    Outcome::of_track(Err(b.failure), |_| 0.0)
+                }
+            },
+        })
+        .collect();
+    (results, breaks, feasible.then_some(norm))
+}

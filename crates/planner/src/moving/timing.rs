@@ -1,0 +1,396 @@
+//! The timing of a moving pass at the gun's programmed speed (docs/moving.md): the gun moves
+//! between consecutive poses at the programmed speed relative to the part, slowed wherever an
+//! axis, the rail as a seventh, would pass its speed or acceleration. At pose resolution: along
+//! step `j` (TCP length `h_j` on the part) each axis moves `dq_j`, linear in the arc length, so
+//! the path speed `v` keeps `v |dq_j| / h_j <= qdot_max` and the path acceleration `a` keeps
+//! `a |dq_j| / h_j <= qddot_max`; a forward pass at the largest acceleration and a backward
+//! pass at the largest deceleration over `x = v^2` at the poses, as [`crate::speed`] does within
+//! its samples, give `dt_j = 2 h_j / (v_{j-1} + v_j)`. The corners at poses are taken as
+//! rounded by a zone, as for the joints; the rail's change of speed across a pose,
+//! `(vr_{j+1} - vr_j) / ((dt_j + dt_{j+1}) / 2)`, is then held within its acceleration by
+//! slowing the gun around that pose. Each stroke starts and ends at rest; between strokes the
+//! arm and the rail each move at their limits, the slower deciding.
+
+use std::ops::Range;
+
+use basepos_kinematics::{AxisLimits, Joints};
+
+use super::rail::RailMotion;
+use crate::speed::{SpeedProfile, joint_move_s};
+
+/// Sweeps of the rail's acceleration hold before the timing gives up and reports what is left.
+const ACCEL_SWEEPS: usize = 200;
+
+/// A step's speed below this share of its largest is in a ramp.
+const AT_SPEED: f64 = 0.999;
+
+/// What the timing is given: per pose the joints, the rail position and the TCP's distance
+/// from the previous pose on the part.
+pub struct TimingInput<'a> {
+    /// Joints per pose, rad.
+    pub joints: &'a [Joints],
+    /// Rail position per pose, mm (`None` without a rail).
+    pub rail_mm: Option<&'a [f64]>,
+    /// TCP distance from the previous pose on the part, mm (the first pose's is 0).
+    pub step_mm: &'a [f64],
+    /// Strokes.
+    pub strokes: &'a [Range<usize>],
+    /// The axes' limits.
+    pub axes: &'a AxisLimits,
+    /// The rail's limits, with a rail.
+    pub rail: Option<&'a RailMotion>,
+    /// The programmed gun speed, mm/s.
+    pub programmed_mm_s: f64,
+}
+
+/// The timed pass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timed {
+    /// The gun speed figures, as a plan's.
+    pub speed: SpeedProfile,
+    /// Rail speed at each pose (the mean of its two steps'), mm/s; empty without a rail.
+    pub rail_speed_mm_s: Vec<f64>,
+    /// The largest rail speed, mm/s (0 without a rail).
+    pub rail_peak_speed_mm_s: f64,
+    /// The largest rail acceleration (within steps and across poses), mm/s^2.
+    pub rail_peak_accel_mm_s2: f64,
+}
+
+/// The largest path speed along a step and its largest path acceleration, with the axis
+/// (1-based, 7 the rail) that bounds the speed.
+fn step_bounds(input: &TimingInput, j: usize, h: f64) -> (f64, f64, Option<usize>) {
+    let dq = input.joints[j] - input.joints[j - 1];
+    let (mut v, mut a, mut axis) = (input.programmed_mm_s, f64::INFINITY, None);
+    let mut bound = |d: f64, vmax: f64, amax: f64, ax: usize| {
+        if d.abs() > 1e-12 {
+            let vs = vmax * h / d.abs();
+            if vs < v {
+                (v, axis) = (vs, Some(ax));
+            }
+            a = a.min(amax * h / d.abs());
+        }
+    };
+    for k in 0..6 {
+        bound(dq[k], input.axes.speed_rad_s[k], input.axes.accel_rad_s2[k], k + 1);
+    }
+    if let (Some(r), Some(rail)) = (input.rail_mm, input.rail) {
+        bound(r[j] - r[j - 1], rail.speed_mm_s, rail.accel_mm_s2, 7);
+    }
+    (v, a, axis)
+}
+
+/// The step times of one stroke (`dt[j]` for its steps) by the forward and backward passes.
+fn stroke_times(input: &TimingInput, stroke: &Range<usize>, dt: &mut [f64], limit: &mut [Option<usize>]) {
+    let h = input.step_mm;
+    let steps: Vec<(f64, f64, Option<usize>)> = (stroke.start + 1..stroke.end)
+        .map(|j| step_bounds(input, j, h[j].max(1e-9)))
+        .collect();
+    let n = stroke.len();
+    let mut x = vec![0.0f64; n];
+    for p in 1..n - 1 {
+        x[p] = steps[p - 1].0.min(steps[p].0).powi(2);
+    }
+    for p in 1..n {
+        let (_, a, _) = steps[p - 1];
+        x[p] = x[p].min(x[p - 1] + 2.0 * a * h[stroke.start + p]);
+    }
+    for p in (0..n - 1).rev() {
+        let (_, a, _) = steps[p];
+        x[p] = x[p].min(x[p + 1] + 2.0 * a * h[stroke.start + p + 1]);
+    }
+    for p in 1..n {
+        let j = stroke.start + p;
+        let v = x[p - 1].sqrt() + x[p].sqrt();
+        dt[j] = if v > 0.0 { 2.0 * h[j] / v } else { 0.0 };
+        limit[j] = steps[p - 1].2;
+    }
+}
+
+/// Rest-to-rest time of one axis moving `d` at speed `v` and acceleration `a`.
+fn axis_move_s(d: f64, v: f64, a: f64) -> f64 {
+    let d = d.abs();
+    if d <= v * v / a {
+        2.0 * (d / a).sqrt()
+    } else {
+        d / v + v / a
+    }
+}
+
+/// The rail's acceleration across pose `i` (between the steps ending and starting there), and
+/// within each step at its path acceleration, as the step times `dt` give them.
+fn rail_accel(r: &[f64], dt: &[f64], i: usize) -> f64 {
+    let v = |j: usize| if dt[j] > 0.0 { (r[j] - r[j - 1]) / dt[j] } else { 0.0 };
+    ((v(i + 1) - v(i)) / ((dt[i] + dt[i + 1]) / 2.0)).abs()
+}
+
+/// Slows the gun around each pose across which the rail would pass its acceleration, until
+/// none does (or [`ACCEL_SWEEPS`] sweeps).
+fn hold_rail_accel(r: &[f64], dt: &mut [f64], strokes: &[Range<usize>], accel: f64) {
+    for _ in 0..ACCEL_SWEEPS {
+        let mut changed = false;
+        for stroke in strokes {
+            for i in stroke.start + 1..stroke.end.saturating_sub(1) {
+                let a = rail_accel(r, dt, i);
+                if a > accel * (1.0 + 1e-9) {
+                    let s = (a / accel).sqrt() * 1.001;
+                    dt[i] *= s;
+                    dt[i + 1] *= s;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
+}
+
+/// The pass's timing.
+pub fn time_pass(input: &TimingInput) -> Timed {
+    let n = input.joints.len();
+    let mut dt = vec![0.0; n];
+    let mut limit: Vec<Option<usize>> = vec![None; n];
+    let mut transition_s = 0.0;
+    for (k, stroke) in input.strokes.iter().enumerate() {
+        if k > 0 {
+            let j = stroke.start;
+            let mut t = joint_move_s(input.axes, &input.joints[j - 1], &input.joints[j]);
+            if let (Some(r), Some(rail)) = (input.rail_mm, input.rail) {
+                t = t.max(axis_move_s(r[j] - r[j - 1], rail.speed_mm_s, rail.accel_mm_s2));
+            }
+            dt[j] = t;
+            transition_s += t;
+        }
+        if stroke.len() > 1 {
+            stroke_times(input, stroke, &mut dt, &mut limit);
+        }
+    }
+    if let (Some(r), Some(rail)) = (input.rail_mm, input.rail) {
+        hold_rail_accel(r, &mut dt, input.strokes, rail.accel_mm_s2);
+    }
+    let mut t = vec![0.0; n];
+    for i in 1..n {
+        t[i] = t[i - 1] + dt[i];
+    }
+    let speed = profile_of(input, &dt, &limit, t, transition_s);
+    rail_figures(input, &dt, speed)
+}
+
+/// The rail's speed per pose and its peaks, with the gun's figures `speed`.
+fn rail_figures(input: &TimingInput, dt: &[f64], speed: SpeedProfile) -> Timed {
+    let (Some(r), Some(rail)) = (input.rail_mm, input.rail) else {
+        return Timed {
+            speed,
+            rail_speed_mm_s: Vec::new(),
+            rail_peak_speed_mm_s: 0.0,
+            rail_peak_accel_mm_s2: 0.0,
+        };
+    };
+    let n = r.len();
+    let painting = |j: usize| input.strokes.iter().any(|s| s.start < j && j < s.end);
+    let step_v = |j: usize| match j > 0 && j < n && dt[j] > 0.0 && painting(j) {
+        true => (r[j] - r[j - 1]) / dt[j],
+        false => 0.0,
+    };
+    let rail_speed_mm_s: Vec<f64> = (0..n).map(|i| (step_v(i) + step_v(i + 1)) / 2.0).collect();
+    let mut peak_v = 0.0f64;
+    let mut peak_a = 0.0f64;
+    for stroke in input.strokes {
+        for j in stroke.start + 1..stroke.end {
+            // Within the step, the rail moves as the gun does: its speed ends at the step's
+            // mean and its acceleration is the gun's times the rail's share of the step.
+            peak_v = peak_v.max(step_v(j).abs());
+            let h = input.step_mm[j].max(1e-9);
+            let (v0, v1) = (speed_at(input, dt, j - 1, stroke), speed_at(input, dt, j, stroke));
+            let a_path = ((v1 * v1 - v0 * v0) / (2.0 * h)).abs();
+            peak_a = peak_a.max(a_path * (r[j] - r[j - 1]).abs() / h);
+            if j + 1 < stroke.end {
+                peak_a = peak_a.max(rail_accel(r, dt, j));
+            }
+        }
+    }
+    // Transitions move the rail rest to rest at its limits.
+    for s in input.strokes.iter().skip(1) {
+        let d = (r[s.start] - r[s.start - 1]).abs();
+        if d > 0.0 {
+            peak_v = peak_v.max(rail.speed_mm_s.min((d * rail.accel_mm_s2).sqrt()));
+            peak_a = peak_a.max(rail.accel_mm_s2);
+        }
+    }
+    Timed {
+        speed,
+        rail_speed_mm_s,
+        rail_peak_speed_mm_s: peak_v,
+        rail_peak_accel_mm_s2: peak_a,
+    }
+}
+
+/// The gun's speed at pose `i` of `stroke` (0 at its ends), from the step times.
+fn speed_at(input: &TimingInput, dt: &[f64], i: usize, stroke: &Range<usize>) -> f64 {
+    if i == stroke.start || i + 1 == stroke.end {
+        return 0.0;
+    }
+    // The mean speeds of the two steps are `(v_{i-1} + v_i) / 2` and `(v_i + v_{i+1}) / 2`.
+    let m = |j: usize| input.step_mm[j] / dt[j].max(1e-12);
+    (m(i) + m(i + 1)) / 2.0
+}
+
+/// The gun-speed figures of a pass timed by `dt` (the axis bounding each step in `limit`).
+fn profile_of(
+    input: &TimingInput,
+    dt: &[f64],
+    limit: &[Option<usize>],
+    pose_times_s: Vec<f64>,
+    transition_s: f64,
+) -> SpeedProfile {
+    let prog = input.programmed_mm_s;
+    let h = input.step_mm;
+    let mut trace = Vec::new();
+    let (mut painted, mut time, mut ramp_mm, mut ramp_s) = (0.0, 0.0, 0.0, 0.0);
+    let mut at_speed: Vec<(f64, f64, Option<usize>)> = Vec::new();
+    for stroke in input.strokes {
+        let steps: Vec<usize> = (stroke.start + 1..stroke.end).collect();
+        let v = |j: usize| h[j] / dt[j].max(1e-12);
+        let top = steps.iter().map(|&j| v(j)).fold(0.0, f64::max);
+        let first = steps.iter().position(|&j| v(j) >= AT_SPEED * top);
+        let last = steps.iter().rposition(|&j| v(j) >= AT_SPEED * top);
+        for (p, &j) in steps.iter().enumerate() {
+            painted += h[j];
+            time += dt[j];
+            trace.push([painted, v(j)]);
+            let ramp = first.is_none_or(|f| p < f) || last.is_none_or(|l| p > l);
+            if ramp {
+                (ramp_mm, ramp_s) = (ramp_mm + h[j], ramp_s + dt[j]);
+            } else {
+                at_speed.push((h[j], dt[j], limit[j]));
+            }
+        }
+    }
+    if at_speed.is_empty() {
+        at_speed = input
+            .strokes
+            .iter()
+            .flat_map(|s| s.start + 1..s.end)
+            .map(|j| (h[j], dt[j], limit[j]))
+            .collect();
+    }
+    let (len, secs): (f64, f64) = at_speed.iter().fold((0.0, 0.0), |(l, s), a| (l + a.0, s + a.1));
+    let mean = if secs > 0.0 { len / secs } else { 0.0 };
+    let var = at_speed
+        .iter()
+        .map(|(l, s, _)| s * (l / s.max(1e-12) - mean).powi(2))
+        .sum::<f64>()
+        / secs.max(1e-12);
+    let slow = |(l, s, _): &&(f64, f64, Option<usize>)| l / s.max(1e-12) < 0.95 * prog;
+    let slow_len: f64 = at_speed.iter().filter(slow).map(|a| a.0).sum::<f64>() + 0.0;
+    let mut by_axis = [0.0f64; 8];
+    for a in at_speed.iter().filter(slow) {
+        if let Some(ax) = a.2 {
+            by_axis[ax] += a.1;
+        }
+    }
+    let limiting_axis = (1..8)
+        .filter(|&k| by_axis[k] > 0.0)
+        .max_by(|&a, &b| by_axis[a].total_cmp(&by_axis[b]));
+    SpeedProfile {
+        programmed_mm_s: prog,
+        mean_mm_s: mean,
+        std_mm_s: var.sqrt(),
+        min_mm_s: at_speed
+            .iter()
+            .map(|(l, s, _)| l / s.max(1e-12))
+            .fold(f64::INFINITY, f64::min)
+            .min(prog),
+        slow_share: if len > 0.0 { slow_len / len } else { 0.0 },
+        ramp_mm,
+        ramp_s,
+        time_s: time,
+        run_up_s: 0.0,
+        transition_s,
+        limiting_axis,
+        pose_times_s,
+        trace,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn axes() -> AxisLimits {
+        AxisLimits {
+            speed_rad_s: [2.0; 6],
+            accel_rad_s2: [8.0; 6],
+            source: "test".into(),
+            rail_speed_mm_s: None,
+            rail_accel_mm_s2: None,
+        }
+    }
+
+    fn rail(speed: f64, accel: f64) -> RailMotion {
+        RailMotion {
+            from_mm: Default::default(),
+            to_mm: nalgebra::Vector3::new(10_000.0, 0.0, 0.0),
+            step_mm: 50.0,
+            speed_mm_s: speed,
+            accel_mm_s2: accel,
+            monotone: false,
+        }
+    }
+
+    /// A straight stroke of `n` poses 25 mm apart whose rail follows the gun one to one, the
+    /// joints still.
+    fn following(n: usize) -> (Vec<Joints>, Vec<f64>, Vec<f64>) {
+        let joints = vec![Joints::zeros(); n];
+        let r: Vec<f64> = (0..n).map(|i| 25.0 * i as f64).collect();
+        let mut h = vec![25.0; n];
+        h[0] = 0.0;
+        (joints, r, h)
+    }
+
+    #[test]
+    fn a_rail_slower_than_the_gun_sets_its_speed_and_keeps_its_limits() {
+        let (joints, r, h) = following(200);
+        let strokes = [0..200];
+        let (ax, rl) = (axes(), rail(300.0, 1000.0));
+        let input = TimingInput {
+            joints: &joints,
+            rail_mm: Some(&r),
+            step_mm: &h,
+            strokes: &strokes,
+            axes: &ax,
+            rail: Some(&rl),
+            programmed_mm_s: 500.0,
+        };
+        let timed = time_pass(&input);
+        assert!((timed.speed.mean_mm_s - 300.0).abs() < 1e-6, "{:?}", timed.speed.mean_mm_s);
+        assert_eq!(timed.speed.limiting_axis, Some(7));
+        assert!(timed.rail_peak_speed_mm_s <= 300.0 + 1e-6);
+        assert!(timed.rail_peak_accel_mm_s2 <= 1000.0 * (1.0 + 1e-6));
+        // From rest to 300 mm/s at 1000 mm/s^2 takes 45 mm; the rest at speed.
+        let expected = 199.0 * 25.0 / 300.0 + 300.0 / 1000.0;
+        assert!((timed.speed.pose_times_s[199] - expected).abs() < 0.05, "{}", timed.speed.pose_times_s[199]);
+    }
+
+    #[test]
+    fn a_rail_that_turns_back_slows_the_gun_at_the_turn() {
+        let (joints, mut r, h) = following(100);
+        for (i, x) in r.iter_mut().enumerate() {
+            *x = if i < 50 { 25.0 * i as f64 } else { 25.0 * (98 - i) as f64 };
+        }
+        let strokes = [0..100];
+        let (ax, rl) = (axes(), rail(1000.0, 500.0));
+        let input = TimingInput {
+            joints: &joints,
+            rail_mm: Some(&r),
+            step_mm: &h,
+            strokes: &strokes,
+            axes: &ax,
+            rail: Some(&rl),
+            programmed_mm_s: 500.0,
+        };
+        let timed = time_pass(&input);
+        assert!(timed.rail_peak_accel_mm_s2 <= 500.0 * 1.001, "{}", timed.rail_peak_accel_mm_s2);
+        assert!(timed.speed.min_mm_s < 100.0, "{}", timed.speed.min_mm_s);
+    }
+}
