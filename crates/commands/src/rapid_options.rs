@@ -57,6 +57,19 @@ pub fn plan_module(
     let Some((base_mm, yaw_deg, track, _)) = answer.planned() else {
         return Ok(None);
     };
+    let motion = answer.motion();
+    if motion.is_some() && options.rapid_base != RapidBaseArg::Track {
+        bail!("a pass painted on the move carries the base in the external axes: use --rapid-base track");
+    }
+    let part_bases: Option<Vec<nalgebra::Vector3<f64>>> = motion
+        .and_then(|m| {
+            let offsets = m.part_offset_mm.as_ref()?;
+            Some(m.base_mm.iter().zip(offsets).map(|(b, o)| b - o).collect())
+        });
+    let along = motion.map(|m| basepos_rapid::Along {
+        bases_mm: &m.base_mm,
+        part_bases_mm: part_bases.as_deref(),
+    });
     if !seg.is_path() {
         bail!("a target set has no path order to program; plan it as a path");
     }
@@ -75,6 +88,7 @@ pub fn plan_module(
         track_axes: options.track_axes,
         tool_load: options.load_for(&seg.model)?,
         leg: "",
+        along,
     }
     .module();
     Ok(Some(module))

@@ -35,10 +35,13 @@ pub fn plan_report(
     summary: String,
     command: String,
 ) -> Option<String> {
-    let PlanAnswer::Searched { plan, refined } = answer else {
-        return None;
+    let (plan, refined) = match answer {
+        PlanAnswer::Searched { plan, refined } => {
+            (plan, refined.as_ref().and_then(|(r, _)| r.as_ref()))
+        }
+        PlanAnswer::Moving(m) => (&m.plan, None),
+        PlanAnswer::Given { .. } => return None,
     };
-    let refined = refined.as_ref().and_then(|(r, _)| r.as_ref());
     let shown = Answer::Plan { plan, top, refined };
     Some(page(seg, summary, shown, command))
 }

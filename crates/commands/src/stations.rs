@@ -253,6 +253,7 @@ fn station_files(
                 track_axes: a.rapid.track_axes,
                 tool_load,
                 leg: "",
+                along: None,
             }
             .module();
             out.push((name("mod"), module));

@@ -15,7 +15,7 @@ mod program;
 mod task;
 
 pub use names::identifier;
-pub use program::{Program, confdata};
+pub use program::{Along, Program, confdata};
 pub use task::{Step, Task};
 
 /// What is wrong with a value for a robot program; the front end names the option.

@@ -38,6 +38,20 @@ pub struct Program<'a> {
     /// What its target names start with after their kind (`p`, `pRunIn`, `j`): empty for a
     /// module of one station, a leg's own prefix in a task of several ([`crate::Task`]).
     pub leg: &'a str,
+    /// When the base moves while the gun paints: where it is at each pose.
+    pub along: Option<Along<'a>>,
+}
+
+/// The base at each pose of a pass painted on the move (docs/rapid.md, "Painting on the
+/// move").
+#[derive(Clone, Copy)]
+pub struct Along<'a> {
+    /// The base at each pose in the cell frame F0, mm: each robtarget's external axes.
+    pub bases_mm: &'a [Vector3<f64>],
+    /// With a conveyor, the base at each pose seen from the part (F0 at the part's place when
+    /// the pass starts), mm: the targets are the part's, in the conveyor's work object
+    /// `wConveyor`.
+    pub part_bases_mm: Option<&'a [Vector3<f64>]>,
 }
 
 /// A RAPID number: fixed decimals without a negative zero.
@@ -94,6 +108,11 @@ impl Program<'_> {
     /// The external axes: the base's x, y, z on the rail, 9E9 for the three unused (all 9E9
     /// when the base is in the work object).
     fn eax(&self) -> String {
+        self.eax_of(&self.base_mm)
+    }
+
+    /// The external axes with the base at `base_mm`.
+    fn eax_of(&self, base_mm: &Vector3<f64>) -> String {
         let mut eax = [
             "9E9".to_string(),
             "9E9".into(),
@@ -105,7 +124,7 @@ impl Program<'_> {
         if self.base_in == RapidBase::Track {
             for (c, axis) in self.track_axes.iter().enumerate() {
                 if let Some(a) = axis {
-                    eax[*a] = num(self.base_mm[c], 2);
+                    eax[*a] = num(base_mm[c], 2);
                 }
             }
         }
@@ -114,15 +133,9 @@ impl Program<'_> {
 
     /// A `CONST robtarget` named `name`: the TCP of joints `q` from `base`, moved `along_mm`
     /// straight away from pose `toward`'s TCP (a run-up point; 0 for the pose itself).
-    fn robtarget(
-        &self,
-        name: &str,
-        base: &Pose,
-        q: &Joints,
-        along_mm: f64,
-        toward: usize,
-    ) -> String {
-        let m = self.model;
+    fn robtarget(&self, name: &str, pose: usize, along_mm: f64, toward: usize) -> String {
+        let (m, q) = (self.model, &self.joints[pose]);
+        let base = &self.target_base(pose);
         let tcp = base * m.tcp(q);
         let mut p = tcp.translation.vector;
         if along_mm > 0.0 {
@@ -137,8 +150,41 @@ impl Program<'_> {
             c[1],
             c[2],
             c[3],
-            self.eax()
+            self.eax_at(pose)
         )
+    }
+
+    /// The frame the TCP of pose `i` is written from: the base (F1) in the work object's user
+    /// frame, at that pose when it moves.
+    fn target_base(&self, i: usize) -> Pose {
+        let b = match self.along {
+            Some(Along {
+                part_bases_mm: Some(part),
+                ..
+            }) => part[i],
+            Some(a) => a.bases_mm[i],
+            None => self.base_mm,
+        };
+        Pose::from_parts(Translation3::from(b), *self.model.mount())
+    }
+
+    /// The external axes at pose `i`.
+    fn eax_at(&self, i: usize) -> String {
+        match self.along {
+            Some(a) => self.eax_of(&a.bases_mm[i]),
+            None => self.eax(),
+        }
+    }
+
+    /// The work object the moves are in: the conveyor's with one.
+    fn wobj(&self) -> &'static str {
+        match self.along {
+            Some(Along {
+                part_bases_mm: Some(_),
+                ..
+            }) => "wConveyor",
+            _ => "wCell",
+        }
     }
 
     /// The run-up targets of stroke `k`: (name, pose it extends, the pose it leads away from).
@@ -168,7 +214,7 @@ impl Program<'_> {
         let mut w = String::new();
         let (start, last) = (stroke.start, stroke.end - 1);
         let _ = writeln!(w, "    ! Stroke {k}: poses {start} to {last}");
-        let tool = "tGun\\WObj:=wCell";
+        let tool = format!("tGun\\WObj:={}", self.wobj());
         if start == last {
             let _ = writeln!(w, "    ! one pose: no motion to paint along");
             return w;
@@ -269,6 +315,24 @@ impl Program<'_> {
                 )
             }
         };
+        if let Some(a) = self.along {
+            let (first, last) = (a.bases_mm[0], a.bases_mm[a.bases_mm.len() - 1]);
+            let _ = writeln!(
+                w,
+                "  ! Painted on the move: the base moves from [{},{},{}] to [{},{},{}] mm over the pass, each target with its own external axes (a coordinated rail){}",
+                num(first.x, 2),
+                num(first.y, 2),
+                num(first.z, 2),
+                num(last.x, 2),
+                num(last.y, 2),
+                num(last.z, 2),
+                if a.part_bases_mm.is_some() {
+                    "; the part rides the conveyor: the targets are in wConveyor"
+                } else {
+                    ""
+                }
+            );
+        }
         let _ = writeln!(
             w,
             "  ! Joint values are this model's (docs/robot-file.md); check them against the controller's axes."
@@ -307,6 +371,16 @@ impl Program<'_> {
             "  PERS wobjdata wCell := [FALSE,TRUE,\"\",[{}],[[0,0,0],[1,0,0,0]]];",
             pose_text(&cell.translation.vector, &cell.rotation)
         );
+        if self.wobj() == "wConveyor" {
+            let _ = writeln!(
+                w,
+                "  ! The conveyor's work object: user frame from the conveyor's calibration (mechanical unit CNV1), object frame where the path's frame F0 sits on the part when it passes the sync switch; the targets are the part's."
+            );
+            let _ = writeln!(
+                w,
+                "  PERS wobjdata wConveyor := [FALSE,FALSE,\"CNV1\",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];"
+            );
+        }
         let v = num(self.speed.programmed_mm_s, 1);
         let _ = writeln!(w, "  CONST speeddata vPaint := [{v},500,5000,1000];");
         let _ = writeln!(w, "  VAR triggdata gunOnStart;");
@@ -316,7 +390,6 @@ impl Program<'_> {
 
     /// This leg's targets: its start joints, each pose's robtarget and the run-ups.
     pub(crate) fn targets(&self, w: &mut String) {
-        let base = Pose::from_parts(Translation3::from(self.base_mm), *self.model.mount());
         let q0 = &self.joints[0];
         let _ = writeln!(
             w,
@@ -326,20 +399,16 @@ impl Program<'_> {
                 .map(|j| num(q0[j].to_degrees(), 4))
                 .collect::<Vec<_>>()
                 .join(","),
-            self.eax()
+            self.eax_at(0)
         );
-        for (i, q) in self.joints.iter().enumerate() {
+        for i in 0..self.joints.len() {
             let name = format!("p{}{i:04}", self.leg);
-            let _ = writeln!(w, "{}", self.robtarget(&name, &base, q, 0.0, 0));
+            let _ = writeln!(w, "{}", self.robtarget(&name, i, 0.0, 0));
         }
         for (k, stroke) in self.strokes.iter().enumerate() {
             for (name, pose, next) in self.run_ups(k, stroke) {
                 let d = self.speed.run_up_mm;
-                let _ = writeln!(
-                    w,
-                    "{}",
-                    self.robtarget(&name, &base, &self.joints[pose], d, next)
-                );
+                let _ = writeln!(w, "{}", self.robtarget(&name, pose, d, next));
             }
         }
     }
@@ -382,7 +451,14 @@ impl Program<'_> {
         let _ = writeln!(w, "  PROC main()");
         self.arrive(w);
         self.triggers(w);
+        let conveyor = self.wobj() == "wConveyor";
+        if conveyor {
+            let _ = writeln!(w, "    WaitWObj wConveyor;");
+        }
         self.paint(w);
+        if conveyor {
+            let _ = writeln!(w, "    DropWObj wConveyor;");
+        }
         let _ = writeln!(w, "  ENDPROC");
         let _ = writeln!(w, "ENDMODULE");
         out
@@ -438,6 +514,7 @@ mod tests {
                 track_axes: [Some(0), Some(1), Some(2)],
                 tool_load: (ToolLoad::new(7.5, [0.0, 0.0, 120.0]).unwrap(), "test"),
                 leg: "",
+                along: None,
             }
             .module()
         };

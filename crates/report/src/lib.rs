@@ -47,6 +47,8 @@ pub(crate) struct StationView {
     pub track: Option<Track>,
     /// Its xi* within its own plan.
     pub xi_star: Option<f64>,
+    /// On a pass painted on the move: the base at each pose, seen from the part, mm.
+    pub moving_bases_mm: Option<Vec<Vector3<f64>>>,
 }
 
 /// What the report shows: the planner's answer as it came.
@@ -91,6 +93,7 @@ impl Answer<'_> {
                 yaw_deg: r.yaw_deg,
                 track: Some(r.track.clone()),
                 xi_star: Some(r.xi_star),
+                moving_bases_mm: None,
             }],
             Answer::Plan { plan, .. } => plan
                 .best()
@@ -101,6 +104,11 @@ impl Answer<'_> {
                     yaw_deg: b.candidate.yaw_deg,
                     track: Some(b.feasible.track.clone()),
                     xi_star: Some(b.feasible.xi_star),
+                    moving_bases_mm: b.feasible.motion.as_ref().map(|m| {
+                        let offsets = m.part_offset_mm.as_ref();
+                        let at = |i: usize| offsets.map_or(m.base_mm[i], |o| m.base_mm[i] - o[i]);
+                        (0..m.base_mm.len()).map(at).collect()
+                    }),
                 })
                 .into_iter()
                 .collect(),
@@ -112,6 +120,7 @@ impl Answer<'_> {
                     yaw_deg: witness.yaw_deg,
                     track: Some(track.clone()),
                     xi_star: None,
+                    moving_bases_mm: None,
                 }],
                 Verdict::Infeasible { .. } => check
                     .runs()
@@ -124,6 +133,7 @@ impl Answer<'_> {
                         yaw_deg: r.best.yaw_deg,
                         track: Some(r.track.clone()),
                         xi_star: Some(r.xi_star),
+                        moving_bases_mm: None,
                     })
                     .collect(),
             },
@@ -138,6 +148,7 @@ impl Answer<'_> {
                     yaw_deg: s.base.yaw_deg,
                     track: s.track.clone(),
                     xi_star: s.xi_star,
+                    moving_bases_mm: None,
                 })
                 .collect(),
         }
@@ -305,8 +316,11 @@ fn drawn_track(model: &Robot, label: &str, s: &StationView) -> Option<DrawnTrack
     let mut chain = Vec::with_capacity(track.joints.len());
     let mut capsules = Vec::with_capacity(track.joints.len());
     let mut solid_frames = Vec::with_capacity(track.joints.len());
-    for q in &track.joints {
-        let frames = model.solid_frames(&base, q);
+    for (i, q) in track.joints.iter().enumerate() {
+        let moved = s.moving_bases_mm.as_ref().map(|b| {
+            Pose::from_parts(Translation3::from(b[i]), *model.mount())
+        });
+        let frames = model.solid_frames(moved.as_ref().unwrap_or(&base), q);
         chain.push(
             frames
                 .chain
@@ -497,6 +511,9 @@ pub fn render(r: &Report) -> String {
             plan.naive.speed.as_ref(),
             plan.naive.track.is_ok(),
         ));
+        if let Some(m) = plan.best().and_then(|b| b.feasible.motion.as_deref()) {
+            body.push_str(&plot::rail(m));
+        }
         body.push_str(&plot::criteria(plan, *top));
     }
     body.push_str("</section>\n");

@@ -296,6 +296,45 @@ pub fn speed(
     s
 }
 
+/// The rail's position (mm) and speed (mm/s) over the time of a pass painted on the move;
+/// nothing without a rail.
+pub fn rail(m: &basepos_planner::moving::PassMotion) -> String {
+    let Some(r) = &m.rail else {
+        return String::new();
+    };
+    let (h, left, right, top, bottom) = (300.0, 60.0, 20.0, 24.0, 34.0);
+    let duration = m.t_s.last().copied().unwrap_or(0.0).max(1e-9);
+    let (lo, hi) = r
+        .rail_mm
+        .iter()
+        .fold((0.0f64, 1.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+    let vmax = r.speed_limit_mm_s;
+    let x = scale(0.0, duration, left, W - right);
+    let y = scale(lo, hi, h - bottom, top);
+    let ys = scale(-vmax, vmax, h - bottom, top);
+    let (pw, phh, rx, bty) = (W - left - right, h - top - bottom, W - right, h - 2.0);
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot rail\" width=\"{W}\" height=\"{h}\" viewBox=\"0 0 {W} {h}\">\n\
+         <text x=\"{left}\" y=\"14\">Rail position (mm, blue, left scale) and speed (grey, from -{vmax:.0} to {vmax:.0} mm/s) over time (s); peak {:.0} mm/s, {:.0} mm/s^2</text>\n\
+         <rect x=\"{left}\" y=\"{top}\" width=\"{pw}\" height=\"{phh}\" fill=\"none\" stroke=\"#999\"/>\n\
+         {}{}<text x=\"{rx:.1}\" y=\"{bty:.1}\" text-anchor=\"end\">s</text>\n",
+        r.peak_speed_mm_s,
+        r.peak_accel_mm_s2,
+        y_scale(lo, hi, &y, left, W - right),
+        x_scale(0.0, duration, &x, h - bottom),
+    );
+    let curve = |class: &str, colour: &str, v: &[f64], yv: &dyn Fn(f64) -> f64| {
+        format!(
+            "<polyline class=\"{class}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.5\" points=\"{}\"/>\n",
+            points(m.t_s.iter().zip(v).map(|(t, v)| (x(*t), yv(*v))))
+        )
+    };
+    s.push_str(&curve("rail-speed", "#999", &r.speed_mm_s, &ys));
+    s.push_str(&curve("rail-position", PALETTE.best, &r.rail_mm, &y));
+    s.push_str("</svg>\n");
+    s
+}
+
 /// Grouped bars of every criterion (each over the feasible set's largest) and xi* for the
 /// `top` ranked candidates, with the CRITIC weights.
 pub fn criteria(plan: &Plan, top: usize) -> String {

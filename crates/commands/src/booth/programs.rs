@@ -147,6 +147,7 @@ fn module(
             track_axes: o.track_axes,
             tool_load,
             leg,
+            along: None,
         })
         .collect();
     let interlocks = plan
