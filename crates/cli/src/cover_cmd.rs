@@ -5,18 +5,21 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use basepos_commands::answer::{CoverOptions, cover_answer};
+use anyhow::bail;
+use basepos_commands::answer::MovingCover;
+use basepos_commands::answer::{CoverOptions, cover_answer, moving_cover_answer};
 use basepos_commands::map::MapPrefilter;
 use basepos_commands::report_file::cover_report;
+use basepos_commands::segment::Segment;
 use basepos_commands::stations::{
-    MANIFEST, StationWriting, prepare_out_dir, programs_possible, write_stations,
+    MANIFEST, StationWriting, prepare_out_dir, programs_possible, write_passes, write_stations,
 };
-use basepos_commands::text::cover_text;
+use basepos_commands::text::{cover_text, moving_cover_text};
 use clap::Args;
 
 use crate::map_cmd::prefilter_for;
 use crate::options::SegmentArgs;
-use crate::output::{CoverOut, to_json};
+use crate::output::{CoverOut, MovingCoverOut, to_json};
 use crate::{Format, Outcome, load_segment, write_output};
 
 /// `basepos cover` options.
@@ -48,6 +51,9 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
     }
     let prefilter = prefilter_for(&seg.model, a.segment.map.as_deref(), false)?;
     let f = prefilter.as_ref().map(MapPrefilter::as_prefilter);
+    if let Some(passes) = moving_cover_answer(&seg, &a.cover, f)? {
+        return moving(&a, &seg, &passes);
+    }
     let found = cover_answer(&seg, &a.cover, f)?;
     if let (Some(_), Err(e)) = (
         &a.out_dir,
@@ -88,5 +94,44 @@ pub fn run(a: CoverArgs) -> Result<Outcome> {
         Outcome::Done
     } else {
         Outcome::Infeasible
+    })
+}
+
+/// `cover --moving`: the passes, their files and the answer.
+fn moving(a: &CoverArgs, seg: &Segment, passes: &MovingCover) -> Result<Outcome> {
+    if a.segment.report.is_some() {
+        bail!("cover --moving has no report page yet: plan a pass with `plan --moving --report`");
+    }
+    let files: Vec<Option<String>> = match &a.out_dir {
+        None => vec![None; passes.passes.len()],
+        Some(dir) => {
+            let command = crate::command_line();
+            let how = StationWriting {
+                segment: &a.segment,
+                rapid: &a.rapid_options,
+                command: &command,
+            };
+            let written = write_passes(dir, &how, seg, &a.cover.motion, passes, &crate::notes)
+                .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
+            crate::wrote(&format!(
+                "{} files in {} (--out-dir: {} passes, listed in {MANIFEST})",
+                written.files,
+                dir.display(),
+                passes.passes.len()
+            ));
+            written
+                .paths
+                .into_iter()
+                .map(|p| Some(p.display().to_string()))
+                .collect()
+        }
+    };
+    match a.segment.format {
+        Format::Json | Format::Jsonl => say!("{}", to_json(&MovingCoverOut::new(passes, &files))),
+        Format::Text => crate::emit(&moving_cover_text(passes, &files, seg.points.len())),
+    }
+    Ok(match (passes.passes.len(), passes.unpainted_from) {
+        (1, None) => Outcome::Done,
+        _ => Outcome::Infeasible,
     })
 }

@@ -24,6 +24,6 @@ pub use cell::{
     Cell, CellError, Clearance, Contact, Other, SWEEP_TOLERANCE_MM, clearance_tolerance_mm,
 };
 pub use hull::{ConvexHull, NoHull};
-pub use moving::MOVING_DRIFT_MM;
 pub use mesh::{MAX_MESH_FILE_BYTES, Mesh, MeshError, MeshFormat, MeshUnits, read_mesh};
+pub use moving::MOVING_DRIFT_MM;
 pub use scene::{Object, Role, Scene, WorldCapsule};

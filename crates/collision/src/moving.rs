@@ -54,7 +54,9 @@ impl Cell {
             let end = stretch_end(bases, start);
             let (lo, hi) = bases[start..end]
                 .iter()
-                .fold((bases[start], bases[start]), |(l, h), b| (l.inf(b), h.sup(b)));
+                .fold((bases[start], bases[start]), |(l, h), b| {
+                    (l.inf(b), h.sup(b))
+                });
             let middle = (lo + hi) / 2.0;
             let drift = bases[start..end]
                 .iter()

@@ -5,10 +5,11 @@
 use anyhow::{Result, bail};
 use basepos_planner::check::{SegmentCheck, check};
 use basepos_planner::cover::{Cover, CoverSettings, cover};
+pub use basepos_planner::moving::MovingCover;
+use basepos_planner::moving::{MovingPlan, PassMotion, moving_cover, plan_moving};
 use basepos_planner::plan::{
     Assessed, Plan, RankBy, Refined, SearchSpace, SpeedSettings, evaluate_base, refine,
 };
-use basepos_planner::moving::{MovingPlan, PassMotion, plan_moving};
 use basepos_planner::speed::SpeedProfile;
 use basepos_planner::{Prefilter, Track, plan};
 use clap::Args;
@@ -140,7 +141,9 @@ pub fn plan_answer(
 ) -> Result<PlanAnswer> {
     if let Some(motion) = o.motion.motion(seg)? {
         if o.base.is_some() || o.refine {
-            bail!("--moving and --conveyor plan every candidate's pass; they go without --base and --refine");
+            bail!(
+                "--moving and --conveyor plan every candidate's pass; they go without --base and --refine"
+            );
         }
         let moving = plan_moving(&seg.model, &seg.points, &seg.settings, prefilter, &motion)?;
         return Ok(PlanAnswer::Moving(moving));
@@ -329,6 +332,9 @@ pub struct CoverOptions {
     #[allow(missing_docs)] // clap shows a flattened group's own options, not this field.
     #[command(flatten)]
     pub speed: SpeedArg,
+    #[allow(missing_docs)] // clap shows a flattened group's own options, not this field.
+    #[command(flatten)]
+    pub motion: crate::motion_args::MotionArgs,
 }
 
 impl CoverOptions {
@@ -360,6 +366,33 @@ pub fn cover_answer(
         &settings,
         prefilter,
     ))
+}
+
+/// The fewest moving passes of `seg` (`cover --moving`), or `None` without `--moving`.
+pub fn moving_cover_answer(
+    seg: &Segment,
+    o: &CoverOptions,
+    prefilter: Option<&dyn Prefilter>,
+) -> Result<Option<MovingCover>> {
+    if !o.motion.moving {
+        if o.motion.conveyor.is_some() {
+            bail!("cover --conveyor: a cover's passes are a rail's; give --moving with it");
+        }
+        return Ok(None);
+    }
+    if o.overlap > 0.0 {
+        bail!(
+            "cover --moving cuts the path into consecutive passes; --overlap is a station cover's"
+        );
+    }
+    let motion = o.motion.motion(seg)?.expect("--moving asks for a motion");
+    Ok(Some(moving_cover(
+        &seg.model,
+        &seg.points,
+        &seg.settings,
+        prefilter,
+        &motion,
+    )?))
 }
 
 /// The cover as `basepos cover --format json` prints it without `--out-dir`.

@@ -39,7 +39,10 @@ pub struct MotionArgs {
 /// A positive rate of `option`, checked.
 fn rate(option: &str, v: f64) -> Result<f64> {
     if !(v.is_finite() && v > 0.0 && v < ABSURD_RATE) {
-        bail!("--{option} {}: must be a positive number below 1e6", typed(v));
+        bail!(
+            "--{option} {}: must be a positive number below 1e6",
+            typed(v)
+        );
     }
     Ok(v)
 }
@@ -93,11 +96,19 @@ impl MotionArgs {
         };
         let speed_mm_s = match self.rail_speed {
             Some(v) => rate("rail-speed", v)?,
-            None => from_file(axes.and_then(|a| a.rail_speed_mm_s), "rail_speed_mm_s", "rail-speed")?,
+            None => from_file(
+                axes.and_then(|a| a.rail_speed_mm_s),
+                "rail_speed_mm_s",
+                "rail-speed",
+            )?,
         };
         let accel_mm_s2 = match self.rail_accel {
             Some(v) => rate("rail-accel", v)?,
-            None => from_file(axes.and_then(|a| a.rail_accel_mm_s2), "rail_accel_mm_s2", "rail-accel")?,
+            None => from_file(
+                axes.and_then(|a| a.rail_accel_mm_s2),
+                "rail_accel_mm_s2",
+                "rail-accel",
+            )?,
         };
         Ok(Some(Motion {
             rail: Some(RailMotion {

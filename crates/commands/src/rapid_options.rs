@@ -5,8 +5,11 @@
 use anyhow::{Result, bail};
 use basepos_kinematics::{Robot, ToolLoad};
 use basepos_outfile::escape::one_line;
+use basepos_planner::moving::PassMotion;
 use basepos_planner::plan::strokes_of;
+use basepos_planner::{SurfacePoint, Track};
 use basepos_rapid::{RapidBase, TrackAxes};
+use nalgebra::Vector3;
 
 use crate::answer::PlanAnswer;
 use crate::segment::Segment;
@@ -57,30 +60,63 @@ pub fn plan_module(
     let Some((base_mm, yaw_deg, track, _)) = answer.planned() else {
         return Ok(None);
     };
-    let motion = answer.motion();
-    if motion.is_some() && options.rapid_base != RapidBaseArg::Track {
-        bail!("a pass painted on the move carries the base in the external axes: use --rapid-base track");
-    }
-    let part_bases: Option<Vec<nalgebra::Vector3<f64>>> = motion
-        .and_then(|m| {
-            let offsets = m.part_offset_mm.as_ref()?;
-            Some(m.base_mm.iter().zip(offsets).map(|(b, o)| b - o).collect())
-        });
-    let along = motion.map(|m| basepos_rapid::Along {
-        bases_mm: &m.base_mm,
-        part_bases_mm: part_bases.as_deref(),
-    });
     if !seg.is_path() {
         bail!("a target set has no path order to program; plan it as a path");
     }
-    let strokes = strokes_of(&seg.points);
-    let turned = seg.model.with_base_yaw(yaw_deg);
-    let module = basepos_rapid::Program {
+    let planned = ProgrammedPass {
         name: "BasePos",
+        base_mm: *base_mm,
+        yaw_deg,
+        track,
+        motion: answer.motion(),
+    };
+    module_of(seg, &seg.points, &planned, options, origin).map(Some)
+}
+
+/// What one module programs: its name, the base and its yaw, the track and, on the move, the
+/// base at each pose.
+pub struct ProgrammedPass<'a> {
+    /// The module's name (a RAPID identifier).
+    pub name: &'a str,
+    /// The base (the rail's first end for a pass on the move), F0 mm.
+    pub base_mm: Vector3<f64>,
+    /// Its yaw, degrees.
+    pub yaw_deg: f64,
+    /// The track.
+    pub track: &'a Track,
+    /// Where the base is at each pose, on the move.
+    pub motion: Option<&'a PassMotion>,
+}
+
+/// The module of `pass` over `points` (of `seg`'s robot and speed).
+pub fn module_of(
+    seg: &Segment,
+    points: &[SurfacePoint],
+    pass: &ProgrammedPass,
+    options: &RapidArg,
+    origin: &str,
+) -> Result<String> {
+    if pass.motion.is_some() && options.rapid_base != RapidBaseArg::Track {
+        bail!(
+            "a pass painted on the move carries the base in the external axes: use --rapid-base track"
+        );
+    }
+    let part_bases: Option<Vec<Vector3<f64>>> = pass.motion.and_then(|m| {
+        let offsets = m.part_offset_mm.as_ref()?;
+        Some(m.base_mm.iter().zip(offsets).map(|(b, o)| b - o).collect())
+    });
+    let along = pass.motion.map(|m| basepos_rapid::Along {
+        bases_mm: &m.base_mm,
+        part_bases_mm: part_bases.as_deref(),
+    });
+    let strokes = strokes_of(points);
+    let turned = seg.model.with_base_yaw(pass.yaw_deg);
+    Ok(basepos_rapid::Program {
+        name: pass.name,
         origin,
         model: &turned,
-        base_mm: *base_mm,
-        joints: &track.joints,
+        base_mm: pass.base_mm,
+        joints: &pass.track.joints,
         strokes: &strokes,
         speed: &seg.settings.speed,
         gun_signal: &options.gun_signal,
@@ -90,8 +126,7 @@ pub fn plan_module(
         leg: "",
         along,
     }
-    .module();
-    Ok(Some(module))
+    .module())
 }
 
 /// `--rapid-base`.

@@ -10,14 +10,15 @@ use basepos_outfile::escape::shell_word;
 use basepos_planner::Order;
 use basepos_planner::cover::Station;
 use basepos_planner::path_writer::{PathSource, write_points};
-use basepos_planner::plan::{evaluate_base, strokes_of};
+use basepos_planner::plan::evaluate_base;
 use clap::ValueEnum;
 
 use crate::Notes;
 use crate::options::SegmentArgs;
-use crate::output::{GivenBaseOut, PlanOut, to_json};
-use crate::rapid_options::RapidArg;
+use crate::output::{GivenBaseOut, MovingOut, PlanOut, to_json};
+use crate::rapid_options::{ProgrammedPass, RapidArg, module_of};
 use crate::segment::Segment;
+use basepos_planner::moving::MovingCover;
 
 /// What the station files are written with: the segment's options (for each file's `plan`
 /// line), the robot program's, and the command that made them (for the headers).
@@ -234,29 +235,18 @@ fn station_files(
             }
         } + "\n";
         out.push((name("plan.json"), json));
-        let turned = seg.model.with_base_yaw(s.base.yaw_deg);
-        if let (Some(track), Order::Path, Some(tool_load)) =
-            (&s.track, seg.settings.track.order, load)
-        {
-            let strokes = strokes_of(&s.points);
-            let origin = format!("{command}, station {}", k + 1);
-            let module = basepos_rapid::Program {
+        if let (Some(track), Order::Path, Some(_)) = (&s.track, seg.settings.track.order, &load) {
+            let station = ProgrammedPass {
                 name: &format!("Station{:02}", k + 1),
-                origin: &origin,
-                model: &turned,
                 base_mm: s.base.position_mm,
-                joints: &track.joints,
-                strokes: &strokes,
-                speed: &seg.settings.speed,
-                gun_signal: &a.rapid.gun_signal,
-                base_in: a.rapid.rapid_base.into(),
-                track_axes: a.rapid.track_axes,
-                tool_load,
-                leg: "",
-                along: None,
+                yaw_deg: s.base.yaw_deg,
+                track,
+                motion: None,
+            };
+            let origin = format!("{command}, station {}", k + 1);
+            if let Ok(module) = module_of(seg, &s.points, &station, a.rapid, &origin) {
+                out.push((name("mod"), module));
             }
-            .module();
-            out.push((name("mod"), module));
         }
         paths.push(file);
     }
@@ -275,6 +265,89 @@ pub fn write_stations(
     notes: Notes,
 ) -> Result<Written> {
     let (files, paths) = station_files(dir, a, seg, stations);
+    write_in(dir, files, paths, notes)
+}
+
+/// The files of each pass of a moving cover: `pass_NN.csv` (its path, which `plan --moving`
+/// reads with the same options), `pass_NN.plan.json` (its plan) and `pass_NN.mod` (its
+/// program, the rail along the pass), when the tool's load is known; with the path files.
+fn pass_files(
+    dir: &Path,
+    a: &StationWriting,
+    seg: &Segment,
+    motion: &crate::motion_args::MotionArgs,
+    cover: &MovingCover,
+) -> (Vec<(PathBuf, String)>, Vec<PathBuf>) {
+    let mut options = plan_options(a.segment, seg) + " --moving";
+    if let Some(r) = cover.passes.first().and_then(|p| p.plan.motion.rail) {
+        options += &format!(
+            " --rail-speed={} --rail-accel={}",
+            r.speed_mm_s, r.accel_mm_s2
+        );
+    }
+    if motion.rail_monotone {
+        options += " --rail-monotone";
+    }
+    let (source, command) = (source_of(seg), a.command);
+    let axes = seg.model.axes().map(|x| x.source.as_str());
+    let cell = seg.settings.cell.as_deref();
+    let (mut out, mut paths) = (Vec::new(), Vec::new());
+    for (k, p) in cover.passes.iter().enumerate() {
+        let name = |ext: &str| dir.join(format!("pass_{:02}.{ext}", k + 1));
+        let file = name("csv");
+        let comments = format!(
+            "# Pass {} of {}, poses {}-{} of the input, written by: {command}\n# Plan it with: basepos plan {} {options}\n",
+            k + 1,
+            cover.passes.len(),
+            p.poses.start,
+            p.poses.end - 1,
+            shell_word(file.as_os_str()),
+        );
+        let points = &seg.points[p.poses.clone()];
+        out.push((file.clone(), write_points(source, points, &comments)));
+        let json =
+            PlanOut::new(&p.plan.plan, 10, false, axes, cell).with_moving(MovingOut::new(&p.plan));
+        out.push((name("plan.json"), to_json(&json) + "\n"));
+        if let Some(best) = p.plan.plan.best() {
+            let pass = ProgrammedPass {
+                name: &format!("Pass{:02}", k + 1),
+                base_mm: best.candidate.position_mm,
+                yaw_deg: best.candidate.yaw_deg,
+                track: &best.feasible.track,
+                motion: best.feasible.motion.as_deref(),
+            };
+            let origin = format!("{command}, pass {}", k + 1);
+            if let Ok(module) = module_of(seg, points, &pass, a.rapid, &origin) {
+                out.push((name("mod"), module));
+            }
+        }
+        paths.push(file);
+    }
+    (out, paths)
+}
+
+/// Writes every pass's files of a moving cover and the folder's manifest, as
+/// [`write_stations`] does for stations.
+pub fn write_passes(
+    dir: &Path,
+    a: &StationWriting,
+    seg: &Segment,
+    motion: &crate::motion_args::MotionArgs,
+    cover: &MovingCover,
+    notes: Notes,
+) -> Result<Written> {
+    let (files, paths) = pass_files(dir, a, seg, motion, cover);
+    write_in(dir, files, paths, notes)
+}
+
+/// Writes `files` in `dir` with its manifest, all or nothing, then removes what an earlier
+/// cover wrote there and this one did not.
+fn write_in(
+    dir: &Path,
+    files: Vec<(PathBuf, String)>,
+    paths: Vec<PathBuf>,
+    notes: Notes,
+) -> Result<Written> {
     let stale = stale_station_files(dir, &files);
     let mut set: Vec<(PathBuf, Vec<u8>)> = files
         .iter()

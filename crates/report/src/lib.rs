@@ -317,9 +317,10 @@ fn drawn_track(model: &Robot, label: &str, s: &StationView) -> Option<DrawnTrack
     let mut capsules = Vec::with_capacity(track.joints.len());
     let mut solid_frames = Vec::with_capacity(track.joints.len());
     for (i, q) in track.joints.iter().enumerate() {
-        let moved = s.moving_bases_mm.as_ref().map(|b| {
-            Pose::from_parts(Translation3::from(b[i]), *model.mount())
-        });
+        let moved = s
+            .moving_bases_mm
+            .as_ref()
+            .map(|b| Pose::from_parts(Translation3::from(b[i]), *model.mount()));
         let frames = model.solid_frames(moved.as_ref().unwrap_or(&base), q);
         chain.push(
             frames

@@ -204,3 +204,86 @@ impl MovingOut {
         }
     }
 }
+
+/// One pass of `basepos cover --moving --format json`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct PassEntryOut {
+    /// Its first pose in the input (0-based).
+    pub first: usize,
+    /// Its last pose in the input (0-based).
+    pub last: usize,
+    /// Its pose count.
+    pub poses: usize,
+    /// The robot's yaw on the rail, degrees.
+    pub yaw_deg: f64,
+    /// Its xi* within its own plan.
+    pub xi_star: f64,
+    /// Its figures, as `plan --moving` gives them.
+    #[serde(flatten)]
+    pub pass: PassOut,
+    /// With `--out-dir`: its path file.
+    pub path_file: Option<String>,
+}
+
+/// `basepos cover --moving --format json`.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(JsonSchema))]
+pub struct MovingCoverOut {
+    /// The passes, in path order.
+    pub passes: Vec<PassEntryOut>,
+    /// How many.
+    pub count: usize,
+    /// No cut of the path into consecutive passes has fewer (the relaxation's greedy cut, on
+    /// the rail's grid, at the programmed speed).
+    pub lower_bound: usize,
+    /// Whether `count` is the lower bound.
+    pub minimal: bool,
+    /// The first pose no pass can start at (the poses from it are not painted); `null` when
+    /// every pose is.
+    pub unpainted_from: Option<usize>,
+    /// The rail.
+    pub rail: Option<RailOut>,
+    /// The passes' durations added, s (the moves between passes not included).
+    pub duration_s: f64,
+}
+
+impl MovingCoverOut {
+    /// The JSON of `c`, with each pass's path file when written.
+    pub fn new(
+        c: &basepos_planner::moving::MovingCover,
+        files: &[Option<String>],
+    ) -> MovingCoverOut {
+        let passes: Vec<PassEntryOut> = c
+            .passes
+            .iter()
+            .zip(files)
+            .filter_map(|(p, file)| {
+                let best = p.plan.plan.best()?;
+                let motion = best.feasible.motion.as_deref()?;
+                Some(PassEntryOut {
+                    first: p.poses.start,
+                    last: p.poses.end - 1,
+                    poses: p.poses.len(),
+                    yaw_deg: best.candidate.yaw_deg,
+                    xi_star: best.feasible.xi_star,
+                    pass: PassOut::new(motion),
+                    path_file: file.clone(),
+                })
+            })
+            .collect();
+        MovingCoverOut {
+            count: passes.len(),
+            duration_s: passes.iter().map(|p| p.pass.duration_s).sum::<f64>() + 0.0,
+            passes,
+            lower_bound: c.lower_bound,
+            minimal: c.passes.len() == c.lower_bound && c.unpainted_from.is_none(),
+            unpainted_from: c.unpainted_from,
+            rail: c
+                .passes
+                .first()
+                .and_then(|p| p.plan.motion.rail.as_ref())
+                .map(RailOut::from),
+        }
+    }
+}

@@ -46,7 +46,10 @@ fn motion_text(m: &MovingPlan) -> String {
 fn pass_text(p: &PassMotion) -> String {
     let mut out = String::new();
     let duration = p.t_s.last().copied().unwrap_or(0.0);
-    let _ = write!(out, "best pass: {duration:.2} s from the first pose to the last");
+    let _ = write!(
+        out,
+        "best pass: {duration:.2} s from the first pose to the last"
+    );
     if p.rounds > 1 {
         let _ = write!(
             out,
@@ -61,7 +64,11 @@ fn pass_text(p: &PassMotion) -> String {
         let _ = writeln!(
             out,
             "  rail: {lo:.0}-{hi:.0} mm, travel {:.0} mm, peak speed {:.0} of {} mm/s, peak acceleration {:.0} of {} mm/s^2",
-            r.travel_mm, r.peak_speed_mm_s, r.speed_limit_mm_s, r.peak_accel_mm_s2, r.accel_limit_mm_s2
+            r.travel_mm,
+            r.peak_speed_mm_s,
+            r.speed_limit_mm_s,
+            r.peak_accel_mm_s2,
+            r.accel_limit_mm_s2
         );
         let _ = writeln!(out, "  rail profile:    t s    rail mm   speed mm/s   pose");
         let n = r.rail_mm.len();
@@ -129,6 +136,68 @@ pub fn moving_text(m: &MovingPlan) -> String {
         for line in broken.iter().take(10) {
             out.push_str(line);
         }
+    }
+    out
+}
+
+/// What `cover --moving` prints: each pass with its poses, yaw, time and rail, the count
+/// against the lower bound, and what is left unpainted.
+pub fn moving_cover_text(
+    c: &basepos_planner::moving::MovingCover,
+    files: &[Option<String>],
+    poses: usize,
+) -> String {
+    let mut out = String::new();
+    let total: usize = c.passes.iter().map(|p| p.poses.len()).sum();
+    let _ = writeln!(
+        out,
+        "{} moving pass{} paint {total} poses (lower bound {}{})",
+        c.passes.len(),
+        if c.passes.len() == 1 { "" } else { "es" },
+        c.lower_bound,
+        if c.passes.len() == c.lower_bound {
+            ": the fewest"
+        } else {
+            ""
+        }
+    );
+    for (k, (p, file)) in c.passes.iter().zip(files).enumerate() {
+        let Some(best) = p.plan.plan.best() else {
+            continue;
+        };
+        let Some(m) = best.feasible.motion.as_deref() else {
+            continue;
+        };
+        let duration = m.t_s.last().copied().unwrap_or(0.0);
+        let _ = write!(
+            out,
+            "  pass {:>2}: poses {}-{} ({})  {}  {duration:.2} s",
+            k + 1,
+            p.poses.start,
+            p.poses.end - 1,
+            p.poses.len(),
+            yaw_text(best.candidate.yaw_deg),
+        );
+        if let Some(r) = &m.rail {
+            let lo = r.rail_mm.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = r.rail_mm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let _ = write!(
+                out,
+                "  rail {lo:.0}-{hi:.0} mm, travel {:.0} mm",
+                r.travel_mm
+            );
+        }
+        if let Some(f) = file {
+            let _ = write!(out, "  {f}");
+        }
+        out.push('\n');
+    }
+    if let Some(from) = c.unpainted_from {
+        let _ = writeln!(
+            out,
+            "poses {from}-{} are not painted: no pass from the rail paints pose {from}",
+            poses - 1
+        );
     }
     out
 }

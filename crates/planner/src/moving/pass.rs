@@ -1,8 +1,11 @@
 //! One candidate's moving pass: the rail's profile ([`super::profile`]), the exact IK track
 //! from each pose's own base ([`crate::track::best_moving_track`]) and the timing
 //! ([`super::timing`]). With a conveyor the part's place at each pose depends on the times, and
-//! the times on the track: the three are repeated from the times the last timing gave until the
-//! part's place moves by less than [`PART_AGREEMENT_MM`] (at most [`MAX_ROUNDS`] rounds).
+//! the times on the track: the three are repeated, each pose's time the later of the one the
+//! track was solved for and the one the timing needs, until no pose needs to be later by more
+//! than the part moves in [`PART_AGREEMENT_MM`] (at most [`MAX_ROUNDS`] rounds). The pass then
+//! paints each pose at the time its track was solved for, which the axes allow (a pose the
+//! timing would reach sooner is reached at a slower gun speed, shown in the figures).
 
 use std::ops::Range;
 
@@ -11,7 +14,7 @@ use nalgebra::Vector3;
 
 use super::profile::{ProfileBreak, ProfileInput, profile};
 use super::rail::Motion;
-use super::timing::{Timed, TimingInput, time_pass};
+use super::timing::{Timed, TimingInput, time_given, time_pass};
 use crate::gun::Aims;
 use crate::plan::Prefilter;
 use crate::speed::SpeedProfile;
@@ -22,6 +25,9 @@ pub const PART_AGREEMENT_MM: f64 = 0.5;
 
 /// Most rounds of track and timing for a conveyor.
 pub const MAX_ROUNDS: usize = 8;
+
+/// Most rounds of the timing alone for a rail along the conveyor (no IK in them).
+pub const MAX_FOLLOW_ROUNDS: usize = 100;
 
 /// What the rail does over a pass.
 #[derive(Debug, Clone, PartialEq)]
@@ -103,7 +109,12 @@ pub struct PassInput<'a> {
 
 /// The times of the poses at the programmed speed, each stroke's first pose reached from the
 /// last one's by a straight move at that speed (the first round's guess).
-pub fn nominal_times(step_mm: &[f64], strokes: &[Range<usize>], gap_mm: &[f64], v: f64) -> Vec<f64> {
+pub fn nominal_times(
+    step_mm: &[f64],
+    strokes: &[Range<usize>],
+    gap_mm: &[f64],
+    v: f64,
+) -> Vec<f64> {
     let mut t = vec![0.0; step_mm.len()];
     for i in 1..t.len() {
         let starts = strokes.iter().any(|s| s.start == i);
@@ -145,8 +156,9 @@ fn round(
             Some(r) => rail.iter().map(|&x| r.at(x)).collect(),
             None => vec![input.fixed_base_mm; n],
         };
-        let relative: Vec<Vector3<f64>> =
-            (0..n).map(|i| motion.relative_base(&bases[i], t[i])).collect();
+        let relative: Vec<Vector3<f64>> = (0..n)
+            .map(|i| motion.relative_base(&bases[i], t[i]))
+            .collect();
         let track = best_moving_track(input.model, &input.poses, &relative, input.track, data);
         (bases, track)
     };
@@ -177,11 +189,12 @@ fn round(
         Ok(track) => Ok((p.rail_mm, bases, track)),
         Err(first) => {
             let (bases, raw) = track_from(&p.raw_mm, data);
-            raw.map(|track| (p.raw_mm, bases, track)).map_err(|f| Break {
-                failure: if f.pose >= first.pose { f } else { first },
-                tried_mm: tried,
-                rail_speed: None,
-            })
+            raw.map(|track| (p.raw_mm, bases, track))
+                .map_err(|f| Break {
+                    failure: if f.pose >= first.pose { f } else { first },
+                    tried_mm: tried,
+                    rail_speed: None,
+                })
         }
     }
 }
@@ -199,27 +212,117 @@ pub fn moving_pass(
     loop {
         rounds += 1;
         let (rail_mm, base_mm, track) = round(input, &t, &mut data)?;
+        if let Some(along) = conveyor_along_rail(input.motion) {
+            return follow_conveyor(input, along, rail_mm, track, &t);
+        }
+        let timing = timing_input(input, &track, &rail_mm);
+        let timed = time_pass(&timing);
+        if !input.motion.has_conveyor() {
+            let motion = pass_motion(input, rail_mm, base_mm, &timed, rounds, 0.0);
+            return Ok((track, motion, timed.speed));
+        }
+        // Each step at least as long as the timing needs, no pose earlier than before.
+        let needed = &timed.speed.pose_times_s;
+        let mut later = t.clone();
+        for i in 1..t.len() {
+            later[i] = t[i].max(later[i - 1] + (needed[i] - needed[i - 1]));
+        }
+        let gap = speed_of_conveyor * later.iter().zip(&t).map(|(a, b)| a - b).fold(0.0, f64::max);
+        if gap < PART_AGREEMENT_MM || rounds == MAX_ROUNDS {
+            let at_t = time_given(&timing, &t, timed.limit);
+            let motion = pass_motion(input, rail_mm, base_mm, &at_t, rounds, gap);
+            return Ok((track, motion, at_t.speed));
+        }
+        t = later;
+    }
+}
+
+/// The conveyor's speed along the rail, mm/s, when it moves the part along the rail (and
+/// there is a rail).
+fn conveyor_along_rail(motion: &Motion) -> Option<f64> {
+    let rail = motion.rail.as_ref()?;
+    let (c, u) = (motion.conveyor_mm_s, rail.direction());
+    let along = c.dot(&u);
+    (motion.has_conveyor() && (c - u * along).norm() <= 1e-9 * c.norm()).then_some(along)
+}
+
+/// A rail along the conveyor: the track solved at the times `t` keeps the base where it is
+/// relative to the part, `r_i - c t_i`, and only the rail's positions follow the times. The
+/// timing is repeated on them until the times agree (the joints do not change).
+fn follow_conveyor(
+    input: &PassInput,
+    along_mm_s: f64,
+    mut rail_mm: Vec<f64>,
+    track: Track,
+    t: &[f64],
+) -> Result<(Track, PassMotion, SpeedProfile), Break> {
+    let rail = input.motion.rail.as_ref().expect("a rail");
+    let relative: Vec<f64> = rail_mm
+        .iter()
+        .zip(t)
+        .map(|(r, t)| r - along_mm_s * t)
+        .collect();
+    let mut t = t.to_vec();
+    let mut rounds = 1;
+    loop {
+        rounds += 1;
         let timed = time_pass(&TimingInput {
-            joints: &track.joints,
-            rail_mm: input.motion.rail.as_ref().map(|_| rail_mm.as_slice()),
-            step_mm: input.step_mm,
-            strokes: input.poses.strokes,
-            axes: input.axes,
-            rail: input.motion.rail.as_ref(),
-            programmed_mm_s: input.programmed_mm_s,
+            conveyor_along_mm_s: along_mm_s,
+            placed_at_s: Some(&t),
+            ..timing_input(input, &track, &rail_mm)
         });
         let new_t = &timed.speed.pose_times_s;
-        let gap = speed_of_conveyor
+        let gap = along_mm_s.abs()
             * t.iter()
                 .zip(new_t)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
-        let settled = !input.motion.has_conveyor() || gap < PART_AGREEMENT_MM;
-        if settled || rounds == MAX_ROUNDS {
-            let motion = pass_motion(input, rail_mm, base_mm, &timed, rounds, gap);
+        t.clone_from(new_t);
+        let moved: Vec<f64> = relative
+            .iter()
+            .zip(&t)
+            .map(|(r, t)| r + along_mm_s * t)
+            .collect();
+        if let Some(pose) = moved
+            .iter()
+            .position(|r| !(0.0..=rail.length_mm()).contains(r))
+        {
+            return Err(Break {
+                failure: Failure {
+                    pose,
+                    reason: Reason::Reach,
+                },
+                tried_mm: Some((0.0, rail.length_mm())),
+                rail_speed: None,
+            });
+        }
+        let settled = gap < PART_AGREEMENT_MM || rounds == MAX_FOLLOW_ROUNDS;
+        if settled {
+            let timed = time_pass(&TimingInput {
+                conveyor_along_mm_s: along_mm_s,
+                placed_at_s: Some(&t),
+                ..timing_input(input, &track, &moved)
+            });
+            let bases = moved.iter().map(|&r| rail.at(r)).collect();
+            let motion = pass_motion(input, moved, bases, &timed, rounds, gap);
             return Ok((track, motion, timed.speed));
         }
-        t.clone_from(new_t);
+        rail_mm = moved;
+    }
+}
+
+/// The timing's view of a round's track.
+fn timing_input<'a>(input: &'a PassInput, track: &'a Track, rail_mm: &'a [f64]) -> TimingInput<'a> {
+    TimingInput {
+        conveyor_along_mm_s: 0.0,
+        placed_at_s: None,
+        joints: &track.joints,
+        rail_mm: input.motion.rail.as_ref().map(|_| rail_mm),
+        step_mm: input.step_mm,
+        strokes: input.poses.strokes,
+        axes: input.axes,
+        rail: input.motion.rail.as_ref(),
+        programmed_mm_s: input.programmed_mm_s,
     }
 }
 

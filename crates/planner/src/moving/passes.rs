@@ -14,8 +14,8 @@ use std::ops::Range;
 
 use basepos_kinematics::Robot;
 
-use super::profile::{ProfileInput, reach};
 use super::pass::nominal_times;
+use super::profile::{ProfileInput, reach};
 use super::rail::Motion;
 use super::search::{MovingError, MovingPlan, plan_moving};
 use crate::path::SurfacePoint;
@@ -95,7 +95,12 @@ fn relaxed_reach(
             _ => (space.gun_position_mm(i) - space.gun_position_mm(i - 1)).norm(),
         })
         .collect();
-    let times = nominal_times(&steps, &space.strokes, &steps, settings.speed.programmed_mm_s);
+    let times = nominal_times(
+        &steps,
+        &space.strokes,
+        &steps,
+        settings.speed.programmed_mm_s,
+    );
     let mut yaws: Vec<f64> = space.grid.candidates.iter().map(|c| c.yaw_deg).collect();
     yaws.sort_by(f64::total_cmp);
     yaws.dedup();
@@ -129,7 +134,9 @@ pub fn moving_cover(
     let mut start = 0;
     let mut unpainted_from = None;
     while start < points.len() {
-        settings.progress.begin("moving passes", (points.len() - start) as u64);
+        settings
+            .progress
+            .begin("moving passes", (points.len() - start) as u64);
         match longest_pass(model, points, start, &quiet, prefilter, motion)? {
             Some(pass) => {
                 start = pass.poses.end;

@@ -104,7 +104,9 @@ struct Nodes {
 
 /// The index of a configuration in [`Branch::ALL`].
 fn branch_index(b: Branch) -> usize {
-    (usize::from(!b.shoulder_front) << 2) | (usize::from(!b.elbow_up) << 1) | usize::from(!b.q5_positive)
+    (usize::from(!b.shoulder_front) << 2)
+        | (usize::from(!b.elbow_up) << 1)
+        | usize::from(!b.q5_positive)
 }
 
 impl Nodes {
@@ -118,12 +120,20 @@ impl Nodes {
                 let mut row = vec![[f32::INFINITY; 8]; m];
                 let mut map_open = false;
                 for (k, &r) in grid_mm.iter().enumerate() {
-                    let base = input.motion.relative_base(&input.rail.at(r), input.times_s[i]);
-                    if input.prefilter.is_some_and(|f| input.aims.rejected(f, i, &base)) {
+                    let base = input
+                        .motion
+                        .relative_base(&input.rail.at(r), input.times_s[i]);
+                    if input
+                        .prefilter
+                        .is_some_and(|f| input.aims.rejected(f, i, &base))
+                    {
                         continue;
                     }
                     map_open = true;
-                    if input.cell.is_some_and(|c| c.pedestal_contact(input.model, &base).is_some()) {
+                    if input
+                        .cell
+                        .is_some_and(|c| c.pedestal_contact(input.model, &base).is_some())
+                    {
                         continue;
                     }
                     for s in input.aims.solutions(input.model, i, &base, data) {
@@ -353,7 +363,11 @@ fn smooth(
     if input.rail.monotone && r.len() > 1 {
         let up = r[r.len() - 1] >= r[0];
         for i in 1..r.len() {
-            r[i] = if up { r[i].max(r[i - 1]) } else { r[i].min(r[i - 1]) };
+            r[i] = if up {
+                r[i].max(r[i - 1])
+            } else {
+                r[i].min(r[i - 1])
+            };
         }
     }
     r

@@ -19,10 +19,10 @@ use crate::critic::{critic_weights, maxima, normalise};
 use crate::margins::Margins;
 use crate::path::SurfacePoint;
 use crate::plan::outcome::{CandidateResult, Counts, Feasible, Outcome};
+use crate::plan::prune::prefilter_rejection;
 use crate::plan::ranking::{Normalisation, Ranking};
 use crate::plan::search::{NAIVE_DISTANCE_MM, Plan, Timing, assess, ms};
 use crate::plan::settings::{PlanSettings, Prefilter, SearchSpace};
-use crate::plan::prune::prefilter_rejection;
 use crate::speed::SpeedProfile;
 use crate::track::{Failure, Order, Track};
 
@@ -30,7 +30,9 @@ use crate::track::{Failure, Order, Track};
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum MovingError {
     /// The timing needs the axes' limits.
-    #[error("painting on the move needs the axes' speed and acceleration limits ([axes] in the robot file)")]
+    #[error(
+        "painting on the move needs the axes' speed and acceleration limits ([axes] in the robot file)"
+    )]
     NoAxisLimits,
     /// A moving pass is a path's.
     #[error("painting on the move needs a path (poses in order), not a target set")]
@@ -56,10 +58,17 @@ impl MovingPlan {
 }
 
 /// The candidates of a moving plan: the rail's first end at each distinct yaw of the set (on a
-/// rail), or the set's own bases.
-fn moving_candidates(space: &SearchSpace, motion: &Motion) -> Vec<Candidate> {
+/// rail), or the set's own bases moved with the part by half the pass's nominal time
+/// `half_s` (a fixed base beside a conveyor stands where the part is halfway through; at zero
+/// speed, the set's own bases).
+fn moving_candidates(space: &SearchSpace, motion: &Motion, half_s: f64) -> Vec<Candidate> {
     let Some(rail) = &motion.rail else {
-        return space.grid.candidates.clone();
+        let shift = motion.conveyor_mm_s * half_s;
+        let mut out = space.grid.candidates.clone();
+        for c in &mut out {
+            c.position_mm += shift;
+        }
+        return out;
     };
     let mut yaws: Vec<f64> = space.grid.candidates.iter().map(|c| c.yaw_deg).collect();
     yaws.sort_by(f64::total_cmp);
@@ -98,10 +107,11 @@ pub fn plan_moving(
     }
     let t0 = Instant::now();
     let space = SearchSpace::new(model, points, settings);
-    let candidates = moving_candidates(&space, motion);
     let step_mm = steps_mm(&space, points.len());
     let v = settings.speed.programmed_mm_s;
     let nominal = nominal_times(&step_mm, &space.strokes, &step_mm, v);
+    let half_s = nominal.last().copied().unwrap_or(0.0) / 2.0;
+    let candidates = moving_candidates(&space, motion, half_s);
     let t_setup = Instant::now();
     settings
         .progress
@@ -201,7 +211,11 @@ fn rank_passes(
     candidates: &[Candidate],
     passes: Vec<Result<(Track, PassMotion, SpeedProfile), Break>>,
     motion: &Motion,
-) -> (Vec<CandidateResult>, Vec<Option<Break>>, Option<Normalisation>) {
+) -> (
+    Vec<CandidateResult>,
+    Vec<Option<Break>>,
+    Option<Normalisation>,
+) {
     let rail_length = motion.rail.map(|r| r.length_mm().max(1e-9));
     let passes: Vec<_> = passes
         .into_iter()

@@ -41,6 +41,12 @@ pub struct TimingInput<'a> {
     pub rail: Option<&'a RailMotion>,
     /// The programmed gun speed, mm/s.
     pub programmed_mm_s: f64,
+    /// The conveyor's speed along the rail, mm/s (0 without one): between strokes the rail
+    /// keeps following the part at it, and moves relative to the part within the rest of its
+    /// speed.
+    pub conveyor_along_mm_s: f64,
+    /// The times the rail positions were placed for (with a conveyor along the rail).
+    pub placed_at_s: Option<&'a [f64]>,
 }
 
 /// The timed pass.
@@ -54,6 +60,8 @@ pub struct Timed {
     pub rail_peak_speed_mm_s: f64,
     /// The largest rail acceleration (within steps and across poses), mm/s^2.
     pub rail_peak_accel_mm_s2: f64,
+    /// Per pose, the axis (1-based, 7 the rail) that bounded the step ending there.
+    pub limit: Vec<Option<usize>>,
 }
 
 /// The largest path speed along a step and its largest path acceleration, with the axis
@@ -71,7 +79,12 @@ fn step_bounds(input: &TimingInput, j: usize, h: f64) -> (f64, f64, Option<usize
         }
     };
     for k in 0..6 {
-        bound(dq[k], input.axes.speed_rad_s[k], input.axes.accel_rad_s2[k], k + 1);
+        bound(
+            dq[k],
+            input.axes.speed_rad_s[k],
+            input.axes.accel_rad_s2[k],
+            k + 1,
+        );
     }
     if let (Some(r), Some(rail)) = (input.rail_mm, input.rail) {
         bound(r[j] - r[j - 1], rail.speed_mm_s, rail.accel_mm_s2, 7);
@@ -80,7 +93,12 @@ fn step_bounds(input: &TimingInput, j: usize, h: f64) -> (f64, f64, Option<usize
 }
 
 /// The step times of one stroke (`dt[j]` for its steps) by the forward and backward passes.
-fn stroke_times(input: &TimingInput, stroke: &Range<usize>, dt: &mut [f64], limit: &mut [Option<usize>]) {
+fn stroke_times(
+    input: &TimingInput,
+    stroke: &Range<usize>,
+    dt: &mut [f64],
+    limit: &mut [Option<usize>],
+) {
     let h = input.step_mm;
     let steps: Vec<(f64, f64, Option<usize>)> = (stroke.start + 1..stroke.end)
         .map(|j| step_bounds(input, j, h[j].max(1e-9)))
@@ -106,6 +124,15 @@ fn stroke_times(input: &TimingInput, stroke: &Range<usize>, dt: &mut [f64], limi
     }
 }
 
+impl TimingInput<'_> {
+    /// The time of the transition ending at pose `j` that placed the rail positions: the
+    /// rail's move minus the part's over it is the rail's move relative to the part. Without a
+    /// conveyor it does not matter (0).
+    fn transition_guess_s(&self, j: usize) -> f64 {
+        self.placed_at_s.map_or(0.0, |t| t[j] - t[j - 1])
+    }
+}
+
 /// Rest-to-rest time of one axis moving `d` at speed `v` and acceleration `a`.
 fn axis_move_s(d: f64, v: f64, a: f64) -> f64 {
     let d = d.abs();
@@ -119,7 +146,13 @@ fn axis_move_s(d: f64, v: f64, a: f64) -> f64 {
 /// The rail's acceleration across pose `i` (between the steps ending and starting there), and
 /// within each step at its path acceleration, as the step times `dt` give them.
 fn rail_accel(r: &[f64], dt: &[f64], i: usize) -> f64 {
-    let v = |j: usize| if dt[j] > 0.0 { (r[j] - r[j - 1]) / dt[j] } else { 0.0 };
+    let v = |j: usize| {
+        if dt[j] > 0.0 {
+            (r[j] - r[j - 1]) / dt[j]
+        } else {
+            0.0
+        }
+    };
     ((v(i + 1) - v(i)) / ((dt[i] + dt[i + 1]) / 2.0)).abs()
 }
 
@@ -150,16 +183,18 @@ pub fn time_pass(input: &TimingInput) -> Timed {
     let n = input.joints.len();
     let mut dt = vec![0.0; n];
     let mut limit: Vec<Option<usize>> = vec![None; n];
-    let mut transition_s = 0.0;
     for (k, stroke) in input.strokes.iter().enumerate() {
         if k > 0 {
             let j = stroke.start;
             let mut t = joint_move_s(input.axes, &input.joints[j - 1], &input.joints[j]);
             if let (Some(r), Some(rail)) = (input.rail_mm, input.rail) {
-                t = t.max(axis_move_s(r[j] - r[j - 1], rail.speed_mm_s, rail.accel_mm_s2));
+                let c = input.conveyor_along_mm_s;
+                // Relative to the part: the rail's own move less the part's in the old time.
+                let relative = r[j] - r[j - 1] - c * input.transition_guess_s(j);
+                let spare = (rail.speed_mm_s - c.abs()).max(1e-6);
+                t = t.max(axis_move_s(relative, spare, rail.accel_mm_s2));
             }
             dt[j] = t;
-            transition_s += t;
         }
         if stroke.len() > 1 {
             stroke_times(input, stroke, &mut dt, &mut limit);
@@ -172,18 +207,41 @@ pub fn time_pass(input: &TimingInput) -> Timed {
     for i in 1..n {
         t[i] = t[i - 1] + dt[i];
     }
-    let speed = profile_of(input, &dt, &limit, t, transition_s);
-    rail_figures(input, &dt, speed)
+    time_given(input, &t, limit)
+}
+
+/// The figures of the pass painted at the times `t_s` (each no earlier than [`time_pass`]
+/// allows), `limit` the axis that bounded each step.
+pub fn time_given(input: &TimingInput, t_s: &[f64], limit: Vec<Option<usize>>) -> Timed {
+    let n = t_s.len();
+    let dt: Vec<f64> = (0..n)
+        .map(|i| if i == 0 { 0.0 } else { t_s[i] - t_s[i - 1] })
+        .collect();
+    let transition_s = input
+        .strokes
+        .iter()
+        .skip(1)
+        .map(|s| dt[s.start])
+        .sum::<f64>()
+        + 0.0;
+    let speed = profile_of(input, &dt, &limit, t_s.to_vec(), transition_s);
+    rail_figures(input, &dt, speed, limit)
 }
 
 /// The rail's speed per pose and its peaks, with the gun's figures `speed`.
-fn rail_figures(input: &TimingInput, dt: &[f64], speed: SpeedProfile) -> Timed {
+fn rail_figures(
+    input: &TimingInput,
+    dt: &[f64],
+    speed: SpeedProfile,
+    limit: Vec<Option<usize>>,
+) -> Timed {
     let (Some(r), Some(rail)) = (input.rail_mm, input.rail) else {
         return Timed {
             speed,
             rail_speed_mm_s: Vec::new(),
             rail_peak_speed_mm_s: 0.0,
             rail_peak_accel_mm_s2: 0.0,
+            limit,
         };
     };
     let n = r.len();
@@ -201,7 +259,10 @@ fn rail_figures(input: &TimingInput, dt: &[f64], speed: SpeedProfile) -> Timed {
             // mean and its acceleration is the gun's times the rail's share of the step.
             peak_v = peak_v.max(step_v(j).abs());
             let h = input.step_mm[j].max(1e-9);
-            let (v0, v1) = (speed_at(input, dt, j - 1, stroke), speed_at(input, dt, j, stroke));
+            let (v0, v1) = (
+                speed_at(input, dt, j - 1, stroke),
+                speed_at(input, dt, j, stroke),
+            );
             let a_path = ((v1 * v1 - v0 * v0) / (2.0 * h)).abs();
             peak_a = peak_a.max(a_path * (r[j] - r[j - 1]).abs() / h);
             if j + 1 < stroke.end {
@@ -222,6 +283,7 @@ fn rail_figures(input: &TimingInput, dt: &[f64], speed: SpeedProfile) -> Timed {
         rail_speed_mm_s,
         rail_peak_speed_mm_s: peak_v,
         rail_peak_accel_mm_s2: peak_a,
+        limit,
     }
 }
 
@@ -274,7 +336,9 @@ fn profile_of(
             .map(|j| (h[j], dt[j], limit[j]))
             .collect();
     }
-    let (len, secs): (f64, f64) = at_speed.iter().fold((0.0, 0.0), |(l, s), a| (l + a.0, s + a.1));
+    let (len, secs): (f64, f64) = at_speed
+        .iter()
+        .fold((0.0, 0.0), |(l, s), a| (l + a.0, s + a.1));
     let mean = if secs > 0.0 { len / secs } else { 0.0 };
     let var = at_speed
         .iter()
@@ -361,22 +425,36 @@ mod tests {
             axes: &ax,
             rail: Some(&rl),
             programmed_mm_s: 500.0,
+            conveyor_along_mm_s: 0.0,
+            placed_at_s: None,
         };
         let timed = time_pass(&input);
-        assert!((timed.speed.mean_mm_s - 300.0).abs() < 1e-6, "{:?}", timed.speed.mean_mm_s);
+        assert!(
+            (timed.speed.mean_mm_s - 300.0).abs() < 1e-6,
+            "{:?}",
+            timed.speed.mean_mm_s
+        );
         assert_eq!(timed.speed.limiting_axis, Some(7));
         assert!(timed.rail_peak_speed_mm_s <= 300.0 + 1e-6);
         assert!(timed.rail_peak_accel_mm_s2 <= 1000.0 * (1.0 + 1e-6));
         // From rest to 300 mm/s at 1000 mm/s^2 takes 45 mm; the rest at speed.
         let expected = 199.0 * 25.0 / 300.0 + 300.0 / 1000.0;
-        assert!((timed.speed.pose_times_s[199] - expected).abs() < 0.05, "{}", timed.speed.pose_times_s[199]);
+        assert!(
+            (timed.speed.pose_times_s[199] - expected).abs() < 0.05,
+            "{}",
+            timed.speed.pose_times_s[199]
+        );
     }
 
     #[test]
     fn a_rail_that_turns_back_slows_the_gun_at_the_turn() {
         let (joints, mut r, h) = following(100);
         for (i, x) in r.iter_mut().enumerate() {
-            *x = if i < 50 { 25.0 * i as f64 } else { 25.0 * (98 - i) as f64 };
+            *x = if i < 50 {
+                25.0 * i as f64
+            } else {
+                25.0 * (98 - i) as f64
+            };
         }
         let strokes = [0..100];
         let (ax, rl) = (axes(), rail(1000.0, 500.0));
@@ -388,9 +466,15 @@ mod tests {
             axes: &ax,
             rail: Some(&rl),
             programmed_mm_s: 500.0,
+            conveyor_along_mm_s: 0.0,
+            placed_at_s: None,
         };
         let timed = time_pass(&input);
-        assert!(timed.rail_peak_accel_mm_s2 <= 500.0 * 1.001, "{}", timed.rail_peak_accel_mm_s2);
+        assert!(
+            timed.rail_peak_accel_mm_s2 <= 500.0 * 1.001,
+            "{}",
+            timed.rail_peak_accel_mm_s2
+        );
         assert!(timed.speed.min_mm_s < 100.0, "{}", timed.speed.min_mm_s);
     }
 }

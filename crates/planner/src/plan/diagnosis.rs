@@ -104,9 +104,8 @@ impl Diagnosis {
         if self.candidates > 0 && self.outside_platform == self.candidates {
             return vec![NextStep::BasesOnThePlatform, NextStep::OtherCandidates];
         }
-        let reach = self.count(Rule::Reach)
-            + self.count(Rule::Prefilter)
-            + self.count(Rule::RailSpeed);
+        let reach =
+            self.count(Rule::Reach) + self.count(Rule::Prefilter) + self.count(Rule::RailSpeed);
         let joints = self.count(Rule::JointLimit)
             + self.count(Rule::WristMargin)
             + self.count(Rule::JointStep)
