@@ -14,6 +14,7 @@ mod fuzz_corpus;
 mod hardening;
 mod map;
 mod meshes;
+mod moving;
 mod outputs;
 mod path_formats;
 mod plan;

@@ -21,11 +21,21 @@ pub struct MotionArgs {
     #[arg(long)]
     pub moving: bool,
     /// The rail's largest speed, mm/s (default: the robot file's `[axes] rail_speed_mm_s`).
-    #[arg(long, value_name = "MM_S", requires = "moving")]
+    #[arg(
+        long,
+        value_name = "MM_S",
+        requires = "moving",
+        allow_negative_numbers = true
+    )]
     pub rail_speed: Option<f64>,
     /// The rail's largest acceleration, mm/s^2 (default: the robot file's
     /// `[axes] rail_accel_mm_s2`).
-    #[arg(long, value_name = "MM_S2", requires = "moving")]
+    #[arg(
+        long,
+        value_name = "MM_S2",
+        requires = "moving",
+        allow_negative_numbers = true
+    )]
     pub rail_accel: Option<f64>,
     /// The rail moves one way only during a pass (either way; the better is taken).
     #[arg(long, requires = "moving")]

@@ -27,7 +27,10 @@ pub const PART_AGREEMENT_MM: f64 = 0.5;
 pub const MAX_ROUNDS: usize = 8;
 
 /// Most rounds of the timing alone for a rail along the conveyor (no IK in them).
-pub const MAX_FOLLOW_ROUNDS: usize = 100;
+pub const MAX_FOLLOW_ROUNDS: usize = 200;
+
+/// A rail along the conveyor: its positions agree with the timing's times within this, mm.
+pub const FOLLOW_AGREEMENT_MM: f64 = 1e-4;
 
 /// What the rail does over a pass.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,6 +86,8 @@ pub struct Break {
     /// With [`Reason::RailSpeed`]: the positions that reach the pose and those the rail can be
     /// at by then, mm.
     pub rail_speed: Option<((f64, f64), (f64, f64))>,
+    /// Whether the map decided it before any IK of the candidate (a fixed base's prune).
+    pub before_ik: bool,
 }
 
 /// One candidate: the robot at its yaw and what it paints.
@@ -141,6 +146,7 @@ fn profile_break(b: ProfileBreak, length_mm: f64) -> Break {
         },
         tried_mm: Some((0.0, length_mm)),
         rail_speed,
+        before_ik: false,
     }
 }
 
@@ -170,6 +176,7 @@ fn round(
                 failure,
                 tried_mm: None,
                 rail_speed: None,
+                before_ik: false,
             });
     };
     let aims: &Aims = input.poses.aims;
@@ -194,6 +201,7 @@ fn round(
                     failure: if f.pose >= first.pose { f } else { first },
                     tried_mm: tried,
                     rail_speed: None,
+                    before_ik: false,
                 })
         }
     }
@@ -294,15 +302,13 @@ fn follow_conveyor(
                 },
                 tried_mm: Some((0.0, rail.length_mm())),
                 rail_speed: None,
+                before_ik: false,
             });
         }
-        let settled = gap < PART_AGREEMENT_MM || rounds == MAX_FOLLOW_ROUNDS;
+        let settled = gap < FOLLOW_AGREEMENT_MM || rounds == MAX_FOLLOW_ROUNDS;
         if settled {
-            let timed = time_pass(&TimingInput {
-                conveyor_along_mm_s: along_mm_s,
-                placed_at_s: Some(&t),
-                ..timing_input(input, &track, &moved)
-            });
+            // The figures of the rail placed for these times, which they hold to within the
+            // agreement (the rail's positions are the times' exactly).
             let bases = moved.iter().map(|&r| rail.at(r)).collect();
             let motion = pass_motion(input, moved, bases, &timed, rounds, gap);
             return Ok((track, motion, timed.speed));

@@ -107,15 +107,18 @@ fn relaxed_reach(
     yaws.iter()
         .map(|&yaw| {
             let y = space.at_yaw(yaw);
-            reach(&ProfileInput {
-                model: &y.model,
-                aims: &y.aims,
-                rail,
-                motion,
-                times_s: &times,
-                prefilter,
-                cell: space.cell.as_deref(),
-            })
+            reach(
+                &ProfileInput {
+                    model: &y.model,
+                    aims: &y.aims,
+                    rail,
+                    motion,
+                    times_s: &times,
+                    prefilter,
+                    cell: space.cell.as_deref(),
+                },
+                &space.strokes,
+            )
         })
         .max()
         .unwrap_or(0)

@@ -8,7 +8,9 @@
 //!
 //! over profiles whose rail step keeps the rail's speed at the poses' times,
 //! `|r_{k_i} - r_{k_{i-1}}| <= v_rail (t_i - t_{i-1})` (and only one way with a monotone rail),
-//! in one configuration for the whole pass (a track keeps its configuration). The minimising
+//! in one configuration for the whole pass (a track keeps its configuration). The grid is the
+//! rail set's step, made finer (down to [`MIN_GRID_MM`]) where the rail at full speed moves
+//! less than a step between two poses, so that the rail can move at every pose. The minimising
 //! profile is then smoothed (a moving mean over half a second, kept inside each pose's open
 //! interval) so that the rail does not jerk between equally good positions.
 
@@ -27,6 +29,29 @@ use crate::track::admissible_target;
 /// Cost of a millimetre of rail travel against the criteria's pose cost (which is of order 1
 /// over a pass): 100 mm of travel weigh as much as 1 % of a pose's share.
 const LAMBDA_PER_MM: f64 = 1e-4;
+
+/// The finest grid of rail positions, mm.
+pub const MIN_GRID_MM: f64 = 10.0;
+
+/// The grid step of the profile: the rail set's, or the rail's travel at full speed over the
+/// median time between two poses of a stroke when that is shorter (not below [`MIN_GRID_MM`]).
+fn grid_step_mm(input: &ProfileInput, strokes: &[Range<usize>]) -> f64 {
+    let t = input.times_s;
+    let mut dt: Vec<f64> = strokes
+        .iter()
+        .flat_map(|s| s.start + 1..s.end)
+        .map(|i| t[i] - t[i - 1])
+        .filter(|d| *d > 0.0)
+        .collect();
+    dt.sort_by(f64::total_cmp);
+    let Some(median) = dt.get(dt.len() / 2) else {
+        return input.rail.step_mm;
+    };
+    input
+        .rail
+        .step_mm
+        .min((input.rail.speed_mm_s * median).max(MIN_GRID_MM))
+}
 
 /// Half the width of the smoothing's moving mean, s.
 const SMOOTH_HALF_WIDTH_S: f64 = 0.5;
@@ -110,8 +135,8 @@ fn branch_index(b: Branch) -> usize {
 }
 
 impl Nodes {
-    fn of(input: &ProfileInput) -> Nodes {
-        let grid_mm = input.rail.grid_mm();
+    fn of(input: &ProfileInput, strokes: &[Range<usize>]) -> Nodes {
+        let grid_mm = input.rail.grid_mm(grid_step_mm(input, strokes));
         let m = grid_mm.len();
         let scales = Scales::of(input.model);
         let rows: Vec<(Vec<[f32; 8]>, bool)> = (0..input.aims.len())
@@ -238,7 +263,7 @@ fn run(
 
 /// The rail's profile for the pass, or where every profile breaks.
 pub fn profile(input: &ProfileInput, strokes: &[Range<usize>]) -> Result<Profile, ProfileBreak> {
-    let nodes = Nodes::of(input);
+    let nodes = Nodes::of(input, strokes);
     let ways: &[Way] = if input.rail.monotone {
         &[Way::Up, Way::Down]
     } else {
@@ -278,8 +303,8 @@ pub fn profile(input: &ProfileInput, strokes: &[Range<usize>]) -> Result<Profile
 /// How far the programme gets in any configuration: the number of leading poses some profile
 /// paints (the whole pass when one does). A relaxation of the pass (joint steps and
 /// collisions along the motion left out), so that no pass paints more.
-pub fn reach(input: &ProfileInput) -> usize {
-    let nodes = Nodes::of(input);
+pub fn reach(input: &ProfileInput, strokes: &[Range<usize>]) -> usize {
+    let nodes = Nodes::of(input, strokes);
     let ways: &[Way] = if input.rail.monotone {
         &[Way::Up, Way::Down]
     } else {

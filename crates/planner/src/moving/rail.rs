@@ -38,11 +38,11 @@ impl RailMotion {
         self.from_mm + self.direction() * r_mm
     }
 
-    /// The rail positions of the profile's grid, mm: every `step_mm` from 0, and the far end.
-    pub fn grid_mm(&self) -> Vec<f64> {
+    /// The rail positions of a grid with `step_mm`, mm: every step from 0, and the far end.
+    pub fn grid_mm(&self, step_mm: f64) -> Vec<f64> {
         let length = self.length_mm();
-        let n = (length / self.step_mm).floor() as usize;
-        let mut out: Vec<f64> = (0..=n).map(|k| k as f64 * self.step_mm).collect();
+        let n = (length / step_mm).floor() as usize;
+        let mut out: Vec<f64> = (0..=n).map(|k| k as f64 * step_mm).collect();
         if length - out[n] > 1e-6 {
             out.push(length);
         }
@@ -86,7 +86,7 @@ mod tests {
             accel_mm_s2: 1000.0,
             monotone: false,
         };
-        let g = rail.grid_mm();
+        let g = rail.grid_mm(rail.step_mm);
         assert_eq!(g.len(), 25);
         assert_eq!(*g.last().unwrap(), 6000.0);
         assert!((rail.at(6000.0) - rail.to_mm).norm() < 1e-9);
@@ -94,6 +94,6 @@ mod tests {
             to_mm: Vector3::new(-2900.0, -1500.0, 0.0),
             ..rail
         };
-        assert_eq!(short.grid_mm(), vec![0.0, 100.0]);
+        assert_eq!(short.grid_mm(short.step_mm), vec![0.0, 100.0]);
     }
 }

@@ -143,6 +143,11 @@ pub fn plan_moving(
         })
         .collect();
     let t_passes = Instant::now();
+    // A fixed base's set counts as the plan counts it; a rail's candidates are its yaws.
+    let paper_count = match motion.rail {
+        None => space.paper_count,
+        Some(_) => candidates.len(),
+    };
     let (results, breaks, normalisation) = rank_passes(&candidates, passes, motion);
     let ranking = Ranking::of(&results, settings.speed.rank_by);
     let t_rank = Instant::now();
@@ -150,7 +155,7 @@ pub fn plan_moving(
         + space.grid.normal * NAIVE_DISTANCE_MM;
     let mut plan = Plan {
         grid: space.grid.clone(),
-        counts: Counts::of(&results, candidates.len()),
+        counts: Counts::of(&results, paper_count),
         results,
         normalisation,
         ranking,
@@ -201,6 +206,7 @@ impl Break {
             },
             tried_mm: None,
             rail_speed: None,
+            before_ik: true,
         }
     }
 }
@@ -260,7 +266,12 @@ fn rank_passes(
                 }
                 Err(b) => {
                     breaks.push(Some(b));
-                    Outcome::of_track(Err(b.failure), |_| 0.0)
+                    match b.before_ik {
+                        true => Outcome::Pruned {
+                            pose: b.failure.pose,
+                        },
+                        false => Outcome::of_track(Err(b.failure), |_| 0.0),
+                    }
                 }
             },
         })

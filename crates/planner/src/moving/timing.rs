@@ -21,7 +21,7 @@ use crate::speed::{SpeedProfile, joint_move_s};
 /// Sweeps of the rail's acceleration hold before the timing gives up and reports what is left.
 const ACCEL_SWEEPS: usize = 200;
 
-/// A step's speed below this share of its largest is in a ramp.
+/// A step at this share of the largest speed the axes allow along it is at speed.
 const AT_SPEED: f64 = 0.999;
 
 /// What the timing is given: per pose the joints, the rail position and the TCP's distance
@@ -60,8 +60,18 @@ pub struct Timed {
     pub rail_peak_speed_mm_s: f64,
     /// The largest rail acceleration (within steps and across poses), mm/s^2.
     pub rail_peak_accel_mm_s2: f64,
-    /// Per pose, the axis (1-based, 7 the rail) that bounded the step ending there.
-    pub limit: Vec<Option<usize>>,
+    /// Per pose, what bounded the step ending there.
+    pub limit: Vec<StepBound>,
+}
+
+/// What bounds one step: its largest path speed and the axis that sets it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepBound {
+    /// The axis (1-based, 7 the rail) that bounds the step's speed or, where the rail's
+    /// acceleration slowed the gun, 7; `None` when the programmed speed does.
+    pub axis: Option<usize>,
+    /// The largest path speed the axes' speeds allow along the step, mm/s.
+    pub speed_mm_s: f64,
 }
 
 /// The largest path speed along a step and its largest path acceleration, with the axis
@@ -97,7 +107,7 @@ fn stroke_times(
     input: &TimingInput,
     stroke: &Range<usize>,
     dt: &mut [f64],
-    limit: &mut [Option<usize>],
+    limit: &mut [StepBound],
 ) {
     let h = input.step_mm;
     let steps: Vec<(f64, f64, Option<usize>)> = (stroke.start + 1..stroke.end)
@@ -120,7 +130,10 @@ fn stroke_times(
         let j = stroke.start + p;
         let v = x[p - 1].sqrt() + x[p].sqrt();
         dt[j] = if v > 0.0 { 2.0 * h[j] / v } else { 0.0 };
-        limit[j] = steps[p - 1].2;
+        limit[j] = StepBound {
+            axis: steps[p - 1].2,
+            speed_mm_s: steps[p - 1].0,
+        };
     }
 }
 
@@ -143,31 +156,54 @@ fn axis_move_s(d: f64, v: f64, a: f64) -> f64 {
     }
 }
 
-/// The rail's acceleration across pose `i` (between the steps ending and starting there), and
-/// within each step at its path acceleration, as the step times `dt` give them.
-fn rail_accel(r: &[f64], dt: &[f64], i: usize) -> f64 {
-    let v = |j: usize| {
-        if dt[j] > 0.0 {
-            (r[j] - r[j - 1]) / dt[j]
-        } else {
-            0.0
-        }
-    };
-    ((v(i + 1) - v(i)) / ((dt[i] + dt[i + 1]) / 2.0)).abs()
+/// The rail's mean speed over step `j` (ending at pose `j`), mm/s.
+fn rail_step_speed(r: &[f64], dt: &[f64], j: usize) -> f64 {
+    if dt[j] > 0.0 {
+        (r[j] - r[j - 1]) / dt[j]
+    } else {
+        0.0
+    }
 }
 
-/// Slows the gun around each pose across which the rail would pass its acceleration, until
-/// none does (or [`ACCEL_SWEEPS`] sweeps).
-fn hold_rail_accel(r: &[f64], dt: &mut [f64], strokes: &[Range<usize>], accel: f64) {
+/// The rail's acceleration at pose `i` of `stroke`: the change of its mean speed between the
+/// steps ending and starting there over half their time, from rest before the stroke's first
+/// step and to rest after its last.
+fn rail_accel(r: &[f64], dt: &[f64], stroke: &Range<usize>, i: usize) -> f64 {
+    let before = (i > stroke.start).then(|| (rail_step_speed(r, dt, i), dt[i]));
+    let after = (i + 1 < stroke.end).then(|| (rail_step_speed(r, dt, i + 1), dt[i + 1]));
+    let (v0, t0) = before.unwrap_or((0.0, 0.0));
+    let (v1, t1) = after.unwrap_or((0.0, 0.0));
+    if t0 + t1 > 0.0 {
+        (v1 - v0).abs() / ((t0 + t1) / 2.0)
+    } else {
+        0.0
+    }
+}
+
+/// Slows the gun around each pose at which the rail would pass its acceleration, until none
+/// does (or [`ACCEL_SWEEPS`] sweeps).
+fn hold_rail_accel(
+    r: &[f64],
+    dt: &mut [f64],
+    limit: &mut [StepBound],
+    strokes: &[Range<usize>],
+    accel: f64,
+) {
     for _ in 0..ACCEL_SWEEPS {
         let mut changed = false;
-        for stroke in strokes {
-            for i in stroke.start + 1..stroke.end.saturating_sub(1) {
-                let a = rail_accel(r, dt, i);
+        for stroke in strokes.iter().filter(|s| s.len() > 1) {
+            for i in stroke.clone() {
+                let a = rail_accel(r, dt, stroke, i);
                 if a > accel * (1.0 + 1e-9) {
                     let s = (a / accel).sqrt() * 1.001;
-                    dt[i] *= s;
-                    dt[i + 1] *= s;
+                    if i > stroke.start {
+                        dt[i] *= s;
+                        limit[i].axis = Some(7);
+                    }
+                    if i + 1 < stroke.end {
+                        dt[i + 1] *= s;
+                        limit[i + 1].axis = Some(7);
+                    }
                     changed = true;
                 }
             }
@@ -182,7 +218,7 @@ fn hold_rail_accel(r: &[f64], dt: &mut [f64], strokes: &[Range<usize>], accel: f
 pub fn time_pass(input: &TimingInput) -> Timed {
     let n = input.joints.len();
     let mut dt = vec![0.0; n];
-    let mut limit: Vec<Option<usize>> = vec![None; n];
+    let mut limit = vec![StepBound::default(); n];
     for (k, stroke) in input.strokes.iter().enumerate() {
         if k > 0 {
             let j = stroke.start;
@@ -201,7 +237,7 @@ pub fn time_pass(input: &TimingInput) -> Timed {
         }
     }
     if let (Some(r), Some(rail)) = (input.rail_mm, input.rail) {
-        hold_rail_accel(r, &mut dt, input.strokes, rail.accel_mm_s2);
+        hold_rail_accel(r, &mut dt, &mut limit, input.strokes, rail.accel_mm_s2);
     }
     let mut t = vec![0.0; n];
     for i in 1..n {
@@ -212,7 +248,7 @@ pub fn time_pass(input: &TimingInput) -> Timed {
 
 /// The figures of the pass painted at the times `t_s` (each no earlier than [`time_pass`]
 /// allows), `limit` the axis that bounded each step.
-pub fn time_given(input: &TimingInput, t_s: &[f64], limit: Vec<Option<usize>>) -> Timed {
+pub fn time_given(input: &TimingInput, t_s: &[f64], limit: Vec<StepBound>) -> Timed {
     let n = t_s.len();
     let dt: Vec<f64> = (0..n)
         .map(|i| if i == 0 { 0.0 } else { t_s[i] - t_s[i - 1] })
@@ -233,7 +269,7 @@ fn rail_figures(
     input: &TimingInput,
     dt: &[f64],
     speed: SpeedProfile,
-    limit: Vec<Option<usize>>,
+    limit: Vec<StepBound>,
 ) -> Timed {
     let (Some(r), Some(rail)) = (input.rail_mm, input.rail) else {
         return Timed {
@@ -246,28 +282,16 @@ fn rail_figures(
     };
     let n = r.len();
     let painting = |j: usize| input.strokes.iter().any(|s| s.start < j && j < s.end);
-    let step_v = |j: usize| match j > 0 && j < n && dt[j] > 0.0 && painting(j) {
-        true => (r[j] - r[j - 1]) / dt[j],
+    let step_v = |j: usize| match j > 0 && j < n && painting(j) {
+        true => rail_step_speed(r, dt, j),
         false => 0.0,
     };
     let rail_speed_mm_s: Vec<f64> = (0..n).map(|i| (step_v(i) + step_v(i + 1)) / 2.0).collect();
-    let mut peak_v = 0.0f64;
+    let mut peak_v = (1..n).map(|j| step_v(j).abs()).fold(0.0, f64::max);
     let mut peak_a = 0.0f64;
-    for stroke in input.strokes {
-        for j in stroke.start + 1..stroke.end {
-            // Within the step, the rail moves as the gun does: its speed ends at the step's
-            // mean and its acceleration is the gun's times the rail's share of the step.
-            peak_v = peak_v.max(step_v(j).abs());
-            let h = input.step_mm[j].max(1e-9);
-            let (v0, v1) = (
-                speed_at(input, dt, j - 1, stroke),
-                speed_at(input, dt, j, stroke),
-            );
-            let a_path = ((v1 * v1 - v0 * v0) / (2.0 * h)).abs();
-            peak_a = peak_a.max(a_path * (r[j] - r[j - 1]).abs() / h);
-            if j + 1 < stroke.end {
-                peak_a = peak_a.max(rail_accel(r, dt, j));
-            }
+    for stroke in input.strokes.iter().filter(|s| s.len() > 1) {
+        for i in stroke.clone() {
+            peak_a = peak_a.max(rail_accel(r, dt, stroke, i));
         }
     }
     // Transitions move the rail rest to rest at its limits.
@@ -287,21 +311,11 @@ fn rail_figures(
     }
 }
 
-/// The gun's speed at pose `i` of `stroke` (0 at its ends), from the step times.
-fn speed_at(input: &TimingInput, dt: &[f64], i: usize, stroke: &Range<usize>) -> f64 {
-    if i == stroke.start || i + 1 == stroke.end {
-        return 0.0;
-    }
-    // The mean speeds of the two steps are `(v_{i-1} + v_i) / 2` and `(v_i + v_{i+1}) / 2`.
-    let m = |j: usize| input.step_mm[j] / dt[j].max(1e-12);
-    (m(i) + m(i + 1)) / 2.0
-}
-
 /// The gun-speed figures of a pass timed by `dt` (the axis bounding each step in `limit`).
 fn profile_of(
     input: &TimingInput,
     dt: &[f64],
-    limit: &[Option<usize>],
+    limit: &[StepBound],
     pose_times_s: Vec<f64>,
     transition_s: f64,
 ) -> SpeedProfile {
@@ -313,9 +327,10 @@ fn profile_of(
     for stroke in input.strokes {
         let steps: Vec<usize> = (stroke.start + 1..stroke.end).collect();
         let v = |j: usize| h[j] / dt[j].max(1e-12);
-        let top = steps.iter().map(|&j| v(j)).fold(0.0, f64::max);
-        let first = steps.iter().position(|&j| v(j) >= AT_SPEED * top);
-        let last = steps.iter().rposition(|&j| v(j) >= AT_SPEED * top);
+        // At speed: as fast as the axes' speeds allow along the step.
+        let full = |j: &usize| v(*j) >= AT_SPEED * limit[*j].speed_mm_s;
+        let first = steps.iter().position(full);
+        let last = steps.iter().rposition(full);
         for (p, &j) in steps.iter().enumerate() {
             painted += h[j];
             time += dt[j];
@@ -324,7 +339,7 @@ fn profile_of(
             if ramp {
                 (ramp_mm, ramp_s) = (ramp_mm + h[j], ramp_s + dt[j]);
             } else {
-                at_speed.push((h[j], dt[j], limit[j]));
+                at_speed.push((h[j], dt[j], limit[j].axis));
             }
         }
     }
@@ -333,7 +348,7 @@ fn profile_of(
             .strokes
             .iter()
             .flat_map(|s| s.start + 1..s.end)
-            .map(|j| (h[j], dt[j], limit[j]))
+            .map(|j| (h[j], dt[j], limit[j].axis))
             .collect();
     }
     let (len, secs): (f64, f64) = at_speed
