@@ -26,12 +26,6 @@ pub const PART_AGREEMENT_MM: f64 = 0.5;
 /// Most rounds of track and timing for a conveyor.
 pub const MAX_ROUNDS: usize = 8;
 
-/// Most rounds of the timing alone for a rail along the conveyor (no IK in them).
-pub const MAX_FOLLOW_ROUNDS: usize = 200;
-
-/// A rail along the conveyor: its positions agree with the timing's times within this, mm.
-pub const FOLLOW_AGREEMENT_MM: f64 = 1e-4;
-
 /// What the rail does over a pass.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RailFigures {
@@ -255,12 +249,13 @@ fn conveyor_along_rail(motion: &Motion) -> Option<f64> {
 }
 
 /// A rail along the conveyor: the track solved at the times `t` keeps the base where it is
-/// relative to the part, `r_i - c t_i`, and only the rail's positions follow the times. The
-/// timing is repeated on them until the times agree (the joints do not change).
+/// relative to the part, `r_i - c t_i`, and only the rail's positions follow the times: the
+/// timing runs on that relative motion (the conveyor's share is a constant speed), and the
+/// rail is at `r_i - c t_i + c t'_i` at the times `t'` it gives. The joints do not change.
 fn follow_conveyor(
     input: &PassInput,
     along_mm_s: f64,
-    mut rail_mm: Vec<f64>,
+    rail_mm: Vec<f64>,
     track: Track,
     t: &[f64],
 ) -> Result<(Track, PassMotion, SpeedProfile), Break> {
@@ -270,58 +265,39 @@ fn follow_conveyor(
         .zip(t)
         .map(|(r, t)| r - along_mm_s * t)
         .collect();
-    let mut t = t.to_vec();
-    let mut rounds = 1;
-    loop {
-        rounds += 1;
-        let timed = time_pass(&TimingInput {
-            conveyor_along_mm_s: along_mm_s,
-            placed_at_s: Some(&t),
-            ..timing_input(input, &track, &rail_mm)
+    let timed = time_pass(&TimingInput {
+        conveyor_along_mm_s: along_mm_s,
+        ..timing_input(input, &track, &relative)
+    });
+    let times = &timed.speed.pose_times_s;
+    let moved: Vec<f64> = relative
+        .iter()
+        .zip(times)
+        .map(|(r, t)| r + along_mm_s * t)
+        .collect();
+    if let Some(pose) = moved
+        .iter()
+        .position(|r| !(0.0..=rail.length_mm()).contains(r))
+    {
+        return Err(Break {
+            failure: Failure {
+                pose,
+                reason: Reason::RailSpeed,
+            },
+            tried_mm: Some((0.0, rail.length_mm())),
+            rail_speed: None,
+            before_ik: false,
         });
-        let new_t = &timed.speed.pose_times_s;
-        let gap = along_mm_s.abs()
-            * t.iter()
-                .zip(new_t)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
-        t.clone_from(new_t);
-        let moved: Vec<f64> = relative
-            .iter()
-            .zip(&t)
-            .map(|(r, t)| r + along_mm_s * t)
-            .collect();
-        if let Some(pose) = moved
-            .iter()
-            .position(|r| !(0.0..=rail.length_mm()).contains(r))
-        {
-            return Err(Break {
-                failure: Failure {
-                    pose,
-                    reason: Reason::Reach,
-                },
-                tried_mm: Some((0.0, rail.length_mm())),
-                rail_speed: None,
-                before_ik: false,
-            });
-        }
-        let settled = gap < FOLLOW_AGREEMENT_MM || rounds == MAX_FOLLOW_ROUNDS;
-        if settled {
-            // The figures of the rail placed for these times, which they hold to within the
-            // agreement (the rail's positions are the times' exactly).
-            let bases = moved.iter().map(|&r| rail.at(r)).collect();
-            let motion = pass_motion(input, moved, bases, &timed, rounds, gap);
-            return Ok((track, motion, timed.speed));
-        }
-        rail_mm = moved;
     }
+    let bases = moved.iter().map(|&r| rail.at(r)).collect();
+    let motion = pass_motion(input, moved, bases, &timed, 1, 0.0);
+    Ok((track, motion, timed.speed))
 }
 
 /// The timing's view of a round's track.
 fn timing_input<'a>(input: &'a PassInput, track: &'a Track, rail_mm: &'a [f64]) -> TimingInput<'a> {
     TimingInput {
         conveyor_along_mm_s: 0.0,
-        placed_at_s: None,
         joints: &track.joints,
         rail_mm: input.motion.rail.as_ref().map(|_| rail_mm),
         step_mm: input.step_mm,

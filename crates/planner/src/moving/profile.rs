@@ -56,6 +56,10 @@ fn grid_step_mm(input: &ProfileInput, strokes: &[Range<usize>]) -> f64 {
 /// Half the width of the smoothing's moving mean, s.
 const SMOOTH_HALF_WIDTH_S: f64 = 0.5;
 
+/// Passes of the moving mean: three make its kernel nearly a Gaussian, so that a profile on the
+/// grid (a staircase) leaves no ripple a step wide.
+const SMOOTH_PASSES: usize = 3;
+
 /// What a profile is searched with.
 #[derive(Clone, Copy)]
 pub struct ProfileInput<'a> {
@@ -343,7 +347,25 @@ fn broken(nodes: &Nodes, pose: usize, attainable: &[usize]) -> ProfileBreak {
     }
 }
 
-/// The moving mean of the profile `ks` over [`SMOOTH_HALF_WIDTH_S`] either side, kept inside each
+/// One pass of the moving mean over `stroke` of `r` (times `t`), each value kept within its
+/// pose's `bounds`.
+fn moving_mean(r: &mut [f64], t: &[f64], stroke: &Range<usize>, bounds: &[(f64, f64)]) {
+    let (mut lo, mut hi, mut sum) = (stroke.start, stroke.start, 0.0);
+    let raw = r[stroke.clone()].to_vec();
+    for i in stroke.clone() {
+        while hi < stroke.end && t[hi] <= t[i] + SMOOTH_HALF_WIDTH_S {
+            sum += raw[hi - stroke.start];
+            hi += 1;
+        }
+        while t[lo] < t[i] - SMOOTH_HALF_WIDTH_S {
+            sum -= raw[lo - stroke.start];
+            lo += 1;
+        }
+        r[i] = (sum / (hi - lo) as f64).clamp(bounds[i].0, bounds[i].1);
+    }
+}
+
+/// [`SMOOTH_PASSES`] moving means of the profile `ks` over [`SMOOTH_HALF_WIDTH_S`] either side, kept inside each
 /// pose's interval of open positions (in configuration `b`, around its own) and, on a monotone
 /// rail, monotone.
 fn smooth(
@@ -370,19 +392,9 @@ fn smooth(
         })
         .collect();
     let mut r: Vec<f64> = ks.iter().map(|&k| g[k]).collect();
-    for stroke in strokes {
-        let (mut lo, mut hi, mut sum) = (stroke.start, stroke.start, 0.0);
-        let raw = r[stroke.clone()].to_vec();
-        for i in stroke.clone() {
-            while hi < stroke.end && t[hi] <= t[i] + SMOOTH_HALF_WIDTH_S {
-                sum += raw[hi - stroke.start];
-                hi += 1;
-            }
-            while t[lo] < t[i] - SMOOTH_HALF_WIDTH_S {
-                sum -= raw[lo - stroke.start];
-                lo += 1;
-            }
-            r[i] = (sum / (hi - lo) as f64).clamp(bounds[i].0, bounds[i].1);
+    for _ in 0..SMOOTH_PASSES {
+        for stroke in strokes {
+            moving_mean(&mut r, t, stroke, &bounds);
         }
     }
     if input.rail.monotone && r.len() > 1 {

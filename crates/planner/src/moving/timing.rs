@@ -29,7 +29,9 @@ const AT_SPEED: f64 = 0.999;
 pub struct TimingInput<'a> {
     /// Joints per pose, rad.
     pub joints: &'a [Joints],
-    /// Rail position per pose, mm (`None` without a rail).
+    /// Rail position per pose, mm (`None` without a rail); with a conveyor along the rail, less
+    /// the conveyor's travel `c t` (the rail's motion relative to the part, which the gun's
+    /// path sets; the conveyor's share is a constant speed, with no acceleration).
     pub rail_mm: Option<&'a [f64]>,
     /// TCP distance from the previous pose on the part, mm (the first pose's is 0).
     pub step_mm: &'a [f64],
@@ -41,12 +43,9 @@ pub struct TimingInput<'a> {
     pub rail: Option<&'a RailMotion>,
     /// The programmed gun speed, mm/s.
     pub programmed_mm_s: f64,
-    /// The conveyor's speed along the rail, mm/s (0 without one): between strokes the rail
-    /// keeps following the part at it, and moves relative to the part within the rest of its
-    /// speed.
+    /// The conveyor's speed along the rail, mm/s (0 without one): the rail moves at it
+    /// besides its motion relative to the part, within its speed.
     pub conveyor_along_mm_s: f64,
-    /// The times the rail positions were placed for (with a conveyor along the rail).
-    pub placed_at_s: Option<&'a [f64]>,
 }
 
 /// The timed pass.
@@ -97,9 +96,30 @@ fn step_bounds(input: &TimingInput, j: usize, h: f64) -> (f64, f64, Option<usize
         );
     }
     if let (Some(r), Some(rail)) = (input.rail_mm, input.rail) {
-        bound(r[j] - r[j - 1], rail.speed_mm_s, rail.accel_mm_s2, 7);
+        // Half the rail's acceleration along the step, half across the poses (corner_x_max);
+        // its speed is `rho v + c`: what the conveyor's speed `c` leaves of it, that way.
+        let d = r[j] - r[j - 1];
+        let spare = rail.speed_mm_s - input.conveyor_along_mm_s * d.signum();
+        bound(d, spare.max(1e-6), rail.accel_mm_s2 / 2.0, 7);
     }
     (v, a, axis)
+}
+
+/// The largest `x = v^2` at pose `i` inside a stroke at which the rail's change of speed
+/// across the pose, from `rho_i v` to `rho_{i+1} v` (`rho` the rail's millimetres per
+/// millimetre of the gun's), over the time around it, `(h_i + h_{i+1}) / (2 v)`, keeps half the
+/// rail's acceleration: `x <= A (h_i + h_{i+1}) / (4 |rho_{i+1} - rho_i|)`.
+fn corner_x_max(input: &TimingInput, i: usize) -> f64 {
+    let (Some(r), Some(rail)) = (input.rail_mm, input.rail) else {
+        return f64::INFINITY;
+    };
+    let h = input.step_mm;
+    let rho = |j: usize| (r[j] - r[j - 1]) / h[j].max(1e-9);
+    let turn = (rho(i + 1) - rho(i)).abs();
+    if turn < 1e-12 {
+        return f64::INFINITY;
+    }
+    rail.accel_mm_s2 * (h[i] + h[i + 1]) / (4.0 * turn)
 }
 
 /// The step times of one stroke (`dt[j]` for its steps) by the forward and backward passes.
@@ -116,7 +136,8 @@ fn stroke_times(
     let n = stroke.len();
     let mut x = vec![0.0f64; n];
     for p in 1..n - 1 {
-        x[p] = steps[p - 1].0.min(steps[p].0).powi(2);
+        let corner = corner_x_max(input, stroke.start + p);
+        x[p] = steps[p - 1].0.min(steps[p].0).powi(2).min(corner);
     }
     for p in 1..n {
         let (_, a, _) = steps[p - 1];
@@ -134,15 +155,6 @@ fn stroke_times(
             axis: steps[p - 1].2,
             speed_mm_s: steps[p - 1].0,
         };
-    }
-}
-
-impl TimingInput<'_> {
-    /// The time of the transition ending at pose `j` that placed the rail positions: the
-    /// rail's move minus the part's over it is the rail's move relative to the part. Without a
-    /// conveyor it does not matter (0).
-    fn transition_guess_s(&self, j: usize) -> f64 {
-        self.placed_at_s.map_or(0.0, |t| t[j] - t[j - 1])
     }
 }
 
@@ -224,11 +236,9 @@ pub fn time_pass(input: &TimingInput) -> Timed {
             let j = stroke.start;
             let mut t = joint_move_s(input.axes, &input.joints[j - 1], &input.joints[j]);
             if let (Some(r), Some(rail)) = (input.rail_mm, input.rail) {
-                let c = input.conveyor_along_mm_s;
-                // Relative to the part: the rail's own move less the part's in the old time.
-                let relative = r[j] - r[j - 1] - c * input.transition_guess_s(j);
-                let spare = (rail.speed_mm_s - c.abs()).max(1e-6);
-                t = t.max(axis_move_s(relative, spare, rail.accel_mm_s2));
+                // Rest to rest relative to the part, within what the conveyor leaves.
+                let spare = (rail.speed_mm_s - input.conveyor_along_mm_s.abs()).max(1e-6);
+                t = t.max(axis_move_s(r[j] - r[j - 1], spare, rail.accel_mm_s2));
             }
             dt[j] = t;
         }
@@ -280,11 +290,11 @@ fn rail_figures(
             limit,
         };
     };
-    let n = r.len();
+    let (n, c) = (r.len(), input.conveyor_along_mm_s);
     let painting = |j: usize| input.strokes.iter().any(|s| s.start < j && j < s.end);
     let step_v = |j: usize| match j > 0 && j < n && painting(j) {
-        true => rail_step_speed(r, dt, j),
-        false => 0.0,
+        true => rail_step_speed(r, dt, j) + c,
+        false => c,
     };
     let rail_speed_mm_s: Vec<f64> = (0..n).map(|i| (step_v(i) + step_v(i + 1)) / 2.0).collect();
     let mut peak_v = (1..n).map(|j| step_v(j).abs()).fold(0.0, f64::max);
@@ -298,7 +308,8 @@ fn rail_figures(
     for s in input.strokes.iter().skip(1) {
         let d = (r[s.start] - r[s.start - 1]).abs();
         if d > 0.0 {
-            peak_v = peak_v.max(rail.speed_mm_s.min((d * rail.accel_mm_s2).sqrt()));
+            let spare = rail.speed_mm_s - c.abs();
+            peak_v = peak_v.max(c.abs() + spare.min((d * rail.accel_mm_s2).sqrt()));
             peak_a = peak_a.max(rail.accel_mm_s2);
         }
     }
@@ -441,7 +452,6 @@ mod tests {
             rail: Some(&rl),
             programmed_mm_s: 500.0,
             conveyor_along_mm_s: 0.0,
-            placed_at_s: None,
         };
         let timed = time_pass(&input);
         assert!(
@@ -452,8 +462,9 @@ mod tests {
         assert_eq!(timed.speed.limiting_axis, Some(7));
         assert!(timed.rail_peak_speed_mm_s <= 300.0 + 1e-6);
         assert!(timed.rail_peak_accel_mm_s2 <= 1000.0 * (1.0 + 1e-6));
-        // From rest to 300 mm/s at 1000 mm/s^2 takes 45 mm; the rest at speed.
-        let expected = 199.0 * 25.0 / 300.0 + 300.0 / 1000.0;
+        // From rest to 300 mm/s at half the rail's 1000 mm/s^2 (the other half is kept for its
+        // turns) takes 90 mm each way; the rest at speed: L / v + v / a.
+        let expected = 199.0 * 25.0 / 300.0 + 300.0 / 500.0;
         assert!(
             (timed.speed.pose_times_s[199] - expected).abs() < 0.05,
             "{}",
@@ -482,7 +493,6 @@ mod tests {
             rail: Some(&rl),
             programmed_mm_s: 500.0,
             conveyor_along_mm_s: 0.0,
-            placed_at_s: None,
         };
         let timed = time_pass(&input);
         assert!(
