@@ -149,7 +149,7 @@ pub struct BreakOut {
     pub pose: usize,
     /// The rule: `reach`, `map`, `joint_limit`, `wrist_margin`, `joint_step`,
     /// `configuration`, `collision` or `rail_speed`.
-    pub rule: basepos_planner::track::Rule,
+    pub rule: String,
     /// The rail positions searched, mm from the first end (`null` without a rail).
     pub tried_mm: Option<[f64; 2]>,
     /// With `rail_speed`: the positions that reach the pose, mm.
@@ -165,7 +165,10 @@ impl BreakOut {
             index: c.index,
             yaw_deg: c.yaw_deg,
             pose: b.failure.pose,
-            rule: b.failure.reason.rule(),
+            rule: serde_json::to_value(b.failure.reason.rule())
+                .ok()
+                .and_then(|v| v.as_str().map(String::from))
+                .unwrap_or_default(),
             tried_mm: b.tried_mm.map(pair),
             reachable_mm: b.rail_speed.map(|r| pair(r.0)),
             attainable_mm: b.rail_speed.map(|r| pair(r.1)),

@@ -106,6 +106,17 @@ pub struct PassInput<'a> {
     pub prefilter: Option<&'a dyn Prefilter>,
 }
 
+/// A pass painted: its track, where the base is at each pose and when, and the gun's speed.
+pub type Painted = (Track, PassMotion, SpeedProfile);
+
+/// One round's answer: the rail position (empty without a rail) and the base (F0) at each
+/// pose, and the track.
+struct Round {
+    rail_mm: Vec<f64>,
+    base_mm: Vec<Vector3<f64>>,
+    track: Track,
+}
+
 /// The times of the poses at the programmed speed, each stroke's first pose reached from the
 /// last one's by a straight move at that speed (the first round's guess).
 pub fn nominal_times(
@@ -145,11 +156,7 @@ fn profile_break(b: ProfileBreak, length_mm: f64) -> Break {
 }
 
 /// One round: the base at each pose (F0) and the track for the times `t`.
-fn round(
-    input: &PassInput,
-    t: &[f64],
-    data: &mut Data,
-) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Track), Break> {
+fn round(input: &PassInput, t: &[f64], data: &mut Data) -> Result<Round, Break> {
     let (motion, n) = (input.motion, input.poses.aims.len());
     let track_from = |rail: &[f64], data: &mut Data| {
         let bases: Vec<Vector3<f64>> = match &motion.rail {
@@ -165,7 +172,11 @@ fn round(
     let Some(rail) = &motion.rail else {
         let (bases, track) = track_from(&[], data);
         return track
-            .map(|t| (Vec::new(), bases, t))
+            .map(|track| Round {
+                rail_mm: Vec::new(),
+                base_mm: bases,
+                track,
+            })
             .map_err(|failure| Break {
                 failure,
                 tried_mm: None,
@@ -187,33 +198,42 @@ fn round(
     let tried = Some((0.0, rail.length_mm()));
     let (bases, smoothed) = track_from(&p.rail_mm, data);
     match smoothed {
-        Ok(track) => Ok((p.rail_mm, bases, track)),
+        Ok(track) => Ok(Round {
+            rail_mm: p.rail_mm,
+            base_mm: bases,
+            track,
+        }),
         Err(first) => {
             let (bases, raw) = track_from(&p.raw_mm, data);
-            raw.map(|track| (p.raw_mm, bases, track))
-                .map_err(|f| Break {
-                    failure: if f.pose >= first.pose { f } else { first },
-                    tried_mm: tried,
-                    rail_speed: None,
-                    before_ik: false,
-                })
+            raw.map(|track| Round {
+                rail_mm: p.raw_mm,
+                base_mm: bases,
+                track,
+            })
+            .map_err(|f| Break {
+                failure: if f.pose >= first.pose { f } else { first },
+                tried_mm: tried,
+                rail_speed: None,
+                before_ik: false,
+            })
         }
     }
 }
 
 /// The pass of one candidate: its track, where the base is at each pose and when, and the
 /// gun's speed; or where it breaks.
-pub fn moving_pass(
-    input: &PassInput,
-    nominal_s: &[f64],
-) -> Result<(Track, PassMotion, SpeedProfile), Break> {
+pub fn moving_pass(input: &PassInput, nominal_s: &[f64]) -> Result<Painted, Break> {
     let mut data = Data::default();
     let mut t = nominal_s.to_vec();
     let speed_of_conveyor = input.motion.conveyor_mm_s.norm();
     let mut rounds = 0;
     loop {
         rounds += 1;
-        let (rail_mm, base_mm, track) = round(input, &t, &mut data)?;
+        let Round {
+            rail_mm,
+            base_mm,
+            track,
+        } = round(input, &t, &mut data)?;
         if let Some(along) = conveyor_along_rail(input.motion) {
             return follow_conveyor(input, along, rail_mm, track, &t);
         }
@@ -258,7 +278,7 @@ fn follow_conveyor(
     rail_mm: Vec<f64>,
     track: Track,
     t: &[f64],
-) -> Result<(Track, PassMotion, SpeedProfile), Break> {
+) -> Result<Painted, Break> {
     let rail = input.motion.rail.as_ref().expect("a rail");
     let relative: Vec<f64> = rail_mm
         .iter()

@@ -11,7 +11,7 @@ use std::time::Instant;
 use basepos_kinematics::Robot;
 use rayon::prelude::*;
 
-use super::pass::{Break, PassInput, PassMotion, moving_pass, nominal_times};
+use super::pass::{Break, Painted, PassInput, PassMotion, moving_pass, nominal_times};
 use super::rail::Motion;
 use crate::cone::Candidate;
 use crate::criteria::{Xi, applicable};
@@ -23,8 +23,7 @@ use crate::plan::prune::prefilter_rejection;
 use crate::plan::ranking::{Normalisation, Ranking};
 use crate::plan::search::{NAIVE_DISTANCE_MM, Plan, Timing, assess, ms};
 use crate::plan::settings::{PlanSettings, Prefilter, SearchSpace};
-use crate::speed::SpeedProfile;
-use crate::track::{Failure, Order, Track};
+use crate::track::{Failure, Order};
 
 /// Why a moving plan cannot be made.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -116,7 +115,7 @@ pub fn plan_moving(
     settings
         .progress
         .begin("moving passes of the candidates", candidates.len() as u64);
-    let passes: Vec<Result<(Track, PassMotion, SpeedProfile), Break>> = candidates
+    let passes: Vec<Result<Painted, Break>> = candidates
         .par_iter()
         .map(|c| {
             let y = space.at_yaw(c.yaw_deg);
@@ -215,7 +214,7 @@ impl Break {
 /// paper's criteria and, on a rail, the rail's travel per millimetre of rail.
 fn rank_passes(
     candidates: &[Candidate],
-    passes: Vec<Result<(Track, PassMotion, SpeedProfile), Break>>,
+    passes: Vec<Result<Painted, Break>>,
     motion: &Motion,
 ) -> (
     Vec<CandidateResult>,

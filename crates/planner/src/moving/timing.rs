@@ -441,7 +441,7 @@ mod tests {
     #[test]
     fn a_rail_slower_than_the_gun_sets_its_speed_and_keeps_its_limits() {
         let (joints, r, h) = following(200);
-        let strokes = [0..200];
+        let strokes: Vec<Range<usize>> = std::iter::once(0..200).collect();
         let (ax, rl) = (axes(), rail(300.0, 1000.0));
         let input = TimingInput {
             joints: &joints,
@@ -482,7 +482,7 @@ mod tests {
                 25.0 * (98 - i) as f64
             };
         }
-        let strokes = [0..100];
+        let strokes: Vec<Range<usize>> = std::iter::once(0..100).collect();
         let (ax, rl) = (axes(), rail(1000.0, 500.0));
         let input = TimingInput {
             joints: &joints,
