@@ -4,7 +4,8 @@
 //! (joints CSV, RAPID), a conveyor at zero speed answering as `plan`, the tracking window of a
 //! hood on a conveyor, a slow rail cut into passes, a cell moved as a whole, and bad options.
 
-use basepos_kinematics::{Joints, Pose, Robot};
+use basepos_collision::proximity::segment_box_distance;
+use basepos_kinematics::{Joints, Pose, Robot, segment_in};
 use nalgebra::{Rotation3, Translation3, Vector3};
 use serde_json::Value;
 
@@ -495,4 +496,83 @@ fn moving_options_that_cannot_be_are_refused_with_what_is_wrong() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(says), "{args:?}: {err}");
     }
+}
+
+/// An ASCII STL of the box `[lo, hi]`, written to the test folder.
+fn box_stl(name: &str, lo: [f64; 3], hi: [f64; 3]) -> String {
+    let p =
+        |i: usize, j: usize, k: usize| [[lo[0], hi[0]][i], [lo[1], hi[1]][j], [lo[2], hi[2]][k]];
+    let quads = [
+        [p(0, 0, 0), p(0, 1, 0), p(1, 1, 0), p(1, 0, 0)],
+        [p(0, 0, 1), p(1, 0, 1), p(1, 1, 1), p(0, 1, 1)],
+        [p(0, 0, 0), p(1, 0, 0), p(1, 0, 1), p(0, 0, 1)],
+        [p(0, 1, 0), p(0, 1, 1), p(1, 1, 1), p(1, 1, 0)],
+        [p(0, 0, 0), p(0, 0, 1), p(0, 1, 1), p(0, 1, 0)],
+        [p(1, 0, 0), p(1, 1, 0), p(1, 1, 1), p(1, 0, 1)],
+    ];
+    let mut text = String::from("solid box\n");
+    for q in quads {
+        for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+            text.push_str(" facet normal 0 0 0\n  outer loop\n");
+            for v in t {
+                text.push_str(&format!("   vertex {} {} {}\n", v[0], v[1], v[2]));
+            }
+            text.push_str("  endloop\n endfacet\n");
+        }
+    }
+    tmp(name, &(text + "endsolid box\n"))
+}
+
+#[test]
+fn a_moving_pass_among_meshes_keeps_the_clearance_all_along_its_motion() {
+    // A curb along the car side, between the rail and the part: it changes the track.
+    let (lo, hi) = ([-3000.0, -700.0, 0.0], [3000.0, -550.0, 200.0]);
+    let curb = box_stl("curb.stl", lo, hi);
+    let args = [
+        "plan",
+        &repo(SIDE),
+        RAIL,
+        "--yaw",
+        "face",
+        "--moving",
+        "--no-map",
+        "--clearance",
+        "20",
+    ];
+    let free = answer(&args, 0);
+    let mut with = args.to_vec();
+    with.extend(["--obstacle", &curb]);
+    let v = answer(&with, 0);
+    assert_ne!(
+        free["best"]["joints_deg"], v["best"]["joints_deg"],
+        "the curb changes nothing"
+    );
+    every_pose_reached(&v["best"], SIDE);
+    // From the JSON alone: every solid at 11 instants of every step (the joints and the base
+    // moving linearly together) keeps 20 mm from the curb, less the sweep's tolerance.
+    let robot = Robot::irb5500();
+    let solids = &robot.solids().unwrap().solids;
+    let turn =
+        Rotation3::from_axis_angle(&Vector3::z_axis(), f(&v["best"]["yaw_deg"]).to_radians());
+    let (lo, hi) = (Vector3::from(lo), Vector3::from(hi));
+    let q = |i: usize| {
+        Joints::from_iterator((0..6).map(|j| f(&v["best"]["joints_deg"][i][j]).to_radians()))
+    };
+    let b = |i: usize| vec3(&v["best"]["base_mm"][i]);
+    let mut least = f64::INFINITY;
+    for i in 0..459 {
+        for k in 0..=10 {
+            let s = k as f64 / 10.0;
+            let (qs, bs) = (q(i) + (q(i + 1) - q(i)) * s, b(i) + (b(i + 1) - b(i)) * s);
+            let frames = robot.solid_frames(&Pose::from_parts(Translation3::from(bs), turn), &qs);
+            for solid in solids {
+                let ends = segment_in(&frames, solid);
+                least = least.min(segment_box_distance(&ends, &lo, &hi) - solid.radius_mm);
+            }
+        }
+    }
+    assert!(
+        least >= 20.0 - 0.5,
+        "a solid comes {least} mm from the curb"
+    );
 }

@@ -246,7 +246,18 @@ impl Cell {
     /// clearance of an object, with `model`'s robot (its mount and yaw) at `base_mm`: such a
     /// base is refused before IK. Needs no FK: these solids sit on the base frame itself.
     pub fn pedestal_contact(&self, model: &Robot, base_mm: &Vector3<f64>) -> Option<Contact> {
+        self.pedestal_within(model, base_mm, 0.0)
+    }
+
+    /// [`Self::pedestal_contact`] with the clearance grown by `extra_mm`.
+    pub(crate) fn pedestal_within(
+        &self,
+        model: &Robot,
+        base_mm: &Vector3<f64>,
+        extra_mm: f64,
+    ) -> Option<Contact> {
         let base = Self::base_pose(model, base_mm);
+        let clearance = self.clearance_mm + extra_mm;
         self.solids
             .solids
             .iter()
@@ -265,10 +276,8 @@ impl Cell {
                     .objects
                     .iter()
                     .position(|o| {
-                        o.touches(&capsule, self.clearance_mm)
-                            && hull
-                                .as_ref()
-                                .is_none_or(|h| o.touches_hull(h, self.clearance_mm))
+                        o.touches(&capsule, clearance)
+                            && hull.as_ref().is_none_or(|h| o.touches_hull(h, clearance))
                     })
                     .map(|o| Contact {
                         solid: s,
@@ -783,6 +792,48 @@ mod tests {
                     }
                     for i in 0..=20 {
                         let p = c.ends[0] + (c.ends[1] - c.ends[0]) * (i as f64 / 20.0);
+                        lowest = lowest.min(box_distance(&p, lo, hi) - c.radius_mm);
+                    }
+                }
+            }
+            if found.is_none() {
+                prop_assert!(lowest >= 20.0 - SWEEP_TOLERANCE_MM - 1e-9, "missed: {}", lowest);
+            }
+            if lowest < 20.0 - 1e-9 {
+                prop_assert!(found.is_some(), "a sample at {} mm went unreported", lowest);
+            }
+        }
+
+        /// A moving base's check never misses either: the joints and the base move linearly
+        /// together over a step (the base up to 400 mm); no contact found means no sample of
+        /// the motion comes closer than the clearance (less the tolerance), and a sample that
+        /// does is reported.
+        #[test]
+        fn the_moving_sweep_never_misses_a_contact(
+            a in proptest::collection::vec(-1.0f64..1.0, 6),
+            b in proptest::collection::vec(-1.0f64..1.0, 6),
+            shift in -600.0f64..600.0,
+            travel in proptest::collection::vec(-200.0f64..200.0, 3),
+            poses in 2usize..6,
+        ) {
+            let model = Robot::irb5500();
+            let (cell, lo, hi) = box_cell(&model, shift);
+            let [qa, qb] = random_step(&model, &a, &b, 0.1);
+            let end = Vector3::new(travel[0], travel[1], travel[2]);
+            let f = |k: usize| k as f64 / (poses - 1) as f64;
+            let joints: Vec<Joints> = (0..poses).map(|k| qa + (qb - qa) * f(k)).collect();
+            let bases: Vec<Vector3<f64>> = (0..poses).map(|k| end * f(k)).collect();
+            let found = cell
+                .moving_pedestal_contact(&model, &bases)
+                .or_else(|| cell.moving_track_contact(&model, &bases, &joints));
+            let mut lowest = f64::INFINITY;
+            for k in 0..=200 {
+                let s = k as f64 / 200.0;
+                let (qk, bk) = (qa + (qb - qa) * s, end * s);
+                for (c, solid) in cell.capsules(&model, &bk, &qk).iter().zip(&cell.solids().solids) {
+                    for i in 0..=20 {
+                        let p = c.ends[0] + (c.ends[1] - c.ends[0]) * (i as f64 / 20.0);
+                        let _ = solid;
                         lowest = lowest.min(box_distance(&p, lo, hi) - c.radius_mm);
                     }
                 }

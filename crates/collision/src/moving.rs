@@ -4,7 +4,9 @@
 //! base with every object test keeping the clearance plus the stretch's drift. A solid at joints
 //! `q` and base `b` is the solid at `q` and base `b_mid` moved by `b - b_mid`, so a stretch that
 //! keeps `clearance + max |b - b_mid|` at `b_mid` keeps `clearance` at its own bases; the base's
-//! motion is linear between poses, as the joints' is. Self pairs do not see the base move.
+//! motion is linear between poses, as the joints' is. Self pairs do not see the base move. The
+//! pedestal (the solids on the base frame, which no joint moves) is checked at each base and at
+//! the middle of each step, with the clearance grown by half the step.
 
 use basepos_kinematics::{Joints, Robot};
 use nalgebra::Vector3;
@@ -33,6 +35,27 @@ fn stretch_end(bases: &[Vector3<f64>], start: usize) -> usize {
 }
 
 impl Cell {
+    /// [`Cell::pedestal_contact`] of a base that moves through `bases` (linearly between
+    /// them): each base, and each step at its middle with the clearance grown by half the
+    /// step. The pose (the step's first) and what the pedestal touches, or `None`.
+    pub fn moving_pedestal_contact(
+        &self,
+        model: &Robot,
+        bases: &[Vector3<f64>],
+    ) -> Option<(usize, Contact)> {
+        let at = |i: usize| self.pedestal_contact(model, &bases[i]).map(|c| (i, c));
+        (0..bases.len()).find_map(at).or_else(|| {
+            bases.windows(2).enumerate().find_map(|(i, w)| {
+                let half = (w[1] - w[0]).norm() / 2.0;
+                let middle = (w[0] + w[1]) / 2.0;
+                (half > 0.0)
+                    .then(|| self.pedestal_within(model, &middle, half))
+                    .flatten()
+                    .map(|c| (i, c))
+            })
+        })
+    }
+
     /// [`Cell::track_contact`] of a swept track whose base is `bases[i]` at pose `i` (one base
     /// per configuration of `joints`), the base moving linearly between poses: the first pose
     /// found too close and what it touches, or `None`.

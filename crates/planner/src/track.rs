@@ -438,11 +438,7 @@ pub fn best_moving_track(
 ) -> Result<Track, Failure> {
     let n = poses.aims.len();
     if let (Some(cell), [_, _, ..]) = (poses.cell, bases_mm) {
-        let touching = bases_mm
-            .iter()
-            .enumerate()
-            .find_map(|(i, b)| Some((i, cell.pedestal_contact(model, b)?)));
-        if let Some((pose, contact)) = touching {
+        if let Some((pose, contact)) = cell.moving_pedestal_contact(model, bases_mm) {
             let reason = Reason::Collision(contact);
             return Err(Failure { pose, reason });
         }

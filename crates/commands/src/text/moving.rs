@@ -102,7 +102,7 @@ fn pass_text(p: &PassMotion) -> String {
 /// One broken pass, for people.
 fn break_text(yaw_deg: f64, b: &Break) -> String {
     let mut line = format!(
-        "  yaw {}: {}",
+        "  {}: {}",
         yaw_text(yaw_deg),
         super::failure_text(&b.failure, None)
     );

@@ -17,7 +17,8 @@
 use std::ops::Range;
 
 use basepos_collision::Cell;
-use basepos_kinematics::{Branch, Data, Robot};
+use basepos_kinematics::{Branch, Data, Robot, Solution};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::rail::{Motion, RailMotion};
@@ -138,6 +139,40 @@ fn branch_index(b: Branch) -> usize {
         | usize::from(!b.q5_positive)
 }
 
+/// The cost of pose `i` from `base` in each configuration: its cheapest admissible solution's
+/// (among meshes, the cheapest that keeps the clearance), infinite where none is.
+fn node_costs(
+    input: &ProfileInput,
+    scales: &Scales,
+    i: usize,
+    base: &Vector3<f64>,
+    data: &mut Data,
+) -> [f32; 8] {
+    let mut sols: Vec<(f64, Solution)> = input
+        .aims
+        .solutions(input.model, i, base, data)
+        .into_iter()
+        .filter(|s| admissible_target(input.model, &s.joints))
+        .map(|s| (pose_cost(scales, &s.joints), s))
+        .collect();
+    sols.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut costs = [f32::INFINITY; 8];
+    for (c, s) in sols {
+        let b = branch_index(s.branch);
+        if costs[b].is_finite() {
+            continue;
+        }
+        let clear = input.cell.is_none_or(|cell| {
+            cell.track_contact(input.model, base, &[s.joints], false)
+                .is_none()
+        });
+        if clear {
+            costs[b] = c as f32;
+        }
+    }
+    costs
+}
+
 impl Nodes {
     fn of(input: &ProfileInput, strokes: &[Range<usize>]) -> Nodes {
         let grid_mm = input.rail.grid_mm(grid_step_mm(input, strokes));
@@ -165,12 +200,7 @@ impl Nodes {
                     {
                         continue;
                     }
-                    for s in input.aims.solutions(input.model, i, &base, data) {
-                        if admissible_target(input.model, &s.joints) {
-                            let c = &mut row[k][branch_index(s.branch)];
-                            *c = c.min(pose_cost(&scales, &s.joints) as f32);
-                        }
-                    }
+                    row[k] = node_costs(input, &scales, i, &base, data);
                 }
                 (row, !map_open && input.prefilter.is_some())
             })
