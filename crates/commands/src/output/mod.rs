@@ -243,6 +243,7 @@ mod tests {
         document::<GivenBaseOut>("basepos plan --base", &mut text);
         document::<CheckOut>("basepos check", &mut text);
         document::<CoverOut>("basepos cover", &mut text);
+        document::<MovingCoverOut>("basepos cover --moving", &mut text);
         document::<BoothOut>("basepos booth", &mut text);
         document::<FkOut>("basepos robot fk", &mut text);
         document::<IkOut>("basepos robot ik", &mut text);
