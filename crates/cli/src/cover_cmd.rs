@@ -12,7 +12,7 @@ use basepos_commands::map::MapPrefilter;
 use basepos_commands::report_file::cover_report;
 use basepos_commands::segment::Segment;
 use basepos_commands::stations::{
-    MANIFEST, StationWriting, prepare_out_dir, programs_possible, write_passes, write_stations,
+    MANIFEST, StationWriting, passes_written, prepare_out_dir, programs_possible, write_stations,
 };
 use basepos_commands::text::{cover_text, moving_cover_text};
 use clap::Args;
@@ -102,30 +102,29 @@ fn moving(a: &CoverArgs, seg: &Segment, passes: &MovingCover) -> Result<Outcome>
     if a.segment.report.is_some() {
         bail!("cover --moving has no report page yet: plan a pass with `plan --moving --report`");
     }
-    let files: Vec<Option<String>> = match &a.out_dir {
-        None => vec![None; passes.passes.len()],
-        Some(dir) => {
-            let command = crate::command_line();
-            let how = StationWriting {
-                segment: &a.segment,
-                rapid: &a.rapid_options,
-                command: &command,
-            };
-            let written = write_passes(dir, &how, seg, &a.cover.motion, passes, &crate::notes)
-                .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
-            crate::wrote(&format!(
-                "{} files in {} (--out-dir: {} passes, listed in {MANIFEST})",
-                written.files,
-                dir.display(),
-                passes.passes.len()
-            ));
-            written
-                .paths
-                .into_iter()
-                .map(|p| Some(p.display().to_string()))
-                .collect()
-        }
+    let command = crate::command_line();
+    let how = StationWriting {
+        segment: &a.segment,
+        rapid: &a.rapid_options,
+        command: &command,
     };
+    let motion = &a.cover.motion;
+    let (files, written) = passes_written(
+        a.out_dir.as_deref(),
+        &how,
+        seg,
+        motion,
+        passes,
+        &crate::notes,
+    )
+    .map_err(|e| anyhow::anyhow!("--out-dir {e}"))?;
+    if let Some(dir) = &a.out_dir {
+        crate::wrote(&format!(
+            "{written} files in {} (--out-dir: {} passes, listed in {MANIFEST})",
+            dir.display(),
+            passes.passes.len()
+        ));
+    }
     match a.segment.format {
         Format::Json | Format::Jsonl => say!("{}", to_json(&MovingCoverOut::new(passes, &files))),
         Format::Text => crate::emit(&moving_cover_text(passes, &files, seg.points.len())),

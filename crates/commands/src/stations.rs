@@ -340,6 +340,24 @@ pub fn write_passes(
     write_in(dir, files, paths, notes)
 }
 
+/// The passes' path files (in pass order) and how many files were written: with `dir`, by
+/// [`write_passes`]; without, none.
+pub fn passes_written(
+    dir: Option<&Path>,
+    a: &StationWriting,
+    seg: &Segment,
+    motion: &crate::motion_args::MotionArgs,
+    cover: &MovingCover,
+    notes: Notes,
+) -> Result<(Vec<Option<String>>, usize)> {
+    let Some(dir) = dir else {
+        return Ok((vec![None; cover.passes.len()], 0));
+    };
+    let written = write_passes(dir, a, seg, motion, cover, notes)?;
+    let paths = written.paths.iter().map(|p| Some(p.display().to_string()));
+    Ok((paths.collect(), written.files))
+}
+
 /// Writes `files` in `dir` with its manifest, all or nothing, then removes what an earlier
 /// cover wrote there and this one did not.
 fn write_in(

@@ -437,11 +437,11 @@ pub fn best_moving_track(
     data: &mut Data,
 ) -> Result<Track, Failure> {
     let n = poses.aims.len();
-    if let (Some(cell), [_, _, ..]) = (poses.cell, bases_mm) {
-        if let Some((pose, contact)) = cell.moving_pedestal_contact(model, bases_mm) {
-            let reason = Reason::Collision(contact);
-            return Err(Failure { pose, reason });
-        }
+    if let (Some(cell), [_, _, ..]) = (poses.cell, bases_mm)
+        && let Some((pose, contact)) = cell.moving_pedestal_contact(model, bases_mm)
+    {
+        let reason = Reason::Collision(contact);
+        return Err(Failure { pose, reason });
     }
     let starts = poses.aims.solutions(model, 0, &bases_mm[0], data);
     let mut search = PathSearch {

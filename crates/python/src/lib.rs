@@ -14,7 +14,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use anyhow::Context;
-use basepos_commands::answer::{CoverOptions, PlanOptions, cover_answer, cover_json, plan_answer};
+use basepos_commands::answer::{
+    CoverOptions, PlanOptions, cover_answer, cover_json, moving_cover_answer, plan_answer,
+};
 use basepos_commands::map::MapPrefilter;
 use basepos_commands::options::SegmentArgs;
 use basepos_commands::output::{CheckOut, joints_deg, to_json};
@@ -240,11 +242,28 @@ fn cover<'py>(
         if let Some(dir) = &call.out_dir {
             basepos_commands::stations::prepare_out_dir(dir).context("out_dir")?;
         }
-        let found = cover_answer(
-            &seg,
-            &call.cover,
-            map.as_deref().map(MapPrefilter::as_prefilter),
-        )?;
+        let f = map.as_deref().map(MapPrefilter::as_prefilter);
+        if let Some(passes) = moving_cover_answer(&seg, &call.cover, f)? {
+            let how = basepos_commands::stations::StationWriting {
+                segment: a,
+                rapid: &call.rapid_options,
+                command: "basepos.cover (Python)",
+            };
+            let note = |t: &str| notes.say(t);
+            let motion = &call.cover.motion;
+            let (files, _) = basepos_commands::stations::passes_written(
+                call.out_dir.as_deref(),
+                &how,
+                &seg,
+                motion,
+                &passes,
+                &note,
+            )
+            .context("out_dir")?;
+            let out = basepos_commands::output::MovingCoverOut::new(&passes, &files);
+            return Ok(to_json(&out));
+        }
+        let found = cover_answer(&seg, &call.cover, f)?;
         let Some(dir) = &call.out_dir else {
             return Ok(cover_json(&found));
         };

@@ -97,6 +97,26 @@ def test_cover_equals_the_cli(small_map):
     assert untimed(got) == untimed(want)
 
 
+def test_a_moving_plan_and_cover_equal_the_cli(small_map, tmp_path):
+    side = REPO / "data/paths/car_side_4500x1000.csv"
+    rail = "rail:-3000,-1500,0,3000,-1500,0,100"
+    want = cli("plan", side, f"--candidates={rail}", "--yaw", "face", "--moving", "--map", small_map)
+    got = basepos.plan(side, candidates=rail, yaw="face", moving=True, map=small_map)
+    assert untimed(got) == untimed(want)
+    assert len(got["best"]["rail_mm"]) == 460 and got["moving"]["best"]["rail_travel_mm"] > 0
+    words = [f"--candidates={rail}", "--yaw", "face", "--moving", "--rail-speed", "200",
+             "--map", small_map]
+    want = cli("cover", side, *words)
+    got = basepos.cover(side, candidates=rail, yaw="face", moving=True, rail_speed=200,
+                        map=small_map, out_dir=tmp_path / "passes", rapid_tool_load=7.5)
+    assert [p["first"] for p in got["passes"]] == [p["first"] for p in want["passes"]]
+    assert got["lower_bound"] == want["lower_bound"] and got["count"] >= got["lower_bound"]
+    assert (tmp_path / "passes" / "pass_01.mod").is_file()
+    hood = REPO / "data/paths/hood_1400x1150.csv"
+    still = basepos.plan(hood, conveyor=(0, 0, 0), map=small_map)
+    assert still["best"]["position_mm"] == basepos.plan(hood, map=small_map)["best"]["position_mm"]
+
+
 def test_a_path_read_once_plans_as_its_file(small_map):
     path = basepos.read_path(SCENARIO1)
     assert len(path) == 66 and path.points.shape == (66, 3)
