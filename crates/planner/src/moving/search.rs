@@ -8,7 +8,7 @@
 
 use std::time::Instant;
 
-use basepos_kinematics::Robot;
+use basepos_kinematics::{AxisLimits, Robot};
 use rayon::prelude::*;
 
 use super::pass::{Break, Painted, PassInput, PassMotion, moving_pass, nominal_times};
@@ -115,28 +115,19 @@ pub fn plan_moving(
     settings
         .progress
         .begin("moving passes of the candidates", candidates.len() as u64);
+    let each = Each {
+        space: &space,
+        step_mm: &step_mm,
+        nominal_s: &nominal,
+        settings,
+        motion,
+        axes,
+        prefilter,
+    };
     let passes: Vec<Result<Painted, Break>> = candidates
         .par_iter()
         .map(|c| {
-            let y = space.at_yaw(c.yaw_deg);
-            let input = PassInput {
-                model: &y.model,
-                poses: space.poses_with(&y.aims),
-                step_mm: &step_mm,
-                motion,
-                fixed_base_mm: c.position_mm,
-                track: &settings.track,
-                programmed_mm_s: v,
-                axes,
-                prefilter,
-            };
-            let pass = match (motion.rail, prefilter) {
-                (None, Some(f)) => pruned(f, &input, &nominal).map_or_else(
-                    || moving_pass(&input, &nominal),
-                    |pose| Err(Break::pruned(pose)),
-                ),
-                _ => moving_pass(&input, &nominal),
-            };
+            let pass = each.pass(c);
             settings.progress.advance(1);
             pass
         })
@@ -180,6 +171,42 @@ pub fn plan_moving(
         breaks,
         motion: *motion,
     })
+}
+
+/// What every candidate's pass is planned with.
+struct Each<'a> {
+    space: &'a SearchSpace,
+    step_mm: &'a [f64],
+    nominal_s: &'a [f64],
+    settings: &'a PlanSettings,
+    motion: &'a Motion,
+    axes: &'a AxisLimits,
+    prefilter: Option<&'a dyn Prefilter>,
+}
+
+impl Each<'_> {
+    /// The pass of candidate `c` (a fixed base is first pruned by the map), or where it breaks.
+    fn pass(&self, c: &Candidate) -> Result<Painted, Break> {
+        let y = self.space.at_yaw(c.yaw_deg);
+        let input = PassInput {
+            model: &y.model,
+            poses: self.space.poses_with(&y.aims),
+            step_mm: self.step_mm,
+            motion: self.motion,
+            fixed_base_mm: c.position_mm,
+            track: &self.settings.track,
+            programmed_mm_s: self.settings.speed.programmed_mm_s,
+            axes: self.axes,
+            prefilter: self.prefilter,
+        };
+        match (self.motion.rail, self.prefilter) {
+            (None, Some(f)) => match pruned(f, &input, self.nominal_s) {
+                Some(pose) => Err(Break::pruned(pose)),
+                None => moving_pass(&input, self.nominal_s),
+            },
+            _ => moving_pass(&input, self.nominal_s),
+        }
+    }
 }
 
 /// The first pose the map rules out from a fixed base on a conveyor, at the nominal times.

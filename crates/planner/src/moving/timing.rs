@@ -362,44 +362,66 @@ fn profile_of(
             .map(|j| (h[j], dt[j], limit[j].axis))
             .collect();
     }
-    let (len, secs): (f64, f64) = at_speed
-        .iter()
-        .fold((0.0, 0.0), |(l, s), a| (l + a.0, s + a.1));
-    let mean = if secs > 0.0 { len / secs } else { 0.0 };
-    let var = at_speed
-        .iter()
-        .map(|(l, s, _)| s * (l / s.max(1e-12) - mean).powi(2))
-        .sum::<f64>()
-        / secs.max(1e-12);
-    let slow = |(l, s, _): &&(f64, f64, Option<usize>)| l / s.max(1e-12) < 0.95 * prog;
-    let slow_len: f64 = at_speed.iter().filter(slow).map(|a| a.0).sum::<f64>() + 0.0;
-    let mut by_axis = [0.0f64; 8];
-    for a in at_speed.iter().filter(slow) {
-        if let Some(ax) = a.2 {
-            by_axis[ax] += a.1;
-        }
-    }
-    let limiting_axis = (1..8)
-        .filter(|&k| by_axis[k] > 0.0)
-        .max_by(|&a, &b| by_axis[a].total_cmp(&by_axis[b]));
+    let at = AtSpeed::of(&at_speed, prog);
     SpeedProfile {
         programmed_mm_s: prog,
-        mean_mm_s: mean,
-        std_mm_s: var.sqrt(),
-        min_mm_s: at_speed
-            .iter()
-            .map(|(l, s, _)| l / s.max(1e-12))
-            .fold(f64::INFINITY, f64::min)
-            .min(prog),
-        slow_share: if len > 0.0 { slow_len / len } else { 0.0 },
+        mean_mm_s: at.mean_mm_s,
+        std_mm_s: at.std_mm_s,
+        min_mm_s: at.min_mm_s,
+        slow_share: at.slow_share,
         ramp_mm,
         ramp_s,
         time_s: time,
         run_up_s: 0.0,
         transition_s,
-        limiting_axis,
+        limiting_axis: at.limiting_axis,
         pose_times_s,
         trace,
+    }
+}
+
+/// The figures of the steps at speed, each `(length mm, time s, bounding axis)`.
+struct AtSpeed {
+    mean_mm_s: f64,
+    std_mm_s: f64,
+    min_mm_s: f64,
+    slow_share: f64,
+    limiting_axis: Option<usize>,
+}
+
+impl AtSpeed {
+    fn of(at_speed: &[(f64, f64, Option<usize>)], prog: f64) -> AtSpeed {
+        let (len, secs): (f64, f64) = at_speed
+            .iter()
+            .fold((0.0, 0.0), |(l, s), a| (l + a.0, s + a.1));
+        let mean = if secs > 0.0 { len / secs } else { 0.0 };
+        let speed = |(l, s, _): &(f64, f64, Option<usize>)| l / s.max(1e-12);
+        let var = at_speed
+            .iter()
+            .map(|a| a.1 * (speed(a) - mean).powi(2))
+            .sum::<f64>()
+            / secs.max(1e-12);
+        let slow = |a: &&(f64, f64, Option<usize>)| speed(a) < 0.95 * prog;
+        let slow_len: f64 = at_speed.iter().filter(slow).map(|a| a.0).sum::<f64>() + 0.0;
+        let mut by_axis = [0.0f64; 8];
+        for a in at_speed.iter().filter(slow) {
+            if let Some(ax) = a.2 {
+                by_axis[ax] += a.1;
+            }
+        }
+        AtSpeed {
+            mean_mm_s: mean,
+            std_mm_s: var.sqrt(),
+            min_mm_s: at_speed
+                .iter()
+                .map(speed)
+                .fold(f64::INFINITY, f64::min)
+                .min(prog),
+            slow_share: if len > 0.0 { slow_len / len } else { 0.0 },
+            limiting_axis: (1..8)
+                .filter(|&k| by_axis[k] > 0.0)
+                .max_by(|&a, &b| by_axis[a].total_cmp(&by_axis[b])),
+        }
     }
 }
 
