@@ -56,17 +56,7 @@ fn base(position: Vector3<f64>, yaw_deg: f64) -> Pose {
 
 /// The points of a work file: (position, normal) per pose.
 fn work_points(file: &str) -> Vec<(Vector3<f64>, Vector3<f64>)> {
-    let text = std::fs::read_to_string(repo(&format!("data/booths/car/{file}"))).unwrap();
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            (
-                Vector3::new(v[0], v[1], v[2]),
-                Vector3::new(v[3], v[4], v[5]),
-            )
-        })
-        .collect()
+    path_points(&repo(&format!("data/booths/car/{file}")))
 }
 
 /// The smallest distance between the solids of two robots at each of their timelines' common

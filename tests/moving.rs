@@ -15,18 +15,29 @@ const SIDE: &str = "data/paths/car_side_4500x1000.csv";
 const HOOD: &str = "data/paths/hood_1400x1150.csv";
 const RAIL: &str = "--candidates=rail:-3000,-1500,0,3000,-1500,0,100";
 
-/// `basepos` with `args` and `--format json`, its exit status checked to be `code`.
+/// `basepos` with `args` and `--format json`: its answer, the exit status checked to be `code`
+/// (0 feasible, 1 infeasible).
 fn answer(args: &[&str], code: i32) -> Value {
     let mut all = args.to_vec();
     all.extend(["--format", "json"]);
     let out = basepos(&all);
-    assert_eq!(
-        out.status.code(),
-        Some(code),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    match code {
+        0 => json(&out),
+        _ => json_infeasible(&out),
+    }
+}
+
+/// `COMMAND` (`plan` or `cover`) of the car side on its rail at yaw `face`, with `extra`.
+fn side(command: &str, extra: &[&str], code: i32) -> Value {
+    let side = repo(SIDE);
+    let mut args = vec![command, side.as_str(), RAIL, "--yaw", "face"];
+    args.extend(extra);
+    answer(&args, code)
+}
+
+/// `plan --moving` of the car side on its rail at yaw `face`, with `extra` options.
+fn side_pass(extra: &[&str], code: i32) -> Value {
+    side("plan", &[&["--moving"], extra].concat(), code)
 }
 
 fn f(v: &Value) -> f64 {
@@ -37,21 +48,6 @@ fn vec3(v: &Value) -> Vector3<f64> {
     Vector3::new(f(&v[0]), f(&v[1]), f(&v[2]))
 }
 
-/// The points of a path file: (position, normal) per pose.
-fn points(file: &str) -> Vec<(Vector3<f64>, Vector3<f64>)> {
-    let text = std::fs::read_to_string(repo(file)).unwrap();
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            (
-                Vector3::new(v[0], v[1], v[2]),
-                Vector3::new(v[3], v[4], v[5]),
-            )
-        })
-        .collect()
-}
-
 /// Checks every pose of `best` against `file`'s points: the TCP by FK of the upright robot at
 /// the pose's own base (less the part's offset on a conveyor), turned by the candidate's yaw,
 /// lies 250 mm off the point along its normal and looks back along it.
@@ -59,7 +55,7 @@ fn every_pose_reached(best: &Value, file: &str) {
     let robot = Robot::irb5500();
     let yaw = f(&best["yaw_deg"]).to_radians();
     let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
-    let pts = points(file);
+    let pts = path_points(&repo(file));
     assert_eq!(best["joints_deg"].as_array().unwrap().len(), pts.len());
     for (i, (point, normal)) in pts.iter().enumerate() {
         let mut b = vec3(&best["base_mm"][i]);
@@ -124,19 +120,7 @@ fn rail_within_limits(v: &Value, speed: f64, accel: f64) {
 #[test]
 fn the_car_side_is_one_moving_pass_on_a_six_metre_rail_where_cover_needs_two_stations() {
     let map = small_map();
-    let v = answer(
-        &[
-            "plan",
-            &repo(SIDE),
-            RAIL,
-            "--yaw",
-            "face",
-            "--moving",
-            "--map",
-            &map,
-        ],
-        0,
-    );
+    let v = side_pass(&["--map", &map], 0);
     every_pose_reached(&v["best"], SIDE);
     rail_within_limits(&v, 1000.0, 1000.0);
     let pass = &v["moving"]["best"];
@@ -146,25 +130,10 @@ fn the_car_side_is_one_moving_pass_on_a_six_metre_rail_where_cover_needs_two_sta
         4,
         "the rail's travel ranks too"
     );
-    let stations = answer(
-        &["cover", &repo(SIDE), RAIL, "--yaw", "face", "--map", &map],
-        1,
-    );
+    let stations = side("cover", &["--map", &map], 1);
     assert_eq!(stations["count"], 2);
     // cover --moving agrees: one pass, which is the fewest.
-    let passes = answer(
-        &[
-            "cover",
-            &repo(SIDE),
-            RAIL,
-            "--yaw",
-            "face",
-            "--moving",
-            "--map",
-            &map,
-        ],
-        0,
-    );
+    let passes = side("cover", &["--moving", "--map", &map], 0);
     assert_eq!(passes["count"], 1);
     assert_eq!(passes["lower_bound"], 1);
     assert_eq!(passes["minimal"], true);
@@ -172,20 +141,8 @@ fn the_car_side_is_one_moving_pass_on_a_six_metre_rail_where_cover_needs_two_sta
 
 #[test]
 fn the_rail_keeps_a_lower_speed_and_acceleration_given_on_the_command_line() {
-    let v = answer(
-        &[
-            "plan",
-            &repo(SIDE),
-            RAIL,
-            "--yaw",
-            "face",
-            "--moving",
-            "--rail-speed",
-            "400",
-            "--rail-accel",
-            "300",
-            "--no-map",
-        ],
+    let v = side_pass(
+        &["--rail-speed", "400", "--rail-accel", "300", "--no-map"],
         0,
     );
     every_pose_reached(&v["best"], SIDE);
@@ -193,18 +150,7 @@ fn the_rail_keeps_a_lower_speed_and_acceleration_given_on_the_command_line() {
     assert_eq!(v["moving"]["rail"]["speed_limit_mm_s"], 400.0);
     // The gun takes longer to reach its speed where the rail starts it, and the pass is
     // longer than with the robot file's rail.
-    let fast = answer(
-        &[
-            "plan",
-            &repo(SIDE),
-            RAIL,
-            "--yaw",
-            "face",
-            "--moving",
-            "--no-map",
-        ],
-        0,
-    );
+    let fast = side_pass(&["--no-map"], 0);
     let ramp = |v: &Value| f(&v["best"]["speed"]["ramp_s"]);
     assert!(ramp(&v) > ramp(&fast), "{} vs {}", ramp(&v), ramp(&fast));
     let duration = |v: &Value| f(&v["moving"]["best"]["duration_s"]);
@@ -245,14 +191,8 @@ fn a_one_way_rail_following_a_conveyor_never_turns_back() {
 #[test]
 fn a_moving_pass_writes_the_rail_in_the_joints_and_in_each_target() {
     let (csv, module) = (test_dir().join("moving.csv"), test_dir().join("moving.mod"));
-    let v = answer(
+    let v = side_pass(
         &[
-            "plan",
-            &repo(SIDE),
-            RAIL,
-            "--yaw",
-            "face",
-            "--moving",
             "--no-map",
             "--joints-out",
             csv.to_str().unwrap(),
@@ -344,19 +284,9 @@ fn a_hood_on_a_conveyor_is_out_of_a_fixed_robots_reach_and_tracked_from_a_rail()
 
 #[test]
 fn a_rail_too_slow_for_the_gun_cuts_the_car_side_into_passes_no_fewer_than_its_bound() {
-    let v = answer(
-        &[
-            "cover",
-            &repo(SIDE),
-            RAIL,
-            "--yaw",
-            "face",
-            "--moving",
-            "--rail-speed",
-            "200",
-            "--map",
-            &small_map(),
-        ],
+    let v = side(
+        "cover",
+        &["--moving", "--rail-speed", "200", "--map", &small_map()],
         1,
     );
     let passes = v["passes"].as_array().unwrap();
@@ -400,18 +330,7 @@ fn shifted(file: &str, d: Vector3<f64>) -> String {
 #[test]
 fn a_cell_moved_as_a_whole_moves_the_pass_with_it() {
     let d = Vector3::new(1250.0, -400.0, 0.0);
-    let v = answer(
-        &[
-            "plan",
-            &repo(SIDE),
-            RAIL,
-            "--yaw",
-            "face",
-            "--moving",
-            "--no-map",
-        ],
-        0,
-    );
+    let v = side_pass(&["--no-map"], 0);
     let rail = format!(
         "--candidates=rail:{},{},0,{},{},0,100",
         -3000.0 + d.x,

@@ -137,3 +137,19 @@ pub fn mkfifo(path: &std::path::Path) {
         .expect("mkfifo runs");
     assert!(made.success(), "mkfifo {}", path.display());
 }
+
+/// The points of a CSV path file of `x,y,z,nx,ny,nz,...` rows (the repository's examples):
+/// (position, normal) per pose.
+pub fn path_points(path: &str) -> Vec<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (
+                nalgebra::Vector3::new(v[0], v[1], v[2]),
+                nalgebra::Vector3::new(v[3], v[4], v[5]),
+            )
+        })
+        .collect()
+}

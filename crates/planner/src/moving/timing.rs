@@ -460,22 +460,26 @@ mod tests {
         (joints, r, h)
     }
 
+    /// The timing of one stroke of `joints` with the rail at `r` and the gun's steps `h`, at a
+    /// programmed 500 mm/s.
+    fn one_stroke(joints: &[Joints], r: &[f64], h: &[f64], rail: RailMotion) -> Timed {
+        let strokes: Vec<Range<usize>> = std::iter::once(0..joints.len()).collect();
+        time_pass(&TimingInput {
+            joints,
+            rail_mm: Some(r),
+            step_mm: h,
+            strokes: &strokes,
+            axes: &axes(),
+            rail: Some(&rail),
+            programmed_mm_s: 500.0,
+            conveyor_along_mm_s: 0.0,
+        })
+    }
+
     #[test]
     fn a_rail_slower_than_the_gun_sets_its_speed_and_keeps_its_limits() {
         let (joints, r, h) = following(200);
-        let strokes: Vec<Range<usize>> = std::iter::once(0..200).collect();
-        let (ax, rl) = (axes(), rail(300.0, 1000.0));
-        let input = TimingInput {
-            joints: &joints,
-            rail_mm: Some(&r),
-            step_mm: &h,
-            strokes: &strokes,
-            axes: &ax,
-            rail: Some(&rl),
-            programmed_mm_s: 500.0,
-            conveyor_along_mm_s: 0.0,
-        };
-        let timed = time_pass(&input);
+        let timed = one_stroke(&joints, &r, &h, rail(300.0, 1000.0));
         assert!(
             (timed.speed.mean_mm_s - 300.0).abs() < 1e-6,
             "{:?}",
@@ -504,19 +508,7 @@ mod tests {
                 25.0 * (98 - i) as f64
             };
         }
-        let strokes: Vec<Range<usize>> = std::iter::once(0..100).collect();
-        let (ax, rl) = (axes(), rail(1000.0, 500.0));
-        let input = TimingInput {
-            joints: &joints,
-            rail_mm: Some(&r),
-            step_mm: &h,
-            strokes: &strokes,
-            axes: &ax,
-            rail: Some(&rl),
-            programmed_mm_s: 500.0,
-            conveyor_along_mm_s: 0.0,
-        };
-        let timed = time_pass(&input);
+        let timed = one_stroke(&joints, &r, &h, rail(1000.0, 500.0));
         assert!(
             timed.rail_peak_accel_mm_s2 <= 500.0 * 1.001,
             "{}",
