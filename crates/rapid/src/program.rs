@@ -83,6 +83,21 @@ fn pose_text(p: &Vector3<f64>, r: &nalgebra::Rotation3<f64>) -> String {
     )
 }
 
+/// The two ends of the line of bases `bases` (a rail's): the extremes along the direction from
+/// the first base to the one farthest from it.
+fn extremes(bases: &[Vector3<f64>]) -> (Vector3<f64>, Vector3<f64>) {
+    let first = bases[0];
+    let far = bases
+        .iter()
+        .max_by(|a, b| (*a - first).norm().total_cmp(&(*b - first).norm()))
+        .copied()
+        .unwrap_or(first);
+    let along = |b: &&Vector3<f64>| (*b - first).dot(&(far - first));
+    let lo = bases.iter().min_by(|a, b| along(a).total_cmp(&along(b)));
+    let hi = bases.iter().max_by(|a, b| along(a).total_cmp(&along(b)));
+    (*lo.unwrap_or(&first), *hi.unwrap_or(&first))
+}
+
 /// ABB's quarter-turn number of an axis angle: floor(q / 90 deg).
 fn quadrant(q: f64) -> i64 {
     (q.to_degrees() / 90.0).floor() as i64
@@ -316,16 +331,16 @@ impl Program<'_> {
             }
         };
         if let Some(a) = self.along {
-            let (first, last) = (a.bases_mm[0], a.bases_mm[a.bases_mm.len() - 1]);
+            let (lo, hi) = extremes(a.bases_mm);
             let _ = writeln!(
                 w,
-                "  ! Painted on the move: the base moves from [{},{},{}] to [{},{},{}] mm over the pass, each target with its own external axes (a coordinated rail){}",
-                num(first.x, 2),
-                num(first.y, 2),
-                num(first.z, 2),
-                num(last.x, 2),
-                num(last.y, 2),
-                num(last.z, 2),
+                "  ! Painted on the move: the base moves between [{},{},{}] and [{},{},{}] mm over the pass, each target with its own external axes (a coordinated rail){}",
+                num(lo.x, 2),
+                num(lo.y, 2),
+                num(lo.z, 2),
+                num(hi.x, 2),
+                num(hi.y, 2),
+                num(hi.z, 2),
                 if a.part_bases_mm.is_some() {
                     "; the part rides the conveyor: the targets are in wConveyor"
                 } else {

@@ -57,7 +57,7 @@ impl MovingPlan {
 }
 
 /// The candidates of a moving plan: the rail's first end at each distinct yaw of the set (on a
-/// rail), or the set's own bases moved with the part by half the pass's nominal time
+/// rail; a feasible one is then shown where its pass starts), or the set's own bases moved with the part by half the pass's nominal time
 /// `half_s` (a fixed base beside a conveyor stands where the part is halfway through; at zero
 /// speed, the set's own bases).
 fn moving_candidates(space: &SearchSpace, motion: &Motion, half_s: f64) -> Vec<Candidate> {
@@ -279,7 +279,14 @@ fn rank_passes(
         .iter()
         .zip(passes)
         .map(|(c, p)| CandidateResult {
-            candidate: *c,
+            // A rail's candidate stands, in the answer, where its pass starts.
+            candidate: match (&p, motion.rail) {
+                (Ok((_, m, _)), Some(_)) => Candidate {
+                    position_mm: m.base_mm[0],
+                    ..*c
+                },
+                _ => *c,
+            },
             outcome: match p {
                 Ok((track, m, speed)) => {
                     breaks.push(None);
