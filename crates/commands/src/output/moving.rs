@@ -188,6 +188,9 @@ pub struct MovingOut {
     pub best: Option<PassOut>,
     /// Every candidate whose pass broke, where and why.
     pub breaks: Vec<BreakOut>,
+    /// How far the part moves over the pass at the programmed speed (transitions as straight
+    /// moves at it): the tracking window a pass needs at least, mm (0 without a conveyor).
+    pub nominal_part_travel_mm: f64,
 }
 
 impl MovingOut {
@@ -204,6 +207,7 @@ impl MovingOut {
                 .zip(&m.breaks)
                 .filter_map(|(r, b)| Some(BreakOut::new(&r.candidate, b.as_ref()?)))
                 .collect(),
+            nominal_part_travel_mm: m.motion.conveyor_mm_s.norm() * m.nominal_s,
         }
     }
 }

@@ -32,11 +32,13 @@ fn motion_text(m: &MovingPlan) -> String {
         );
     }
     if m.motion.has_conveyor() {
+        let speed = m.motion.conveyor_mm_s.norm();
         let _ = writeln!(
             out,
-            "conveyor: the part moves at {} mm/s ({:.1} mm/s)",
+            "conveyor: the part moves at {} mm/s ({speed:.1} mm/s), {:.0} mm over the pass at the programmed speed ({:.2} s)",
             point(&m.motion.conveyor_mm_s),
-            m.motion.conveyor_mm_s.norm()
+            speed * m.nominal_s,
+            m.nominal_s
         );
     }
     out

@@ -47,6 +47,9 @@ pub struct MovingPlan {
     pub breaks: Vec<Option<Break>>,
     /// What moved.
     pub motion: Motion,
+    /// The pass's time at the programmed speed, transitions as straight moves at it, s (the
+    /// first round's times).
+    pub nominal_s: f64,
 }
 
 impl MovingPlan {
@@ -170,6 +173,7 @@ pub fn plan_moving(
         plan,
         breaks,
         motion: *motion,
+        nominal_s: 2.0 * half_s,
     })
 }
 
