@@ -1,7 +1,8 @@
 //! The fewest moving passes of a part one pass cannot paint (`cover --moving`): passes of
 //! consecutive poses in path order, each as long as a pass can be. From the first pose not yet
 //! painted, the rest is planned; where no candidate paints it, the rest is cut at the pose where
-//! the pass that got furthest broke, and planned again, until a pass paints its poses.
+//! the pass that got furthest broke, and planned again, until a pass paints its poses; then the
+//! longest end between that one and the shortest end found infeasible is found by bisection.
 //!
 //! The lower bound: the same greedy cut on the programme's relaxation ([`super::profile::reach`]:
 //! IK within limits and the rail's speed at each pose, joint steps and collisions along the
@@ -51,29 +52,60 @@ fn furthest_break(p: &MovingPlan) -> usize {
         .unwrap_or(0)
 }
 
-/// The longest pass from pose `start` (at least one pose), or `None` when none paints it.
-fn longest_pass(
-    model: &Robot,
-    points: &[SurfacePoint],
-    start: usize,
-    settings: &PlanSettings,
-    prefilter: Option<&dyn Prefilter>,
-    motion: &Motion,
-) -> Result<Option<Pass>, MovingError> {
-    let mut end = points.len();
-    loop {
-        let plan = plan_moving(model, &points[start..end], settings, prefilter, motion)?;
-        if plan.plan.best().is_some() {
-            return Ok(Some(Pass {
-                poses: start..end,
-                plan,
-            }));
+/// What a pass over poses `start..end` of the points is: planned, or none feasible.
+struct Planner<'a> {
+    model: &'a Robot,
+    points: &'a [SurfacePoint],
+    settings: &'a PlanSettings,
+    prefilter: Option<&'a dyn Prefilter>,
+    motion: &'a Motion,
+}
+
+impl Planner<'_> {
+    /// The plan of the pass over `start..end`.
+    fn plan(&self, start: usize, end: usize) -> Result<MovingPlan, MovingError> {
+        let (m, p) = (self.model, &self.points[start..end]);
+        plan_moving(m, p, self.settings, self.prefilter, self.motion)
+    }
+
+    /// The longest pass from pose `start` (at least one pose), or `None` when none paints it:
+    /// the rest cut at the furthest break until a pass paints it, then the longest feasible end
+    /// between that one and the shortest end found infeasible, by bisection.
+    fn longest_pass(&self, start: usize) -> Result<Option<Pass>, MovingError> {
+        let mut end = self.points.len();
+        let mut infeasible: Option<usize> = None;
+        let mut pass = loop {
+            let plan = self.plan(start, end)?;
+            if plan.plan.best().is_some() {
+                break Pass {
+                    poses: start..end,
+                    plan,
+                };
+            }
+            let reached = furthest_break(&plan);
+            if reached == 0 {
+                return Ok(None);
+            }
+            infeasible = Some(end);
+            end = start + reached.min(end - start - 1);
+        };
+        let Some(mut bad) = infeasible else {
+            return Ok(Some(pass));
+        };
+        while bad - pass.poses.end > 1 {
+            let mid = (pass.poses.end + bad) / 2;
+            let plan = self.plan(start, mid)?;
+            match plan.plan.best().is_some() {
+                true => {
+                    pass = Pass {
+                        poses: start..mid,
+                        plan,
+                    }
+                }
+                false => bad = mid,
+            }
         }
-        let reached = furthest_break(&plan);
-        if reached == 0 {
-            return Ok(None);
-        }
-        end = start + reached.min(end - start - 1);
+        Ok(Some(pass))
     }
 }
 
@@ -133,6 +165,13 @@ pub fn moving_cover(
     motion: &Motion,
 ) -> Result<MovingCover, MovingError> {
     let quiet = settings.quietly();
+    let planner = Planner {
+        model,
+        points,
+        settings: &quiet,
+        prefilter,
+        motion,
+    };
     let mut passes = Vec::new();
     let mut start = 0;
     let mut unpainted_from = None;
@@ -140,7 +179,7 @@ pub fn moving_cover(
         settings
             .progress
             .begin("moving passes", (points.len() - start) as u64);
-        match longest_pass(model, points, start, &quiet, prefilter, motion)? {
+        match planner.longest_pass(start)? {
             Some(pass) => {
                 start = pass.poses.end;
                 passes.push(pass);
