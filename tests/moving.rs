@@ -365,6 +365,7 @@ fn a_cell_moved_as_a_whole_moves_the_pass_with_it() {
 
 #[test]
 fn moving_options_that_cannot_be_are_refused_with_what_is_wrong() {
+    let map = small_map();
     let side = repo(SIDE);
     for (args, says) in [
         (
@@ -390,6 +391,10 @@ fn moving_options_that_cannot_be_are_refused_with_what_is_wrong() {
         ),
         (vec!["plan", &side, "--rail-speed", "100"], "--moving"),
         (
+            vec!["plan", &side, &side, RAIL, "--moving"],
+            "one path at a time",
+        ),
+        (
             vec!["cover", &side, "--conveyor", "0,100,0"],
             "give --moving",
         ),
@@ -410,6 +415,14 @@ fn moving_options_that_cannot_be_are_refused_with_what_is_wrong() {
             "--rapid-base track",
         ),
     ] {
+        // Without the bundled robot's map: the answer must not wait for it to be built.
+        let mut args = args.clone();
+        if args[0] == "plan" && !args.contains(&"--no-map") {
+            args.push("--no-map");
+        }
+        if args[0] == "cover" {
+            args.extend(["--map", map.as_str()]);
+        }
         let out = basepos(&args);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");

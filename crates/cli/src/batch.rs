@@ -72,6 +72,11 @@ pub fn run(a: &PlanArgs) -> Result<Outcome> {
             );
         }
     }
+    if a.plan.motion.any() {
+        bail!(
+            "--moving and --conveyor plan one segment's pass: with several paths, run it one path at a time"
+        );
+    }
     let mut all = vec![a.segment.path.clone()];
     all.extend(a.more.iter().cloned());
     let paths = path_files(&all)?;
