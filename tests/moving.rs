@@ -158,7 +158,7 @@ fn the_rail_keeps_a_lower_speed_and_acceleration_given_on_the_command_line() {
 }
 
 #[test]
-fn a_one_way_rail_following_a_conveyor_never_turns_back() {
+fn a_one_way_rail_never_turns_back_on_a_conveyor_or_along_the_car_side() {
     let v = answer(
         &[
             "plan",
@@ -182,10 +182,22 @@ fn a_one_way_rail_following_a_conveyor_never_turns_back() {
         .iter()
         .map(f)
         .collect();
-    let up = r.windows(2).all(|w| w[1] >= w[0] - 1e-9);
-    let down = r.windows(2).all(|w| w[1] <= w[0] + 1e-9);
-    assert!(up || down, "the rail turns back");
+    let one_way = |r: &[f64]| {
+        r.windows(2).all(|w| w[1] >= w[0] - 1e-9) || r.windows(2).all(|w| w[1] <= w[0] + 1e-9)
+    };
+    assert!(one_way(&r), "the rail turns back");
     assert_eq!(v["moving"]["rail"]["monotone"], true);
+    // The car side one way along its rail: the profile's first tracks break (a wrist turn in
+    // the last stroke), and the profile searched again around the break is painted.
+    let side = side_pass(&["--rail-monotone", "--no-map"], 0);
+    every_pose_reached(&side["best"], SIDE);
+    let r: Vec<f64> = side["best"]["rail_mm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    assert!(one_way(&r), "the rail turns back");
 }
 
 #[test]

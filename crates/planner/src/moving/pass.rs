@@ -23,6 +23,9 @@ use crate::track::{Failure, Poses, Reason, Track, TrackSettings, best_moving_tra
 /// The part's place at each pose agrees with the timing within this, mm.
 pub const PART_AGREEMENT_MM: f64 = 0.5;
 
+/// Most profiles searched again around where their exact tracks broke.
+pub const REPAIRS: usize = 3;
+
 /// Most rounds of track and timing for a conveyor.
 pub const MAX_ROUNDS: usize = 8;
 
@@ -194,30 +197,41 @@ fn round(input: &PassInput, t: &[f64], data: &mut Data) -> Result<Round, Break> 
         prefilter: input.prefilter,
         cell: input.poses.cell,
     };
-    let p = profile(&pin, input.poses.strokes).map_err(|b| profile_break(b, rail.length_mm()))?;
-    let tried = Some((0.0, rail.length_mm()));
-    let (bases, smoothed) = track_from(&p.rail_mm, data);
-    match smoothed {
-        Ok(track) => Ok(Round {
-            rail_mm: p.rail_mm,
-            base_mm: bases,
-            track,
-        }),
-        Err(first) => {
-            let (bases, raw) = track_from(&p.raw_mm, data);
-            raw.map(|track| Round {
-                rail_mm: p.raw_mm,
-                base_mm: bases,
-                track,
-            })
-            .map_err(|f| Break {
-                failure: if f.pose >= first.pose { f } else { first },
-                tried_mm: tried,
-                rail_speed: None,
-                before_ik: false,
-            })
+    // Where an exact track breaks along a profile, the nodes around it are closed and the
+    // profile searched again (at most REPAIRS times); the furthest break is reported.
+    let mut closed: Vec<(usize, f64)> = Vec::new();
+    let mut furthest: Option<Failure> = None;
+    for _ in 0..=REPAIRS {
+        let p = match profile(&pin, input.poses.strokes, &closed) {
+            Ok(p) => p,
+            Err(b) if furthest.is_none() => return Err(profile_break(b, rail.length_mm())),
+            Err(_) => break,
+        };
+        for rail_mm in [p.rail_mm, p.raw_mm] {
+            let (base_mm, track) = track_from(&rail_mm, data);
+            match track {
+                Ok(track) => {
+                    return Ok(Round {
+                        rail_mm,
+                        base_mm,
+                        track,
+                    });
+                }
+                Err(f) => {
+                    if furthest.is_none_or(|g| f.pose > g.pose) {
+                        furthest = Some(f);
+                    }
+                    closed.push((f.pose, rail_mm[f.pose]));
+                }
+            }
         }
     }
+    Err(Break {
+        failure: furthest.expect("a track was tried"),
+        tried_mm: Some((0.0, rail.length_mm())),
+        rail_speed: None,
+        before_ik: false,
+    })
 }
 
 /// The pass of one candidate: its track, where the base is at each pose and when, and the

@@ -31,6 +31,13 @@ use crate::track::admissible_target;
 /// over a pass): 100 mm of travel weigh as much as 1 % of a pose's share.
 const LAMBDA_PER_MM: f64 = 1e-4;
 
+/// Poses either side of a broken track's pose whose nodes near its rail position are closed
+/// for the next profile.
+const CLOSED_POSES: usize = 3;
+
+/// Grid steps either side of that rail position closed.
+const CLOSED_STEPS: f64 = 2.0;
+
 /// The finest grid of rail positions, mm.
 pub const MIN_GRID_MM: f64 = 10.0;
 
@@ -214,6 +221,26 @@ impl Nodes {
         }
     }
 
+    /// Closes, in every configuration, the nodes within [`CLOSED_POSES`] poses and
+    /// [`CLOSED_STEPS`] grid steps of each `(pose, rail position)` of `closed` (where an exact
+    /// track along an earlier profile broke).
+    fn close_around(&mut self, closed: &[(usize, f64)]) {
+        let (m, n) = (
+            self.grid_mm.len(),
+            self.costs.len() / self.grid_mm.len().max(1),
+        );
+        let step = self.grid_mm.get(1).map_or(1.0, |g| g - self.grid_mm[0]);
+        for &(pose, r) in closed {
+            for i in pose.saturating_sub(CLOSED_POSES)..(pose + CLOSED_POSES + 1).min(n) {
+                for k in 0..m {
+                    if (self.grid_mm[k] - r).abs() <= CLOSED_STEPS * step + 1e-9 {
+                        self.costs[i * m + k] = [f32::INFINITY; 8];
+                    }
+                }
+            }
+        }
+    }
+
     fn cost(&self, i: usize, k: usize, b: usize) -> f64 {
         f64::from(self.costs[i * self.grid_mm.len() + k][b])
     }
@@ -296,8 +323,13 @@ fn run(
 }
 
 /// The rail's profile for the pass, or where every profile breaks.
-pub fn profile(input: &ProfileInput, strokes: &[Range<usize>]) -> Result<Profile, ProfileBreak> {
-    let nodes = Nodes::of(input, strokes);
+pub fn profile(
+    input: &ProfileInput,
+    strokes: &[Range<usize>],
+    closed: &[(usize, f64)],
+) -> Result<Profile, ProfileBreak> {
+    let mut nodes = Nodes::of(input, strokes);
+    nodes.close_around(closed);
     let ways: &[Way] = if input.rail.monotone {
         &[Way::Up, Way::Down]
     } else {
