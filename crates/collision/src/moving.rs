@@ -18,9 +18,9 @@ use crate::sweep::Sweep;
 /// of a moving track is stricter than the clearance.
 pub const MOVING_DRIFT_MM: f64 = 5.0;
 
-/// The end (exclusive) of the stretch from pose `start`: the most poses whose bases lie within
-/// [`MOVING_DRIFT_MM`] of the middle of their extremes (at least two, a step).
-fn stretch_end(bases: &[Vector3<f64>], start: usize) -> usize {
+/// The end (exclusive) of the stretch from pose `start`, the most poses whose bases lie within
+/// [`MOVING_DRIFT_MM`] of the middle of their extremes (at least two, a step), and that middle.
+fn stretch_end(bases: &[Vector3<f64>], start: usize) -> (usize, Vector3<f64>) {
     let (mut lo, mut hi) = (bases[start], bases[start]);
     let mut end = start + 1;
     while end < bases.len() {
@@ -31,7 +31,7 @@ fn stretch_end(bases: &[Vector3<f64>], start: usize) -> usize {
         (lo, hi) = (l, h);
         end += 1;
     }
-    end
+    (end, (lo + hi) / 2.0)
 }
 
 impl Cell {
@@ -74,13 +74,7 @@ impl Cell {
         }
         let mut start = 0;
         while start + 1 < joints.len() {
-            let end = stretch_end(bases, start);
-            let (lo, hi) = bases[start..end]
-                .iter()
-                .fold((bases[start], bases[start]), |(l, h), b| {
-                    (l.inf(b), h.sup(b))
-                });
-            let middle = (lo + hi) / 2.0;
+            let (end, middle) = stretch_end(bases, start);
             let drift = bases[start..end]
                 .iter()
                 .map(|b| (b - middle).norm())
@@ -109,7 +103,7 @@ mod tests {
         let mut start = 0;
         let mut steps = 0;
         while start + 1 < bases.len() {
-            let end = stretch_end(&bases, start);
+            let (end, _) = stretch_end(&bases, start);
             assert!(end >= start + 2);
             let span = bases[end - 1].x - bases[start].x;
             assert!(span / 2.0 <= MOVING_DRIFT_MM || end == start + 2, "{span}");
@@ -119,6 +113,6 @@ mod tests {
         assert_eq!(steps, bases.len() - 1);
         // A base that jumps still gets its step swept.
         let jump = [Vector3::zeros(), Vector3::new(100.0, 0.0, 0.0)];
-        assert_eq!(stretch_end(&jump, 0), 2);
+        assert_eq!(stretch_end(&jump, 0).0, 2);
     }
 }

@@ -117,8 +117,7 @@ impl PassOut {
             duration_s,
             rail_travel_mm: m.travel_mm(),
             rail_range_mm: rail.map(|r| {
-                let lo = r.rail_mm.iter().copied().fold(f64::INFINITY, f64::min);
-                let hi = r.rail_mm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let (lo, hi) = r.range_mm();
                 [lo, hi]
             }),
             rail_peak_speed_mm_s: rail.map(|r| r.peak_speed_mm_s),
@@ -165,10 +164,7 @@ impl BreakOut {
             index: c.index,
             yaw_deg: c.yaw_deg,
             pose: b.failure.pose,
-            rule: serde_json::to_value(b.failure.reason.rule())
-                .ok()
-                .and_then(|v| v.as_str().map(String::from))
-                .unwrap_or_default(),
+            rule: name_of(&b.failure.reason.rule()),
             tried_mm: b.tried_mm.map(pair),
             reachable_mm: b.rail_speed.map(|r| pair(r.0)),
             attainable_mm: b.rail_speed.map(|r| pair(r.1)),

@@ -323,18 +323,12 @@ impl DiagnosisOut {
     /// The JSON of `d`.
     pub fn new(d: &basepos_planner::plan::Diagnosis) -> DiagnosisOut {
         use basepos_planner::plan::NextStep;
-        let name = |r| {
-            serde_json::to_value(r)
-                .ok()
-                .and_then(|v| v.as_str().map(String::from))
-                .unwrap_or_default()
-        };
         DiagnosisOut {
             candidates: d.candidates,
             outside_platform: d.outside_platform,
             by_rule: basepos_planner::plan::diagnosis::RULES
                 .iter()
-                .map(|&r| (name(r), d.count(r)))
+                .map(|&r| (name_of(&r), d.count(r)))
                 .collect(),
             worst_pose: d.worst_pose.map(|w| w.0),
             worst_pose_candidates: d.worst_pose.map_or(0, |w| w.1),

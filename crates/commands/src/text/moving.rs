@@ -61,8 +61,7 @@ fn pass_text(p: &PassMotion) -> String {
     }
     out.push('\n');
     if let Some(r) = &p.rail {
-        let lo = r.rail_mm.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = r.rail_mm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = r.range_mm();
         let _ = writeln!(
             out,
             "  rail: {lo:.0}-{hi:.0} mm, travel {:.0} mm, peak speed {:.0} of {} mm/s, peak acceleration {:.0} of {} mm/s^2",
@@ -181,8 +180,7 @@ pub fn moving_cover_text(
             yaw_text(best.candidate.yaw_deg),
         );
         if let Some(r) = &m.rail {
-            let lo = r.rail_mm.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = r.rail_mm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (lo, hi) = r.range_mm();
             let _ = write!(
                 out,
                 "  rail {lo:.0}-{hi:.0} mm, travel {:.0} mm",

@@ -7,16 +7,15 @@
 //! paints each pose at the time its track was solved for, which the axes allow (a pose the
 //! timing would reach sooner is reached at a slower gun speed, shown in the figures).
 
-use std::ops::Range;
-
 use basepos_kinematics::{AxisLimits, Data, Robot};
 use nalgebra::Vector3;
 
-use super::profile::{ProfileBreak, ProfileInput, profile};
+use super::profile::{Nodes, ProfileBreak, ProfileInput, profile};
 use super::rail::Motion;
 use super::timing::{Timed, TimingInput, time_given, time_pass};
 use crate::gun::Aims;
 use crate::plan::Prefilter;
+use crate::plan::settings::SearchSpace;
 use crate::speed::SpeedProfile;
 use crate::track::{Failure, Poses, Reason, Track, TrackSettings, best_moving_track};
 
@@ -63,6 +62,15 @@ pub struct PassMotion {
     pub rounds: usize,
     /// How far the part's place that the track was solved for lies from the timing's, mm.
     pub part_gap_mm: f64,
+}
+
+impl RailFigures {
+    /// The rail positions the pass uses, mm (lowest, highest).
+    pub fn range_mm(&self) -> (f64, f64) {
+        let r = &self.rail_mm;
+        let lo = r.iter().copied().fold(f64::INFINITY, f64::min);
+        (lo, r.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+    }
 }
 
 impl PassMotion {
@@ -120,18 +128,31 @@ struct Round {
     track: Track,
 }
 
-/// The times of the poses at the programmed speed, each stroke's first pose reached from the
-/// last one's by a straight move at that speed (the first round's guess).
-pub fn nominal_times(
-    step_mm: &[f64],
-    strokes: &[Range<usize>],
-    gap_mm: &[f64],
-    v: f64,
-) -> Vec<f64> {
+/// The TCP's distance from the previous pose on the part, per pose of `space` (0 for the
+/// first; between strokes, the straight gap).
+pub(crate) fn steps_mm(space: &SearchSpace) -> Vec<f64> {
+    (0..space.aims().len())
+        .map(|i| match i {
+            0 => 0.0,
+            _ => (space.gun_position_mm(i) - space.gun_position_mm(i - 1)).norm(),
+        })
+        .collect()
+}
+
+/// The distinct yaws of `space`'s candidates, ascending.
+pub(crate) fn distinct_yaws(space: &SearchSpace) -> Vec<f64> {
+    let mut yaws: Vec<f64> = space.grid.candidates.iter().map(|c| c.yaw_deg).collect();
+    yaws.sort_by(f64::total_cmp);
+    yaws.dedup();
+    yaws
+}
+
+/// The times of the poses with the gun at speed `v` from pose to pose, each stroke's first pose
+/// reached from the last one's by a straight move at that speed (the first round's guess).
+pub fn nominal_times(step_mm: &[f64], v: f64) -> Vec<f64> {
     let mut t = vec![0.0; step_mm.len()];
     for i in 1..t.len() {
-        let starts = strokes.iter().any(|s| s.start == i);
-        t[i] = t[i - 1] + if starts { gap_mm[i] } else { step_mm[i] } / v;
+        t[i] = t[i - 1] + step_mm[i] / v;
     }
     t
 }
@@ -199,14 +220,16 @@ fn round(input: &PassInput, t: &[f64], data: &mut Data) -> Result<Round, Break> 
     };
     // Where an exact track breaks along a profile, the nodes around it are closed and the
     // profile searched again (at most REPAIRS times); the furthest break is reported.
-    let mut closed: Vec<(usize, f64)> = Vec::new();
+    let strokes = input.poses.strokes;
+    let mut nodes = Nodes::of(&pin, strokes);
     let mut furthest: Option<Failure> = None;
     for _ in 0..=REPAIRS {
-        let p = match profile(&pin, input.poses.strokes, &closed) {
+        let p = match profile(&nodes, &pin, strokes) {
             Ok(p) => p,
             Err(b) if furthest.is_none() => return Err(profile_break(b, rail.length_mm())),
             Err(_) => break,
         };
+        let mut closed = Vec::new();
         for rail_mm in [p.rail_mm, p.raw_mm] {
             let (base_mm, track) = track_from(&rail_mm, data);
             match track {
@@ -225,6 +248,7 @@ fn round(input: &PassInput, t: &[f64], data: &mut Data) -> Result<Round, Break> 
                 }
             }
         }
+        nodes.close_around(&closed);
     }
     Err(Break {
         failure: furthest.expect("a track was tried"),
@@ -370,10 +394,6 @@ fn pass_motion(
         base_mm,
         t_s,
         rounds,
-        part_gap_mm: if input.motion.has_conveyor() {
-            part_gap_mm
-        } else {
-            0.0
-        },
+        part_gap_mm,
     }
 }

@@ -15,7 +15,7 @@ use std::ops::Range;
 
 use basepos_kinematics::Robot;
 
-use super::pass::nominal_times;
+use super::pass::{distinct_yaws, nominal_times, steps_mm};
 use super::profile::{ProfileInput, reach};
 use super::rail::Motion;
 use super::search::{MovingError, MovingPlan, plan_moving};
@@ -121,23 +121,10 @@ fn relaxed_reach(
         return points.len();
     };
     let space = SearchSpace::new(model, points, settings);
-    let steps: Vec<f64> = (0..points.len())
-        .map(|i| match i {
-            0 => 0.0,
-            _ => (space.gun_position_mm(i) - space.gun_position_mm(i - 1)).norm(),
-        })
-        .collect();
-    let times = nominal_times(
-        &steps,
-        &space.strokes,
-        &steps,
-        settings.speed.programmed_mm_s,
-    );
-    let mut yaws: Vec<f64> = space.grid.candidates.iter().map(|c| c.yaw_deg).collect();
-    yaws.sort_by(f64::total_cmp);
-    yaws.dedup();
-    yaws.iter()
-        .map(|&yaw| {
+    let times = nominal_times(&steps_mm(&space), settings.speed.programmed_mm_s);
+    distinct_yaws(&space)
+        .into_iter()
+        .map(|yaw| {
             let y = space.at_yaw(yaw);
             reach(
                 &ProfileInput {

@@ -119,20 +119,19 @@ impl ProfileBreak {
     }
 }
 
-/// A rail profile: the position at each pose, mm, and the configuration it was found in.
+/// A rail profile: the position at each pose, mm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profile {
     /// The smoothed profile, mm.
     pub rail_mm: Vec<f64>,
     /// The programme's own profile (on the grid), mm.
     pub raw_mm: Vec<f64>,
-    /// The configuration.
-    pub branch: Branch,
 }
 
 /// The open nodes: per pose and grid position, the cost in each configuration (infinite when
-/// closed).
-struct Nodes {
+/// closed). Built once per set of times; profiles searched again after a broken track close
+/// some of them ([`Nodes::close_around`]).
+pub struct Nodes {
     grid_mm: Vec<f64>,
     costs: Vec<[f32; 8]>,
     /// Per pose, whether the map ruled out every position.
@@ -181,7 +180,8 @@ fn node_costs(
 }
 
 impl Nodes {
-    fn of(input: &ProfileInput, strokes: &[Range<usize>]) -> Nodes {
+    /// The nodes of `input`'s pass (with `strokes`).
+    pub fn of(input: &ProfileInput, strokes: &[Range<usize>]) -> Nodes {
         let grid_mm = input.rail.grid_mm(grid_step_mm(input, strokes));
         let m = grid_mm.len();
         let scales = Scales::of(input.model);
@@ -224,7 +224,7 @@ impl Nodes {
     /// Closes, in every configuration, the nodes within [`CLOSED_POSES`] poses and
     /// [`CLOSED_STEPS`] grid steps of each `(pose, rail position)` of `closed` (where an exact
     /// track along an earlier profile broke).
-    fn close_around(&mut self, closed: &[(usize, f64)]) {
+    pub fn close_around(&mut self, closed: &[(usize, f64)]) {
         let (m, n) = (
             self.grid_mm.len(),
             self.costs.len() / self.grid_mm.len().max(1),
@@ -263,6 +263,17 @@ enum Way {
     Down,
 }
 
+impl Way {
+    /// The ways `rail` may go during a pass: one way either way when monotone.
+    fn of(rail: &RailMotion) -> &'static [Way] {
+        if rail.monotone {
+            &[Way::Up, Way::Down]
+        } else {
+            &[Way::Either]
+        }
+    }
+}
+
 /// One run of the programme in configuration `b`: its cost and profile (grid indices), or the
 /// pose at which it dies and the positions attainable there.
 fn run(
@@ -278,10 +289,11 @@ fn run(
     if cost.iter().all(|c| c.is_infinite()) {
         return Err((0, Vec::new()));
     }
+    let (mut next, mut attainable) = (vec![f64::INFINITY; m], Vec::with_capacity(m));
     for i in 1..n {
         let reach = input.rail.speed_mm_s * (input.times_s[i] - input.times_s[i - 1]).max(0.0);
-        let mut next = vec![f64::INFINITY; m];
-        let mut attainable = Vec::new();
+        next.fill(f64::INFINITY);
+        attainable.clear();
         for k in 0..m {
             let (mut best, mut from) = (f64::INFINITY, 0);
             let lo = g.partition_point(|&r| r < g[k] - reach - 1e-9);
@@ -306,7 +318,7 @@ fn run(
         if next.iter().all(|c| c.is_infinite()) {
             return Err((i, attainable));
         }
-        cost = next;
+        std::mem::swap(&mut cost, &mut next);
     }
     let (mut k, total) = cost
         .iter()
@@ -322,24 +334,18 @@ fn run(
     Ok((total, ks))
 }
 
-/// The rail's profile for the pass, or where every profile breaks.
+/// The rail's profile for the pass over `nodes` (of `input`), or where every profile breaks.
 pub fn profile(
+    nodes: &Nodes,
     input: &ProfileInput,
     strokes: &[Range<usize>],
-    closed: &[(usize, f64)],
 ) -> Result<Profile, ProfileBreak> {
-    let mut nodes = Nodes::of(input, strokes);
-    nodes.close_around(closed);
-    let ways: &[Way] = if input.rail.monotone {
-        &[Way::Up, Way::Down]
-    } else {
-        &[Way::Either]
-    };
+    let ways = Way::of(input.rail);
     let mut best: Option<(f64, Vec<usize>, usize)> = None;
     let mut furthest: Option<(usize, Vec<usize>)> = None;
     for b in 0..8 {
         for &way in ways {
-            match run(&nodes, input, b, way) {
+            match run(nodes, input, b, way) {
                 Ok((c, ks)) => {
                     if best.as_ref().is_none_or(|(bc, ..)| c < *bc) {
                         best = Some((c, ks, b));
@@ -355,15 +361,11 @@ pub fn profile(
     }
     let Some((_, ks, b)) = best else {
         let (pose, attainable) = furthest.expect("some configuration ran");
-        return Err(broken(&nodes, pose, &attainable));
+        return Err(broken(nodes, pose, &attainable));
     };
     let raw_mm: Vec<f64> = ks.iter().map(|&k| nodes.grid_mm[k]).collect();
-    let rail_mm = smooth(&nodes, input, &ks, b, strokes);
-    Ok(Profile {
-        rail_mm,
-        raw_mm,
-        branch: Branch::ALL[b],
-    })
+    let rail_mm = smooth(nodes, input, &ks, b, strokes);
+    Ok(Profile { rail_mm, raw_mm })
 }
 
 /// How far the programme gets in any configuration: the number of leading poses some profile
@@ -371,11 +373,7 @@ pub fn profile(
 /// collisions along the motion left out), so that no pass paints more.
 pub fn reach(input: &ProfileInput, strokes: &[Range<usize>]) -> usize {
     let nodes = Nodes::of(input, strokes);
-    let ways: &[Way] = if input.rail.monotone {
-        &[Way::Up, Way::Down]
-    } else {
-        &[Way::Either]
-    };
+    let ways = Way::of(input.rail);
     let n = input.aims.len();
     (0..8)
         .flat_map(|b| ways.iter().map(move |&w| (b, w)))

@@ -11,7 +11,9 @@ use std::time::Instant;
 use basepos_kinematics::{AxisLimits, Robot};
 use rayon::prelude::*;
 
-use super::pass::{Break, Painted, PassInput, PassMotion, moving_pass, nominal_times};
+use super::pass::{
+    Break, Painted, PassInput, PassMotion, distinct_yaws, moving_pass, nominal_times, steps_mm,
+};
 use super::rail::Motion;
 use crate::cone::Candidate;
 use crate::criteria::{Xi, applicable};
@@ -60,9 +62,9 @@ impl MovingPlan {
 }
 
 /// The candidates of a moving plan: the rail's first end at each distinct yaw of the set (on a
-/// rail; a feasible one is then shown where its pass starts), or the set's own bases moved with the part by half the pass's nominal time
-/// `half_s` (a fixed base beside a conveyor stands where the part is halfway through; at zero
-/// speed, the set's own bases).
+/// rail; a feasible one is then shown where its pass starts), or the set's own bases moved with
+/// the part by half the pass's nominal time `half_s` (a fixed base beside a conveyor stands
+/// where the part is halfway through; at zero speed, the set's own bases).
 fn moving_candidates(space: &SearchSpace, motion: &Motion, half_s: f64) -> Vec<Candidate> {
     let Some(rail) = &motion.rail else {
         let shift = motion.conveyor_mm_s * half_s;
@@ -72,25 +74,13 @@ fn moving_candidates(space: &SearchSpace, motion: &Motion, half_s: f64) -> Vec<C
         }
         return out;
     };
-    let mut yaws: Vec<f64> = space.grid.candidates.iter().map(|c| c.yaw_deg).collect();
-    yaws.sort_by(f64::total_cmp);
-    yaws.dedup();
-    yaws.into_iter()
+    distinct_yaws(space)
+        .into_iter()
         .enumerate()
         .map(|(k, yaw_deg)| Candidate {
             index: [k, 0, 0],
             position_mm: rail.from_mm,
             yaw_deg,
-        })
-        .collect()
-}
-
-/// The TCP's distance from the previous pose on the part, per pose (0 for the first).
-fn steps_mm(space: &SearchSpace, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| match i {
-            0 => 0.0,
-            _ => (space.gun_position_mm(i) - space.gun_position_mm(i - 1)).norm(),
         })
         .collect()
 }
@@ -109,9 +99,9 @@ pub fn plan_moving(
     }
     let t0 = Instant::now();
     let space = SearchSpace::new(model, points, settings);
-    let step_mm = steps_mm(&space, points.len());
+    let step_mm = steps_mm(&space);
     let v = settings.speed.programmed_mm_s;
-    let nominal = nominal_times(&step_mm, &space.strokes, &step_mm, v);
+    let nominal = nominal_times(&step_mm, v);
     let half_s = nominal.last().copied().unwrap_or(0.0) / 2.0;
     let candidates = moving_candidates(&space, motion, half_s);
     let t_setup = Instant::now();

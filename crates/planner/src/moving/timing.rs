@@ -291,8 +291,12 @@ fn rail_figures(
         };
     };
     let (n, c) = (r.len(), input.conveyor_along_mm_s);
-    let painting = |j: usize| input.strokes.iter().any(|s| s.start < j && j < s.end);
-    let step_v = |j: usize| match j > 0 && j < n && painting(j) {
+    // The step ending at pose j paints unless j starts a stroke (the strokes cover the poses).
+    let mut starts = vec![false; n];
+    for s in input.strokes {
+        starts[s.start] = true;
+    }
+    let step_v = |j: usize| match j > 0 && j < n && !starts[j] {
         true => rail_step_speed(r, dt, j) + c,
         false => c,
     };
