@@ -33,10 +33,10 @@ const LAMBDA_PER_MM: f64 = 1e-4;
 
 /// Poses either side of a broken track's pose whose nodes near its rail position are closed
 /// for the next profile.
-const CLOSED_POSES: usize = 3;
+pub const CLOSED_POSES: usize = 3;
 
 /// Grid steps either side of that rail position closed.
-const CLOSED_STEPS: f64 = 2.0;
+pub const CLOSED_STEPS: f64 = 2.0;
 
 /// The finest grid of rail positions, mm.
 pub const MIN_GRID_MM: f64 = 10.0;
